@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.18)
+project(e2esim VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+option(E2ESIM_WERROR "Treat warnings as errors" OFF)
+add_compile_options(-Wall -Wextra)
+if(E2ESIM_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# Every dependency is a Debian package (tools/setup installs them).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(pugixml REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS graph)
+find_package(muparser REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+
+add_subdirectory(engine)
+add_subdirectory(primitives)
+add_subdirectory(tools)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,72 @@
+// The primitive's contract with the engine.
+//
+// A Block is built once from its parameters and declares its ports, its
+// numeric state and the constants it needs (discretized matrices, filter
+// coefficients). The engine owns the values: the signal buffer every output
+// port writes into and the state vector x. One step of the engine is
+//
+//   y_k     = output(u_k, x_k, t_k)      for every block, in schedule order
+//   x_{k+1} = update(u_k, x_k, t_k)      for every block, after all outputs
+//
+// so a block reads its inputs (pointers into the signal buffer), writes its
+// outputs, and reads or rewrites only its own state. Sources of randomness or
+// files keep a small cursor of their own, reset by Start().
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace e2e {
+
+struct PortSpec {
+  std::string name;
+  std::string unit;
+  bool feedthrough = true;  // outputs only: depends directly on the current inputs
+};
+
+// What a block needs to know about the run it is built for.
+struct BuildContext {
+  double rate = 16384;      // Hz
+  long steps = 0;           // N = round(duration * rate)
+  std::string dir;          // folder of the file that declares the block
+  std::uint64_t seed_offset = 0;  // --seed
+};
+
+struct Tick {
+  long k;
+  double t;
+};
+
+class Block {
+ public:
+  virtual ~Block() = default;
+
+  const std::vector<PortSpec>& inputs() const { return inputs_; }
+  const std::vector<PortSpec>& outputs() const { return outputs_; }
+  const std::vector<std::string>& state_names() const { return state_names_; }
+  bool HasFeedthrough() const;
+
+  // Called before each run (and before a linearization): rewind cursors.
+  virtual void Start() {}
+  virtual void InitialState(double* x) const;
+  virtual void Output(const double* const* in, double* out, const double* x, Tick tick) = 0;
+  virtual void Update(const double* const* in, double* x, Tick tick);
+
+  // True when Output and Update are affine in (inputs, state): the
+  // linearization then takes exact unit differences instead of small ones.
+  virtual bool IsLinear() const { return true; }
+
+ protected:
+  void AddInput(std::string name, std::string unit);
+  void AddOutput(std::string name, std::string unit, bool feedthrough);
+  void AddState(std::string name);
+
+ private:
+  std::vector<PortSpec> inputs_;
+  std::vector<PortSpec> outputs_;
+  std::vector<std::string> state_names_;
+};
+
+}  // namespace e2e

@@ -1,0 +1,44 @@
+// Errors that reach the user. A DiagramError carries the place in a file it is
+// about and prints compiler-style ("file:line: error: message"), so editors can
+// jump to it; the command line turns it into exit status 2. A RunError is a
+// failure while running (exit status 1). A ParamError is thrown by a primitive
+// about one of its parameters; the loader adds the file and line.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace e2e {
+
+struct SourceLocation {
+  std::string file;
+  int line = 0;
+};
+
+class DiagramError : public std::runtime_error {
+ public:
+  DiagramError(SourceLocation where, const std::string& message);
+  const SourceLocation& where() const { return where_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  SourceLocation where_;
+  std::string message_;
+};
+
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ParamError : public std::runtime_error {
+ public:
+  ParamError(std::string param, const std::string& message)
+      : std::runtime_error(message), param_(std::move(param)) {}
+  const std::string& param() const { return param_; }
+
+ private:
+  std::string param_;
+};
+
+}  // namespace e2e

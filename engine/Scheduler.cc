@@ -1,0 +1,98 @@
+#include "engine/Scheduler.h"
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/strong_components.hpp>
+#include <boost/graph/topological_sort.hpp>
+
+#include <algorithm>
+#include <functional>
+
+namespace e2e {
+
+namespace {
+
+using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
+
+// A feedthrough edge u -> v: block v reads an output of u and its own outputs
+// depend on that input directly.
+Graph FeedthroughGraph(const Model& m) {
+  Graph g(m.blocks.size());
+  for (size_t v = 0; v < m.blocks.size(); ++v) {
+    if (!m.blocks[v].block->HasFeedthrough()) continue;
+    for (const SignalRef& d : m.blocks[v].drivers)
+      if (d.connected()) boost::add_edge(d.block, v, g);
+  }
+  return g;
+}
+
+[[noreturn]] void ReportLoop(const Model& m, const Graph& g) {
+  std::vector<int> component(m.blocks.size());
+  boost::strong_components(g, boost::make_iterator_property_map(
+                                  component.begin(), boost::get(boost::vertex_index, g)));
+  // A cycle lies inside one strongly connected component with an edge in it.
+  int start = -1;
+  for (size_t v = 0; v < m.blocks.size() && start < 0; ++v)
+    for (const SignalRef& d : m.blocks[v].drivers)
+      if (d.connected() && m.blocks[v].block->HasFeedthrough() &&
+          component[d.block] == component[v]) {
+        start = static_cast<int>(v);
+        break;
+      }
+  // Walk back along drivers inside the component until a block repeats.
+  std::vector<int> path{start};
+  std::vector<int> via;  // input index of path[i] used to reach its driver
+  std::vector<int> seen(m.blocks.size(), -1);
+  seen[start] = 0;
+  int v = start;
+  while (true) {
+    int next = -1, input = -1;
+    const auto& drivers = m.blocks[v].drivers;
+    for (size_t i = 0; i < drivers.size(); ++i)
+      if (drivers[i].connected() && component[drivers[i].block] == component[v] &&
+          m.blocks[drivers[i].block].block->HasFeedthrough()) {
+        next = drivers[i].block;
+        input = static_cast<int>(i);
+        break;
+      }
+    via.push_back(input);
+    if (seen[next] >= 0) {
+      // The cycle is path[seen[next]] .. path.back(), read against the flow.
+      std::vector<std::string> hops;
+      SourceLocation where = m.blocks[v].driver_where[input];
+      for (size_t i = path.size(); i-- > static_cast<size_t>(seen[next]);) {
+        const FlatBlock& b = m.blocks[path[i]];
+        const SignalRef d = b.drivers[via[i]];
+        hops.push_back(m.SignalName(d) + " → " + b.path + "." + b.block->inputs()[via[i]].name);
+      }
+      std::string text;
+      for (const auto& h : hops) text += (text.empty() ? "" : ", ") + h;
+      throw AlgebraicLoopError(where, "algebraic loop: " + text +
+                                          "; every block on it has direct feedthrough. Break "
+                                          "the loop with a Delay (or another block without "
+                                          "feedthrough)");
+    }
+    seen[next] = static_cast<int>(path.size());
+    path.push_back(next);
+    v = next;
+  }
+}
+
+}  // namespace
+
+std::vector<int> ScheduleOrder(const Model& m) {
+  const Graph g = FeedthroughGraph(m);
+  std::vector<Graph::vertex_descriptor> reversed;
+  try {
+    boost::topological_sort(g, std::back_inserter(reversed));
+  } catch (const boost::not_a_dag&) {
+    ReportLoop(m, g);
+  }
+  // Self-loops are not reported by topological_sort in every version.
+  for (size_t v = 0; v < m.blocks.size(); ++v)
+    if (m.blocks[v].block->HasFeedthrough())
+      for (const SignalRef& d : m.blocks[v].drivers)
+        if (d.block == static_cast<int>(v)) ReportLoop(m, g);
+  return std::vector<int>(reversed.rbegin(), reversed.rend());
+}
+
+}  // namespace e2e

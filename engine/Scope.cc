@@ -1,0 +1,122 @@
+#include "engine/Scope.h"
+
+#include <muParser.h>
+
+#include <cctype>
+#include <cmath>
+#include <deque>
+#include <sstream>
+
+namespace e2e {
+
+namespace {
+
+double* CreateVariable(const mu::char_type*, void* storage) {
+  auto* cells = static_cast<std::deque<double>*>(storage);
+  cells->push_back(0.0);
+  return &cells->back();
+}
+
+}  // namespace
+
+bool IsIdentifier(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
+std::string Trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return "";
+  const auto last = s.find_last_not_of(" \t\r\n");
+  return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string> SplitWords(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
+}
+
+void Scope::Define(const std::string& name, std::string raw, SourceLocation where,
+                   const Scope* reads_in) {
+  Entry e;
+  e.raw = std::move(raw);
+  e.where = std::move(where);
+  e.reads_in = reads_in ? reads_in : this;
+  entries_[name] = std::move(e);
+}
+
+const Scope::Entry* Scope::Find(const std::string& name) const {
+  for (const Scope* s = this; s; s = s->parent_) {
+    auto it = s->entries_.find(name);
+    if (it != s->entries_.end()) return &it->second;
+  }
+  return nullptr;
+}
+
+double Scope::Value(const std::string& name, const std::string& expr,
+                    const SourceLocation& where) const {
+  const Entry* e = Find(name);
+  if (!e) throw DiagramError(where, "undefined name '" + name + "' in expression '" + expr + "'");
+  if (e->cached) return e->value;
+  if (e->busy) throw DiagramError(e->where, "parameter '" + name + "' is defined through itself");
+  e->busy = true;
+  try {
+    e->value = e->reads_in->Number(e->reads_in->Text(e->raw), e->where);
+  } catch (...) {
+    e->busy = false;
+    throw;
+  }
+  e->busy = false;
+  e->cached = true;
+  return e->value;
+}
+
+double Scope::Number(const std::string& expr, const SourceLocation& where) const {
+  if (Trim(expr).empty()) throw DiagramError(where, "empty value where a number is expected");
+  std::deque<double> cells;
+  mu::Parser parser;
+  try {
+    parser.DefineConst("pi", M_PI);
+    parser.SetVarFactory(CreateVariable, &cells);
+    parser.SetExpr(expr);
+    const mu::varmap_type used = parser.GetUsedVar();
+    for (const auto& [name, cell] : used) *cell = Value(name, expr, where);
+    const double v = parser.Eval();
+    if (!std::isfinite(v))
+      throw DiagramError(where, "expression '" + expr + "' is not a finite number");
+    return v;
+  } catch (const mu::Parser::exception_type& e) {
+    throw DiagramError(where, "bad expression '" + expr + "': " + e.GetMsg());
+  }
+}
+
+std::string Scope::Text(const std::string& raw) const {
+  const std::string t = Trim(raw);
+  if (IsIdentifier(t)) {
+    if (const Entry* e = Find(t)) return e->reads_in->Text(e->raw);
+  }
+  return raw;
+}
+
+std::vector<double> Scope::List(const std::string& raw, const SourceLocation& where) const {
+  std::vector<double> values;
+  for (const std::string& w : SplitWords(Text(raw))) values.push_back(Number(w, where));
+  return values;
+}
+
+std::vector<std::vector<double>> Scope::Matrix(const std::string& raw,
+                                               const SourceLocation& where) const {
+  std::vector<std::vector<double>> rows;
+  std::stringstream in(Text(raw));
+  for (std::string row; std::getline(in, row, ';');) {
+    if (Trim(row).empty()) continue;
+    rows.push_back(List(row, where));
+  }
+  return rows;
+}
+
+}  // namespace e2e

@@ -1,0 +1,99 @@
+#include "engine/Simulator.h"
+
+#include <cmath>
+
+#include "engine/Error.h"
+
+namespace e2e {
+
+namespace {
+const double kZero = 0.0;  // what an unconnected input reads
+}
+
+Simulator::Simulator(Model& model) : model_(model), dt_(1.0 / model.rate) {
+  const size_t n = model.blocks.size();
+  std::vector<int> out_offset(n);
+  state_offset_.resize(n);
+  size_t outputs = 0, states = 0, inputs = 0;
+  // Blocks are laid out in execution order so one step walks memory forward.
+  for (int b : model.order) {
+    out_offset[b] = static_cast<int>(outputs);
+    state_offset_[b] = static_cast<int>(states);
+    outputs += model.blocks[b].block->outputs().size();
+    states += model.blocks[b].block->state_names().size();
+    inputs += model.blocks[b].block->inputs().size();
+  }
+  signals_.assign(outputs + 1, 0.0);
+  x_.assign(states + 1, 0.0);
+  input_ptrs_.resize(inputs + 1);
+  out_ptr_.resize(n);
+  x_ptr_.resize(n);
+  for (size_t b = 0; b < n; ++b) {
+    out_ptr_[b] = signals_.data() + out_offset[b];
+    x_ptr_[b] = x_.data() + state_offset_[b];
+  }
+  size_t next_input = 0;
+  std::vector<const double* const*> in_ptr(n);
+  for (int b : model.order) {
+    in_ptr[b] = input_ptrs_.data() + next_input;
+    for (const SignalRef& d : model.blocks[b].drivers)
+      input_ptrs_[next_input++] = d.connected() ? out_ptr_[d.block] + d.port : &kZero;
+  }
+  for (int b : model.order) {
+    Slot s{model.blocks[b].block.get(), in_ptr[b], out_ptr_[b], x_ptr_[b]};
+    output_order_.push_back(s);
+    if (!model.blocks[b].block->state_names().empty()) with_state_.push_back(s);
+  }
+  Reset();
+}
+
+void Simulator::Reset() {
+  k_ = 0;
+  for (size_t b = 0; b < model_.blocks.size(); ++b) {
+    model_.blocks[b].block->Start();
+    model_.blocks[b].block->InitialState(x_ptr_[b]);
+  }
+}
+
+void Simulator::ComputeOutputs() {
+  const Tick tick{k_, k_ * dt_};
+  for (const Slot& s : output_order_) s.block->Output(s.in, s.out, s.x, tick);
+}
+
+void Simulator::Advance() {
+  const Tick tick{k_, k_ * dt_};
+  for (const Slot& s : with_state_) s.block->Update(s.in, s.x, tick);
+  ++k_;
+}
+
+void Simulator::CheckFinite() const {
+  for (size_t b = 0; b < model_.blocks.size(); ++b) {
+    const FlatBlock& fb = model_.blocks[b];
+    for (size_t p = 0; p < fb.block->outputs().size(); ++p)
+      if (!std::isfinite(out_ptr_[b][p]))
+        throw RunError("signal " + fb.path + "." + fb.block->outputs()[p].name +
+                       " became " + (std::isnan(out_ptr_[b][p]) ? "NaN" : "infinite") +
+                       " by t = " + std::to_string(k_ * dt_) + " s");
+    for (size_t i = 0; i < fb.block->state_names().size(); ++i)
+      if (!std::isfinite(x_ptr_[b][i]))
+        throw RunError("state " + fb.path + "." + fb.block->state_names()[i] +
+                       " became non-finite by t = " + std::to_string(k_ * dt_) + " s");
+  }
+}
+
+void RunModel(Model& model, Simulator& sim, const std::function<void(long)>& record,
+              const std::function<void(long)>& progress) {
+  sim.Reset();
+  for (long k = 0; k < model.steps; ++k) {
+    sim.ComputeOutputs();
+    if (record) record(k);
+    sim.Advance();
+    if ((k & 255) == 255) {
+      sim.CheckFinite();
+      if (progress) progress(k + 1);
+    }
+  }
+  sim.CheckFinite();
+}
+
+}  // namespace e2e

@@ -1,0 +1,56 @@
+// FileSource: one row of a CSV file per step.
+//
+//   out_k = column[k]      (k = 0 … N−1; the file must have at least N rows)
+//
+// The column is read when the diagram is loaded, so a missing file, a missing
+// column or a file shorter than the run is reported before anything runs.
+#include <filesystem>
+
+#include "engine/Csv.h"
+#include "engine/Registry.h"
+#include "primitives/Primitives.h"
+
+namespace e2e {
+
+namespace {
+
+class FileSource : public Block {
+ public:
+  explicit FileSource(std::vector<double> values) : values_(std::move(values)) {
+    AddOutput("out", "", false);
+  }
+  void Output(const double* const*, double* out, const double*, Tick t) override {
+    out[0] = t.k < static_cast<long>(values_.size()) ? values_[t.k] : 0.0;
+  }
+
+ private:
+  std::vector<double> values_;
+};
+
+}  // namespace
+
+std::unique_ptr<Block> MakeFileSource(const Params& p, const BuildContext& c) {
+  namespace fs = std::filesystem;
+  const std::string& name = p.Text("file");
+  const fs::path path = fs::path(name).is_absolute() ? fs::path(name) : fs::path(c.dir) / name;
+  if (!fs::is_regular_file(path)) throw ParamError("file", "file '" + path.string() + "' not found");
+  CsvTable table;
+  try {
+    table = ReadCsv(path.string());
+  } catch (const DiagramError& e) {
+    throw ParamError("file", e.what());
+  }
+  const int col = table.Find(p.Text("column"));
+  if (col < 0) {
+    std::string names;
+    for (const auto& n : table.names) names += (names.empty() ? "" : ", ") + n;
+    throw ParamError("column", "'" + path.string() + "' has no column '" + p.Text("column") +
+                                   "' (columns: " + names + ")");
+  }
+  if (static_cast<long>(table.rows()) < c.steps)
+    throw ParamError("file", "'" + path.string() + "' has " + std::to_string(table.rows()) +
+                                 " rows; the run needs " + std::to_string(c.steps));
+  return std::make_unique<FileSource>(std::move(table.columns[col]));
+}
+
+}  // namespace e2e

@@ -1,0 +1,25 @@
+// Matrix: out_i = Σ_j rows_ij·in_j, an M×N gain matrix with direct
+// feedthrough. Ports in1 … inN, out1 … outM. The OSEM sensor, input, output
+// and coil matrices of a suspension controller are Matrix blocks.
+#pragma once
+
+#include <vector>
+
+#include "engine/Block.h"
+
+namespace e2e {
+
+class MatrixBlock : public Block {
+ public:
+  MatrixBlock(int rows, int cols, std::vector<double> row_major);
+  void Output(const double* const* in, double* out, const double*, Tick) override;
+  int rows() const { return rows_; }
+  int cols() const { return cols_; }
+  const std::vector<double>& entries() const { return a_; }
+
+ private:
+  int rows_, cols_;
+  std::vector<double> a_;
+};
+
+}  // namespace e2e

@@ -1,0 +1,10 @@
+file(GLOB_RECURSE E2E_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cc)
+add_executable(e2esim_tests Harness.cc ${E2E_TEST_SOURCES})
+target_link_libraries(e2esim_tests PRIVATE e2e_engine GTest::gtest_main )
+target_compile_definitions(e2esim_tests PRIVATE
+  E2ESIM_EXE="$<TARGET_FILE:e2esim>"
+  E2ESIM_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
+  E2ESIM_BOXES="${PROJECT_SOURCE_DIR}/boxes")
+add_dependencies(e2esim_tests e2esim)
+include(GoogleTest)
+gtest_discover_tests(e2esim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

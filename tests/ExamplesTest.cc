@@ -1,0 +1,46 @@
+// Every diagram in examples/ runs; the first two also match their closed forms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "engine/Csv.h"
+#include "tests/Harness.h"
+
+namespace e2e::test {
+
+namespace fs = std::filesystem;
+
+TEST(Examples, EveryExampleRuns) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(E2ESIM_EXAMPLES)) {
+    if (entry.path().extension() != ".xml") continue;
+    const std::string out = TempDir() + "/out.csv";
+    const CliResult r = RunCli("run " + entry.path().string() + " --quiet --duration 2 -o " + out);
+    EXPECT_EQ(r.status, 0) << entry.path() << ": " << r.err;
+    EXPECT_TRUE(fs::exists(out)) << entry.path();
+    ++count;
+  }
+  EXPECT_GE(count, 2);
+}
+
+TEST(Examples, FeedbackDelayMatchesItsClosedForm) {
+  const std::string out = TempDir() + "/fb.csv";
+  ASSERT_EQ(RunCli(std::string("run ") + E2ESIM_EXAMPLES + "/feedback_delay.xml -o " + out).status,
+            0);
+  const CsvTable t = ReadCsv(out);
+  const int y = t.Find("y");
+  ASSERT_EQ(t.rows(), 100u);
+  for (size_t k = 0; k < t.rows(); ++k)
+    EXPECT_NEAR(t.columns[y][k], (1 - std::pow(0.75, k + 1)) / 0.25, 1e-14);
+}
+
+TEST(Examples, HierarchyMatchesItsClosedForm) {
+  const std::string out = TempDir() + "/h.csv";
+  ASSERT_EQ(RunCli(std::string("run ") + E2ESIM_EXAMPLES + "/hierarchy.xml -o " + out).status, 0);
+  const CsvTable t = ReadCsv(out);
+  for (size_t k = 0; k < t.rows(); ++k)
+    EXPECT_EQ(t.columns[t.Find("out")][k], 3 * (1 - std::pow(0.25, k + 1)) / 0.75);
+}
+
+}  // namespace e2e::test

@@ -1,0 +1,115 @@
+#include "tests/Harness.h"
+
+#include <sys/wait.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/Simulator.h"
+#include "engine/Registry.h"
+
+namespace e2e::test {
+
+namespace fs = std::filesystem;
+
+std::string TempDir() {
+  static std::atomic<int> counter{0};
+  const fs::path dir = fs::temp_directory_path() /
+                       ("e2esim-test-" + std::to_string(::getpid()) + "-" +
+                        std::to_string(counter++));
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+Model BuildXml(const std::string& xml, ModelOptions options) {
+  return LoadModel(WriteTemp("diagram.xml", xml), options);
+}
+
+std::map<std::string, std::vector<double>> RunProbes(Model& model) {
+  Simulator sim(model);
+  std::map<std::string, std::vector<double>> out;
+  std::vector<const double*> values;
+  for (const Probe& p : model.probes) values.push_back(sim.Signal(p.signal));
+  RunModel(model, sim, [&](long k) {
+    for (size_t i = 0; i < model.probes.size(); ++i)
+      if (k % model.probes[i].every == 0) out[model.probes[i].name].push_back(*values[i]);
+  });
+  return out;
+}
+
+namespace {
+// A Block that replays given samples, to feed a primitive under test.
+class Replay : public Block {
+ public:
+  explicit Replay(const std::vector<double>* v) : v_(v) { AddOutput("out", "", false); }
+  void Output(const double* const*, double* out, const double*, Tick t) override {
+    out[0] = t.k < static_cast<long>(v_->size()) ? (*v_)[t.k] : 0.0;
+  }
+
+ private:
+  const std::vector<double>* v_;
+};
+}  // namespace
+
+std::vector<std::vector<double>> RunPrimitive(const std::string& type,
+                                              const std::map<std::string, std::string>& params,
+                                              const std::vector<std::vector<double>>& inputs,
+                                              long steps, double rate) {
+  Diagram d;
+  d.top.name = "harness";
+  d.top.dir = ".";
+  BlockDef b{"dut", type, {}, {"harness", 1}, "."};
+  for (const auto& [k, v] : params) b.params.push_back({k, v, {"harness", 1}});
+  d.top.blocks.push_back(b);
+  ModelOptions options;
+  options.rate = rate;
+  options.duration = steps / rate;
+  Model m = BuildModel(d, "harness", options);
+  // Feed the inputs from Replay blocks.
+  for (size_t j = 0; j < inputs.size(); ++j) {
+    FlatBlock fb;
+    fb.path = "src" + std::to_string(j);
+    fb.type = "Replay";
+    fb.block = std::make_unique<Replay>(&inputs[j]);
+    m.blocks.push_back(std::move(fb));
+    m.blocks[0].drivers.at(j) = {static_cast<int>(m.blocks.size() - 1), 0};
+  }
+  m.order.clear();
+  for (size_t i = 1; i < m.blocks.size(); ++i) m.order.push_back(static_cast<int>(i));
+  m.order.push_back(0);
+  m.steps = steps;
+  Simulator sim(m);
+  std::vector<std::vector<double>> out(m.blocks[0].block->outputs().size());
+  RunModel(m, sim, [&](long) {
+    for (size_t p = 0; p < out.size(); ++p) out[p].push_back(*sim.Signal({0, static_cast<int>(p)}));
+  });
+  return out;
+}
+
+CliResult RunCli(const std::string& args) {
+  const std::string dir = TempDir();
+  const std::string cmd = std::string(E2ESIM_EXE) + " " + args + " >" + dir + "/out 2>" + dir + "/err";
+  const int raw = std::system(cmd.c_str());
+  CliResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  r.out = slurp(dir + "/out");
+  r.err = slurp(dir + "/err");
+  return r;
+}
+
+}  // namespace e2e::test

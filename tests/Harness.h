@@ -1,0 +1,37 @@
+// Small helpers for tests: build a model from XML text, run it and collect
+// the probes, run a single primitive on given inputs, and run the e2esim
+// executable to check exit statuses and messages.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/Model.h"
+
+namespace e2e::test {
+
+// Writes `xml` to a fresh temporary file (in its own folder) and returns its path.
+std::string WriteTemp(const std::string& name, const std::string& text);
+std::string TempDir();
+
+Model BuildXml(const std::string& xml, ModelOptions options = {});
+// Runs the model for all its steps and returns each probe's recorded values.
+std::map<std::string, std::vector<double>> RunProbes(Model& model);
+
+// One primitive of `type` with `params`, its inputs fed from `inputs[j][k]`
+// (one series per input port, in port order); returns the outputs
+// [port][k] for `steps` steps at `rate`.
+std::vector<std::vector<double>> RunPrimitive(const std::string& type,
+                                              const std::map<std::string, std::string>& params,
+                                              const std::vector<std::vector<double>>& inputs,
+                                              long steps, double rate = 1000);
+
+struct CliResult {
+  int status;
+  std::string out;
+  std::string err;
+};
+CliResult RunCli(const std::string& args);
+
+}  // namespace e2e::test

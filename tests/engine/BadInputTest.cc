@@ -1,0 +1,164 @@
+// Every bad input of the engine: exit status 2, one message
+// "file:line: error: …", and no output file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tests/Harness.h"
+
+namespace e2e::test {
+
+struct BadCase {
+  const char* name;
+  const char* xml;
+  int line;          // expected line in diagram.xml (0: any)
+  const char* says;  // expected part of the message
+};
+
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
+class BadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadInput, ExitsWithStatus2AndOneMessageAtTheLine) {
+  const BadCase& c = GetParam();
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/short.csv") << "a\n1\n2\n";
+  std::ofstream(dir + "/lib_self.xml") << R"(<library name="l">
+  <box name="A"><block name="b" type="B"/></box>
+  <box name="B"><block name="a" type="A"/></box>
+</library>)";
+  const std::string path = dir + "/diagram.xml";
+  std::ofstream(path) << c.xml;
+  const CliResult r = RunCli("run " + path + " -o " + dir + "/out.csv");
+  EXPECT_EQ(r.status, 2) << r.err;
+  // Line 0: the message is about another file of the test's folder.
+  const std::string prefix =
+      c.line ? path + ":" + std::to_string(c.line) + ": error: " : dir + "/";
+  EXPECT_EQ(r.err.rfind(prefix, 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(": error: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out.csv.partial"));
+}
+
+#define HEAD "<diagram name=\"d\" rate=\"10\" duration=\"1\">\n"
+const BadCase kCases[] = {
+    {"MalformedXml", HEAD "<block name=\"a\" type=\"Constant\">\n</diagram>\n", 0, "malformed XML"},
+    {"UnknownElement", HEAD "<blok name=\"a\"/>\n</diagram>", 2, "unknown element <blok>"},
+    {"UnknownAttribute", HEAD "<block name=\"a\" type=\"Constant\" colour=\"red\"/>\n</diagram>",
+     2, "unknown attribute 'colour'"},
+    {"UnknownType", HEAD "<block name=\"a\" type=\"Constnt\"/>\n</diagram>", 2,
+     "did you mean 'Constant'"},
+    {"UnknownParameter",
+     HEAD "<block name=\"a\" type=\"Gain\">\n<param name=\"kk\" value=\"1\"/></block>\n</diagram>",
+     3, "'Gain' has no parameter 'kk' (did you mean 'k'?)"},
+    {"BadExpression",
+     HEAD "<block name=\"a\" type=\"Gain\">\n<param name=\"k\" value=\"2*(3\"/></block>\n</diagram>",
+     3, "bad expression '2*(3'"},
+    {"UndefinedName",
+     HEAD "<block name=\"a\" type=\"Gain\">\n<param name=\"k\" value=\"2*q\"/></block>\n</diagram>",
+     3, "undefined name 'q'"},
+    {"DuplicateBlock",
+     HEAD "<block name=\"a\" type=\"Constant\"/>\n<block name=\"a\" type=\"Constant\"/>\n</diagram>",
+     3, "duplicate block name 'a'"},
+    {"ConnectMissingBlock",
+     HEAD "<block name=\"a\" type=\"Constant\"/>\n<connect from=\"a.out\" to=\"b.in\"/>\n</diagram>",
+     3, "no block 'b'"},
+    {"ConnectMissingPort",
+     HEAD "<block name=\"a\" type=\"Constant\"/><block name=\"g\" type=\"Gain\"><param name=\"k\" "
+          "value=\"1\"/></block>\n<connect from=\"a.y\" to=\"g.in\"/>\n</diagram>",
+     3, "has no output 'y'"},
+    {"InputDrivenTwice",
+     HEAD "<block name=\"a\" type=\"Constant\"/><block name=\"g\" type=\"Gain\"><param name=\"k\" "
+          "value=\"1\"/></block>\n<connect from=\"a.out\" to=\"g.in\"/>\n<connect "
+          "from=\"a.out\" to=\"g.in\"/>\n</diagram>",
+     4, "driven twice"},
+    {"ProbeOfMissingSignal",
+     HEAD "<block name=\"a\" type=\"Constant\"/>\n<probe name=\"p\" signal=\"a.nope\"/>\n</diagram>",
+     3, "probe of a missing signal 'a.nope'"},
+    {"IncludeNotFound", HEAD "<include file=\"nowhere.xml\"/>\n</diagram>", 2,
+     "include 'nowhere.xml' not found"},
+    {"BoxContainsItself",
+     HEAD "<include file=\"lib_self.xml\"/>\n<block name=\"x\" type=\"A\"/>\n</diagram>", 0,
+     "contains itself"},
+    {"DirectSelfContainingBox",
+     HEAD "<box name=\"S\">\n<block name=\"s\" type=\"S\"/></box>\n<block name=\"x\" "
+          "type=\"S\"/>\n</diagram>",
+     3, "box 'S' contains itself"},
+    {"AlgebraicLoop",
+     HEAD "<block name=\"g\" type=\"Gain\"><param name=\"k\" value=\"1\"/></block>\n<connect "
+          "from=\"g.out\" to=\"g.in\"/>\n</diagram>",
+     3, "algebraic loop: g.out → g.in"},
+    {"NonPositiveRate", "<diagram name=\"d\" rate=\"-5\" duration=\"1\">\n</diagram>", 1,
+     "rate must be positive"},
+    {"NonPositiveDuration", "<diagram name=\"d\" rate=\"5\" duration=\"0\">\n</diagram>", 1,
+     "duration must be positive"},
+    {"MatrixRowsUnequal",
+     HEAD "<block name=\"m\" type=\"Matrix\">\n<param name=\"rows\" value=\"1 2; 3\"/></block>\n"
+          "</diagram>",
+     3, "Matrix rows of unequal length"},
+    {"SumSigns",
+     HEAD "<block name=\"s\" type=\"Sum\">\n<param name=\"signs\" value=\"+*\"/></block>\n</diagram>",
+     3, "signs must be made of + and - only"},
+    {"FileSourceMissing",
+     HEAD "<block name=\"f\" type=\"FileSource\">\n<param name=\"file\" value=\"none.csv\"/>"
+          "<param name=\"column\" value=\"a\"/></block>\n</diagram>",
+     3, "not found"},
+    {"FileSourceMissingColumn",
+     HEAD "<block name=\"f\" type=\"FileSource\"><param name=\"file\" value=\"short.csv\"/>\n"
+          "<param name=\"column\" value=\"zz\"/></block>\n</diagram>",
+     3, "has no column 'zz'"},
+    {"FileSourceShorterThanRun",
+     HEAD "<block name=\"f\" type=\"FileSource\">\n<param name=\"file\" value=\"short.csv\"/>"
+          "<param name=\"column\" value=\"a\"/></block>\n</diagram>",
+     3, "has 2 rows; the run needs 10"},
+    {"FileSourceUnreadable",
+     HEAD "<block name=\"f\" type=\"FileSource\">\n<param name=\"file\" value=\".\"/>"
+          "<param name=\"column\" value=\"a\"/></block>\n</diagram>",
+     3, "not found"},
+};
+#undef HEAD
+
+INSTANTIATE_TEST_SUITE_P(Engine, BadInput, ::testing::ValuesIn(kCases),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(CommandLine, BadSetIsExitStatus2) {
+  const std::string path = WriteTemp("d.xml", R"(<diagram name="d" rate="10" duration="1">
+      <block name="a" type="Constant"/></diagram>)");
+  EXPECT_EQ(RunCli("run " + path + " --set nothing=1").status, 2);
+  EXPECT_EQ(RunCli("run " + path + " --set a.nothing=1").status, 2);
+  EXPECT_EQ(RunCli("run " + path + " --set a.value").status, 2);
+  EXPECT_EQ(RunCli("run " + path + " --bogus").status, 2);
+  EXPECT_EQ(RunCli("run " + path + " --set a.value=4").status, 0);
+}
+
+TEST(CommandLine, RunWritesHeaderAndFullPrecisionRows) {
+  const std::string path = WriteTemp("d.xml", R"(<diagram name="d" rate="3" duration="1">
+      <block name="a" type="Constant"><param name="value" value="1/3"/></block>
+      <probe name="third" signal="a.out"/></diagram>)");
+  const CliResult r = RunCli("run " + path);
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.out,
+            "t,third\n0,0.33333333333333331\n0.33333333333333331,0.33333333333333331\n"
+            "0.66666666666666663,0.33333333333333331\n");
+}
+
+TEST(CommandLine, CheckPrintsOrderAndWarnsOfUnconnectedInputs) {
+  const std::string path = WriteTemp("d.xml", R"(<diagram name="d" rate="3" duration="1">
+      <block name="g" type="Gain"><param name="k" value="1"/></block></diagram>)");
+  const CliResult r = RunCli("check " + path);
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("g"), std::string::npos);
+  EXPECT_NE(r.err.find("warning: input 'g.in' is not connected"), std::string::npos) << r.err;
+}
+
+TEST(CommandLine, ListPrintsTheCatalogue) {
+  const CliResult r = RunCli("list Matrix");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("rows"), std::string::npos);
+  EXPECT_EQ(RunCli("list Matrx").status, 2);
+}
+
+}  // namespace e2e::test

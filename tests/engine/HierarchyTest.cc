@@ -1,0 +1,109 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "engine/Scope.h"
+#include "tests/Harness.h"
+
+namespace e2e::test {
+
+TEST(Scope, ExpressionsSeeNamesAndFunctions) {
+  Scope globals;
+  globals.Define("Rm", "0.085", {"f", 1});
+  globals.Define("k", "2*Rm", {"f", 2});
+  Scope box(&globals);
+  box.Define("g", "k^2 + sqrt(4) + abs(-1) + log(exp(1)) + cos(pi)", {"f", 3});
+  EXPECT_DOUBLE_EQ(box.Number("g", {"f", 4}), 0.17 * 0.17 + 2 + 1 + 1 - 1);
+  EXPECT_EQ(box.List("1 -2 k", {"f", 5}), (std::vector<double>{1, -2, 0.17}));
+  EXPECT_EQ(box.Matrix("1 1; 1 -1", {"f", 6}).size(), 2u);
+}
+
+TEST(Scope, UndefinedNameAndSelfReferenceAreErrors) {
+  Scope s;
+  s.Define("a", "b + 1", {"f", 1});
+  s.Define("b", "a", {"f", 2});
+  EXPECT_THROW(s.Number("a", {"f", 3}), DiagramError);
+  try {
+    s.Number("zz + 1", {"f", 9});
+    FAIL();
+  } catch (const DiagramError& e) {
+    EXPECT_EQ(std::string(e.what()), "f:9: error: undefined name 'zz' in expression 'zz + 1'");
+  }
+}
+
+const char* kLibrary = R"(<library name="lib">
+  <box name="Inner">
+    <param name="k" value="2"/>
+    <input name="in"/><output name="out"/>
+    <block name="g" type="Gain"><param name="k" value="k*scale"/></block>
+    <connect from="in" to="g.in"/>
+    <connect from="g.out" to="out"/>
+    <probe name="mid" signal="g.out"/>
+  </box>
+  <box name="Outer">
+    <param name="k" value="5"/>
+    <input name="in"/><output name="out"/><output name="through"/>
+    <block name="a" type="Inner"><param name="k" value="k + 1"/></block>
+    <block name="b" type="Inner"/>
+    <connect from="in" to="a.in"/>
+    <connect from="a.out" to="b.in"/>
+    <connect from="b.out" to="out"/>
+    <connect from="in" to="through"/>
+  </box>
+</library>)";
+
+TEST(Hierarchy, BoxesNestOverrideAndFlattenToDottedPaths) {
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/lib.xml") << kLibrary;
+  std::ofstream(dir + "/d.xml") << R"(<diagram name="d" rate="1" duration="1">
+    <include file="lib.xml"/>
+    <param name="scale" value="10"/>
+    <block name="c" type="Constant"><param name="value" value="1"/></block>
+    <block name="o" type="Outer"><param name="k" value="3"/></block>
+    <connect from="c.out" to="o.in"/>
+    <probe name="out" signal="o.out"/>
+    <probe name="through" signal="o.through"/>
+    <probe name="deep" signal="o.a.g.out"/>
+  </diagram>)";
+  Model m = LoadModel(dir + "/d.xml", {});
+  EXPECT_GE(m.FindBlock("o.a.g"), 0);
+  EXPECT_GE(m.FindBlock("o.b.g"), 0);
+  auto p = RunProbes(m);
+  // o.a: k = 3 + 1 = 4 (given in Outer's scope), gain 4·scale = 40; o.b: default 2 → 20.
+  EXPECT_EQ(p["deep"][0], 40);
+  EXPECT_EQ(p["out"][0], 800);
+  EXPECT_EQ(p["through"][0], 1);
+  EXPECT_EQ(p["o.a.mid"][0], 40);  // a box's probes are named by the instance path
+}
+
+TEST(Hierarchy, SetOverridesBlockAndBoxParametersByPath) {
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/lib.xml") << kLibrary;
+  std::ofstream(dir + "/d.xml") << R"(<diagram name="d" rate="1" duration="1">
+    <include file="lib.xml"/>
+    <param name="scale" value="1"/>
+    <block name="c" type="Constant"/>
+    <block name="o" type="Outer"/>
+    <connect from="c.out" to="o.in"/>
+    <probe name="out" signal="o.out"/>
+  </diagram>)";
+  ModelOptions opts;
+  opts.sets = {{"o.b.g.k", "0.5"}, {"o.a.k", "1"}, {"scale", "2"}};
+  Model m = LoadModel(dir + "/d.xml", opts);
+  EXPECT_EQ(RunProbes(m)["out"][0], 1 * 2 * 0.5);
+}
+
+TEST(Hierarchy, IncludeIsFoundThroughTheBoxPath) {
+  const std::string libdir = TempDir();
+  std::ofstream(libdir + "/mylib.xml") << kLibrary;
+  setenv("E2ESIM_BOX_PATH", libdir.c_str(), 1);
+  Model m = BuildXml(R"(<diagram name="d" rate="1" duration="1">
+    <include file="mylib.xml"/><param name="scale" value="1"/>
+    <block name="i" type="Inner"/></diagram>)");
+  unsetenv("E2ESIM_BOX_PATH");
+  EXPECT_GE(m.FindBlock("i.g"), 0);
+}
+
+}  // namespace e2e::test

@@ -1,0 +1,78 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/Harness.h"
+
+namespace e2e::test {
+
+// y[k] = u[k] + a·y[k−1] with a unit step: y[k] = (1 − a^(k+1)) / (1 − a).
+// With a = 0.5 every value is a dyadic fraction, so the match is exact.
+TEST(Simulator, FeedbackThroughDelayMatchesClosedFormExactly) {
+  Model m = BuildXml(R"(<diagram name="fb" rate="100" duration="0.5">
+      <param name="a" value="0.5"/>
+      <block name="u" type="Step"/>
+      <block name="sum" type="Sum"/>
+      <block name="z" type="Delay"/>
+      <block name="g" type="Gain"><param name="k" value="a"/></block>
+      <connect from="u.out" to="sum.in1"/>
+      <connect from="g.out" to="sum.in2"/>
+      <connect from="sum.out" to="z.in"/>
+      <connect from="z.out" to="g.in"/>
+      <probe name="y" signal="sum.out"/>
+    </diagram>)");
+  auto p = RunProbes(m);
+  ASSERT_EQ(p["y"].size(), 50u);
+  for (int k = 0; k < 50; ++k) EXPECT_EQ(p["y"][k], (1 - std::pow(0.5, k + 1)) / 0.5) << k;
+}
+
+TEST(Simulator, ProbesWithEveryRecordSteps0NAnd2N) {
+  Model m = BuildXml(R"(<diagram name="p" rate="10" duration="2">
+      <block name="s" type="Sine"><param name="frequency" value="1"/></block>
+      <probe name="all" signal="s.out"/>
+      <probe name="some" signal="s.out" every="4"/>
+    </diagram>)");
+  auto p = RunProbes(m);
+  ASSERT_EQ(p["all"].size(), 20u);
+  ASSERT_EQ(p["some"].size(), 5u);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(p["some"][i], p["all"][4 * i]);
+  EXPECT_NEAR(p["all"][3], std::sin(2 * M_PI * 0.3), 1e-15);
+}
+
+TEST(Simulator, UpdatesSeeTheSameStepsValues) {
+  // Two delays in a ring swap their values every step, whatever their order.
+  Model m = BuildXml(R"(<diagram name="ring" rate="1" duration="4">
+      <block name="a" type="Delay"><param name="initial" value="1"/></block>
+      <block name="b" type="Delay"><param name="initial" value="2"/></block>
+      <connect from="a.out" to="b.in"/>
+      <connect from="b.out" to="a.in"/>
+      <probe name="a" signal="a.out"/>
+    </diagram>)");
+  auto p = RunProbes(m);
+  EXPECT_EQ(p["a"], (std::vector<double>{1, 2, 1, 2}));
+}
+
+TEST(Simulator, StepsAreRoundOfDurationTimesRate) {
+  ModelOptions o;
+  o.duration = 0.0105;
+  Model m = BuildXml(R"(<diagram name="n" rate="1000" duration="1">
+      <block name="c" type="Constant"/><probe name="c" signal="c.out"/></diagram>)",
+                     o);
+  EXPECT_EQ(m.steps, 11);  // round(10.5) = 11
+}
+
+TEST(Simulator, NonFiniteSignalIsARunError) {
+  Model m = BuildXml(R"(<diagram name="blow" rate="1" duration="2000">
+      <block name="u" type="Step"/>
+      <block name="sum" type="Sum"/>
+      <block name="z" type="Delay"/>
+      <block name="g" type="Gain"><param name="k" value="10"/></block>
+      <connect from="u.out" to="sum.in1"/>
+      <connect from="g.out" to="sum.in2"/>
+      <connect from="sum.out" to="z.in"/>
+      <connect from="z.out" to="g.in"/>
+    </diagram>)");
+  EXPECT_THROW(RunProbes(m), RunError);
+}
+
+}  // namespace e2e::test

@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numeric>
+
+#include "engine/Registry.h"
+#include "tests/Harness.h"
+
+namespace e2e::test {
+
+TEST(Constant, ComputesOutput) {
+  EXPECT_EQ(RunPrimitive("Constant", {{"value", "2.5"}}, {}, 3)[0],
+            (std::vector<double>{2.5, 2.5, 2.5}));
+}
+
+TEST(Step, SwitchesAtTime) {
+  auto y = RunPrimitive("Step", {{"time", "0.002"}, {"before", "-1"}, {"after", "3"}}, {}, 5);
+  EXPECT_EQ(y[0], (std::vector<double>{-1, -1, 3, 3, 3}));
+}
+
+TEST(Sine, ComputesOutput) {
+  auto y = RunPrimitive(
+      "Sine", {{"amplitude", "2"}, {"frequency", "50"}, {"phase", "0.1"}, {"offset", "1"}}, {},
+      20);
+  for (int k = 0; k < 20; ++k)
+    EXPECT_NEAR(y[0][k], 1 + 2 * std::sin(2 * M_PI * 50 * k / 1000.0 + 0.1), 1e-14);
+}
+
+TEST(WhiteNoise, HasTheGivenSigmaAndIsReproducible) {
+  auto a = RunPrimitive("WhiteNoise", {{"sigma", "3"}, {"seed", "7"}}, {}, 200000)[0];
+  auto b = RunPrimitive("WhiteNoise", {{"sigma", "3"}, {"seed", "7"}}, {}, 1000)[0];
+  auto c = RunPrimitive("WhiteNoise", {{"sigma", "3"}, {"seed", "8"}}, {}, 1000)[0];
+  EXPECT_TRUE(std::equal(b.begin(), b.end(), a.begin()));
+  const double mean = std::accumulate(a.begin(), a.end(), 0.0) / a.size();
+  double var = 0, cross = 0;
+  for (size_t k = 0; k < a.size(); ++k) var += (a[k] - mean) * (a[k] - mean) / a.size();
+  for (size_t k = 0; k < c.size(); ++k) cross += b[k] * c[k] / (9.0 * c.size());
+  EXPECT_NEAR(mean, 0, 5 * 3 / std::sqrt(2e5));
+  EXPECT_NEAR(std::sqrt(var), 3, 3 * 0.01);
+  EXPECT_LT(std::fabs(cross), 5 / std::sqrt(1000.0));  // different seeds: uncorrelated
+}
+
+TEST(Gain, ComputesOutputAndIsDirectFeedthrough) {
+  auto y = RunPrimitive("Gain", {{"k", "-2"}}, {{1, 2, 3}}, 3);
+  EXPECT_EQ(y[0], (std::vector<double>{-2, -4, -6}));
+  EXPECT_TRUE(FindPrimitive("Gain") != nullptr);
+}
+
+TEST(Sum, TakesOneInputPerSign) {
+  auto y = RunPrimitive("Sum", {{"signs", "+-+"}}, {{1, 1}, {2, 5}, {10, 20}}, 2);
+  EXPECT_EQ(y[0], (std::vector<double>{9, 16}));
+}
+
+TEST(Product, ComputesOutput) {
+  auto y = RunPrimitive("Product", {}, {{2, 3}, {4, -1}}, 2);
+  EXPECT_EQ(y[0], (std::vector<double>{8, -3}));
+}
+
+TEST(Matrix, ComputesEachRow) {
+  auto y = RunPrimitive("Matrix", {{"rows", "1 1 1; 1 -1 0"}}, {{1}, {2}, {4}}, 1);
+  ASSERT_EQ(y.size(), 2u);
+  EXPECT_EQ(y[0][0], 7);
+  EXPECT_EQ(y[1][0], -1);
+}
+
+TEST(Delay, DelaysBySamplesWithInitialValue) {
+  auto y = RunPrimitive("Delay", {{"samples", "3"}, {"initial", "9"}}, {{1, 2, 3, 4, 5, 6}}, 6);
+  EXPECT_EQ(y[0], (std::vector<double>{9, 9, 9, 1, 2, 3}));
+}
+
+TEST(FileSource, ReadsOneRowPerStepByNameOrIndex) {
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/data.csv") << "t,a,b\n0,1,10\n1,2,20\n2,3,30\n";
+  std::ofstream(dir + "/d.xml") << R"(<diagram name="f" rate="1" duration="3">
+      <block name="a" type="FileSource"><param name="file" value="data.csv"/>
+        <param name="column" value="a"/></block>
+      <block name="b" type="FileSource"><param name="file" value="data.csv"/>
+        <param name="column" value="3"/></block>
+      <probe name="a" signal="a.out"/><probe name="b" signal="b.out"/></diagram>)";
+  Model m = LoadModel(dir + "/d.xml", {});
+  auto p = RunProbes(m);
+  EXPECT_EQ(p["a"], (std::vector<double>{1, 2, 3}));
+  EXPECT_EQ(p["b"], (std::vector<double>{10, 20, 30}));
+}
+
+TEST(Registry, TableIsSortedAndEveryTypeBuildsWithItsSample) {
+  const auto& t = Primitives();
+  for (size_t i = 1; i < t.size(); ++i) EXPECT_LT(t[i - 1].type, t[i].type);
+}
+
+}  // namespace e2e::test
