@@ -28,9 +28,9 @@ struct PortSpec {
 
 // What a block needs to know about the run it is built for.
 struct BuildContext {
-  double rate = 16384;      // Hz
-  long steps = 0;           // N = round(duration * rate)
-  std::string dir;          // folder of the file that declares the block
+  double rate = 16384;            // Hz
+  long steps = 0;                 // N = round(duration * rate)
+  std::string dir;                // folder of the file that declares the block
   std::uint64_t seed_offset = 0;  // --seed
 };
 

@@ -66,14 +66,16 @@ CsvTable ReadCsv(const std::string& path) {
       errno = 0;
       const double v = std::strtod(fields[c].c_str(), &end);
       if (*end != '\0' || errno == ERANGE)
-        throw DiagramError({path, lineno}, "'" + fields[c] + "' in column '" + t.names[c] +
-                                               "' is not a number");
+        throw DiagramError({path, lineno},
+                           "'" + fields[c] + "' in column '" + t.names[c] + "' is not a number");
       t.columns[c].push_back(v);
     }
   }
   return t;
 }
 
-void AppendNumber(std::string& out, double v) { fmt::format_to(std::back_inserter(out), "{:.17g}", v); }
+void AppendNumber(std::string& out, double v) {
+  fmt::format_to(std::back_inserter(out), "{:.17g}", v);
+}
 
 }  // namespace e2e

@@ -1,12 +1,11 @@
 // Reads diagram and library files with pugixml. Every element and attribute
 // is checked against the format of docs/diagram-format.md; anything else is an
 // error at its line.
-#include <pugixml.hpp>
-
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <pugixml.hpp>
 #include <set>
 #include <sstream>
 
@@ -91,8 +90,8 @@ class FileReader {
         else if (name == "box")
           ReadBox(f, n);
         else
-          throw DiagramError(f.At(n), "unknown element <" + name +
-                                          "> in <library> (expected <include> or <box>)");
+          throw DiagramError(
+              f.At(n), "unknown element <" + name + "> in <library> (expected <include> or <box>)");
       }
     }
   }
@@ -149,7 +148,8 @@ class FileReader {
     std::vector<std::string> dirs{f.dir};
     for (const auto& d : BoxPath()) dirs.push_back(d);
     for (const std::string& dir : dirs) {
-      const fs::path candidate = fs::path(file).is_absolute() ? fs::path(file) : fs::path(dir) / file;
+      const fs::path candidate =
+          fs::path(file).is_absolute() ? fs::path(file) : fs::path(dir) / file;
       tried.push_back(candidate.string());
       if (fs::is_regular_file(candidate)) {
         Read(candidate.string(), false, f.At(n));

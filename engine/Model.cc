@@ -57,8 +57,8 @@ class Flattener {
     for (const auto& [name, value] : options_.sets) {
       if (name.find('.') != std::string::npos) continue;
       if (!globals_.Has(name))
-        throw DiagramError(kCommandLine, "--set " + name + ": the diagram has no parameter '" +
-                                             name + "'");
+        throw DiagramError(kCommandLine,
+                           "--set " + name + ": the diagram has no parameter '" + name + "'");
       globals_.Define(name, value, {"--set " + name, 0});
       used_sets_.insert(name);
     }
@@ -70,8 +70,8 @@ class Flattener {
     Expand(diagram_.top, "", globals_, {});
     for (const auto& [name, value] : options_.sets)
       if (!used_sets_.count(name))
-        throw DiagramError(kCommandLine, "--set " + name +
-                                             ": there is no block parameter of that path");
+        throw DiagramError(kCommandLine,
+                           "--set " + name + ": there is no block parameter of that path");
     Wire();
     model_.order = ScheduleOrder(model_);
   }
@@ -156,15 +156,14 @@ class Flattener {
         }
         for (const auto& [name, p] : given) {
           if (std::find(known.begin(), known.end(), name) == known.end())
-            throw DiagramError(p.where.line ? p.where : b.where,
-                               "box '" + inner.name + "' has no parameter '" + name + "'" +
-                                   Suggest(name, known));
+            throw DiagramError(
+                p.where.line ? p.where : b.where,
+                "box '" + inner.name + "' has no parameter '" + name + "'" + Suggest(name, known));
           child.Define(name, p.value, p.where, &scope);
           MarkSetUsed(name);
         }
         for (const PortDef& in : inner.inputs) AddNode(path + "." + in.name, {NodeKind::BoxIn});
-        for (const PortDef& out : inner.outputs)
-          AddNode(path + "." + out.name, {NodeKind::BoxOut});
+        for (const PortDef& out : inner.outputs) AddNode(path + "." + out.name, {NodeKind::BoxOut});
         instance_ports_[path] = {&inner, nullptr};
         Expand(inner, path + ".", child, chain);
       } else {
@@ -191,9 +190,9 @@ class Flattener {
     for (const ParamSpec& s : info.params) known.push_back(s.name);
     for (const auto& [name, p] : given)
       if (std::find(known.begin(), known.end(), name) == known.end())
-        throw DiagramError(p.where.line || !p.where.file.empty() ? p.where : b.where,
-                           "'" + b.type + "' has no parameter '" + name + "'" +
-                               Suggest(name, known));
+        throw DiagramError(
+            p.where.line || !p.where.file.empty() ? p.where : b.where,
+            "'" + b.type + "' has no parameter '" + name + "'" + Suggest(name, known));
     Params params(&scope, b.where);
     for (const ParamSpec& s : info.params) {
       Params::Value v;
@@ -281,10 +280,10 @@ class Flattener {
     if (!direct_child || inst == instance_ports_.end()) {
       std::vector<std::string> names;
       for (const BlockDef& b : box.blocks) names.push_back(b.name);
-      throw DiagramError(where, "no block '" + block + "' in " +
-                                    (prefix.empty() ? std::string("the diagram")
-                                                    : "box '" + box.name + "'") +
-                                    Suggest(block, names));
+      throw DiagramError(
+          where, "no block '" + block + "' in " +
+                     (prefix.empty() ? std::string("the diagram") : "box '" + box.name + "'") +
+                     Suggest(block, names));
     }
     std::vector<std::string> wanted;
     if (inst->second.box) {
@@ -298,8 +297,8 @@ class Flattener {
     if (std::find(wanted.begin(), wanted.end(), port) == wanted.end()) {
       const std::string what = is_from ? "output" : "input";
       throw DiagramError(where, "block '" + block + "' has no " + what + " '" + port + "' (" +
-                                    what + "s: " + (wanted.empty() ? "none" : Join(wanted)) +
-                                    ")" + Suggest(port, wanted));
+                                    what + "s: " + (wanted.empty() ? "none" : Join(wanted)) + ")" +
+                                    Suggest(port, wanted));
     }
     return prefix + text;
   }
@@ -337,8 +336,7 @@ class Flattener {
         fb.driver_where[i] = where;
         if (!fb.drivers[i].connected())
           model_.warnings.push_back(fb.where.file + ":" + std::to_string(fb.where.line) +
-                                    ": warning: input '" + node +
-                                    "' is not connected; it reads 0");
+                                    ": warning: input '" + node + "' is not connected; it reads 0");
       }
     }
     std::set<std::string> names;
@@ -352,12 +350,12 @@ class Flattener {
         for (const auto& [n, k] : nodes_)
           if (k.kind != NodeKind::PrimIn && n.rfind(r.prefix, 0) == 0)
             outs.push_back(n.substr(r.prefix.size()));
-        throw DiagramError(r.where, "probe of a missing signal '" + r.signal + "'" +
-                                        Suggest(r.signal, outs));
+        throw DiagramError(
+            r.where, "probe of a missing signal '" + r.signal + "'" + Suggest(r.signal, outs));
       }
       if (it->second.kind == NodeKind::PrimIn)
-        throw DiagramError(r.where, "'" + r.signal +
-                                        "' is an input; probe the output that drives it");
+        throw DiagramError(r.where,
+                           "'" + r.signal + "' is an input; probe the output that drives it");
       const SignalRef s = Trace(node, nullptr);
       if (!s.connected())
         throw DiagramError(r.where, "'" + r.signal + "' is not driven by any block");

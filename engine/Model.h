@@ -26,8 +26,8 @@ struct FlatBlock {
   std::string type;
   std::unique_ptr<Block> block;
   SourceLocation where;
-  std::vector<SignalRef> drivers;                // one per input
-  std::vector<SourceLocation> driver_where;      // the connect that drives each input
+  std::vector<SignalRef> drivers;            // one per input
+  std::vector<SourceLocation> driver_where;  // the connect that drives each input
 };
 
 struct Probe {

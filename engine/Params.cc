@@ -8,7 +8,8 @@ namespace e2e {
 
 const Params::Value& Params::Get(const std::string& name) const {
   auto it = values_.find(name);
-  if (it == values_.end()) throw ParamError(name, "internal: parameter '" + name + "' not declared");
+  if (it == values_.end())
+    throw ParamError(name, "internal: parameter '" + name + "' not declared");
   return it->second;
 }
 

@@ -1,10 +1,9 @@
 #include "engine/Scheduler.h"
 
+#include <algorithm>
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/strong_components.hpp>
 #include <boost/graph/topological_sort.hpp>
-
-#include <algorithm>
 #include <functional>
 
 namespace e2e {
@@ -27,8 +26,8 @@ Graph FeedthroughGraph(const Model& m) {
 
 [[noreturn]] void ReportLoop(const Model& m, const Graph& g) {
   std::vector<int> component(m.blocks.size());
-  boost::strong_components(g, boost::make_iterator_property_map(
-                                  component.begin(), boost::get(boost::vertex_index, g)));
+  boost::strong_components(
+      g, boost::make_iterator_property_map(component.begin(), boost::get(boost::vertex_index, g)));
   // A cycle lies inside one strongly connected component with an edge in it.
   int start = -1;
   for (size_t v = 0; v < m.blocks.size() && start < 0; ++v)

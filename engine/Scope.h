@@ -44,8 +44,7 @@ class Scope {
     mutable double value = 0;
   };
   const Entry* Find(const std::string& name) const;
-  double Value(const std::string& name, const std::string& expr,
-               const SourceLocation& where) const;
+  double Value(const std::string& name, const std::string& expr, const SourceLocation& where) const;
 
   std::map<std::string, Entry> entries_;
   const Scope* parent_;

@@ -71,8 +71,8 @@ void Simulator::CheckFinite() const {
     const FlatBlock& fb = model_.blocks[b];
     for (size_t p = 0; p < fb.block->outputs().size(); ++p)
       if (!std::isfinite(out_ptr_[b][p]))
-        throw RunError("signal " + fb.path + "." + fb.block->outputs()[p].name +
-                       " became " + (std::isnan(out_ptr_[b][p]) ? "NaN" : "infinite") +
+        throw RunError("signal " + fb.path + "." + fb.block->outputs()[p].name + " became " +
+                       (std::isnan(out_ptr_[b][p]) ? "NaN" : "infinite") +
                        " by t = " + std::to_string(k_ * dt_) + " s");
     for (size_t i = 0; i < fb.block->state_names().size(); ++i)
       if (!std::isfinite(x_ptr_[b][i]))

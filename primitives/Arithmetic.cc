@@ -96,7 +96,8 @@ std::unique_ptr<Block> MakeProduct(const Params&, const BuildContext&) {
 
 std::unique_ptr<Block> MakeMatrix(const Params& p, const BuildContext&) {
   const auto& rows = p.Matrix("rows");
-  if (rows.empty() || rows[0].empty()) throw ParamError("rows", "rows must have at least one entry");
+  if (rows.empty() || rows[0].empty())
+    throw ParamError("rows", "rows must have at least one entry");
   std::vector<double> a;
   for (size_t i = 0; i < rows.size(); ++i) {
     if (rows[i].size() != rows[0].size())

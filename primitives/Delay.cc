@@ -3,8 +3,9 @@
 //
 // State: the last `samples` inputs, oldest first (d1 … dS):
 //   out_k = d1;   d_i ← d_{i+1};   dS ← in_k
-#include <algorithm>
 #include <fmt/format.h>
+
+#include <algorithm>
 
 #include "engine/Registry.h"
 #include "primitives/Primitives.h"

@@ -33,7 +33,8 @@ std::unique_ptr<Block> MakeFileSource(const Params& p, const BuildContext& c) {
   namespace fs = std::filesystem;
   const std::string& name = p.Text("file");
   const fs::path path = fs::path(name).is_absolute() ? fs::path(name) : fs::path(c.dir) / name;
-  if (!fs::is_regular_file(path)) throw ParamError("file", "file '" + path.string() + "' not found");
+  if (!fs::is_regular_file(path))
+    throw ParamError("file", "file '" + path.string() + "' not found");
   CsvTable table;
   try {
     table = ReadCsv(path.string());

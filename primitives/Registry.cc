@@ -11,8 +11,8 @@ namespace e2e {
 namespace {
 
 ParamSpec Num(std::string name, std::string def, std::string unit, std::string doc) {
-  return {std::move(name), ParamKind::Number, std::move(def), std::move(unit), std::move(doc),
-          false};
+  return {std::move(name), ParamKind::Number, std::move(def),
+          std::move(unit), std::move(doc),    false};
 }
 ParamSpec Int(std::string name, std::string def, std::string doc) {
   return {std::move(name), ParamKind::Integer, std::move(def), "", std::move(doc), false};

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/Simulator.h"
 #include "engine/Registry.h"
+#include "engine/Simulator.h"
 
 namespace e2e::test {
 
@@ -17,9 +17,8 @@ namespace fs = std::filesystem;
 
 std::string TempDir() {
   static std::atomic<int> counter{0};
-  const fs::path dir = fs::temp_directory_path() /
-                       ("e2esim-test-" + std::to_string(::getpid()) + "-" +
-                        std::to_string(counter++));
+  const fs::path dir = fs::temp_directory_path() / ("e2esim-test-" + std::to_string(::getpid()) +
+                                                    "-" + std::to_string(counter++));
   fs::create_directories(dir);
   return dir.string();
 }
@@ -97,7 +96,8 @@ std::vector<std::vector<double>> RunPrimitive(const std::string& type,
 
 CliResult RunCli(const std::string& args) {
   const std::string dir = TempDir();
-  const std::string cmd = std::string(E2ESIM_EXE) + " " + args + " >" + dir + "/out 2>" + dir + "/err";
+  const std::string cmd =
+      std::string(E2ESIM_EXE) + " " + args + " >" + dir + "/out 2>" + dir + "/err";
   const int raw = std::system(cmd.c_str());
   CliResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

@@ -106,7 +106,8 @@ int RunCommand(const RunArgs& args) {
   };
   try {
     CsvRecorder recorder(model, sim, out);
-    RunModel(model, sim, [&](long k) { recorder.Record(k); }, progress);
+    RunModel(
+        model, sim, [&](long k) { recorder.Record(k); }, progress);
   } catch (...) {
     if (show_progress) std::fputs("\n", stderr);
     if (!partial.empty()) {
@@ -181,7 +182,9 @@ void PrintPrimitive(const PrimitiveInfo& info) {
   if (!info.ports_note.empty()) fmt::print("  ports:   {}\n", info.ports_note);
   if (!info.params.empty()) fmt::print("  parameters:\n");
   for (const ParamSpec& p : info.params) {
-    std::string def = p.required ? "required" : (p.default_value.empty() ? "optional" : "default " + p.default_value);
+    std::string def = p.required
+                          ? "required"
+                          : (p.default_value.empty() ? "optional" : "default " + p.default_value);
     fmt::print("    {:<14} {:<22} {}{}\n", p.name, "(" + def + ")",
                p.unit.empty() ? "" : "[" + p.unit + "] ", p.doc);
   }

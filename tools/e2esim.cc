@@ -1,6 +1,5 @@
 // e2esim: the command line (interface.md, "Command line").
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 #include "engine/Error.h"

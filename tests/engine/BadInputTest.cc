@@ -33,8 +33,7 @@ TEST_P(BadInput, ExitsWithStatus2AndOneMessageAtTheLine) {
   const CliResult r = RunCli("run " + path + " -o " + dir + "/out.csv");
   EXPECT_EQ(r.status, 2) << r.err;
   // Line 0: the message is about another file of the test's folder.
-  const std::string prefix =
-      c.line ? path + ":" + std::to_string(c.line) + ": error: " : dir + "/";
+  const std::string prefix = c.line ? path + ":" + std::to_string(c.line) + ": error: " : dir + "/";
   EXPECT_EQ(r.err.rfind(prefix, 0), 0u) << r.err;
   EXPECT_NE(r.err.find(": error: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
@@ -47,24 +46,27 @@ TEST_P(BadInput, ExitsWithStatus2AndOneMessageAtTheLine) {
 const BadCase kCases[] = {
     {"MalformedXml", HEAD "<block name=\"a\" type=\"Constant\">\n</diagram>\n", 0, "malformed XML"},
     {"UnknownElement", HEAD "<blok name=\"a\"/>\n</diagram>", 2, "unknown element <blok>"},
-    {"UnknownAttribute", HEAD "<block name=\"a\" type=\"Constant\" colour=\"red\"/>\n</diagram>",
-     2, "unknown attribute 'colour'"},
+    {"UnknownAttribute", HEAD "<block name=\"a\" type=\"Constant\" colour=\"red\"/>\n</diagram>", 2,
+     "unknown attribute 'colour'"},
     {"UnknownType", HEAD "<block name=\"a\" type=\"Constnt\"/>\n</diagram>", 2,
      "did you mean 'Constant'"},
     {"UnknownParameter",
      HEAD "<block name=\"a\" type=\"Gain\">\n<param name=\"kk\" value=\"1\"/></block>\n</diagram>",
      3, "'Gain' has no parameter 'kk' (did you mean 'k'?)"},
     {"BadExpression",
-     HEAD "<block name=\"a\" type=\"Gain\">\n<param name=\"k\" value=\"2*(3\"/></block>\n</diagram>",
+     HEAD
+     "<block name=\"a\" type=\"Gain\">\n<param name=\"k\" value=\"2*(3\"/></block>\n</diagram>",
      3, "bad expression '2*(3'"},
     {"UndefinedName",
      HEAD "<block name=\"a\" type=\"Gain\">\n<param name=\"k\" value=\"2*q\"/></block>\n</diagram>",
      3, "undefined name 'q'"},
     {"DuplicateBlock",
-     HEAD "<block name=\"a\" type=\"Constant\"/>\n<block name=\"a\" type=\"Constant\"/>\n</diagram>",
+     HEAD
+     "<block name=\"a\" type=\"Constant\"/>\n<block name=\"a\" type=\"Constant\"/>\n</diagram>",
      3, "duplicate block name 'a'"},
     {"ConnectMissingBlock",
-     HEAD "<block name=\"a\" type=\"Constant\"/>\n<connect from=\"a.out\" to=\"b.in\"/>\n</diagram>",
+     HEAD
+     "<block name=\"a\" type=\"Constant\"/>\n<connect from=\"a.out\" to=\"b.in\"/>\n</diagram>",
      3, "no block 'b'"},
     {"ConnectMissingPort",
      HEAD "<block name=\"a\" type=\"Constant\"/><block name=\"g\" type=\"Gain\"><param name=\"k\" "
@@ -76,7 +78,8 @@ const BadCase kCases[] = {
           "from=\"a.out\" to=\"g.in\"/>\n</diagram>",
      4, "driven twice"},
     {"ProbeOfMissingSignal",
-     HEAD "<block name=\"a\" type=\"Constant\"/>\n<probe name=\"p\" signal=\"a.nope\"/>\n</diagram>",
+     HEAD
+     "<block name=\"a\" type=\"Constant\"/>\n<probe name=\"p\" signal=\"a.nope\"/>\n</diagram>",
      3, "probe of a missing signal 'a.nope'"},
     {"IncludeNotFound", HEAD "<include file=\"nowhere.xml\"/>\n</diagram>", 2,
      "include 'nowhere.xml' not found"},
@@ -100,7 +103,8 @@ const BadCase kCases[] = {
           "</diagram>",
      3, "Matrix rows of unequal length"},
     {"SumSigns",
-     HEAD "<block name=\"s\" type=\"Sum\">\n<param name=\"signs\" value=\"+*\"/></block>\n</diagram>",
+     HEAD
+     "<block name=\"s\" type=\"Sum\">\n<param name=\"signs\" value=\"+*\"/></block>\n</diagram>",
      3, "signs must be made of + and - only"},
     {"FileSourceMissing",
      HEAD "<block name=\"f\" type=\"FileSource\">\n<param name=\"file\" value=\"none.csv\"/>"

@@ -21,8 +21,7 @@ TEST(Step, SwitchesAtTime) {
 
 TEST(Sine, ComputesOutput) {
   auto y = RunPrimitive(
-      "Sine", {{"amplitude", "2"}, {"frequency", "50"}, {"phase", "0.1"}, {"offset", "1"}}, {},
-      20);
+      "Sine", {{"amplitude", "2"}, {"frequency", "50"}, {"phase", "0.1"}, {"offset", "1"}}, {}, 20);
   for (int k = 0; k < 20; ++k)
     EXPECT_NEAR(y[0][k], 1 + 2 * std::sin(2 * M_PI * 50 * k / 1000.0 + 0.1), 1e-14);
 }
