@@ -9,7 +9,11 @@
 //   x_{k+1} = update(u_k, x_k, t_k)      for every block, after all outputs
 //
 // so a block reads its inputs (pointers into the signal buffer), writes its
-// outputs, and reads or rewrites only its own state. Sources of randomness or
+// outputs, and reads or rewrites only its own state. Update(k) always comes
+// after Output(k) with the same state, so a block with feedthrough may keep
+// what Output computed from its inputs (a filter's section inputs) for
+// Update; a block without feedthrough has its Output called before its
+// inputs are known and must not. Sources of randomness or
 // files keep a small cursor of their own, reset by Start().
 #pragma once
 

@@ -86,6 +86,10 @@ double Scope::Number(const std::string& expr, const SourceLocation& where) const
     const mu::varmap_type used = parser.GetUsedVar();
     for (const auto& [name, cell] : used) *cell = Value(name, expr, where);
     const double v = parser.Eval();
+    // muparser reads "1,2" as two results; a value here is one expression.
+    if (parser.GetNumResults() != 1)
+      throw DiagramError(where, "bad expression '" + expr +
+                                    "': one value expected (lists are separated by spaces)");
     if (!std::isfinite(v))
       throw DiagramError(where, "expression '" + expr + "' is not a finite number");
     return v;

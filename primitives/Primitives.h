@@ -13,6 +13,8 @@ namespace e2e {
 E2E_FACTORY(Constant);
 E2E_FACTORY(Delay);
 E2E_FACTORY(FileSource);
+E2E_FACTORY(Filter);
+E2E_FACTORY(FilterBank);
 E2E_FACTORY(Gain);
 E2E_FACTORY(Matrix);
 E2E_FACTORY(Product);

@@ -25,6 +25,31 @@ ParamSpec Required(ParamSpec s) {
   return s;
 }
 
+// The ways to give a filter, shared by Filter and FilterBank.
+std::vector<ParamSpec> FilterParams(bool with_roots) {
+  std::vector<ParamSpec> p;
+  if (with_roots) {
+    p = {Text("zeros", "", "s-plane zeros in the units of plane; complex as a+bi with conjugate"),
+         Text("poles", "", "s-plane poles, as zeros"),
+         Num("gain", "1", "", "zpk gain (plane n: the DC gain)"),
+         Text("plane", "n", "s (rad/s), f (Hz, gain as given) or n (Hz, DC-normalized)")};
+  }
+  std::vector<ParamSpec> rest = {
+      {"sos", ParamKind::Matrix, "", "", "sections b0 b1 b2 a0 a1 a2; ...", false},
+      Text("design", "", "foton design string, e.g. zpk([1],[10;10],1,\"n\")*gain(3)"),
+      Text("foton", "", "CDS filter file"),
+      Text("module", "", "filter module (bank) in the foton file"),
+      Text("sections", "", "engaged sections of the module, e.g. \"1 2 5\" (FM1…FM10)"),
+      Num("prewarp", "0", "Hz", "bilinear transform exact at this frequency (0: none)")};
+  p.insert(p.end(), rest.begin(), rest.end());
+  return p;
+}
+
+std::vector<ParamSpec> Concat(std::vector<ParamSpec> a, const std::vector<ParamSpec>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
 std::vector<PrimitiveInfo> MakeTable() {
   std::vector<PrimitiveInfo> t = {
       {"Constant", "out = value", {Num("value", "1", "", "the constant output")}, MakeConstant},
@@ -39,6 +64,16 @@ std::vector<PrimitiveInfo> MakeTable() {
         Required(Text("column", "", "header name or 1-based column index"))},
        MakeFileSource,
        {{"file", "-"}, {"column", "1"}}},
+      {"Filter",
+       "digital IIR filter: second-order sections in delta form",
+       FilterParams(true),
+       MakeFilter,
+       {{"poles", "1"}}},
+      {"FilterBank", "CDS filter module: out = clamp(gain·F(in + offset), ±limit)",
+       Concat({Num("offset", "0", "", "added to the input"), Num("gain", "1", "", "output gain"),
+               Num("limit", "0", "", "output limit (0: none)")},
+              FilterParams(false)),
+       MakeFilterBank},
       {"Gain", "out = k·in", {Required(Num("k", "", "", "the gain"))}, MakeGain, {{"k", "1"}}},
       {"Matrix",
        "out_i = Σ_j rows_ij·in_j",

@@ -12,8 +12,9 @@ namespace e2e::test {
 struct BadCase {
   const char* name;
   const char* xml;
-  int line;          // expected line in diagram.xml (0: any)
+  int line;          // expected line in diagram.xml (0: in another file of the folder)
   const char* says;  // expected part of the message
+  const char* file = "diagram.xml";  // where the error is, when not the diagram
 };
 
 void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
@@ -28,13 +29,18 @@ TEST_P(BadInput, ExitsWithStatus2AndOneMessageAtTheLine) {
   <box name="A"><block name="b" type="B"/></box>
   <box name="B"><block name="a" type="A"/></box>
 </library>)";
+  std::ofstream(dir + "/good.txt") << "# MODULES M\n# SAMPLING RATE 2048\n"
+                                      "M 0 21 1 0 0 a 1 -0.5 0 0 0\n";
+  std::ofstream(dir + "/bad.txt") << "# MODULES M\n# SAMPLING RATE 10\n"
+                                     "M 0 21 1 0 0 a 1 -0.5 0 zero 0\n";
   const std::string path = dir + "/diagram.xml";
   std::ofstream(path) << c.xml;
   const CliResult r = RunCli("run " + path + " -o " + dir + "/out.csv");
   EXPECT_EQ(r.status, 2) << r.err;
   // Line 0: the message is about another file of the test's folder.
-  const std::string prefix = c.line ? path + ":" + std::to_string(c.line) + ": error: " : dir + "/";
-  EXPECT_EQ(r.err.rfind(prefix, 0), 0u) << r.err;
+  const std::string prefix =
+      c.line ? dir + "/" + c.file + ":" + std::to_string(c.line) + ": error: " : dir + "/";
+  EXPECT_EQ(r.err.rfind(prefix, 0), 0u) << r.err << "(expected " << prefix << ")";
   EXPECT_NE(r.err.find(": error: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -122,6 +128,56 @@ const BadCase kCases[] = {
      HEAD "<block name=\"f\" type=\"FileSource\">\n<param name=\"file\" value=\".\"/>"
           "<param name=\"column\" value=\"a\"/></block>\n</diagram>",
      3, "not found"},
+    // Filters.
+    {"FilterMalformedRootList",
+     HEAD "<block name=\"f\" type=\"Filter\">\n<param name=\"poles\" value=\"1,2\"/>"
+          "</block>\n</diagram>",
+     3, "bad expression '1,2'"},
+    {"FilterLoneComplexRoot",
+     HEAD "<block name=\"f\" type=\"Filter\">\n<param name=\"poles\" value=\"1+2i 3\"/>"
+          "</block>\n</diagram>",
+     3, "must come with its conjugate"},
+    {"FilterMoreZerosThanPoles",
+     HEAD "<block name=\"f\" type=\"Filter\"><param name=\"zeros\" value=\"1 2\"/>\n"
+          "<param name=\"poles\" value=\"3\"/></block>\n</diagram>",
+     3, "more zeros than poles"},
+    {"FilterNonFiniteCoefficient",
+     HEAD "<block name=\"f\" type=\"Filter\">\n<param name=\"sos\" value=\"1 0 0 1 1/0 0\"/>"
+          "</block>\n</diagram>",
+     3, "not a finite number"},
+    {"FilterUnparseableDesign",
+     HEAD "<block name=\"f\" type=\"Filter\">\n<param name=\"design\" "
+          "value=\"zpk([1],[10],1,&quot;n&quot;)*gian(2)\"/></block>\n</diagram>",
+     3, "at character 21: unknown design function 'gian'"},
+    {"FotonFileMissing",
+     HEAD "<block name=\"f\" type=\"Filter\">\n<param name=\"foton\" value=\"none.txt\"/>"
+          "</block>\n</diagram>",
+     3, "foton file"},
+    {"FotonFileMalformed",
+     "<diagram name=\"d\" rate=\"10\" duration=\"1\">\n<block name=\"f\" type=\"Filter\">"
+     "<param name=\"foton\" value=\"bad.txt\"/><param name=\"module\" value=\"M\"/>"
+     "<param name=\"sections\" value=\"1\"/></block>\n</diagram>",
+     3, "'zero' is not a finite number", "bad.txt"},
+    {"FotonWrongSamplingRate",
+     "<diagram name=\"d\" rate=\"16384\" duration=\"1\">\n<block name=\"f\" type=\"Filter\">"
+     "\n<param name=\"foton\" value=\"good.txt\"/><param name=\"module\" value=\"M\"/>"
+     "<param name=\"sections\" value=\"1\"/></block>\n</diagram>",
+     3, "sampled at 2048 Hz, the diagram at 16384 Hz"},
+    {"FotonSectionOutside1To10",
+     "<diagram name=\"d\" rate=\"2048\" duration=\"1\">\n<block name=\"f\" type=\"Filter\">"
+     "<param name=\"foton\" value=\"good.txt\"/><param name=\"module\" value=\"M\"/>\n"
+     "<param name=\"sections\" value=\"1 11\"/></block>\n</diagram>",
+     3, "section index 11 is outside 1–10"},
+    {"FotonEmptySection",
+     "<diagram name=\"d\" rate=\"2048\" duration=\"1\">\n<block name=\"f\" type=\"Filter\">"
+     "<param name=\"foton\" value=\"good.txt\"/><param name=\"module\" value=\"M\"/>\n"
+     "<param name=\"sections\" value=\"2\"/></block>\n</diagram>",
+     3, "FM2 of module 'M' is empty"},
+    {"FotonMissingModule",
+     "<diagram name=\"d\" rate=\"2048\" duration=\"1\">\n<block name=\"f\" type=\"Filter\">"
+     "<param name=\"foton\" value=\"good.txt\"/>\n<param name=\"module\" value=\"Q\"/>"
+     "<param name=\"sections\" value=\"1\"/></block>\n</diagram>",
+     3, "no module 'Q'"},
 };
 #undef HEAD
 

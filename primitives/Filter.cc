@@ -1,0 +1,180 @@
+#include "primitives/Filter.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "engine/Registry.h"
+#include "engine/Scope.h"
+#include "primitives/Foton.h"
+#include "primitives/Primitives.h"
+
+namespace e2e {
+
+FilterBlock::FilterBlock(Cascade cascade)
+    : cascade_(std::move(cascade)), section_inputs_(cascade_.sections.size()) {
+  feedthrough_ = cascade_.DirectGain() != 0;
+  AddInput("in", "");
+  AddOutput("out", "", feedthrough_);
+  for (size_t j = 0; j < cascade_.sections.size(); ++j) {
+    AddState("sec" + std::to_string(j + 1) + ".x1");
+    AddState("sec" + std::to_string(j + 1) + ".x2");
+  }
+}
+
+void FilterBlock::Output(const double* const* in, double* out, const double* x, Tick) {
+  double u = *in[0];
+  double* v = section_inputs_.data();
+  for (const Section& s : cascade_.sections) {
+    *v++ = u;
+    u = s.b0 * u + s.c0 * x[0] + s.c1 * x[1];
+    x += 2;
+  }
+  out[0] = u;
+}
+
+void FilterBlock::Update(const double* const* in, double* x, Tick t) {
+  // A block without feedthrough computes its output before its input is
+  // known; the section inputs are formed here instead.
+  if (!feedthrough_) {
+    double unused;
+    Output(in, &unused, x, t);
+  }
+  const double* v = section_inputs_.data();
+  for (const Section& s : cascade_.sections) {
+    const double x1 = x[0], x2 = x[1];
+    x[0] = x1 + x2;
+    x[1] = x2 + (*v++ - s.d0 * x1 - s.d1 * x2);
+    x += 2;
+  }
+}
+
+double FilterBlock::Step(const Section* sections, int count, double* x, double u) {
+  for (int j = 0; j < count; ++j, x += 2) {
+    const Section& s = sections[j];
+    const double x1 = x[0], x2 = x[1];
+    const double y = s.b0 * u + s.c0 * x1 + s.c1 * x2;
+    x[0] = x1 + x2;
+    x[1] = x2 + (u - s.d0 * x1 - s.d1 * x2);
+    u = y;
+  }
+  return u;
+}
+
+namespace {
+
+std::vector<Complex> Roots(const Params& p, const std::string& name) {
+  std::vector<Complex> roots;
+  for (const std::string& w : SplitWords(p.Text(name))) {
+    Complex c;
+    if (ParseComplex(w, &c))
+      roots.push_back(c);
+    else
+      roots.push_back(p.Evaluate(w, name));
+  }
+  return roots;
+}
+
+Cascade FotonCascade(const Params& p, const BuildContext& c) {
+  namespace fs = std::filesystem;
+  const std::string& name = p.Text("foton");
+  const fs::path path = fs::path(name).is_absolute() ? fs::path(name) : fs::path(c.dir) / name;
+  if (!fs::is_regular_file(path))
+    throw ParamError("foton", "foton file '" + path.string() + "' not found");
+  const FotonFile file = ReadFoton(path.string());
+  if (file.rate != 0 && file.rate != c.rate)
+    throw ParamError("foton", fmt::format("'{}' (line {}) is sampled at {:g} Hz, the diagram at "
+                                          "{:g} Hz",
+                                          path.string(), file.rate_line, file.rate, c.rate));
+  if (!p.Given("module")) throw ParamError("foton", "a foton filter needs module=\"…\"");
+  auto it = file.modules.find(p.Text("module"));
+  if (it == file.modules.end()) {
+    std::string names;
+    for (const auto& [m, s] : file.modules) names += (names.empty() ? "" : ", ") + m;
+    throw ParamError("module", "no module '" + p.Text("module") + "' in '" + path.string() +
+                                   "' (modules: " + names + ")");
+  }
+  const auto words = SplitWords(p.Text("sections"));
+  if (words.empty())
+    throw ParamError("sections",
+                     "sections must name the engaged filters, e.g. \"1 2 5\" (FM1…FM10)");
+  Cascade out;
+  for (const std::string& w : words) {
+    double v;
+    try {
+      v = p.Evaluate(w, "sections");
+    } catch (const DiagramError&) {
+      throw ParamError("sections", "'" + w + "' is not a section number 1–10");
+    }
+    if (v < 1 || v > 10 || v != static_cast<int>(v))
+      throw ParamError("sections", "section index " + w + " is outside 1–10");
+    const FotonSection& s = it->second[static_cast<int>(v) - 1];
+    if (!s.defined)
+      throw ParamError("sections", "FM" + w + " of module '" + p.Text("module") +
+                                       "' is empty in '" + path.string() + "'");
+    const Cascade part = s.ToCascade();
+    out.sections.insert(out.sections.end(), part.sections.begin(), part.sections.end());
+  }
+  return out;
+}
+
+}  // namespace
+
+Cascade CascadeFromParams(const Params& p, const BuildContext& c, bool with_roots) {
+  const bool roots = with_roots && (p.Given("zeros") || p.Given("poles"));
+  const int ways = roots + p.Given("sos") + p.Given("design") + p.Given("foton");
+  if (ways > 1)
+    throw ParamError(p.Given("foton") ? "foton" : (p.Given("design") ? "design" : "sos"),
+                     "give one of zeros/poles, sos, design or foton, not several");
+  const double prewarp = p.Number("prewarp");
+  if (prewarp < 0 || prewarp >= c.rate / 2)
+    throw ParamError("prewarp", "prewarp must be between 0 (off) and Nyquist");
+  try {
+    if (roots) {
+      try {
+        return Bilinear(
+            ZpkFromRoots(Roots(p, "zeros"), Roots(p, "poles"), p.Number("gain"), p.Text("plane")),
+            c.rate, prewarp);
+      } catch (const std::invalid_argument& e) {
+        throw ParamError(p.Given("poles") ? "poles" : "zeros", e.what());
+      }
+    }
+    if (p.Given("sos")) {
+      std::vector<std::array<double, 6>> rows;
+      for (const auto& r : p.Matrix("sos")) {
+        if (r.size() != 6)
+          throw ParamError("sos", "each section needs 6 numbers b0 b1 b2 a0 a1 a2; one has " +
+                                      std::to_string(r.size()));
+        rows.push_back({r[0], r[1], r[2], r[3], r[4], r[5]});
+      }
+      if (rows.empty()) throw ParamError("sos", "sos needs at least one section");
+      try {
+        return FromSos(rows);
+      } catch (const std::invalid_argument& e) {
+        throw ParamError("sos", e.what());
+      }
+    }
+    if (p.Given("design")) {
+      const std::string& text = p.Text("design");
+      try {
+        return Bilinear(ParseDesign(text), c.rate, prewarp);
+      } catch (const DesignError& e) {
+        throw ParamError("design", "in design '" + text + "' at character " +
+                                       std::to_string(e.position() + 1) + ": " + e.what());
+      } catch (const std::invalid_argument& e) {
+        throw ParamError("design", "design '" + text + "': " + e.what());
+      }
+    }
+    if (p.Given("foton")) return FotonCascade(p, c);
+  } catch (const std::invalid_argument& e) {
+    throw ParamError("sos", e.what());
+  }
+  if (with_roots) throw ParamError("poles", "a Filter needs zeros/poles, sos, design or foton");
+  return Cascade{};  // a FilterBank with nothing engaged passes its input
+}
+
+std::unique_ptr<Block> MakeFilter(const Params& p, const BuildContext& c) {
+  return std::make_unique<FilterBlock>(CascadeFromParams(p, c, true));
+}
+
+}  // namespace e2e

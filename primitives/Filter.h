@@ -1,0 +1,47 @@
+// Filter: a digital IIR filter, a cascade of second-order sections in delta
+// form (primitives/FilterDesign.h explains the form and why).
+//
+//   input  in,  output out
+//   per section j, input v_j (v_1 = in, v_{j+1} = y_j), states x1, x2:
+//     y_j = b0·v_j + c0·x1 + c1·x2
+//     x1 ← x1 + x2,   x2 ← x2 + (v_j − d0·x1 − d1·x2)
+//   out = y of the last section
+//
+// Direct feedthrough unless the product of the b0 is 0 (a strictly proper
+// filter, which breaks a feedback loop). Note that the bilinear transform of
+// a strictly proper analog design is not strictly proper: it has zeros at
+// Nyquist and b0 ≠ 0.
+//
+// Specified by one of: zeros/poles/gain/plane (s-plane roots), sos, design (a
+// foton design string), or foton/module/sections (a CDS filter file).
+#pragma once
+
+#include <vector>
+
+#include "engine/Block.h"
+#include "engine/Params.h"
+#include "primitives/FilterDesign.h"
+
+namespace e2e {
+
+class FilterBlock : public Block {
+ public:
+  explicit FilterBlock(Cascade cascade);
+  void Output(const double* const* in, double* out, const double* x, Tick) override;
+  void Update(const double* const* in, double* x, Tick) override;
+  const Cascade& cascade() const { return cascade_; }
+
+  // Runs the cascade on one sample, updating the states in place.
+  static double Step(const Section* sections, int count, double* x, double u);
+
+ private:
+  Cascade cascade_;
+  bool feedthrough_;
+  std::vector<double> section_inputs_;  // v_j of the current step, from Output
+};
+
+// The cascade that the parameters of a Filter or FilterBank describe.
+// `with_roots`: zeros/poles/gain/plane are among the parameters.
+Cascade CascadeFromParams(const Params& p, const BuildContext& c, bool with_roots);
+
+}  // namespace e2e

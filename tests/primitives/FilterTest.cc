@@ -1,0 +1,224 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <fstream>
+
+#include "engine/Scheduler.h"
+#include "primitives/Filter.h"
+#include "primitives/FilterDesign.h"
+#include "primitives/Foton.h"
+#include "tests/Harness.h"
+
+namespace e2e::test {
+
+using C = std::complex<double>;
+
+// Direct-form I recursion, written out independently of the engine.
+std::vector<double> DirectForm(const std::vector<std::array<double, 6>>& sos,
+                               std::vector<double> x) {
+  for (const auto& s : sos) {
+    std::vector<double> y(x.size());
+    for (size_t n = 0; n < x.size(); ++n) {
+      double v = s[0] * x[n];
+      if (n >= 1) v += s[1] * x[n - 1] - s[4] * y[n - 1];
+      if (n >= 2) v += s[2] * x[n - 2] - s[5] * y[n - 2];
+      y[n] = v / s[3];
+    }
+    x = y;
+  }
+  return x;
+}
+
+TEST(Filter, ImpulseResponseOfGivenSectionsIsExact) {
+  // Dyadic coefficients: both realizations compute exactly for many samples.
+  const std::vector<std::array<double, 6>> sos = {{1, 0.5, 0.25, 1, -0.5, 0.125},
+                                                  {0.5, -0.25, 0, 1, 0.25, 0}};
+  std::vector<double> impulse(40, 0.0);
+  impulse[0] = 1;
+  const auto want = DirectForm(sos, impulse);
+  const auto got = RunPrimitive(
+      "Filter", {{"sos", "1 0.5 0.25 1 -0.5 0.125; 0.5 -0.25 0 1 0.25 0"}}, {impulse}, 40)[0];
+  for (int n = 0; n < 12; ++n) EXPECT_EQ(got[n], want[n]) << n;
+  for (int n = 12; n < 40; ++n) EXPECT_NEAR(got[n], want[n], 1e-15) << n;
+}
+
+TEST(Filter, ZpkResponseMatchesTheAnalogTransferFunction) {
+  const double rate = 16384;
+  Model m = BuildXml(R"(<diagram name="f" rate="16384" duration="1">
+      <block name="f" type="Filter"><param name="zeros" value="1"/>
+        <param name="poles" value="10 10"/><param name="gain" value="3"/></block></diagram>)");
+  const auto& f = dynamic_cast<const FilterBlock&>(*m.blocks[0].block);
+  for (double hz = 0.01; hz <= rate / 100; hz *= 1.3) {
+    const C s(0, 2 * M_PI * hz);
+    const C analog = 3.0 * (1.0 + s / (2 * M_PI)) / std::pow(1.0 + s / (2 * M_PI * 10), 2);
+    EXPECT_LT(std::abs(f.cascade().Response(hz, rate) / analog - 1.0), 1e-3) << hz;
+  }
+}
+
+TEST(Filter, TimeDomainResponseToASineMatchesTheDesign) {
+  // Drive a 2 Hz sine through a 1 Hz two-pole low-pass; after the transient,
+  // demodulate the output against the input.
+  const double rate = 2048, f0 = 2;
+  const long n = static_cast<long>(rate * 40);
+  std::vector<double> u(n);
+  for (long k = 0; k < n; ++k) u[k] = std::sin(2 * M_PI * f0 * k / rate);
+  const auto y = RunPrimitive("Filter", {{"design", "zpk([],[0.5+0.866i;0.5-0.866i],1,\"n\")"}},
+                              {u}, n, rate)[0];
+  C acc = 0;
+  const long start = n / 2;
+  for (long k = start; k < n; ++k) acc += y[k] * std::exp(C(0, -2 * M_PI * f0 * k / rate));
+  const C measured = acc * 2.0 / double(n - start) * C(0, 1);  // sin = Im(e^{iωt})
+  const C s(0, 2 * M_PI * f0);
+  const C r = 2 * M_PI * C(0.5, 0.866), rc = std::conj(r);
+  const C analog = 1.0 / ((1.0 + s / r) * (1.0 + s / rc));
+  EXPECT_LT(std::abs(measured / analog - 1.0), 2e-3);
+}
+
+TEST(Filter, LowFrequencyPolesKeepDcGainAndResponse) {
+  // LIGO's hard case: a 0.01 Hz pole, and a 0.01 Hz resonant pair, at 16384 Hz.
+  const double rate = 16384;
+  for (const char* poles : {"0.01", "0.002+0.01i 0.002-0.01i"}) {
+    Model m = BuildXml(std::string(R"(<diagram name="f" rate="16384" duration="1">
+      <block name="f" type="Filter"><param name="poles" value=")") +
+                       poles + R"("/></block></diagram>)");
+    const auto& f = dynamic_cast<const FilterBlock&>(*m.blocks[0].block);
+    EXPECT_NEAR(std::abs(f.cascade().Response(0, rate)), 1.0, 1e-6) << poles;
+    const C s(0, 2 * M_PI * 0.1);
+    C analog = 1;
+    for (C r : std::vector<C>(std::string(poles) == "0.01"
+                                  ? std::vector<C>{0.01}
+                                  : std::vector<C>{C(0.002, 0.01), C(0.002, -0.01)}))
+      analog /= 1.0 + s / (2 * M_PI * r);
+    EXPECT_LT(std::abs(f.cascade().Response(0.1, rate) / analog - 1.0), 1e-6) << poles;
+  }
+  // In the time domain: the step response of the 0.01 Hz pole settles to 1
+  // (20 time constants: the transient is e^-20 ≈ 2e-9).
+  const double tau = 1 / (2 * M_PI * 0.01);
+  const long n = static_cast<long>(20 * tau * rate);
+  std::vector<double> one(n, 1.0);
+  const auto y = RunPrimitive("Filter", {{"poles", "0.01"}}, {one}, n, rate)[0];
+  EXPECT_NEAR(y.back(), 1.0, 1e-6);
+  EXPECT_NEAR(y[static_cast<long>(tau * rate)], 1 - std::exp(-1.0), 1e-4);
+}
+
+TEST(Filter, PlanesFollowFotonConventions) {
+  const double rate = 16384;
+  auto response = [&](const std::string& params, double hz) {
+    Model m = BuildXml(
+        "<diagram name=\"f\" rate=\"16384\" duration=\"1\"><block name=\"f\" "
+        "type=\"Filter\">" +
+        params + "</block></diagram>");
+    return dynamic_cast<const FilterBlock&>(*m.blocks[0].block).cascade().Response(hz, rate);
+  };
+  // s: pole at −2π·10 rad/s, gain as given: H = 1/(s + 20π).
+  const C s(0, 2 * M_PI * 1);
+  EXPECT_LT(std::abs(response(R"(<param name="poles" value="-62.83185307179586"/>
+      <param name="plane" value="s"/>)",
+                              1) *
+                         (s + 20 * M_PI) -
+                     1.0),
+            1e-6);
+  // f: H = gain/(s/2π + 10); n: DC gain 1; a zero at 0 in n: s/2π.
+  EXPECT_LT(
+      std::abs(response(R"(<param name="poles" value="10"/><param name="plane" value="f"/>)", 1) *
+                   (s / (2 * M_PI) + 10.0) -
+               1.0),
+      1e-6);
+  EXPECT_NEAR(std::abs(response(R"(<param name="poles" value="10"/>)", 0)), 1.0, 1e-12);
+  EXPECT_LT(
+      std::abs(
+          response(R"(<param name="zeros" value="0"/><param name="poles" value="10 1000"/>)", 1) /
+              (s / (2 * M_PI) / ((1.0 + s / (20 * M_PI)) * (1.0 + s / (2000 * M_PI)))) -
+          1.0),
+      1e-3);
+}
+
+TEST(Filter, DesignStringsMatchTheirZpk) {
+  const double rate = 16384;
+  auto cascade = [&](const std::string& design) { return Bilinear(ParseDesign(design), rate); };
+  const Cascade a = cascade("zpk([1],[10;10],1,\"n\")*gain(3)");
+  const Cascade b = cascade("zero(1)*pole(10)*pole(10)*3");
+  for (double hz : {0.1, 1.0, 10.0, 100.0})
+    EXPECT_LT(std::abs(a.Response(hz, rate) / b.Response(hz, rate) - 1.0), 1e-12);
+  EXPECT_NEAR(std::abs(cascade("resgain(5,30,20)").Response(5, rate)), 10.0, 1e-2);
+  EXPECT_NEAR(std::abs(cascade("notch(60,10,40)").Response(60, rate)), 0.01, 1e-4);
+  EXPECT_NEAR(std::abs(cascade("notch(60,10,40)").Response(0, rate)), 1.0, 1e-9);
+  try {
+    ParseDesign("zpk([1],[10],1,\"n\")*gian(2)");
+    FAIL();
+  } catch (const DesignError& e) {
+    EXPECT_EQ(e.position(), 20u);  // the g of gian
+  }
+}
+
+TEST(Filter, FotonFileReadBackRunsLikeTheSectionsApplied) {
+  const std::string dir = TempDir();
+  const char* a = "-1.9990234375 0.9990234375 -1.5 0.5";
+  const char* b = "-0.5 0 0.25 0";
+  {
+    std::ofstream f(dir + "/filters.txt");
+    f << "# FILTERS FOR ONLINE SYSTEM\n# MODULES SUS_PIT SUS_YAW\n# SAMPLING RATE 2048\n"
+      << "# DESIGN SUS_PIT 0 zpk([1],[10],1,\"n\") \\\n#    *gain(2)\n"
+      << "SUS_PIT 0 21 2 0 0 damp 2.5 " << a << "\n    " << b << "\n"
+      << "SUS_PIT 2 21 1 0 0 boost 0.5 " << b << "\n";
+  }
+  const FotonFile file = ReadFoton(dir + "/filters.txt");
+  EXPECT_EQ(file.rate, 2048);
+  EXPECT_EQ(file.modules.at("SUS_PIT")[0].design, "zpk([1],[10],1,\"n\")*gain(2)");
+  std::vector<double> u(500);
+  for (size_t k = 0; k < u.size(); ++k) u[k] = std::sin(0.01 * k * k);
+  std::ofstream(dir + "/d.xml") << "<diagram name=\"d\" rate=\"2048\" duration=\"1\">"
+                                   "<block name=\"f\" type=\"Filter\"><param name=\"foton\" "
+                                   "value=\"filters.txt\"/><param name=\"module\" "
+                                   "value=\"SUS_PIT\"/><param name=\"sections\" value=\"1 3\"/>"
+                                   "</block></diagram>";
+  Model m = LoadModel(dir + "/d.xml", {});
+  const auto& viaFile = dynamic_cast<const FilterBlock&>(*m.blocks[0].block).cascade();
+  const auto direct = FromSos({{2.5, 2.5 * -1.5, 2.5 * 0.5, 1, -1.9990234375, 0.9990234375},
+                               {1, 0.25, 0, 1, -0.5, 0},
+                               {0.5, 0.5 * 0.25, 0, 1, -0.5, 0}});
+  ASSERT_EQ(viaFile.sections.size(), 3u);
+  std::vector<double> x1(6, 0.0), x2(6, 0.0);
+  for (double v : u)
+    EXPECT_EQ(FilterBlock::Step(viaFile.sections.data(), 3, x1.data(), v),
+              FilterBlock::Step(direct.sections.data(), 3, x2.data(), v));
+  // And against the direct-form recursion of the same numbers.
+  const auto want = DirectForm({{2.5, 2.5 * -1.5, 2.5 * 0.5, 1, -1.9990234375, 0.9990234375},
+                                {1, 0.25, 0, 1, -0.5, 0},
+                                {0.5, 0.5 * 0.25, 0, 1, -0.5, 0}},
+                               u);
+  std::vector<double> x(6, 0.0);
+  for (size_t k = 0; k < u.size(); ++k)
+    EXPECT_NEAR(FilterBlock::Step(viaFile.sections.data(), 3, x.data(), u[k]), want[k],
+                1e-9 * (1 + std::fabs(want[k])));
+}
+
+TEST(Filter, StrictlyProperFilterBreaksALoopAProperOneDoesNot) {
+  const std::string loop = R"(<diagram name="d" rate="100" duration="1">
+      <block name="g" type="Gain"><param name="k" value="0.5"/></block>
+      <block name="f" type="Filter">FILTER</block>
+      <connect from="g.out" to="f.in"/><connect from="f.out" to="g.in"/></diagram>)";
+  auto with = [&](const std::string& f) {
+    std::string s = loop;
+    s.replace(s.find("FILTER"), 6, f);
+    return s;
+  };
+  EXPECT_NO_THROW(BuildXml(with(R"(<param name="sos" value="0 1 0 1 -0.5 0"/>)")));
+  EXPECT_THROW(BuildXml(with(R"(<param name="poles" value="1"/>)")), AlgebraicLoopError);
+}
+
+TEST(FilterBank, AddsOffsetAppliesGainAndLimits) {
+  // F = 1/(1 − 0.5 z⁻¹): DC gain 2. Input 1 + offset 1, gain 3 → 12, limited to 10.
+  std::vector<double> one(200, 1.0);
+  auto y = RunPrimitive(
+      "FilterBank", {{"sos", "1 0 0 1 -0.5 0"}, {"offset", "1"}, {"gain", "3"}, {"limit", "10"}},
+      {one}, 200)[0];
+  EXPECT_EQ(y[0], 6);  // (1 + 1)·1·3
+  EXPECT_EQ(y[1], 9);  // 2·1.5·3
+  EXPECT_EQ(y.back(), 10);
+  auto pass = RunPrimitive("FilterBank", {{"gain", "2"}}, {one}, 3)[0];
+  EXPECT_EQ(pass, (std::vector<double>{2, 2, 2}));
+}
+
+}  // namespace e2e::test
