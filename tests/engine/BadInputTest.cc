@@ -178,6 +178,27 @@ const BadCase kCases[] = {
      "<param name=\"foton\" value=\"good.txt\"/>\n<param name=\"module\" value=\"Q\"/>"
      "<param name=\"sections\" value=\"1\"/></block>\n</diagram>",
      3, "no module 'Q'"},
+    // The mirror.
+    {"RigidBodyNegativeMass",
+     HEAD "<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" value=\"SOS\"/>\n"
+          "<param name=\"m\" value=\"-1\"/></block>\n</diagram>",
+     3, "m must be positive"},
+    {"RigidBodyNegativeLength",
+     HEAD "<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" value=\"LOS\"/>\n"
+          "<param name=\"l\" value=\"-0.4\"/></block>\n</diagram>",
+     3, "l must be positive"},
+    {"RigidBodyUnknownPreset",
+     HEAD "<block name=\"m\" type=\"RigidBody\">\n<param name=\"preset\" value=\"XOS\"/>"
+          "</block>\n</diagram>",
+     3, "unknown preset 'XOS' (SOS or LOS)"},
+    {"RigidBodyBNotBelowL",
+     HEAD "<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" value=\"SOS\"/>\n"
+          "<param name=\"b\" value=\"0.3\"/></block>\n</diagram>",
+     3, "must be smaller than l"},
+    {"RigidBodyNoGeometry",
+     HEAD "<block name=\"m\" type=\"RigidBody\">\n<param name=\"m\" value=\"1\"/>"
+          "</block>\n</diagram>",
+     2, "give preset"},
 };
 #undef HEAD
 

@@ -1,0 +1,138 @@
+#include "primitives/RigidBody.h"
+
+#include <fmt/format.h>
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "engine/Registry.h"
+#include "primitives/Primitives.h"
+
+namespace e2e {
+
+MirrorParameters MirrorParameters::Preset(const std::string& name) {
+  MirrorParameters p;
+  if (name == "LOS") {  // Large Optics Suspension
+    p.m = 10.5, p.R = 0.125, p.H = 0.10, p.l = 0.442, p.b = 6.83e-3, p.R1 = 1.67e-2, p.R2 = 0.126;
+  } else if (name == "SOS") {  // Small Optics Suspension
+    p.m = 0.24, p.R = 0.038, p.H = 0.025, p.l = 0.248, p.b = 9.85e-4, p.R1 = 7.92e-3,
+    p.R2 = 3.80e-2;
+  } else {
+    throw std::invalid_argument("unknown preset '" + name + "' (SOS or LOS)");
+  }
+  p.I_pitch = p.I_yaw = p.m * (3 * p.R * p.R + p.H * p.H) / 12;  // eq. (2)
+  return p;
+}
+
+Eigen::Matrix<double, 6, 6> MirrorParameters::A() const {
+  const double wx2 = omega_x2(), wt2 = omega_pitch2(), wp2 = omega_yaw2();
+  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
+  a(0, 3) = a(1, 4) = a(2, 5) = 1;
+  a(3, 0) = -wx2, a(3, 1) = wx2 * b, a(3, 3) = -gamma_x;            // eq. (69)
+  a(4, 0) = wt2 / (l + b), a(4, 1) = -wt2, a(4, 4) = -gamma_pitch;  // eq. (70)
+  a(5, 2) = -wp2, a(5, 5) = -gamma_yaw;                             // eq. (71)
+  return a;
+}
+
+Eigen::Matrix<double, 6, 5> MirrorParameters::B() const {
+  Eigen::Matrix<double, 6, 5> bm = Eigen::Matrix<double, 6, 5>::Zero();
+  bm(3, 0) = omega_x2();                 // x_sp
+  bm(4, 0) = -omega_pitch2() / (l + b);  // x_sp
+  bm(5, 1) = omega_yaw2();               // yaw_sp
+  bm(3, 2) = 1 / m;                      // F_x
+  bm(4, 3) = 1 / I_pitch;                // tau_pitch
+  bm(5, 4) = 1 / I_yaw;                  // tau_yaw
+  return bm;
+}
+
+RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& initial)
+    : p_(p), initial_(initial) {
+  AddInput("x_sp", "m");
+  AddInput("yaw_sp", "rad");
+  AddInput("F_x", "N");
+  AddInput("tau_pitch", "N·m");
+  AddInput("tau_yaw", "N·m");
+  AddOutput("x", "m", false);
+  AddOutput("pitch", "rad", false);
+  AddOutput("yaw", "rad", false);
+  for (const char* s : {"x", "pitch", "yaw", "x_dot", "pitch_dot", "yaw_dot"}) AddState(s);
+  // Zero-order hold: exp of the augmented matrix over one step.
+  Eigen::Matrix<double, 11, 11> aug = Eigen::Matrix<double, 11, 11>::Zero();
+  aug.topLeftCorner<6, 6>() = p.A();
+  aug.topRightCorner<6, 5>() = p.B();
+  const Eigen::Matrix<double, 11, 11> e = (aug / rate).exp();
+  ad_ = e.topLeftCorner<6, 6>();
+  bd_ = e.topRightCorner<6, 5>();
+}
+
+void RigidBody::InitialState(double* x) const {
+  Eigen::Map<StateVector> state(x);
+  state = initial_;
+}
+
+void RigidBody::Output(const double* const*, double* out, const double* x, Tick) {
+  out[0] = x[0];
+  out[1] = x[1];
+  out[2] = x[2];
+}
+
+void RigidBody::Update(const double* const* in, double* x, Tick) {
+  Eigen::Map<StateVector> state(x);
+  const Eigen::Matrix<double, 5, 1> u(*in[0], *in[1], *in[2], *in[3], *in[4]);
+  const StateVector next = ad_ * state + bd_ * u;
+  state = next;
+}
+
+std::unique_ptr<Block> MakeRigidBody(const Params& p, const BuildContext& c) {
+  MirrorParameters mp;
+  const bool preset = p.Given("preset");
+  if (preset) {
+    try {
+      mp = MirrorParameters::Preset(p.Text("preset"));
+    } catch (const std::invalid_argument& e) {
+      throw ParamError("preset", e.what());
+    }
+  }
+  struct Field {
+    const char* name;
+    double* value;
+  };
+  const Field geometry[] = {{"m", &mp.m}, {"R", &mp.R},   {"H", &mp.H},  {"l", &mp.l},
+                            {"b", &mp.b}, {"R1", &mp.R1}, {"R2", &mp.R2}};
+  for (const Field& f : geometry) {
+    if (p.Given(f.name))
+      *f.value = p.Number(f.name);
+    else if (!preset)
+      throw ParamError(f.name, fmt::format("give preset=\"SOS\" or \"LOS\", or every one of m, R, "
+                                           "H, l, b, R1, R2 ({} is missing)",
+                                           f.name));
+  }
+  for (const Field& f : geometry) {
+    const std::string name = f.name;
+    if (name != "H" && name != "b" && !(*f.value > 0))
+      throw ParamError(name, fmt::format("{} must be positive, not {}", name, *f.value));
+  }
+  if (mp.H < 0) throw ParamError("H", "H must not be negative");
+  if (mp.b < 0) throw ParamError("b", "b must not be negative");
+  if (mp.b >= mp.l)
+    throw ParamError("b", fmt::format("b = {} m must be smaller than l = {} m (the model is for "
+                                      "b ≪ l)",
+                                      mp.b, mp.l));
+  const double i2 = mp.m * (3 * mp.R * mp.R + mp.H * mp.H) / 12;  // eq. (2)
+  mp.I_pitch = p.Given("I_pitch") ? p.Number("I_pitch") : i2;
+  mp.I_yaw = p.Given("I_yaw") ? p.Number("I_yaw") : i2;
+  if (!(mp.I_pitch > 0)) throw ParamError("I_pitch", "I_pitch must be positive");
+  if (!(mp.I_yaw > 0)) throw ParamError("I_yaw", "I_yaw must be positive");
+  mp.g = p.Number("g");
+  if (!(mp.g > 0)) throw ParamError("g", "g must be positive");
+  mp.gamma_x = p.Number("gamma_x");
+  mp.gamma_pitch = p.Number("gamma_pitch");
+  mp.gamma_yaw = p.Number("gamma_yaw");
+  for (const char* name : {"gamma_x", "gamma_pitch", "gamma_yaw"})
+    if (p.Number(name) < 0) throw ParamError(name, fmt::format("{} must not be negative", name));
+  RigidBody::StateVector x0;
+  x0 << p.Number("x0"), p.Number("pitch0"), p.Number("yaw0"), p.Number("x_dot0"),
+      p.Number("pitch_dot0"), p.Number("yaw_dot0");
+  return std::make_unique<RigidBody>(mp, c.rate, x0);
+}
+
+}  // namespace e2e
