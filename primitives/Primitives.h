@@ -19,6 +19,7 @@ E2E_FACTORY(Gain);
 E2E_FACTORY(Matrix);
 E2E_FACTORY(Product);
 E2E_FACTORY(RigidBody);
+E2E_FACTORY(SeismicNoise);
 E2E_FACTORY(Sine);
 E2E_FACTORY(Step);
 E2E_FACTORY(Sum);

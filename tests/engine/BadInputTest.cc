@@ -33,6 +33,7 @@ TEST_P(BadInput, ExitsWithStatus2AndOneMessageAtTheLine) {
                                       "M 0 21 1 0 0 a 1 -0.5 0 0 0\n";
   std::ofstream(dir + "/bad.txt") << "# MODULES M\n# SAMPLING RATE 10\n"
                                      "M 0 21 1 0 0 a 1 -0.5 0 zero 0\n";
+  std::ofstream(dir + "/asd_bad.csv") << "f,asd\n1,1e-6\n2,oops\n";
   const std::string path = dir + "/diagram.xml";
   std::ofstream(path) << c.xml;
   const CliResult r = RunCli("run " + path + " -o " + dir + "/out.csv");
@@ -199,6 +200,35 @@ const BadCase kCases[] = {
      HEAD "<block name=\"m\" type=\"RigidBody\">\n<param name=\"m\" value=\"1\"/>"
           "</block>\n</diagram>",
      2, "give preset"},
+    // Seismic noise.
+    {"SeismicNonPositiveFrequency",
+     HEAD "<block name=\"n\" type=\"SeismicNoise\">\n<param name=\"asd\" "
+          "value=\"0:1e-6 1:1e-7\"/></block>\n</diagram>",
+     3, "ASD frequencies must be positive"},
+    {"SeismicNonIncreasingFrequency",
+     HEAD "<block name=\"n\" type=\"SeismicNoise\">\n<param name=\"asd\" "
+          "value=\"2:1e-6 1:1e-7\"/></block>\n</diagram>",
+     3, "must increase strictly"},
+    {"SeismicNegativeAsd",
+     HEAD "<block name=\"n\" type=\"SeismicNoise\">\n<param name=\"asd\" "
+          "value=\"1:-1e-6\"/></block>\n</diagram>",
+     3, "must not be negative"},
+    {"SeismicUnknownModel",
+     HEAD "<block name=\"n\" type=\"SeismicNoise\">\n<param name=\"model\" "
+          "value=\"NMNM\"/></block>\n</diagram>",
+     3, "unknown model 'NMNM'"},
+    {"SeismicMissingAsdFile",
+     HEAD "<block name=\"n\" type=\"SeismicNoise\">\n<param name=\"asd_file\" "
+          "value=\"nofile.csv\"/></block>\n</diagram>",
+     3, "not found"},
+    {"SeismicMalformedAsdFile",
+     HEAD "<block name=\"n\" type=\"SeismicNoise\">\n<param name=\"asd_file\" "
+          "value=\"asd_bad.csv\"/></block>\n</diagram>",
+     3, "'oops' in column 'asd' is not a number", "asd_bad.csv"},
+    {"SeismicBothAsdAndFile",
+     HEAD "<block name=\"n\" type=\"SeismicNoise\"><param name=\"asd\" value=\"1:1\"/>\n"
+          "<param name=\"asd_file\" value=\"asd_bad.csv\"/></block>\n</diagram>",
+     3, "only one of asd, asd_file and model"},
 };
 #undef HEAD
 

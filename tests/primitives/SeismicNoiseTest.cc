@@ -1,0 +1,143 @@
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "engine/Simulator.h"
+#include "engine/Spectrum.h"
+#include "primitives/AsdTarget.h"
+#include "tests/Harness.h"
+
+namespace e2e::test {
+
+namespace {
+
+std::vector<double> Noise(const std::map<std::string, std::string>& params, double rate,
+                          double seconds) {
+  return RunPrimitive("SeismicNoise", params, {}, static_cast<long>(rate * seconds), rate)[0];
+}
+
+// The Welch ASD averaged over ±10 % around f, against the target averaged
+// over the same bins, in dB. The series is first differenced `d` times
+// (prewhitening: steep spectra would otherwise leak through the window's
+// sidelobes) and the estimate divided by |2·sin(πf/rate)|^(2d).
+void ExpectFollows(std::vector<double> x, double rate, size_t segment,
+                   const std::function<double(double)>& target, double f_from, double f_to,
+                   double tolerance_db, int d = 0) {
+  for (int i = 0; i < d; ++i) {
+    for (size_t k = x.size() - 1; k > 0; --k) x[k] -= x[k - 1];
+    x.erase(x.begin());
+  }
+  const Spectrum s = WelchAsd(x, rate, {segment, 0.5, "hann"});
+  for (double f = f_from; f <= f_to * 1.0001; f *= std::pow(10.0, 0.2)) {
+    double power = 0, want = 0;
+    int bins = 0;
+    for (size_t j = 1; j < s.f.size(); ++j)
+      if (s.f[j] >= 0.9 * f && s.f[j] <= 1.1 * f) {
+        power += s.asd[j] * s.asd[j] / std::pow(2 * std::sin(M_PI * s.f[j] / rate), 2 * d);
+        want += std::pow(target(s.f[j]), 2);
+        ++bins;
+      }
+    ASSERT_GT(bins, 0) << f;
+    const double db = 10 * std::log10(power / want);
+    EXPECT_LT(std::fabs(db), tolerance_db) << "at " << f << " Hz: " << db << " dB";
+  }
+}
+
+}  // namespace
+
+TEST(SeismicNoise, SteepTargetIsFollowedWithin1dBFrom10mHzToAQuarterOfTheRate) {
+  // ASD ∝ f⁻² over four decades.
+  const auto target = AsdTarget::FromPoints({{0.01, 1e-4}, {100, 1e-12}});
+  const std::map<std::string, std::string> p{{"asd", "0.01:1e-4 100:1e-12"}, {"seed", "1"}};
+  // Low band at 8 Hz: 1024 s segments, ~117 of them.
+  ExpectFollows(Noise(p, 8, 60000), 8, 8192, target, 0.01, 2, 1.0, 1);
+  // High band at LIGO's 16384 Hz: 1 s segments up to rate/4.
+  ExpectFollows(Noise(p, 16384, 100), 16384, 16384, target, 2, 4096, 1.0, 2);
+}
+
+TEST(SeismicNoise, NlnmIsFollowedWithin1dB) {
+  const auto target = AsdTarget::Peterson("NLNM");
+  const std::map<std::string, std::string> p{{"model", "NLNM"}, {"seed", "2"}};
+  ExpectFollows(Noise(p, 8, 60000), 8, 8192, target, 0.01, 2, 1.0, 1);
+  ExpectFollows(Noise(p, 2048, 400), 2048, 2048, target, 2, 512, 1.0, 3);
+}
+
+TEST(SeismicNoise, RmsMatchesTheIntegralOfTheTargetPsd) {
+  // A peaked target: rising as f² to 1 Hz, falling as f⁻³ beyond.
+  const std::string asd = "0.1:1e-9 1:1e-7 10:1e-10";
+  const auto target = AsdTarget::FromPoints({{0.1, 1e-9}, {1, 1e-7}, {10, 1e-10}});
+  const double rate = 64;
+  double integral = 0;  // ∫₀^{rate/2} ASD² df, trapezoids in log f (below 1e-4: negligible)
+  for (double u = -4; u < std::log10(rate / 2); u += 1e-4) {
+    const double f0 = std::pow(10.0, u), f1 = std::pow(10.0, u + 1e-4);
+    integral += 0.5 * (std::pow(target(f0), 2) + std::pow(target(f1), 2)) * (f1 - f0);
+  }
+  const auto x = Noise({{"asd", asd}, {"seed", "3"}}, rate, 40000);
+  const double ms = std::inner_product(x.begin(), x.end(), x.begin(), 0.0) / x.size();
+  EXPECT_NEAR(std::sqrt(ms) / std::sqrt(integral), 1.0, 0.04);
+}
+
+TEST(SeismicNoise, SeedsReproduceAndDecorrelate) {
+  const std::map<std::string, std::string> a{{"asd", "0.1:1 10:1"}, {"seed", "5"}};
+  const std::map<std::string, std::string> b{{"asd", "0.1:1 10:1"}, {"seed", "6"}};
+  const auto x1 = Noise(a, 256, 200), x2 = Noise(a, 256, 200), y = Noise(b, 256, 200);
+  EXPECT_EQ(x1, x2);
+  double xy = 0, xx = 0, yy = 0;
+  for (size_t k = 0; k < x1.size(); ++k) xy += x1[k] * y[k], xx += x1[k] * x1[k], yy += y[k] * y[k];
+  EXPECT_LT(std::fabs(xy / std::sqrt(xx * yy)), 5 / std::sqrt(double(x1.size()) / 10));
+}
+
+TEST(SeismicNoise, CommandLineSeedOffsetsEverySeed) {
+  ModelOptions with_offset;
+  with_offset.seed = 2;
+  const std::string xml = R"(<diagram name="s" rate="64" duration="10">
+      <block name="n" type="SeismicNoise"><param name="asd" value="1:1e-6"/>
+        <param name="seed" value="SEED"/></block>
+      <block name="w" type="WhiteNoise"><param name="seed" value="SEED"/></block>
+      <probe name="n" signal="n.out"/><probe name="w" signal="w.out"/></diagram>)";
+  auto with = [&](const std::string& seed) {
+    std::string s = xml;
+    for (size_t at; (at = s.find("SEED")) != std::string::npos;) s.replace(at, 4, seed);
+    return s;
+  };
+  Model offset = BuildXml(with("3"), with_offset);
+  Model plain = BuildXml(with("5"));
+  auto a = RunProbes(offset), b = RunProbes(plain);
+  EXPECT_EQ(a["n"], b["n"]);
+  EXPECT_EQ(a["w"], b["w"]);
+}
+
+TEST(SeismicNoise, IsStationaryFromTheFirstStep) {
+  // Over many seeds, the first sample has the variance of the long run.
+  const std::string asd = "0.01:1e-6 1:1e-8";  // dominated by slow motion
+  double first = 0;
+  const int seeds = 300;
+  for (int s = 0; s < seeds; ++s) {
+    const auto x = Noise({{"asd", asd}, {"seed", std::to_string(s)}}, 16, 1);
+    first += x[0] * x[0] / seeds;
+  }
+  const auto longrun = Noise({{"asd", asd}, {"seed", "999"}}, 16, 200000);
+  const double var =
+      std::inner_product(longrun.begin(), longrun.end(), longrun.begin(), 0.0) / longrun.size();
+  EXPECT_NEAR(first / var, 1.0, 0.25);  // 300 samples: ±8 % standard error
+}
+
+TEST(SeismicNoise, MemoryStaysFlatOverALongRun) {
+  Model m = BuildXml(R"(<diagram name="s" rate="16384" duration="1000">
+      <block name="n" type="SeismicNoise"><param name="model" value="NLNM"/></block></diagram>)");
+  Simulator sim(m);
+  auto rss = [] {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_maxrss;  // KiB
+  };
+  for (long k = 0; k < 100000; ++k) sim.ComputeOutputs(), sim.Advance();
+  const long before = rss();
+  for (long k = 0; k < 8000000; ++k) sim.ComputeOutputs(), sim.Advance();
+  EXPECT_LT(rss() - before, 1024);  // < 1 MiB more over 8·10⁶ steps (488 s at 16384 Hz)
+  sim.CheckFinite();
+}
+
+}  // namespace e2e::test
