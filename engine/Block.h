@@ -62,6 +62,10 @@ class Block {
   // linearization then takes exact unit differences instead of small ones.
   virtual bool IsLinear() const { return true; }
 
+  // A line of characteristic numbers for `check` and `modes` (e.g. a
+  // mirror's natural frequencies); empty for most blocks.
+  virtual std::string Describe() const { return ""; }
+
  protected:
   void AddInput(std::string name, std::string unit);
   void AddOutput(std::string name, std::string unit, bool feedthrough);

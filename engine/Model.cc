@@ -313,12 +313,15 @@ class Flattener {
     drivers_[to] = {from, c.where};
   }
 
-  // Follows a node back to the primitive output that drives it.
-  SignalRef Trace(const std::string& start, SourceLocation* where) {
+  // Follows a node back to the primitive output that drives it, noting the
+  // box ports it passes through.
+  SignalRef Trace(const std::string& start, SourceLocation* where,
+                  std::vector<std::string>* via = nullptr) {
     std::string node = start;
     for (int guard = 0; guard < 100000; ++guard) {
       const Node& n = nodes_.at(node);
       if (n.kind == NodeKind::PrimOut) return {n.block, n.port};
+      if (via && n.kind == NodeKind::BoxIn) via->push_back(node);
       auto it = drivers_.find(node);
       if (it == drivers_.end()) return {};
       if (where && where->line == 0) *where = it->second.where;
@@ -332,13 +335,19 @@ class Flattener {
       for (size_t i = 0; i < fb.drivers.size(); ++i) {
         const std::string node = fb.path + "." + fb.block->inputs()[i].name;
         SourceLocation where;
-        fb.drivers[i] = Trace(node, &where);
+        std::vector<std::string> via;
+        fb.drivers[i] = Trace(node, &where, &via);
+        for (const std::string& box_input : via)
+          model_.box_inputs[box_input].push_back(
+              {static_cast<int>(&fb - model_.blocks.data()), static_cast<int>(i)});
         fb.driver_where[i] = where;
         if (!fb.drivers[i].connected())
           model_.warnings.push_back(fb.where.file + ":" + std::to_string(fb.where.line) +
                                     ": warning: input '" + node + "' is not connected; it reads 0");
       }
     }
+    for (const auto& [name, n] : nodes_)
+      if (n.kind == NodeKind::BoxOut) model_.box_outputs[name] = Trace(name, nullptr);
     std::set<std::string> names;
     for (const ProbeRequest& r : probe_requests_) {
       if (!names.insert(r.name).second)
@@ -415,6 +424,19 @@ std::optional<std::pair<int, int>> Model::FindInput(const std::string& dotted) c
   for (size_t i = 0; i < ins.size(); ++i)
     if (ins[i].name == dotted.substr(dot + 1)) return std::make_pair(b, static_cast<int>(i));
   return std::nullopt;
+}
+
+std::vector<std::pair<int, int>> Model::FindInputs(const std::string& dotted) const {
+  if (auto one = FindInput(dotted)) return {*one};
+  auto it = box_inputs.find(dotted);
+  return it == box_inputs.end() ? std::vector<std::pair<int, int>>{} : it->second;
+}
+
+std::optional<SignalRef> Model::FindAnyOutput(const std::string& dotted) const {
+  if (auto one = FindOutput(dotted)) return one;
+  auto it = box_outputs.find(dotted);
+  if (it == box_outputs.end() || !it->second.connected()) return std::nullopt;
+  return it->second;
 }
 
 std::string Model::SignalName(SignalRef s) const {

@@ -56,12 +56,20 @@ class Model {
   std::vector<int> order;  // execution order (indices into blocks)
   std::vector<Probe> probes;
   std::vector<std::string> warnings;
+  // The ports of box instances, by dotted name ("sus.x_sp"): the primitive
+  // inputs a box input feeds, and the primitive output a box output stands for.
+  std::map<std::string, std::vector<std::pair<int, int>>> box_inputs;
+  std::map<std::string, SignalRef> box_outputs;
 
   int FindBlock(const std::string& path) const;
   // "a.b.port" -> the output port; nullopt if there is none of that name.
   std::optional<SignalRef> FindOutput(const std::string& dotted) const;
   // "a.b.port" -> (block, input index).
   std::optional<std::pair<int, int>> FindInput(const std::string& dotted) const;
+  // Either kind: a primitive's port or a box instance's port (an input of a
+  // box can feed several primitive inputs).
+  std::vector<std::pair<int, int>> FindInputs(const std::string& dotted) const;
+  std::optional<SignalRef> FindAnyOutput(const std::string& dotted) const;
   std::string SignalName(SignalRef s) const;
 };
 

@@ -82,6 +82,15 @@ void RigidBody::Update(const double* const* in, double* x, Tick) {
   state = next;
 }
 
+std::string RigidBody::Describe() const {
+  const double f = 1 / (2 * M_PI);
+  return fmt::format(
+      "natural frequencies (eqs. 29-31): x {:.4f} Hz, pitch {:.4f} Hz, yaw {:.4f} Hz; "
+      "I_pitch {:.4g} kg·m², I_yaw {:.4g} kg·m²",
+      f * std::sqrt(p_.omega_x2()), f * std::sqrt(p_.omega_pitch2()),
+      f * std::sqrt(p_.omega_yaw2()), p_.I_pitch, p_.I_yaw);
+}
+
 std::unique_ptr<Block> MakeRigidBody(const Params& p, const BuildContext& c) {
   MirrorParameters mp;
   const bool preset = p.Given("preset");

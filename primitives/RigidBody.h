@@ -46,6 +46,7 @@ class RigidBody : public Block {
   void InitialState(double* x) const override;
   void Output(const double* const* in, double* out, const double* x, Tick) override;
   void Update(const double* const* in, double* x, Tick) override;
+  std::string Describe() const override;
 
   const MirrorParameters& parameters() const { return p_; }
   const Eigen::Matrix<double, 6, 6>& Ad() const { return ad_; }

@@ -23,6 +23,36 @@ int RunCommand(const RunArgs& args);
 int CheckCommand(const std::string& diagram, const std::vector<std::string>& sets);
 int ListCommand(const std::string& type);
 
+// Eigenvectors are scaled so that their largest component is 1, or the
+// component `normalize` (a state name) when given.
+int ModesCommand(const std::string& diagram, const std::vector<std::string>& sets, bool json,
+                 const std::string& normalize);
+
+struct TfArgs {
+  std::string diagram, in, out, output;
+  double fmin = 0.1, fmax = 100;
+  int points = 200;
+  bool measure = false;
+  double amplitude = 1, settle = 10, cycles = 20;
+  std::vector<std::string> sets;
+};
+int TfCommand(const TfArgs& args);
+
+struct AsdArgs {
+  std::string run, output;
+  long segment = 0;
+  double overlap = 0.5;
+  std::string window = "hann";
+};
+int AsdCommand(const AsdArgs& args);
+
+struct PlotArgs {
+  std::vector<std::string> files;
+  std::string output, title, ylabel;
+  std::string columns;  // comma-separated; empty: all
+};
+int PlotCommand(const PlotArgs& args);
+
 // "--set a.b=3" arguments into a map; throws DiagramError on a malformed one.
 std::map<std::string, std::string> ParseSets(const std::vector<std::string>& sets);
 

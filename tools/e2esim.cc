@@ -30,6 +30,49 @@ int main(int argc, char** argv) {
   auto* list_cmd = app.add_subcommand("list", "the primitive catalogue");
   list_cmd->add_option("type", list_type, "one primitive type");
 
+  std::string modes_file;
+  std::vector<std::string> modes_sets;
+  bool modes_json = false;
+  auto* modes_cmd = app.add_subcommand("modes", "eigen-modes of the linearized diagram");
+  modes_cmd->add_option("diagram", modes_file, "diagram file")->required();
+  modes_cmd->add_flag("--json", modes_json, "one JSON object");
+  modes_cmd->add_option("--set", modes_sets, "NAME=VALUE");
+  std::string modes_normalize;
+  modes_cmd->add_option("--normalize", modes_normalize,
+                        "STATE: scale eigenvectors so this state's component is 1");
+
+  TfArgs tf;
+  auto* tf_cmd = app.add_subcommand("tf", "transfer function from an input to an output port");
+  tf_cmd->add_option("diagram", tf.diagram, "diagram file")->required();
+  tf_cmd->add_option("--in", tf.in, "BLOCK.INPUT where the excitation is added");
+  tf_cmd->add_option("--out", tf.out, "BLOCK.OUTPUT observed");
+  tf_cmd->add_option("--fmin", tf.fmin, "Hz (default 0.1)");
+  tf_cmd->add_option("--fmax", tf.fmax, "Hz (default 100)");
+  tf_cmd->add_option("--points", tf.points, "log-spaced points (default 200)");
+  tf_cmd->add_option("-o,--output", tf.output, "CSV file (default: stdout)");
+  tf_cmd->add_flag("--measure", tf.measure, "measure in the time domain (stepped sine)");
+  tf_cmd->add_option("--amplitude", tf.amplitude, "--measure: excitation amplitude (default 1)");
+  tf_cmd->add_option("--settle", tf.settle, "--measure: seconds before demodulating (default 10)");
+  tf_cmd->add_option("--cycles", tf.cycles, "--measure: periods demodulated (default 20)");
+  tf_cmd->add_option("--set", tf.sets, "NAME=VALUE");
+
+  AsdArgs asd;
+  auto* asd_cmd =
+      app.add_subcommand("asd", "Welch amplitude spectral densities of a run's columns");
+  asd_cmd->add_option("run", asd.run, "CSV written by e2esim run")->required();
+  asd_cmd->add_option("-o,--output", asd.output, "CSV file (default: stdout)");
+  asd_cmd->add_option("--segment", asd.segment, "samples per segment (default: about 8 segments)");
+  asd_cmd->add_option("--overlap", asd.overlap, "fraction (default 0.5)");
+  asd_cmd->add_option("--window", asd.window, "hann (default), hamming, blackman, rect");
+
+  PlotArgs plot;
+  auto* plot_cmd = app.add_subcommand("plot", "PNG of time series, ASDs or Bode plots");
+  plot_cmd->add_option("files", plot.files, "CSV files of one kind")->required();
+  plot_cmd->add_option("-o,--output", plot.output, "PNG file")->required();
+  plot_cmd->add_option("--title", plot.title, "title");
+  plot_cmd->add_option("--ylabel", plot.ylabel, "label of the y axis");
+  plot_cmd->add_option("--columns", plot.columns, "comma-separated columns to plot (default: all)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -45,6 +88,10 @@ int main(int argc, char** argv) {
     if (*run_cmd) return RunCommand(run);
     if (*check_cmd) return CheckCommand(check_file, check_sets);
     if (*list_cmd) return ListCommand(list_type);
+    if (*modes_cmd) return ModesCommand(modes_file, modes_sets, modes_json, modes_normalize);
+    if (*tf_cmd) return TfCommand(tf);
+    if (*asd_cmd) return AsdCommand(asd);
+    if (*plot_cmd) return PlotCommand(plot);
   } catch (const DiagramError& e) {
     std::cerr << e.what() << "\n";
     return 2;

@@ -1,0 +1,93 @@
+#include "engine/Measure.h"
+
+#include <cmath>
+
+#include "engine/Scheduler.h"
+#include "engine/Simulator.h"
+
+namespace e2e {
+
+namespace {
+
+// out = in + *value: an excitation summed into a connection.
+class Excitation : public Block {
+ public:
+  explicit Excitation(const double* value) : value_(value) {
+    AddInput("in", "");
+    AddOutput("out", "", true);
+  }
+  void Output(const double* const* in, double* out, const double*, Tick) override {
+    out[0] = *in[0] + *value_;
+  }
+
+ private:
+  const double* value_;
+};
+
+}  // namespace
+
+void AddExcitation(Model& model, const std::vector<std::pair<int, int>>& targets,
+                   const double* value) {
+  // One adder per distinct driver (a box input's targets share theirs).
+  std::vector<std::pair<SignalRef, int>> adders;
+  for (const auto& [b, i] : targets) {
+    const SignalRef driver = model.blocks[b].drivers[i];
+    int adder = -1;
+    for (const auto& [d, a] : adders)
+      if (d.block == driver.block && d.port == driver.port) adder = a;
+    if (adder < 0) {
+      FlatBlock fb;
+      fb.path =
+          model.blocks[b].path + "." + model.blocks[b].block->inputs()[i].name + ".excitation";
+      fb.type = "Excitation";
+      fb.block = std::make_unique<Excitation>(value);
+      fb.drivers = {driver};
+      fb.driver_where = {model.blocks[b].driver_where[i]};
+      model.blocks.push_back(std::move(fb));
+      adder = static_cast<int>(model.blocks.size() - 1);
+      adders.push_back({driver, adder});
+    }
+    model.blocks[b].drivers[i] = {adder, 0};
+  }
+  model.order = ScheduleOrder(model);
+}
+
+std::vector<double> LogSpaced(double from, double to, int points) {
+  std::vector<double> f;
+  for (int j = 0; j < points; ++j)
+    f.push_back(points == 1 ? from : from * std::pow(to / from, double(j) / (points - 1)));
+  return f;
+}
+
+std::vector<std::complex<double>> MeasureTransferFunction(
+    Model& model, const std::vector<std::pair<int, int>>& input, SignalRef output,
+    const std::vector<double>& frequencies, const MeasureOptions& o) {
+  double excitation = 0;
+  AddExcitation(model, input, &excitation);
+  Simulator sim(model);
+  const double* y = sim.Signal(output);
+  std::vector<std::complex<double>> h;
+  for (double f : frequencies) {
+    sim.Reset();
+    const double w = 2 * M_PI * f / model.rate;
+    const long settle = std::lround(std::max(o.settle, 5 / f) * model.rate);
+    const double periods = std::ceil(std::max(o.cycles, 10 * f));
+    const long measure = std::lround(periods * model.rate / f);
+    std::complex<double> ye = 0, ee = 0;
+    for (long k = 0; k < settle + measure; ++k) {
+      excitation = o.amplitude * std::sin(w * k);
+      sim.ComputeOutputs();
+      if (k >= settle) {
+        const std::complex<double> phasor = std::polar(1.0, -w * k);
+        ye += *y * phasor;
+        ee += excitation * phasor;
+      }
+      sim.Advance();
+      if ((k & 4095) == 4095) sim.CheckFinite();
+    }
+    h.push_back(ye / ee);
+  }
+  return h;
+}
+
+}  // namespace e2e

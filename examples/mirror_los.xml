@@ -1,0 +1,17 @@
+<?xml version="1.0"?>
+<!-- The LOS mirror alone, lightly damped (Q of a few thousand), for the
+     analyses that reproduce the seed document:
+       e2esim modes examples/mirror_los.xml --normalize mirror.x   (Tables 3-4, eq. 55)
+       e2esim tf examples/mirror_los.xml --in mirror.x_sp --out mirror.x      (Figure 7)
+       e2esim tf examples/mirror_los.xml --in mirror.x_sp --out mirror.pitch  (Figure 8) -->
+<diagram name="mirror_los" rate="16384" duration="60">
+  <block name="mirror" type="RigidBody">
+    <param name="preset" value="LOS"/>
+    <param name="gamma_x" value="1e-3"/>
+    <param name="gamma_pitch" value="1e-3"/>
+    <param name="gamma_yaw" value="1e-3"/>
+    <param name="pitch0" value="1e-6"/>
+  </block>
+  <probe name="x" signal="mirror.x" every="64"/>
+  <probe name="pitch" signal="mirror.pitch" every="64"/>
+</diagram>
