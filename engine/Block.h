@@ -62,6 +62,18 @@ class Block {
   // linearization then takes exact unit differences instead of small ones.
   virtual bool IsLinear() const { return true; }
 
+  // Memoryless linear blocks (Gain, Sum, Matrix) describe their map
+  // out = M·in here (row-major, rows = outputs), so that load-time fusion
+  // can fold chains of them into one matrix.
+  virtual bool LinearMap(std::vector<double>* /*m*/) const { return false; }
+  // Blocks whose output never changes give it here (Constant).
+  virtual bool ConstantOutput(double* /*value*/) const { return false; }
+
+  // A copy of the block, for relocating the blocks of a model next to each
+  // other in execution order before a run (see Simulator::Relocate);
+  // nullptr: this block stays where it is.
+  virtual std::unique_ptr<Block> Clone() const { return nullptr; }
+
   // A line of characteristic numbers for `check` and `modes` (e.g. a
   // mirror's natural frequencies); empty for most blocks.
   virtual std::string Describe() const { return ""; }
@@ -76,5 +88,9 @@ class Block {
   std::vector<PortSpec> outputs_;
   std::vector<std::string> state_names_;
 };
+
+// Implements Clone() for a block class that is copyable.
+#define E2E_CLONEABLE(Class) \
+  std::unique_ptr<Block> Clone() const override { return std::make_unique<Class>(*this); }
 
 }  // namespace e2e

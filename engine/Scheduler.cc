@@ -10,7 +10,7 @@ namespace e2e {
 
 namespace {
 
-using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
+using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS>;
 
 // A feedthrough edge u -> v: block v reads an output of u and its own outputs
 // depend on that input directly.
@@ -91,7 +91,26 @@ std::vector<int> ScheduleOrder(const Model& m) {
     if (m.blocks[v].block->HasFeedthrough())
       for (const SignalRef& d : m.blocks[v].drivers)
         if (d.block == static_cast<int>(v)) ReportLoop(m, g);
-  return std::vector<int>(reversed.rbegin(), reversed.rend());
+  // Of all valid orders, the one closest to the order the blocks were
+  // declared in (Kahn's algorithm taking the lowest index ready): the blocks
+  // of one box instance then run together, which keeps a step's memory
+  // traffic local when a model holds many copies of a box.
+  const size_t n = m.blocks.size();
+  std::vector<int> pending(n, 0);
+  for (size_t v = 0; v < n; ++v) pending[v] = static_cast<int>(boost::in_degree(v, g));
+  std::priority_queue<int, std::vector<int>, std::greater<int>> ready;
+  for (size_t v = 0; v < n; ++v)
+    if (pending[v] == 0) ready.push(static_cast<int>(v));
+  std::vector<int> order;
+  order.reserve(n);
+  while (!ready.empty()) {
+    const int v = ready.top();
+    ready.pop();
+    order.push_back(v);
+    for (auto [e, end] = boost::out_edges(v, g); e != end; ++e)
+      if (--pending[boost::target(*e, g)] == 0) ready.push(static_cast<int>(boost::target(*e, g)));
+  }
+  return order;
 }
 
 }  // namespace e2e

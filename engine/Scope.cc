@@ -4,8 +4,11 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
+#include <memory>
 #include <sstream>
+#include <unordered_map>
 
 namespace e2e {
 
@@ -76,15 +79,43 @@ double Scope::Value(const std::string& name, const std::string& expr,
 }
 
 double Scope::Number(const std::string& expr, const SourceLocation& where) const {
-  if (Trim(expr).empty()) throw DiagramError(where, "empty value where a number is expected");
-  std::deque<double> cells;
-  mu::Parser parser;
+  const std::string trimmed = Trim(expr);
+  if (trimmed.empty()) throw DiagramError(where, "empty value where a number is expected");
+  {
+    // Most values are plain numbers: no parser needed.
+    char* end = nullptr;
+    const double v = std::strtod(trimmed.c_str(), &end);
+    if (*end == '\0' && std::isfinite(v) &&
+        std::isdigit(static_cast<unsigned char>(trimmed.back())))
+      return v;
+  }
+  // Parsing costs far more than evaluating, and box instances repeat the
+  // same expressions: each distinct text is compiled once per thread. The
+  // values of its names are all computed before any is bound, because
+  // computing one may evaluate the same text again in another scope.
+  struct Compiled {
+    std::unique_ptr<mu::Parser> parser;
+    std::deque<double> cells;
+    std::vector<std::pair<std::string, double*>> vars;
+  };
+  thread_local std::unordered_map<std::string, std::unique_ptr<Compiled>> cache;
   try {
-    parser.DefineConst("pi", M_PI);
-    parser.SetVarFactory(CreateVariable, &cells);
-    parser.SetExpr(expr);
-    const mu::varmap_type used = parser.GetUsedVar();
-    for (const auto& [name, cell] : used) *cell = Value(name, expr, where);
+    auto it = cache.find(expr);
+    if (it == cache.end()) {
+      auto compiled = std::make_unique<Compiled>();
+      compiled->parser = std::make_unique<mu::Parser>();
+      compiled->parser->DefineConst("pi", M_PI);
+      compiled->parser->SetVarFactory(CreateVariable, &compiled->cells);
+      compiled->parser->SetExpr(expr);
+      for (const auto& [name, cell] : compiled->parser->GetUsedVar())
+        compiled->vars.push_back({name, cell});
+      it = cache.emplace(expr, std::move(compiled)).first;
+    }
+    Compiled& c = *it->second;
+    std::vector<double> values;
+    for (const auto& [name, cell] : c.vars) values.push_back(Value(name, expr, where));
+    for (size_t i = 0; i < values.size(); ++i) *c.vars[i].second = values[i];
+    mu::Parser& parser = *c.parser;
     const double v = parser.Eval();
     // muparser reads "1,2" as two results; a value here is one expression.
     if (parser.GetNumResults() != 1)

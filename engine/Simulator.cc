@@ -47,6 +47,11 @@ Simulator::Simulator(Model& model) : model_(model), dt_(1.0 / model.rate) {
   Reset();
 }
 
+void Simulator::Relocate(Model& model) {
+  for (int b : model.order)
+    if (auto copy = model.blocks[b].block->Clone()) model.blocks[b].block = std::move(copy);
+}
+
 void Simulator::Reset() {
   k_ = 0;
   for (size_t b = 0; b < model_.blocks.size(); ++b) {

@@ -17,6 +17,12 @@ class Simulator {
  public:
   explicit Simulator(Model& model);
 
+  // Re-creates the blocks of a model one after another in execution order,
+  // so that a step walks their constants through memory forwards rather
+  // than across a heap fragmented by loading. Call before constructing a
+  // Simulator on the model.
+  static void Relocate(Model& model);
+
   // Initial state, cursors rewound, time back to step 0.
   void Reset();
   // Outputs of step k (in schedule order); then, for Advance, the updates.

@@ -6,6 +6,9 @@
 //   Matrix   out_i = Σ_j rows_ij·in_j,  M×N from `rows` ("1 1 1; 1 -1 0")
 #include <fmt/format.h>
 
+#include <array>
+#include <utility>
+
 #include "engine/Registry.h"
 #include "primitives/Matrix.h"
 #include "primitives/Primitives.h"
@@ -16,12 +19,17 @@ namespace {
 
 class Gain : public Block {
  public:
+  E2E_CLONEABLE(Gain)
   explicit Gain(double k) : k_(k) {
     AddInput("in", "");
     AddOutput("out", "", true);
   }
   void Output(const double* const* in, double* out, const double*, Tick) override {
     out[0] = k_ * *in[0];
+  }
+  bool LinearMap(std::vector<double>* m) const override {
+    *m = {k_};
+    return true;
   }
 
  private:
@@ -30,6 +38,7 @@ class Gain : public Block {
 
 class Sum : public Block {
  public:
+  E2E_CLONEABLE(Sum)
   explicit Sum(const std::string& signs) {
     for (size_t j = 0; j < signs.size(); ++j) {
       AddInput(fmt::format("in{}", j + 1), "");
@@ -42,6 +51,10 @@ class Sum : public Block {
     for (size_t j = 0; j < signs_.size(); ++j) s += signs_[j] * *in[j];
     out[0] = s;
   }
+  bool LinearMap(std::vector<double>* m) const override {
+    *m = signs_;
+    return true;
+  }
 
  private:
   std::vector<double> signs_;
@@ -49,6 +62,7 @@ class Sum : public Block {
 
 class Product : public Block {
  public:
+  E2E_CLONEABLE(Product)
   Product() {
     AddInput("in1", "");
     AddInput("in2", "");
@@ -62,19 +76,51 @@ class Product : public Block {
 
 }  // namespace
 
+namespace {
+
+// out_i = Σ_j a_ij·in_j, summed in order j = 0, 1, … whatever the shape.
+void AnyShape(const double* a, const double* const* in, double* out, int rows, int cols) {
+  for (int i = 0; i < rows; ++i, a += cols) {
+    double s = 0;
+    for (int j = 0; j < cols; ++j) s += a[j] * *in[j];
+    out[i] = s;
+  }
+}
+
+template <int R, int C>
+void Fixed(const double* a, const double* const* in, double* out, int, int) {
+  double u[C];
+  for (int j = 0; j < C; ++j) u[j] = *in[j];
+  for (int i = 0; i < R; ++i, a += C) {
+    double s = 0;
+    for (int j = 0; j < C; ++j) s += a[j] * u[j];
+    out[i] = s;
+  }
+}
+
+template <int R, int... C>
+constexpr std::array<MatrixBlock::Kernel, sizeof...(C)> Row(std::integer_sequence<int, C...>) {
+  return {&Fixed<R, C + 1>...};
+}
+
+MatrixBlock::Kernel KernelFor(int rows, int cols) {
+  using Cols = std::make_integer_sequence<int, 4>;
+  static const std::array<std::array<MatrixBlock::Kernel, 4>, 4> table = {
+      Row<1>(Cols{}), Row<2>(Cols{}), Row<3>(Cols{}), Row<4>(Cols{})};
+  if (rows >= 1 && rows <= 4 && cols >= 1 && cols <= 4) return table[rows - 1][cols - 1];
+  return &AnyShape;
+}
+
+}  // namespace
+
 MatrixBlock::MatrixBlock(int rows, int cols, std::vector<double> a)
-    : rows_(rows), cols_(cols), a_(std::move(a)) {
+    : rows_(rows), cols_(cols), a_(std::move(a)), kernel_(KernelFor(rows, cols)) {
   for (int j = 0; j < cols; ++j) AddInput(fmt::format("in{}", j + 1), "");
   for (int i = 0; i < rows; ++i) AddOutput(fmt::format("out{}", i + 1), "", true);
 }
 
 void MatrixBlock::Output(const double* const* in, double* out, const double*, Tick) {
-  const double* a = a_.data();
-  for (int i = 0; i < rows_; ++i, a += cols_) {
-    double s = 0;
-    for (int j = 0; j < cols_; ++j) s += a[j] * *in[j];
-    out[i] = s;
-  }
+  kernel_(a_.data(), in, out, rows_, cols_);
 }
 
 std::unique_ptr<Block> MakeGain(const Params& p, const BuildContext&) {

@@ -16,6 +16,7 @@ namespace {
 
 class Delay : public Block {
  public:
+  E2E_CLONEABLE(Delay)
   Delay(long samples, double initial) : samples_(samples), initial_(initial) {
     AddInput("in", "");
     AddOutput("out", "", false);

@@ -16,6 +16,7 @@ namespace {
 
 class FileSource : public Block {
  public:
+  E2E_CLONEABLE(FileSource)
   explicit FileSource(std::vector<double> values) : values_(std::move(values)) {
     AddOutput("out", "", false);
   }

@@ -26,6 +26,7 @@ namespace e2e {
 
 class FilterBlock : public Block {
  public:
+  E2E_CLONEABLE(FilterBlock)
   explicit FilterBlock(Cascade cascade);
   void Output(const double* const* in, double* out, const double* x, Tick) override;
   void Update(const double* const* in, double* x, Tick) override;

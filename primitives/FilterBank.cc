@@ -1,53 +1,38 @@
-// FilterBank: a CDS filter module.
-//
-//   out = clamp(gain · F(in + offset), ±limit)     (limit 0: no limit)
-//
-// F is the engaged sections in series — from a foton file (foton, module,
-// sections), a design string or sos — run by the same code as Filter.
+#include "primitives/FilterBank.h"
+
 #include <algorithm>
 
 #include "engine/Registry.h"
-#include "primitives/Filter.h"
 #include "primitives/Primitives.h"
 
 namespace e2e {
 
-namespace {
+FilterBankBlock::FilterBankBlock(Cascade cascade, double offset, double gain, double limit)
+    : filter_(std::move(cascade)), offset_(offset), gain_(gain), limit_(limit) {
+  AddInput("in", "");
+  AddOutput("out", "", filter_.HasFeedthrough());
+  for (const auto& s : filter_.state_names()) AddState(s);
+}
 
-class FilterBank : public Block {
- public:
-  FilterBank(Cascade cascade, double offset, double gain, double limit)
-      : filter_(std::move(cascade)), offset_(offset), gain_(gain), limit_(limit) {
-    AddInput("in", "");
-    AddOutput("out", "", filter_.HasFeedthrough());
-    for (const auto& s : filter_.state_names()) AddState(s);
-  }
-  void Output(const double* const* in, double* out, const double* x, Tick t) override {
-    const double shifted = *in[0] + offset_;
-    const double* p = &shifted;
-    double y;
-    filter_.Output(&p, &y, x, t);
-    y *= gain_;
-    out[0] = limit_ > 0 ? std::clamp(y, -limit_, limit_) : y;
-  }
-  void Update(const double* const* in, double* x, Tick t) override {
-    const double shifted = *in[0] + offset_;
-    const double* p = &shifted;
-    filter_.Update(&p, x, t);
-  }
-  bool IsLinear() const override { return limit_ == 0; }
+void FilterBankBlock::Output(const double* const* in, double* out, const double* x, Tick t) {
+  const double shifted = *in[0] + offset_;
+  const double* p = &shifted;
+  double y;
+  filter_.Output(&p, &y, x, t);
+  y *= gain_;
+  out[0] = limit_ > 0 ? std::clamp(y, -limit_, limit_) : y;
+}
 
- private:
-  FilterBlock filter_;
-  double offset_, gain_, limit_;
-};
-
-}  // namespace
+void FilterBankBlock::Update(const double* const* in, double* x, Tick t) {
+  const double shifted = *in[0] + offset_;
+  const double* p = &shifted;
+  filter_.Update(&p, x, t);
+}
 
 std::unique_ptr<Block> MakeFilterBank(const Params& p, const BuildContext& c) {
   if (p.Number("limit") < 0) throw ParamError("limit", "limit must not be negative (0: none)");
-  return std::make_unique<FilterBank>(CascadeFromParams(p, c, false), p.Number("offset"),
-                                      p.Number("gain"), p.Number("limit"));
+  return std::make_unique<FilterBankBlock>(CascadeFromParams(p, c, false), p.Number("offset"),
+                                           p.Number("gain"), p.Number("limit"));
 }
 
 }  // namespace e2e

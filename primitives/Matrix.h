@@ -11,8 +11,15 @@ namespace e2e {
 
 class MatrixBlock : public Block {
  public:
+  E2E_CLONEABLE(MatrixBlock)
   MatrixBlock(int rows, int cols, std::vector<double> row_major);
   void Output(const double* const* in, double* out, const double*, Tick) override;
+  bool LinearMap(std::vector<double>* m) const override {
+    *m = a_;
+    return true;
+  }
+  using Kernel = void (*)(const double* a, const double* const* in, double* out, int rows,
+                          int cols);
   int rows() const { return rows_; }
   int cols() const { return cols_; }
   const std::vector<double>& entries() const { return a_; }
@@ -20,6 +27,7 @@ class MatrixBlock : public Block {
  private:
   int rows_, cols_;
   std::vector<double> a_;
+  Kernel kernel_;  // unrolled for the small shapes of suspension controllers
 };
 
 }  // namespace e2e

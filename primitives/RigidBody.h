@@ -41,6 +41,7 @@ struct MirrorParameters {
 
 class RigidBody : public Block {
  public:
+  E2E_CLONEABLE(RigidBody)
   using StateVector = Eigen::Matrix<double, 6, 1>;
   RigidBody(const MirrorParameters& p, double rate, const StateVector& initial);
   void InitialState(double* x) const override;

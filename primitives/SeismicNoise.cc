@@ -28,6 +28,7 @@ namespace {
 
 class SeismicNoise : public Block {
  public:
+  E2E_CLONEABLE(SeismicNoise)
   SeismicNoise(ShapingFilter filter, std::uint64_t seed) : filter_(std::move(filter)), seed_(seed) {
     AddOutput("out", "m", false);
     root_ = StationaryStateRoot(filter_.cascade);

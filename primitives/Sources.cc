@@ -16,8 +16,13 @@ namespace {
 
 class Constant : public Block {
  public:
+  E2E_CLONEABLE(Constant)
   explicit Constant(double v) : value_(v) { AddOutput("out", "", false); }
   void Output(const double* const*, double* out, const double*, Tick) override { out[0] = value_; }
+  bool ConstantOutput(double* v) const override {
+    *v = value_;
+    return true;
+  }
 
  private:
   double value_;
@@ -25,6 +30,7 @@ class Constant : public Block {
 
 class Step : public Block {
  public:
+  E2E_CLONEABLE(Step)
   Step(double time, double before, double after, double rate)
       : first_(static_cast<long>(std::ceil(time * rate - 1e-9))), before_(before), after_(after) {
     AddOutput("out", "", false);
@@ -40,6 +46,7 @@ class Step : public Block {
 
 class Sine : public Block {
  public:
+  E2E_CLONEABLE(Sine)
   Sine(double a, double f, double phase, double offset)
       : a_(a), w_(2 * M_PI * f), phase_(phase), offset_(offset) {
     AddOutput("out", "", false);
@@ -54,6 +61,7 @@ class Sine : public Block {
 
 class WhiteNoise : public Block {
  public:
+  E2E_CLONEABLE(WhiteNoise)
   WhiteNoise(double sigma, std::uint64_t seed) : sigma_(sigma), seed_(seed) {
     AddOutput("out", "", false);
   }

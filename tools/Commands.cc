@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "engine/Csv.h"
+#include "engine/Fuse.h"
 #include "engine/Model.h"
 #include "engine/Registry.h"
 #include "engine/Simulator.h"
@@ -84,6 +85,8 @@ int RunCommand(const RunArgs& args) {
   options.seed = args.seed;
   Model model = LoadModel(args.diagram, options);
   if (!args.quiet) PrintWarnings(model);
+  FuseLinearBlocks(model);  // folds chains of Gain/Sum/Matrix (engine/Fuse.h)
+  Simulator::Relocate(model);
   Simulator sim(model);
 
   // Write to a temporary file and rename it at the end, so a failed run

@@ -1,0 +1,219 @@
+#include "engine/Fuse.h"
+
+#include <algorithm>
+
+#include "engine/Scheduler.h"
+#include "primitives/Matrix.h"
+
+namespace e2e {
+
+namespace {
+
+struct Use {
+  int block, input;
+};
+
+bool SameSignal(SignalRef a, SignalRef b) { return a.block == b.block && a.port == b.port; }
+
+class Fuser {
+ public:
+  explicit Fuser(Model& m) : m_(m), dead_(m.blocks.size(), false) {}
+
+  int Run() {
+    while (Pass()) {
+    }
+    return Compact();
+  }
+
+ private:
+  void CollectUses() {
+    const size_t n = m_.blocks.size();
+    uses_.assign(n, {});
+    probed_.assign(n, {});
+    for (size_t b = 0; b < n; ++b) {
+      uses_[b].resize(m_.blocks[b].block->outputs().size());
+      probed_[b].assign(m_.blocks[b].block->outputs().size(), false);
+    }
+    for (size_t b = 0; b < n; ++b) {
+      if (dead_[b]) continue;
+      const auto& d = m_.blocks[b].drivers;
+      for (size_t i = 0; i < d.size(); ++i)
+        if (d[i].connected()) uses_[d[i].block][d[i].port].push_back({int(b), int(i)});
+    }
+    for (const Probe& p : m_.probes) probed_[p.signal.block][p.signal.port] = true;
+  }
+
+  bool ZeroSource(SignalRef s) const {
+    double v;
+    return !s.connected() || (m_.blocks[s.block].block->ConstantOutput(&v) && v == 0.0);
+  }
+
+  // Replaces block b by a Matrix of the given entries and drivers.
+  void Replace(int b, int rows, const std::vector<SignalRef>& drivers, std::vector<double> a) {
+    FlatBlock& fb = m_.blocks[b];
+    fb.block = std::make_unique<MatrixBlock>(rows, static_cast<int>(drivers.size()), std::move(a));
+    fb.type = "Matrix";
+    fb.drivers = drivers;
+    fb.driver_where.assign(drivers.size(), fb.where);
+  }
+
+  bool Pass() {
+    CollectUses();
+    std::vector<bool> touched(m_.blocks.size(), false);
+    bool changed = false;
+    for (int b = 0; b < static_cast<int>(m_.blocks.size()); ++b) {
+      if (dead_[b] || touched[b]) continue;
+      std::vector<double> a;
+      double constant;
+      if (m_.blocks[b].block->ConstantOutput(&constant) && uses_[b][0].empty() && !probed_[b][0]) {
+        dead_[b] = true;  // a constant nobody reads any more
+        changed = true;
+        continue;
+      }
+      if (!m_.blocks[b].block->LinearMap(&a)) continue;
+      const FlatBlock& fb = m_.blocks[b];
+      const int rows = static_cast<int>(fb.block->outputs().size());
+      const int cols = static_cast<int>(fb.drivers.size());
+      bool busy = false;  // a neighbour already changed in this pass
+      for (const auto& row : uses_[b])
+        for (const Use& u : row) busy |= touched[u.block];
+      for (const SignalRef& d : fb.drivers) busy |= d.connected() && touched[d.block];
+      if (busy) continue;
+      auto touch = [&]() {
+        touched[b] = true;
+        for (const auto& row : uses_[b])
+          for (const Use& u : row) touched[u.block] = true;
+        changed = true;
+      };
+
+      // Rows and columns that matter.
+      std::vector<int> keep_rows, keep_cols;
+      for (int r = 0; r < rows; ++r)
+        if (!uses_[b][r].empty() || probed_[b][r]) keep_rows.push_back(r);
+      for (int c = 0; c < cols; ++c)
+        if (!ZeroSource(fb.drivers[c])) keep_cols.push_back(c);
+      if (keep_rows.empty()) {
+        dead_[b] = true;
+        touch();
+        continue;
+      }
+      if (static_cast<int>(keep_rows.size()) < rows || static_cast<int>(keep_cols.size()) < cols) {
+        std::vector<double> na;
+        std::vector<SignalRef> nd;
+        for (int c : keep_cols) nd.push_back(fb.drivers[c]);
+        for (int r : keep_rows)
+          for (int c : keep_cols) na.push_back(a[r * cols + c]);
+        for (size_t nr = 0; nr < keep_rows.size(); ++nr)
+          for (const Use& u : uses_[b][keep_rows[nr]])
+            m_.blocks[u.block].drivers[u.input].port = static_cast<int>(nr);
+        for (Probe& p : m_.probes)
+          if (p.signal.block == b)
+            p.signal.port = static_cast<int>(
+                std::find(keep_rows.begin(), keep_rows.end(), p.signal.port) - keep_rows.begin());
+        Replace(b, static_cast<int>(keep_rows.size()), nd, std::move(na));
+        touch();
+        continue;
+      }
+
+      // A pass-through: each row copies one input.
+      std::vector<int> source(rows, -1);
+      bool identity = true;
+      for (int r = 0; r < rows && identity; ++r)
+        for (int c = 0; c < cols; ++c) {
+          const double v = a[r * cols + c];
+          if (v == 0) continue;
+          if (v != 1 || source[r] >= 0) identity = false;
+          source[r] = c;
+        }
+      for (int r = 0; r < rows; ++r) identity &= source[r] >= 0;
+      if (identity) {
+        for (int r = 0; r < rows; ++r) {
+          const SignalRef through = fb.drivers[source[r]];
+          for (const Use& u : uses_[b][r]) m_.blocks[u.block].drivers[u.input] = through;
+          for (Probe& p : m_.probes)
+            if (SameSignal(p.signal, {b, r})) p.signal = through;
+        }
+        dead_[b] = true;
+        touch();
+        continue;
+      }
+
+      // All outputs feed one linear consumer: multiply into it.
+      int consumer = -1;
+      bool single = true;
+      for (int r = 0; r < rows; ++r) {
+        if (probed_[b][r]) single = false;
+        for (const Use& u : uses_[b][r]) {
+          if (consumer >= 0 && u.block != consumer) single = false;
+          consumer = u.block;
+        }
+      }
+      std::vector<double> ca;
+      if (!single || consumer < 0 || consumer == b || touched[consumer] ||
+          !m_.blocks[consumer].block->LinearMap(&ca))
+        continue;
+      const FlatBlock& cb = m_.blocks[consumer];
+      const int crows = static_cast<int>(cb.block->outputs().size());
+      const int ccols = static_cast<int>(cb.drivers.size());
+      std::vector<SignalRef> nd;
+      auto column = [&](SignalRef s) {
+        for (size_t k = 0; k < nd.size(); ++k)
+          if (SameSignal(nd[k], s)) return static_cast<int>(k);
+        nd.push_back(s);
+        return static_cast<int>(nd.size() - 1);
+      };
+      std::vector<std::vector<std::pair<int, double>>> terms(crows);
+      for (int j = 0; j < ccols; ++j) {
+        const SignalRef d = cb.drivers[j];
+        for (int i = 0; i < crows; ++i) {
+          const double cij = ca[i * ccols + j];
+          if (d.connected() && d.block == b) {
+            for (int k = 0; k < cols; ++k)
+              terms[i].push_back({column(fb.drivers[k]), cij * a[d.port * cols + k]});
+          } else {
+            terms[i].push_back({column(d), cij});
+          }
+        }
+      }
+      std::vector<double> na(crows * nd.size(), 0.0);
+      for (int i = 0; i < crows; ++i)
+        for (const auto& [k, v] : terms[i]) na[i * nd.size() + k] += v;
+      Replace(consumer, crows, nd, std::move(na));
+      dead_[b] = true;
+      touched[consumer] = true;
+      touch();
+    }
+    return changed;
+  }
+
+  int Compact() {
+    std::vector<int> index(m_.blocks.size(), -1);
+    std::vector<FlatBlock> live;
+    for (size_t b = 0; b < m_.blocks.size(); ++b)
+      if (!dead_[b]) {
+        index[b] = static_cast<int>(live.size());
+        live.push_back(std::move(m_.blocks[b]));
+      }
+    const int removed = static_cast<int>(m_.blocks.size() - live.size());
+    for (FlatBlock& fb : live)
+      for (SignalRef& d : fb.drivers)
+        if (d.connected()) d.block = index[d.block];
+    for (Probe& p : m_.probes) p.signal.block = index[p.signal.block];
+    m_.blocks = std::move(live);
+    m_.box_inputs.clear();  // the fused model is for running, not for port look-ups
+    m_.box_outputs.clear();
+    m_.order = ScheduleOrder(m_);
+    return removed;
+  }
+
+  Model& m_;
+  std::vector<bool> dead_;
+  std::vector<std::vector<std::vector<Use>>> uses_;
+  std::vector<std::vector<bool>> probed_;
+};
+
+}  // namespace
+
+int FuseLinearBlocks(Model& model) { return Fuser(model).Run(); }
+
+}  // namespace e2e
