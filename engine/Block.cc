@@ -4,23 +4,27 @@
 
 namespace e2e {
 
+Block::Block() : meta_(std::make_unique<Meta>()) {}
+Block::Block(const Block& other) : meta_(std::make_unique<Meta>(*other.meta_)) {}
+Block::~Block() = default;
+
 bool Block::HasFeedthrough() const {
-  return std::any_of(outputs_.begin(), outputs_.end(),
+  return std::any_of(meta_->outputs.begin(), meta_->outputs.end(),
                      [](const PortSpec& p) { return p.feedthrough; });
 }
 
-void Block::InitialState(double* x) const { std::fill(x, x + state_names_.size(), 0.0); }
+void Block::InitialState(double* x) const { std::fill(x, x + meta_->state_names.size(), 0.0); }
 
 void Block::Update(const double* const*, double*, Tick) {}
 
 void Block::AddInput(std::string name, std::string unit) {
-  inputs_.push_back({std::move(name), std::move(unit), false});
+  meta_->inputs.push_back({std::move(name), std::move(unit), false});
 }
 
 void Block::AddOutput(std::string name, std::string unit, bool feedthrough) {
-  outputs_.push_back({std::move(name), std::move(unit), feedthrough});
+  meta_->outputs.push_back({std::move(name), std::move(unit), feedthrough});
 }
 
-void Block::AddState(std::string name) { state_names_.push_back(std::move(name)); }
+void Block::AddState(std::string name) { meta_->state_names.push_back(std::move(name)); }
 
 }  // namespace e2e

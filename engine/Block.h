@@ -45,11 +45,14 @@ struct Tick {
 
 class Block {
  public:
-  virtual ~Block() = default;
+  Block();
+  Block(const Block& other);
+  Block& operator=(const Block&) = delete;
+  virtual ~Block();
 
-  const std::vector<PortSpec>& inputs() const { return inputs_; }
-  const std::vector<PortSpec>& outputs() const { return outputs_; }
-  const std::vector<std::string>& state_names() const { return state_names_; }
+  const std::vector<PortSpec>& inputs() const { return meta_->inputs; }
+  const std::vector<PortSpec>& outputs() const { return meta_->outputs; }
+  const std::vector<std::string>& state_names() const { return meta_->state_names; }
   bool HasFeedthrough() const;
 
   // Called before each run (and before a linearization): rewind cursors.
@@ -84,9 +87,14 @@ class Block {
   void AddState(std::string name);
 
  private:
-  std::vector<PortSpec> inputs_;
-  std::vector<PortSpec> outputs_;
-  std::vector<std::string> state_names_;
+  // Names and units are kept out of line, so that the constants a block
+  // reads every step start right after its vtable pointer.
+  struct Meta {
+    std::vector<PortSpec> inputs;
+    std::vector<PortSpec> outputs;
+    std::vector<std::string> state_names;
+  };
+  std::unique_ptr<Meta> meta_;
 };
 
 // Implements Clone() for a block class that is copyable.

@@ -45,7 +45,7 @@ Eigen::Matrix<double, 6, 5> MirrorParameters::B() const {
 }
 
 RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& initial)
-    : p_(p), initial_(initial) {
+    : p_(p), initial_(initial) {  // ad_ and bd_ are set below
   AddInput("x_sp", "m");
   AddInput("yaw_sp", "rad");
   AddInput("F_x", "N");

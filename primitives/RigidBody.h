@@ -54,9 +54,9 @@ class RigidBody : public Block {
   const Eigen::Matrix<double, 6, 5>& Bd() const { return bd_; }
 
  private:
-  MirrorParameters p_;
-  Eigen::Matrix<double, 6, 6> ad_;
+  Eigen::Matrix<double, 6, 6> ad_;  // first: what Update reads every step
   Eigen::Matrix<double, 6, 5> bd_;
+  MirrorParameters p_;
   StateVector initial_;
 };
 

@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "engine/Csv.h"
 #include "tests/Harness.h"
@@ -41,6 +43,24 @@ TEST(Examples, HierarchyMatchesItsClosedForm) {
   const CsvTable t = ReadCsv(out);
   for (size_t k = 0; k < t.rows(); ++k)
     EXPECT_EQ(t.columns[t.Find("out")][k], 3 * (1 - std::pow(0.25, k + 1)) / 0.75);
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+
+TEST(Docs, CatalogueIsTheOutputOfList) {
+  std::ifstream in(std::string(E2ESIM_SOURCE_DIR) + "/docs/catalogue.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const auto open = doc.find("```\n");
+  const auto close = doc.rfind("```");
+  ASSERT_NE(open, std::string::npos);
+  const CliResult r = RunCli("list");
+  ASSERT_EQ(r.status, 0);
+  EXPECT_EQ(doc.substr(open + 4, close - open - 4), r.out)
+      << "docs/catalogue.md is out of date: run tools/catalogue";
 }
 
 }  // namespace e2e::test
