@@ -1,8 +1,14 @@
 #include "engine/Block.h"
 
 #include <algorithm>
+#include <filesystem>
 
 namespace e2e {
+
+std::string BuildContext::Resolve(const std::string& name) const {
+  const std::filesystem::path p(name);
+  return (p.is_absolute() ? p : std::filesystem::path(dir) / p).string();
+}
 
 Block::Block() : meta_(std::make_unique<Meta>()) {}
 Block::Block(const Block& other) : meta_(std::make_unique<Meta>(*other.meta_)) {}

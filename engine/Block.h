@@ -36,6 +36,9 @@ struct BuildContext {
   long steps = 0;                 // N = round(duration * rate)
   std::string dir;                // folder of the file that declares the block
   std::uint64_t seed_offset = 0;  // --seed
+
+  // A file named by a parameter: as given if absolute, else relative to dir.
+  std::string Resolve(const std::string& name) const;
 };
 
 struct Tick {

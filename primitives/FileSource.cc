@@ -32,8 +32,7 @@ class FileSource : public Block {
 
 std::unique_ptr<Block> MakeFileSource(const Params& p, const BuildContext& c) {
   namespace fs = std::filesystem;
-  const std::string& name = p.Text("file");
-  const fs::path path = fs::path(name).is_absolute() ? fs::path(name) : fs::path(c.dir) / name;
+  const fs::path path = c.Resolve(p.Text("file"));
   if (!fs::is_regular_file(path))
     throw ParamError("file", "file '" + path.string() + "' not found");
   CsvTable table;

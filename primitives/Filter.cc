@@ -77,8 +77,7 @@ std::vector<Complex> Roots(const Params& p, const std::string& name) {
 
 Cascade FotonCascade(const Params& p, const BuildContext& c) {
   namespace fs = std::filesystem;
-  const std::string& name = p.Text("foton");
-  const fs::path path = fs::path(name).is_absolute() ? fs::path(name) : fs::path(c.dir) / name;
+  const fs::path path = c.Resolve(p.Text("foton"));
   if (!fs::is_regular_file(path))
     throw ParamError("foton", "foton file '" + path.string() + "' not found");
   const FotonFile file = ReadFoton(path.string());

@@ -77,8 +77,7 @@ AsdTarget TargetFromParams(const Params& p, const BuildContext& c) {
       return AsdTarget::FromPoints(points);
     }
     namespace fs = std::filesystem;
-    const std::string& name = p.Text("asd_file");
-    const fs::path path = fs::path(name).is_absolute() ? fs::path(name) : fs::path(c.dir) / name;
+    const fs::path path = c.Resolve(p.Text("asd_file"));
     if (!fs::is_regular_file(path))
       throw ParamError("asd_file", "ASD file '" + path.string() + "' not found");
     const CsvTable t = ReadCsv(path.string());
