@@ -22,33 +22,6 @@ FilterBlock::FilterBlock(Cascade cascade)
   }
 }
 
-void FilterBlock::Output(const double* const* in, double* out, const double* x, Tick) {
-  double u = *in[0];
-  double* v = section_inputs_.data();
-  for (const Section& s : cascade_.sections) {
-    *v++ = u;
-    u = s.b0 * u + s.c0 * x[0] + s.c1 * x[1];
-    x += 2;
-  }
-  out[0] = u;
-}
-
-void FilterBlock::Update(const double* const* in, double* x, Tick t) {
-  // A block without feedthrough computes its output before its input is
-  // known; the section inputs are formed here instead.
-  if (!feedthrough_) {
-    double unused;
-    Output(in, &unused, x, t);
-  }
-  const double* v = section_inputs_.data();
-  for (const Section& s : cascade_.sections) {
-    const double x1 = x[0], x2 = x[1];
-    x[0] = x1 + x2;
-    x[1] = x2 + (*v++ - s.d0 * x1 - s.d1 * x2);
-    x += 2;
-  }
-}
-
 double FilterBlock::Step(const Section* sections, int count, double* x, double u) {
   for (int j = 0; j < count; ++j, x += 2) {
     const Section& s = sections[j];

@@ -28,12 +28,38 @@ class FilterBlock : public Block {
  public:
   E2E_CLONEABLE(FilterBlock)
   explicit FilterBlock(Cascade cascade);
-  void Output(const double* const* in, double* out, const double* x, Tick) override;
-  void Update(const double* const* in, double* x, Tick) override;
+  void Output(const double* const* in, double* out, const double* x, Tick) override {
+    out[0] = Run(*in[0], x);
+  }
+  void Update(const double* const* in, double* x, Tick) override { Commit(*in[0], x); }
   const Cascade& cascade() const { return cascade_; }
 
   // Runs the cascade on one sample, updating the states in place.
   static double Step(const Section* sections, int count, double* x, double u);
+
+ protected:
+  // The output for input u, noting each section's input for Commit.
+  double Run(double u, const double* x) {
+    double* v = section_inputs_.data();
+    for (const Section& s : cascade_.sections) {
+      *v++ = u;
+      u = s.b0 * u + s.c0 * x[0] + s.c1 * x[1];
+      x += 2;
+    }
+    return u;
+  }
+  // The state update for input u. A block without feedthrough computes its
+  // output before its input is known; the section inputs are formed here.
+  void Commit(double u, double* x) {
+    if (!feedthrough_) Run(u, x);
+    const double* v = section_inputs_.data();
+    for (const Section& s : cascade_.sections) {
+      const double x1 = x[0], x2 = x[1];
+      x[0] = x1 + x2;
+      x[1] = x2 + (*v++ - s.d0 * x1 - s.d1 * x2);
+      x += 2;
+    }
+  }
 
  private:
   Cascade cascade_;

@@ -8,25 +8,29 @@
 // states are F's (sec1.x1, sec1.x2, …).
 #pragma once
 
+#include <algorithm>
+
 #include "primitives/Filter.h"
 
 namespace e2e {
 
-class FilterBankBlock : public Block {
+class FilterBankBlock : public FilterBlock {
  public:
   E2E_CLONEABLE(FilterBankBlock)
-  FilterBankBlock(Cascade cascade, double offset, double gain, double limit);
-  void Output(const double* const* in, double* out, const double* x, Tick t) override;
-  void Update(const double* const* in, double* x, Tick t) override;
+  FilterBankBlock(Cascade cascade, double offset, double gain, double limit)
+      : FilterBlock(std::move(cascade)), offset_(offset), gain_(gain), limit_(limit) {}
+  void Output(const double* const* in, double* out, const double* x, Tick) override {
+    const double y = gain_ * Run(*in[0] + offset_, x);
+    out[0] = limit_ > 0 ? std::clamp(y, -limit_, limit_) : y;
+  }
+  void Update(const double* const* in, double* x, Tick) override { Commit(*in[0] + offset_, x); }
   bool IsLinear() const override { return limit_ == 0; }
 
-  const Cascade& cascade() const { return filter_.cascade(); }
   double offset() const { return offset_; }
   double gain() const { return gain_; }
   double limit() const { return limit_; }
 
  private:
-  FilterBlock filter_;
   double offset_, gain_, limit_;
 };
 
