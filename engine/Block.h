@@ -48,6 +48,11 @@ struct Tick {
 
 class Block {
  public:
+  // Blocks may be placed in an arena (see BlockArena): each allocation
+  // carries a small header saying where it came from.
+  static void* operator new(std::size_t size);
+  static void operator delete(void* p);
+
   Block();
   Block(const Block& other);
   Block& operator=(const Block&) = delete;
@@ -98,6 +103,30 @@ class Block {
     std::vector<std::string> state_names;
   };
   std::unique_ptr<Meta> meta_;
+};
+
+// A contiguous store for the blocks of a model, filled in execution order so
+// that a step reads their constants front to back. While an arena is
+// active on this thread, new blocks are placed in it; its memory is freed
+// with the arena (deleting a block placed there only runs its destructor).
+class BlockArena {
+ public:
+  BlockArena() = default;
+  BlockArena(const BlockArena&) = delete;
+  BlockArena& operator=(const BlockArena&) = delete;
+  void* Allocate(std::size_t size);
+  // Makes this arena the current one for the lifetime of the returned guard.
+  struct Active {
+    explicit Active(BlockArena* a);
+    ~Active();
+    BlockArena* previous;
+  };
+  static BlockArena* current();
+
+ private:
+  std::vector<std::unique_ptr<char[]>> chunks_;
+  char* next_ = nullptr;
+  std::size_t left_ = 0;
 };
 
 // Implements Clone() for a block class that is copyable.

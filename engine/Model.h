@@ -47,6 +47,9 @@ struct ModelOptions {
 
 class Model {
  public:
+  // Declared before the blocks, so that blocks placed in it are destroyed
+  // first (Simulator::Relocate fills it).
+  std::shared_ptr<BlockArena> arena;
   std::string file;
   std::string name;
   double rate = 16384;

@@ -48,8 +48,16 @@ Simulator::Simulator(Model& model) : model_(model), dt_(1.0 / model.rate) {
 }
 
 void Simulator::Relocate(Model& model) {
-  for (int b : model.order)
-    if (auto copy = model.blocks[b].block->Clone()) model.blocks[b].block = std::move(copy);
+  auto arena = std::make_shared<BlockArena>();
+  std::vector<std::unique_ptr<Block>> copies(model.blocks.size());
+  {
+    BlockArena::Active active(arena.get());
+    for (int b : model.order) copies[b] = model.blocks[b].block->Clone();
+  }
+  for (size_t b = 0; b < copies.size(); ++b)
+    if (copies[b]) model.blocks[b].block = std::move(copies[b]);
+  // Blocks placed in an earlier arena are gone now; it can go too.
+  model.arena = std::move(arena);
 }
 
 void Simulator::Reset() {

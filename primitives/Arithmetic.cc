@@ -114,13 +114,14 @@ MatrixBlock::Kernel KernelFor(int rows, int cols) {
 }  // namespace
 
 MatrixBlock::MatrixBlock(int rows, int cols, std::vector<double> a)
-    : rows_(rows), cols_(cols), a_(std::move(a)), kernel_(KernelFor(rows, cols)) {
+    : rows_(rows), cols_(cols), kernel_(KernelFor(rows, cols)), small_{}, a_(std::move(a)) {
+  if (a_.size() <= 16) std::copy(a_.begin(), a_.end(), small_);
   for (int j = 0; j < cols; ++j) AddInput(fmt::format("in{}", j + 1), "");
   for (int i = 0; i < rows; ++i) AddOutput(fmt::format("out{}", i + 1), "", true);
 }
 
 void MatrixBlock::Output(const double* const* in, double* out, const double*, Tick) {
-  kernel_(a_.data(), in, out, rows_, cols_);
+  kernel_(rows_ * cols_ <= 16 ? small_ : a_.data(), in, out, rows_, cols_);
 }
 
 std::unique_ptr<Block> MakeGain(const Params& p, const BuildContext&) {

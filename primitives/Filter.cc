@@ -12,8 +12,12 @@
 namespace e2e {
 
 FilterBlock::FilterBlock(Cascade cascade)
-    : cascade_(std::move(cascade)), section_inputs_(cascade_.sections.size()) {
+    : count_(static_cast<int>(cascade.sections.size())),
+      inline_inputs_{},
+      cascade_(std::move(cascade)),
+      section_inputs_(cascade_.sections.size()) {
   feedthrough_ = cascade_.DirectGain() != 0;
+  for (int j = 0; j < count_ && j < kInline; ++j) inline_sections_[j] = cascade_.sections[j];
   AddInput("in", "");
   AddOutput("out", "", feedthrough_);
   for (size_t j = 0; j < cascade_.sections.size(); ++j) {

@@ -40,11 +40,11 @@ class FilterBlock : public Block {
  protected:
   // The output for input u, noting each section's input for Commit.
   double Run(double u, const double* x) {
-    double* v = section_inputs_.data();
-    for (const Section& s : cascade_.sections) {
-      *v++ = u;
-      u = s.b0 * u + s.c0 * x[0] + s.c1 * x[1];
-      x += 2;
+    double* v = inputs();
+    const Section* s = sections();
+    for (int j = 0; j < count_; ++j, ++s, x += 2) {
+      v[j] = u;
+      u = s->b0 * u + s->c0 * x[0] + s->c1 * x[1];
     }
     return u;
   }
@@ -52,19 +52,28 @@ class FilterBlock : public Block {
   // output before its input is known; the section inputs are formed here.
   void Commit(double u, double* x) {
     if (!feedthrough_) Run(u, x);
-    const double* v = section_inputs_.data();
-    for (const Section& s : cascade_.sections) {
+    const double* v = inputs();
+    const Section* s = sections();
+    for (int j = 0; j < count_; ++j, ++s, x += 2) {
       const double x1 = x[0], x2 = x[1];
       x[0] = x1 + x2;
-      x[1] = x2 + (*v++ - s.d0 * x1 - s.d1 * x2);
-      x += 2;
+      x[1] = x2 + (v[j] - s->d0 * x1 - s->d1 * x2);
     }
   }
 
  private:
-  Cascade cascade_;
+  static constexpr int kInline = 4;  // sections kept inside the object
+  const Section* sections() const {
+    return count_ <= kInline ? inline_sections_ : cascade_.sections.data();
+  }
+  double* inputs() { return count_ <= kInline ? inline_inputs_ : section_inputs_.data(); }
+
+  int count_;
   bool feedthrough_;
-  std::vector<double> section_inputs_;  // v_j of the current step, from Output
+  Section inline_sections_[kInline];
+  double inline_inputs_[kInline];  // v_j of the current step, from Output
+  Cascade cascade_;
+  std::vector<double> section_inputs_;
 };
 
 // The cascade that the parameters of a Filter or FilterBank describe.

@@ -3,6 +3,7 @@
 // and coil matrices of a suspension controller are Matrix blocks.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "engine/Block.h"
@@ -26,8 +27,9 @@ class MatrixBlock : public Block {
 
  private:
   int rows_, cols_;
+  Kernel kernel_;     // unrolled for the small shapes of suspension controllers
+  double small_[16];  // the entries, inline when they fit: read every step
   std::vector<double> a_;
-  Kernel kernel_;  // unrolled for the small shapes of suspension controllers
 };
 
 }  // namespace e2e
