@@ -32,6 +32,7 @@ struct Mirror {
   Cx Hx(Cx s) const { return wx2() * (s * s + gt * s + wt2() * l / (l + b)) / Det(s); }
   Cx Htheta(Cx s) const { return -wt2() / (l + b) * s * (s + gx) / Det(s); }
   Cx Hx_printed(Cx s) const { return wx2() * (s * s + gx * s + wt2() * l / (l + b)) / Det(s); }
+  Cx Htheta_printed(Cx s) const { return -wt2() / (l + b) * s * (s + gt) / Det(s); }
   std::string Xml(double rate) const {
     return "<diagram name=\"m\" rate=\"" + std::to_string(rate) +
            "\"><block name=\"mirror\" type=\"RigidBody\">" + "<param name=\"m\" value=\"" + Num(m) +
@@ -143,6 +144,10 @@ TEST(TransferFunction, PositionAndPitchMatchTheDerivedClosedForms) {
     const double fb = std::sqrt(mir.wt2() * mir.l / (mir.l + mir.b)) / (2 * M_PI);
     const Cx s(0, 2 * M_PI * fb);
     EXPECT_GT(std::abs(mir.Hx_printed(s) / mir.Hx(s) - 1.0), 0.1);
+    // Eq. (64) has γθ where the derivation gives γx: the zero at −γx shows
+    // below it, where s(s + γ) is dominated by the γ term.
+    const Cx low(0, 0.2 * std::min(mir.gx, mir.gt));
+    EXPECT_GT(std::abs(mir.Htheta_printed(low) / mir.Htheta(low) - 1.0), 0.5);
     EXPECT_LT(std::abs(lin.Response(fb, 0) /
                            ZohEquivalent([&](Cx z) { return mir.Hx(z); }, poles, fb, rate) -
                        1.0),

@@ -61,7 +61,7 @@ TEST(SeismicNoise, NlnmIsFollowedWithin1dB) {
   const auto target = AsdTarget::Peterson("NLNM");
   const std::map<std::string, std::string> p{{"model", "NLNM"}, {"seed", "2"}};
   ExpectFollows(Noise(p, 8, 60000), 8, 8192, target, 0.01, 2, 1.0, 1);
-  ExpectFollows(Noise(p, 2048, 400), 2048, 2048, target, 2, 512, 1.0, 3);
+  ExpectFollows(Noise(p, 16384, 100), 16384, 16384, target, 2, 4096, 1.0, 3);
 }
 
 TEST(SeismicNoise, RmsMatchesTheIntegralOfTheTargetPsd) {
