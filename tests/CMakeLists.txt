@@ -4,7 +4,6 @@ target_link_libraries(e2esim_tests PRIVATE e2e_engine GTest::gtest_main )
 target_compile_definitions(e2esim_tests PRIVATE
   E2ESIM_EXE="$<TARGET_FILE:e2esim>"
   E2ESIM_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
-  E2ESIM_BOXES="${PROJECT_SOURCE_DIR}/boxes"
   E2ESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(e2esim_tests e2esim)
 include(GoogleTest)

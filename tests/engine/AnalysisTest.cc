@@ -257,6 +257,8 @@ TEST(AnalysisCommands, BadInputIsExitStatus2WithAClearMessage) {
       {"asd " + dir + "/bad.csv", "bad.csv:3: error: 'x' in column 'a' is not a number"},
       {"asd " + dir + "/short.csv --segment 64", "longer than the data"},
       {"plot " + dir + "/bad.csv -o " + dir + "/p.png", "bad.csv:3: error:"},
+      {"plot " + dir + "/short.csv -o " + dir + "/p.png --columns zz", "no column 'zz'"},
+      {"modes " + d + " --normalize m.nope", "no state 'm.nope'"},
   };
   for (const Case& c : cases) {
     const CliResult r = RunCli(c.args);
