@@ -169,6 +169,12 @@ std::vector<Mode> OscillatingModes(const LinearModel& lin, int* other) {
     }
     Mode m;
     m.s = std::log(z) * lin.rate;
+    // A double real pole (critical damping, Q = ½) comes out of the
+    // eigen-solver as a pair split by rounding (by ~√ε): not an oscillation.
+    if (m.s.imag() <= 1e-4 * std::abs(m.s)) {
+      rest += 2;
+      continue;
+    }
     m.f_hz = std::abs(m.s) / (2 * M_PI);
     m.gamma = -m.s.real();
     m.q = m.gamma != 0 ? std::abs(m.s) / (2 * m.gamma) : INFINITY;
