@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/strong_components.hpp>
-#include <boost/graph/topological_sort.hpp>
 #include <functional>
 
 namespace e2e {
@@ -80,21 +79,11 @@ Graph FeedthroughGraph(const Model& m) {
 
 std::vector<int> ScheduleOrder(const Model& m) {
   const Graph g = FeedthroughGraph(m);
-  std::vector<Graph::vertex_descriptor> reversed;
-  try {
-    boost::topological_sort(g, std::back_inserter(reversed));
-  } catch (const boost::not_a_dag&) {
-    ReportLoop(m, g);
-  }
-  // Self-loops are not reported by topological_sort in every version.
-  for (size_t v = 0; v < m.blocks.size(); ++v)
-    if (m.blocks[v].block->HasFeedthrough())
-      for (const SignalRef& d : m.blocks[v].drivers)
-        if (d.block == static_cast<int>(v)) ReportLoop(m, g);
   // Of all valid orders, the one closest to the order the blocks were
   // declared in (Kahn's algorithm taking the lowest index ready): the blocks
   // of one box instance then run together, which keeps a step's memory
-  // traffic local when a model holds many copies of a box.
+  // traffic local when a model holds many copies of a box. Blocks left
+  // over lie on or behind a cycle.
   const size_t n = m.blocks.size();
   std::vector<int> pending(n, 0);
   for (size_t v = 0; v < n; ++v) pending[v] = static_cast<int>(boost::in_degree(v, g));
@@ -110,6 +99,7 @@ std::vector<int> ScheduleOrder(const Model& m) {
     for (auto [e, end] = boost::out_edges(v, g); e != end; ++e)
       if (--pending[boost::target(*e, g)] == 0) ready.push(static_cast<int>(boost::target(*e, g)));
   }
+  if (order.size() < n) ReportLoop(m, g);
   return order;
 }
 
