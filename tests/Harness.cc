@@ -8,7 +8,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/Registry.h"
 #include "engine/Simulator.h"
 
 namespace e2e::test {
