@@ -11,13 +11,18 @@
 
 namespace e2e {
 
-FilterBlock::FilterBlock(Cascade cascade)
-    : count_(static_cast<int>(cascade.sections.size())),
-      inline_inputs_{},
-      cascade_(std::move(cascade)),
-      section_inputs_(cascade_.sections.size()) {
+FilterBlock::FilterBlock(Cascade cascade) : FilterBlock(std::move(cascade), 0, 1, 0) {}
+
+FilterBlock::FilterBlock(Cascade cascade, double offset, double gain, double limit)
+    : offset_(offset),
+      gain_(gain),
+      limit_(limit),
+      count_(static_cast<int>(cascade.sections.size())),
+      cascade_(std::move(cascade)) {
   feedthrough_ = cascade_.DirectGain() != 0;
-  for (int j = 0; j < count_ && j < kInline; ++j) inline_sections_[j] = cascade_.sections[j];
+  if (count_ > kInline) many_.resize(count_);
+  Stage* s = stages();
+  for (int j = 0; j < count_; ++j) static_cast<Section&>(s[j]) = cascade_.sections[j];
   AddInput("in", "");
   AddOutput("out", "", feedthrough_);
   for (size_t j = 0; j < cascade_.sections.size(); ++j) {

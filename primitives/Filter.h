@@ -38,12 +38,15 @@ class FilterBlock : public Block {
   static double Step(const Section* sections, int count, double* x, double u);
 
  protected:
+  // For FilterBank: its gain, offset and limit are kept here, before the
+  // sections, so that a step reads one run of memory.
+  FilterBlock(Cascade cascade, double offset, double gain, double limit);
+
   // The output for input u, noting each section's input for Commit.
   double Run(double u, const double* x) {
-    double* v = inputs();
-    const Section* s = sections();
+    Stage* s = stages();
     for (int j = 0; j < count_; ++j, ++s, x += 2) {
-      v[j] = u;
+      s->v = u;
       u = s->b0 * u + s->c0 * x[0] + s->c1 * x[1];
     }
     return u;
@@ -52,28 +55,29 @@ class FilterBlock : public Block {
   // output before its input is known; the section inputs are formed here.
   void Commit(double u, double* x) {
     if (!feedthrough_) Run(u, x);
-    const double* v = inputs();
-    const Section* s = sections();
+    const Stage* s = stages();
     for (int j = 0; j < count_; ++j, ++s, x += 2) {
       const double x1 = x[0], x2 = x[1];
       x[0] = x1 + x2;
-      x[1] = x2 + (v[j] - s->d0 * x1 - s->d1 * x2);
+      x[1] = x2 + (s->v - s->d0 * x1 - s->d1 * x2);
     }
   }
 
+  double offset_ = 0, gain_ = 1, limit_ = 0;
+
  private:
+  // A section's coefficients and, from Output to Update, its input v_j.
+  struct Stage : Section {
+    double v = 0;
+  };
   static constexpr int kInline = 4;  // sections kept inside the object
-  const Section* sections() const {
-    return count_ <= kInline ? inline_sections_ : cascade_.sections.data();
-  }
-  double* inputs() { return count_ <= kInline ? inline_inputs_ : section_inputs_.data(); }
+  Stage* stages() { return count_ <= kInline ? inline_ : many_.data(); }
 
   int count_;
   bool feedthrough_;
-  Section inline_sections_[kInline];
-  double inline_inputs_[kInline];  // v_j of the current step, from Output
+  Stage inline_[kInline];
+  std::vector<Stage> many_;  // when there are more than kInline
   Cascade cascade_;
-  std::vector<double> section_inputs_;
 };
 
 // The cascade that the parameters of a Filter or FilterBank describe.

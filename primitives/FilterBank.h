@@ -18,7 +18,7 @@ class FilterBankBlock : public FilterBlock {
  public:
   E2E_CLONEABLE(FilterBankBlock)
   FilterBankBlock(Cascade cascade, double offset, double gain, double limit)
-      : FilterBlock(std::move(cascade)), offset_(offset), gain_(gain), limit_(limit) {}
+      : FilterBlock(std::move(cascade), offset, gain, limit) {}
   void Output(const double* const* in, double* out, const double* x, Tick) override {
     const double y = gain_ * Run(*in[0] + offset_, x);
     out[0] = limit_ > 0 ? std::clamp(y, -limit_, limit_) : y;
@@ -29,9 +29,6 @@ class FilterBankBlock : public FilterBlock {
   double offset() const { return offset_; }
   double gain() const { return gain_; }
   double limit() const { return limit_; }
-
- private:
-  double offset_, gain_, limit_;
 };
 
 }  // namespace e2e
