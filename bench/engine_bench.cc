@@ -51,8 +51,7 @@ void BM_EngineBlockStep(benchmark::State& state) {
   const long before = e2e::bench::allocations.load();
   long steps = 0;
   for (auto _ : state) {
-    sim.ComputeOutputs();
-    sim.Advance();
+    sim.Step();
     ++steps;
   }
   const long allocs = e2e::bench::allocations.load() - before;

@@ -170,13 +170,12 @@ double CheckSameNumbers(bool fuse) {
     xs.push_back(sim.Signal(*m.FindOutput("s" + std::to_string(i) + ".mirror.x")));
   double worst = 0, scale = 0;
   for (long k = 0; k < 3 * static_cast<long>(kRate); ++k) {
-    sim.ComputeOutputs();
+    sim.Step();
     for (int i = 0; i < n; ++i) {
       const double want = HandStep(hand[i]);
       worst = std::max(worst, std::fabs(*xs[i] - want));
       scale = std::max(scale, std::fabs(want));
     }
-    sim.Advance();
   }
   return worst / scale;
 }
@@ -192,10 +191,7 @@ void BM_Engine(benchmark::State& state) {
   }
   e2e::Simulator sim(m);
   const long model_bytes = e2e::bench::bytes.load() - before;
-  for (auto _ : state) {
-    sim.ComputeOutputs();
-    sim.Advance();
-  }
+  for (auto _ : state) sim.Step();
   state.counters["ns_per_suspension_step"] = benchmark::Counter(
       1e-9 * n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["realtime_factor"] =

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
+#include <mutex>
+#include <utility>
 
 namespace e2e {
 
@@ -13,17 +15,40 @@ std::string BuildContext::Resolve(const std::string& name) const {
 
 namespace {
 thread_local BlockArena* active_arena = nullptr;
-constexpr std::size_t kHeader = 16;  // keeps the object 16-byte aligned
+constexpr std::size_t kAlign = 16;  // what Eigen's fixed-size members need
+constexpr std::size_t kChunk = std::size_t{1} << 20;
+
+// The memory of every live arena, for Block::operator delete.
+std::mutex chunks_mutex;
+std::vector<std::pair<const char*, const char*>>& LiveChunks() {
+  static std::vector<std::pair<const char*, const char*>> chunks;
+  return chunks;
+}
 }  // namespace
 
+BlockArena::~BlockArena() {
+  const std::lock_guard<std::mutex> lock(chunks_mutex);
+  auto& live = LiveChunks();
+  for (const auto& c : chunks_)
+    live.erase(
+        std::remove_if(live.begin(), live.end(), [&](const auto& r) { return r.first == c.get(); }),
+        live.end());
+}
+
 void* BlockArena::Allocate(std::size_t size) {
-  size = (size + 63) & ~std::size_t{63};  // whole cache lines
+  size = (size + kAlign - 1) & ~(kAlign - 1);
   if (size > left_) {
-    const std::size_t chunk = std::max<std::size_t>(size + 64, 1 << 20);
+    const std::size_t chunk = std::max(size + 64, kChunk);
     chunks_.push_back(std::make_unique<char[]>(chunk));
-    const auto start = reinterpret_cast<std::uintptr_t>(chunks_.back().get());
-    next_ = reinterpret_cast<char*>((start + 63) & ~std::uintptr_t{63});
-    left_ = chunk - (next_ - chunks_.back().get());
+    char* start = chunks_.back().get();
+    {
+      const std::lock_guard<std::mutex> lock(chunks_mutex);
+      LiveChunks().emplace_back(start, start + chunk);
+    }
+    // The first block of a chunk starts a cache line.
+    next_ = reinterpret_cast<char*>((reinterpret_cast<std::uintptr_t>(start) + 63) &
+                                    ~std::uintptr_t{63});
+    left_ = chunk - (next_ - start);
   }
   void* p = next_;
   next_ += size;
@@ -31,21 +56,24 @@ void* BlockArena::Allocate(std::size_t size) {
   return p;
 }
 
+bool BlockArena::Holds(const void* p) {
+  const char* c = static_cast<const char*>(p);
+  const std::lock_guard<std::mutex> lock(chunks_mutex);
+  for (const auto& [begin, end] : LiveChunks())
+    if (c >= begin && c < end) return true;
+  return false;
+}
+
 BlockArena::Active::Active(BlockArena* a) : previous(active_arena) { active_arena = a; }
 BlockArena::Active::~Active() { active_arena = previous; }
 BlockArena* BlockArena::current() { return active_arena; }
 
 void* Block::operator new(std::size_t size) {
-  char* p = active_arena ? static_cast<char*>(active_arena->Allocate(size + kHeader))
-                         : static_cast<char*>(::operator new(size + kHeader));
-  *reinterpret_cast<bool*>(p) = active_arena != nullptr;
-  return p + kHeader;
+  return active_arena ? active_arena->Allocate(size) : ::operator new(size);
 }
 
 void Block::operator delete(void* p) {
-  if (!p) return;
-  char* base = static_cast<char*>(p) - kHeader;
-  if (!*reinterpret_cast<bool*>(base)) ::operator delete(base);
+  if (p && !BlockArena::Holds(p)) ::operator delete(p);
 }
 
 Block::Block() : meta_(std::make_unique<Meta>()) {}

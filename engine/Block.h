@@ -48,8 +48,8 @@ struct Tick {
 
 class Block {
  public:
-  // Blocks may be placed in an arena (see BlockArena): each allocation
-  // carries a small header saying where it came from.
+  // Blocks may be placed in an arena (see BlockArena); deleting one placed
+  // there runs its destructor only.
   static void* operator new(std::size_t size);
   static void operator delete(void* p);
 
@@ -96,22 +96,34 @@ class Block {
 
  private:
   // Names and units are kept out of line, so that the constants a block
-  // reads every step start right after its vtable pointer.
+  // reads every step start right after its vtable pointer and its binding.
   struct Meta {
     std::vector<PortSpec> inputs;
     std::vector<PortSpec> outputs;
     std::vector<std::string> state_names;
   };
+  // Where the Simulator that runs the block keeps its inputs, outputs and
+  // state. Held in the block, next to the vtable pointer, so that a step
+  // reads no table of its own besides the list of blocks.
+  friend class Simulator;
+  struct Binding {
+    const double* const* in = nullptr;
+    double* out = nullptr;
+    double* x = nullptr;
+  };
   std::unique_ptr<Meta> meta_;
+  Binding bound_;
 };
 
 // A contiguous store for the blocks of a model, filled in execution order so
 // that a step reads their constants front to back. While an arena is
-// active on this thread, new blocks are placed in it; its memory is freed
-// with the arena (deleting a block placed there only runs its destructor).
+// active on this thread, new blocks are placed in it, packed at 16-byte
+// alignment; its memory is freed with the arena (deleting a block placed
+// there only runs its destructor).
 class BlockArena {
  public:
   BlockArena() = default;
+  ~BlockArena();
   BlockArena(const BlockArena&) = delete;
   BlockArena& operator=(const BlockArena&) = delete;
   void* Allocate(std::size_t size);
@@ -122,6 +134,8 @@ class BlockArena {
     BlockArena* previous;
   };
   static BlockArena* current();
+  // Whether p lies in the memory of an arena that is still alive.
+  static bool Holds(const void* p);
 
  private:
   std::vector<std::unique_ptr<char[]>> chunks_;

@@ -76,13 +76,12 @@ std::vector<std::complex<double>> MeasureTransferFunction(
     std::complex<double> ye = 0, ee = 0;
     for (long k = 0; k < settle + measure; ++k) {
       excitation = o.amplitude * std::sin(w * k);
-      sim.ComputeOutputs();
+      sim.Step();
       if (k >= settle) {
         const std::complex<double> phasor = std::polar(1.0, -w * k);
         ye += *y * phasor;
         ee += excitation * phasor;
       }
-      sim.Advance();
       if ((k & 4095) == 4095) sim.CheckFinite();
     }
     h.push_back(ye / ee);

@@ -50,6 +50,8 @@ class Model {
   // Declared before the blocks, so that blocks placed in it are destroyed
   // first (Simulator::Relocate fills it).
   std::shared_ptr<BlockArena> arena;
+  // The Simulator the blocks are bound to, if any (see Simulator).
+  const void* bound_simulator = nullptr;
   std::string file;
   std::string name;
   double rate = 16384;

@@ -1,6 +1,8 @@
 #include "engine/Simulator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "engine/Error.h"
 
@@ -40,11 +42,39 @@ Simulator::Simulator(Model& model) : model_(model), dt_(1.0 / model.rate) {
       input_ptrs_[next_input++] = d.connected() ? out_ptr_[d.block] + d.port : &kZero;
   }
   for (int b : model.order) {
-    Slot s{model.blocks[b].block.get(), in_ptr[b], out_ptr_[b], x_ptr_[b]};
-    output_order_.push_back(s);
-    if (!model.blocks[b].block->state_names().empty()) with_state_.push_back(s);
+    Block* block = model.blocks[b].block.get();
+    block->bound_ = {in_ptr[b], out_ptr_[b], x_ptr_[b]};
+    output_order_.push_back(block);
+    if (!block->state_names().empty()) with_state_.push_back(block);
   }
+  // Step(): a block's update goes right after the last output it needs,
+  // its own or that of one of its drivers.
+  std::vector<int> position(n, 0);
+  for (size_t i = 0; i < model.order.size(); ++i) position[model.order[i]] = static_cast<int>(i);
+  std::vector<std::vector<Block*>> updates_after(model.order.size());
+  for (int b : model.order) {
+    if (model.blocks[b].block->state_names().empty()) continue;
+    int last = position[b];
+    for (const SignalRef& d : model.blocks[b].drivers)
+      if (d.connected()) last = std::max(last, position[d.block]);
+    updates_after[last].push_back(model.blocks[b].block.get());
+  }
+  for (size_t i = 0; i < model.order.size(); ++i) {
+    program_.push_back(reinterpret_cast<std::uintptr_t>(output_order_[i]));
+    for (Block* u : updates_after[i]) program_.push_back(reinterpret_cast<std::uintptr_t>(u) | 1);
+  }
+  model.bound_simulator = this;
   Reset();
+}
+
+Simulator::~Simulator() {
+  if (model_.bound_simulator == this) model_.bound_simulator = nullptr;
+}
+
+void Simulator::CheckBound() const {
+  if (model_.bound_simulator != this)
+    throw std::logic_error("the blocks of " + model_.file +
+                           " were bound to another Simulator or relocated");
 }
 
 void Simulator::Relocate(Model& model) {
@@ -58,6 +88,7 @@ void Simulator::Relocate(Model& model) {
     if (copies[b]) model.blocks[b].block = std::move(copies[b]);
   // Blocks placed in an earlier arena are gone now; it can go too.
   model.arena = std::move(arena);
+  model.bound_simulator = nullptr;
 }
 
 void Simulator::Reset() {
@@ -69,13 +100,28 @@ void Simulator::Reset() {
 }
 
 void Simulator::ComputeOutputs() {
+  CheckBound();
   const Tick tick{k_, k_ * dt_};
-  for (const Slot& s : output_order_) s.block->Output(s.in, s.out, s.x, tick);
+  for (Block* b : output_order_) b->Output(b->bound_.in, b->bound_.out, b->bound_.x, tick);
 }
 
 void Simulator::Advance() {
+  CheckBound();
   const Tick tick{k_, k_ * dt_};
-  for (const Slot& s : with_state_) s.block->Update(s.in, s.x, tick);
+  for (Block* b : with_state_) b->Update(b->bound_.in, b->bound_.x, tick);
+  ++k_;
+}
+
+void Simulator::Step() {
+  CheckBound();
+  const Tick tick{k_, k_ * dt_};
+  for (const std::uintptr_t op : program_) {
+    Block* b = reinterpret_cast<Block*>(op & ~std::uintptr_t{1});
+    if (op & 1)
+      b->Update(b->bound_.in, b->bound_.x, tick);
+    else
+      b->Output(b->bound_.in, b->bound_.out, b->bound_.x, tick);
+  }
   ++k_;
 }
 
@@ -98,9 +144,8 @@ void RunModel(Model& model, Simulator& sim, const std::function<void(long)>& rec
               const std::function<void(long)>& progress) {
   sim.Reset();
   for (long k = 0; k < model.steps; ++k) {
-    sim.ComputeOutputs();
+    sim.Step();
     if (record) record(k);
-    sim.Advance();
     if ((k & 255) == 255) {
       sim.CheckFinite();
       if (progress) progress(k + 1);

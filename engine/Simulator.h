@@ -1,11 +1,21 @@
 // Runs a Model step by step (interface.md, "What one step does").
 //
 // Storage is flat: one buffer holds every output port of every block, one
-// holds every state, and each block gets pointers into them once, before the
-// first step. The loop then makes one virtual call per block per phase and
-// nothing else: no allocation, no lookup by name.
+// holds every state, and each block is bound to its places in them once,
+// before the first step (the binding is kept in the block). The loop then
+// walks a list of blocks making one virtual call per block and phase and
+// nothing else: no allocation, no lookup by name. A model runs in one
+// Simulator at a time: making another binds the blocks to the new one.
+//
+// Step() runs each block's update as soon as its inputs of the step are
+// known, rather than all updates after all outputs: a block reads and
+// writes only its own state, so the result is the same to the bit, but a
+// box instance's constants are read once per step while they are still in
+// the cache, instead of once for the outputs and again, after the whole
+// model has gone through the cache, for the updates.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -16,6 +26,9 @@ namespace e2e {
 class Simulator {
  public:
   explicit Simulator(Model& model);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
 
   // Re-creates the blocks of a model one after another in execution order,
   // so that a step walks their constants through memory forwards rather
@@ -26,8 +39,13 @@ class Simulator {
   // Initial state, cursors rewound, time back to step 0.
   void Reset();
   // Outputs of step k (in schedule order); then, for Advance, the updates.
+  // These throw std::logic_error if another Simulator has bound the blocks.
   void ComputeOutputs();
   void Advance();
+  // The same as ComputeOutputs() then Advance(), interleaved for speed.
+  // Afterwards the signals are still those of step k, the states those of
+  // step k + 1.
+  void Step();
   long step() const { return k_; }
 
   const double* Signal(SignalRef s) const { return out_ptr_[s.block] + s.port; }
@@ -41,25 +59,24 @@ class Simulator {
   void CheckFinite() const;
 
  private:
-  struct Slot {
-    Block* block;
-    const double* const* in;
-    double* out;
-    double* x;
-  };
+  void CheckBound() const;
   Model& model_;
   std::vector<double> signals_;
   std::vector<double> x_;
   std::vector<const double*> input_ptrs_;
   std::vector<double*> out_ptr_, x_ptr_;
   std::vector<int> state_offset_;
-  std::vector<Slot> output_order_;  // schedule order
-  std::vector<Slot> with_state_;    // blocks whose Update does something
+  std::vector<Block*> output_order_;  // schedule order
+  std::vector<Block*> with_state_;    // blocks that have a state
+  // Step()'s sequence: a block's address, with the low bit set for its
+  // update (blocks are at least 16-byte aligned).
+  std::vector<std::uintptr_t> program_;
   long k_ = 0;
   double dt_;
 };
 
-// Runs the whole model, calling `record(k)` after the outputs of every step.
+// Runs the whole model with Step(), calling `record(k)` after every step
+// (the signals are those of step k).
 // Checks for non-finite values every 256 steps and at the end.
 void RunModel(Model& model, Simulator& sim, const std::function<void(long)>& record,
               const std::function<void(long)>& progress = nullptr);

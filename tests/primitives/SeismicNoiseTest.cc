@@ -133,9 +133,9 @@ TEST(SeismicNoise, MemoryStaysFlatOverALongRun) {
     getrusage(RUSAGE_SELF, &u);
     return u.ru_maxrss;  // KiB
   };
-  for (long k = 0; k < 100000; ++k) sim.ComputeOutputs(), sim.Advance();
+  for (long k = 0; k < 100000; ++k) sim.Step();
   const long before = rss();
-  for (long k = 0; k < 8000000; ++k) sim.ComputeOutputs(), sim.Advance();
+  for (long k = 0; k < 8000000; ++k) sim.Step();
   EXPECT_LT(rss() - before, 1024);  // < 1 MiB more over 8·10⁶ steps (488 s at 16384 Hz)
   sim.CheckFinite();
 }
