@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "engine/Fuse.h"
+#include "engine/Simulator.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -73,6 +75,65 @@ TEST(Simulator, NonFiniteSignalIsARunError) {
       <connect from="z.out" to="g.in"/>
     </diagram>)");
   EXPECT_THROW(RunProbes(m), RunError);
+}
+
+// Step() interleaves the updates with the outputs; every signal and state
+// must be what ComputeOutputs() then Advance() give, to the bit. The diagram
+// has the orders that matter: a mirror without feedthrough read before its
+// inputs are computed, feedthrough filters, a strictly proper filter, two
+// delays in a ring, and noise.
+TEST(Simulator, StepIsComputeOutputsThenAdvanceToTheBit) {
+  const std::string xml = R"(<diagram name="d" rate="2048" duration="1">
+      <include file="suspension.xml"/>
+      <block name="g" type="WhiteNoise"><param name="sigma" value="1e-7"/></block>
+      <block name="sus" type="SuspensionSOS"><param name="g_x" value="3"/>
+        <param name="pitch0" value="1e-6"/><param name="yaw0" value="1e-6"/></block>
+      <connect from="g.out" to="sus.x_sp"/>
+      <block name="late" type="Filter"><param name="sos" value="0 0.05 0 1 -1.5 0.6"/></block>
+      <block name="a" type="Delay"><param name="initial" value="1"/></block>
+      <block name="b" type="Delay"><param name="initial" value="2"/></block>
+      <block name="sum" type="Sum"/>
+      <connect from="sum.out" to="late.in"/>
+      <connect from="late.out" to="a.in"/>
+      <connect from="a.out" to="b.in"/>
+      <connect from="b.out" to="sum.in1"/>
+      <connect from="sus.x" to="sum.in2"/>
+    </diagram>)";
+  for (const bool fuse : {false, true}) {
+    Model one = BuildXml(xml), two = BuildXml(xml);
+    if (fuse) {
+      FuseLinearBlocks(one);
+      FuseLinearBlocks(two);
+      Simulator::Relocate(two);
+    }
+    Simulator phases(one), step(two);
+    ASSERT_EQ(one.blocks.size(), two.blocks.size());
+    for (long k = 0; k < 2048; ++k) {
+      phases.ComputeOutputs();
+      phases.Advance();
+      step.Step();
+      ASSERT_EQ(phases.states(), step.states()) << "step " << k;
+      for (size_t b = 0; b < one.blocks.size(); ++b)
+        for (int p = 0; p < static_cast<int>(one.blocks[b].block->outputs().size()); ++p)
+          ASSERT_EQ(*phases.Signal({static_cast<int>(b), p}),
+                    *step.Signal({static_cast<int>(b), p}))
+              << one.blocks[b].path << " step " << k;
+    }
+    EXPECT_EQ(step.step(), 2048);
+    // The ring of delays and the suspension did move.
+    Model fresh = BuildXml(xml);
+    EXPECT_NE(step.states(), Simulator(fresh).states());
+  }
+}
+
+TEST(Simulator, ASecondSimulatorOnTheSameModelTakesItsBlocks) {
+  Model m = BuildXml(R"(<diagram name="d" rate="10" duration="1">
+      <block name="z" type="Delay"/></diagram>)");
+  Simulator first(m);
+  first.Step();
+  Simulator second(m);
+  EXPECT_THROW(first.Step(), std::logic_error);
+  EXPECT_NO_THROW(second.Step());
 }
 
 }  // namespace e2e::test
