@@ -17,9 +17,11 @@
 // files keep a small cursor of their own, reset by Start().
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace e2e {
@@ -68,6 +70,13 @@ class Block {
   virtual void InitialState(double* x) const;
   virtual void Output(const double* const* in, double* out, const double* x, Tick tick) = 0;
   virtual void Update(const double* const* in, double* x, Tick tick);
+  // Output then Update of the same step, called instead of the two when
+  // every input is known by the time the output is due. A block may do both
+  // in one pass; the result must be that of Output then Update.
+  virtual void OutputAndUpdate(const double* const* in, double* out, double* x, Tick tick) {
+    Output(in, out, x, tick);
+    Update(in, x, tick);
+  }
 
   // True when Output and Update are affine in (inputs, state): the
   // linearization then takes exact unit differences instead of small ones.
@@ -141,6 +150,46 @@ class BlockArena {
   std::vector<std::unique_ptr<char[]>> chunks_;
   char* next_ = nullptr;
   std::size_t left_ = 0;
+};
+
+// Constants of a block that it reads every step and whose size is known only
+// at run time (matrices, filter sections). When the block is copied into an
+// arena (Simulator::Relocate), the copy's array is placed in the arena too,
+// right after the block, so that the block and its constants make one run of
+// memory; otherwise it is on the heap. For trivially copyable T.
+template <class T>
+class ArenaArray {
+  static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
+
+ public:
+  ArenaArray() = default;
+  explicit ArenaArray(const std::vector<T>& v) { Assign(v.data(), v.size()); }
+  ArenaArray(const ArenaArray& other) { Assign(other.data_, other.size_); }
+  ArenaArray& operator=(const ArenaArray&) = delete;
+  ~ArenaArray() {
+    if (heap_) delete[] data_;
+  }
+  T* data() { return data_; }
+  const T* data() const { return data_; }
+  std::size_t size() const { return size_; }
+  T& operator[](std::size_t i) { return data_[i]; }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+
+ private:
+  void Assign(const T* first, std::size_t n) {
+    size_ = static_cast<std::uint32_t>(n);
+    if (n == 0) return;
+    if (BlockArena* a = BlockArena::current()) {
+      data_ = static_cast<T*>(a->Allocate(n * sizeof(T)));
+    } else {
+      data_ = new T[n];
+      heap_ = true;
+    }
+    std::copy(first, first + n, data_);
+  }
+  T* data_ = nullptr;
+  std::uint32_t size_ = 0;
+  bool heap_ = false;
 };
 
 // Implements Clone() for a block class that is copyable.

@@ -87,10 +87,17 @@ void AnyShape(const double* a, const double* const* in, double* out, int rows, i
   }
 }
 
+// The same on contiguous inputs.
+void AnyDense(const double* a, const double* u, double* out, int rows, int cols) {
+  for (int i = 0; i < rows; ++i, a += cols) {
+    double s = 0;
+    for (int j = 0; j < cols; ++j) s += a[j] * u[j];
+    out[i] = s;
+  }
+}
+
 template <int R, int C>
-void Fixed(const double* a, const double* const* in, double* out, int, int) {
-  double u[C];
-  for (int j = 0; j < C; ++j) u[j] = *in[j];
+void Dense(const double* a, const double* u, double* out, int, int) {
   for (int i = 0; i < R; ++i, a += C) {
     double s = 0;
     for (int j = 0; j < C; ++j) s += a[j] * u[j];
@@ -98,20 +105,55 @@ void Fixed(const double* a, const double* const* in, double* out, int, int) {
   }
 }
 
-template <int R, int... C>
-constexpr std::array<MatrixBlock::Kernel, sizeof...(C)> Row(std::integer_sequence<int, C...>) {
-  return {&Fixed<R, C + 1>...};
+template <int R, int C>
+void Fixed(const double* a, const double* const* in, double* out, int, int) {
+  double u[C];
+  for (int j = 0; j < C; ++j) u[j] = *in[j];
+  Dense<R, C>(a, u, out, R, C);
+}
+
+template <class K, template <int, int> class F>
+struct Table {
+  template <int R, int... C>
+  static constexpr std::array<K, sizeof...(C)> Row(std::integer_sequence<int, C...>) {
+    return {&F<R, C + 1>::Run...};
+  }
+};
+
+template <int R, int C>
+struct FixedRun {
+  static void Run(const double* a, const double* const* in, double* out, int r, int c) {
+    Fixed<R, C>(a, in, out, r, c);
+  }
+};
+template <int R, int C>
+struct DenseRun {
+  static void Run(const double* a, const double* u, double* out, int r, int c) {
+    Dense<R, C>(a, u, out, r, c);
+  }
+};
+
+// Kernels for shapes up to 4×4, by [rows − 1][cols − 1].
+template <class K, template <int, int> class F>
+K Select(int rows, int cols, K any) {
+  using Cols = std::make_integer_sequence<int, 4>;
+  using T = Table<K, F>;
+  static const std::array<std::array<K, 4>, 4> table = {
+      T::template Row<1>(Cols{}), T::template Row<2>(Cols{}), T::template Row<3>(Cols{}),
+      T::template Row<4>(Cols{})};
+  if (rows >= 1 && rows <= 4 && cols >= 1 && cols <= 4) return table[rows - 1][cols - 1];
+  return any;
 }
 
 MatrixBlock::Kernel KernelFor(int rows, int cols) {
-  using Cols = std::make_integer_sequence<int, 4>;
-  static const std::array<std::array<MatrixBlock::Kernel, 4>, 4> table = {
-      Row<1>(Cols{}), Row<2>(Cols{}), Row<3>(Cols{}), Row<4>(Cols{})};
-  if (rows >= 1 && rows <= 4 && cols >= 1 && cols <= 4) return table[rows - 1][cols - 1];
-  return &AnyShape;
+  return Select<MatrixBlock::Kernel, FixedRun>(rows, cols, &AnyShape);
 }
 
 }  // namespace
+
+DenseKernel DenseKernelFor(int rows, int cols) {
+  return Select<DenseKernel, DenseRun>(rows, cols, &AnyDense);
+}
 
 MatrixBlock::MatrixBlock(int rows, int cols, std::vector<double> a)
     : rows_(rows), cols_(cols), kernel_(KernelFor(rows, cols)), small_{}, a_(std::move(a)) {

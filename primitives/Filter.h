@@ -24,6 +24,41 @@
 
 namespace e2e {
 
+// A section's coefficients and, from an output to its update, its input v.
+struct FilterStage : Section {
+  double v = 0;
+};
+
+// The sections s[0..count) with their states x (two per section), in the
+// three ways a step can run them. The output for input u, noting each
+// section's input for CommitSections:
+inline double RunSections(FilterStage* s, int count, double u, const double* x) {
+  for (int j = 0; j < count; ++j, ++s, x += 2) {
+    s->v = u;
+    u = s->b0 * u + s->c0 * x[0] + s->c1 * x[1];
+  }
+  return u;
+}
+// the state update from the noted inputs:
+inline void CommitSections(const FilterStage* s, int count, double* x) {
+  for (int j = 0; j < count; ++j, ++s, x += 2) {
+    const double x1 = x[0], x2 = x[1];
+    x[0] = x1 + x2;
+    x[1] = x2 + (s->v - s->d0 * x1 - s->d1 * x2);
+  }
+}
+// and both in one pass, when the input is known by the time of the output.
+inline double RunAndCommitSections(const FilterStage* s, int count, double u, double* x) {
+  for (int j = 0; j < count; ++j, ++s, x += 2) {
+    const double x1 = x[0], x2 = x[1];
+    const double y = s->b0 * u + s->c0 * x1 + s->c1 * x2;
+    x[0] = x1 + x2;
+    x[1] = x2 + (u - s->d0 * x1 - s->d1 * x2);
+    u = y;
+  }
+  return u;
+}
+
 class FilterBlock : public Block {
  public:
   E2E_CLONEABLE(FilterBlock)
@@ -32,7 +67,14 @@ class FilterBlock : public Block {
     out[0] = Run(*in[0], x);
   }
   void Update(const double* const* in, double* x, Tick) override { Commit(*in[0], x); }
+  void OutputAndUpdate(const double* const* in, double* out, double* x, Tick) override {
+    out[0] = RunAndCommit(*in[0], x);
+  }
   const Cascade& cascade() const { return cascade_; }
+  bool feedthrough() const { return feedthrough_; }
+  double offset() const { return offset_; }
+  double gain() const { return gain_; }
+  double limit() const { return limit_; }
 
   // Runs the cascade on one sample, updating the states in place.
   static double Step(const Section* sections, int count, double* x, double u);
@@ -43,35 +85,25 @@ class FilterBlock : public Block {
   FilterBlock(Cascade cascade, double offset, double gain, double limit);
 
   // The output for input u, noting each section's input for Commit.
-  double Run(double u, const double* x) {
-    Stage* s = stages();
-    for (int j = 0; j < count_; ++j, ++s, x += 2) {
-      s->v = u;
-      u = s->b0 * u + s->c0 * x[0] + s->c1 * x[1];
-    }
-    return u;
-  }
+  double Run(double u, const double* x) { return RunSections(stages(), count_, u, x); }
   // The state update for input u. A block without feedthrough computes its
   // output before its input is known; the section inputs are formed here.
   void Commit(double u, double* x) {
     if (!feedthrough_) Run(u, x);
-    const Stage* s = stages();
-    for (int j = 0; j < count_; ++j, ++s, x += 2) {
-      const double x1 = x[0], x2 = x[1];
-      x[0] = x1 + x2;
-      x[1] = x2 + (s->v - s->d0 * x1 - s->d1 * x2);
-    }
+    CommitSections(stages(), count_, x);
+  }
+  // Run then Commit in one pass, for when the input is known.
+  double RunAndCommit(double u, double* x) const {
+    return RunAndCommitSections(stages(), count_, u, x);
   }
 
   double offset_ = 0, gain_ = 1, limit_ = 0;
 
  private:
-  // A section's coefficients and, from Output to Update, its input v_j.
-  struct Stage : Section {
-    double v = 0;
-  };
+  using Stage = FilterStage;
   static constexpr int kInline = 4;  // sections kept inside the object
   Stage* stages() { return count_ <= kInline ? inline_ : many_.data(); }
+  const Stage* stages() const { return count_ <= kInline ? inline_ : many_.data(); }
 
   int count_;
   bool feedthrough_;

@@ -24,11 +24,11 @@ class FilterBankBlock : public FilterBlock {
     out[0] = limit_ > 0 ? std::clamp(y, -limit_, limit_) : y;
   }
   void Update(const double* const* in, double* x, Tick) override { Commit(*in[0] + offset_, x); }
+  void OutputAndUpdate(const double* const* in, double* out, double* x, Tick) override {
+    const double y = gain_ * RunAndCommit(*in[0] + offset_, x);
+    out[0] = limit_ > 0 ? std::clamp(y, -limit_, limit_) : y;
+  }
   bool IsLinear() const override { return limit_ == 0; }
-
-  double offset() const { return offset_; }
-  double gain() const { return gain_; }
-  double limit() const { return limit_; }
 };
 
 }  // namespace e2e

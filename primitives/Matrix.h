@@ -32,4 +32,10 @@ class MatrixBlock : public Block {
   std::vector<double> a_;
 };
 
+// out = A·u for a row-major rows × cols matrix A and contiguous u, each sum
+// taken in order j = 0, 1, … (as MatrixBlock does); unrolled for shapes up to
+// 4 × 4.
+using DenseKernel = void (*)(const double* a, const double* u, double* out, int rows, int cols);
+DenseKernel DenseKernelFor(int rows, int cols);
+
 }  // namespace e2e
