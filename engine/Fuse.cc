@@ -3,6 +3,8 @@
 #include <algorithm>
 
 #include "engine/Scheduler.h"
+#include "primitives/FilterBank.h"
+#include "primitives/FusedController.h"
 #include "primitives/Matrix.h"
 
 namespace e2e {
@@ -19,9 +21,10 @@ class Fuser {
  public:
   explicit Fuser(Model& m) : m_(m), dead_(m.blocks.size(), false) {}
 
-  int Run() {
+  int Run(bool controllers) {
     while (Pass()) {
     }
+    if (controllers) FuseControllers();
     return Compact();
   }
 
@@ -186,6 +189,124 @@ class Fuser {
     return changed;
   }
 
+  // A matrix whose every output feeds one filter, the filters read by one
+  // other matrix only: the three become one FusedController, in the place of
+  // the second matrix (whose consumers and probes keep their references).
+  void FuseControllers() {
+    CollectUses();
+    for (int b = 0; b < static_cast<int>(m_.blocks.size()); ++b) {
+      if (dead_[b]) continue;
+      const auto* in = dynamic_cast<const MatrixBlock*>(m_.blocks[b].block.get());
+      if (!in) continue;
+      const int channels = in->rows();
+      if (channels > FusedController::kMax || in->cols() > FusedController::kMax) continue;
+      std::vector<int> filter(channels);
+      int out = -1;
+      bool ok = true;
+      for (int k = 0; k < channels && ok; ++k) {
+        ok = uses_[b][k].size() == 1 && !probed_[b][k];
+        if (!ok) break;
+        const int f = uses_[b][k][0].block;
+        const auto* fb = dynamic_cast<const FilterBlock*>(m_.blocks[f].block.get());
+        ok = fb && fb->feedthrough() && !probed_[f][0] && !uses_[f][0].empty();
+        for (int j = 0; j < k && ok; ++j) ok = filter[j] != f;
+        for (const Use& u : ok ? uses_[f][0] : std::vector<Use>{}) {
+          if (out < 0) out = u.block;
+          ok &= u.block == out;
+        }
+        filter[k] = f;
+      }
+      if (!ok || out < 0 || out == b || dead_[out]) continue;
+      const auto* om = dynamic_cast<const MatrixBlock*>(m_.blocks[out].block.get());
+      if (!om || om->rows() > FusedController::kMax) continue;
+      // Every input of the output matrix is one of the filters.
+      std::vector<int> column_channel(om->cols(), -1);
+      for (int c = 0; c < om->cols(); ++c) {
+        const SignalRef d = m_.blocks[out].drivers[c];
+        for (int k = 0; k < channels; ++k)
+          if (d.connected() && d.block == filter[k]) column_channel[c] = k;
+        ok &= column_channel[c] >= 0;
+      }
+      if (!ok) continue;
+      Replace(b, out, filter, column_channel);
+    }
+  }
+
+  // The names of the fused block's ports and states are those of the blocks
+  // it replaces, relative to the innermost box instance they share.
+  void Replace(int in_block, int out_block, const std::vector<int>& filter,
+               const std::vector<int>& column_channel) {
+    std::vector<int> all = filter;
+    all.push_back(in_block);
+    all.push_back(out_block);
+    std::string prefix = m_.blocks[out_block].path;
+    for (int b : all) {
+      const std::string& p = m_.blocks[b].path;
+      size_t common = 0;
+      for (size_t i = 0; i < std::min(prefix.size(), p.size()) && prefix[i] == p[i]; ++i)
+        if (prefix[i] == '.') common = i;
+      if (prefix.size() <= p.size() && p.compare(0, prefix.size(), prefix) == 0 &&
+          (p.size() == prefix.size() || p[prefix.size()] == '.'))
+        common = prefix.size();
+      prefix = prefix.substr(0, common);
+    }
+    auto relative = [&](int b, const std::string& name) {
+      const std::string& p = m_.blocks[b].path;
+      return (prefix.empty() ? p : p.substr(prefix.size() + 1)) + "." + name;
+    };
+    const auto& im = dynamic_cast<const MatrixBlock&>(*m_.blocks[in_block].block);
+    const auto& om = dynamic_cast<const MatrixBlock&>(*m_.blocks[out_block].block);
+    // Channels in the order the output matrix reads them, so that its sums
+    // add the same terms in the same order (the input matrix's rows are
+    // independent sums: their order does not matter).
+    const int n = static_cast<int>(filter.size());
+    std::vector<int> order, channel_of(n, -1);
+    for (int k : column_channel)
+      if (channel_of[k] < 0) {
+        channel_of[k] = static_cast<int>(order.size());
+        order.push_back(k);
+      }
+    std::vector<FusedController::Channel> channels;
+    std::vector<Section> sections;
+    std::vector<std::string> inputs, outputs, states;
+    for (const PortSpec& p : im.inputs()) inputs.push_back(relative(in_block, p.name));
+    for (const PortSpec& p : om.outputs()) outputs.push_back(relative(out_block, p.name));
+    std::vector<double> input;
+    for (int k : order) {
+      input.insert(input.end(), im.entries().begin() + k * im.cols(),
+                   im.entries().begin() + (k + 1) * im.cols());
+      const int f = filter[k];
+      const auto& fb = dynamic_cast<const FilterBlock&>(*m_.blocks[f].block);
+      FusedController::Channel h;
+      // A Filter is a FilterBank of gain 1, offset 0 and no limit.
+      if (dynamic_cast<const FilterBankBlock*>(&fb)) {
+        h.offset = fb.offset();
+        h.gain = fb.gain();
+        h.limit = fb.limit();
+      }
+      h.first = static_cast<int>(sections.size());
+      h.count = static_cast<int>(fb.cascade().sections.size());
+      channels.push_back(h);
+      sections.insert(sections.end(), fb.cascade().sections.begin(), fb.cascade().sections.end());
+      for (const std::string& s : fb.state_names()) states.push_back(relative(f, s));
+    }
+    // The output matrix by channel; a filter read twice gets its columns added.
+    const int rows = om.rows(), cols = om.cols();
+    std::vector<double> output(rows * n, 0.0);
+    for (int i = 0; i < rows; ++i)
+      for (int c = 0; c < cols; ++c)
+        output[i * n + channel_of[column_channel[c]]] += om.entries()[i * cols + c];
+    FlatBlock& fb = m_.blocks[out_block];
+    fb.drivers = m_.blocks[in_block].drivers;
+    fb.driver_where = m_.blocks[in_block].driver_where;
+    fb.block = std::make_unique<FusedController>(std::move(input), std::move(channels), sections,
+                                                 std::move(output), inputs, outputs, states);
+    fb.type = "FusedController";
+    fb.path = prefix;
+    dead_[in_block] = true;
+    for (int f : filter) dead_[f] = true;
+  }
+
   int Compact() {
     std::vector<int> index(m_.blocks.size(), -1);
     std::vector<FlatBlock> live;
@@ -214,6 +335,6 @@ class Fuser {
 
 }  // namespace
 
-int FuseLinearBlocks(Model& model) { return Fuser(model).Run(); }
+int FuseLinearBlocks(Model& model, bool controllers) { return Fuser(model).Run(controllers); }
 
 }  // namespace e2e

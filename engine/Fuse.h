@@ -1,4 +1,4 @@
-// Load-time fusion of memoryless linear blocks, for running.
+// Load-time fusion of linear blocks, for running.
 //
 // Gains, Sums and Matrices are maps out = M·in. Where a diagram chains them
 // (OSEM sensors → input matrix; output matrix → coils → force sums), the
@@ -10,7 +10,12 @@
 //   - a block whose every row passes one input through unchanged is
 //     bypassed: its consumers read that input's driver;
 //   - a block whose outputs all feed one other linear block is multiplied
-//     into it.
+//     into it;
+//   - then a matrix whose every output feeds its own filter (Filter or
+//     FilterBank with direct feedthrough), the filters read by one other
+//     matrix only, become one FusedController: a suspension's input matrix,
+//     damping filters and output matrix run as one kernel, with the same
+//     arithmetic in the same order.
 // Probed signals are never fused away. The result differs from the unfused
 // diagram only by rounding (products regrouped). Used by `run`; analyses
 // work on the diagram as drawn, whose ports they address by name.
@@ -21,6 +26,8 @@
 namespace e2e {
 
 // Returns the number of blocks removed; reschedules the model.
-int FuseLinearBlocks(Model& model);
+// `controllers`: also fuse matrix → parallel filters → matrix into one
+// FusedController (primitives/FusedController.h).
+int FuseLinearBlocks(Model& model, bool controllers = true);
 
 }  // namespace e2e

@@ -59,9 +59,15 @@ Simulator::Simulator(Model& model) : model_(model), dt_(1.0 / model.rate) {
       if (d.connected()) last = std::max(last, position[d.block]);
     updates_after[last].push_back(model.blocks[b].block.get());
   }
+  // When the update goes right after the block's own output, one call does both.
   for (size_t i = 0; i < model.order.size(); ++i) {
-    program_.push_back(reinterpret_cast<std::uintptr_t>(output_order_[i]));
-    for (Block* u : updates_after[i]) program_.push_back(reinterpret_cast<std::uintptr_t>(u) | 1);
+    Block* b = output_order_[i];
+    const auto& after = updates_after[i];
+    const bool both = std::find(after.begin(), after.end(), b) != after.end();
+    program_.push_back(reinterpret_cast<std::uintptr_t>(b) | (both ? kBoth : kOutput));
+    // The others are independent of each other: any order will do.
+    for (Block* u : after)
+      if (u != b) program_.push_back(reinterpret_cast<std::uintptr_t>(u) | kUpdate);
   }
   model.bound_simulator = this;
   Reset();
@@ -116,11 +122,17 @@ void Simulator::Step() {
   CheckBound();
   const Tick tick{k_, k_ * dt_};
   for (const std::uintptr_t op : program_) {
-    Block* b = reinterpret_cast<Block*>(op & ~std::uintptr_t{1});
-    if (op & 1)
-      b->Update(b->bound_.in, b->bound_.x, tick);
-    else
-      b->Output(b->bound_.in, b->bound_.out, b->bound_.x, tick);
+    Block* b = reinterpret_cast<Block*>(op & ~std::uintptr_t{kOpBits});
+    switch (op & kOpBits) {
+      case kOutput:
+        b->Output(b->bound_.in, b->bound_.out, b->bound_.x, tick);
+        break;
+      case kBoth:
+        b->OutputAndUpdate(b->bound_.in, b->bound_.out, b->bound_.x, tick);
+        break;
+      default:
+        b->Update(b->bound_.in, b->bound_.x, tick);
+    }
   }
   ++k_;
 }
@@ -128,14 +140,16 @@ void Simulator::Step() {
 void Simulator::CheckFinite() const {
   for (size_t b = 0; b < model_.blocks.size(); ++b) {
     const FlatBlock& fb = model_.blocks[b];
+    // A fused block at the top level has an empty path and full port names.
+    const std::string where = fb.path.empty() ? "" : fb.path + ".";
     for (size_t p = 0; p < fb.block->outputs().size(); ++p)
       if (!std::isfinite(out_ptr_[b][p]))
-        throw RunError("signal " + fb.path + "." + fb.block->outputs()[p].name + " became " +
+        throw RunError("signal " + where + fb.block->outputs()[p].name + " became " +
                        (std::isnan(out_ptr_[b][p]) ? "NaN" : "infinite") +
                        " by t = " + std::to_string(k_ * dt_) + " s");
     for (size_t i = 0; i < fb.block->state_names().size(); ++i)
       if (!std::isfinite(x_ptr_[b][i]))
-        throw RunError("state " + fb.path + "." + fb.block->state_names()[i] +
+        throw RunError("state " + where + fb.block->state_names()[i] +
                        " became non-finite by t = " + std::to_string(k_ * dt_) + " s");
   }
 }

@@ -68,8 +68,9 @@ class Simulator {
   std::vector<int> state_offset_;
   std::vector<Block*> output_order_;  // schedule order
   std::vector<Block*> with_state_;    // blocks that have a state
-  // Step()'s sequence: a block's address, with the low bit set for its
-  // update (blocks are at least 16-byte aligned).
+  // Step()'s sequence: a block's address, its low bits saying what to call
+  // (blocks are at least 16-byte aligned).
+  enum Op : std::uintptr_t { kOutput = 0, kUpdate = 1, kBoth = 2, kOpBits = 3 };
   std::vector<std::uintptr_t> program_;
   long k_ = 0;
   double dt_;

@@ -1,1 +1,1 @@
-target_sources(e2e_engine PRIVATE Filter.cc FilterBank.cc FilterDesign.cc Foton.cc RigidBody.cc AsdTarget.cc NoiseShaping.cc SeismicNoise.cc Arithmetic.cc Delay.cc FileSource.cc Registry.cc Sources.cc)
+target_sources(e2e_engine PRIVATE Filter.cc FilterBank.cc FusedController.cc FilterDesign.cc Foton.cc RigidBody.cc AsdTarget.cc NoiseShaping.cc SeismicNoise.cc Arithmetic.cc Delay.cc FileSource.cc Registry.cc Sources.cc)

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/Fuse.h"
@@ -29,9 +30,15 @@ TEST(Fuse, FoldsTheControllerMatricesAndKeepsTheTrajectory) {
   const int removed = FuseLinearBlocks(fused);
   Simulator::Relocate(fused);
   // OSEM·input → one matrix, output·coils → one, the three force sums
-  // bypassed, the G4 constant dropped: 13 blocks become 7.
+  // bypassed, the G4 constant dropped; then the two matrices and the three
+  // damping filters between them become one controller: 13 blocks become
+  // 3 (noise, mirror, controller).
   EXPECT_EQ(before, 13u);
-  EXPECT_EQ(removed, 6);
+  EXPECT_EQ(removed, 10);
+  std::vector<std::string> types;
+  for (const FlatBlock& b : fused.blocks) types.push_back(b.type);
+  std::sort(types.begin(), types.end());
+  EXPECT_EQ(types, (std::vector<std::string>{"FusedController", "RigidBody", "WhiteNoise"}));
   auto a = RunProbes(plain), b = RunProbes(fused);
   for (const char* name : {"x", "pitch", "yaw"}) {
     double scale = 0, worst = 0;
@@ -74,6 +81,106 @@ TEST(Fuse, ChainOfGainsBecomesOneMatrixWithTheProduct) {
   auto y = RunProbes(m)["y"];
   for (size_t k = 1; k < y.size(); ++k)
     EXPECT_NEAR(y[k], 3 * (2 - 1) * std::sin(2 * M_PI * (k - 1) / 10.0), 1e-15);
+}
+
+// A controller of three channels between two matrices: a FilterBank with an
+// offset, a gain and a limit that clips, a plain Filter, and a FilterBank of
+// three sections; the output matrix reads them out of order. SUBST is
+// replaced to vary the diagram.
+const char* kController = R"(<diagram name="c" rate="1024" duration="4">
+    <block name="s1" type="Sine"><param name="frequency" value="3"/></block>
+    <block name="s2" type="Sine"><param name="frequency" value="7"/>
+      <param name="amplitude" value="0.5"/></block>
+    <block name="box_in" type="Matrix"><param name="rows" value="1 0.5; -0.25 2; 0.75 -1"/></block>
+    <block name="f1" type="FilterBank"><param name="design" value='zpk([1],[10;20],1,"n")'/>
+      <param name="offset" value="0.1"/><param name="gain" value="3"/>
+      <param name="limit" value="LIMIT"/></block>
+    <block name="f2" type="Filter"><param name="design" value='zpk([],[5],1,"n")'/></block>
+    <block name="f3" type="FilterBank"><param name="design" value='zpk([2;3],[30;40;50;60;70],1,"n")'/>
+      <param name="gain" value="-2"/></block>
+    <block name="out" type="Matrix"><param name="rows" value="1 2 3; -4 0.5 6"/></block>
+    <connect from="s1.out" to="box_in.in1"/><connect from="s2.out" to="box_in.in2"/>
+    <connect from="box_in.out1" to="f1.in"/><connect from="box_in.out2" to="f2.in"/>
+    <connect from="box_in.out3" to="f3.in"/>
+    <connect from="f3.out" to="out.in1"/><connect from="f1.out" to="out.in2"/>
+    <connect from="f2.out" to="out.in3"/>
+    <probe name="y1" signal="out.out1"/><probe name="y2" signal="out.out2"/>SUBST</diagram>)";
+
+std::string Controller(const std::string& limit, const std::string& subst = "") {
+  std::string s = kController;
+  s.replace(s.find("LIMIT"), 5, limit);
+  s.replace(s.find("SUBST"), 5, subst);
+  return s;
+}
+
+int CountType(const Model& m, const std::string& type) {
+  return static_cast<int>(std::count_if(m.blocks.begin(), m.blocks.end(),
+                                        [&](const FlatBlock& b) { return b.type == type; }));
+}
+
+TEST(Fuse, MatrixFiltersMatrixBecomeOneControllerWithTheSameNumbers) {
+  for (const char* limit : {"0", "0.8"}) {
+    Model plain = BuildXml(Controller(limit)), matrices = BuildXml(Controller(limit)),
+          fused = BuildXml(Controller(limit));
+    EXPECT_EQ(FuseLinearBlocks(matrices, false), 0);
+    EXPECT_EQ(FuseLinearBlocks(fused), 4);
+    Simulator::Relocate(fused);
+    ASSERT_EQ(CountType(fused, "FusedController"), 1);
+    auto a = RunProbes(plain), b = RunProbes(fused);
+    double peak = 0;
+    for (const char* name : {"y1", "y2"}) {
+      ASSERT_EQ(a[name].size(), 4096u);
+      for (size_t k = 0; k < a[name].size(); ++k) {
+        ASSERT_EQ(b[name][k], a[name][k]) << name << " at step " << k;
+        peak = std::max(peak, std::fabs(a[name][k]));
+      }
+    }
+    EXPECT_GT(peak, 0.1);
+    // The states keep the names of the filters they belong to.
+    const FlatBlock& c =
+        *std::find_if(fused.blocks.begin(), fused.blocks.end(),
+                      [](const FlatBlock& b) { return b.type == "FusedController"; });
+    EXPECT_EQ(c.block->state_names().front(), "f3.sec1.x1");
+    EXPECT_EQ(c.block->state_names().size(), 2u * (3 + 1 + 1));
+    EXPECT_EQ(c.block->IsLinear(), std::string(limit) == "0");
+  }
+  // The limit does clip: the two runs differ.
+  Model a = BuildXml(Controller("0")), b = BuildXml(Controller("0.8"));
+  EXPECT_NE(RunProbes(a)["y1"], RunProbes(b)["y1"]);
+}
+
+TEST(Fuse, ControllerIsNotFormedAroundAProbedOrSharedOrStrictlyProperFilter) {
+  const std::string probed = R"(<probe name="f2" signal="f2.out"/>)";
+  const std::string shared = R"(<block name="z" type="Delay"/><connect from="f2.out" to="z.in"/>)";
+  for (const std::string& subst : {probed, shared}) {
+    Model m = BuildXml(Controller("0", subst));
+    FuseLinearBlocks(m);
+    EXPECT_EQ(CountType(m, "FusedController"), 0) << subst;
+    EXPECT_EQ(CountType(m, "Filter"), 1) << subst;
+  }
+  std::string proper = Controller("0");
+  proper.replace(proper.find(R"(zpk([],[5],1,"n"))"), 17, "");
+  proper.replace(proper.find(R"(<param name="design" value=''/>)"), 31,
+                 R"(<param name="sos" value="0 1 0 1 -0.5 0"/>)");
+  Model m = BuildXml(proper);
+  FuseLinearBlocks(m);
+  EXPECT_EQ(CountType(m, "FusedController"), 0);
+}
+
+TEST(Fuse, AFusedStateThatBlowsUpIsNamedAsInTheDiagram) {
+  std::string unstable = Controller("0");
+  unstable.replace(unstable.find(R"(zpk([],[5],1,"n"))"), 17, "");
+  unstable.replace(unstable.find(R"(<param name="design" value=''/>)"), 31,
+                   R"(<param name="sos" value="1 0 0 1 -2.5 0"/>)");
+  Model m = BuildXml(unstable);
+  FuseLinearBlocks(m);
+  ASSERT_EQ(CountType(m, "FusedController"), 1);
+  try {
+    RunProbes(m);
+    FAIL() << "no error";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("out.out"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace e2e::test
