@@ -65,6 +65,7 @@ std::vector<std::complex<double>> MeasureTransferFunction(
   double excitation = 0;
   AddExcitation(model, input, &excitation);
   Simulator sim(model);
+  const FlushSubnormals flush;
   const double* y = sim.Signal(output);
   std::vector<std::complex<double>> h;
   for (double f : frequencies) {

@@ -6,6 +6,10 @@
 
 #include "engine/Error.h"
 
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
 namespace e2e {
 
 namespace {
@@ -154,8 +158,27 @@ void Simulator::CheckFinite() const {
   }
 }
 
+#if defined(__SSE2__)
+FlushSubnormals::FlushSubnormals() : saved_(_mm_getcsr()) {
+  _mm_setcsr(static_cast<unsigned>(saved_) |
+             0x8040);  // flush to zero (bit 15), denormals are zero (bit 6)
+}
+FlushSubnormals::~FlushSubnormals() { _mm_setcsr(static_cast<unsigned>(saved_)); }
+#elif defined(__aarch64__)
+FlushSubnormals::FlushSubnormals() {
+  asm volatile("mrs %0, fpcr" : "=r"(saved_));
+  const std::uint64_t flushing = saved_ | (std::uint64_t{1} << 24);  // FZ
+  asm volatile("msr fpcr, %0" : : "r"(flushing));
+}
+FlushSubnormals::~FlushSubnormals() { asm volatile("msr fpcr, %0" : : "r"(saved_)); }
+#else
+FlushSubnormals::FlushSubnormals() = default;
+FlushSubnormals::~FlushSubnormals() = default;
+#endif
+
 void RunModel(Model& model, Simulator& sim, const std::function<void(long)>& record,
               const std::function<void(long)>& progress) {
+  const FlushSubnormals flush;
   sim.Reset();
   for (long k = 0; k < model.steps; ++k) {
     sim.Step();

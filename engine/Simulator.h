@@ -76,9 +76,28 @@ class Simulator {
   double dt_;
 };
 
-// Runs the whole model with Step(), calling `record(k)` after every step
-// (the signals are those of step k).
-// Checks for non-finite values every 256 steps and at the end.
+// While alive, arithmetic on this thread flushes results too small to be
+// normal numbers (below 2.2e-308) to zero and reads such inputs as zero; the
+// previous mode comes back with it. A run needs it: a damped degree of
+// freedom that nothing drives (a suspension's yaw, with the ground moving
+// along x only) decays into that range after a minute or two of simulated
+// time, and arithmetic on subnormal numbers is many times slower on common
+// processors. For a physical quantity the change is nil: those values are
+// zero. (x86 with SSE2 and AArch64; elsewhere it does nothing.)
+class FlushSubnormals {
+ public:
+  FlushSubnormals();
+  ~FlushSubnormals();
+  FlushSubnormals(const FlushSubnormals&) = delete;
+  FlushSubnormals& operator=(const FlushSubnormals&) = delete;
+
+ private:
+  std::uint64_t saved_ = 0;
+};
+
+// Runs the whole model with Step() (subnormals flushed, see above), calling `record(k)` after every
+// step (the signals are those of step k). Checks for non-finite values every 256 steps and at the
+// end.
 void RunModel(Model& model, Simulator& sim, const std::function<void(long)>& record,
               const std::function<void(long)>& progress = nullptr);
 

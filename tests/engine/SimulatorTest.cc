@@ -126,6 +126,24 @@ TEST(Simulator, StepIsComputeOutputsThenAdvanceToTheBit) {
   }
 }
 
+// A run flushes subnormal numbers to zero (Simulator.h says why), and the
+// thread's mode is back afterwards.
+TEST(Simulator, ARunFlushesSubnormalsToZero) {
+  Model m = BuildXml(R"(<diagram name="halve" rate="1" duration="1100">
+      <block name="z" type="Delay"><param name="initial" value="1"/></block>
+      <block name="g" type="Gain"><param name="k" value="0.5"/></block>
+      <connect from="z.out" to="g.in"/><connect from="g.out" to="z.in"/>
+      <probe name="y" signal="z.out"/></diagram>)");
+  const std::vector<double> y = RunProbes(m)["y"];
+  ASSERT_EQ(y.size(), 1100u);
+  for (int k = 0; k <= 1022; ++k) ASSERT_EQ(y[k], std::ldexp(1.0, -k)) << k;
+#if defined(__SSE2__) || defined(__aarch64__)
+  for (int k = 1023; k < 1100; ++k) ASSERT_EQ(y[k], 0.0) << k;
+#endif
+  volatile double tiny = std::ldexp(1.0, -1030);
+  EXPECT_EQ(tiny * 2, std::ldexp(1.0, -1029));
+}
+
 TEST(Simulator, ASecondSimulatorOnTheSameModelTakesItsBlocks) {
   Model m = BuildXml(R"(<diagram name="d" rate="10" duration="1">
       <block name="z" type="Delay"/></diagram>)");
