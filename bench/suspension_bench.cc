@@ -9,6 +9,9 @@
 // (read back from its blocks), fixed-size Eigen for the mirror and plain
 // arrays elsewhere, and is checked to give the same numbers.
 //
+// Both run with subnormal numbers flushed to zero, as `run` does (see
+// engine/Simulator.h).
+//
 // Prints, for N = 1, 10, 100, 1000: ns per simulated step per suspension for
 // both, their ratio, the real-time factor (simulated s per wall s), the
 // memory the model takes, and the peak resident memory.
@@ -160,11 +163,10 @@ double CheckSameNumbers(bool fuse) {
   const int n = 3;
   e2e::Model m = Build(n);
   auto hand = HandFromModel(m, n);
-  if (fuse) {
-    e2e::FuseLinearBlocks(m);
-    e2e::Simulator::Relocate(m);
-  }
+  if (fuse) e2e::FuseLinearBlocks(m);
+  e2e::Simulator::Relocate(m);
   e2e::Simulator sim(m);
+  const e2e::FlushSubnormals flush;  // as `run` does
   std::vector<const double*> xs;
   for (int i = 0; i < n; ++i)
     xs.push_back(sim.Signal(*m.FindOutput("s" + std::to_string(i) + ".mirror.x")));
@@ -180,17 +182,18 @@ double CheckSameNumbers(bool fuse) {
   return worst / scale;
 }
 
-// state.range(1): 1 with the load-time fusion `run` applies, 0 without.
+// state.range(1): 1 as `run` executes the model (fused, then relocated);
+// 0 relocated without fusion, as `run` would execute a diagram in which
+// nothing can be fused (every signal probed, say).
 void BM_Engine(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const long before = e2e::bench::bytes.load();
   e2e::Model m = Build(n);
-  if (state.range(1)) {
-    e2e::FuseLinearBlocks(m);
-    e2e::Simulator::Relocate(m);
-  }
+  if (state.range(1)) e2e::FuseLinearBlocks(m);
+  e2e::Simulator::Relocate(m);
   e2e::Simulator sim(m);
   const long model_bytes = e2e::bench::bytes.load() - before;
+  const e2e::FlushSubnormals flush;  // as `run` does
   for (auto _ : state) sim.Step();
   state.counters["ns_per_suspension_step"] = benchmark::Counter(
       1e-9 * n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
@@ -204,6 +207,7 @@ void BM_Hand(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   e2e::Model m = Build(n);
   auto hand = HandFromModel(m, n);
+  const e2e::FlushSubnormals flush;  // the same arithmetic mode as the engine's
   double sink = 0;
   for (auto _ : state) {
     for (auto& h : hand) sink += HandStep(h);
@@ -253,7 +257,8 @@ class Summary : public benchmark::ConsoleReporter {
                   r.engine_mib, r.hand_mib);
     std::printf(
         "(ns per simulated step per suspension; engine: as `run` executes it, with "
-        "load-time fusion; unfused: the diagram as drawn; RTF: simulated seconds per wall "
+        "load-time fusion; unfused: the diagram as drawn, relocated; RTF: simulated seconds per "
+        "wall "
         "second)\npeak resident memory %.1f MiB; engine and hand-written mirror positions "
         "agree to %.1e relative (fused: %.1e)\n",
         u.ru_maxrss / 1024.0, agreement, fused_agreement);
@@ -270,7 +275,19 @@ class Summary : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
+  // Medians of 5, with the repetitions of all the benchmarks shuffled
+  // together: on a shared machine the speed drifts over a run, and timing
+  // the engine first and the hand-written code afterwards would put the
+  // drift into the ratio. Flags given on the command line come after these
+  // and win.
+  std::vector<char*> args = {argv[0]};
+  std::string defaults[] = {"--benchmark_repetitions=5",
+                            "--benchmark_enable_random_interleaving=true",
+                            "--benchmark_report_aggregates_only=true"};
+  for (std::string& d : defaults) args.push_back(d.data());
+  for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
+  int count = static_cast<int>(args.size());
+  benchmark::Initialize(&count, args.data());
   const double agreement = CheckSameNumbers(false), fused = CheckSameNumbers(true);
   if (!(agreement < 1e-12) || !(fused < 1e-12)) {
     std::fprintf(stderr, "the engine and the hand-written model disagree: %g (fused %g)\n",

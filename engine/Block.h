@@ -9,7 +9,10 @@
 //   x_{k+1} = update(u_k, x_k, t_k)      for every block, after all outputs
 //
 // so a block reads its inputs (pointers into the signal buffer), writes its
-// outputs, and reads or rewrites only its own state. Update(k) always comes
+// outputs, and reads or rewrites only its own state. (The Simulator may run
+// a block's update before other blocks' outputs of the same step, as soon as
+// the block's own inputs are computed; since no block sees another's state,
+// the result is the same.) Update(k) always comes
 // after Output(k) with the same state, so a block with feedthrough may keep
 // what Output computed from its inputs (a filter's section inputs) for
 // Update; a block without feedthrough has its Output called before its

@@ -85,7 +85,7 @@ int RunCommand(const RunArgs& args) {
   options.seed = args.seed;
   Model model = LoadModel(args.diagram, options);
   if (!args.quiet) PrintWarnings(model);
-  FuseLinearBlocks(model);  // folds chains of Gain/Sum/Matrix (engine/Fuse.h)
+  FuseLinearBlocks(model);  // folds linear chains and controllers (engine/Fuse.h)
   Simulator::Relocate(model);
   Simulator sim(model);
 
