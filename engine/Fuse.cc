@@ -189,8 +189,8 @@ class Fuser {
     return changed;
   }
 
-  // A matrix whose every output feeds one filter, the filters read by one
-  // other matrix only: the three become one FusedController, in the place of
+  // A matrix whose every output feeds one filter, each filter read once by
+  // one other matrix, which reads nothing else: they become one FusedController, in the place of
   // the second matrix (whose consumers and probes keep their references).
   void FuseControllers() {
     CollectUses();
@@ -208,17 +208,17 @@ class Fuser {
         if (!ok) break;
         const int f = uses_[b][k][0].block;
         const auto* fb = dynamic_cast<const FilterBlock*>(m_.blocks[f].block.get());
-        ok = fb && fb->feedthrough() && !probed_[f][0] && !uses_[f][0].empty();
+        // Read once, by the output matrix (the same for every channel).
+        ok = fb && !dead_[f] && fb->feedthrough() && !probed_[f][0] && uses_[f][0].size() == 1;
         for (int j = 0; j < k && ok; ++j) ok = filter[j] != f;
-        for (const Use& u : ok ? uses_[f][0] : std::vector<Use>{}) {
-          if (out < 0) out = u.block;
-          ok &= u.block == out;
-        }
+        if (!ok) break;
+        if (out < 0) out = uses_[f][0][0].block;
+        ok = uses_[f][0][0].block == out;
         filter[k] = f;
       }
       if (!ok || out < 0 || out == b || dead_[out]) continue;
       const auto* om = dynamic_cast<const MatrixBlock*>(m_.blocks[out].block.get());
-      if (!om || om->rows() > FusedController::kMax) continue;
+      if (!om || om->rows() > FusedController::kMax || om->cols() != channels) continue;
       // Every input of the output matrix is one of the filters.
       std::vector<int> column_channel(om->cols(), -1);
       for (int c = 0; c < om->cols(); ++c) {
@@ -256,16 +256,10 @@ class Fuser {
     };
     const auto& im = dynamic_cast<const MatrixBlock&>(*m_.blocks[in_block].block);
     const auto& om = dynamic_cast<const MatrixBlock&>(*m_.blocks[out_block].block);
-    // Channels in the order the output matrix reads them, so that its sums
-    // add the same terms in the same order (the input matrix's rows are
-    // independent sums: their order does not matter).
-    const int n = static_cast<int>(filter.size());
-    std::vector<int> order, channel_of(n, -1);
-    for (int k : column_channel)
-      if (channel_of[k] < 0) {
-        channel_of[k] = static_cast<int>(order.size());
-        order.push_back(k);
-      }
+    // Channels in the order the output matrix reads them (column k reads
+    // channel k), so that its sums add the same terms in the same order; the
+    // input matrix's rows are independent sums, taken in any order.
+    const std::vector<int>& order = column_channel;
     std::vector<FusedController::Channel> channels;
     std::vector<Section> sections;
     std::vector<std::string> inputs, outputs, states;
@@ -290,12 +284,7 @@ class Fuser {
       sections.insert(sections.end(), fb.cascade().sections.begin(), fb.cascade().sections.end());
       for (const std::string& s : fb.state_names()) states.push_back(relative(f, s));
     }
-    // The output matrix by channel; a filter read twice gets its columns added.
-    const int rows = om.rows(), cols = om.cols();
-    std::vector<double> output(rows * n, 0.0);
-    for (int i = 0; i < rows; ++i)
-      for (int c = 0; c < cols; ++c)
-        output[i * n + channel_of[column_channel[c]]] += om.entries()[i * cols + c];
+    std::vector<double> output = om.entries();
     FlatBlock& fb = m_.blocks[out_block];
     fb.drivers = m_.blocks[in_block].drivers;
     fb.driver_where = m_.blocks[in_block].driver_where;

@@ -158,6 +158,12 @@ TEST(Fuse, ControllerIsNotFormedAroundAProbedOrSharedOrStrictlyProperFilter) {
     EXPECT_EQ(CountType(m, "FusedController"), 0) << subst;
     EXPECT_EQ(CountType(m, "Filter"), 1) << subst;
   }
+  // A filter the output matrix reads twice.
+  std::string twice = Controller("0", R"(<connect from="f2.out" to="out.in4"/>)");
+  twice.replace(twice.find("1 2 3; -4 0.5 6"), 15, "1 2 3 1; -4 0.5 6 1");
+  Model t = BuildXml(twice);
+  FuseLinearBlocks(t);
+  EXPECT_EQ(CountType(t, "FusedController"), 0);
   std::string proper = Controller("0");
   proper.replace(proper.find(R"(zpk([],[5],1,"n"))"), 17, "");
   proper.replace(proper.find(R"(<param name="design" value=''/>)"), 31,
