@@ -13,9 +13,9 @@
 //     into it;
 //   - then a matrix whose every output feeds its own filter (Filter or
 //     FilterBank with direct feedthrough), each filter read once by one
-//     other matrix that reads nothing else, become one FusedController: a suspension's input
-//     matrix, damping filters and output matrix run as one kernel, with the same arithmetic in the
-//     same order.
+//     other matrix that reads nothing else, become one FusedController:
+//     a suspension's input matrix, damping filters and output matrix run
+//     as one kernel, with the same arithmetic in the same order.
 // Probed signals are never fused away. The result differs from the unfused
 // diagram only by rounding (products regrouped). Used by `run`; analyses
 // work on the diagram as drawn, whose ports they address by name.
