@@ -17,6 +17,14 @@ struct Use {
 
 bool SameSignal(SignalRef a, SignalRef b) { return a.block == b.block && a.port == b.port; }
 
+// The innermost box instance that holds both dotted paths ("" for the top level).
+std::string CommonBox(const std::string& a, const std::string& b) {
+  size_t end = 0;
+  for (size_t i = 0; i < a.size() && i < b.size() && a[i] == b[i]; ++i)
+    if (a[i] == '.') end = i;
+  return a.substr(0, end);
+}
+
 class Fuser {
  public:
   explicit Fuser(Model& m) : m_(m), dead_(m.blocks.size(), false) {}
@@ -236,37 +244,24 @@ class Fuser {
   // it replaces, relative to the innermost box instance they share.
   void Replace(int in_block, int out_block, const std::vector<int>& filter,
                const std::vector<int>& column_channel) {
-    std::vector<int> all = filter;
-    all.push_back(in_block);
-    all.push_back(out_block);
-    std::string prefix = m_.blocks[out_block].path;
-    for (int b : all) {
-      const std::string& p = m_.blocks[b].path;
-      size_t common = 0;
-      for (size_t i = 0; i < std::min(prefix.size(), p.size()) && prefix[i] == p[i]; ++i)
-        if (prefix[i] == '.') common = i;
-      if (prefix.size() <= p.size() && p.compare(0, prefix.size(), prefix) == 0 &&
-          (p.size() == prefix.size() || p[prefix.size()] == '.'))
-        common = prefix.size();
-      prefix = prefix.substr(0, common);
-    }
+    std::string prefix = CommonBox(m_.blocks[in_block].path, m_.blocks[out_block].path);
+    for (int f : filter) prefix = CommonBox(prefix + ".", m_.blocks[f].path);
     auto relative = [&](int b, const std::string& name) {
       const std::string& p = m_.blocks[b].path;
       return (prefix.empty() ? p : p.substr(prefix.size() + 1)) + "." + name;
     };
     const auto& im = dynamic_cast<const MatrixBlock&>(*m_.blocks[in_block].block);
     const auto& om = dynamic_cast<const MatrixBlock&>(*m_.blocks[out_block].block);
-    // Channels in the order the output matrix reads them (column k reads
-    // channel k), so that its sums add the same terms in the same order; the
-    // input matrix's rows are independent sums, taken in any order.
-    const std::vector<int>& order = column_channel;
     std::vector<FusedController::Channel> channels;
     std::vector<Section> sections;
     std::vector<std::string> inputs, outputs, states;
     for (const PortSpec& p : im.inputs()) inputs.push_back(relative(in_block, p.name));
     for (const PortSpec& p : om.outputs()) outputs.push_back(relative(out_block, p.name));
+    // Channels in the order the output matrix reads them (column c reads
+    // channel c), so that its sums add the same terms in the same order; the
+    // input matrix's rows are independent sums, taken in any order.
     std::vector<double> input;
-    for (int k : order) {
+    for (int k : column_channel) {
       input.insert(input.end(), im.entries().begin() + k * im.cols(),
                    im.entries().begin() + (k + 1) * im.cols());
       const int f = filter[k];

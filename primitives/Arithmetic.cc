@@ -96,40 +96,31 @@ void AnyDense(const double* a, const double* u, double* out, int rows, int cols)
   }
 }
 
+// Unrolled for R × C; the kernels' rows and cols arguments are then unused.
 template <int R, int C>
-void Dense(const double* a, const double* u, double* out, int, int) {
-  for (int i = 0; i < R; ++i, a += C) {
-    double s = 0;
-    for (int j = 0; j < C; ++j) s += a[j] * u[j];
-    out[i] = s;
+struct DenseRun {
+  static void Run(const double* a, const double* u, double* out, int, int) {
+    for (int i = 0; i < R; ++i, a += C) {
+      double s = 0;
+      for (int j = 0; j < C; ++j) s += a[j] * u[j];
+      out[i] = s;
+    }
   }
-}
-
+};
 template <int R, int C>
-void Fixed(const double* a, const double* const* in, double* out, int, int) {
-  double u[C];
-  for (int j = 0; j < C; ++j) u[j] = *in[j];
-  Dense<R, C>(a, u, out, R, C);
-}
+struct FixedRun {
+  static void Run(const double* a, const double* const* in, double* out, int, int) {
+    double u[C];
+    for (int j = 0; j < C; ++j) u[j] = *in[j];
+    DenseRun<R, C>::Run(a, u, out, R, C);
+  }
+};
 
 template <class K, template <int, int> class F>
 struct Table {
   template <int R, int... C>
   static constexpr std::array<K, sizeof...(C)> Row(std::integer_sequence<int, C...>) {
     return {&F<R, C + 1>::Run...};
-  }
-};
-
-template <int R, int C>
-struct FixedRun {
-  static void Run(const double* a, const double* const* in, double* out, int r, int c) {
-    Fixed<R, C>(a, in, out, r, c);
-  }
-};
-template <int R, int C>
-struct DenseRun {
-  static void Run(const double* a, const double* u, double* out, int r, int c) {
-    Dense<R, C>(a, u, out, r, c);
   }
 };
 

@@ -16,6 +16,7 @@
 // foton design string), or foton/module/sections (a CDS filter file).
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "engine/Block.h"
@@ -57,6 +58,11 @@ inline double RunAndCommitSections(const FilterStage* s, int count, double u, do
     u = y;
   }
   return u;
+}
+
+// A filter module's output limit: y clamped to ±limit, or y when limit is 0.
+inline double ApplyLimit(double y, double limit) {
+  return limit > 0 ? std::clamp(y, -limit, limit) : y;
 }
 
 class FilterBlock : public Block {

@@ -20,13 +20,11 @@ class FilterBankBlock : public FilterBlock {
   FilterBankBlock(Cascade cascade, double offset, double gain, double limit)
       : FilterBlock(std::move(cascade), offset, gain, limit) {}
   void Output(const double* const* in, double* out, const double* x, Tick) override {
-    const double y = gain_ * Run(*in[0] + offset_, x);
-    out[0] = limit_ > 0 ? std::clamp(y, -limit_, limit_) : y;
+    out[0] = ApplyLimit(gain_ * Run(*in[0] + offset_, x), limit_);
   }
   void Update(const double* const* in, double* x, Tick) override { Commit(*in[0] + offset_, x); }
   void OutputAndUpdate(const double* const* in, double* out, double* x, Tick) override {
-    const double y = gain_ * RunAndCommit(*in[0] + offset_, x);
-    out[0] = limit_ > 0 ? std::clamp(y, -limit_, limit_) : y;
+    out[0] = ApplyLimit(gain_ * RunAndCommit(*in[0] + offset_, x), limit_);
   }
   bool IsLinear() const override { return limit_ == 0; }
 };

@@ -34,8 +34,9 @@ void FusedController::Output(const double* const* in, double* out, const double*
   Inputs(in, c);
   for (int k = 0; k < channels_; ++k) {
     const Channel& h = channel_[k];
-    c[k] = Clamp(h, h.gain * RunSections(stages_.data() + h.first, h.count, c[k] + h.offset,
-                                         x + 2 * h.first));
+    c[k] = ApplyLimit(
+        h.gain * RunSections(stages_.data() + h.first, h.count, c[k] + h.offset, x + 2 * h.first),
+        h.limit);
   }
   output_kernel_(output_.data(), c, out, outputs_, channels_);
 }
@@ -52,8 +53,9 @@ void FusedController::OutputAndUpdate(const double* const* in, double* out, doub
   Inputs(in, c);
   for (int k = 0; k < channels_; ++k) {
     const Channel& h = channel_[k];
-    c[k] = Clamp(h, h.gain * RunAndCommitSections(stages_.data() + h.first, h.count,
-                                                  c[k] + h.offset, x + 2 * h.first));
+    c[k] = ApplyLimit(h.gain * RunAndCommitSections(stages_.data() + h.first, h.count,
+                                                    c[k] + h.offset, x + 2 * h.first),
+                      h.limit);
   }
   output_kernel_(output_.data(), c, out, outputs_, channels_);
 }

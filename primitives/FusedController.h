@@ -14,7 +14,6 @@
 // every output does.
 #pragma once
 
-#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -53,9 +52,6 @@ class FusedController : public Block {
     double u[kMax];
     for (int j = 0; j < inputs_; ++j) u[j] = *in[j];
     input_kernel_(input_.data(), u, c, channels_, inputs_);
-  }
-  static double Clamp(const Channel& h, double y) {
-    return h.limit > 0 ? std::clamp(y, -h.limit, h.limit) : y;
   }
 
   // In the order a step reads them (a copy in an arena places them so).

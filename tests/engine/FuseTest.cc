@@ -113,6 +113,14 @@ std::string Controller(const std::string& limit, const std::string& subst = "") 
   return s;
 }
 
+// The same with f2 given as one section: "b0 b1 b2 a0 a1 a2".
+std::string ControllerWithF2(const std::string& sos) {
+  const std::string design = R"(<param name="design" value='zpk([],[5],1,"n")'/>)";
+  std::string s = Controller("0");
+  s.replace(s.find(design), design.size(), R"(<param name="sos" value=")" + sos + R"("/>)");
+  return s;
+}
+
 int CountType(const Model& m, const std::string& type) {
   return static_cast<int>(std::count_if(m.blocks.begin(), m.blocks.end(),
                                         [&](const FlatBlock& b) { return b.type == type; }));
@@ -164,21 +172,13 @@ TEST(Fuse, ControllerIsNotFormedAroundAProbedOrSharedOrStrictlyProperFilter) {
   Model t = BuildXml(twice);
   FuseLinearBlocks(t);
   EXPECT_EQ(CountType(t, "FusedController"), 0);
-  std::string proper = Controller("0");
-  proper.replace(proper.find(R"(zpk([],[5],1,"n"))"), 17, "");
-  proper.replace(proper.find(R"(<param name="design" value=''/>)"), 31,
-                 R"(<param name="sos" value="0 1 0 1 -0.5 0"/>)");
-  Model m = BuildXml(proper);
+  Model m = BuildXml(ControllerWithF2("0 1 0 1 -0.5 0"));  // strictly proper
   FuseLinearBlocks(m);
   EXPECT_EQ(CountType(m, "FusedController"), 0);
 }
 
 TEST(Fuse, AFusedStateThatBlowsUpIsNamedAsInTheDiagram) {
-  std::string unstable = Controller("0");
-  unstable.replace(unstable.find(R"(zpk([],[5],1,"n"))"), 17, "");
-  unstable.replace(unstable.find(R"(<param name="design" value=''/>)"), 31,
-                   R"(<param name="sos" value="1 0 0 1 -2.5 0"/>)");
-  Model m = BuildXml(unstable);
+  Model m = BuildXml(ControllerWithF2("1 0 0 1 -2.5 0"));  // a pole at z = 2.5
   FuseLinearBlocks(m);
   ASSERT_EQ(CountType(m, "FusedController"), 1);
   try {
