@@ -7,8 +7,9 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/AllocationCounter.h"
-#include "engine/Model.h"
-#include "engine/Simulator.h"
+#include "engine/model/Model.h"
+#include "engine/run/Simulator.h"
+#include "primitives/Registry.h"
 
 namespace {
 
@@ -46,7 +47,8 @@ void BM_EngineBlockStep(benchmark::State& state) {
   e2e::ModelOptions options;
   options.rate = 16384;
   options.duration = 1;
-  e2e::Model model = e2e::BuildModel(ChainOfCells(cells), "bench", options);
+  e2e::Model model =
+      e2e::BuildModel(ChainOfCells(cells), "bench", e2e::StandardPrimitives(), options);
   e2e::Simulator sim(model);
   const long before = e2e::bench::allocations.load();
   long steps = 0;

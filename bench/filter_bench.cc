@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "primitives/Filter.h"
+#include "primitives/support/FilterDesign.h"
 
 namespace {
 
@@ -21,7 +21,8 @@ void BM_FilterSections(benchmark::State& state) {
   std::vector<double> x(2 * c.sections.size(), 0.0);
   double u = 1, y = 0;
   for (auto _ : state) {
-    y = e2e::FilterBlock::Step(c.sections.data(), static_cast<int>(c.sections.size()), x.data(), u);
+    y = e2e::RunAndCommitSections(c.sections.data(), static_cast<int>(c.sections.size()), u,
+                                  x.data());
     u = -u;
     benchmark::DoNotOptimize(y);
   }

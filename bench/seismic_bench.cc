@@ -4,10 +4,10 @@
 
 #include <chrono>
 
-#include "primitives/AsdTarget.h"
 #include "primitives/Filter.h"
-#include "primitives/NoiseShaping.h"
-#include "primitives/Random.h"
+#include "primitives/support/AsdTarget.h"
+#include "primitives/support/NoiseShaping.h"
+#include "primitives/support/Random.h"
 
 namespace {
 
@@ -33,9 +33,9 @@ void BM_SeismicSample(benchmark::State& state) {
   std::vector<double> x(2 * f.cascade.sections.size(), 0.0);
   e2e::GaussianSource rng(1);
   for (auto _ : state) {
-    const double y =
-        e2e::FilterBlock::Step(f.cascade.sections.data(),
-                               static_cast<int>(f.cascade.sections.size()), x.data(), rng.Next());
+    const double y = e2e::RunAndCommitSections(f.cascade.sections.data(),
+                                               static_cast<int>(f.cascade.sections.size()),
+                                               rng.Next(), x.data());
     benchmark::DoNotOptimize(y);
   }
   state.SetLabel(kNames[state.range(0)]);

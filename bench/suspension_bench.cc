@@ -24,13 +24,12 @@
 #include <map>
 
 #include "bench/AllocationCounter.h"
-#include "engine/Fuse.h"
-#include "engine/Model.h"
-#include "engine/Simulator.h"
-#include "primitives/FilterBank.h"
-#include "primitives/Matrix.h"
-#include "primitives/Random.h"
+#include "engine/compile/Fuse.h"
+#include "engine/model/Model.h"
+#include "engine/run/Simulator.h"
+#include "primitives/Registry.h"
 #include "primitives/RigidBody.h"
+#include "primitives/support/Random.h"
 
 namespace {
 
@@ -60,7 +59,7 @@ std::string DiagramFile(int n) {
 e2e::Model Build(int n) {
   e2e::ModelOptions o;
   o.duration = 1;
-  return e2e::LoadModel(DiagramFile(n), o);
+  return e2e::LoadModel(DiagramFile(n), e2e::StandardPrimitives(), o);
 }
 
 // ---- The same model by hand -------------------------------------------------
@@ -131,7 +130,7 @@ std::vector<HandSuspension> HandFromModel(const e2e::Model& m, int n) {
     return *m.blocks.at(m.FindBlock(path)).block;
   };
   auto copy = [](const e2e::Block& b, double* into) {
-    const auto& e = dynamic_cast<const e2e::MatrixBlock&>(b).entries();
+    const auto& e = *b.MatrixForm();
     std::copy(e.begin(), e.end(), into);
   };
   for (int i = 0; i < n; ++i) {
@@ -140,16 +139,17 @@ std::vector<HandSuspension> HandFromModel(const e2e::Model& m, int n) {
     const auto& rb = dynamic_cast<const e2e::RigidBody&>(block(p + "mirror"));
     h.ad = rb.Ad();
     h.bd = rb.Bd();
-    rb.InitialState(h.x.data());
+    std::uint64_t no_words[1];
+    rb.Initialize({nullptr, nullptr, h.x.data(), no_words, nullptr});
     copy(block(p + "osem.U"), h.osem);
     copy(block(p + "input.U4"), h.input);
     copy(block(p + "output.mU"), h.output);
     copy(block(p + "coils.f"), h.coil);
     const char* banks[3] = {"control.G1", "control.G2", "control.G3"};
     for (int k = 0; k < 3; ++k) {
-      const auto& fb = dynamic_cast<const e2e::FilterBankBlock&>(block(p + banks[k]));
-      h.gain[k] = fb.gain();
-      for (int j = 0; j < 2; ++j) h.sections[k][j] = fb.cascade().sections.at(j);
+      const e2e::SectionBank bank = *block(p + banks[k]).Bank();
+      h.gain[k] = bank.gain;
+      for (int j = 0; j < 2; ++j) h.sections[k][j] = bank.sections[j];
       std::fill(h.filter_state[k], h.filter_state[k] + 4, 0.0);
     }
     h.sigma = 1e-9;
@@ -164,7 +164,6 @@ double CheckSameNumbers(bool fuse) {
   e2e::Model m = Build(n);
   auto hand = HandFromModel(m, n);
   if (fuse) e2e::FuseLinearBlocks(m);
-  e2e::Simulator::Relocate(m);
   e2e::Simulator sim(m);
   const e2e::FlushSubnormals flush;  // as `run` does
   std::vector<const double*> xs;
@@ -182,15 +181,14 @@ double CheckSameNumbers(bool fuse) {
   return worst / scale;
 }
 
-// state.range(1): 1 as `run` executes the model (fused, then relocated);
-// 0 relocated without fusion, as `run` would execute a diagram in which
+// state.range(1): 1 as `run` executes the model (fused);
+// 0 without fusion, as `run` would execute a diagram in which
 // nothing can be fused (every signal probed, say).
 void BM_Engine(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const long before = e2e::bench::bytes.load();
   e2e::Model m = Build(n);
   if (state.range(1)) e2e::FuseLinearBlocks(m);
-  e2e::Simulator::Relocate(m);
   e2e::Simulator sim(m);
   const long model_bytes = e2e::bench::bytes.load() - before;
   const e2e::FlushSubnormals flush;  // as `run` does
@@ -257,7 +255,7 @@ class Summary : public benchmark::ConsoleReporter {
                   r.engine_mib, r.hand_mib);
     std::printf(
         "(ns per simulated step per suspension; engine: as `run` executes it, with "
-        "load-time fusion; unfused: the diagram as drawn, relocated; RTF: simulated seconds per "
+        "load-time fusion; unfused: the diagram as drawn; RTF: simulated seconds per "
         "wall "
         "second)\npeak resident memory %.1f MiB; engine and hand-written mirror positions "
         "agree to %.1e relative (fused: %.1e)\n",

@@ -1,5 +1,5 @@
 // Delay: out_k = in_{k−samples}, and `initial` before the first input has
-// arrived. No direct feedthrough, so it breaks feedback loops.
+// arrived. No direct feedthrough, so it breaks feedback loops; linear.
 //
 // State: the last `samples` inputs, oldest first (d1 … dS):
 //   out_k = d1;   d_i ← d_{i+1};   dS ← in_k
@@ -7,26 +7,28 @@
 
 #include <algorithm>
 
-#include "engine/Registry.h"
-#include "primitives/Primitives.h"
+#include "engine/core/Catalogue.h"
 
 namespace e2e {
 
 namespace {
 
-class Delay : public Block {
+Signature DelaySignature(long samples) {
+  Signature s;
+  s.In("in").Out("out", "", Through::None);
+  for (long i = 0; i < samples; ++i) s.State(fmt::format("d{}", i + 1));
+  return s.Linear();
+}
+
+class Delay final : public Primitive<Delay> {
  public:
-  E2E_CLONEABLE(Delay)
-  Delay(long samples, double initial) : samples_(samples), initial_(initial) {
-    AddInput("in", "");
-    AddOutput("out", "", false);
-    for (long i = 0; i < samples; ++i) AddState(fmt::format("d{}", i + 1));
-  }
-  void InitialState(double* x) const override { std::fill(x, x + samples_, initial_); }
-  void Output(const double* const*, double* out, const double* x, Tick) override { out[0] = x[0]; }
-  void Update(const double* const* in, double* x, Tick) override {
-    std::copy(x + 1, x + samples_, x);
-    x[samples_ - 1] = *in[0];
+  Delay(long samples, double initial)
+      : Primitive(DelaySignature(samples)), samples_(samples), initial_(initial) {}
+  void Initialize(const Frame& f) const override { std::fill(f.x, f.x + samples_, initial_); }
+  void Output(const Frame& f, Tick) const override { f.out[0] = f.x[0]; }
+  void Update(const Frame& f, Tick) const override {
+    std::copy(f.x + 1, f.x + samples_, f.x);
+    f.x[samples_ - 1] = *f.in[0];
   }
 
  private:
@@ -34,13 +36,20 @@ class Delay : public Block {
   double initial_;
 };
 
-}  // namespace
-
-std::unique_ptr<Block> MakeDelay(const Params& p, const BuildContext&) {
+std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   const long n = p.Integer("samples");
   if (n < 1) throw ParamError("samples", "samples must be at least 1");
   if (n > 1000000) throw ParamError("samples", "samples must be at most 1000000");
   return std::make_unique<Delay>(n, p.Number("initial"));
 }
+
+}  // namespace
+
+extern const PrimitiveType kDelay{
+    "Delay",
+    "out[k] = in[k - samples]; no feedthrough (breaks feedback loops)",
+    {Int("samples", "1", "delay in steps (≥ 1)"),
+     Num("initial", "0", "", "output before the first input arrives")},
+    Build};
 
 }  // namespace e2e

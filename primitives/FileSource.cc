@@ -6,31 +6,27 @@
 // column or a file shorter than the run is reported before anything runs.
 #include <filesystem>
 
-#include "engine/Csv.h"
-#include "engine/Registry.h"
-#include "primitives/Primitives.h"
+#include "engine/core/Catalogue.h"
+#include "engine/io/Csv.h"
 
 namespace e2e {
 
 namespace {
 
-class FileSource : public Block {
+class FileSource final : public Primitive<FileSource> {
  public:
-  E2E_CLONEABLE(FileSource)
-  explicit FileSource(std::vector<double> values) : values_(std::move(values)) {
-    AddOutput("out", "", false);
-  }
-  void Output(const double* const*, double* out, const double*, Tick t) override {
-    out[0] = t.k < static_cast<long>(values_.size()) ? values_[t.k] : 0.0;
+  explicit FileSource(std::vector<double> values)
+      : Primitive(Signature().Out("out", "", Through::None)),
+        values_(std::make_shared<const std::vector<double>>(std::move(values))) {}
+  void Output(const Frame& f, Tick t) const override {
+    f.out[0] = t.k < static_cast<long>(values_->size()) ? (*values_)[t.k] : 0.0;
   }
 
  private:
-  std::vector<double> values_;
+  std::shared_ptr<const std::vector<double>> values_;  // shared by a run plan's copy
 };
 
-}  // namespace
-
-std::unique_ptr<Block> MakeFileSource(const Params& p, const BuildContext& c) {
+std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   namespace fs = std::filesystem;
   const fs::path path = c.Resolve(p.Text("file"));
   if (!fs::is_regular_file(path))
@@ -53,5 +49,15 @@ std::unique_ptr<Block> MakeFileSource(const Params& p, const BuildContext& c) {
                                  " rows; the run needs " + std::to_string(c.steps));
   return std::make_unique<FileSource>(std::move(table.columns[col]));
 }
+
+}  // namespace
+
+extern const PrimitiveType kFileSource{
+    "FileSource",
+    "one CSV row per step; a run longer than the file is an error",
+    {Required(Text("file", "", "CSV file, relative to the diagram file")),
+     Required(Text("column", "", "header name or 1-based column index"))},
+    Build,
+    {{"file", "-"}, {"column", "1"}}};
 
 }  // namespace e2e

@@ -4,43 +4,54 @@
 
 #include <filesystem>
 
-#include "engine/Registry.h"
-#include "engine/Scope.h"
-#include "primitives/Foton.h"
-#include "primitives/Primitives.h"
+#include "engine/core/ParamScope.h"
+#include "primitives/support/FilterDesign.h"
+#include "primitives/support/Foton.h"
 
 namespace e2e {
 
-FilterBlock::FilterBlock(Cascade cascade) : FilterBlock(std::move(cascade), 0, 1, 0) {}
+namespace {
+Signature FilterSignature(const Cascade& c, bool linear) {
+  Signature s;
+  s.In("in").Out("out", "", c.DirectGain() != 0 ? Through::All : Through::None);
+  for (size_t j = 0; j < c.sections.size(); ++j)
+    s.State("sec" + std::to_string(j + 1) + ".x1").State("sec" + std::to_string(j + 1) + ".x2");
+  return s.Scratch(static_cast<int>(c.sections.size())).Linear(linear);
+}
+}  // namespace
 
-FilterBlock::FilterBlock(Cascade cascade, double offset, double gain, double limit)
-    : offset_(offset),
+Filter::Filter(Cascade cascade, double offset, double gain, double limit)
+    : Primitive(FilterSignature(cascade, limit == 0)),
+      offset_(offset),
       gain_(gain),
       limit_(limit),
       count_(static_cast<int>(cascade.sections.size())),
-      cascade_(std::move(cascade)) {
-  feedthrough_ = cascade_.DirectGain() != 0;
-  if (count_ > kInline) many_.resize(count_);
-  Stage* s = stages();
-  for (int j = 0; j < count_; ++j) static_cast<Section&>(s[j]) = cascade_.sections[j];
-  AddInput("in", "");
-  AddOutput("out", "", feedthrough_);
-  for (size_t j = 0; j < cascade_.sections.size(); ++j) {
-    AddState("sec" + std::to_string(j + 1) + ".x1");
-    AddState("sec" + std::to_string(j + 1) + ".x2");
-  }
+      feedthrough_(cascade.DirectGain() != 0),
+      sections_(cascade.sections),
+      cascade_(std::move(cascade)) {}
+
+std::optional<SectionBank> Filter::Bank() const {
+  if (!feedthrough_) return std::nullopt;
+  return SectionBank{cascade_.sections.data(), count_, offset_, gain_, limit_};
 }
 
-double FilterBlock::Step(const Section* sections, int count, double* x, double u) {
-  for (int j = 0; j < count; ++j, x += 2) {
-    const Section& s = sections[j];
-    const double x1 = x[0], x2 = x[1];
-    const double y = s.b0 * u + s.c0 * x1 + s.c1 * x2;
-    x[0] = x1 + x2;
-    x[1] = x2 + (u - s.d0 * x1 - s.d1 * x2);
-    u = y;
+std::vector<ParamSpec> FilterParams(bool with_roots) {
+  std::vector<ParamSpec> p;
+  if (with_roots) {
+    p = {Text("zeros", "", "s-plane zeros in the units of plane; complex as a+bi with conjugate"),
+         Text("poles", "", "s-plane poles, as zeros"),
+         Num("gain", "1", "", "zpk gain (plane n: the DC gain)"),
+         Text("plane", "n", "s (rad/s), f (Hz, gain as given) or n (Hz, DC-normalized)")};
   }
-  return u;
+  std::vector<ParamSpec> rest = {
+      MatrixParam("sos", "sections b0 b1 b2 a0 a1 a2; ..."),
+      Text("design", "", "foton design string, e.g. zpk([1],[10;10],1,\"n\")*gain(3)"),
+      Text("foton", "", "CDS filter file"),
+      Text("module", "", "filter module (bank) in the foton file"),
+      Text("sections", "", "engaged sections of the module, e.g. \"1 2 5\" (FM1…FM10)"),
+      Num("prewarp", "0", "Hz", "bilinear transform exact at this frequency (0: none)")};
+  p.insert(p.end(), rest.begin(), rest.end());
+  return p;
 }
 
 namespace {
@@ -154,8 +165,13 @@ Cascade CascadeFromParams(const Params& p, const BuildContext& c, bool with_root
   return Cascade{};  // a FilterBank with nothing engaged passes its input
 }
 
-std::unique_ptr<Block> MakeFilter(const Params& p, const BuildContext& c) {
-  return std::make_unique<FilterBlock>(CascadeFromParams(p, c, true));
-}
+extern const PrimitiveType kFilter{
+    "Filter",
+    "digital IIR filter: second-order sections in delta form",
+    FilterParams(true),
+    [](const Params& p, const BuildContext& c) -> std::unique_ptr<Block> {
+      return std::make_unique<Filter>(CascadeFromParams(p, c, true));
+    },
+    {{"poles", "1"}}};
 
 }  // namespace e2e

@@ -4,9 +4,6 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "engine/Registry.h"
-#include "primitives/Primitives.h"
-
 namespace e2e {
 
 MirrorParameters MirrorParameters::Preset(const std::string& name) {
@@ -44,17 +41,20 @@ Eigen::Matrix<double, 6, 5> MirrorParameters::B() const {
   return bm;
 }
 
+namespace {
+Signature MirrorSignature() {
+  Signature s;
+  s.In("x_sp", "m").In("yaw_sp", "rad").In("F_x", "N").In("tau_pitch", "N·m").In("tau_yaw", "N·m");
+  s.Out("x", "m", Through::None)
+      .Out("pitch", "rad", Through::None)
+      .Out("yaw", "rad", Through::None);
+  for (const char* n : {"x", "pitch", "yaw", "x_dot", "pitch_dot", "yaw_dot"}) s.State(n);
+  return s.Linear();
+}
+}  // namespace
+
 RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& initial)
-    : p_(p), initial_(initial) {  // ad_ and bd_ are set below
-  AddInput("x_sp", "m");
-  AddInput("yaw_sp", "rad");
-  AddInput("F_x", "N");
-  AddInput("tau_pitch", "N·m");
-  AddInput("tau_yaw", "N·m");
-  AddOutput("x", "m", false);
-  AddOutput("pitch", "rad", false);
-  AddOutput("yaw", "rad", false);
-  for (const char* s : {"x", "pitch", "yaw", "x_dot", "pitch_dot", "yaw_dot"}) AddState(s);
+    : Primitive(MirrorSignature()), p_(p), initial_(initial) {  // ad_ and bd_ are set below
   // Zero-order hold: exp of the augmented matrix over one step.
   Eigen::Matrix<double, 11, 11> aug = Eigen::Matrix<double, 11, 11>::Zero();
   aug.topLeftCorner<6, 6>() = p.A();
@@ -64,19 +64,20 @@ RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& 
   bd_ = e.topRightCorner<6, 5>();
 }
 
-void RigidBody::InitialState(double* x) const {
-  Eigen::Map<StateVector> state(x);
+void RigidBody::Initialize(const Frame& f) const {
+  Eigen::Map<StateVector> state(f.x);
   state = initial_;
 }
 
-void RigidBody::Output(const double* const*, double* out, const double* x, Tick) {
-  out[0] = x[0];
-  out[1] = x[1];
-  out[2] = x[2];
+void RigidBody::Output(const Frame& f, Tick) const {
+  f.out[0] = f.x[0];
+  f.out[1] = f.x[1];
+  f.out[2] = f.x[2];
 }
 
-void RigidBody::Update(const double* const* in, double* x, Tick) {
-  Eigen::Map<StateVector> state(x);
+void RigidBody::Update(const Frame& f, Tick) const {
+  Eigen::Map<StateVector> state(f.x);
+  const double* const* in = f.in;
   const Eigen::Matrix<double, 5, 1> u(*in[0], *in[1], *in[2], *in[3], *in[4]);
   const StateVector next = ad_ * state + bd_ * u;
   state = next;
@@ -91,7 +92,9 @@ std::string RigidBody::Describe() const {
       f * std::sqrt(p_.omega_yaw2()), p_.I_pitch, p_.I_yaw);
 }
 
-std::unique_ptr<Block> MakeRigidBody(const Params& p, const BuildContext& c) {
+namespace {
+
+std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   MirrorParameters mp;
   const bool preset = p.Given("preset");
   if (preset) {
@@ -143,5 +146,34 @@ std::unique_ptr<Block> MakeRigidBody(const Params& p, const BuildContext& c) {
       p.Number("pitch_dot0"), p.Number("yaw_dot0");
   return std::make_unique<RigidBody>(mp, c.rate, x0);
 }
+
+}  // namespace
+
+extern const PrimitiveType kRigidBody{
+    "RigidBody",
+    "the suspended mirror: x, pitch, yaw driven by the suspension point and forces "
+    "(eqs. 69-71)",
+    {Text("preset", "", "SOS or LOS: Tables 1 and 2"),
+     Num("m", "", "kg", "mirror mass"),
+     Num("R", "", "m", "mirror radius"),
+     Num("H", "", "m", "mirror thickness"),
+     Num("l", "", "m", "wire length"),
+     Num("b", "", "m", "height of the wire clamps above the centre of mass"),
+     Num("R1", "", "m", "half-separation of the wire clamps on the mirror (yaw)"),
+     Num("R2", "", "m", "half-separation of the wires at the suspension point (yaw)"),
+     Num("I_pitch", "", "kg·m²", "default I2 of eq. (2)"),
+     Num("I_yaw", "", "kg·m²", "default I2 of eq. (2)"),
+     Num("g", "9.81", "m/s²", ""),
+     Num("gamma_x", "0", "1/s", "viscous damping"),
+     Num("gamma_pitch", "0", "1/s", ""),
+     Num("gamma_yaw", "0", "1/s", ""),
+     Num("x0", "0", "m", "initial state"),
+     Num("pitch0", "0", "rad", ""),
+     Num("yaw0", "0", "rad", ""),
+     Num("x_dot0", "0", "m/s", ""),
+     Num("pitch_dot0", "0", "rad/s", ""),
+     Num("yaw_dot0", "0", "rad/s", "")},
+    Build,
+    {{"preset", "SOS"}}};
 
 }  // namespace e2e

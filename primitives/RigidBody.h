@@ -19,7 +19,7 @@
 
 #include <Eigen/Dense>
 
-#include "engine/Block.h"
+#include "engine/core/Catalogue.h"
 
 namespace e2e {
 
@@ -39,14 +39,13 @@ struct MirrorParameters {
   Eigen::Matrix<double, 6, 5> B() const;
 };
 
-class RigidBody : public Block {
+class RigidBody final : public Primitive<RigidBody> {
  public:
-  E2E_CLONEABLE(RigidBody)
   using StateVector = Eigen::Matrix<double, 6, 1>;
   RigidBody(const MirrorParameters& p, double rate, const StateVector& initial);
-  void InitialState(double* x) const override;
-  void Output(const double* const* in, double* out, const double* x, Tick) override;
-  void Update(const double* const* in, double* x, Tick) override;
+  void Initialize(const Frame& f) const override;
+  void Output(const Frame& f, Tick) const override;
+  void Update(const Frame& f, Tick) const override;
   std::string Describe() const override;
 
   const MirrorParameters& parameters() const { return p_; }

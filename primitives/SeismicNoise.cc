@@ -4,58 +4,71 @@
 //   out_k = H(w)_k,  w_k independent standard normal, H the shaping filter
 //
 // so that ASD(out) = target(f) from fmin (below: held flat) to rate/4
-// (NoiseShaping.h). The filter starts in a draw from its stationary state,
-// so the output is stationary from the first step. No inputs, no
-// feedthrough; memory and cost per step are fixed.
+// (support/NoiseShaping.h). The filter starts in a draw from its stationary
+// state, so the output is stationary from the first step. No inputs, no
+// feedthrough; memory and cost per step are fixed. The shaping filter's
+// state is the block's state (sec1.x1, …), the generator its words; being a
+// source, it is not part of a linearization.
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <map>
 #include <mutex>
 
-#include "engine/Csv.h"
-#include "engine/Registry.h"
-#include "engine/Scope.h"
-#include "primitives/AsdTarget.h"
-#include "primitives/Filter.h"
-#include "primitives/NoiseShaping.h"
-#include "primitives/Primitives.h"
-#include "primitives/Random.h"
+#include "engine/compile/Arena.h"
+#include "engine/core/Catalogue.h"
+#include "engine/core/ParamScope.h"
+#include "engine/io/Csv.h"
+#include "primitives/support/AsdTarget.h"
+#include "primitives/support/NoiseShaping.h"
+#include "primitives/support/Random.h"
 
 namespace e2e {
 
 namespace {
 
-class SeismicNoise : public Block {
+Signature NoiseSignature(size_t sections) {
+  Signature s;
+  s.Out("out", "m", Through::None);
+  for (size_t j = 0; j < sections; ++j)
+    s.State("sec" + std::to_string(j + 1) + ".x1").State("sec" + std::to_string(j + 1) + ".x2");
+  return s.Words(kGaussianWords).Scratch(static_cast<int>(sections));
+}
+
+class SeismicNoise final : public Primitive<SeismicNoise> {
  public:
-  E2E_CLONEABLE(SeismicNoise)
-  SeismicNoise(ShapingFilter filter, std::uint64_t seed) : filter_(std::move(filter)), seed_(seed) {
-    AddOutput("out", "m", false);
-    root_ = StationaryStateRoot(filter_.cascade);
-    x_.resize(2 * filter_.cascade.sections.size());
-    draw_.resize(x_.size());
-  }
-  void Start() override {
-    rng_.Seed(seed_);
-    const size_t n = x_.size();
-    for (double& d : draw_) d = rng_.Next();
+  SeismicNoise(const ShapingFilter& filter, std::uint64_t seed)
+      : Primitive(NoiseSignature(filter.cascade.sections.size())),
+        count_(static_cast<int>(filter.cascade.sections.size())),
+        sections_(filter.cascade.sections),
+        seed_(seed),
+        root_(std::make_shared<const std::vector<double>>(StationaryStateRoot(filter.cascade))) {}
+  // The generator seeded, and the filter's state drawn from its stationary
+  // distribution: x = root·n, n standard normal.
+  void Initialize(const Frame& f) const override {
+    SeedGaussian(f.words, seed_);
+    const size_t n = 2 * count_;
+    std::vector<double> draw(n);
+    for (double& d : draw) d = NextGaussian(f.words);
     for (size_t r = 0; r < n; ++r) {
       double v = 0;
-      for (size_t c = 0; c < n; ++c) v += root_[c * n + r] * draw_[c];
-      x_[r] = v;
+      for (size_t c = 0; c < n; ++c) v += (*root_)[c * n + r] * draw[c];
+      f.x[r] = v;
     }
   }
-  void Output(const double* const*, double* out, const double*, Tick) override {
-    out[0] = FilterBlock::Step(filter_.cascade.sections.data(),
-                               static_cast<int>(filter_.cascade.sections.size()), x_.data(),
-                               rng_.Next());
+  // Output draws the step's white sample; Update advances the filter by it.
+  void Output(const Frame& f, Tick) const override {
+    f.out[0] = RunSections(sections_.data(), count_, NextGaussian(f.words), f.x, f.scratch);
+  }
+  void Update(const Frame& f, Tick) const override {
+    CommitSections(sections_.data(), count_, f.scratch, f.x);
   }
 
  private:
-  ShapingFilter filter_;
+  int count_;
+  ArenaArray<Section> sections_;
   std::uint64_t seed_;
-  GaussianSource rng_;
-  std::vector<double> root_, x_, draw_;
+  std::shared_ptr<const std::vector<double>> root_;
 };
 
 AsdTarget TargetFromParams(const Params& p, const BuildContext& c) {
@@ -98,9 +111,7 @@ AsdTarget TargetFromParams(const Params& p, const BuildContext& c) {
   }
 }
 
-}  // namespace
-
-std::unique_ptr<Block> MakeSeismicNoise(const Params& p, const BuildContext& c) {
+std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   AsdTarget target = TargetFromParams(p, c);
   target.scale = p.Number("scale");
   if (!(target.scale > 0)) throw ParamError("scale", "scale must be positive");
@@ -126,8 +137,21 @@ std::unique_ptr<Block> MakeSeismicNoise(const Params& p, const BuildContext& c) 
               .first;
     filter = it->second;
   }
-  return std::make_unique<SeismicNoise>(std::move(filter),
-                                        static_cast<std::uint64_t>(seed) + c.seed_offset);
+  return std::make_unique<SeismicNoise>(filter, static_cast<std::uint64_t>(seed) + c.seed_offset);
 }
+
+}  // namespace
+
+extern const PrimitiveType kSeismicNoise{
+    "SeismicNoise",
+    "Gaussian ground motion whose ASD follows a target, from fmin to rate/4",
+    {Text("asd", "", "points \"f1:a1 f2:a2 …\" (Hz:units/√Hz), log-log, flat beyond the ends"),
+     Text("asd_file", "", "CSV with columns f, asd"),
+     Text("model", "", "NLNM or NHNM: Peterson's low/high noise models, in displacement"),
+     Num("scale", "1", "", "multiplies the target ASD"),
+     Int("seed", "0", "stream seed; --seed adds to it"),
+     Num("fmin", "1e-3", "Hz", "below fmin the target is held flat")},
+    Build,
+    {{"model", "NLNM"}}};
 
 }  // namespace e2e

@@ -1,6 +1,7 @@
 file(GLOB_RECURSE E2E_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cc)
 add_executable(e2esim_tests Harness.cc ${E2E_TEST_SOURCES})
-target_link_libraries(e2esim_tests PRIVATE e2e_engine GTest::gtest_main )
+find_package(Threads REQUIRED)
+target_link_libraries(e2esim_tests PRIVATE e2e_primitives GTest::gtest_main Threads::Threads)
 target_compile_definitions(e2esim_tests PRIVATE
   E2ESIM_EXE="$<TARGET_FILE:e2esim>"
   E2ESIM_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"

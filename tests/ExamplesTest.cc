@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/Csv.h"
+#include "engine/io/Csv.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {

@@ -8,7 +8,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/Simulator.h"
+#include "engine/run/Simulator.h"
+#include "primitives/Registry.h"
 
 namespace e2e::test {
 
@@ -29,7 +30,7 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 }
 
 Model BuildXml(const std::string& xml, ModelOptions options) {
-  return LoadModel(WriteTemp("diagram.xml", xml), options);
+  return LoadModel(WriteTemp("diagram.xml", xml), StandardPrimitives(), options);
 }
 
 std::map<std::string, std::vector<double>> RunProbes(Model& model) {
@@ -46,11 +47,12 @@ std::map<std::string, std::vector<double>> RunProbes(Model& model) {
 
 namespace {
 // A Block that replays given samples, to feed a primitive under test.
-class Replay : public Block {
+class Replay final : public Primitive<Replay> {
  public:
-  explicit Replay(const std::vector<double>* v) : v_(v) { AddOutput("out", "", false); }
-  void Output(const double* const*, double* out, const double*, Tick t) override {
-    out[0] = t.k < static_cast<long>(v_->size()) ? (*v_)[t.k] : 0.0;
+  explicit Replay(const std::vector<double>* v)
+      : Primitive(Signature().Out("out", "", Through::None)), v_(v) {}
+  void Output(const Frame& f, Tick t) const override {
+    f.out[0] = t.k < static_cast<long>(v_->size()) ? (*v_)[t.k] : 0.0;
   }
 
  private:
@@ -71,7 +73,7 @@ std::vector<std::vector<double>> RunPrimitive(const std::string& type,
   ModelOptions options;
   options.rate = rate;
   options.duration = steps / rate;
-  Model m = BuildModel(d, "harness", options);
+  Model m = BuildModel(d, "harness", StandardPrimitives(), options);
   // Feed the inputs from Replay blocks.
   for (size_t j = 0; j < inputs.size(); ++j) {
     FlatBlock fb;

@@ -7,7 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/Model.h"
+#include "engine/model/Model.h"
+#include "primitives/Registry.h"
 
 namespace e2e::test {
 

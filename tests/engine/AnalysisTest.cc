@@ -6,10 +6,10 @@
 #include <complex>
 #include <fstream>
 
-#include "engine/Csv.h"
-#include "engine/Linearize.h"
-#include "engine/Measure.h"
-#include "engine/Spectrum.h"
+#include "engine/analysis/Linearize.h"
+#include "engine/analysis/Measure.h"
+#include "engine/analysis/Spectrum.h"
+#include "engine/io/Csv.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {

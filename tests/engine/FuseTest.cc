@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/Fuse.h"
-#include "engine/Simulator.h"
+#include "engine/compile/Fuse.h"
+#include "engine/run/Simulator.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -28,7 +28,6 @@ TEST(Fuse, FoldsTheControllerMatricesAndKeepsTheTrajectory) {
   Model plain = BuildXml(With("")), fused = BuildXml(With(""));
   const size_t before = fused.blocks.size();
   const int removed = FuseLinearBlocks(fused);
-  Simulator::Relocate(fused);
   // OSEM·input → one matrix, output·coils → one, the three force sums
   // bypassed, the G4 constant dropped; then the two matrices and the three
   // damping filters between them become one controller: 13 blocks become
@@ -132,7 +131,6 @@ TEST(Fuse, MatrixFiltersMatrixBecomeOneControllerWithTheSameNumbers) {
           fused = BuildXml(Controller(limit));
     EXPECT_EQ(FuseLinearBlocks(matrices, false), 0);
     EXPECT_EQ(FuseLinearBlocks(fused), 4);
-    Simulator::Relocate(fused);
     ASSERT_EQ(CountType(fused, "FusedController"), 1);
     auto a = RunProbes(plain), b = RunProbes(fused);
     double peak = 0;
@@ -150,7 +148,7 @@ TEST(Fuse, MatrixFiltersMatrixBecomeOneControllerWithTheSameNumbers) {
                       [](const FlatBlock& b) { return b.type == "FusedController"; });
     EXPECT_EQ(c.block->state_names().front(), "f3.sec1.x1");
     EXPECT_EQ(c.block->state_names().size(), 2u * (3 + 1 + 1));
-    EXPECT_EQ(c.block->IsLinear(), std::string(limit) == "0");
+    EXPECT_EQ(c.block->linear(), std::string(limit) == "0");
   }
   // The limit does clip: the two runs differ.
   Model a = BuildXml(Controller("0")), b = BuildXml(Controller("0.8"));

@@ -4,24 +4,24 @@
 #include <filesystem>
 #include <fstream>
 
-#include "engine/Scope.h"
+#include "engine/core/ParamScope.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
 
-TEST(Scope, ExpressionsSeeNamesAndFunctions) {
-  Scope globals;
+TEST(ParamScope, ExpressionsSeeNamesAndFunctions) {
+  ParamScope globals;
   globals.Define("Rm", "0.085", {"f", 1});
   globals.Define("k", "2*Rm", {"f", 2});
-  Scope box(&globals);
+  ParamScope box(&globals);
   box.Define("g", "k^2 + sqrt(4) + abs(-1) + log(exp(1)) + cos(pi)", {"f", 3});
   EXPECT_DOUBLE_EQ(box.Number("g", {"f", 4}), 0.17 * 0.17 + 2 + 1 + 1 - 1);
   EXPECT_EQ(box.List("1 -2 k", {"f", 5}), (std::vector<double>{1, -2, 0.17}));
   EXPECT_EQ(box.Matrix("1 1; 1 -1", {"f", 6}).size(), 2u);
 }
 
-TEST(Scope, UndefinedNameAndSelfReferenceAreErrors) {
-  Scope s;
+TEST(ParamScope, UndefinedNameAndSelfReferenceAreErrors) {
+  ParamScope s;
   s.Define("a", "b + 1", {"f", 1});
   s.Define("b", "a", {"f", 2});
   EXPECT_THROW(s.Number("a", {"f", 3}), DiagramError);
@@ -67,7 +67,7 @@ TEST(Hierarchy, BoxesNestOverrideAndFlattenToDottedPaths) {
     <probe name="through" signal="o.through"/>
     <probe name="deep" signal="o.a.g.out"/>
   </diagram>)";
-  Model m = LoadModel(dir + "/d.xml", {});
+  Model m = LoadModel(dir + "/d.xml", StandardPrimitives());
   EXPECT_GE(m.FindBlock("o.a.g"), 0);
   EXPECT_GE(m.FindBlock("o.b.g"), 0);
   auto p = RunProbes(m);
@@ -91,7 +91,7 @@ TEST(Hierarchy, SetOverridesBlockAndBoxParametersByPath) {
   </diagram>)";
   ModelOptions opts;
   opts.sets = {{"o.b.g.k", "0.5"}, {"o.a.k", "1"}, {"scale", "2"}};
-  Model m = LoadModel(dir + "/d.xml", opts);
+  Model m = LoadModel(dir + "/d.xml", StandardPrimitives(), opts);
   EXPECT_EQ(RunProbes(m)["out"][0], 1 * 2 * 0.5);
 }
 

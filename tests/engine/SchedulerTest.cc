@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "engine/Scheduler.h"
+#include "engine/model/Scheduler.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {

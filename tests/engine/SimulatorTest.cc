@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <thread>
 
-#include "engine/Fuse.h"
-#include "engine/Simulator.h"
+#include "engine/compile/Fuse.h"
+#include "engine/run/Simulator.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -104,7 +106,6 @@ TEST(Simulator, StepIsComputeOutputsThenAdvanceToTheBit) {
     if (fuse) {
       FuseLinearBlocks(one);
       FuseLinearBlocks(two);
-      Simulator::Relocate(two);
     }
     Simulator phases(one), step(two);
     ASSERT_EQ(one.blocks.size(), two.blocks.size());
@@ -144,14 +145,78 @@ TEST(Simulator, ARunFlushesSubnormalsToZero) {
   EXPECT_EQ(tiny * 2, std::ldexp(1.0, -1029));
 }
 
-TEST(Simulator, ASecondSimulatorOnTheSameModelTakesItsBlocks) {
-  Model m = BuildXml(R"(<diagram name="d" rate="10" duration="1">
-      <block name="z" type="Delay"/></diagram>)");
-  Simulator first(m);
-  first.Step();
-  Simulator second(m);
-  EXPECT_THROW(first.Step(), std::logic_error);
-  EXPECT_NO_THROW(second.Step());
+// A damped suspension on seismic noise, with white noise and a delay:
+// every kind of state a run carries (continuous, a generator's words, a
+// shaping filter's state, fused and not).
+const char* kNoisySuspension = R"(<diagram name="n" rate="2048" duration="2">
+    <include file="suspension.xml"/>
+    <block name="ground" type="SeismicNoise"><param name="model" value="NLNM"/>
+      <param name="seed" value="3"/></block>
+    <block name="w" type="WhiteNoise"><param name="sigma" value="1e-9"/></block>
+    <block name="sum" type="Sum"/>
+    <block name="late" type="Delay"><param name="samples" value="3"/></block>
+    <block name="sus" type="SuspendedMirror">
+      <param name="g_x" value="12"/><param name="g_pitch" value="9.7"/>
+      <param name="g_yaw" value="10.7"/></block>
+    <connect from="ground.out" to="sum.in1"/><connect from="w.out" to="sum.in2"/>
+    <connect from="sum.out" to="late.in"/><connect from="late.out" to="sus.x_sp"/>
+    <probe name="x" signal="sus.x"/><probe name="pitch" signal="sus.pitch"/>
+  </diagram>)";
+
+std::vector<double> RunAlone(const Model& m) {
+  Simulator sim(m);
+  std::vector<double> out;
+  const double* x = sim.Signal(m.probes[0].signal);
+  RunModel(m, sim, [&](long) { out.push_back(*x); });
+  return out;
+}
+
+TEST(Simulator, TwoSimulatorsOfOneModelRunAtOnceInTwoThreads) {
+  for (const bool fuse : {false, true}) {
+    Model m = BuildXml(kNoisySuspension);
+    if (fuse) FuseLinearBlocks(m);
+    const std::vector<double> alone = RunAlone(m);
+    std::vector<double> a, b;
+    std::thread ta([&] { a = RunAlone(m); });
+    std::thread tb([&] { b = RunAlone(m); });
+    ta.join();
+    tb.join();
+    ASSERT_EQ(alone.size(), 4096u);
+    EXPECT_EQ(a, alone);
+    EXPECT_EQ(b, alone);
+    // The noise did move the mirror.
+    EXPECT_GT(*std::max_element(alone.begin(), alone.end()), 0);
+  }
+}
+
+TEST(Simulator, ARunSavedMidwayAndRestoredIntoAFreshSimulatorContinuesBitForBit) {
+  for (const bool fuse : {false, true}) {
+    Model m = BuildXml(kNoisySuspension);
+    if (fuse) FuseLinearBlocks(m);
+    const std::vector<double> alone = RunAlone(m);
+    RunState half;
+    {
+      Simulator first(m);
+      for (long k = 0; k < 1500; ++k) first.Step();
+      half = first.Save();
+      // Spoil the first simulator afterwards: the saved state is a copy.
+      for (long k = 0; k < 10; ++k) first.Step();
+    }
+    EXPECT_EQ(half.step, 1500);
+    EXPECT_FALSE(half.words.empty());  // the generators' state is part of it
+    Simulator second(m);
+    second.Restore(half);
+    const double* x = second.Signal(m.probes[0].signal);
+    for (long k = 1500; k < 4096; ++k) {
+      second.Step();
+      ASSERT_EQ(*x, alone[k]) << "step " << k << (fuse ? " fused" : "");
+    }
+    // A state of another model is refused.
+    Model other = BuildXml(R"(<diagram name="d" rate="10" duration="1">
+        <block name="z" type="Delay"/></diagram>)");
+    Simulator wrong(other);
+    EXPECT_THROW(wrong.Restore(half), std::invalid_argument);
+  }
 }
 
 }  // namespace e2e::test

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <numeric>
 
-#include "engine/Registry.h"
+#include "engine/core/Catalogue.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -41,9 +41,18 @@ TEST(WhiteNoise, HasTheGivenSigmaAndIsReproducible) {
 }
 
 TEST(Gain, ComputesOutputAndIsDirectFeedthrough) {
+  // y_k = k·u_k: the output of a step reads the input of the same step.
   auto y = RunPrimitive("Gain", {{"k", "-2"}}, {{1, 2, 3}}, 3);
   EXPECT_EQ(y[0], (std::vector<double>{-2, -4, -6}));
-  EXPECT_TRUE(FindPrimitive("Gain") != nullptr);
+  // Declared so, and scheduled so: two gains in a ring are an algebraic loop.
+  Model m = BuildXml(R"(<diagram name="g" rate="1" duration="1">
+      <block name="g" type="Gain"><param name="k" value="2"/></block></diagram>)");
+  EXPECT_EQ(m.blocks[0].block->outputs()[0].reads, (std::vector<int>{0}));
+  EXPECT_THROW(BuildXml(R"(<diagram name="g" rate="1" duration="1">
+      <block name="a" type="Gain"><param name="k" value="2"/></block>
+      <block name="b" type="Gain"><param name="k" value="2"/></block>
+      <connect from="a.out" to="b.in"/><connect from="b.out" to="a.in"/></diagram>)"),
+               DiagramError);
 }
 
 TEST(Sum, TakesOneInputPerSign) {
@@ -77,15 +86,37 @@ TEST(FileSource, ReadsOneRowPerStepByNameOrIndex) {
       <block name="b" type="FileSource"><param name="file" value="data.csv"/>
         <param name="column" value="3"/></block>
       <probe name="a" signal="a.out"/><probe name="b" signal="b.out"/></diagram>)";
-  Model m = LoadModel(dir + "/d.xml", {});
+  Model m = LoadModel(dir + "/d.xml", StandardPrimitives());
   auto p = RunProbes(m);
   EXPECT_EQ(p["a"], (std::vector<double>{1, 2, 3}));
   EXPECT_EQ(p["b"], (std::vector<double>{10, 20, 30}));
 }
 
 TEST(Registry, TableIsSortedAndEveryTypeBuildsWithItsSample) {
-  const auto& t = Primitives();
-  for (size_t i = 1; i < t.size(); ++i) EXPECT_LT(t[i - 1].type, t[i].type);
+  const auto& t = StandardPrimitives().types();
+  ASSERT_GE(t.size(), 15u);
+  for (size_t i = 1; i < t.size(); ++i) EXPECT_LT(t[i - 1]->type, t[i]->type);
+  // A table out of order is refused.
+  EXPECT_THROW(Catalogue({t[1], t[0]}), std::logic_error);
+  const std::string csv = WriteTemp("sample.csv", "a\n1\n2\n");
+  for (const PrimitiveType* type : t) {
+    SCOPED_TRACE(type->type);
+    EXPECT_FALSE(type->summary.empty());
+    EXPECT_EQ(StandardPrimitives().Find(type->type), type);
+    std::string params;
+    for (const auto& [name, value] : type->sample)
+      params += "<param name=\"" + name + "\" value='" +
+                (type->type == "FileSource" && name == "file" ? csv : value) + "'/>";
+    Model m = BuildXml("<diagram name='s' rate='16' duration='0.125'><block name='b' type='" +
+                       type->type + "'>" + params + "</block></diagram>");
+    const Block& b = *m.blocks[0].block;
+    EXPECT_FALSE(b.outputs().empty());
+    // Every output's direct inputs are among the declared inputs.
+    for (const PortSpec& o : b.outputs())
+      for (int i : o.reads) EXPECT_LT(i, static_cast<int>(b.inputs().size())) << o.name;
+    // A sample runs.
+    EXPECT_NO_THROW(RunProbes(m));
+  }
 }
 
 }  // namespace e2e::test

@@ -4,10 +4,10 @@
 #include <complex>
 #include <fstream>
 
-#include "engine/Scheduler.h"
+#include "engine/model/Scheduler.h"
 #include "primitives/Filter.h"
-#include "primitives/FilterDesign.h"
-#include "primitives/Foton.h"
+#include "primitives/support/FilterDesign.h"
+#include "primitives/support/Foton.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -48,7 +48,7 @@ TEST(Filter, ZpkResponseMatchesTheAnalogTransferFunction) {
   Model m = BuildXml(R"(<diagram name="f" rate="16384" duration="1">
       <block name="f" type="Filter"><param name="zeros" value="1"/>
         <param name="poles" value="10 10"/><param name="gain" value="3"/></block></diagram>)");
-  const auto& f = dynamic_cast<const FilterBlock&>(*m.blocks[0].block);
+  const auto& f = dynamic_cast<const Filter&>(*m.blocks[0].block);
   for (double hz = 0.01; hz <= rate / 100; hz *= 1.3) {
     const C s(0, 2 * M_PI * hz);
     const C analog = 3.0 * (1.0 + s / (2 * M_PI)) / std::pow(1.0 + s / (2 * M_PI * 10), 2);
@@ -82,7 +82,7 @@ TEST(Filter, LowFrequencyPolesKeepDcGainAndResponse) {
     Model m = BuildXml(std::string(R"(<diagram name="f" rate="16384" duration="1">
       <block name="f" type="Filter"><param name="poles" value=")") +
                        poles + R"("/></block></diagram>)");
-    const auto& f = dynamic_cast<const FilterBlock&>(*m.blocks[0].block);
+    const auto& f = dynamic_cast<const Filter&>(*m.blocks[0].block);
     EXPECT_NEAR(std::abs(f.cascade().Response(0, rate)), 1.0, 1e-6) << poles;
     const C s(0, 2 * M_PI * 0.1);
     C analog = 1;
@@ -109,7 +109,7 @@ TEST(Filter, PlanesFollowFotonConventions) {
         "<diagram name=\"f\" rate=\"16384\" duration=\"1\"><block name=\"f\" "
         "type=\"Filter\">" +
         params + "</block></diagram>");
-    return dynamic_cast<const FilterBlock&>(*m.blocks[0].block).cascade().Response(hz, rate);
+    return dynamic_cast<const Filter&>(*m.blocks[0].block).cascade().Response(hz, rate);
   };
   // s: pole at −2π·10 rad/s, gain as given: H = 1/(s + 20π).
   const C s(0, 2 * M_PI * 1);
@@ -173,16 +173,16 @@ TEST(Filter, FotonFileReadBackRunsLikeTheSectionsApplied) {
                                    "value=\"filters.txt\"/><param name=\"module\" "
                                    "value=\"SUS_PIT\"/><param name=\"sections\" value=\"1 3\"/>"
                                    "</block></diagram>";
-  Model m = LoadModel(dir + "/d.xml", {});
-  const auto& viaFile = dynamic_cast<const FilterBlock&>(*m.blocks[0].block).cascade();
+  Model m = LoadModel(dir + "/d.xml", StandardPrimitives());
+  const auto& viaFile = dynamic_cast<const Filter&>(*m.blocks[0].block).cascade();
   const auto direct = FromSos({{2.5, 2.5 * -1.5, 2.5 * 0.5, 1, -1.9990234375, 0.9990234375},
                                {1, 0.25, 0, 1, -0.5, 0},
                                {0.5, 0.5 * 0.25, 0, 1, -0.5, 0}});
   ASSERT_EQ(viaFile.sections.size(), 3u);
   std::vector<double> x1(6, 0.0), x2(6, 0.0);
   for (double v : u)
-    EXPECT_EQ(FilterBlock::Step(viaFile.sections.data(), 3, x1.data(), v),
-              FilterBlock::Step(direct.sections.data(), 3, x2.data(), v));
+    EXPECT_EQ(RunAndCommitSections(viaFile.sections.data(), 3, v, x1.data()),
+              RunAndCommitSections(direct.sections.data(), 3, v, x2.data()));
   // And against the direct-form recursion of the same numbers.
   const auto want = DirectForm({{2.5, 2.5 * -1.5, 2.5 * 0.5, 1, -1.9990234375, 0.9990234375},
                                 {1, 0.25, 0, 1, -0.5, 0},
@@ -190,7 +190,7 @@ TEST(Filter, FotonFileReadBackRunsLikeTheSectionsApplied) {
                                u);
   std::vector<double> x(6, 0.0);
   for (size_t k = 0; k < u.size(); ++k)
-    EXPECT_NEAR(FilterBlock::Step(viaFile.sections.data(), 3, x.data(), u[k]), want[k],
+    EXPECT_NEAR(RunAndCommitSections(viaFile.sections.data(), 3, u[k], x.data()), want[k],
                 1e-9 * (1 + std::fabs(want[k])));
 }
 

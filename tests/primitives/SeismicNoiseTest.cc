@@ -4,9 +4,9 @@
 #include <cmath>
 #include <numeric>
 
-#include "engine/Simulator.h"
-#include "engine/Spectrum.h"
-#include "primitives/AsdTarget.h"
+#include "engine/analysis/Spectrum.h"
+#include "engine/run/Simulator.h"
+#include "primitives/support/AsdTarget.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {

@@ -1,0 +1,208 @@
+#include "engine/analysis/Linearize.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "engine/run/Simulator.h"
+
+namespace e2e {
+
+namespace {
+
+// One block's Jacobians at its operating point (x0, u0):
+//   y = Cb·x + Db·u,   x⁺ = Ab·x + Bb·u   (about the operating point)
+struct BlockJacobian {
+  Eigen::MatrixXd A, B, C, D;
+};
+
+BlockJacobian Differentiate(const Block& block, const std::vector<double>& x0,
+                            const std::vector<double>& u0, const std::vector<std::uint64_t>& w0,
+                            Tick tick) {
+  const int nx = static_cast<int>(x0.size()), nu = static_cast<int>(u0.size());
+  const int ny = static_cast<int>(block.outputs().size());
+  BlockJacobian j{Eigen::MatrixXd::Zero(nx, nx), Eigen::MatrixXd::Zero(nx, nu),
+                  Eigen::MatrixXd::Zero(ny, nx), Eigen::MatrixXd::Zero(ny, nu)};
+  std::vector<double> x, u, y(ny), xn, scratch(block.signature().scratch + 1);
+  std::vector<std::uint64_t> words;
+  std::vector<const double*> in(nu);
+  auto eval = [&](std::vector<double>& y_out, std::vector<double>& x_next) {
+    for (int i = 0; i < nu; ++i) in[i] = &u[i];
+    x_next = x;
+    x_next.push_back(0);
+    words = w0;
+    words.push_back(0);
+    const Frame f{in.data(), y_out.data(), x_next.data(), words.data(), scratch.data()};
+    block.Output(f, tick);
+    block.Update(f, tick);
+    x_next.pop_back();
+  };
+  const bool linear = block.linear();
+  auto column = [&](bool is_state, int k) {
+    double scale = is_state ? x0[k] : u0[k];
+    const double h = linear ? 1.0 : 1e-6 * std::max(1.0, std::fabs(scale));
+    std::vector<double> yp(ny), ym(ny), xp, xm;
+    x = x0, u = u0;
+    (is_state ? x[k] : u[k]) += h;
+    eval(yp, xp);
+    x = x0, u = u0;
+    (is_state ? x[k] : u[k]) -= h;
+    eval(ym, xm);
+    for (int r = 0; r < ny; ++r) (is_state ? j.C(r, k) : j.D(r, k)) = (yp[r] - ym[r]) / (2 * h);
+    for (int r = 0; r < nx; ++r) (is_state ? j.A(r, k) : j.B(r, k)) = (xp[r] - xm[r]) / (2 * h);
+  };
+  for (int k = 0; k < nx; ++k) column(true, k);
+  for (int k = 0; k < nu; ++k) column(false, k);
+  return j;
+}
+
+}  // namespace
+
+std::complex<double> LinearModel::Response(double f, int output, int input) const {
+  using Cx = std::complex<double>;
+  const Cx z = std::exp(Cx(0, 2 * M_PI * f / rate));
+  const int n = static_cast<int>(A.rows());
+  if (n == 0) return D(output, input);
+  Eigen::MatrixXcd m = -A.cast<Cx>();
+  m.diagonal().array() += z;
+  const Eigen::VectorXcd v = m.partialPivLu().solve(B.col(input).cast<Cx>());
+  return (C.row(output).cast<Cx>() * v)(0) + D(output, input);
+}
+
+LinearModel Linearize(const Model& model,
+                      const std::vector<std::vector<std::pair<int, int>>>& inputs,
+                      const std::vector<SignalRef>& outputs) {
+  Simulator sim(model);
+  const RunState start = sim.Save();  // the initial state, before the outputs of step 0
+  sim.ComputeOutputs();               // the operating point: step 0
+  const Tick tick{0, 0.0};
+  const int nb = static_cast<int>(model.blocks.size());
+  // A block without inputs is a source: nothing in the diagram can drive its
+  // state, so only its outputs' values at the operating point enter, and its
+  // states (a noise generator's shaping filter) are left out.
+  std::vector<int> offset(nb, 0);
+  int n = 0;
+  LinearModel lin;
+  lin.rate = model.rate;
+  for (int b = 0; b < nb; ++b) {
+    const FlatBlock& fb = model.blocks[b];
+    offset[b] = n;
+    if (fb.block->inputs().empty()) continue;
+    for (const auto& s : fb.block->state_names()) {
+      lin.state_names.push_back(fb.path + "." + s);
+      ++n;
+    }
+  }
+  const int ne = static_cast<int>(inputs.size());
+
+  // Operating point of every block, then its Jacobians.
+  std::vector<BlockJacobian> jac(nb);
+  for (int b = 0; b < nb; ++b) {
+    const FlatBlock& fb = model.blocks[b];
+    const int nx = static_cast<int>(fb.block->state_names().size());
+    const int nu = static_cast<int>(fb.block->inputs().size());
+    if (nu == 0) continue;
+    const int xo = sim.state_offset(b);
+    std::vector<double> x0(start.x.begin() + xo, start.x.begin() + xo + nx);
+    std::vector<double> u0(nu);
+    for (int i = 0; i < nu; ++i)
+      u0[i] = fb.drivers[i].connected() ? *sim.Signal(fb.drivers[i]) : 0.0;
+    const auto wo = start.words.begin() + sim.word_offset(b);
+    jac[b] = Differentiate(*fb.block, x0, u0, {wo, wo + fb.block->signature().words}, tick);
+  }
+
+  // Each signal as a row over (X, e), block by block in execution order.
+  std::vector<std::vector<Eigen::RowVectorXd>> sig(nb);
+  auto input_row = [&](int b, int i) {
+    Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(n + ne);
+    const SignalRef d = model.blocks[b].drivers[i];
+    if (d.connected() && !sig[d.block].empty()) row = sig[d.block][d.port];
+    for (int e = 0; e < ne; ++e)
+      for (const auto& [eb, ei] : inputs[e])
+        if (eb == b && ei == i) row(n + e) += 1;
+    return row;
+  };
+  for (int b : model.order) {
+    const FlatBlock& fb = model.blocks[b];
+    const int nx = static_cast<int>(fb.block->state_names().size());
+    const int nu = static_cast<int>(fb.block->inputs().size());
+    const int ny = static_cast<int>(fb.block->outputs().size());
+    sig[b].assign(ny, Eigen::RowVectorXd::Zero(n + ne));
+    if (nu == 0) continue;  // a source
+    for (int r = 0; r < ny; ++r) {
+      for (int k = 0; k < nx; ++k) sig[b][r](offset[b] + k) += jac[b].C(r, k);
+      if (fb.block->HasFeedthrough())
+        for (int i = 0; i < nu; ++i)
+          if (jac[b].D(r, i) != 0) sig[b][r] += jac[b].D(r, i) * input_row(b, i);
+    }
+  }
+  lin.A = Eigen::MatrixXd::Zero(n, n);
+  lin.B = Eigen::MatrixXd::Zero(n, ne);
+  for (int b = 0; b < nb; ++b) {
+    const FlatBlock& fb = model.blocks[b];
+    const int nx = static_cast<int>(fb.block->state_names().size());
+    const int nu = static_cast<int>(fb.block->inputs().size());
+    if (nx == 0 || nu == 0) continue;
+    Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(nx, n + ne);
+    for (int k = 0; k < nx; ++k)
+      for (int c = 0; c < nx; ++c) rows(k, offset[b] + c) += jac[b].A(k, c);
+    for (int i = 0; i < nu; ++i) {
+      const Eigen::RowVectorXd u = input_row(b, i);
+      for (int k = 0; k < nx; ++k)
+        if (jac[b].B(k, i) != 0) rows.row(k) += jac[b].B(k, i) * u;
+    }
+    lin.A.middleRows(offset[b], nx) = rows.leftCols(n);
+    lin.B.middleRows(offset[b], nx) = rows.rightCols(ne);
+  }
+  lin.C = Eigen::MatrixXd::Zero(outputs.size(), n);
+  lin.D = Eigen::MatrixXd::Zero(outputs.size(), ne);
+  for (size_t o = 0; o < outputs.size(); ++o) {
+    const Eigen::RowVectorXd& row = sig[outputs[o].block][outputs[o].port];
+    lin.C.row(o) = row.leftCols(n);
+    lin.D.row(o) = row.rightCols(ne);
+  }
+  return lin;
+}
+
+std::vector<Mode> OscillatingModes(const LinearModel& lin, int* other) {
+  std::vector<Mode> modes;
+  int rest = 0;
+  if (lin.A.rows() == 0) {
+    if (other) *other = 0;
+    return modes;
+  }
+  Eigen::EigenSolver<Eigen::MatrixXd> es(lin.A);
+  for (int j = 0; j < lin.A.rows(); ++j) {
+    const std::complex<double> z = es.eigenvalues()(j);
+    // A pair shows up twice; keep the upper half. Roots at z = 0 (delays,
+    // padding) or on the negative real axis have no continuous meaning.
+    const double tiny = 1e-14 * std::max(1.0, std::abs(z));
+    if (z.imag() < -tiny) continue;  // the conjugate of a mode kept below
+    if (z.imag() <= tiny) {
+      ++rest;
+      continue;
+    }
+    Mode m;
+    m.s = std::log(z) * lin.rate;
+    // A double real pole (critical damping, Q = ½) comes out of the
+    // eigen-solver as a pair split by rounding (by ~√ε): not an oscillation.
+    if (m.s.imag() <= 1e-4 * std::abs(m.s)) {
+      rest += 2;
+      continue;
+    }
+    m.f_hz = std::abs(m.s) / (2 * M_PI);
+    m.gamma = -m.s.real();
+    m.q = m.gamma != 0 ? std::abs(m.s) / (2 * m.gamma) : INFINITY;
+    const Eigen::VectorXcd v = es.eigenvectors().col(j);
+    int big = 0;
+    v.cwiseAbs().maxCoeff(&big);
+    for (int k = 0; k < v.size(); ++k) m.vector.push_back(v(k) / v(big));
+    modes.push_back(std::move(m));
+  }
+  std::sort(modes.begin(), modes.end(),
+            [](const Mode& a, const Mode& b) { return a.f_hz < b.f_hz; });
+  if (other) *other = rest;
+  return modes;
+}
+
+}  // namespace e2e

@@ -1,0 +1,49 @@
+// Linearization of a whole flattened diagram about its initial operating
+// point (the initial state and the inputs of step 0) into a discrete-time
+// state space over the named states of all blocks:
+//
+//   X_{k+1} = A·X_k + B·e_k,   y_k = C·X_k + D·e_k
+//
+// where e are excitations added at chosen inputs and y chosen outputs. Each
+// block's Jacobians are taken from its own Output and Update: by unit
+// differences for blocks that declare themselves linear (exact up to
+// rounding), by small central differences otherwise. Sources (blocks without
+// inputs) contribute their outputs' operating-point values only; their
+// states are not part of X.
+#pragma once
+
+#include <Eigen/Dense>
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "engine/model/Model.h"
+
+namespace e2e {
+
+struct LinearModel {
+  Eigen::MatrixXd A, B, C, D;
+  std::vector<std::string> state_names;  // "BLOCK.STATE"
+  double rate = 0;
+
+  // H(f) = C (zI − A)⁻¹ B + D at z = e^{i2πf/rate}, for input j and output i.
+  std::complex<double> Response(double f, int output = 0, int input = 0) const;
+};
+
+// `inputs`: each excitation is added at every primitive input of its list
+// (a box input may feed several). `outputs`: signals to observe.
+LinearModel Linearize(const Model& model,
+                      const std::vector<std::vector<std::pair<int, int>>>& inputs,
+                      const std::vector<SignalRef>& outputs);
+
+struct Mode {
+  std::complex<double> s;  // continuous-time eigenvalue rate·ln(z), Im s > 0
+  double f_hz, q, gamma;
+  std::vector<std::complex<double>> vector;  // on state_names, largest component 1
+};
+
+// The oscillating modes (one per conjugate pair), sorted by frequency; and
+// the count of the other (real or fast) eigenvalues.
+std::vector<Mode> OscillatingModes(const LinearModel& lin, int* other = nullptr);
+
+}  // namespace e2e

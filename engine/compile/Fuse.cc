@@ -1,0 +1,329 @@
+#include "engine/compile/Fuse.h"
+
+#include <algorithm>
+
+#include "engine/compile/Fused.h"
+#include "engine/model/Scheduler.h"
+
+namespace e2e {
+
+namespace {
+
+struct Use {
+  int block, input;
+};
+
+bool SameSignal(SignalRef a, SignalRef b) { return a.block == b.block && a.port == b.port; }
+
+// The innermost box instance that holds both dotted paths ("" for the top level).
+std::string CommonBox(const std::string& a, const std::string& b) {
+  size_t end = 0;
+  for (size_t i = 0; i < a.size() && i < b.size() && a[i] == b[i]; ++i)
+    if (a[i] == '.') end = i;
+  return a.substr(0, end);
+}
+
+class Fuser {
+ public:
+  explicit Fuser(Model& m) : m_(m), dead_(m.blocks.size(), false) {}
+
+  int Run(bool controllers) {
+    while (Pass()) {
+    }
+    if (controllers) FuseControllers();
+    return Compact();
+  }
+
+ private:
+  void CollectUses() {
+    const size_t n = m_.blocks.size();
+    uses_.assign(n, {});
+    probed_.assign(n, {});
+    for (size_t b = 0; b < n; ++b) {
+      uses_[b].resize(m_.blocks[b].block->outputs().size());
+      probed_[b].assign(m_.blocks[b].block->outputs().size(), false);
+    }
+    for (size_t b = 0; b < n; ++b) {
+      if (dead_[b]) continue;
+      const auto& d = m_.blocks[b].drivers;
+      for (size_t i = 0; i < d.size(); ++i)
+        if (d[i].connected()) uses_[d[i].block][d[i].port].push_back({int(b), int(i)});
+    }
+    for (const Probe& p : m_.probes) probed_[p.signal.block][p.signal.port] = true;
+  }
+
+  bool ZeroSource(SignalRef s) const {
+    if (!s.connected()) return true;
+    const auto v = m_.blocks[s.block].block->ConstantValue();
+    return v && *v == 0.0;
+  }
+
+  // The matrix of a memoryless linear block, or nullptr.
+  const std::vector<double>* MatrixOf(int b) const { return m_.blocks[b].block->MatrixForm(); }
+
+  // Replaces block b by a Matrix of the given entries and drivers.
+  void Replace(int b, int rows, const std::vector<SignalRef>& drivers, std::vector<double> a) {
+    FlatBlock& fb = m_.blocks[b];
+    fb.block = std::make_unique<FusedMatrix>(rows, static_cast<int>(drivers.size()), std::move(a));
+    fb.type = "FusedMatrix";
+    fb.drivers = drivers;
+    fb.driver_where.assign(drivers.size(), fb.where);
+  }
+
+  bool Pass() {
+    CollectUses();
+    std::vector<bool> touched(m_.blocks.size(), false);
+    bool changed = false;
+    for (int b = 0; b < static_cast<int>(m_.blocks.size()); ++b) {
+      if (dead_[b] || touched[b]) continue;
+      if (m_.blocks[b].block->ConstantValue() && uses_[b][0].empty() && !probed_[b][0]) {
+        dead_[b] = true;  // a constant nobody reads any more
+        changed = true;
+        continue;
+      }
+      if (!MatrixOf(b)) continue;
+      const std::vector<double> a = *MatrixOf(b);
+      const FlatBlock& fb = m_.blocks[b];
+      const int rows = static_cast<int>(fb.block->outputs().size());
+      const int cols = static_cast<int>(fb.drivers.size());
+      bool busy = false;  // a neighbour already changed in this pass
+      for (const auto& row : uses_[b])
+        for (const Use& u : row) busy |= touched[u.block];
+      for (const SignalRef& d : fb.drivers) busy |= d.connected() && touched[d.block];
+      if (busy) continue;
+      auto touch = [&]() {
+        touched[b] = true;
+        for (const auto& row : uses_[b])
+          for (const Use& u : row) touched[u.block] = true;
+        changed = true;
+      };
+
+      // Rows and columns that matter.
+      std::vector<int> keep_rows, keep_cols;
+      for (int r = 0; r < rows; ++r)
+        if (!uses_[b][r].empty() || probed_[b][r]) keep_rows.push_back(r);
+      for (int c = 0; c < cols; ++c)
+        if (!ZeroSource(fb.drivers[c])) keep_cols.push_back(c);
+      if (keep_rows.empty()) {
+        dead_[b] = true;
+        touch();
+        continue;
+      }
+      if (static_cast<int>(keep_rows.size()) < rows || static_cast<int>(keep_cols.size()) < cols) {
+        std::vector<double> na;
+        std::vector<SignalRef> nd;
+        for (int c : keep_cols) nd.push_back(fb.drivers[c]);
+        for (int r : keep_rows)
+          for (int c : keep_cols) na.push_back(a[r * cols + c]);
+        for (size_t nr = 0; nr < keep_rows.size(); ++nr)
+          for (const Use& u : uses_[b][keep_rows[nr]])
+            m_.blocks[u.block].drivers[u.input].port = static_cast<int>(nr);
+        for (Probe& p : m_.probes)
+          if (p.signal.block == b)
+            p.signal.port = static_cast<int>(
+                std::find(keep_rows.begin(), keep_rows.end(), p.signal.port) - keep_rows.begin());
+        Replace(b, static_cast<int>(keep_rows.size()), nd, std::move(na));
+        touch();
+        continue;
+      }
+
+      // A pass-through: each row copies one input.
+      std::vector<int> source(rows, -1);
+      bool identity = true;
+      for (int r = 0; r < rows && identity; ++r)
+        for (int c = 0; c < cols; ++c) {
+          const double v = a[r * cols + c];
+          if (v == 0) continue;
+          if (v != 1 || source[r] >= 0) identity = false;
+          source[r] = c;
+        }
+      for (int r = 0; r < rows; ++r) identity &= source[r] >= 0;
+      if (identity) {
+        for (int r = 0; r < rows; ++r) {
+          const SignalRef through = fb.drivers[source[r]];
+          for (const Use& u : uses_[b][r]) m_.blocks[u.block].drivers[u.input] = through;
+          for (Probe& p : m_.probes)
+            if (SameSignal(p.signal, {b, r})) p.signal = through;
+        }
+        dead_[b] = true;
+        touch();
+        continue;
+      }
+
+      // All outputs feed one linear consumer: multiply into it.
+      int consumer = -1;
+      bool single = true;
+      for (int r = 0; r < rows; ++r) {
+        if (probed_[b][r]) single = false;
+        for (const Use& u : uses_[b][r]) {
+          if (consumer >= 0 && u.block != consumer) single = false;
+          consumer = u.block;
+        }
+      }
+      if (!single || consumer < 0 || consumer == b || touched[consumer] || !MatrixOf(consumer))
+        continue;
+      const std::vector<double> ca = *MatrixOf(consumer);
+      const FlatBlock& cb = m_.blocks[consumer];
+      const int crows = static_cast<int>(cb.block->outputs().size());
+      const int ccols = static_cast<int>(cb.drivers.size());
+      std::vector<SignalRef> nd;
+      auto column = [&](SignalRef s) {
+        for (size_t k = 0; k < nd.size(); ++k)
+          if (SameSignal(nd[k], s)) return static_cast<int>(k);
+        nd.push_back(s);
+        return static_cast<int>(nd.size() - 1);
+      };
+      std::vector<std::vector<std::pair<int, double>>> terms(crows);
+      for (int j = 0; j < ccols; ++j) {
+        const SignalRef d = cb.drivers[j];
+        for (int i = 0; i < crows; ++i) {
+          const double cij = ca[i * ccols + j];
+          if (d.connected() && d.block == b) {
+            for (int k = 0; k < cols; ++k)
+              terms[i].push_back({column(fb.drivers[k]), cij * a[d.port * cols + k]});
+          } else {
+            terms[i].push_back({column(d), cij});
+          }
+        }
+      }
+      std::vector<double> na(crows * nd.size(), 0.0);
+      for (int i = 0; i < crows; ++i)
+        for (const auto& [k, v] : terms[i]) na[i * nd.size() + k] += v;
+      Replace(consumer, crows, nd, std::move(na));
+      dead_[b] = true;
+      touched[consumer] = true;
+      touch();
+    }
+    return changed;
+  }
+
+  // A matrix whose every output feeds one filter, each filter read once by
+  // one other matrix, which reads nothing else: they become one FusedController, in the place of
+  // the second matrix (whose consumers and probes keep their references).
+  void FuseControllers() {
+    CollectUses();
+    for (int b = 0; b < static_cast<int>(m_.blocks.size()); ++b) {
+      if (dead_[b]) continue;
+      if (!MatrixOf(b)) continue;
+      const int channels = static_cast<int>(m_.blocks[b].block->outputs().size());
+      const int in_cols = static_cast<int>(m_.blocks[b].block->inputs().size());
+      if (channels > FusedController::kMax || in_cols > FusedController::kMax) continue;
+      std::vector<int> filter(channels);
+      int out = -1;
+      bool ok = true;
+      for (int k = 0; k < channels && ok; ++k) {
+        ok = uses_[b][k].size() == 1 && !probed_[b][k];
+        if (!ok) break;
+        const int f = uses_[b][k][0].block;
+        // A filter module with feedthrough, read once, by the output matrix
+        // (the same for every channel).
+        ok = m_.blocks[f].block->Bank() && !dead_[f] && !probed_[f][0] && uses_[f][0].size() == 1;
+        for (int j = 0; j < k && ok; ++j) ok = filter[j] != f;
+        if (!ok) break;
+        if (out < 0) out = uses_[f][0][0].block;
+        ok = uses_[f][0][0].block == out;
+        filter[k] = f;
+      }
+      if (!ok || out < 0 || out == b || dead_[out]) continue;
+      if (!MatrixOf(out)) continue;
+      const int out_rows = static_cast<int>(m_.blocks[out].block->outputs().size());
+      const int out_cols = static_cast<int>(m_.blocks[out].block->inputs().size());
+      if (out_rows > FusedController::kMax || out_cols != channels) continue;
+      // Every input of the output matrix is one of the filters.
+      std::vector<int> column_channel(out_cols, -1);
+      for (int c = 0; c < out_cols; ++c) {
+        const SignalRef d = m_.blocks[out].drivers[c];
+        for (int k = 0; k < channels; ++k)
+          if (d.connected() && d.block == filter[k]) column_channel[c] = k;
+        ok &= column_channel[c] >= 0;
+      }
+      if (!ok) continue;
+      Replace(b, out, filter, column_channel);
+    }
+  }
+
+  // The names of the fused block's ports and states are those of the blocks
+  // it replaces, relative to the innermost box instance they share.
+  void Replace(int in_block, int out_block, const std::vector<int>& filter,
+               const std::vector<int>& column_channel) {
+    std::string prefix = CommonBox(m_.blocks[in_block].path, m_.blocks[out_block].path);
+    for (int f : filter) prefix = CommonBox(prefix + ".", m_.blocks[f].path);
+    auto relative = [&](int b, const std::string& name) {
+      const std::string& p = m_.blocks[b].path;
+      return (prefix.empty() ? p : p.substr(prefix.size() + 1)) + "." + name;
+    };
+    const Block& im = *m_.blocks[in_block].block;
+    const Block& om = *m_.blocks[out_block].block;
+    const std::vector<double>& in_entries = *im.MatrixForm();
+    const int in_cols = static_cast<int>(im.inputs().size());
+    std::vector<FusedController::Channel> channels;
+    std::vector<Section> sections;
+    std::vector<std::string> inputs, outputs, states;
+    bool linear = true;
+    for (const PortSpec& p : im.inputs()) inputs.push_back(relative(in_block, p.name));
+    for (const PortSpec& p : om.outputs()) outputs.push_back(relative(out_block, p.name));
+    // Channels in the order the output matrix reads them (column c reads
+    // channel c), so that its sums add the same terms in the same order; the
+    // input matrix's rows are independent sums, taken in any order.
+    std::vector<double> input;
+    for (int k : column_channel) {
+      input.insert(input.end(), in_entries.begin() + k * in_cols,
+                   in_entries.begin() + (k + 1) * in_cols);
+      const int f = filter[k];
+      const SectionBank bank = *m_.blocks[f].block->Bank();
+      FusedController::Channel h;
+      h.offset = bank.offset;
+      h.gain = bank.gain;
+      h.limit = bank.limit;
+      linear &= bank.limit == 0;
+      h.first = static_cast<int>(sections.size());
+      h.count = bank.count;
+      channels.push_back(h);
+      sections.insert(sections.end(), bank.sections, bank.sections + bank.count);
+      for (const std::string& s : m_.blocks[f].block->state_names())
+        states.push_back(relative(f, s));
+    }
+    std::vector<double> output = *om.MatrixForm();
+    FlatBlock& fb = m_.blocks[out_block];
+    fb.drivers = m_.blocks[in_block].drivers;
+    fb.driver_where = m_.blocks[in_block].driver_where;
+    fb.block =
+        std::make_unique<FusedController>(std::move(input), std::move(channels), sections,
+                                          std::move(output), inputs, outputs, states, linear);
+    fb.type = "FusedController";
+    fb.path = prefix;
+    dead_[in_block] = true;
+    for (int f : filter) dead_[f] = true;
+  }
+
+  int Compact() {
+    std::vector<int> index(m_.blocks.size(), -1);
+    std::vector<FlatBlock> live;
+    for (size_t b = 0; b < m_.blocks.size(); ++b)
+      if (!dead_[b]) {
+        index[b] = static_cast<int>(live.size());
+        live.push_back(std::move(m_.blocks[b]));
+      }
+    const int removed = static_cast<int>(m_.blocks.size() - live.size());
+    for (FlatBlock& fb : live)
+      for (SignalRef& d : fb.drivers)
+        if (d.connected()) d.block = index[d.block];
+    for (Probe& p : m_.probes) p.signal.block = index[p.signal.block];
+    m_.blocks = std::move(live);
+    m_.box_inputs.clear();  // the fused model is for running, not for port look-ups
+    m_.box_outputs.clear();
+    m_.order = ScheduleOrder(m_);
+    return removed;
+  }
+
+  Model& m_;
+  std::vector<bool> dead_;
+  std::vector<std::vector<std::vector<Use>>> uses_;
+  std::vector<std::vector<bool>> probed_;
+};
+
+}  // namespace
+
+int FuseLinearBlocks(Model& model, bool controllers) { return Fuser(model).Run(controllers); }
+
+}  // namespace e2e

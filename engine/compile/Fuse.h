@@ -1,0 +1,38 @@
+// Load-time fusion of linear blocks, for running.
+//
+// Fusion knows no primitive: it reads the capabilities blocks declare
+// (engine/core/Block.h) — a memoryless linear map (MatrixForm), a constant
+// output (ConstantValue), a filter module of sections (Bank) — and makes the
+// blocks of engine/compile/Fused.h.
+//
+// Blocks with a MatrixForm (Gain, Sum, Matrix) are maps out = M·in. Where a diagram chains them
+// (OSEM sensors → input matrix; output matrix → coils → force sums), the
+// chain is folded into one matrix, so a step makes one call and one small
+// matrix product instead of several:
+//   - columns fed by an unconnected input or a Constant 0 are dropped;
+//   - rows nobody reads (no consumer, no probe) are dropped, and a block
+//     with none left is removed;
+//   - a block whose every row passes one input through unchanged is
+//     bypassed: its consumers read that input's driver;
+//   - a block whose outputs all feed one other linear block is multiplied
+//     into it;
+//   - then a matrix whose every output feeds its own filter module (a Bank:
+//     a Filter or FilterBank with direct feedthrough), each read once by one
+//     other matrix that reads nothing else, become one FusedController:
+//     a suspension's input matrix, damping filters and output matrix run
+//     as one kernel, with the same arithmetic in the same order.
+// Probed signals are never fused away. The result differs from the unfused
+// diagram only by rounding (products regrouped). Used by `run`; analyses
+// work on the diagram as drawn, whose ports they address by name.
+#pragma once
+
+#include "engine/model/Model.h"
+
+namespace e2e {
+
+// Returns the number of blocks removed; reschedules the model.
+// `controllers`: also fuse matrix → parallel filters → matrix into one
+// FusedController (engine/compile/Fused.h).
+int FuseLinearBlocks(Model& model, bool controllers = true);
+
+}  // namespace e2e

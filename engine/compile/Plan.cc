@@ -1,0 +1,126 @@
+#include "engine/compile/Plan.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace e2e {
+
+namespace {
+const double kZero = 0.0;  // what an unconnected input reads
+}
+
+Plan::Plan(const Model& model, Context& c) {
+  const size_t n = model.blocks.size();
+  signal_offset_.resize(n);
+  state_offset_.resize(n);
+  word_offset_.resize(n);
+  std::vector<size_t> scratch_offset(n), input_offset(n);
+  size_t outputs = 0, states = 0, words = 0, scratch = 0, inputs = 0;
+  // Storage in execution order, so that one step walks memory forward.
+  for (int b : model.order) {
+    const Block& block = *model.blocks[b].block;
+    signal_offset_[b] = static_cast<int>(outputs);
+    state_offset_[b] = static_cast<int>(states);
+    word_offset_[b] = static_cast<int>(words);
+    scratch_offset[b] = scratch;
+    input_offset[b] = inputs;
+    outputs += block.outputs().size();
+    states += block.state_names().size();
+    words += block.signature().words;
+    scratch += block.signature().scratch;
+    inputs += block.inputs().size();
+  }
+  c.signals.assign(outputs + 1, 0.0);
+  c.x.assign(states + 1, 0.0);
+  c.words.assign(words + 1, 0);
+  c.scratch.assign(scratch + 1, 0.0);
+  c.inputs.assign(inputs + 1, nullptr);
+  for (int b : model.order) {
+    const FlatBlock& fb = model.blocks[b];
+    for (size_t i = 0; i < fb.drivers.size(); ++i) {
+      const SignalRef d = fb.drivers[i];
+      c.inputs[input_offset[b] + i] =
+          d.connected() ? c.signals.data() + signal_offset_[d.block] + d.port : &kZero;
+    }
+  }
+
+  // The copies, each after its frame, in execution order.
+  copies_.assign(n, nullptr);
+  frames_.assign(n, nullptr);
+  {
+    const Arena::Active active(&arena_);
+    for (int b : model.order) {
+      const Block& block = *model.blocks[b].block;
+      if (block.Align() > 16)
+        throw std::logic_error("block " + model.blocks[b].path +
+                               " needs more than 16-byte alignment");
+      char* memory = static_cast<char*>(arena_.Allocate(kFrameBytes + block.Size(), 16));
+      frames_[b] = new (memory)
+          Frame{c.inputs.data() + input_offset[b], c.signals.data() + signal_offset_[b],
+                c.x.data() + state_offset_[b], c.words.data() + word_offset_[b],
+                c.scratch.data() + scratch_offset[b]};
+      copies_[b] = block.CopyInto(memory + kFrameBytes);
+    }
+  }
+  for (int b : model.order) {
+    output_order_.push_back(copies_[b]);
+    if (!copies_[b]->state_names().empty()) with_state_.push_back(copies_[b]);
+  }
+
+  // Step(): a block's update goes right after the last output it needs, its
+  // own or that of one of its drivers.
+  std::vector<int> position(n, 0);
+  for (size_t i = 0; i < model.order.size(); ++i) position[model.order[i]] = static_cast<int>(i);
+  std::vector<std::vector<const Block*>> updates_after(model.order.size());
+  for (int b : model.order) {
+    if (copies_[b]->state_names().empty()) continue;
+    int last = position[b];
+    for (const SignalRef& d : model.blocks[b].drivers)
+      if (d.connected()) last = std::max(last, position[d.block]);
+    updates_after[last].push_back(copies_[b]);
+  }
+  for (size_t i = 0; i < model.order.size(); ++i) {
+    const Block* b = output_order_[i];
+    const auto& after = updates_after[i];
+    const bool both = std::find(after.begin(), after.end(), b) != after.end();
+    program_.push_back(reinterpret_cast<std::uintptr_t>(b) | (both ? kBoth : kOutput));
+    // The others are independent of each other: any order will do.
+    for (const Block* u : after)
+      if (u != b) program_.push_back(reinterpret_cast<std::uintptr_t>(u) | kUpdate);
+  }
+}
+
+Plan::~Plan() {
+  for (Block* b : copies_)
+    if (b) b->~Block();
+}
+
+void Plan::Initialize() const {
+  for (const Block* b : output_order_) b->Initialize(FrameOf(b));
+}
+
+void Plan::Outputs(Tick tick) const {
+  for (const Block* b : output_order_) b->Output(FrameOf(b), tick);
+}
+
+void Plan::Updates(Tick tick) const {
+  for (const Block* b : with_state_) b->Update(FrameOf(b), tick);
+}
+
+void Plan::Step(Tick tick) const {
+  for (const std::uintptr_t op : program_) {
+    const Block* b = reinterpret_cast<const Block*>(op & ~std::uintptr_t{kOpBits});
+    switch (op & kOpBits) {
+      case kOutput:
+        b->Output(FrameOf(b), tick);
+        break;
+      case kBoth:
+        b->OutputAndUpdate(FrameOf(b), tick);
+        break;
+      default:
+        b->Update(FrameOf(b), tick);
+    }
+  }
+}
+
+}  // namespace e2e

@@ -1,0 +1,68 @@
+// The compile step: a scheduled Model into a runtime plan.
+//
+// A plan holds a copy of every block of the model, placed one after another
+// in execution order in its own arena, each right after its Frame (the
+// pointers to its inputs, outputs, state, words and scratch in the run's
+// Context) and followed by its run-time sized constants. The step sequence
+// is a list of those copies' addresses with what to call on each:
+//
+//   for each block b in schedule order:
+//     Output(b), then the Update of every block whose inputs are now all
+//     known (right after the last output it reads); where that is b's own
+//     Update, one OutputAndUpdate(b)
+//
+// A block reads and writes only its own state, so this gives to the bit
+// what all outputs then all updates give, but a box instance's constants
+// are read once per step while they are in the cache.
+//
+// A plan reads the model only while it is compiled: several plans (several
+// simulators) of one model can run at once in several threads.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/compile/Arena.h"
+#include "engine/core/Block.h"
+#include "engine/model/Model.h"
+#include "engine/run/Context.h"
+
+namespace e2e {
+
+class Plan {
+ public:
+  // Lays out `context` for the model and binds the copies to it.
+  Plan(const Model& model, Context& context);
+  ~Plan();
+  Plan(const Plan&) = delete;
+  Plan& operator=(const Plan&) = delete;
+
+  // By model block index.
+  const Frame& frame(int b) const { return *frames_[b]; }
+  int signal_offset(int b) const { return signal_offset_[b]; }
+  int state_offset(int b) const { return state_offset_[b]; }
+  int word_offset(int b) const { return word_offset_[b]; }
+
+  void Initialize() const;        // every block's initial state
+  void Outputs(Tick tick) const;  // every output, in schedule order
+  void Updates(Tick tick) const;  // every update
+  void Step(Tick tick) const;     // the sequence above
+
+ private:
+  // Each copy sits this many bytes after its frame.
+  static constexpr std::size_t kFrameBytes = (sizeof(Frame) + 15) & ~std::size_t{15};
+  static const Frame& FrameOf(const Block* b) {
+    return *reinterpret_cast<const Frame*>(reinterpret_cast<const char*>(b) - kFrameBytes);
+  }
+
+  Arena arena_;
+  std::vector<Block*> copies_;  // by model index
+  std::vector<Frame*> frames_;
+  std::vector<int> signal_offset_, state_offset_, word_offset_;
+  std::vector<const Block*> output_order_, with_state_;
+  // A copy's address, its low bits saying what to call (copies are 16-byte aligned).
+  enum Op : std::uintptr_t { kOutput = 0, kUpdate = 1, kBoth = 2, kOpBits = 3 };
+  std::vector<std::uintptr_t> program_;
+};
+
+}  // namespace e2e

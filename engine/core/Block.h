@@ -1,0 +1,170 @@
+// The primitive's contract with the engine: what a built instance of a
+// primitive declares, and the arithmetic of one step.
+//
+// A Block is built once from its parameters (engine/core/Catalogue.h) and is
+// never changed afterwards: every member function is const, and a block's
+// own data are constants (discretized matrices, filter coefficients). All
+// that changes during a run lives in storage the run owns (a Context,
+// engine/run/Context.h) and reaches the block through a Frame:
+//
+//   in[i]    the value of input i (a pointer to its driver's output)
+//   out[j]   output j, written by Output
+//   x        the block's continuous state, declared by name; linearized
+//   words    the block's discrete state (a random generator's), declared by count
+//   scratch  per-step working values, valid only from Output to Update of one step
+//
+// One step of a run is, for every block in schedule order,
+//
+//   y_k     = Output(u_k, x_k, t_k)
+//   x_{k+1} = Update(u_k, x_k, t_k)     (after Output of the same step)
+//
+// where a block reads its inputs, writes its outputs, and reads or rewrites
+// only its own state. Output must not change x; it may advance `words` (a
+// random source draws its sample there) and note values in `scratch` for
+// Update. A block whose output has no direct feedthrough has its Output
+// called before its inputs of the step are known and must not read them
+// there. The run decides when each call happens (engine/run/Simulator.h);
+// the block only declares what depends on what.
+//
+// What a block declares (its Signature) is everything the loader, the
+// scheduler, the linearization and `e2esim list` know about it: ports with
+// units, which inputs each output reads directly, state names, the counts
+// of words and scratch, and whether the block is linear. Nothing is assumed:
+// a block that does not declare itself linear is linearized by small
+// differences.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <new>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/kernels/Sections.h"
+
+namespace e2e {
+
+struct PortSpec {
+  std::string name;
+  std::string unit;
+  // Outputs only: the inputs this output depends on directly (feedthrough).
+  std::vector<int> reads;
+  bool feedthrough() const { return !reads.empty(); }
+};
+
+// Which inputs an output reads directly.
+enum class Through { None, All };
+
+class Signature {
+ public:
+  Signature& In(std::string name, std::string unit = "");
+  // Through::All means every input declared so far and later.
+  Signature& Out(std::string name, std::string unit, Through through);
+  Signature& Out(std::string name, std::string unit, std::vector<int> reads);
+  Signature& State(std::string name);
+  Signature& Words(int count);
+  Signature& Scratch(int count);
+  // Output and Update are affine in (inputs, state): the linearization then
+  // takes exact unit differences.
+  Signature& Linear(bool linear = true);
+
+  std::vector<PortSpec> inputs, outputs;
+  std::vector<std::string> states;
+  int words = 0, scratch = 0;
+  bool linear = false;
+
+ private:
+  friend class Block;
+  void Resolve();  // Through::All into the list of inputs
+  std::vector<bool> all_inputs_;
+};
+
+// Where one block's values are during one run.
+struct Frame {
+  const double* const* in;
+  double* out;
+  double* x;
+  std::uint64_t* words;
+  double* scratch;
+};
+
+struct Tick {
+  long k;
+  double t;
+};
+
+// A filter module's shape, for fusion: the sections in series between
+// `clamp(gain · F(in + offset), ±limit)` (limit 0: none).
+struct SectionBank {
+  const Section* sections;
+  int count;
+  double offset, gain, limit;
+};
+
+class Block {
+ public:
+  virtual ~Block() = default;
+  Block& operator=(const Block&) = delete;
+
+  const Signature& signature() const { return *signature_; }
+  const std::vector<PortSpec>& inputs() const { return signature_->inputs; }
+  const std::vector<PortSpec>& outputs() const { return signature_->outputs; }
+  const std::vector<std::string>& state_names() const { return signature_->states; }
+  bool linear() const { return signature_->linear; }
+  bool HasFeedthrough() const;
+  // Whether some output reads input i directly.
+  bool ReadsDirectly(int input) const;
+
+  // The state at the start of a run: x and words (default: zeros).
+  virtual void Initialize(const Frame& f) const;
+  virtual void Output(const Frame& f, Tick tick) const = 0;
+  virtual void Update(const Frame& f, Tick tick) const;
+  // Output then Update of the same step in one call, for when the inputs
+  // are known by the time the output is due. The result must be that of
+  // Output then Update; a block may do both in one pass.
+  virtual void OutputAndUpdate(const Frame& f, Tick tick) const {
+    Output(f, tick);
+    Update(f, tick);
+  }
+
+  // Capabilities that load-time fusion reads (engine/compile/Fuse.h):
+  // a memoryless linear map out = M·in (row-major, rows = outputs);
+  virtual const std::vector<double>* MatrixForm() const { return nullptr; }
+  // an output that never changes;
+  virtual std::optional<double> ConstantValue() const { return std::nullopt; }
+  // a filter module of sections with direct feedthrough, input `in`.
+  virtual std::optional<SectionBank> Bank() const { return std::nullopt; }
+
+  // A line of characteristic numbers for `check` and `modes` (e.g. a
+  // mirror's natural frequencies); empty for most blocks.
+  virtual std::string Describe() const { return ""; }
+
+  // A copy of the block in `memory` (Size() bytes, aligned to Align()), for
+  // a run plan that keeps its blocks side by side. Given by Primitive<T>.
+  virtual Block* CopyInto(void* memory) const = 0;
+  virtual std::size_t Size() const = 0;
+  virtual std::size_t Align() const = 0;
+
+ protected:
+  explicit Block(Signature signature);
+  Block(const Block&) = default;
+
+ private:
+  std::shared_ptr<const Signature> signature_;
+};
+
+// The base of every primitive class T: gives the copy the run plan makes.
+template <class T>
+class Primitive : public Block {
+ protected:
+  using Block::Block;
+
+ private:
+  Block* CopyInto(void* memory) const final { return new (memory) T(static_cast<const T&>(*this)); }
+  std::size_t Size() const final { return sizeof(T); }
+  std::size_t Align() const final { return alignof(T); }
+};
+
+}  // namespace e2e

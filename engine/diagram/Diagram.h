@@ -1,0 +1,76 @@
+// A diagram as written: the elements of the XML files, with where each was
+// written. The loader fills it; Model flattens it into primitives.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/core/Error.h"
+
+namespace e2e {
+
+struct ParamDef {
+  std::string name;
+  std::string value;
+  SourceLocation where;
+};
+
+struct BlockDef {
+  std::string name;
+  std::string type;
+  std::vector<ParamDef> params;
+  SourceLocation where;
+  std::string dir;  // folder of the declaring file, for file parameters
+};
+
+struct ConnectDef {
+  std::string from;
+  std::string to;
+  SourceLocation where;
+};
+
+struct ProbeDef {
+  std::string name;
+  std::string signal;
+  std::string every = "1";
+  SourceLocation where;
+};
+
+struct PortDef {
+  std::string name;
+  SourceLocation where;
+};
+
+struct BoxDef {
+  std::string name;
+  SourceLocation where;
+  std::string dir;
+  std::vector<ParamDef> params;
+  std::vector<PortDef> inputs;
+  std::vector<PortDef> outputs;
+  std::vector<BlockDef> blocks;
+  std::vector<ConnectDef> connects;
+  std::vector<ProbeDef> probes;
+};
+
+struct Diagram {
+  BoxDef top;  // the <diagram> element: its params are the diagram's
+  std::string rate = "16384";
+  std::string dt;  // set instead of rate when given
+  std::string duration;
+  SourceLocation rate_where;
+  SourceLocation duration_where;
+  std::map<std::string, std::shared_ptr<BoxDef>> boxes;
+};
+
+// Reads a diagram file and every library it includes (relative to the
+// including file, then the box path: the project's boxes/ and the folders of
+// E2ESIM_BOX_PATH). Throws DiagramError.
+Diagram LoadDiagram(const std::string& path);
+
+// The folders searched for included libraries after the including file's own.
+std::vector<std::string> BoxPath();
+
+}  // namespace e2e

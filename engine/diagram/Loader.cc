@@ -1,0 +1,234 @@
+// Reads diagram and library files with pugixml. Every element and attribute
+// is checked against the format of docs/guide.md ("The diagram format"); anything else is an
+// error at its line.
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <pugixml.hpp>
+#include <set>
+#include <sstream>
+
+#include "engine/core/ParamScope.h"
+#include "engine/diagram/Diagram.h"
+
+#ifndef E2ESIM_BOX_DIR
+#define E2ESIM_BOX_DIR "boxes"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace e2e {
+
+std::vector<std::string> BoxPath() {
+  std::vector<std::string> path{E2ESIM_BOX_DIR};
+  if (const char* env = std::getenv("E2ESIM_BOX_PATH")) {
+    std::stringstream in(env);
+    for (std::string dir; std::getline(in, dir, ':');)
+      if (!dir.empty()) path.push_back(dir);
+  }
+  return path;
+}
+
+namespace {
+
+class FileReader {
+ public:
+  FileReader(Diagram& diagram) : diagram_(diagram) {}
+
+  void Read(const std::string& path, bool top, const SourceLocation& from) {
+    const std::string canonical = fs::weakly_canonical(path).string();
+    if (!top && !loaded_.insert(canonical).second) return;  // read once, like an include guard
+    if (top) loaded_.insert(canonical);
+
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw DiagramError(from, "cannot read '" + path + "'");
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    const std::string text = buffer.str();
+
+    File f;
+    f.path = path;
+    f.dir = fs::path(path).parent_path().string();
+    if (f.dir.empty()) f.dir = ".";
+    for (size_t i = 0; i < text.size(); ++i)
+      if (text[i] == '\n') f.newlines.push_back(static_cast<long>(i));
+
+    pugi::xml_document doc;
+    const pugi::xml_parse_result result = doc.load_buffer(text.data(), text.size());
+    if (!result)
+      throw DiagramError({path, f.LineOf(result.offset)},
+                         std::string("malformed XML: ") + result.description());
+    pugi::xml_node root = doc.document_element();
+    const std::string root_name = root.name();
+    if (top && root_name != "diagram")
+      throw DiagramError({path, f.LineOf(root.offset_debug())},
+                         "the root element must be <diagram>, not <" + root_name + ">");
+    if (!top && root_name != "library")
+      throw DiagramError({path, f.LineOf(root.offset_debug())},
+                         "an included file must be a <library>, not <" + root_name + ">");
+
+    if (top) {
+      CheckAttributes(f, root, {"name", "rate", "dt", "duration"});
+      diagram_.top.name = root.attribute("name").as_string("diagram");
+      diagram_.top.where = f.At(root);
+      diagram_.top.dir = f.dir;
+      diagram_.rate_where = diagram_.duration_where = f.At(root);
+      if (root.attribute("rate") && root.attribute("dt"))
+        throw DiagramError(f.At(root), "give either rate or dt, not both");
+      if (root.attribute("rate")) diagram_.rate = root.attribute("rate").value();
+      if (root.attribute("dt")) diagram_.dt = root.attribute("dt").value();
+      if (root.attribute("duration")) diagram_.duration = root.attribute("duration").value();
+      ReadBody(f, root, diagram_.top, /*is_top=*/true);
+    } else {
+      CheckAttributes(f, root, {"name"});
+      for (pugi::xml_node n : root.children()) {
+        CheckNode(f, n);
+        const std::string name = n.name();
+        if (name == "include")
+          Include(f, n);
+        else if (name == "box")
+          ReadBox(f, n);
+        else
+          throw DiagramError(
+              f.At(n), "unknown element <" + name + "> in <library> (expected <include> or <box>)");
+      }
+    }
+  }
+
+ private:
+  struct File {
+    std::string path;
+    std::string dir;
+    std::vector<long> newlines;
+    int LineOf(std::ptrdiff_t offset) const {
+      if (offset < 0) return 0;
+      return 1 + static_cast<int>(std::lower_bound(newlines.begin(), newlines.end(), offset) -
+                                  newlines.begin());
+    }
+    SourceLocation At(const pugi::xml_node& n) const { return {path, LineOf(n.offset_debug())}; }
+  };
+
+  static void CheckNode(const File& f, const pugi::xml_node& n) {
+    if (n.type() == pugi::node_pcdata || n.type() == pugi::node_cdata)
+      throw DiagramError(f.At(n), "unexpected text '" + Trim(n.value()) + "'");
+  }
+
+  static void CheckAttributes(const File& f, const pugi::xml_node& n,
+                              std::initializer_list<const char*> allowed) {
+    for (pugi::xml_attribute a : n.attributes()) {
+      const bool ok = std::any_of(allowed.begin(), allowed.end(),
+                                  [&](const char* s) { return std::string(s) == a.name(); });
+      if (!ok) {
+        std::string list;
+        for (const char* s : allowed) list += std::string(list.empty() ? "" : ", ") + s;
+        throw DiagramError(f.At(n), std::string("unknown attribute '") + a.name() + "' of <" +
+                                        n.name() + "> (allowed: " + list + ")");
+      }
+    }
+  }
+
+  static std::string Required(const File& f, const pugi::xml_node& n, const char* attr) {
+    pugi::xml_attribute a = n.attribute(attr);
+    if (!a) throw DiagramError(f.At(n), std::string("<") + n.name() + "> needs " + attr + "=\"…\"");
+    return a.value();
+  }
+
+  static std::string Name(const File& f, const pugi::xml_node& n) {
+    const std::string name = Required(f, n, "name");
+    if (!IsIdentifier(name))
+      throw DiagramError(f.At(n), "'" + name + "' is not a valid name ([A-Za-z_][A-Za-z0-9_]*)");
+    return name;
+  }
+
+  void Include(const File& f, const pugi::xml_node& n) {
+    CheckAttributes(f, n, {"file"});
+    const std::string file = Required(f, n, "file");
+    std::vector<std::string> tried;
+    std::vector<std::string> dirs{f.dir};
+    for (const auto& d : BoxPath()) dirs.push_back(d);
+    for (const std::string& dir : dirs) {
+      const fs::path candidate =
+          fs::path(file).is_absolute() ? fs::path(file) : fs::path(dir) / file;
+      tried.push_back(candidate.string());
+      if (fs::is_regular_file(candidate)) {
+        Read(candidate.string(), false, f.At(n));
+        return;
+      }
+    }
+    std::string list;
+    for (const auto& t : tried) list += (list.empty() ? "" : ", ") + t;
+    throw DiagramError(f.At(n), "include '" + file + "' not found (looked for " + list +
+                                    "; add its folder to E2ESIM_BOX_PATH)");
+  }
+
+  void ReadBox(const File& f, const pugi::xml_node& n) {
+    CheckAttributes(f, n, {"name"});
+    auto box = std::make_shared<BoxDef>();
+    box->name = Name(f, n);
+    box->where = f.At(n);
+    box->dir = f.dir;
+    auto it = diagram_.boxes.find(box->name);
+    if (it != diagram_.boxes.end())
+      throw DiagramError(box->where, "box '" + box->name + "' is defined twice (first at " +
+                                         it->second->where.file + ":" +
+                                         std::to_string(it->second->where.line) + ")");
+    ReadBody(f, n, *box, false);
+    diagram_.boxes[box->name] = box;
+  }
+
+  void ReadBody(const File& f, const pugi::xml_node& parent, BoxDef& box, bool is_top) {
+    const std::string where = is_top ? "<diagram>" : "<box>";
+    for (pugi::xml_node n : parent.children()) {
+      CheckNode(f, n);
+      const std::string name = n.name();
+      if (name == "param") {
+        CheckAttributes(f, n, {"name", "value"});
+        box.params.push_back({Name(f, n), Required(f, n, "value"), f.At(n)});
+      } else if (name == "block") {
+        CheckAttributes(f, n, {"name", "type"});
+        BlockDef b{Name(f, n), Required(f, n, "type"), {}, f.At(n), f.dir};
+        for (pugi::xml_node p : n.children()) {
+          CheckNode(f, p);
+          if (std::string(p.name()) != "param")
+            throw DiagramError(f.At(p), std::string("unknown element <") + p.name() +
+                                            "> in <block> (expected <param>)");
+          CheckAttributes(f, p, {"name", "value"});
+          b.params.push_back({Name(f, p), Required(f, p, "value"), f.At(p)});
+        }
+        box.blocks.push_back(std::move(b));
+      } else if (name == "connect") {
+        CheckAttributes(f, n, {"from", "to"});
+        box.connects.push_back({Required(f, n, "from"), Required(f, n, "to"), f.At(n)});
+      } else if (name == "probe") {
+        CheckAttributes(f, n, {"name", "signal", "every"});
+        ProbeDef p{Name(f, n), Required(f, n, "signal"), "1", f.At(n)};
+        if (n.attribute("every")) p.every = n.attribute("every").value();
+        box.probes.push_back(std::move(p));
+      } else if (!is_top && (name == "input" || name == "output")) {
+        CheckAttributes(f, n, {"name"});
+        (name == "input" ? box.inputs : box.outputs).push_back({Name(f, n), f.At(n)});
+      } else if (is_top && name == "include") {
+        Include(f, n);
+      } else if (is_top && name == "box") {
+        ReadBox(f, n);
+      } else {
+        throw DiagramError(f.At(n), "unknown element <" + name + "> in " + where);
+      }
+    }
+  }
+
+  Diagram& diagram_;
+  std::set<std::string> loaded_;
+};
+
+}  // namespace
+
+Diagram LoadDiagram(const std::string& path) {
+  Diagram d;
+  FileReader reader(d);
+  reader.Read(path, true, {path, 0});
+  return d;
+}
+
+}  // namespace e2e

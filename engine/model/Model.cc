@@ -1,0 +1,457 @@
+// Flattening: boxes are expanded into primitives named by dotted paths. Every
+// port of every instance is a node ("sus.mirror.x", "sus.in"); a connect makes
+// one node drive another. A box's port is a node of its own, driven from one
+// side and read from the other, so after expansion each primitive input is
+// traced back through box ports to the primitive output that drives it.
+#include "engine/model/Model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <set>
+
+#include "engine/core/ParamScope.h"
+#include "engine/diagram/Diagram.h"
+#include "engine/model/Scheduler.h"
+
+namespace e2e {
+
+namespace {
+
+const SourceLocation kCommandLine{"", 0};
+
+enum class NodeKind { PrimOut, PrimIn, BoxIn, BoxOut };
+
+struct Node {
+  NodeKind kind;
+  int block = -1;  // for primitive ports
+  int port = -1;
+};
+
+struct Driver {
+  std::string node;
+  SourceLocation where;
+};
+
+std::string Join(const std::vector<std::string>& items, const std::string& sep = ", ") {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+std::string Suggest(const std::string& word, const std::vector<std::string>& candidates) {
+  const std::string near = NearestName(word, candidates);
+  return near.empty() ? "" : " (did you mean '" + near + "'?)";
+}
+
+class Flattener {
+ public:
+  Flattener(const Diagram& d, const std::string& file, const Catalogue& primitives,
+            const ModelOptions& o, Model& m)
+      : diagram_(d), primitives_(primitives), options_(o), model_(m) {
+    model_.file = file;
+  }
+
+  void Run() {
+    // The diagram's own parameters, with --set overrides of plain names.
+    for (const ParamDef& p : diagram_.top.params) globals_.Define(p.name, p.value, p.where);
+    for (const auto& [name, value] : options_.sets) {
+      if (name.find('.') != std::string::npos) continue;
+      if (!globals_.Has(name))
+        throw DiagramError(kCommandLine,
+                           "--set " + name + ": the diagram has no parameter '" + name + "'");
+      globals_.Define(name, value, {"--set " + name, 0});
+      used_sets_.insert(name);
+    }
+    ReadTiming();
+    context_.rate = model_.rate;
+    context_.steps = model_.steps;
+    context_.seed_offset = options_.seed;
+
+    Expand(diagram_.top, "", globals_, {});
+    for (const auto& [name, value] : options_.sets)
+      if (!used_sets_.count(name))
+        throw DiagramError(kCommandLine,
+                           "--set " + name + ": there is no block parameter of that path");
+    Wire();
+    model_.order = ScheduleOrder(model_);
+  }
+
+ private:
+  void ReadTiming() {
+    if (options_.rate) {
+      model_.rate = *options_.rate;
+    } else if (!diagram_.dt.empty()) {
+      const double dt = globals_.Number(diagram_.dt, diagram_.rate_where);
+      if (!(dt > 0)) throw DiagramError(diagram_.rate_where, "dt must be positive");
+      model_.rate = 1.0 / dt;
+    } else {
+      model_.rate = globals_.Number(diagram_.rate, diagram_.rate_where);
+    }
+    if (!(model_.rate > 0) || !std::isfinite(model_.rate))
+      throw DiagramError(diagram_.rate_where, "the rate must be positive");
+    if (options_.duration) {
+      model_.duration = *options_.duration;
+    } else if (!diagram_.duration.empty()) {
+      model_.duration = globals_.Number(diagram_.duration, diagram_.duration_where);
+    } else if (options_.need_duration) {
+      throw DiagramError(diagram_.duration_where,
+                         "no duration: give duration=\"…\" on <diagram> or --duration");
+    }
+    if (options_.need_duration && !(model_.duration > 0))
+      throw DiagramError(diagram_.duration_where, "the duration must be positive");
+    model_.steps = std::lround(model_.duration * model_.rate);
+    if (options_.need_duration && model_.steps < 1)
+      throw DiagramError(diagram_.duration_where, "the duration is shorter than one step");
+  }
+
+  // Values at the use site, with --set overrides of "path.param".
+  std::map<std::string, ParamDef> UseSiteParams(const BlockDef& b, const std::string& path) {
+    std::map<std::string, ParamDef> given;
+    for (const ParamDef& p : b.params) {
+      if (given.count(p.name))
+        throw DiagramError(p.where, "parameter '" + p.name + "' is given twice");
+      given[p.name] = p;
+    }
+    for (const auto& [name, value] : options_.sets) {
+      if (name.rfind(path + ".", 0) != 0) continue;
+      const std::string param = name.substr(path.size() + 1);
+      if (param.find('.') != std::string::npos) continue;
+      given[param] = {param, value, {"--set " + name, 0}};
+      pending_sets_[param] = name;
+    }
+    return given;
+  }
+
+  void MarkSetUsed(const std::string& param) {
+    auto it = pending_sets_.find(param);
+    if (it != pending_sets_.end()) used_sets_.insert(it->second);
+  }
+
+  void Expand(const BoxDef& box, const std::string& prefix, const ParamScope& scope,
+              std::vector<std::string> stack) {
+    std::map<std::string, SourceLocation> names;
+    for (const BlockDef& b : box.blocks) {
+      if (names.count(b.name))
+        throw DiagramError(b.where, "duplicate block name '" + b.name + "' (first at line " +
+                                        std::to_string(names[b.name].line) + ")");
+      names[b.name] = b.where;
+      const std::string path = prefix + b.name;
+      pending_sets_.clear();
+      auto given = UseSiteParams(b, path);
+      if (const PrimitiveType* info = primitives_.Find(b.type)) {
+        AddPrimitive(*info, b, path, scope, given);
+      } else if (auto it = diagram_.boxes.find(b.type); it != diagram_.boxes.end()) {
+        const BoxDef& inner = *it->second;
+        std::vector<std::string> chain = stack;
+        chain.push_back(box.name);
+        for (const auto& s : chain)
+          if (s == inner.name)
+            throw DiagramError(b.where, "box '" + inner.name + "' contains itself (" +
+                                            Join(chain, " → ") + " → " + inner.name + ")");
+        auto& child = scopes_.emplace_back(&globals_);
+        std::vector<std::string> known;
+        for (const ParamDef& p : inner.params) {
+          child.Define(p.name, p.value, p.where);
+          known.push_back(p.name);
+        }
+        for (const auto& [name, p] : given) {
+          if (std::find(known.begin(), known.end(), name) == known.end())
+            throw DiagramError(
+                p.where.line ? p.where : b.where,
+                "box '" + inner.name + "' has no parameter '" + name + "'" + Suggest(name, known));
+          child.Define(name, p.value, p.where, &scope);
+          MarkSetUsed(name);
+        }
+        for (const PortDef& in : inner.inputs) AddNode(path + "." + in.name, {NodeKind::BoxIn});
+        for (const PortDef& out : inner.outputs) AddNode(path + "." + out.name, {NodeKind::BoxOut});
+        instance_ports_[path] = {&inner, nullptr};
+        Expand(inner, path + ".", child, chain);
+      } else {
+        std::vector<std::string> all = primitives_.Names();
+        for (const auto& [name, def] : diagram_.boxes) all.push_back(name);
+        throw DiagramError(b.where, "unknown block type '" + b.type + "'" + Suggest(b.type, all));
+      }
+    }
+    for (const ConnectDef& c : box.connects) Connect(box, prefix, c);
+    for (const ProbeDef& p : box.probes) {
+      ProbeRequest r{prefix + p.name, prefix, p.signal, 1, p.where};
+      const double every = scope.Number(p.every, p.where);
+      if (!(every >= 1) || every != std::floor(every))
+        throw DiagramError(p.where, "every must be a whole number ≥ 1");
+      r.every = static_cast<long>(every);
+      probe_requests_.push_back(r);
+    }
+  }
+
+  void AddPrimitive(const PrimitiveType& info, const BlockDef& b, const std::string& path,
+                    const ParamScope& scope, const std::map<std::string, ParamDef>& given) {
+    std::vector<std::string> known;
+    for (const ParamSpec& s : info.params) known.push_back(s.name);
+    for (const auto& [name, p] : given)
+      if (std::find(known.begin(), known.end(), name) == known.end())
+        throw DiagramError(
+            p.where.line || !p.where.file.empty() ? p.where : b.where,
+            "'" + b.type + "' has no parameter '" + name + "'" + Suggest(name, known));
+    Params params(&scope, b.where);
+    for (const ParamSpec& s : info.params) {
+      Params::Value v;
+      v.kind = s.kind;
+      auto it = given.find(s.name);
+      std::string raw = s.default_value;
+      v.where = b.where;
+      if (it != given.end()) {
+        raw = it->second.value;
+        v.given = true;
+        v.where = it->second.where;
+        MarkSetUsed(s.name);
+      } else if (s.required) {
+        throw DiagramError(b.where, "block '" + path + "' (" + b.type + ") needs parameter '" +
+                                        s.name + "'" + (s.doc.empty() ? "" : ": " + s.doc));
+      }
+      if (v.given || !raw.empty()) {
+        switch (s.kind) {
+          case ParamKind::Number:
+          case ParamKind::Integer:
+            v.number = scope.Number(raw, v.where);
+            break;
+          case ParamKind::Text:
+            v.text = scope.Text(raw);
+            break;
+          case ParamKind::Matrix:
+            v.matrix = scope.Matrix(raw, v.where);
+            break;
+        }
+      }
+      params.Set(s.name, std::move(v));
+    }
+    BuildContext ctx = context_;
+    ctx.dir = b.dir;
+    std::unique_ptr<const Block> block;
+    try {
+      block = info.build(params, ctx);
+    } catch (const ParamError& e) {
+      throw DiagramError(params.Where(e.param()),
+                         "block '" + path + "' (" + b.type + "): " + e.what());
+    }
+    const int index = static_cast<int>(model_.blocks.size());
+    for (size_t i = 0; i < block->outputs().size(); ++i)
+      AddNode(path + "." + block->outputs()[i].name,
+              {NodeKind::PrimOut, index, static_cast<int>(i)});
+    for (size_t i = 0; i < block->inputs().size(); ++i)
+      AddNode(path + "." + block->inputs()[i].name, {NodeKind::PrimIn, index, static_cast<int>(i)});
+    FlatBlock fb;
+    fb.path = path;
+    fb.type = b.type;
+    fb.where = b.where;
+    fb.drivers.assign(block->inputs().size(), SignalRef{});
+    fb.driver_where.assign(block->inputs().size(), SourceLocation{});
+    fb.block = std::move(block);
+    instance_ports_[path] = {nullptr, fb.block.get()};
+    model_.blocks.push_back(std::move(fb));
+  }
+
+  void AddNode(const std::string& name, Node n) { nodes_[name] = n; }
+
+  // Checks one end of a connect and returns its node name.
+  std::string Endpoint(const BoxDef& box, const std::string& prefix, const std::string& text,
+                       bool is_from, const SourceLocation& where) {
+    const std::string role = is_from ? "from" : "to";
+    const auto dot = text.find('.');
+    if (dot == std::string::npos) {
+      const auto& ports = is_from ? box.inputs : box.outputs;
+      for (const PortDef& p : ports)
+        if (p.name == text) return prefix + text;
+      if (prefix.empty())
+        throw DiagramError(where, role + "=\"" + text + "\" needs the form BLOCK.PORT");
+      std::vector<std::string> names;
+      for (const PortDef& p : ports) names.push_back(p.name);
+      throw DiagramError(where, "box '" + box.name + "' has no " +
+                                    (is_from ? "input '" : "output '") + text + "'" +
+                                    Suggest(text, names));
+    }
+    const std::string block = text.substr(0, dot), port = text.substr(dot + 1);
+    auto inst = instance_ports_.find(prefix + block);
+    bool direct_child = false;
+    for (const BlockDef& b : box.blocks) direct_child |= b.name == block;
+    if (!direct_child || inst == instance_ports_.end()) {
+      std::vector<std::string> names;
+      for (const BlockDef& b : box.blocks) names.push_back(b.name);
+      throw DiagramError(
+          where, "no block '" + block + "' in " +
+                     (prefix.empty() ? std::string("the diagram") : "box '" + box.name + "'") +
+                     Suggest(block, names));
+    }
+    std::vector<std::string> wanted;
+    if (inst->second.box) {
+      for (const PortDef& p : is_from ? inst->second.box->outputs : inst->second.box->inputs)
+        wanted.push_back(p.name);
+    } else {
+      for (const PortSpec& p :
+           is_from ? inst->second.block->outputs() : inst->second.block->inputs())
+        wanted.push_back(p.name);
+    }
+    if (std::find(wanted.begin(), wanted.end(), port) == wanted.end()) {
+      const std::string what = is_from ? "output" : "input";
+      throw DiagramError(where, "block '" + block + "' has no " + what + " '" + port + "' (" +
+                                    what + "s: " + (wanted.empty() ? "none" : Join(wanted)) + ")" +
+                                    Suggest(port, wanted));
+    }
+    return prefix + text;
+  }
+
+  void Connect(const BoxDef& box, const std::string& prefix, const ConnectDef& c) {
+    const std::string from = Endpoint(box, prefix, c.from, true, c.where);
+    const std::string to = Endpoint(box, prefix, c.to, false, c.where);
+    auto it = drivers_.find(to);
+    if (it != drivers_.end())
+      throw DiagramError(c.where, "'" + c.to + "' is driven twice (first at line " +
+                                      std::to_string(it->second.where.line) + ")");
+    drivers_[to] = {from, c.where};
+  }
+
+  // Follows a node back to the primitive output that drives it, noting the
+  // box ports it passes through.
+  SignalRef Trace(const std::string& start, SourceLocation* where,
+                  std::vector<std::string>* via = nullptr) {
+    std::string node = start;
+    for (int guard = 0; guard < 100000; ++guard) {
+      const Node& n = nodes_.at(node);
+      if (n.kind == NodeKind::PrimOut) return {n.block, n.port};
+      if (via && n.kind == NodeKind::BoxIn) via->push_back(node);
+      auto it = drivers_.find(node);
+      if (it == drivers_.end()) return {};
+      if (where && where->line == 0) *where = it->second.where;
+      node = it->second.node;
+    }
+    return {};
+  }
+
+  void Wire() {
+    for (auto& fb : model_.blocks) {
+      for (size_t i = 0; i < fb.drivers.size(); ++i) {
+        const std::string node = fb.path + "." + fb.block->inputs()[i].name;
+        SourceLocation where;
+        std::vector<std::string> via;
+        fb.drivers[i] = Trace(node, &where, &via);
+        for (const std::string& box_input : via)
+          model_.box_inputs[box_input].push_back(
+              {static_cast<int>(&fb - model_.blocks.data()), static_cast<int>(i)});
+        fb.driver_where[i] = where;
+        if (!fb.drivers[i].connected())
+          model_.warnings.push_back(fb.where.file + ":" + std::to_string(fb.where.line) +
+                                    ": warning: input '" + node + "' is not connected; it reads 0");
+      }
+    }
+    for (const auto& [name, n] : nodes_)
+      if (n.kind == NodeKind::BoxOut) model_.box_outputs[name] = Trace(name, nullptr);
+    std::set<std::string> names;
+    for (const ProbeRequest& r : probe_requests_) {
+      if (!names.insert(r.name).second)
+        throw DiagramError(r.where, "duplicate probe name '" + r.name + "'");
+      const std::string node = r.prefix + r.signal;
+      auto it = nodes_.find(node);
+      if (it == nodes_.end()) {
+        std::vector<std::string> outs;
+        for (const auto& [n, k] : nodes_)
+          if (k.kind != NodeKind::PrimIn && n.rfind(r.prefix, 0) == 0)
+            outs.push_back(n.substr(r.prefix.size()));
+        throw DiagramError(
+            r.where, "probe of a missing signal '" + r.signal + "'" + Suggest(r.signal, outs));
+      }
+      if (it->second.kind == NodeKind::PrimIn)
+        throw DiagramError(r.where,
+                           "'" + r.signal + "' is an input; probe the output that drives it");
+      const SignalRef s = Trace(node, nullptr);
+      if (!s.connected())
+        throw DiagramError(r.where, "'" + r.signal + "' is not driven by any block");
+      model_.probes.push_back({r.name, s, r.every, r.where});
+    }
+  }
+
+  struct InstancePorts {
+    const BoxDef* box;
+    const Block* block;
+  };
+  struct ProbeRequest {
+    std::string name, prefix, signal;
+    long every;
+    SourceLocation where;
+  };
+
+  const Diagram& diagram_;
+  const Catalogue& primitives_;
+  const ModelOptions& options_;
+  Model& model_;
+  ParamScope globals_;
+  std::deque<ParamScope> scopes_;
+  BuildContext context_;
+  std::map<std::string, Node> nodes_;
+  std::map<std::string, Driver> drivers_;
+  std::map<std::string, InstancePorts> instance_ports_;
+  std::vector<ProbeRequest> probe_requests_;
+  std::map<std::string, std::string> pending_sets_;
+  std::set<std::string> used_sets_;
+};
+
+}  // namespace
+
+int Model::FindBlock(const std::string& path) const {
+  for (size_t i = 0; i < blocks.size(); ++i)
+    if (blocks[i].path == path) return static_cast<int>(i);
+  return -1;
+}
+
+std::optional<SignalRef> Model::FindOutput(const std::string& dotted) const {
+  const auto dot = dotted.rfind('.');
+  if (dot == std::string::npos) return std::nullopt;
+  const int b = FindBlock(dotted.substr(0, dot));
+  if (b < 0) return std::nullopt;
+  const auto& outs = blocks[b].block->outputs();
+  for (size_t i = 0; i < outs.size(); ++i)
+    if (outs[i].name == dotted.substr(dot + 1)) return SignalRef{b, static_cast<int>(i)};
+  return std::nullopt;
+}
+
+std::optional<std::pair<int, int>> Model::FindInput(const std::string& dotted) const {
+  const auto dot = dotted.rfind('.');
+  if (dot == std::string::npos) return std::nullopt;
+  const int b = FindBlock(dotted.substr(0, dot));
+  if (b < 0) return std::nullopt;
+  const auto& ins = blocks[b].block->inputs();
+  for (size_t i = 0; i < ins.size(); ++i)
+    if (ins[i].name == dotted.substr(dot + 1)) return std::make_pair(b, static_cast<int>(i));
+  return std::nullopt;
+}
+
+std::vector<std::pair<int, int>> Model::FindInputs(const std::string& dotted) const {
+  if (auto one = FindInput(dotted)) return {*one};
+  auto it = box_inputs.find(dotted);
+  return it == box_inputs.end() ? std::vector<std::pair<int, int>>{} : it->second;
+}
+
+std::optional<SignalRef> Model::FindAnyOutput(const std::string& dotted) const {
+  if (auto one = FindOutput(dotted)) return one;
+  auto it = box_outputs.find(dotted);
+  if (it == box_outputs.end() || !it->second.connected()) return std::nullopt;
+  return it->second;
+}
+
+std::string Model::SignalName(SignalRef s) const {
+  if (!s.connected()) return "(unconnected)";
+  return blocks[s.block].path + "." + blocks[s.block].block->outputs()[s.port].name;
+}
+
+Model BuildModel(const Diagram& diagram, const std::string& file, const Catalogue& primitives,
+                 const ModelOptions& options) {
+  Model model;
+  model.name = diagram.top.name;
+  Flattener(diagram, file, primitives, options, model).Run();
+  return model;
+}
+
+Model LoadModel(const std::string& file, const Catalogue& primitives, const ModelOptions& options) {
+  return BuildModel(LoadDiagram(file), file, primitives, options);
+}
+
+}  // namespace e2e

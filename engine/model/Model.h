@@ -1,0 +1,86 @@
+// A diagram flattened into primitives named by dotted paths, wired and
+// scheduled: what the simulator and the analyses run.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/core/Block.h"
+#include "engine/core/Catalogue.h"
+#include "engine/diagram/Diagram.h"
+
+namespace e2e {
+
+// An output port of a flattened block; block < 0 means "not connected".
+struct SignalRef {
+  int block = -1;
+  int port = -1;
+  bool connected() const { return block >= 0; }
+};
+
+struct FlatBlock {
+  std::string path;  // e.g. itmx.sus.mirror
+  std::string type;
+  std::unique_ptr<const Block> block;
+  SourceLocation where;
+  std::vector<SignalRef> drivers;            // one per input
+  std::vector<SourceLocation> driver_where;  // the connect that drives each input
+};
+
+struct Probe {
+  std::string name;
+  SignalRef signal;
+  long every = 1;
+  SourceLocation where;
+};
+
+struct ModelOptions {
+  std::map<std::string, std::string> sets;  // --set NAME=VALUE
+  std::optional<double> rate;               // --rate
+  std::optional<double> duration;           // --duration
+  std::uint64_t seed = 0;                   // --seed
+  bool need_duration = true;                // `run` needs one; `check`, `modes`, `tf` do not
+};
+
+class Model {
+ public:
+  std::string file;
+  std::string name;
+  double rate = 16384;
+  double duration = 0;
+  long steps = 0;
+  std::vector<FlatBlock> blocks;
+  std::vector<int> order;  // execution order (indices into blocks)
+  std::vector<Probe> probes;
+  std::vector<std::string> warnings;
+  // The ports of box instances, by dotted name ("sus.x_sp"): the primitive
+  // inputs a box input feeds, and the primitive output a box output stands for.
+  std::map<std::string, std::vector<std::pair<int, int>>> box_inputs;
+  std::map<std::string, SignalRef> box_outputs;
+
+  int FindBlock(const std::string& path) const;
+  // "a.b.port" -> the output port; nullopt if there is none of that name.
+  std::optional<SignalRef> FindOutput(const std::string& dotted) const;
+  // "a.b.port" -> (block, input index).
+  std::optional<std::pair<int, int>> FindInput(const std::string& dotted) const;
+  // Either kind: a primitive's port or a box instance's port (an input of a
+  // box can feed several primitive inputs).
+  std::vector<std::pair<int, int>> FindInputs(const std::string& dotted) const;
+  std::optional<SignalRef> FindAnyOutput(const std::string& dotted) const;
+  std::string SignalName(SignalRef s) const;
+};
+
+// Flattens, wires, checks and schedules, with the primitive types of
+// `primitives`. Throws DiagramError.
+Model BuildModel(const Diagram& diagram, const std::string& file, const Catalogue& primitives,
+                 const ModelOptions& options);
+
+// Loads and builds in one call.
+Model LoadModel(const std::string& file, const Catalogue& primitives,
+                const ModelOptions& options = {});
+
+}  // namespace e2e

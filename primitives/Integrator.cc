@@ -1,0 +1,78 @@
+// Integrator: a discrete-time integrator of its input, y ≈ initial + ∫ in dt.
+//
+//   method "euler" (forward Euler), no direct feedthrough:
+//     out_k = x_k,                     x_{k+1} = x_k + T·in_k
+//   method "trapezoid", direct feedthrough:
+//     out_k = x_k + (T/2)·in_k,        x_{k+1} = out_k + (T/2)·in_k
+//   x_0 = initial, T = 1/rate.
+//
+// With limit L > 0 the output and the state are both clamped to ±L
+// (anti-windup by clamping: the state never runs past the limit, so the
+// output leaves it at the first step the input turns back):
+//     euler:      out_k = x_k,                  x_{k+1} = clamp(x_k + T·in_k)
+//     trapezoid:  out_k = clamp(x_k + T/2·in_k), x_{k+1} = clamp(out_k + T/2·in_k)
+// Linear when there is no limit. State: x.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/core/Catalogue.h"
+
+namespace e2e {
+
+namespace {
+
+class Integrator final : public Primitive<Integrator> {
+ public:
+  Integrator(bool trapezoid, double dt, double initial, double limit)
+      : Primitive(Signature()
+                      .In("in")
+                      .Out("out", "", trapezoid ? Through::All : Through::None)
+                      .State("x")
+                      .Linear(limit == 0)),
+        trapezoid_(trapezoid),
+        dt_(dt),
+        half_(dt / 2),
+        initial_(initial),
+        limit_(limit) {}
+  void Initialize(const Frame& f) const override { f.x[0] = initial_; }
+  void Output(const Frame& f, Tick) const override {
+    f.out[0] = trapezoid_ ? Clamp(f.x[0] + half_ * *f.in[0]) : f.x[0];
+  }
+  void Update(const Frame& f, Tick) const override {
+    const double u = *f.in[0];
+    f.x[0] = trapezoid_ ? Clamp(Clamp(f.x[0] + half_ * u) + half_ * u) : Clamp(f.x[0] + dt_ * u);
+  }
+
+ private:
+  double Clamp(double v) const { return limit_ > 0 ? std::clamp(v, -limit_, limit_) : v; }
+  bool trapezoid_;
+  double dt_, half_, initial_, limit_;
+};
+
+std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
+  const std::string& method = p.Text("method");
+  if (method != "euler" && method != "trapezoid")
+    throw ParamError("method", "method must be \"euler\" or \"trapezoid\", not \"" + method + "\"");
+  const double limit = p.Number("limit");
+  if (!(limit >= 0) || !std::isfinite(limit))
+    throw ParamError("limit", "limit must be a finite number ≥ 0 (0: none)");
+  const double initial = p.Number("initial");
+  if (limit > 0 && std::fabs(initial) > limit)
+    throw ParamError("initial",
+                     fmt::format("initial = {:g} lies outside the limit ±{:g}", initial, limit));
+  return std::make_unique<Integrator>(method == "trapezoid", 1 / c.rate, initial, limit);
+}
+
+}  // namespace
+
+extern const PrimitiveType kIntegrator{
+    "Integrator",
+    "out = initial + ∫ in dt, by forward Euler or the trapezoid rule; optional limit",
+    {Text("method", "euler", "euler (no feedthrough) or trapezoid"),
+     Num("initial", "0", "", "the output at t = 0 (euler; trapezoid adds T/2·in)"),
+     Num("limit", "0", "", "output and state clamped to ±limit, anti-windup (0: none)")},
+    Build};
+
+}  // namespace e2e

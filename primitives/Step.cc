@@ -1,0 +1,37 @@
+// Step: out = before for t < time, after for t ≥ time. No inputs.
+#include <cmath>
+
+#include "engine/core/Catalogue.h"
+
+namespace e2e {
+
+namespace {
+
+class StepSource final : public Primitive<StepSource> {
+ public:
+  StepSource(double time, double before, double after, double rate)
+      : Primitive(Signature().Out("out", "", Through::None)),
+        first_(static_cast<long>(std::ceil(time * rate - 1e-9))),
+        before_(before),
+        after_(after) {}
+  void Output(const Frame& f, Tick t) const override {
+    f.out[0] = t.k >= first_ ? after_ : before_;
+  }
+
+ private:
+  long first_;  // the first step with t_k ≥ time, free of rounding in k/rate
+  double before_, after_;
+};
+
+}  // namespace
+
+extern const PrimitiveType kStep{
+    "Step",
+    "out = before for t < time, after for t ≥ time",
+    {Num("time", "0", "s", ""), Num("before", "0", "", ""), Num("after", "1", "", "")},
+    [](const Params& p, const BuildContext& c) -> std::unique_ptr<Block> {
+      return std::make_unique<StepSource>(p.Number("time"), p.Number("before"), p.Number("after"),
+                                          c.rate);
+    }};
+
+}  // namespace e2e

@@ -1,0 +1,73 @@
+// Digital IIR filters as LIGO specifies them: s-plane zeros and poles (the
+// planes of foton), second-order sections, and foton design strings; all
+// discretized into one cascade of second-order sections.
+//
+// The section form. A biquad whose poles lie far below the sample rate has
+// z-plane roots within ~1e-6 of z = 1 (a 0.01 Hz pole at 16384 Hz sits at
+// 1 − 3.8e-6). The direct-form coefficients a1 = −(r1 + r2) ≈ −2 and
+// a2 = r1·r2 ≈ 1 then hold the filter only in their last digits: the DC gain
+// depends on 1 + a1 + a2 = (1 − r1)(1 − r2) ≈ 1e-11, which rounding of a1 and
+// a2 spoils at the 1e-5 level. So each section is kept in delta form, in the
+// variable δ = z − 1:
+//
+//   H(z) = b0 + (c0 + c1·δ) / (δ² + d1·δ + d0),   d1 = e1 + e2,  d0 = e1·e2,
+//   e_i = 1 − r_i computed straight from the s-plane roots (1 − r = −sT/(1 − sT/2)),
+//
+// and realized as  y = b0·u + c0·x1 + c1·x2,  x1 ← x1 + x2,
+// x2 ← x2 + (u − d0·x1 − d1·x2): every coefficient is small and exact, and
+// every state update is an increment, so nothing cancels.
+#pragma once
+
+#include <array>
+#include <complex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/kernels/Sections.h"
+
+namespace e2e {
+
+// H(s) = gain · Π(s − zeros) / Π(s − poles), roots in rad/s.
+struct AnalogZpk {
+  std::vector<Complex> zeros, poles;
+  double gain = 1;
+  Complex Response(double f_hz) const;
+  void Append(const AnalogZpk& other);  // series connection
+};
+
+class DesignError : public std::runtime_error {
+ public:
+  DesignError(size_t position, const std::string& message)
+      : std::runtime_error(message), position_(position) {}
+  size_t position() const { return position_; }
+
+ private:
+  size_t position_;
+};
+
+// Roots written in a foton plane ("s", "f" or "n") to an s-plane zpk.
+//   s: roots in rad/s;                H = gain·Π(s − z)/Π(s − p)
+//   f: a root r in Hz is s = −2πr;    H = gain·Π(s/2π + z)/Π(s/2π + p)
+//   n: like f, each factor normalized to 1 at DC, (1 + s/(2πr)), so `gain` is
+//      the DC gain; a root at 0 cannot be normalized there and keeps its
+//      factor s/2π (f/1 Hz), as in plane f.
+// Complex roots must come with their conjugates. Throws std::invalid_argument.
+AnalogZpk ZpkFromRoots(const std::vector<Complex>& zeros, const std::vector<Complex>& poles,
+                       double gain, const std::string& plane);
+
+// The bilinear transform at `rate`, exact at `prewarp_hz` (0: s = 2·rate·(z−1)/(z+1)).
+// Throws std::invalid_argument for an improper filter (more zeros than poles).
+Cascade Bilinear(const AnalogZpk& zpk, double rate, double prewarp_hz = 0);
+
+// Sections b0 b1 b2 a0 a1 a2, used as given.
+Cascade FromSos(const std::vector<std::array<double, 6>>& sos);
+
+// A foton design string: products of zpk(...), gain(...), pole(...),
+// zero(...), resgain(f,Q,h), notch(f,Q,depth). Throws DesignError.
+AnalogZpk ParseDesign(const std::string& text);
+
+// Parses a complex number "a", "a+bi", "a-bi", "a+i*b", "bi".
+bool ParseComplex(const std::string& text, Complex* value);
+
+}  // namespace e2e

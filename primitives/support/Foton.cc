@@ -1,0 +1,123 @@
+#include "primitives/support/Foton.h"
+
+#include <cerrno>
+#include <cstdlib>
+#include <fstream>
+
+#include "engine/core/Error.h"
+#include "engine/core/ParamScope.h"
+
+namespace e2e {
+
+Cascade FotonSection::ToCascade() const {
+  std::vector<std::array<double, 6>> sos;
+  for (size_t i = 0; i < coefficients.size(); ++i) {
+    const auto& c = coefficients[i];
+    const double g = i == 0 ? gain : 1.0;
+    sos.push_back({g, g * c[2], g * c[3], 1.0, c[0], c[1]});
+  }
+  return FromSos(sos);
+}
+
+namespace {
+
+bool ToNumber(const std::string& s, double* v) {
+  char* end = nullptr;
+  errno = 0;
+  *v = std::strtod(s.c_str(), &end);
+  return !s.empty() && *end == '\0' && errno != ERANGE;
+}
+
+}  // namespace
+
+FotonFile ReadFoton(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw DiagramError({path, 0}, "cannot read foton file '" + path + "'");
+  FotonFile f;
+  f.path = path;
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    lines.push_back(line);
+  }
+  auto fail = [&](size_t i, const std::string& msg) {
+    throw DiagramError({path, static_cast<int>(i + 1)}, msg);
+  };
+  auto numbers = [&](size_t i, const std::vector<std::string>& w, size_t from, size_t count) {
+    std::array<double, 4> c{};
+    for (size_t j = 0; j < count; ++j) {
+      if (from + j >= w.size()) fail(i, "expected 4 coefficients a1 a2 b1 b2");
+      if (!ToNumber(w[from + j], &c[j]) || !std::isfinite(c[j]))
+        fail(i, "'" + w[from + j] + "' is not a finite number");
+    }
+    return c;
+  };
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const std::vector<std::string> w = SplitWords(lines[i]);
+    if (w.empty()) continue;
+    if (w[0][0] == '#') {
+      std::vector<std::string> h = w;
+      if (h[0] == "#")
+        h.erase(h.begin());
+      else
+        h[0] = h[0].substr(1);
+      if (h.empty()) continue;
+      if (h[0] == "MODULES") {
+        for (size_t j = 1; j < h.size(); ++j) f.modules[h[j]];
+      } else if (h[0] == "SAMPLING") {
+        if (!ToNumber(h.back(), &f.rate) || !(f.rate > 0))
+          fail(i, "bad sampling rate '" + h.back() + "'");
+        f.rate_line = static_cast<int>(i + 1);
+      } else if (h[0] == "DESIGN" && h.size() >= 3) {
+        auto it = f.modules.find(h[1]);
+        double index;
+        if (it == f.modules.end()) fail(i, "module '" + h[1] + "' is not listed in # MODULES");
+        if (!ToNumber(h[2], &index) || index < 0 || index > 9 || index != static_cast<int>(index))
+          fail(i, "section index '" + h[2] + "' must be 0–9");
+        std::string design;
+        for (size_t j = 3; j < h.size(); ++j) design += h[j];
+        while (!design.empty() && design.back() == '\\' && i + 1 < lines.size()) {
+          design.pop_back();
+          std::string next = Trim(lines[++i]);
+          if (!next.empty() && next[0] == '#') next = Trim(next.substr(1));
+          for (const auto& part : SplitWords(next)) design += part;
+        }
+        it->second[static_cast<int>(index)].design = design;
+      }
+      continue;
+    }
+    if (w.size() < 12)
+      fail(i,
+           "a coefficient line needs 12 fields (module, index, type, sections, ramp, "
+           "timeout, name, gain, a1 a2 b1 b2); this one has " +
+               std::to_string(w.size()));
+    auto it = f.modules.find(w[0]);
+    if (it == f.modules.end()) fail(i, "module '" + w[0] + "' is not listed in # MODULES");
+    double index, count, gain;
+    if (!ToNumber(w[1], &index) || index < 0 || index > 9 || index != static_cast<int>(index))
+      fail(i, "section index '" + w[1] + "' must be 0–9");
+    if (!ToNumber(w[3], &count) || count < 1 || count > 10 || count != static_cast<int>(count))
+      fail(i, "the number of sections '" + w[3] + "' must be 1–10");
+    if (!ToNumber(w[7], &gain) || !std::isfinite(gain)) fail(i, "bad gain '" + w[7] + "'");
+    FotonSection& s = it->second[static_cast<int>(index)];
+    if (s.defined)
+      fail(i, "FM" + std::to_string(static_cast<int>(index) + 1) + " of '" + w[0] +
+                  "' is defined twice (first at line " + std::to_string(s.line) + ")");
+    s.defined = true;
+    s.name = w[6];
+    s.gain = gain;
+    s.line = static_cast<int>(i + 1);
+    s.coefficients.push_back(numbers(i, w, 8, 4));
+    if (w.size() > 12) fail(i, "extra fields after the coefficients");
+    for (int k = 1; k < static_cast<int>(count); ++k) {
+      if (++i >= lines.size()) fail(i - 1, "the file ends inside a filter's sections");
+      const auto more = SplitWords(lines[i]);
+      if (more.size() != 4)
+        fail(i, "expected the 4 coefficients a1 a2 b1 b2 of section " + std::to_string(k + 1));
+      s.coefficients.push_back(numbers(i, more, 0, 4));
+    }
+  }
+  return f;
+}
+
+}  // namespace e2e

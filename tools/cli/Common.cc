@@ -1,0 +1,58 @@
+#include "tools/cli/Common.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "engine/io/Csv.h"
+#include "primitives/Registry.h"
+
+namespace e2e {
+
+Model LoadWithStandardPrimitives(const std::string& file, const ModelOptions& options) {
+  return LoadModel(file, StandardPrimitives(), options);
+}
+
+std::map<std::string, std::string> ParseSets(const std::vector<std::string>& sets) {
+  std::map<std::string, std::string> out;
+  for (const std::string& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw DiagramError({}, "--set needs NAME=VALUE, not '" + s + "'");
+    out[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  return out;
+}
+
+void PrintWarnings(const Model& m) {
+  for (const auto& w : m.warnings) std::cerr << w << "\n";
+}
+
+std::string Number(double v) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+  std::string s;
+  AppendNumber(s, v);
+  return s;
+}
+
+std::string JsonNumber(double v) { return std::isfinite(v) ? Number(v) : "null"; }
+
+ModelOptions AnalysisOptions(const std::vector<std::string>& sets) {
+  ModelOptions o;
+  o.sets = ParseSets(sets);
+  o.need_duration = false;
+  return o;
+}
+
+void WriteOut(const std::string& path, const std::string& text) {
+  if (path.empty()) {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    return;
+  }
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw DiagramError({}, "cannot write '" + path + "'");
+}
+
+}  // namespace e2e

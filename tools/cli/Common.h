@@ -1,0 +1,28 @@
+// What the subcommands share: options, output, numbers.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/model/Model.h"
+#include "tools/cli/Commands.h"
+
+namespace e2e {
+
+// A diagram loaded with the standard primitives.
+Model LoadWithStandardPrimitives(const std::string& file, const ModelOptions& options);
+
+// Options of the analysis commands: --set values, no duration needed.
+ModelOptions AnalysisOptions(const std::vector<std::string>& sets);
+
+// A number as CSV writes it (shortest round trip), "nan" and "inf" spelled out.
+std::string Number(double v);
+// The same for JSON, with null for non-finite values.
+std::string JsonNumber(double v);
+
+// `text` to the file, or to stdout when path is empty.
+void WriteOut(const std::string& path, const std::string& text);
+
+void PrintWarnings(const Model& m);
+
+}  // namespace e2e

@@ -1,0 +1,85 @@
+// e2esim modes: the eigen-modes of the linearized diagram.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "engine/analysis/Linearize.h"
+#include "engine/analysis/Measure.h"
+#include "engine/analysis/Spectrum.h"
+#include "engine/io/Csv.h"
+#include "tools/cli/Common.h"
+
+namespace e2e {
+
+int ModesCommand(const std::string& diagram, const std::vector<std::string>& sets, bool json,
+                 const std::string& normalize) {
+  Model m = LoadWithStandardPrimitives(diagram, AnalysisOptions(sets));
+  const LinearModel lin = Linearize(m, {}, {});
+  int other = 0;
+  std::vector<Mode> modes = OscillatingModes(lin, &other);
+  if (!normalize.empty()) {
+    const auto it = std::find(lin.state_names.begin(), lin.state_names.end(), normalize);
+    if (it == lin.state_names.end()) {
+      std::string names;
+      for (const auto& s : lin.state_names) names += (names.empty() ? "" : ", ") + s;
+      throw DiagramError({}, "--normalize: no state '" + normalize + "' (states: " + names + ")");
+    }
+    const size_t k = it - lin.state_names.begin();
+    for (Mode& md : modes) {
+      const std::complex<double> scale = md.vector[k];
+      if (std::abs(scale) > 1e-12)
+        for (auto& c : md.vector) c /= scale;
+    }
+  }
+  if (json) {
+    std::string out = "{\"modes\": [";
+    for (size_t j = 0; j < modes.size(); ++j) {
+      const Mode& md = modes[j];
+      out += fmt::format("{}\n  {{\"f_hz\": {}, \"q\": {}, \"gamma\": {}, \"vector\": {{",
+                         j ? "," : "", JsonNumber(md.f_hz), JsonNumber(md.q), JsonNumber(md.gamma));
+      for (size_t k = 0; k < md.vector.size(); ++k)
+        out += fmt::format("{}\"{}\": [{}, {}]", k ? ", " : "", lin.state_names[k],
+                           JsonNumber(md.vector[k].real()), JsonNumber(md.vector[k].imag()));
+      out += "}}";
+    }
+    out += "\n]}\n";
+    std::fputs(out.c_str(), stdout);
+    return 0;
+  }
+  fmt::print("{}: {} states, {} oscillating modes", m.name, lin.state_names.size(), modes.size());
+  fmt::print(other ? fmt::format(" ({} real or discrete-only eigenvalues not shown)\n", other)
+                   : std::string("\n"));
+  fmt::print("  {:>4}  {:>12}  {:>12}  {:>12}   largest components of the eigenvector\n", "mode",
+             "f [Hz]", "Q", "gamma [1/s]");
+  for (size_t j = 0; j < modes.size(); ++j) {
+    const Mode& md = modes[j];
+    std::vector<size_t> idx(md.vector.size());
+    for (size_t k = 0; k < idx.size(); ++k) idx[k] = k;
+    std::sort(idx.begin(), idx.end(),
+              [&](size_t a, size_t b) { return std::abs(md.vector[a]) > std::abs(md.vector[b]); });
+    std::string parts;
+    for (size_t k = 0; k < std::min<size_t>(4, idx.size()); ++k) {
+      const auto c = md.vector[idx[k]];
+      if (std::abs(c) < 1e-6) break;
+      parts += fmt::format("{}{} {:.4g}∠{:.1f}°", parts.empty() ? "" : ", ",
+                           lin.state_names[idx[k]], std::abs(c), std::arg(c) * 180 / M_PI);
+    }
+    fmt::print("  {:>4}  {:>12.6f}  {:>12.5g}  {:>12.5g}   {}\n", j + 1, md.f_hz, md.q, md.gamma,
+               parts);
+  }
+  for (const FlatBlock& fb : m.blocks) {
+    const std::string d = fb.block->Describe();
+    if (!d.empty()) fmt::print("{}: {}\n", fb.path, d);
+  }
+  return 0;
+}
+
+}  // namespace e2e

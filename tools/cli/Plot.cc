@@ -1,0 +1,153 @@
+// e2esim plot: PNG of time series, ASDs or Bode plots (gnuplot).
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "engine/analysis/Linearize.h"
+#include "engine/analysis/Measure.h"
+#include "engine/analysis/Spectrum.h"
+#include "engine/io/Csv.h"
+#include "tools/cli/Common.h"
+
+namespace e2e {
+
+int PlotCommand(const PlotArgs& a) {
+  if (a.files.empty()) throw DiagramError({}, "plot needs at least one CSV file");
+  if (a.output.empty()) throw DiagramError({}, "plot needs -o OUT.png");
+  enum Kind { kTime, kAsd, kBode } kind = kTime;
+  std::vector<CsvTable> tables;
+  for (size_t i = 0; i < a.files.size(); ++i) {
+    CsvTable t = ReadCsv(a.files[i]);
+    if (t.names.size() < 2 || t.rows() == 0)
+      throw DiagramError({a.files[i], 1}, "nothing to plot: needs a header and rows of numbers");
+    Kind k;
+    if (t.names[0] == "t")
+      k = kTime;
+    else if (t.names.size() == 5 && t.names[0] == "f" && t.names[1] == "mag" &&
+             t.names[2] == "phase_deg")
+      k = kBode;
+    else if (t.names[0] == "f")
+      k = kAsd;
+    else
+      throw DiagramError({a.files[i], 1},
+                         "the first column must be t (a run), or f (an ASD or a "
+                         "transfer function)");
+    if (i > 0 && k != kind)
+      throw DiagramError({a.files[i], 1}, "cannot plot this file with '" + a.files[0] +
+                                              "': they hold different kinds of data");
+    kind = k;
+    tables.push_back(std::move(t));
+  }
+  namespace fs = std::filesystem;
+  const fs::path script =
+      fs::temp_directory_path() / ("e2esim-plot-" + std::to_string(::getpid()) + ".gp");
+  std::ofstream gp(script);
+  auto quote = [](const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+    return q + "'";
+  };
+  auto title = [&](size_t file, const std::string& column) {
+    return quote(a.files.size() > 1 ? fs::path(a.files[file]).stem().string() + ": " + column
+                                    : column) +
+           " noenhanced";
+  };
+  // Bode plots show the phase unwrapped: written to a side file per input.
+  std::vector<std::string> data = a.files;
+  std::vector<fs::path> scratch;
+  if (kind == kBode)
+    for (size_t i = 0; i < tables.size(); ++i) {
+      scratch.push_back(fs::path(script.string() + "." + std::to_string(i) + ".csv"));
+      std::ofstream side(scratch.back());
+      side << "f,mag,phase\n";
+      double previous = 0, offset = 0;
+      for (size_t r = 0; r < tables[i].rows(); ++r) {
+        const double p = tables[i].columns[2][r];
+        if (r > 0 && p - previous > 180) offset -= 360;
+        if (r > 0 && p - previous < -180) offset += 360;
+        previous = p;
+        std::string line;
+        AppendNumber(line, tables[i].columns[0][r]);
+        line += ",";
+        AppendNumber(line, tables[i].columns[1][r]);
+        line += ",";
+        AppendNumber(line, p + offset);
+        side << line << "\n";
+      }
+      data[i] = scratch.back().string();
+    }
+  gp << "set terminal pngcairo size 1000," << (kind == kBode ? 900 : 600)
+     << " enhanced font 'sans,11'\nset output " << quote(a.output) << "\n"
+     << "set datafile separator ','\nset grid\nset key outside right top\n";
+  if (!a.title.empty()) gp << "set title " << quote(a.title) << "\n";
+  std::string plots;
+  if (kind == kBode) {
+    gp << "set multiplot layout 2,1\nset key inside top right\nset logscale xy\n"
+          "set format y '10^{%L}'\nset ylabel '|H|'\nset xlabel 'frequency [Hz]'\n";
+    for (size_t i = 0; i < tables.size(); ++i)
+      plots += (plots.empty() ? "plot " : ", ") + quote(data[i]) +
+               " every ::1 using 1:2 with lines lw 2 title " + title(i, "magnitude");
+    gp << plots << "\nunset logscale y\nset format y '%g'\nset ylabel 'phase [deg]'\n"
+       << "set ytics 90\nunset title\n";
+    plots.clear();
+    for (size_t i = 0; i < tables.size(); ++i)
+      plots += (plots.empty() ? "plot " : ", ") + quote(data[i]) +
+               " every ::1 using 1:3 with lines lw 2 title " + title(i, "phase");
+    gp << plots << "\nunset multiplot\n";
+  } else {
+    if (kind == kAsd)
+      gp << "set logscale xy\nset format y '10^{%L}'\nset xlabel 'frequency [Hz]'\n"
+         << "set ylabel " << quote(a.ylabel.empty() ? "ASD [units/√Hz]" : a.ylabel) << "\n";
+    else
+      gp << "set xlabel 't [s]'\nset ylabel "
+         << quote(a.ylabel.empty() ? "signal [SI units: m, rad, N, N·m]" : a.ylabel) << "\n";
+    std::vector<std::string> wanted;
+    {
+      std::stringstream in(a.columns);
+      for (std::string w; std::getline(in, w, ',');)
+        if (!w.empty()) wanted.push_back(w);
+    }
+    for (const std::string& w : wanted) {
+      bool found = false;
+      for (const CsvTable& t : tables)
+        found |= std::find(t.names.begin(), t.names.end(), w) != t.names.end();
+      if (!found) throw DiagramError({}, "--columns: no column '" + w + "' in the files");
+    }
+    for (size_t i = 0; i < tables.size(); ++i)
+      for (size_t c = 1; c < tables[i].names.size(); ++c) {
+        if (!wanted.empty() &&
+            std::find(wanted.begin(), wanted.end(), tables[i].names[c]) == wanted.end())
+          continue;
+        // Skip bins at f = 0 on log axes, and empty fields of sparse probes.
+        const std::string x = kind == kAsd ? "($1 > 0 ? $1 : NaN)" : "1";
+        plots += (plots.empty() ? "plot " : ", ") + quote(a.files[i]) + " every ::1 using " + x +
+                 ":(valid(" + std::to_string(c + 1) + ") ? $" + std::to_string(c + 1) +
+                 " : NaN) with lines lw 1.5 title " + title(i, tables[i].names[c]);
+      }
+    gp << plots << "\n";
+  }
+  gp.close();
+  const std::string cmd = "gnuplot " + quote(script.string()) + " 2>&1";
+  std::FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) throw RunError("cannot run gnuplot");
+  std::string messages;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, pipe)) messages += buf;
+  const int status = pclose(pipe);
+  fs::remove(script);
+  for (const auto& s : scratch) fs::remove(s);
+  if (status != 0 || !fs::exists(a.output))
+    throw RunError("gnuplot failed (is gnuplot-nox installed? tools/setup installs it): " +
+                   messages);
+  return 0;
+}
+
+}  // namespace e2e

@@ -1,0 +1,107 @@
+// e2esim: the command line (docs/guide.md, "The commands"). Parses the
+// arguments; each subcommand runs in its own file of this folder.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "engine/core/Error.h"
+#include "tools/cli/Commands.h"
+
+int main(int argc, char** argv) {
+  using namespace e2e;
+  CLI::App app{"e2esim — block-diagram simulation of suspended optics"};
+  app.require_subcommand(1);
+
+  RunArgs run;
+  auto* run_cmd = app.add_subcommand("run", "run a diagram in the time domain, probes to CSV");
+  run_cmd->add_option("diagram", run.diagram, "diagram file")->required();
+  run_cmd->add_option("-o,--output", run.output, "CSV file (default: stdout)");
+  run_cmd->add_option("--duration", run.duration, "seconds (overrides the diagram's)");
+  run_cmd->add_option("--rate", run.rate, "Hz (overrides the diagram's)");
+  run_cmd->add_option("--set", run.sets, "NAME=VALUE: a diagram or block parameter");
+  run_cmd->add_option("--seed", run.seed, "added to every seed of the diagram");
+  run_cmd->add_flag("--quiet", run.quiet, "no progress, no warnings");
+
+  std::string check_file;
+  std::vector<std::string> check_sets;
+  auto* check_cmd = app.add_subcommand("check", "load and schedule; print the execution order");
+  check_cmd->add_option("diagram", check_file, "diagram file")->required();
+  check_cmd->add_option("--set", check_sets, "NAME=VALUE");
+
+  std::string list_type;
+  auto* list_cmd = app.add_subcommand("list", "the primitive catalogue");
+  list_cmd->add_option("type", list_type, "one primitive type");
+
+  std::string modes_file;
+  std::vector<std::string> modes_sets;
+  bool modes_json = false;
+  auto* modes_cmd = app.add_subcommand("modes", "eigen-modes of the linearized diagram");
+  modes_cmd->add_option("diagram", modes_file, "diagram file")->required();
+  modes_cmd->add_flag("--json", modes_json, "one JSON object");
+  modes_cmd->add_option("--set", modes_sets, "NAME=VALUE");
+  std::string modes_normalize;
+  modes_cmd->add_option("--normalize", modes_normalize,
+                        "STATE: scale eigenvectors so this state's component is 1");
+
+  TfArgs tf;
+  auto* tf_cmd = app.add_subcommand("tf", "transfer function from an input to an output port");
+  tf_cmd->add_option("diagram", tf.diagram, "diagram file")->required();
+  tf_cmd->add_option("--in", tf.in, "BLOCK.INPUT where the excitation is added");
+  tf_cmd->add_option("--out", tf.out, "BLOCK.OUTPUT observed");
+  tf_cmd->add_option("--fmin", tf.fmin, "Hz (default 0.1)");
+  tf_cmd->add_option("--fmax", tf.fmax, "Hz (default 100)");
+  tf_cmd->add_option("--points", tf.points, "log-spaced points (default 200)");
+  tf_cmd->add_option("-o,--output", tf.output, "CSV file (default: stdout)");
+  tf_cmd->add_flag("--measure", tf.measure, "measure in the time domain (stepped sine)");
+  tf_cmd->add_option("--amplitude", tf.amplitude, "--measure: excitation amplitude (default 1)");
+  tf_cmd->add_option("--settle", tf.settle, "--measure: seconds before demodulating (default 10)");
+  tf_cmd->add_option("--cycles", tf.cycles, "--measure: periods demodulated (default 20)");
+  tf_cmd->add_option("--set", tf.sets, "NAME=VALUE");
+
+  AsdArgs asd;
+  auto* asd_cmd =
+      app.add_subcommand("asd", "Welch amplitude spectral densities of a run's columns");
+  asd_cmd->add_option("run", asd.run, "CSV written by e2esim run")->required();
+  asd_cmd->add_option("-o,--output", asd.output, "CSV file (default: stdout)");
+  asd_cmd->add_option("--segment", asd.segment, "samples per segment (default: about 8 segments)");
+  asd_cmd->add_option("--overlap", asd.overlap, "fraction (default 0.5)");
+  asd_cmd->add_option("--window", asd.window, "hann (default), hamming, blackman, rect");
+
+  PlotArgs plot;
+  auto* plot_cmd = app.add_subcommand("plot", "PNG of time series, ASDs or Bode plots");
+  plot_cmd->add_option("files", plot.files, "CSV files of one kind")->required();
+  plot_cmd->add_option("-o,--output", plot.output, "PNG file")->required();
+  plot_cmd->add_option("--title", plot.title, "title");
+  plot_cmd->add_option("--ylabel", plot.ylabel, "label of the y axis");
+  plot_cmd->add_option("--columns", plot.columns, "comma-separated columns to plot (default: all)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "e2esim: error: " << e.what() << " (see e2esim --help)\n";
+    return 2;
+  }
+
+  try {
+    if (*run_cmd) return RunCommand(run);
+    if (*check_cmd) return CheckCommand(check_file, check_sets);
+    if (*list_cmd) return ListCommand(list_type);
+    if (*modes_cmd) return ModesCommand(modes_file, modes_sets, modes_json, modes_normalize);
+    if (*tf_cmd) return TfCommand(tf);
+    if (*asd_cmd) return AsdCommand(asd);
+    if (*plot_cmd) return PlotCommand(plot);
+  } catch (const DiagramError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const RunError& e) {
+    std::cerr << "e2esim: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "e2esim: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}
