@@ -1,5 +1,6 @@
 // Step: out = before for t < time, after for t ≥ time. No inputs.
 #include <cmath>
+#include <limits>
 
 #include "engine/core/Catalogue.h"
 
@@ -7,11 +8,18 @@ namespace e2e {
 
 namespace {
 
+// The first step with t_k ≥ time; far beyond any run, the largest step.
+long FirstStep(double time, double rate) {
+  const double k = std::ceil(time * rate - 1e-9);
+  if (!(k < 4e18)) return std::numeric_limits<long>::max();
+  return k < 0 ? 0 : static_cast<long>(k);
+}
+
 class StepSource final : public Primitive<StepSource> {
  public:
   StepSource(double time, double before, double after, double rate)
       : Primitive(Signature().Out("out", "", Through::None)),
-        first_(static_cast<long>(std::ceil(time * rate - 1e-9))),
+        first_(FirstStep(time, rate)),
         before_(before),
         after_(after) {}
   void Output(const Frame& f, Tick t) const override {

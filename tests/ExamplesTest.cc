@@ -30,7 +30,7 @@ TEST(Examples, FeedbackDelayMatchesItsClosedForm) {
   const std::string out = TempDir() + "/fb.csv";
   ASSERT_EQ(RunCli(std::string("run ") + E2ESIM_EXAMPLES + "/feedback_delay.xml -o " + out).status,
             0);
-  const CsvTable t = ReadCsv(out);
+  const CsvTable t = ReadCsv(out, true);
   const int y = t.Find("y");
   ASSERT_EQ(t.rows(), 100u);
   for (size_t k = 0; k < t.rows(); ++k)
@@ -40,7 +40,7 @@ TEST(Examples, FeedbackDelayMatchesItsClosedForm) {
 TEST(Examples, HierarchyMatchesItsClosedForm) {
   const std::string out = TempDir() + "/h.csv";
   ASSERT_EQ(RunCli(std::string("run ") + E2ESIM_EXAMPLES + "/hierarchy.xml -o " + out).status, 0);
-  const CsvTable t = ReadCsv(out);
+  const CsvTable t = ReadCsv(out, true);
   for (size_t k = 0; k < t.rows(); ++k)
     EXPECT_EQ(t.columns[t.Find("out")][k], 3 * (1 - std::pow(0.25, k + 1)) / 0.75);
 }

@@ -62,9 +62,14 @@ class Fuser {
   const std::vector<double>* MatrixOf(int b) const { return m_.blocks[b].block->MatrixForm(); }
 
   // Replaces block b by a Matrix of the given entries and drivers.
-  void Replace(int b, int rows, const std::vector<SignalRef>& drivers, std::vector<double> a) {
+  // The matrix keeps the names of the outputs it computes (`rows` of the
+  // block's outputs), so that messages name the diagram's signals.
+  void Replace(int b, const std::vector<int>& rows, const std::vector<SignalRef>& drivers,
+               std::vector<double> a) {
     FlatBlock& fb = m_.blocks[b];
-    fb.block = std::make_unique<FusedMatrix>(rows, static_cast<int>(drivers.size()), std::move(a));
+    std::vector<std::string> names;
+    for (int r : rows) names.push_back(fb.block->outputs()[r].name);
+    fb.block = std::make_unique<FusedMatrix>(static_cast<int>(drivers.size()), std::move(a), names);
     fb.type = "FusedMatrix";
     fb.drivers = drivers;
     fb.driver_where.assign(drivers.size(), fb.where);
@@ -122,7 +127,7 @@ class Fuser {
           if (p.signal.block == b)
             p.signal.port = static_cast<int>(
                 std::find(keep_rows.begin(), keep_rows.end(), p.signal.port) - keep_rows.begin());
-        Replace(b, static_cast<int>(keep_rows.size()), nd, std::move(na));
+        Replace(b, keep_rows, nd, std::move(na));
         touch();
         continue;
       }
@@ -189,7 +194,9 @@ class Fuser {
       std::vector<double> na(crows * nd.size(), 0.0);
       for (int i = 0; i < crows; ++i)
         for (const auto& [k, v] : terms[i]) na[i * nd.size() + k] += v;
-      Replace(consumer, crows, nd, std::move(na));
+      std::vector<int> all_rows(crows);
+      for (int r = 0; r < crows; ++r) all_rows[r] = r;
+      Replace(consumer, all_rows, nd, std::move(na));
       dead_[b] = true;
       touched[consumer] = true;
       touch();

@@ -5,10 +5,10 @@
 namespace e2e {
 
 namespace {
-Signature MatrixSignature(int rows, int cols) {
+Signature MatrixSignature(int cols, const std::vector<std::string>& outputs) {
   Signature s;
   for (int j = 0; j < cols; ++j) s.In(fmt::format("in{}", j + 1));
-  for (int i = 0; i < rows; ++i) s.Out(fmt::format("out{}", i + 1), "", Through::All);
+  for (const std::string& name : outputs) s.Out(name, "", Through::All);
   return s.Linear();
 }
 
@@ -23,11 +23,11 @@ Signature ControllerSignature(const std::vector<std::string>& inputs,
 }
 }  // namespace
 
-FusedMatrix::FusedMatrix(int rows, int cols, std::vector<double> a)
-    : Primitive(MatrixSignature(rows, cols)),
-      rows_(rows),
+FusedMatrix::FusedMatrix(int cols, std::vector<double> a, const std::vector<std::string>& outputs)
+    : Primitive(MatrixSignature(cols, outputs)),
+      rows_(static_cast<int>(outputs.size())),
       cols_(cols),
-      kernel_(GatherKernelFor(rows, cols)),
+      kernel_(GatherKernelFor(rows_, cols)),
       entries_(a),
       a_(std::move(a)) {}
 

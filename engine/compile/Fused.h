@@ -2,7 +2,8 @@
 // written in a diagram.
 //
 // FusedMatrix: out = M·in, a chain of linear memoryless blocks folded into
-// one matrix (ports in1…inN, out1…outM, all with feedthrough).
+// one matrix (ports in1…inN, and the outputs of the block it replaces, all
+// with feedthrough).
 //
 // FusedController: the input matrix, filter modules and output matrix of a
 // controller as one block.
@@ -30,7 +31,7 @@ namespace e2e {
 
 class FusedMatrix final : public Primitive<FusedMatrix> {
  public:
-  FusedMatrix(int rows, int cols, std::vector<double> row_major);
+  FusedMatrix(int cols, std::vector<double> row_major, const std::vector<std::string>& outputs);
   void Output(const Frame& f, Tick) const override;
   const std::vector<double>* MatrixForm() const override { return &a_; }
   int rows() const { return rows_; }

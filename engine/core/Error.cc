@@ -1,14 +1,51 @@
 #include "engine/core/Error.h"
 
+#include <cstdio>
+
 namespace e2e {
 
 namespace {
-std::string Format(const SourceLocation& where, const std::string& message) {
-  std::string out = where.file.empty() ? std::string("e2esim") : where.file;
-  if (where.line > 0) out += ":" + std::to_string(where.line);
-  return out + ": error: " + message;
+
+// The length of the valid UTF-8 sequence at s[i], or 0.
+size_t Utf8Length(const std::string& s, size_t i) {
+  const auto c = static_cast<unsigned char>(s[i]);
+  size_t n = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
+  if (n == 0 || i + n > s.size()) return 0;
+  for (size_t k = 1; k < n; ++k)
+    if ((static_cast<unsigned char>(s[i + k]) >> 6) != 2) return 0;
+  return n;
 }
+
+std::string Format(const SourceLocation& where, const std::string& message) {
+  std::string out;
+  if (where.file.empty())
+    out = "e2esim: error: ";
+  else if (where.file.rfind("--", 0) == 0)  // a command-line option
+    out = "e2esim: error: " + where.file + ": ";
+  else
+    out = where.file + (where.line > 0 ? ":" + std::to_string(where.line) : "") + ": error: ";
+  return out + Printable(message);
+}
+
 }  // namespace
+
+std::string Printable(const std::string& text) {
+  std::string out;
+  for (size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const size_t n = Utf8Length(text, i);
+    if (n == 0 || c < 0x20 || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += c == '\n' ? "\\n" : c == '\t' ? "\\t" : hex;
+      ++i;
+    } else {
+      out.append(text, i, n);
+      i += n;
+    }
+  }
+  return out;
+}
 
 DiagramError::DiagramError(SourceLocation where, const std::string& message)
     : std::runtime_error(Format(where, message)), where_(std::move(where)), message_(message) {}

@@ -15,6 +15,10 @@ struct SourceLocation {
   int line = 0;
 };
 
+// `text` with control characters and bytes that are not UTF-8 written as
+// \xNN, so that a message never echoes raw bytes of a binary file.
+std::string Printable(const std::string& text);
+
 class DiagramError : public std::runtime_error {
  public:
   DiagramError(SourceLocation where, const std::string& message);

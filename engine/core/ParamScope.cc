@@ -68,7 +68,7 @@ double ParamScope::Value(const std::string& name, const std::string& expr,
   if (e->busy) throw DiagramError(e->where, "parameter '" + name + "' is defined through itself");
   e->busy = true;
   try {
-    e->value = e->reads_in->Number(e->reads_in->Text(e->raw), e->where);
+    e->value = e->reads_in->Number(e->raw, e->where);
   } catch (...) {
     e->busy = false;
     throw;
@@ -85,9 +85,10 @@ double ParamScope::Number(const std::string& expr, const SourceLocation& where) 
     // Most values are plain numbers: no parser needed.
     char* end = nullptr;
     const double v = std::strtod(trimmed.c_str(), &end);
-    if (*end == '\0' && std::isfinite(v) &&
-        std::isdigit(static_cast<unsigned char>(trimmed.back())))
-      return v;
+    const bool plain = *end == '\0' && (std::isdigit(static_cast<unsigned char>(trimmed.back())) ||
+                                        trimmed.back() == '.');
+    if (plain && std::isfinite(v)) return v;
+    if (plain) throw DiagramError(where, "the number '" + trimmed + "' is out of range");
   }
   // Parsing costs far more than evaluating, and box instances repeat the
   // same expressions: each distinct text is compiled once per thread. The
@@ -129,27 +130,33 @@ double ParamScope::Number(const std::string& expr, const SourceLocation& where) 
   }
 }
 
-std::string ParamScope::Text(const std::string& raw) const {
+ParamScope::Resolved ParamScope::Resolve(const std::string& raw,
+                                         const SourceLocation& where) const {
   const std::string t = Trim(raw);
-  if (IsIdentifier(t)) {
-    if (const Entry* e = Find(t)) return e->reads_in->Text(e->raw);
+  const Entry* e = IsIdentifier(t) ? Find(t) : nullptr;
+  if (!e) return {raw, this, where};
+  if (e->busy) throw DiagramError(e->where, "parameter '" + t + "' is defined through itself");
+  e->busy = true;
+  try {
+    Resolved r = e->reads_in->Resolve(e->raw, e->where);
+    e->busy = false;
+    return r;
+  } catch (...) {
+    e->busy = false;
+    throw;
   }
-  return raw;
-}
-
-std::vector<double> ParamScope::List(const std::string& raw, const SourceLocation& where) const {
-  std::vector<double> values;
-  for (const std::string& w : SplitWords(Text(raw))) values.push_back(Number(w, where));
-  return values;
 }
 
 std::vector<std::vector<double>> ParamScope::Matrix(const std::string& raw,
                                                     const SourceLocation& where) const {
+  const Resolved r = Resolve(raw, where);
   std::vector<std::vector<double>> rows;
-  std::stringstream in(Text(raw));
+  std::stringstream in(r.text);
   for (std::string row; std::getline(in, row, ';');) {
     if (Trim(row).empty()) continue;
-    rows.push_back(List(row, where));
+    std::vector<double> values;
+    for (const std::string& w : SplitWords(row)) values.push_back(r.scope->Number(w, r.where));
+    rows.push_back(std::move(values));
   }
   return rows;
 }

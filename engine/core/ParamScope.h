@@ -6,7 +6,13 @@
 // looked up in the instance, then in the diagram. Each entry remembers the
 // scope its text is to be read in: a box default reads the box's own names, a
 // value given at the use site reads the enclosing box's. Values are evaluated
-// lazily and once, and a parameter defined through itself is an error.
+// lazily and once, and a parameter defined through itself (directly or
+// through others) is an error.
+//
+// A value that is just the name of a parameter stands for that parameter:
+// for a number, its value (computed in its own scope); for a text (a preset,
+// a design string, a matrix), its text, which is then read in the scope
+// where that text was written.
 #pragma once
 
 #include <map>
@@ -27,10 +33,20 @@ class ParamScope {
   bool Has(const std::string& name) const { return Find(name) != nullptr; }
 
   double Number(const std::string& expr, const SourceLocation& where) const;
-  // A whole value that is just the name of a parameter stands for that
-  // parameter's text (so a box can pass a preset name or a matrix through).
-  std::string Text(const std::string& raw) const;
-  std::vector<double> List(const std::string& raw, const SourceLocation& where) const;
+
+  // A text after following whole-name references: the text, the scope it
+  // is to be read in, and where it was written.
+  struct Resolved {
+    std::string text;
+    const ParamScope* scope;
+    SourceLocation where;
+  };
+  Resolved Resolve(const std::string& raw, const SourceLocation& where) const;
+  std::string Text(const std::string& raw, const SourceLocation& where) const {
+    return Resolve(raw, where).text;
+  }
+  // Rows separated by ';', entries by spaces, each an expression read where
+  // the text was written.
   std::vector<std::vector<double>> Matrix(const std::string& raw,
                                           const SourceLocation& where) const;
 

@@ -52,7 +52,10 @@ SourceLocation Params::Where(const std::string& name) const {
 }
 
 double Params::Evaluate(const std::string& expr, const std::string& param) const {
-  return scope_->Number(expr, Where(param));
+  auto it = values_.find(param);
+  const ParamScope* scope =
+      it != values_.end() && it->second.text_scope ? it->second.text_scope : scope_;
+  return scope->Number(expr, Where(param));
 }
 
 }  // namespace e2e

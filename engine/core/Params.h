@@ -34,8 +34,9 @@ class Params {
  public:
   struct Value {
     ParamKind kind;
-    bool given = false;  // written by the user (else the default)
-    std::string text;    // the raw text, for Text parameters after substitution
+    bool given = false;                      // written by the user (else the default)
+    std::string text;                        // the raw text, for Text parameters after substitution
+    const ParamScope* text_scope = nullptr;  // where names in that text are read
     double number = 0;
     std::vector<std::vector<double>> matrix;
     SourceLocation where;
@@ -50,8 +51,9 @@ class Params {
   const std::vector<std::vector<double>>& Matrix(const std::string& name) const;
   bool Given(const std::string& name) const;
   SourceLocation Where(const std::string& name) const;
-  // Evaluates an expression in the instance's scope (for parameters a
-  // primitive parses itself, such as complex roots).
+  // Evaluates an expression that is part of a Text parameter's value (roots,
+  // sections, ASD points a primitive parses itself), in the scope where that
+  // text was written.
   double Evaluate(const std::string& expr, const std::string& param) const;
 
  private:

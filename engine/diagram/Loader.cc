@@ -11,6 +11,7 @@
 
 #include "engine/core/ParamScope.h"
 #include "engine/diagram/Diagram.h"
+#include "engine/io/ReadFile.h"
 
 #ifndef E2ESIM_BOX_DIR
 #define E2ESIM_BOX_DIR "boxes"
@@ -37,19 +38,36 @@ class FileReader {
   FileReader(Diagram& diagram) : diagram_(diagram) {}
 
   void Read(const std::string& path, bool top, const SourceLocation& from) {
-    const std::string canonical = fs::weakly_canonical(path).string();
+    // A file's identity: its canonical path where there is one (not for
+    // standard input or a pipe).
+    std::error_code ec;
+    std::string canonical = path == "-" ? "-" : fs::weakly_canonical(path, ec).string();
+    if (ec || canonical.empty()) canonical = path;
+    for (size_t i = 0; i < reading_.size(); ++i)
+      if (reading_[i] == canonical) {
+        std::string cycle;
+        for (size_t j = i; j < reading_.size(); ++j) cycle += shown_[j] + " → ";
+        throw DiagramError(from, "'" + path + "' includes itself (" + cycle + path + ")");
+      }
     if (!top && !loaded_.insert(canonical).second) return;  // read once, like an include guard
     if (top) loaded_.insert(canonical);
+    if (++files_ > kMaxFiles)
+      throw DiagramError(from, "more than " + std::to_string(kMaxFiles) + " files included");
+    reading_.push_back(canonical);
+    shown_.push_back(path);
+    ReadText(path, top, from);
+    reading_.pop_back();
+    shown_.pop_back();
+  }
 
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw DiagramError(from, "cannot read '" + path + "'");
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    const std::string text = buffer.str();
+ private:
+  static constexpr int kMaxFiles = 10000;
 
+  void ReadText(const std::string& path, bool top, const SourceLocation& from) {
+    const std::string text = ReadInputFile(path, from);
     File f;
-    f.path = path;
-    f.dir = fs::path(path).parent_path().string();
+    f.path = path == "-" ? "<stdin>" : path;
+    f.dir = path == "-" ? "." : fs::path(path).parent_path().string();
     if (f.dir.empty()) f.dir = ".";
     for (size_t i = 0; i < text.size(); ++i)
       if (text[i] == '\n') f.newlines.push_back(static_cast<long>(i));
@@ -57,15 +75,15 @@ class FileReader {
     pugi::xml_document doc;
     const pugi::xml_parse_result result = doc.load_buffer(text.data(), text.size());
     if (!result)
-      throw DiagramError({path, f.LineOf(result.offset)},
+      throw DiagramError({f.path, f.LineOf(result.offset)},
                          std::string("malformed XML: ") + result.description());
     pugi::xml_node root = doc.document_element();
     const std::string root_name = root.name();
     if (top && root_name != "diagram")
-      throw DiagramError({path, f.LineOf(root.offset_debug())},
+      throw DiagramError({f.path, f.LineOf(root.offset_debug())},
                          "the root element must be <diagram>, not <" + root_name + ">");
     if (!top && root_name != "library")
-      throw DiagramError({path, f.LineOf(root.offset_debug())},
+      throw DiagramError({f.path, f.LineOf(root.offset_debug())},
                          "an included file must be a <library>, not <" + root_name + ">");
 
     if (top) {
@@ -96,7 +114,6 @@ class FileReader {
     }
   }
 
- private:
   struct File {
     std::string path;
     std::string dir;
@@ -110,8 +127,21 @@ class FileReader {
   };
 
   static void CheckNode(const File& f, const pugi::xml_node& n) {
-    if (n.type() == pugi::node_pcdata || n.type() == pugi::node_cdata)
-      throw DiagramError(f.At(n), "unexpected text '" + Trim(n.value()) + "'");
+    if (n.type() == pugi::node_pcdata || n.type() == pugi::node_cdata) {
+      std::string text = Trim(n.value());
+      if (text.size() > 60) text = text.substr(0, 57) + "...";
+      throw DiagramError(f.At(n), "unexpected text '" + text + "'");
+    }
+  }
+
+  // Elements that hold nothing but attributes.
+  static void CheckEmpty(const File& f, const pugi::xml_node& n) {
+    for (pugi::xml_node c : n.children()) {
+      CheckNode(f, c);
+      if (c.type() == pugi::node_element)
+        throw DiagramError(f.At(c), std::string("unexpected <") + c.name() + "> inside <" +
+                                        n.name() + ">, which holds attributes only");
+    }
   }
 
   static void CheckAttributes(const File& f, const pugi::xml_node& n,
@@ -143,6 +173,7 @@ class FileReader {
 
   void Include(const File& f, const pugi::xml_node& n) {
     CheckAttributes(f, n, {"file"});
+    CheckEmpty(f, n);
     const std::string file = Required(f, n, "file");
     std::vector<std::string> tried;
     std::vector<std::string> dirs{f.dir};
@@ -184,6 +215,7 @@ class FileReader {
       const std::string name = n.name();
       if (name == "param") {
         CheckAttributes(f, n, {"name", "value"});
+        CheckEmpty(f, n);
         box.params.push_back({Name(f, n), Required(f, n, "value"), f.At(n)});
       } else if (name == "block") {
         CheckAttributes(f, n, {"name", "type"});
@@ -194,19 +226,23 @@ class FileReader {
             throw DiagramError(f.At(p), std::string("unknown element <") + p.name() +
                                             "> in <block> (expected <param>)");
           CheckAttributes(f, p, {"name", "value"});
+          CheckEmpty(f, p);
           b.params.push_back({Name(f, p), Required(f, p, "value"), f.At(p)});
         }
         box.blocks.push_back(std::move(b));
       } else if (name == "connect") {
         CheckAttributes(f, n, {"from", "to"});
+        CheckEmpty(f, n);
         box.connects.push_back({Required(f, n, "from"), Required(f, n, "to"), f.At(n)});
       } else if (name == "probe") {
         CheckAttributes(f, n, {"name", "signal", "every"});
+        CheckEmpty(f, n);
         ProbeDef p{Name(f, n), Required(f, n, "signal"), "1", f.At(n)};
         if (n.attribute("every")) p.every = n.attribute("every").value();
         box.probes.push_back(std::move(p));
       } else if (!is_top && (name == "input" || name == "output")) {
         CheckAttributes(f, n, {"name"});
+        CheckEmpty(f, n);
         (name == "input" ? box.inputs : box.outputs).push_back({Name(f, n), f.At(n)});
       } else if (is_top && name == "include") {
         Include(f, n);
@@ -220,6 +256,8 @@ class FileReader {
 
   Diagram& diagram_;
   std::set<std::string> loaded_;
+  std::vector<std::string> reading_, shown_;  // the files being read, outermost first
+  int files_ = 0;
 };
 
 }  // namespace

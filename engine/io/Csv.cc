@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "engine/core/ParamScope.h"
+#include "engine/io/ReadFile.h"
 
 namespace e2e {
 
@@ -33,9 +34,10 @@ std::vector<std::string> SplitFields(const std::string& line) {
 }
 }  // namespace
 
-CsvTable ReadCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw DiagramError({path, 0}, "cannot read '" + path + "'");
+CsvTable ReadCsv(const std::string& path, bool empty_fields, const SourceLocation& from) {
+  const std::string text = ReadInputFile(path, from);
+  const std::string shown = path == "-" ? "<stdin>" : path;
+  std::istringstream in(text);
   CsvTable t;
   t.file = path;
   std::string line;
@@ -46,28 +48,30 @@ CsvTable ReadCsv(const std::string& path) {
     if (Trim(line).empty() || Trim(line)[0] == '#') continue;
     break;
   }
-  if (Trim(line).empty()) throw DiagramError({path, lineno}, "empty CSV file (no header line)");
+  if (Trim(line).empty()) throw DiagramError({shown, lineno}, "empty CSV file (no header line)");
   t.names = SplitFields(line);
   t.columns.resize(t.names.size());
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (Trim(line).empty()) continue;
+    if (Trim(line).empty() || Trim(line)[0] == '#') continue;
     const auto fields = SplitFields(line);
     if (fields.size() != t.names.size())
-      throw DiagramError({path, lineno}, fmt::format("{} fields where the header has {}",
-                                                     fields.size(), t.names.size()));
+      throw DiagramError({shown, lineno}, fmt::format("{} fields where the header has {}",
+                                                      fields.size(), t.names.size()));
     for (size_t c = 0; c < fields.size(); ++c) {
       if (fields[c].empty()) {
+        if (!empty_fields)
+          throw DiagramError({shown, lineno}, "empty field in column '" + t.names[c] + "'");
         t.columns[c].push_back(std::numeric_limits<double>::quiet_NaN());
         continue;
       }
       char* end = nullptr;
       errno = 0;
       const double v = std::strtod(fields[c].c_str(), &end);
-      if (*end != '\0' || errno == ERANGE)
-        throw DiagramError({path, lineno},
-                           "'" + fields[c] + "' in column '" + t.names[c] + "' is not a number");
+      if (*end != '\0' || errno == ERANGE || !std::isfinite(v))
+        throw DiagramError({shown, lineno}, "'" + fields[c] + "' in column '" + t.names[c] +
+                                                "' is not a finite number");
       t.columns[c].push_back(v);
     }
   }

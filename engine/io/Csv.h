@@ -1,6 +1,6 @@
 // CSV files as e2esim reads and writes them: a header line of column names,
-// then rows of numbers. An empty field (a probe that does not record at that
-// step) reads as NaN.
+// then rows of finite numbers; lines starting with # are comments. "-" is
+// standard input.
 #pragma once
 
 #include <string>
@@ -19,8 +19,12 @@ struct CsvTable {
   int Find(const std::string& name_or_index) const;
 };
 
-// Throws DiagramError at the file's own line for anything malformed.
-CsvTable ReadCsv(const std::string& path);
+// Throws DiagramError at the file's own line for anything malformed: a
+// field that is not a finite number, a row of the wrong length, and an
+// empty field unless `empty_fields` (then NaN: a probe that does not record
+// at that step, in a file `run` wrote). `from`: the place that named the file.
+CsvTable ReadCsv(const std::string& path, bool empty_fields = false,
+                 const SourceLocation& from = {});
 
 // Formats v with 17 significant digits (round-trips a double).
 void AppendNumber(std::string& out, double v);

@@ -5,6 +5,8 @@
 // traced back through box ports to the primitive output that drives it.
 #include "engine/model/Model.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -19,6 +21,9 @@ namespace e2e {
 namespace {
 
 const SourceLocation kCommandLine{"", 0};
+constexpr double kMaxSteps = 4611686018427387904.0;  // 2^62
+constexpr double kMaxRate = 1e12;                    // Hz
+constexpr size_t kMaxDepth = 100;                    // boxes within boxes
 
 enum class NodeKind { PrimOut, PrimIn, BoxIn, BoxOut };
 
@@ -79,6 +84,8 @@ class Flattener {
 
  private:
   void ReadTiming() {
+    const SourceLocation rate_where =
+        options_.rate ? SourceLocation{"--rate", 0} : diagram_.rate_where;
     if (options_.rate) {
       model_.rate = *options_.rate;
     } else if (!diagram_.dt.empty()) {
@@ -89,7 +96,15 @@ class Flattener {
       model_.rate = globals_.Number(diagram_.rate, diagram_.rate_where);
     }
     if (!(model_.rate > 0) || !std::isfinite(model_.rate))
-      throw DiagramError(diagram_.rate_where, "the rate must be positive");
+      throw DiagramError(rate_where, "the rate must be a positive, finite number of Hz, not " +
+                                         fmt::format("{:g}", model_.rate));
+    if (model_.rate > kMaxRate)
+      throw DiagramError(rate_where, fmt::format("the rate {:g} Hz is above the most there is "
+                                                 "({:g} Hz)",
+                                                 model_.rate, kMaxRate));
+    const SourceLocation duration_where =
+        options_.duration ? SourceLocation{"--duration", 0} : diagram_.duration_where;
+    bool have_duration = true;
     if (options_.duration) {
       model_.duration = *options_.duration;
     } else if (!diagram_.duration.empty()) {
@@ -97,12 +112,25 @@ class Flattener {
     } else if (options_.need_duration) {
       throw DiagramError(diagram_.duration_where,
                          "no duration: give duration=\"…\" on <diagram> or --duration");
+    } else {
+      have_duration = false;
     }
-    if (options_.need_duration && !(model_.duration > 0))
-      throw DiagramError(diagram_.duration_where, "the duration must be positive");
-    model_.steps = std::lround(model_.duration * model_.rate);
-    if (options_.need_duration && model_.steps < 1)
-      throw DiagramError(diagram_.duration_where, "the duration is shorter than one step");
+    if (have_duration && (!(model_.duration > 0) || !std::isfinite(model_.duration)))
+      throw DiagramError(duration_where,
+                         "the duration must be a positive, finite number of "
+                         "seconds, not " +
+                             fmt::format("{:g}", model_.duration));
+    const double steps = std::round(model_.duration * model_.rate);
+    if (steps > kMaxSteps)
+      throw DiagramError(duration_where,
+                         fmt::format("{:g} s at {:g} Hz is {:.3g} steps, more than a run may "
+                                     "take (2^62 = {:.3g})",
+                                     model_.duration, model_.rate, steps, kMaxSteps));
+    model_.steps = static_cast<long>(steps);
+    if (have_duration && model_.steps < 1)
+      throw DiagramError(duration_where,
+                         fmt::format("the duration {:g} s is shorter than one step ({:g} s)",
+                                     model_.duration, 1 / model_.rate));
   }
 
   // Values at the use site, with --set overrides of "path.param".
@@ -145,6 +173,9 @@ class Flattener {
         const BoxDef& inner = *it->second;
         std::vector<std::string> chain = stack;
         chain.push_back(box.name);
+        if (chain.size() > kMaxDepth)
+          throw DiagramError(b.where, "boxes nested more than " + std::to_string(kMaxDepth) +
+                                          " deep (" + chain.front() + " → … → " + inner.name + ")");
         for (const auto& s : chain)
           if (s == inner.name)
             throw DiagramError(b.where, "box '" + inner.name + "' contains itself (" +
@@ -177,8 +208,8 @@ class Flattener {
     for (const ProbeDef& p : box.probes) {
       ProbeRequest r{prefix + p.name, prefix, p.signal, 1, p.where};
       const double every = scope.Number(p.every, p.where);
-      if (!(every >= 1) || every != std::floor(every))
-        throw DiagramError(p.where, "every must be a whole number ≥ 1");
+      if (!(every >= 1) || every != std::floor(every) || every > kMaxSteps)
+        throw DiagramError(p.where, "every must be a whole number of steps from 1 to 2^62");
       r.every = static_cast<long>(every);
       probe_requests_.push_back(r);
     }
@@ -215,9 +246,12 @@ class Flattener {
           case ParamKind::Integer:
             v.number = scope.Number(raw, v.where);
             break;
-          case ParamKind::Text:
-            v.text = scope.Text(raw);
-            break;
+          case ParamKind::Text: {
+            const ParamScope::Resolved r = scope.Resolve(raw, v.where);
+            v.text = r.text;
+            v.text_scope = r.scope;
+            v.where = r.where;
+          } break;
           case ParamKind::Matrix:
             v.matrix = scope.Matrix(raw, v.where);
             break;
@@ -315,16 +349,28 @@ class Flattener {
   SignalRef Trace(const std::string& start, SourceLocation* where,
                   std::vector<std::string>* via = nullptr) {
     std::string node = start;
-    for (int guard = 0; guard < 100000; ++guard) {
+    std::vector<std::string> path;
+    std::set<std::string> seen;
+    while (true) {
       const Node& n = nodes_.at(node);
       if (n.kind == NodeKind::PrimOut) return {n.block, n.port};
       if (via && n.kind == NodeKind::BoxIn) via->push_back(node);
       auto it = drivers_.find(node);
       if (it == drivers_.end()) return {};
       if (where && where->line == 0) *where = it->second.where;
+      if (!seen.insert(node).second) {
+        // Connections through box ports that come back to where they
+        // started, with no block on the way: nothing drives them.
+        // Listed in the direction of the flow, each node drives the next.
+        std::string loop = node;
+        const auto first = std::find(path.begin(), path.end(), node);
+        for (auto p = path.end(); p != first;) loop += " → " + *--p;
+        throw DiagramError(it->second.where,
+                           "a loop of connections through box ports with no block on it: " + loop);
+      }
+      path.push_back(node);
       node = it->second.node;
     }
-    return {};
   }
 
   void Wire() {

@@ -1,5 +1,7 @@
 #include "engine/run/Simulator.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -36,10 +38,14 @@ void Simulator::Step() {
 
 RunState Simulator::Save() const {
   RunState s;
-  s.step = k_;
-  s.x.assign(context_.x.begin(), context_.x.end() - 1);
-  s.words.assign(context_.words.begin(), context_.words.end() - 1);
+  Save(&s);
   return s;
+}
+
+void Simulator::Save(RunState* s) const {
+  s->step = k_;
+  s->x.assign(context_.x.begin(), context_.x.end() - 1);
+  s->words.assign(context_.words.begin(), context_.words.end() - 1);
 }
 
 void Simulator::Restore(const RunState& s) {
@@ -53,25 +59,51 @@ void Simulator::Restore(const RunState& s) {
   std::copy(s.words.begin(), s.words.end(), context_.words.begin());
 }
 
-void Simulator::CheckFinite() const {
-  for (size_t b = 0; b < model_.blocks.size(); ++b) {
+std::string Simulator::FirstNonFinite() const {
+  const double t = k_ * dt_;
+  const std::string when =
+      fmt::format("at t = {:g} s (step {})", (k_ > 0 ? k_ - 1 : 0) * dt_, k_ > 0 ? k_ - 1 : 0);
+  for (int b : model_.order) {
     const FlatBlock& fb = model_.blocks[b];
     // A fused block at the top level has an empty path and full port names.
     const std::string where = fb.path.empty() ? "" : fb.path + ".";
-    for (size_t p = 0; p < fb.block->outputs().size(); ++p)
-      if (!std::isfinite(Signal({static_cast<int>(b), static_cast<int>(p)})[0]))
-        throw RunError("signal " + where + fb.block->outputs()[p].name + " became " +
-                       (std::isnan(Signal({static_cast<int>(b), static_cast<int>(p)})[0])
-                            ? "NaN"
-                            : "infinite") +
-                       " by t = " + std::to_string(k_ * dt_) + " s");
-    for (size_t i = 0; i < fb.block->state_names().size(); ++i)
-      if (!std::isfinite(context_.x[plan_.state_offset(static_cast<int>(b)) + i]))
-        throw RunError("state " + where + fb.block->state_names()[i] +
-                       " became non-finite by t = " + std::to_string(k_ * dt_) + " s");
+    for (size_t p = 0; p < fb.block->outputs().size(); ++p) {
+      const double v = *Signal({b, static_cast<int>(p)});
+      if (!std::isfinite(v))
+        return "signal " + where + fb.block->outputs()[p].name + " became " +
+               (std::isnan(v) ? "NaN " : "infinite ") + when;
+    }
   }
+  for (int b : model_.order) {
+    const FlatBlock& fb = model_.blocks[b];
+    const std::string where = fb.path.empty() ? "" : fb.path + ".";
+    for (size_t i = 0; i < fb.block->state_names().size(); ++i)
+      if (!std::isfinite(context_.x[plan_.state_offset(b) + i]))
+        return "state " + where + fb.block->state_names()[i] +
+               " became non-finite by t = " + fmt::format("{:g}", t) + " s (step " +
+               std::to_string(k_) + ")";
+  }
+  return "";
 }
 
+void Simulator::CheckFinite() const {
+  const std::string bad = FirstNonFinite();
+  if (!bad.empty()) throw RunError(bad);
+}
+
+bool Simulator::AllFinite() const {
+  // Any NaN or infinity makes the sum NaN; four sums keep the loop vectorizable.
+  double s[4] = {0, 0, 0, 0};
+  auto add = [&s](const std::vector<double>& v) {
+    const size_t n = v.size() & ~size_t{3};
+    for (size_t i = 0; i < n; i += 4)
+      for (int j = 0; j < 4; ++j) s[j] += v[i + j] * 0.0;
+    for (size_t i = n; i < v.size(); ++i) s[0] += v[i] * 0.0;
+  };
+  add(context_.signals);
+  add(context_.x);
+  return s[0] + s[1] + s[2] + s[3] == 0.0;
+}
 #if defined(__SSE2__)
 FlushSubnormals::FlushSubnormals() : saved_(_mm_getcsr()) {
   _mm_setcsr(static_cast<unsigned>(saved_) |
@@ -94,15 +126,34 @@ void RunModel(const Model& model, Simulator& sim, const std::function<void(long)
               const std::function<void(long)>& progress) {
   const FlushSubnormals flush;
   sim.Reset();
+  // The probed values are checked every step, before they are recorded;
+  // everything else every 256 steps, from a saved state. When a check fails,
+  // the run goes back to that state and steps one at a time to name the
+  // first signal that went wrong, and the step.
+  std::vector<const double*> probed;
+  for (const Probe& p : model.probes) probed.push_back(sim.Signal(p.signal));
+  RunState checkpoint;
+  sim.Save(&checkpoint);
+  auto fail = [&]() {
+    sim.Restore(checkpoint);
+    while (sim.step() < model.steps) {
+      sim.Step();
+      sim.CheckFinite();
+    }
+    throw RunError("a value became non-finite, but stepping again did not reproduce it");
+  };
   for (long k = 0; k < model.steps; ++k) {
     sim.Step();
+    for (const double* v : probed)
+      if (!std::isfinite(*v)) fail();
     if (record) record(k);
     if ((k & 255) == 255) {
-      sim.CheckFinite();
+      if (!sim.AllFinite()) fail();
+      sim.Save(&checkpoint);
       if (progress) progress(k + 1);
     }
   }
-  sim.CheckFinite();
+  if (!sim.AllFinite()) fail();
 }
 
 }  // namespace e2e

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "engine/compile/Plan.h"
@@ -56,9 +57,15 @@ class Simulator {
   // All that the run carries to its next step; Restore takes what Save gave
   // (from any simulator of the same model).
   RunState Save() const;
+  void Save(RunState* into) const;  // reusing its memory
   void Restore(const RunState& state);
 
-  // Throws RunError naming the first signal or state that is NaN or infinite.
+  // Whether every signal and state is finite (fast: one pass, no branches).
+  bool AllFinite() const;
+  // The first signal (in schedule order) or state that is NaN or infinite,
+  // named by the diagram's path, and the step; "" if there is none.
+  std::string FirstNonFinite() const;
+  // Throws RunError with FirstNonFinite() if there is one.
   void CheckFinite() const;
 
  private:
@@ -89,8 +96,10 @@ class FlushSubnormals {
 };
 
 // Runs the whole model with Step() (subnormals flushed, see above), calling
-// `record(k)` after every step (the signals are those of step k). Checks for
-// non-finite values every 256 steps and at the end.
+// `record(k)` after every step (the signals are those of step k), and
+// `progress(k)` every 256 steps. A NaN or infinity anywhere stops the run
+// with a RunError that names the first signal that had one and its step;
+// `record` never sees a probed value that is not finite.
 void RunModel(const Model& model, Simulator& sim, const std::function<void(long)>& record,
               const std::function<void(long)>& progress = nullptr);
 

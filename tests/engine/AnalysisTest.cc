@@ -254,7 +254,7 @@ TEST(AnalysisCommands, BadInputIsExitStatus2WithAClearMessage) {
       {"tf " + d + " --in m.x_sp --out m.x --fmin -1", "must be positive"},
       {"tf " + d + " --in m.x_sp --out m.x --fmax 200", "above Nyquist"},
       {"asd " + dir + "/none.csv", "cannot read"},
-      {"asd " + dir + "/bad.csv", "bad.csv:3: error: 'x' in column 'a' is not a number"},
+      {"asd " + dir + "/bad.csv", "bad.csv:3: error: 'x' in column 'a' is not a finite number"},
       {"asd " + dir + "/short.csv --segment 64", "longer than the data"},
       {"plot " + dir + "/bad.csv -o " + dir + "/p.png", "bad.csv:3: error:"},
       {"plot " + dir + "/short.csv -o " + dir + "/p.png --columns zz", "no column 'zz'"},

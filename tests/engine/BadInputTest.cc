@@ -102,9 +102,9 @@ const BadCase kCases[] = {
           "from=\"g.out\" to=\"g.in\"/>\n</diagram>",
      3, "algebraic loop: g.out → g.in"},
     {"NonPositiveRate", "<diagram name=\"d\" rate=\"-5\" duration=\"1\">\n</diagram>", 1,
-     "rate must be positive"},
+     "rate must be a positive"},
     {"NonPositiveDuration", "<diagram name=\"d\" rate=\"5\" duration=\"0\">\n</diagram>", 1,
-     "duration must be positive"},
+     "duration must be a positive"},
     {"MatrixRowsUnequal",
      HEAD "<block name=\"m\" type=\"Matrix\">\n<param name=\"rows\" value=\"1 2; 3\"/></block>\n"
           "</diagram>",
@@ -224,7 +224,7 @@ const BadCase kCases[] = {
     {"SeismicMalformedAsdFile",
      HEAD "<block name=\"n\" type=\"SeismicNoise\">\n<param name=\"asd_file\" "
           "value=\"asd_bad.csv\"/></block>\n</diagram>",
-     3, "'oops' in column 'asd' is not a number", "asd_bad.csv"},
+     3, "'oops' in column 'asd' is not a finite number", "asd_bad.csv"},
     {"SeismicBothAsdAndFile",
      HEAD "<block name=\"n\" type=\"SeismicNoise\"><param name=\"asd\" value=\"1:1\"/>\n"
           "<param name=\"asd_file\" value=\"asd_bad.csv\"/></block>\n</diagram>",

@@ -16,7 +16,7 @@ TEST(ParamScope, ExpressionsSeeNamesAndFunctions) {
   ParamScope box(&globals);
   box.Define("g", "k^2 + sqrt(4) + abs(-1) + log(exp(1)) + cos(pi)", {"f", 3});
   EXPECT_DOUBLE_EQ(box.Number("g", {"f", 4}), 0.17 * 0.17 + 2 + 1 + 1 - 1);
-  EXPECT_EQ(box.List("1 -2 k", {"f", 5}), (std::vector<double>{1, -2, 0.17}));
+  EXPECT_EQ(box.Matrix("1 -2 k", {"f", 5})[0], (std::vector<double>{1, -2, 0.17}));
   EXPECT_EQ(box.Matrix("1 1; 1 -1", {"f", 6}).size(), 2u);
 }
 

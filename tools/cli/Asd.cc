@@ -20,7 +20,7 @@
 namespace e2e {
 
 int AsdCommand(const AsdArgs& a) {
-  const CsvTable t = ReadCsv(a.run);
+  const CsvTable t = ReadCsv(a.run, true);
   const SourceLocation at{a.run, 1};
   if (t.names.empty() || t.names[0] != "t")
     throw DiagramError(at, "a run's CSV starts with the column t (this one: '" +

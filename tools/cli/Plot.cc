@@ -25,7 +25,7 @@ int PlotCommand(const PlotArgs& a) {
   enum Kind { kTime, kAsd, kBode } kind = kTime;
   std::vector<CsvTable> tables;
   for (size_t i = 0; i < a.files.size(); ++i) {
-    CsvTable t = ReadCsv(a.files[i]);
+    CsvTable t = ReadCsv(a.files[i], true);
     if (t.names.size() < 2 || t.rows() == 0)
       throw DiagramError({a.files[i], 1}, "nothing to plot: needs a header and rows of numbers");
     Kind k;
