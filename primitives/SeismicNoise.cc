@@ -32,7 +32,7 @@ Signature NoiseSignature(size_t sections) {
   s.Out("out", "m", Through::None);
   for (size_t j = 0; j < sections; ++j)
     s.State("sec" + std::to_string(j + 1) + ".x1").State("sec" + std::to_string(j + 1) + ".x2");
-  return s.Words(kGaussianWords).Scratch(static_cast<int>(sections));
+  return s.Words(kGaussianWords).Scratch(static_cast<int>(sections)).Noise();
 }
 
 class SeismicNoise final : public Primitive<SeismicNoise> {
@@ -131,10 +131,19 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   {
     std::lock_guard<std::mutex> lock(mutex);
     auto it = cache.find(key);
-    if (it == cache.end())
-      it =
-          cache.emplace(key, DesignShapingFilter([&](double f) { return target(f); }, c.rate, fmin))
-              .first;
+    if (it == cache.end()) {
+      try {
+        it = cache
+                 .emplace(key,
+                          DesignShapingFilter([&](double f) { return target(f); }, c.rate, fmin))
+                 .first;
+      } catch (const std::invalid_argument& e) {
+        throw ParamError(p.Given("model") ? "model"
+                         : p.Given("asd") ? "asd"
+                                          : "asd_file",
+                         e.what());
+      }
+    }
     filter = it->second;
   }
   return std::make_unique<SeismicNoise>(filter, static_cast<std::uint64_t>(seed) + c.seed_offset);

@@ -10,7 +10,7 @@ namespace {
 class WhiteNoise final : public Primitive<WhiteNoise> {
  public:
   WhiteNoise(double sigma, std::uint64_t seed)
-      : Primitive(Signature().Out("out", "", Through::None).Words(kGaussianWords)),
+      : Primitive(Signature().Out("out", "", Through::None).Words(kGaussianWords).Noise()),
         sigma_(sigma),
         seed_(seed) {}
   void Initialize(const Frame& f) const override { SeedGaussian(f.words, seed_); }

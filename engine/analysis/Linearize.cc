@@ -192,6 +192,10 @@ std::vector<Mode> OscillatingModes(const LinearModel& lin, int* other) {
     }
     m.f_hz = std::abs(m.s) / (2 * M_PI);
     m.gamma = -m.s.real();
+    // A damping rate within the rounding of the eigenvalues (|z| = 1 to
+    // about 1e-11 relative) is none: the mode is undamped, Q infinite, not
+    // a huge Q of either sign.
+    if (std::fabs(m.gamma) < 1e-11 * lin.rate) m.gamma = 0;
     m.q = m.gamma != 0 ? std::abs(m.s) / (2 * m.gamma) : INFINITY;
     const Eigen::VectorXcd v = es.eigenvectors().col(j);
     int big = 0;

@@ -55,35 +55,53 @@ std::vector<double> LogSpaced(double from, double to, int points) {
   return f;
 }
 
-std::vector<std::complex<double>> MeasureTransferFunction(
-    Model& model, const std::vector<std::pair<int, int>>& input, SignalRef output,
-    const std::vector<double>& frequencies, const MeasureOptions& o) {
+std::vector<Measured> MeasureTransferFunction(Model& model,
+                                              const std::vector<std::pair<int, int>>& input,
+                                              SignalRef output,
+                                              const std::vector<double>& frequencies,
+                                              const MeasureOptions& o) {
+  if (!o.noise)
+    for (FlatBlock& fb : model.blocks)
+      for (SignalRef& d : fb.drivers)
+        if (d.connected() && model.blocks[d.block].block->signature().noise) d = SignalRef{};
   double excitation = 0;
   AddExcitation(model, input, &excitation);
   Simulator sim(model);
   const FlushSubnormals flush;
   const double* y = sim.Signal(output);
-  std::vector<std::complex<double>> h;
+  constexpr int kSegments = 8;
+  std::vector<Measured> out;
   for (double f : frequencies) {
     sim.Reset();
     const double w = 2 * M_PI * f / model.rate;
     const long settle = std::lround(std::max(o.settle, 5 / f) * model.rate);
-    const double periods = std::ceil(std::max(o.cycles, 10 * f));
+    const double periods = kSegments * std::ceil(std::max(o.cycles, 10 * f) / kSegments);
     const long measure = std::lround(periods * model.rate / f);
-    std::complex<double> ye = 0, ee = 0;
+    std::complex<double> ys[kSegments] = {}, es[kSegments] = {};
     for (long k = 0; k < settle + measure; ++k) {
       excitation = o.amplitude * std::sin(w * k);
       sim.Step();
       if (k >= settle) {
+        const int seg = static_cast<int>((k - settle) * kSegments / measure);
         const std::complex<double> phasor = std::polar(1.0, -w * k);
-        ye += *y * phasor;
-        ee += excitation * phasor;
+        ys[seg] += *y * phasor;
+        es[seg] += excitation * phasor;
       }
       if ((k & 4095) == 4095) sim.CheckFinite();
     }
-    h.push_back(ye / ee);
+    sim.CheckFinite();
+    std::complex<double> sy = 0, se = 0, cross = 0;
+    double py = 0, pe = 0;
+    for (int i = 0; i < kSegments; ++i) {
+      sy += ys[i];
+      se += es[i];
+      cross += ys[i] * std::conj(es[i]);
+      py += std::norm(ys[i]);
+      pe += std::norm(es[i]);
+    }
+    out.push_back({sy / se, py > 0 ? std::norm(cross) / (py * pe) : 1.0});
   }
-  return h;
+  return out;
 }
 
 }  // namespace e2e

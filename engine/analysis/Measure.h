@@ -14,6 +14,20 @@ struct MeasureOptions {
   double amplitude = 1;  // of the excitation sine
   double settle = 10;    // s before demodulating (at least 5 periods)
   double cycles = 20;    // periods demodulated (at least 10 s)
+  // Random sources (blocks whose Signature says Noise) stay on; by default
+  // their consumers read 0 during the measurement.
+  bool noise = false;
+};
+
+// One frequency of a stepped-sine measurement. The demodulated window is
+// cut into 8 segments of whole periods; with Y_i, E_i the output and the
+// excitation demodulated over segment i,
+//   H = Σ Y_i / Σ E_i,   coherence = |Σ Y_i·E_i*|² / (Σ |Y_i|² · Σ |E_i|²),
+// which is 1 for a noiseless linear response and falls as noise or
+// nonlinearity makes the segments disagree.
+struct Measured {
+  std::complex<double> h;
+  double coherence;
 };
 
 // Adds an excitation at each of `targets` (primitive inputs): the input then
@@ -21,9 +35,11 @@ struct MeasureOptions {
 void AddExcitation(Model& model, const std::vector<std::pair<int, int>>& targets,
                    const double* value);
 
-std::vector<std::complex<double>> MeasureTransferFunction(
-    Model& model, const std::vector<std::pair<int, int>>& input, SignalRef output,
-    const std::vector<double>& frequencies, const MeasureOptions& options);
+std::vector<Measured> MeasureTransferFunction(Model& model,
+                                              const std::vector<std::pair<int, int>>& input,
+                                              SignalRef output,
+                                              const std::vector<double>& frequencies,
+                                              const MeasureOptions& options);
 
 std::vector<double> LogSpaced(double from, double to, int points);
 

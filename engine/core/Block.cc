@@ -42,6 +42,11 @@ Signature& Signature::Linear(bool l) {
   return *this;
 }
 
+Signature& Signature::Noise() {
+  noise = true;
+  return *this;
+}
+
 void Signature::Resolve() {
   for (size_t o = 0; o < outputs.size(); ++o)
     if (all_inputs_[o]) {

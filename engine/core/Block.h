@@ -69,11 +69,14 @@ class Signature {
   // Output and Update are affine in (inputs, state): the linearization then
   // takes exact unit differences.
   Signature& Linear(bool linear = true);
+  // A random source (noise): a measured transfer function switches it off.
+  Signature& Noise();
 
   std::vector<PortSpec> inputs, outputs;
   std::vector<std::string> states;
   int words = 0, scratch = 0;
   bool linear = false;
+  bool noise = false;
 
  private:
   friend class Block;

@@ -98,6 +98,10 @@ AnalogZpk ZpkFromRoots(const std::vector<Complex>& zeros, const std::vector<Comp
 }
 
 Cascade Bilinear(const AnalogZpk& zpk, double rate, double prewarp_hz) {
+  return BilinearScaled(zpk, rate, prewarp_hz, 0);
+}
+
+Cascade BilinearScaled(const AnalogZpk& zpk, double rate, double prewarp_hz, double log10_scale) {
   if (zpk.zeros.size() > zpk.poles.size())
     throw std::invalid_argument("more zeros than poles: the filter is not proper");
   double c = 2 * rate;
@@ -119,6 +123,23 @@ Cascade Bilinear(const AnalogZpk& zpk, double rate, double prewarp_hz) {
     if (std::abs(c - a) == 0) throw std::invalid_argument("a pole maps to z = ∞");
     k /= c - a;
     ep.push_back(-2.0 * a / (c - a));
+  }
+  if (log10_scale != 0 || !std::isfinite(k.real()) || (k == 0.0 && zpk.gain != 0.0)) {
+    // Many roots far from 1 rad/s: the products leave the range of a double
+    // on the way. The same gain, summed in logarithms.
+    double lg = (zpk.gain == 0.0 ? -INFINITY : std::log10(std::abs(zpk.gain))) + log10_scale;
+    Complex phase = zpk.gain == 0.0 ? 1.0 : zpk.gain / std::abs(zpk.gain);
+    for (Complex a : zpk.zeros) {
+      lg += std::log10(std::abs(c - a));
+      phase *= (c - a) / std::abs(c - a);
+    }
+    for (Complex a : zpk.poles) {
+      lg -= std::log10(std::abs(c - a));
+      phase /= (c - a) / std::abs(c - a);
+    }
+    k = std::pow(10.0, lg) * phase;
+    if (!std::isfinite(k.real()))
+      throw std::invalid_argument("the filter's gain is out of the range of a double");
   }
   while (ez.size() < ep.size()) ez.push_back(2.0);  // zeros at z = −1 (s = ∞)
   if (ep.size() % 2) {

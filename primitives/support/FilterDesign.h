@@ -59,6 +59,9 @@ AnalogZpk ZpkFromRoots(const std::vector<Complex>& zeros, const std::vector<Comp
 // The bilinear transform at `rate`, exact at `prewarp_hz` (0: s = 2·rate·(z−1)/(z+1)).
 // Throws std::invalid_argument for an improper filter (more zeros than poles).
 Cascade Bilinear(const AnalogZpk& zpk, double rate, double prewarp_hz = 0);
+// The same for the filter 10^log10_scale · zpk, whose gain may lie outside
+// the range of a double (many roots far from 1 rad/s).
+Cascade BilinearScaled(const AnalogZpk& zpk, double rate, double prewarp_hz, double log10_scale);
 
 // Sections b0 b1 b2 a0 a1 a2, used as given.
 Cascade FromSos(const std::vector<std::array<double, 6>>& sos);

@@ -53,9 +53,11 @@ std::vector<Pair> PairUp(std::vector<double> corners, double far) {
   return pairs;
 }
 
-AnalogZpk ToZpk(const Fit& fit) {
+// The fit as roots; its gain, 10^log_gain · Π ω_p² / Π ω_z², as a logarithm
+// in *log10_gain (it may be far outside the range of a double).
+AnalogZpk ToZpk(const Fit& fit, double* log10_gain) {
   AnalogZpk z;
-  double gain = std::pow(10.0, fit.log_gain);
+  double lg = fit.log_gain;
   auto roots = [](const Pair& p, std::vector<Complex>& into) {
     const double w = 2 * M_PI * std::pow(10.0, p.lf), q = std::pow(10.0, p.lq);
     const double disc = 1 / (4 * q * q) - 1;
@@ -68,9 +70,10 @@ AnalogZpk ToZpk(const Fit& fit) {
     }
     return w * w;
   };
-  for (const Pair& p : fit.zeros) gain /= roots(p, z.zeros);
-  for (const Pair& p : fit.poles) gain *= roots(p, z.poles);
-  z.gain = gain;
+  for (const Pair& p : fit.zeros) lg -= std::log10(roots(p, z.zeros));
+  for (const Pair& p : fit.poles) lg += std::log10(roots(p, z.poles));
+  z.gain = 1;
+  *log10_gain = lg;
   return z;
 }
 
@@ -211,13 +214,20 @@ ShapingFilter DesignShapingFilter(const std::function<double(double)>& target, d
 
     // 3. Discretize and measure the error of the digital filter itself.
     ShapingFilter out;
-    out.cascade = Bilinear(ToZpk(fit), fs);
+    double lg = 0;
+    const AnalogZpk zpk = ToZpk(fit, &lg);
+    try {
+      out.cascade = BilinearScaled(zpk, fs, 0, lg);
+    } catch (const std::invalid_argument&) {
+      continue;
+    }
     out.fmin = 3 * fmin;
     out.fmax = fs / 4;
     for (double u = std::log10(3 * fmin); u <= std::log10(fs / 4); u += 0.01) {
       const double f = std::pow(10.0, u);
       const double err = 20 * (std::log10(std::abs(out.cascade.Response(f, fs))) - level(f));
       out.max_error_db = std::max(out.max_error_db, std::fabs(err));
+      if (!std::isfinite(err)) out.max_error_db = INFINITY;
     }
     if (out.max_error_db < best.max_error_db) best = out;
     if (best.max_error_db < 0.15) break;
@@ -228,6 +238,10 @@ ShapingFilter DesignShapingFilter(const std::function<double(double)>& target, d
       weight[i] =
           std::min(weight[i] * std::sqrt(0.2 + std::fabs(r(i) / weight[i]) / mean), 20 * base[i]);
   }
+  if (best.cascade.sections.empty() || !(best.max_error_db < 1e9))
+    throw std::invalid_argument(
+        "no shaping filter follows this target at this rate (is it steeper than about 20 "
+        "decades per decade, or below 1e-300?)");
   return best;
 }
 

@@ -171,8 +171,47 @@ TEST(TransferFunction, MeasuredAgreesWithTheLinearization) {
   mo.settle = 30;
   const auto measured =
       MeasureTransferFunction(b, b.FindInputs("sus.x_sp"), *b.FindAnyOutput("sus.x"), f, mo);
-  for (size_t j = 0; j < f.size(); ++j)
-    EXPECT_LT(std::abs(measured[j] / lin.Response(f[j]) - 1.0), 0.02) << f[j];
+  for (size_t j = 0; j < f.size(); ++j) {
+    EXPECT_LT(std::abs(measured[j].h / lin.Response(f[j]) - 1.0), 0.02) << f[j];
+    EXPECT_GT(measured[j].coherence, 0.9999) << f[j];  // noiseless and linear
+  }
+}
+
+// A diagram with noise: the measurement switches the noise off unless asked,
+// and with it on at a small excitation the coherence says the number is not
+// to be trusted.
+TEST(MeasuredTf, SwitchesNoiseOffUnlessAskedAndReportsCoherence) {
+  const std::string xml = R"(<diagram name="m" rate="256">
+      <include file="suspension.xml"/>
+      <block name="ground" type="SeismicNoise"><param name="model" value="NHNM"/></block>
+      <block name="sus" type="SuspensionSOS"><param name="g_x" value="2*2*pi*1.0"/></block>
+      <connect from="ground.out" to="sus.x_sp"/>
+    </diagram>)";
+  ModelOptions o;
+  o.need_duration = false;
+  Model lin_model = BuildXml(xml, o);
+  const auto in = lin_model.FindInputs("sus.x_sp");
+  const LinearModel lin = Linearize(lin_model, {in}, {*lin_model.FindAnyOutput("sus.x")});
+  const std::vector<double> f = {0.7, 2};
+  MeasureOptions mo;
+  mo.settle = 20;
+  mo.amplitude = 1e-12;  // far below the ground motion (1e-7 m and more)
+  for (const bool noise : {false, true}) {
+    Model m = BuildXml(xml, o);
+    mo.noise = noise;
+    const auto r =
+        MeasureTransferFunction(m, m.FindInputs("sus.x_sp"), *m.FindAnyOutput("sus.x"), f, mo);
+    for (size_t j = 0; j < f.size(); ++j) {
+      const double error = std::abs(r[j].h / lin.Response(f[j]) - 1.0);
+      if (!noise) {
+        EXPECT_LT(error, 0.02) << f[j];
+        EXPECT_GT(r[j].coherence, 0.9999) << f[j];
+      } else {
+        EXPECT_GT(error, 0.5) << f[j];
+        EXPECT_LT(r[j].coherence, 0.5) << f[j];
+      }
+    }
+  }
 }
 
 TEST(Asd, WhiteNoiseOfKnownSigmaIsFlatAtSigmaSqrt2OverRate) {

@@ -17,6 +17,7 @@ struct RunArgs {
   std::vector<std::string> sets;
   std::uint64_t seed = 0;
   bool quiet = false;
+  bool keep_partial = false;  // on SIGINT/SIGTERM/SIGHUP, keep the rows so far as OUTPUT.partial
 };
 
 int RunCommand(const RunArgs& args);
@@ -33,6 +34,7 @@ struct TfArgs {
   double fmin = 0.1, fmax = 100;
   int points = 200;
   bool measure = false;
+  bool noise = false;  // --measure: keep the diagram's noise sources on
   double amplitude = 1, settle = 10, cycles = 20;
   std::vector<std::string> sets;
 };

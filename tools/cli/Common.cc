@@ -7,6 +7,7 @@
 
 #include "engine/io/Csv.h"
 #include "primitives/Registry.h"
+#include "tools/cli/Output.h"
 
 namespace e2e {
 
@@ -46,13 +47,9 @@ ModelOptions AnalysisOptions(const std::vector<std::string>& sets) {
 }
 
 void WriteOut(const std::string& path, const std::string& text) {
-  if (path.empty()) {
-    std::fwrite(text.data(), 1, text.size(), stdout);
-    return;
-  }
-  std::ofstream out(path);
-  out << text;
-  if (!out) throw DiagramError({}, "cannot write '" + path + "'");
+  OutputTarget out(path);
+  out.Write(text);
+  out.Commit();
 }
 
 }  // namespace e2e

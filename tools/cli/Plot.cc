@@ -47,6 +47,17 @@ int PlotCommand(const PlotArgs& a) {
     tables.push_back(std::move(t));
   }
   namespace fs = std::filesystem;
+  // gnuplot writes beside the final name; the picture is renamed into place
+  // only when gnuplot succeeded.
+  if (fs::is_directory(a.output))
+    throw DiagramError({"--output", 0}, "'" + a.output + "' is a folder; give a file name");
+  const fs::path final_path = fs::absolute(a.output);
+  if (!fs::is_directory(final_path.parent_path()))
+    throw DiagramError({"--output", 0}, "cannot write '" + a.output + "': there is no folder '" +
+                                            final_path.parent_path().string() + "'");
+  const std::string drawn = (final_path.parent_path() / ("." + final_path.filename().string() +
+                                                         "." + std::to_string(::getpid()) + ".png"))
+                                .string();
   const fs::path script =
       fs::temp_directory_path() / ("e2esim-plot-" + std::to_string(::getpid()) + ".gp");
   std::ofstream gp(script);
@@ -85,7 +96,7 @@ int PlotCommand(const PlotArgs& a) {
       data[i] = scratch.back().string();
     }
   gp << "set terminal pngcairo size 1000," << (kind == kBode ? 900 : 600)
-     << " enhanced font 'sans,11'\nset output " << quote(a.output) << "\n"
+     << " enhanced font 'sans,11'\nset output " << quote(drawn) << "\n"
      << "set datafile separator ','\nset grid\nset key outside right top\n";
   if (!a.title.empty()) gp << "set title " << quote(a.title) << "\n";
   std::string plots;
@@ -144,9 +155,17 @@ int PlotCommand(const PlotArgs& a) {
   const int status = pclose(pipe);
   fs::remove(script);
   for (const auto& s : scratch) fs::remove(s);
-  if (status != 0 || !fs::exists(a.output))
+  std::error_code ec;
+  if (status != 0 || !fs::exists(drawn) || fs::file_size(drawn, ec) == 0) {
+    fs::remove(drawn, ec);
     throw RunError("gnuplot failed (is gnuplot-nox installed? tools/setup installs it): " +
                    messages);
+  }
+  fs::rename(drawn, final_path, ec);
+  if (ec) {
+    fs::remove(drawn, ec);
+    throw RunError("cannot write '" + a.output + "': " + ec.message());
+  }
   return 0;
 }
 

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,29 +12,57 @@
 #include "engine/io/Csv.h"
 #include "engine/run/Simulator.h"
 #include "tools/cli/Common.h"
+#include "tools/cli/Output.h"
 
 namespace e2e {
 
 namespace {
 
+// The signal that asked the run to stop (SIGINT, SIGTERM, SIGHUP), or 0.
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void AskToStop(int signo) { stop_signal = signo; }
+
+struct Interrupted {
+  int signo;
+  long step;
+};
+
+// Catches the stopping signals for its lifetime; the previous handlers come back.
+class StopOnSignals {
+ public:
+  StopOnSignals() {
+    stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = AskToStop;
+    sigemptyset(&sa.sa_mask);
+    for (int i = 0; i < 3; ++i) sigaction(kSignals[i], &sa, &saved_[i]);
+  }
+  ~StopOnSignals() {
+    for (int i = 0; i < 3; ++i) sigaction(kSignals[i], &saved_[i], nullptr);
+  }
+
+ private:
+  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+  struct sigaction saved_[3];
+};
+
 // Streams probe rows as CSV: "t,<probes>", one row for every step at which
 // some probe records; a probe that does not record at that step (every > 1)
-// leaves its field empty.
+// leaves its field empty. Rows are written whole.
 class CsvRecorder {
  public:
-  CsvRecorder(const Model& m, const Simulator& sim, std::FILE* out) : out_(out), rate_(m.rate) {
-    std::string header = "t";
+  CsvRecorder(const Model& m, const Simulator& sim, OutputTarget& out) : out_(out), rate_(m.rate) {
+    buffer_ = "t";
     for (const Probe& p : m.probes) {
-      header += "," + p.name;
+      buffer_ += "," + p.name;
       values_.push_back(sim.Signal(p.signal));
       every_.push_back(p.every);
     }
-    header += "\n";
-    std::fputs(header.c_str(), out_);
+    buffer_ += "\n";
   }
-  ~CsvRecorder() { Flush(); }
 
   void Record(long k) {
+    if (stop_signal) throw Interrupted{stop_signal, k};
     bool any = every_.empty();
     for (long e : every_) any |= k % e == 0;
     if (!any) return;
@@ -46,17 +75,21 @@ class CsvRecorder {
     if (buffer_.size() > (1 << 16)) Flush();
   }
   void Flush() {
-    std::fwrite(buffer_.data(), 1, buffer_.size(), out_);
+    out_.Write(buffer_);
     buffer_.clear();
   }
 
  private:
-  std::FILE* out_;
+  OutputTarget& out_;
   double rate_;
   std::vector<const double*> values_;
   std::vector<long> every_;
   std::string buffer_;
 };
+
+const char* SignalName(int signo) {
+  return signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : "SIGHUP";
+}
 
 }  // namespace
 
@@ -67,18 +100,13 @@ int RunCommand(const RunArgs& args) {
   options.rate = args.rate;
   options.seed = args.seed;
   Model model = LoadWithStandardPrimitives(args.diagram, options);
+  if (model.probes.empty() && !args.quiet)
+    std::cerr << "e2esim: warning: the diagram has no probes; the output has the column t only\n";
   if (!args.quiet) PrintWarnings(model);
   FuseLinearBlocks(model);  // folds linear chains and controllers (engine/compile/Fuse.h)
   Simulator sim(model);
 
-  // Write to a temporary file and rename it at the end, so a failed run
-  // never leaves a file that looks like a result.
-  const std::string partial = args.output.empty() ? "" : args.output + ".partial";
-  std::FILE* out = stdout;
-  if (!partial.empty()) {
-    out = std::fopen(partial.c_str(), "w");
-    if (!out) throw DiagramError({}, "cannot write '" + args.output + "'");
-  }
+  OutputTarget out(args.output);
   const bool show_progress = !args.quiet && isatty(STDERR_FILENO) && model.steps > 100000;
   auto last = std::chrono::steady_clock::now();
   auto progress = [&](long k) {
@@ -89,25 +117,32 @@ int RunCommand(const RunArgs& args) {
     std::fprintf(stderr, "\re2esim: %3.0f%%  t = %.1f of %.1f s", 100.0 * k / model.steps,
                  k / model.rate, model.duration);
   };
+  CsvRecorder recorder(model, sim, out);
   try {
-    CsvRecorder recorder(model, sim, out);
+    const StopOnSignals stop;
     RunModel(
         model, sim, [&](long k) { recorder.Record(k); }, progress);
+    recorder.Flush();
+    out.Commit();
+  } catch (const Interrupted& i) {
+    if (show_progress) std::fputs("\n", stderr);
+    const std::string when =
+        fmt::format("t = {:g} s (step {} of {})", i.step / model.rate, i.step, model.steps);
+    std::string kept = "no output written";
+    if (args.keep_partial) {
+      recorder.Flush();
+      kept = "partial output in " +
+             out.KeepPartial(fmt::format("# e2esim: partial run: stopped by {} at {}",
+                                         SignalName(i.signo), when));
+    }
+    std::cerr << "e2esim: error: stopped by " << SignalName(i.signo) << " at " << when << "; "
+              << kept << "\n";
+    return 128 + i.signo;
   } catch (...) {
     if (show_progress) std::fputs("\n", stderr);
-    if (!partial.empty()) {
-      std::fclose(out);
-      std::filesystem::remove(partial);
-    }
     throw;
   }
   if (show_progress) std::fputs("\r\033[K", stderr);
-  if (!partial.empty()) {
-    if (std::fclose(out) != 0) throw DiagramError({}, "cannot write '" + args.output + "'");
-    std::filesystem::rename(partial, args.output);
-  } else {
-    std::fflush(stdout);
-  }
   return 0;
 }
 

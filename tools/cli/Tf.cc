@@ -40,10 +40,17 @@ std::string Candidates(const Model& m, bool inputs, const std::string& near) {
 int TfCommand(const TfArgs& a) {
   if (a.in.empty() || a.out.empty())
     throw DiagramError({}, "tf needs --in BLOCK.INPUT and --out BLOCK.OUTPUT");
-  if (!(a.fmin > 0) || !(a.fmax > 0))
+  if (!(a.fmin > 0) || !(a.fmax > 0) || !std::isfinite(a.fmax))
     throw DiagramError({}, "--fmin and --fmax must be positive frequencies");
   if (a.fmin >= a.fmax) throw DiagramError({}, "--fmin must be below --fmax");
-  if (a.points < 1) throw DiagramError({}, "--points must be at least 1");
+  if (a.points < 1 || a.points > 1000000)
+    throw DiagramError({}, "--points must be from 1 to 1000000");
+  if (a.measure && !(a.amplitude > 0 && std::isfinite(a.amplitude)))
+    throw DiagramError({}, "--amplitude must be a positive, finite number");
+  if (a.measure && !(a.settle >= 0 && a.settle < 1e6))
+    throw DiagramError({}, "--settle must be from 0 to 1e6 s");
+  if (a.measure && !(a.cycles >= 1 && a.cycles < 1e6))
+    throw DiagramError({}, "--cycles must be from 1 to 1e6");
   Model m = LoadWithStandardPrimitives(a.diagram, AnalysisOptions(a.sets));
   if (a.fmax > m.rate / 2)
     throw DiagramError({}, fmt::format("--fmax {:g} Hz is above Nyquist ({:g} Hz at the diagram's "
@@ -63,21 +70,28 @@ int TfCommand(const TfArgs& a) {
   }
   const std::vector<double> f = LogSpaced(a.fmin, a.fmax, a.points);
   std::vector<std::complex<double>> h;
+  std::vector<double> coherence;
   if (a.measure) {
     MeasureOptions o;
     o.amplitude = a.amplitude;
     o.settle = a.settle;
     o.cycles = a.cycles;
-    h = MeasureTransferFunction(m, input, *output, f, o);
+    o.noise = a.noise;
+    for (const Measured& r : MeasureTransferFunction(m, input, *output, f, o)) {
+      h.push_back(r.h);
+      coherence.push_back(r.coherence);
+    }
   } else {
     const LinearModel lin = Linearize(m, {input}, {*output});
     for (double x : f) h.push_back(lin.Response(x));
   }
-  std::string out = "f,mag,phase_deg,re,im\n";
-  for (size_t j = 0; j < f.size(); ++j)
+  std::string out = a.measure ? "f,mag,phase_deg,re,im,coherence\n" : "f,mag,phase_deg,re,im\n";
+  for (size_t j = 0; j < f.size(); ++j) {
     out +=
-        fmt::format("{},{},{},{},{}\n", Number(f[j]), Number(std::abs(h[j])),
+        fmt::format("{},{},{},{},{}", Number(f[j]), Number(std::abs(h[j])),
                     Number(std::arg(h[j]) * 180 / M_PI), Number(h[j].real()), Number(h[j].imag()));
+    out += a.measure ? "," + Number(coherence[j]) + "\n" : "\n";
+  }
   WriteOut(a.output, out);
   return 0;
 }

@@ -1,6 +1,7 @@
 // e2esim: the command line (docs/guide.md, "The commands"). Parses the
 // arguments; each subcommand runs in its own file of this folder.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
 
 #include "engine/core/Error.h"
@@ -8,18 +9,24 @@
 
 int main(int argc, char** argv) {
   using namespace e2e;
+  // Past a file-size limit (ulimit -f) a write fails with EFBIG and is
+  // reported like any failed write, instead of the process being killed with
+  // a temporary file left behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"e2esim — block-diagram simulation of suspended optics"};
   app.require_subcommand(1);
 
   RunArgs run;
   auto* run_cmd = app.add_subcommand("run", "run a diagram in the time domain, probes to CSV");
   run_cmd->add_option("diagram", run.diagram, "diagram file")->required();
-  run_cmd->add_option("-o,--output", run.output, "CSV file (default: stdout)");
+  run_cmd->add_option("-o,--output", run.output, "CSV file; - or none: standard output");
   run_cmd->add_option("--duration", run.duration, "seconds (overrides the diagram's)");
   run_cmd->add_option("--rate", run.rate, "Hz (overrides the diagram's)");
   run_cmd->add_option("--set", run.sets, "NAME=VALUE: a diagram or block parameter");
   run_cmd->add_option("--seed", run.seed, "added to every seed of the diagram");
   run_cmd->add_flag("--quiet", run.quiet, "no progress, no warnings");
+  run_cmd->add_flag("--keep-partial", run.keep_partial,
+                    "when stopped by a signal, keep the rows so far as OUTPUT.partial");
 
   std::string check_file;
   std::vector<std::string> check_sets;
@@ -53,6 +60,8 @@ int main(int argc, char** argv) {
   tf_cmd->add_option("-o,--output", tf.output, "CSV file (default: stdout)");
   tf_cmd->add_flag("--measure", tf.measure, "measure in the time domain (stepped sine)");
   tf_cmd->add_option("--amplitude", tf.amplitude, "--measure: excitation amplitude (default 1)");
+  tf_cmd->add_flag("--noise", tf.noise,
+                   "--measure: keep the diagram's noise sources on (default: off)");
   tf_cmd->add_option("--settle", tf.settle, "--measure: seconds before demodulating (default 10)");
   tf_cmd->add_option("--cycles", tf.cycles, "--measure: periods demodulated (default 20)");
   tf_cmd->add_option("--set", tf.sets, "NAME=VALUE");
