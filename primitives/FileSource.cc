@@ -31,12 +31,8 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   const fs::path path = c.Resolve(p.Text("file"));
   if (!fs::is_regular_file(path))
     throw ParamError("file", "file '" + path.string() + "' not found");
-  CsvTable table;
-  try {
-    table = ReadCsv(path.string());
-  } catch (const DiagramError& e) {
-    throw ParamError("file", e.what());
-  }
+  // A mistake in the file is reported at the file's own line.
+  CsvTable table = ReadCsv(path.string());
   const int col = table.Find(p.Text("column"));
   if (col < 0) {
     std::string names;

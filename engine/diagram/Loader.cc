@@ -128,9 +128,15 @@ class FileReader {
 
   static void CheckNode(const File& f, const pugi::xml_node& n) {
     if (n.type() == pugi::node_pcdata || n.type() == pugi::node_cdata) {
-      std::string text = Trim(n.value());
+      // At the line of its first visible character.
+      const std::string value = n.value();
+      const size_t lead = value.find_first_not_of(" \t\r\n");
+      std::string text = Trim(value);
       if (text.size() > 60) text = text.substr(0, 57) + "...";
-      throw DiagramError(f.At(n), "unexpected text '" + text + "'");
+      throw DiagramError(
+          {f.path, f.LineOf(n.offset_debug() +
+                            static_cast<std::ptrdiff_t>(lead == std::string::npos ? 0 : lead))},
+          "unexpected text '" + text + "'");
     }
   }
 
@@ -265,7 +271,7 @@ class FileReader {
 Diagram LoadDiagram(const std::string& path) {
   Diagram d;
   FileReader reader(d);
-  reader.Read(path, true, {path, 0});
+  reader.Read(path, true, {});
   return d;
 }
 

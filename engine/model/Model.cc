@@ -361,11 +361,22 @@ class Flattener {
       if (!seen.insert(node).second) {
         // Connections through box ports that come back to where they
         // started, with no block on the way: nothing drives them.
-        // Listed in the direction of the flow, each node drives the next.
+        // Listed in the direction of the flow, each node drives the next;
+        // reported at the outermost connection on the loop.
         std::string loop = node;
         const auto first = std::find(path.begin(), path.end(), node);
         for (auto p = path.end(); p != first;) loop += " → " + *--p;
-        throw DiagramError(it->second.where,
+        // The box a connection is written in: a box output is driven from
+        // inside its box, anything else from the box around its block.
+        auto depth_of = [&](const std::string& driven) {
+          const long dots = std::count(driven.begin(), driven.end(), '.');
+          return nodes_.at(driven).kind == NodeKind::BoxOut ? dots : dots - 1;
+        };
+        SourceLocation at = it->second.where;
+        long depth = depth_of(node);
+        for (auto p = first; p != path.end(); ++p)
+          if (depth_of(*p) < depth) depth = depth_of(*p), at = drivers_.at(*p).where;
+        throw DiagramError(at,
                            "a loop of connections through box ports with no block on it: " + loop);
       }
       path.push_back(node);

@@ -14,12 +14,26 @@
 #include "engine/analysis/Linearize.h"
 #include "engine/analysis/Measure.h"
 #include "engine/analysis/Spectrum.h"
+#include "engine/core/Catalogue.h"
 #include "engine/io/Csv.h"
 #include "tools/cli/Common.h"
 
 namespace e2e {
 
 int AsdCommand(const AsdArgs& a) {
+  // The options first: their mistakes are the command line's, not the file's.
+  if (a.segment < 0) throw DiagramError({"--segment", 0}, "must be a positive number of samples");
+  if (a.segment > 0 && a.segment < 4)
+    throw DiagramError({"--segment", 0}, "a segment needs at least 4 samples");
+  if (!(a.overlap >= 0 && a.overlap < 1))
+    throw DiagramError({"--overlap", 0}, "must be at least 0 and below 1");
+  const std::vector<std::string> windows = {"hann", "hamming", "blackman", "rect"};
+  if (std::find(windows.begin(), windows.end(), a.window) == windows.end())
+    throw DiagramError({"--window", 0},
+                       "unknown window '" + a.window + "' (hann, hamming, blackman, rect)" +
+                           (NearestName(a.window, windows).empty()
+                                ? ""
+                                : "; did you mean '" + NearestName(a.window, windows) + "'?"));
   const CsvTable t = ReadCsv(a.run, true);
   const SourceLocation at{a.run, 1};
   if (t.names.empty() || t.names[0] != "t")
@@ -43,7 +57,6 @@ int AsdCommand(const AsdArgs& a) {
   if (!(dt > 0)) throw DiagramError(at, "t must increase");
   WelchOptions o;
   o.segment = static_cast<size_t>(std::max(0L, a.segment));
-  if (a.segment < 0) throw DiagramError({}, "--segment must be positive");
   o.overlap = a.overlap;
   o.window = a.window;
   std::vector<Spectrum> spectra;
@@ -53,7 +66,7 @@ int AsdCommand(const AsdArgs& a) {
     try {
       spectra.push_back(WelchAsd(x, 1 / dt, o));
     } catch (const std::invalid_argument& e) {
-      throw DiagramError({a.run, 0}, e.what());
+      throw DiagramError({"--segment", 0}, e.what());
     }
   }
   std::string out = "f";

@@ -4,6 +4,7 @@
 #include <csignal>
 #include <iostream>
 
+#include "engine/core/Catalogue.h"
 #include "engine/core/Error.h"
 #include "tools/cli/Commands.h"
 
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"e2esim — block-diagram simulation of suspended optics"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("e2esim ") + E2ESIM_VERSION);
 
   RunArgs run;
   auto* run_cmd = app.add_subcommand("run", "run a diagram in the time domain, probes to CSV");
@@ -83,14 +85,30 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--ylabel", plot.ylabel, "label of the y axis");
   plot_cmd->add_option("--columns", plot.columns, "comma-separated columns to plot (default: all)");
 
+  // An unknown command is named, with the ones there are.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      const std::string near = NearestName(argv[1], names);
+      std::cerr << "e2esim: error: unknown command '" << Printable(argv[1])
+                << "' (commands: " << list << ")"
+                << (near.empty() ? "" : "; did you mean '" + near + "'?") << "\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "e2esim: error: " << e.what() << " (see e2esim --help)\n";
+    std::cerr << "e2esim: error: " << Printable(e.what()) << " (see e2esim --help)\n";
     return 2;
   }
 
@@ -106,10 +124,13 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << "\n";
     return 2;
   } catch (const RunError& e) {
-    std::cerr << "e2esim: error: " << e.what() << "\n";
+    std::cerr << "e2esim: error: " << Printable(e.what()) << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "e2esim: error: out of memory\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "e2esim: error: " << e.what() << "\n";
+    std::cerr << "e2esim: error: " << Printable(e.what()) << "\n";
     return 1;
   }
   return 2;
