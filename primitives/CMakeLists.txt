@@ -4,4 +4,4 @@
 file(GLOB E2E_PRIMITIVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cc)
 add_library(e2e_primitives STATIC ${E2E_PRIMITIVE_SOURCES})
-target_link_libraries(e2e_primitives PUBLIC e2e_engine PRIVATE PkgConfig::FFTW3 fmt::fmt)
+target_link_libraries(e2e_primitives PUBLIC e2e_engine PRIVATE fmt::fmt)

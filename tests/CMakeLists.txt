@@ -9,3 +9,4 @@ target_compile_definitions(e2esim_tests PRIVATE
 add_dependencies(e2esim_tests e2esim)
 include(GoogleTest)
 gtest_discover_tests(e2esim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+target_sources(e2esim_tests PRIVATE fuzz/Targets.cc)

@@ -11,11 +11,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "engine/analysis/Linearize.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -688,6 +691,44 @@ TEST(Trust, DiagramsAndCsvFilesReadFromStandardInput) {
   const CliResult r = RunCli("run " + d + " | " + E2ESIM_EXE + " asd - --segment 8");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out.rfind("f,c\n", 0), 0u) << r.out;
+}
+
+// Boxes nested 100 deep load at once; one more is refused with a message.
+TEST(Trust, NestingIsBoundedAndFast) {
+  for (const int depth : {100, 101, 4000}) {
+    std::ostringstream xml;
+    xml << "<diagram name=\"n\" rate=\"10\" duration=\"1\">\n";
+    xml << "<box name=\"B0\"><block name=\"c\" type=\"Constant\"/></box>\n";
+    for (int i = 1; i < depth; ++i)
+      xml << "<box name=\"B" << i << "\"><block name=\"b\" type=\"B" << i - 1 << "\"/></box>\n";
+    xml << "<block name=\"top\" type=\"B" << depth - 1 << "\"/>\n</diagram>\n";
+    const std::string path = WriteTemp("nest.xml", xml.str());
+    const auto start = std::chrono::steady_clock::now();
+    const CliResult r = RunCli("check " + path);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(seconds, 5) << depth;  // a bound against runaway, not a timing figure
+    if (depth <= 100) {
+      EXPECT_EQ(r.status, 0) << r.err;
+    } else {
+      EXPECT_EQ(r.status, 2);
+      EXPECT_NE(r.err.find("boxes nested more than 100 deep"), std::string::npos) << r.err;
+    }
+  }
+}
+
+// An undamped mode has Q = ∞ and γ = 0, not a huge Q of either sign.
+TEST(Trust, AnUndampedModeIsUndamped) {
+  Model m = BuildXml(R"(<diagram name="u" rate="16384">
+      <block name="m" type="RigidBody"><param name="preset" value="SOS"/></block></diagram>)",
+                     {.sets = {}, .rate = {}, .duration = {}, .seed = 0, .need_duration = false});
+  const LinearModel lin = Linearize(m, {}, {});
+  const auto modes = OscillatingModes(lin);
+  ASSERT_EQ(modes.size(), 3u);
+  for (const Mode& md : modes) {
+    EXPECT_EQ(md.gamma, 0) << md.f_hz;
+    EXPECT_TRUE(std::isinf(md.q) && md.q > 0) << md.q;
+  }
 }
 
 }  // namespace

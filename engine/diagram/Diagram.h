@@ -69,6 +69,9 @@ struct Diagram {
 // including file, then the box path: the project's boxes/ and the folders of
 // E2ESIM_BOX_PATH). Throws DiagramError.
 Diagram LoadDiagram(const std::string& path);
+// The same for the text of a diagram file at `path` (which need not exist;
+// its folder is where includes are looked for first).
+Diagram LoadDiagramText(const std::string& text, const std::string& path);
 
 // The folders searched for included libraries after the including file's own.
 std::vector<std::string> BoxPath();

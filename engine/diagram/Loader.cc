@@ -37,7 +37,8 @@ class FileReader {
  public:
   FileReader(Diagram& diagram) : diagram_(diagram) {}
 
-  void Read(const std::string& path, bool top, const SourceLocation& from) {
+  void Read(const std::string& path, bool top, const SourceLocation& from,
+            const std::string* given_text = nullptr) {
     // A file's identity: its canonical path where there is one (not for
     // standard input or a pipe).
     std::error_code ec;
@@ -55,16 +56,18 @@ class FileReader {
       throw DiagramError(from, "more than " + std::to_string(kMaxFiles) + " files included");
     reading_.push_back(canonical);
     shown_.push_back(path);
-    ReadText(path, top, from);
+    ReadText(path, top, from, given_text);
     reading_.pop_back();
     shown_.pop_back();
   }
 
  private:
   static constexpr int kMaxFiles = 10000;
+  static constexpr std::size_t kMaxXmlBytes = std::size_t{64} << 20;  // 64 MiB
 
-  void ReadText(const std::string& path, bool top, const SourceLocation& from) {
-    const std::string text = ReadInputFile(path, from);
+  void ReadText(const std::string& path, bool top, const SourceLocation& from,
+                const std::string* given_text) {
+    const std::string text = given_text ? *given_text : ReadInputFile(path, from, kMaxXmlBytes);
     File f;
     f.path = path == "-" ? "<stdin>" : path;
     f.dir = path == "-" ? "." : fs::path(path).parent_path().string();
@@ -272,6 +275,13 @@ Diagram LoadDiagram(const std::string& path) {
   Diagram d;
   FileReader reader(d);
   reader.Read(path, true, {});
+  return d;
+}
+
+Diagram LoadDiagramText(const std::string& text, const std::string& path) {
+  Diagram d;
+  FileReader reader(d);
+  reader.Read(path, true, {}, &text);
   return d;
 }
 

@@ -35,7 +35,10 @@ std::vector<std::string> SplitFields(const std::string& line) {
 }  // namespace
 
 CsvTable ReadCsv(const std::string& path, bool empty_fields, const SourceLocation& from) {
-  const std::string text = ReadInputFile(path, from);
+  return ParseCsv(ReadInputFile(path, from), path, empty_fields);
+}
+
+CsvTable ParseCsv(const std::string& text, const std::string& path, bool empty_fields) {
   const std::string shown = path == "-" ? "<stdin>" : path;
   std::istringstream in(text);
   CsvTable t;

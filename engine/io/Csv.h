@@ -25,6 +25,8 @@ struct CsvTable {
 // at that step, in a file `run` wrote). `from`: the place that named the file.
 CsvTable ReadCsv(const std::string& path, bool empty_fields = false,
                  const SourceLocation& from = {});
+// The same for a file's text, named `path` in messages.
+CsvTable ParseCsv(const std::string& text, const std::string& path, bool empty_fields = false);
 
 // Formats v with 17 significant digits (round-trips a double).
 void AppendNumber(std::string& out, double v);

@@ -3,9 +3,11 @@
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #include "engine/core/Error.h"
 #include "engine/core/ParamScope.h"
+#include "engine/io/ReadFile.h"
 
 namespace e2e {
 
@@ -30,9 +32,10 @@ bool ToNumber(const std::string& s, double* v) {
 
 }  // namespace
 
-FotonFile ReadFoton(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw DiagramError({path, 0}, "cannot read foton file '" + path + "'");
+FotonFile ReadFoton(const std::string& path) { return ParseFoton(ReadInputFile(path, {}), path); }
+
+FotonFile ParseFoton(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   FotonFile f;
   f.path = path;
   std::vector<std::string> lines;

@@ -43,5 +43,7 @@ struct FotonFile {
 
 // Throws DiagramError at the file's own line for anything malformed.
 FotonFile ReadFoton(const std::string& path);
+// The same for a file's text, named `path` in messages.
+FotonFile ParseFoton(const std::string& text, const std::string& path);
 
 }  // namespace e2e

@@ -1,5 +1,7 @@
 #include "primitives/support/NoiseShaping.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -9,6 +11,8 @@
 namespace e2e {
 
 namespace {
+
+constexpr double kMaxSlope = 20;  // decades of ASD per decade of frequency
 
 struct Pair {
   double lf, lq;  // log10 f0 (Hz, analog), log10 Q
@@ -107,6 +111,13 @@ ShapingFilter DesignShapingFilter(const std::function<double(double)>& target, d
   for (size_t i = 1; i < m; ++i) {
     const double du = std::log10(fa[i]) - std::log10(fa[i - 1]);
     const double slope = (want[i] - want[i - 1]) / du;
+    // Ground motion and instrument noise change by a few decades per decade;
+    // a filter that followed much more would need hundreds of sections.
+    if (!(std::fabs(slope) <= kMaxSlope))
+      throw std::invalid_argument(
+          fmt::format("the target changes by {:.3g} decades per decade near {:.4g} Hz; a "
+                      "shaping filter follows at most {:g}",
+                      std::fabs(slope), fa[i], kMaxSlope));
     if (i > 1 && std::fabs(slope - last_slope) > 0.25 &&
         (knees.empty() || std::log10(fa[i - 1] / knees.back()) > 0.15))
       knees.push_back(fa[i - 1]);

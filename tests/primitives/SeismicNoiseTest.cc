@@ -7,6 +7,7 @@
 #include "engine/analysis/Spectrum.h"
 #include "engine/run/Simulator.h"
 #include "primitives/support/AsdTarget.h"
+#include "primitives/support/NoiseShaping.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -138,6 +139,43 @@ TEST(SeismicNoise, MemoryStaysFlatOverALongRun) {
   for (long k = 0; k < 8000000; ++k) sim.Step();
   EXPECT_LT(rss() - before, 1024);  // < 1 MiB more over 8·10⁶ steps (488 s at 16384 Hz)
   sim.CheckFinite();
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+
+// Real LIGO rates above 50 kHz design too: the shaping filter's gain,
+// the product of some thirty pairs of roots at up to 60 × the rate, is
+// carried in logarithms. The design's own error over its band stays small.
+TEST(SeismicNoise, DesignsAtRatesAbove50kHz) {
+  const AsdTarget nlnm = AsdTarget::Peterson("NLNM");
+  for (const double rate : {65536.0, 131072.0}) {
+    const ShapingFilter f = DesignShapingFilter([&](double x) { return nlnm(x); }, rate, 1e-3);
+    EXPECT_GT(f.cascade.sections.size(), 10u) << rate;
+    EXPECT_LT(f.max_error_db, 1.0) << rate;
+  }
+  // And the block runs there.
+  const auto x = Noise({{"model", "NLNM"}}, 65536, 0.5);
+  for (double v : x) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_GT(std::fabs(x.back()), 0);
+}
+
+// A target no filter can follow is refused with a message, never an empty
+// filter: 86 decades over less than one.
+TEST(SeismicNoise, AnImpossibleTargetIsRefusedOrFollowedNeverEmpty) {
+  const AsdTarget steep = AsdTarget::FromPoints({{1, 1e-300}, {1.01, 1e-9}});
+  try {
+    DesignShapingFilter([&](double x) { return steep(x); }, 510, 1e-3);
+    ADD_FAILURE() << "designed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("decades per decade"), std::string::npos) << e.what();
+  }
+  const std::string path = WriteTemp("steep.xml", R"(<diagram name="s" rate="510" duration="1">
+  <block name="g" type="SeismicNoise"><param name="asd" value="1:1e-95 6.5:1e-9"/></block>
+  <probe name="g" signal="g.out"/></diagram>)");
+  const CliResult r = RunCli("run " + path + " -o " + TempDir() + "/o.csv");
+  EXPECT_TRUE(r.status == 0 || r.status == 2) << r.status << r.err;
 }
 
 }  // namespace e2e::test

@@ -1,0 +1,26 @@
+// The fuzz targets: each takes one input as a reader would get it from a
+// file. A refusal (DiagramError, RunError, ParamError, std::invalid_argument)
+// is a correct answer; only a crash, a hang, a sanitizer report or any other
+// exception is a finding. The same functions run under libFuzzer
+// (tools/fuzz) and, on the kept inputs of regressions/ and seeds/, in the
+// test suite.
+#pragma once
+
+#include <string>
+
+namespace e2e::fuzz {
+
+// A diagram file: loaded, flattened, wired, scheduled, fused, and run for up
+// to 64 steps (SeismicNoise, whose design takes up to a second, left out).
+void Diagram(const std::string& data);
+// A parameter value: evaluated in a scope with a few names.
+void Expression(const std::string& data);
+// A foton filter file: read, every section's cascade made, every design
+// string parsed and discretized.
+void Foton(const std::string& data);
+// A foton design string, parsed and discretized at 16384 Hz.
+void Design(const std::string& data);
+// A CSV file, read both ways (with and without empty fields).
+void Csv(const std::string& data);
+
+}  // namespace e2e::fuzz
