@@ -8,6 +8,7 @@
 
 #include "engine/core/Catalogue.h"
 #include "engine/io/Csv.h"
+#include "engine/io/ReadFile.h"
 
 namespace e2e {
 
@@ -29,8 +30,7 @@ class FileSource final : public Primitive<FileSource> {
 std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   namespace fs = std::filesystem;
   const fs::path path = c.Resolve(p.Text("file"));
-  if (!fs::is_regular_file(path))
-    throw ParamError("file", "file '" + path.string() + "' not found");
+  if (!IsRegularFile(path)) throw ParamError("file", "file '" + path.string() + "' not found");
   // A mistake in the file is reported at the file's own line.
   CsvTable table = ReadCsv(path.string());
   const int col = table.Find(p.Text("column"));

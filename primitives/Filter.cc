@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "engine/core/ParamScope.h"
+#include "engine/io/ReadFile.h"
 #include "primitives/support/FilterDesign.h"
 #include "primitives/support/Foton.h"
 
@@ -71,7 +72,7 @@ std::vector<Complex> Roots(const Params& p, const std::string& name) {
 Cascade FotonCascade(const Params& p, const BuildContext& c) {
   namespace fs = std::filesystem;
   const fs::path path = c.Resolve(p.Text("foton"));
-  if (!fs::is_regular_file(path))
+  if (!IsRegularFile(path))
     throw ParamError("foton", "foton file '" + path.string() + "' not found");
   const FotonFile file = ReadFoton(path.string());
   if (file.rate != 0 && file.rate != c.rate)

@@ -19,6 +19,7 @@
 #include "engine/core/Catalogue.h"
 #include "engine/core/ParamScope.h"
 #include "engine/io/Csv.h"
+#include "engine/io/ReadFile.h"
 #include "primitives/support/AsdTarget.h"
 #include "primitives/support/NoiseShaping.h"
 #include "primitives/support/Random.h"
@@ -91,7 +92,7 @@ AsdTarget TargetFromParams(const Params& p, const BuildContext& c) {
     }
     namespace fs = std::filesystem;
     const fs::path path = c.Resolve(p.Text("asd_file"));
-    if (!fs::is_regular_file(path))
+    if (!IsRegularFile(path))
       throw ParamError("asd_file", "ASD file '" + path.string() + "' not found");
     const CsvTable t = ReadCsv(path.string());
     int fcol = t.Find("f"), acol = t.Find("asd");

@@ -100,6 +100,15 @@ double ParamScope::Number(const std::string& expr, const SourceLocation& where) 
     std::vector<std::pair<std::string, double*>> vars;
   };
   thread_local std::unordered_map<std::string, std::unique_ptr<Compiled>> cache;
+  // Bounded: emptied, when full, by an evaluation that no other evaluation
+  // on this thread is waiting on (an outer one holds its entry).
+  thread_local int depth = 0;
+  constexpr size_t kMaxCached = 4096;
+  if (depth == 0 && cache.size() >= kMaxCached) cache.clear();
+  struct Depth {
+    Depth() { ++depth; }
+    ~Depth() { --depth; }
+  } nested;
   try {
     auto it = cache.find(expr);
     if (it == cache.end()) {

@@ -191,7 +191,7 @@ class FileReader {
       const fs::path candidate =
           fs::path(file).is_absolute() ? fs::path(file) : fs::path(dir) / file;
       tried.push_back(candidate.string());
-      if (fs::is_regular_file(candidate)) {
+      if (IsRegularFile(candidate)) {
         Read(candidate.string(), false, f.At(n));
         return;
       }

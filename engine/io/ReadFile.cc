@@ -42,3 +42,17 @@ std::string ReadInputFile(const std::string& path, const SourceLocation& from, s
 }
 
 }  // namespace e2e
+
+namespace e2e {
+
+bool IsRegularFile(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+bool IsFolder(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+}  // namespace e2e

@@ -17,3 +17,12 @@ std::string ReadInputFile(const std::string& path, const SourceLocation& from,
                           std::size_t limit = kMaxInputBytes);
 
 }  // namespace e2e
+
+namespace e2e {
+
+// Whether `path` names a regular file (a folder); false for names the system
+// refuses (too long, bad characters) rather than an exception.
+bool IsRegularFile(const std::string& path);
+bool IsFolder(const std::string& path);
+
+}  // namespace e2e

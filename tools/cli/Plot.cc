@@ -15,6 +15,7 @@
 #include "engine/analysis/Measure.h"
 #include "engine/analysis/Spectrum.h"
 #include "engine/io/Csv.h"
+#include "engine/io/ReadFile.h"
 #include "tools/cli/Common.h"
 
 namespace e2e {
@@ -49,10 +50,10 @@ int PlotCommand(const PlotArgs& a) {
   namespace fs = std::filesystem;
   // gnuplot writes beside the final name; the picture is renamed into place
   // only when gnuplot succeeded.
-  if (fs::is_directory(a.output))
+  if (IsFolder(a.output))
     throw DiagramError({"--output", 0}, "'" + a.output + "' is a folder; give a file name");
   const fs::path final_path = fs::absolute(a.output);
-  if (!fs::is_directory(final_path.parent_path()))
+  if (!IsFolder(final_path.parent_path()))
     throw DiagramError({"--output", 0}, "cannot write '" + a.output + "': there is no folder '" +
                                             final_path.parent_path().string() + "'");
   const std::string drawn = (final_path.parent_path() / ("." + final_path.filename().string() +
