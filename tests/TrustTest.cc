@@ -71,10 +71,11 @@ void WriteFiles(const std::string& dir) {
   std::ofstream(dir + "/pong.xml")
       << "<library name=\"p\"><include file=\"ping.xml\"/></library>\n";
   std::ofstream(dir + "/notlib.xml") << "<diagram name=\"x\"/>\n";
-  std::ofstream(dir + "/bin.xml") << std::string(
+  // The start of an executable: control bytes, NULs, and a '<' among them.
+  const char binary[] =
       "\x7f"
-      "ELF\x02\x01\x01\0\0\0<\x01\x02>",
-      16);
+      "ELF\x02\x01\x01\0\0\0<\x01\x02>";
+  std::ofstream(dir + "/bin.xml") << std::string(binary, sizeof binary - 1);
   std::ofstream(dir + "/asd.csv") << "f,asd\n1,1e-6\n10,1e-8\n";
   std::ofstream(dir + "/asd_neg.csv") << "f,asd\n1,1e-6\n10,-1e-8\n";
   std::ofstream(dir + "/foton.txt") << "# MODULES M\n# SAMPLING RATE 1024\n"
