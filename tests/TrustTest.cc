@@ -446,6 +446,7 @@ const Case kCases[] = {
     {"OutputFolderMissing", D(C1), "run $D/d.xml -o $D/none/out.csv", 2,
      CMD "--output: ", "there is no folder"},
     {"SeedNotANumber", D(C1), RUN " --seed x", 2, CMD, "--seed"},
+    {"SeedNegative", D(C1), RUN " --seed -1", 2, CMD, "--seed"},
     {"ListUnknownType", nullptr, "list Gian", 2, CMD, "did you mean 'Gain'"},
     {"TfNoInput", D(C1), "tf $D/d.xml --out c.out", 2, CMD, "tf needs --in"},
     {"TfInfiniteFmax", D("<block name=\"g\" type=\"Gain\"><param name=\"k\" value=\"1\"/></block>"),

@@ -25,7 +25,13 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--duration", run.duration, "seconds (overrides the diagram's)");
   run_cmd->add_option("--rate", run.rate, "Hz (overrides the diagram's)");
   run_cmd->add_option("--set", run.sets, "NAME=VALUE: a diagram or block parameter");
-  run_cmd->add_option("--seed", run.seed, "added to every seed of the diagram");
+  run_cmd->add_option("--seed", run.seed, "added to every seed of the diagram")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            return v.empty() || v[0] == '-' ? std::string("must be a whole number from 0 up")
+                                            : std::string();
+          },
+          "N ≥ 0"));
   run_cmd->add_flag("--quiet", run.quiet, "no progress, no warnings");
   run_cmd->add_flag("--keep-partial", run.keep_partial,
                     "when stopped by a signal, keep the rows so far as OUTPUT.partial");
