@@ -645,6 +645,12 @@ TEST(Trust, FailedWritesLeaveNothingAndExit1) {
   EXPECT_EQ(
       WEXITSTATUS(std::system((exe + " run " + dir + "/d.xml > /dev/full 2>/dev/null").c_str())),
       1);
+  for (const char* command : {"check", "modes"})
+    EXPECT_EQ(WEXITSTATUS(std::system(
+                  (exe + " " + command + " " + dir + "/d.xml > /dev/full 2>/dev/null").c_str())),
+              1)
+        << command;
+  EXPECT_EQ(WEXITSTATUS(std::system((exe + " list > /dev/full 2>/dev/null").c_str())), 1);
   EXPECT_EQ(WEXITSTATUS(std::system(
                 ("ulimit -f 64; " + exe + " run " + dir + "/d.xml -o " + dir + "/o.csv 2>/dev/null")
                     .c_str())),

@@ -1,7 +1,10 @@
 // e2esim: the command line (docs/guide.md, "The commands"). Parses the
 // arguments; each subcommand runs in its own file of this folder.
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include "engine/core/Catalogue.h"
@@ -118,14 +121,24 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // What went to standard output through stdio (check, list, modes) is
+  // flushed and checked too: a failed write is a failure.
+  auto finish = [](int status) {
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      std::cerr << "e2esim: error: cannot write standard output: " << std::strerror(errno) << "\n";
+      return status == 0 ? 1 : status;
+    }
+    return status;
+  };
   try {
-    if (*run_cmd) return RunCommand(run);
-    if (*check_cmd) return CheckCommand(check_file, check_sets);
-    if (*list_cmd) return ListCommand(list_type);
-    if (*modes_cmd) return ModesCommand(modes_file, modes_sets, modes_json, modes_normalize);
-    if (*tf_cmd) return TfCommand(tf);
-    if (*asd_cmd) return AsdCommand(asd);
-    if (*plot_cmd) return PlotCommand(plot);
+    if (*run_cmd) return finish(RunCommand(run));
+    if (*check_cmd) return finish(CheckCommand(check_file, check_sets));
+    if (*list_cmd) return finish(ListCommand(list_type));
+    if (*modes_cmd)
+      return finish(ModesCommand(modes_file, modes_sets, modes_json, modes_normalize));
+    if (*tf_cmd) return finish(TfCommand(tf));
+    if (*asd_cmd) return finish(AsdCommand(asd));
+    if (*plot_cmd) return finish(PlotCommand(plot));
   } catch (const DiagramError& e) {
     std::cerr << e.what() << "\n";
     return 2;
