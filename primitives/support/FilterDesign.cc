@@ -71,29 +71,34 @@ void AnalogZpk::Append(const AnalogZpk& o) {
 }
 
 AnalogZpk ZpkFromRoots(const std::vector<Complex>& zeros, const std::vector<Complex>& poles,
-                       double gain, const std::string& plane) {
+                       double gain, const std::string& plane_text) {
+  std::string plane;
+  for (char c : plane_text) plane += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (plane != "s" && plane != "f" && plane != "n")
-    throw std::invalid_argument("plane must be \"s\", \"f\" or \"n\", not \"" + plane + "\"");
+    throw std::invalid_argument("plane must be \"s\", \"f\" or \"n\", not \"" + plane_text + "\"");
   CheckConjugates(zeros, "zero");
   CheckConjugates(poles, "pole");
   AnalogZpk out;
-  Complex k = gain;
+  double k = gain;
   auto convert = [&](const std::vector<Complex>& roots, std::vector<Complex>& into, bool zero) {
     for (Complex r : roots) {
       if (plane == "s") {
         into.push_back(r);
-        continue;
+      } else if (plane == "f") {
+        into.push_back(kTwoPi * r);  // s = 2πr; the factor (s − 2πr), gain as given
+      } else {
+        // n: s = −2πr, the factor normalized by |2πr|: 1 at DC for a stable
+        // root, −1 for a real root in the right half-plane; a root at 0
+        // keeps the factor s/2π.
+        into.push_back(-kTwoPi * r);
+        const double scale = std::abs(r) != 0 ? kTwoPi * std::abs(r) : kTwoPi;
+        k = zero ? k / scale : k * scale;
       }
-      const Complex s = -kTwoPi * r;
-      into.push_back(s);
-      // The factor (s/2π + r) in f, (1 + s/(2πr)) in n: gain 1/2π or 1/(2πr).
-      const Complex scale = (plane == "n" && std::abs(r) != 0) ? -s : Complex(kTwoPi);
-      k = zero ? k / scale : k * scale;
     }
   };
   convert(zeros, out.zeros, true);
   convert(poles, out.poles, false);
-  out.gain = k.real();
+  out.gain = k;
   return out;
 }
 
@@ -198,7 +203,7 @@ bool ParseComplex(const std::string& raw, Complex* value) {
     *v = std::strtod(s.c_str(), &end);
     return *end == '\0';
   };
-  if (t.back() != 'i' && t.find("i*") == std::string::npos) {
+  if (t.back() != 'i' && t.find("i*") == std::string::npos && t.find("*i") == std::string::npos) {
     double re;
     if (!number(t, &re)) return false;
     *value = re;
@@ -218,6 +223,8 @@ bool ParseComplex(const std::string& raw, Complex* value) {
   }
   if (im_text.rfind("i*", 0) == 0)
     im_text = im_text.substr(2);
+  else if (im_text.size() > 2 && im_text.compare(im_text.size() - 2, 2, "*i") == 0)
+    im_text.resize(im_text.size() - 2);
   else if (!im_text.empty() && im_text.back() == 'i')
     im_text.pop_back();
   else
@@ -239,8 +246,10 @@ class DesignParser {
   AnalogZpk Parse() {
     AnalogZpk out = Term();
     Space();
-    while (i_ < s_.size() && s_[i_] == '*') {
-      ++i_;
+    // Factors multiply, with or without '*': zpk(...)gain(2) as foton writes it.
+    while (i_ < s_.size() &&
+           (s_[i_] == '*' || std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '.')) {
+      if (s_[i_] == '*') ++i_;
       out.Append(Term());
       Space();
     }
@@ -264,16 +273,15 @@ class DesignParser {
   AnalogZpk Term() {
     Space();
     const size_t start = i_;
-    std::string name;
-    while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_'))
-      name += s_[i_++];
-    if (name.empty()) throw DesignError(start, "expected a function such as zpk(...)");
-    if (std::isdigit(static_cast<unsigned char>(name[0]))) {
-      i_ = start;
-      AnalogZpk g;
+    if (i_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[i_])) || s_[i_] == '.')) {
+      AnalogZpk g;  // a bare number: a constant factor
       g.gain = Number();
       return g;
     }
+    std::string name;
+    while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_'))
+      name += static_cast<char>(std::tolower(static_cast<unsigned char>(s_[i_++])));
+    if (name.empty()) throw DesignError(start, "expected a function such as zpk(...)");
     Space();
     if (i_ >= s_.size() || s_[i_] != '(') throw DesignError(i_, "expected '(' after " + name);
     ++i_;
@@ -313,8 +321,8 @@ class DesignParser {
     Space();
     Arg a;
     a.at = i_;
-    if (i_ < s_.size() && s_[i_] == '"') {
-      const size_t close = s_.find('"', i_ + 1);
+    if (i_ < s_.size() && (s_[i_] == '"' || s_[i_] == '\'')) {
+      const size_t close = s_.find(s_[i_], i_ + 1);
       if (close == std::string::npos) throw DesignError(i_, "unterminated string");
       a.kind = Arg::kString;
       a.text = s_.substr(i_ + 1, close - i_ - 1);

@@ -119,12 +119,16 @@ TEST(Filter, PlanesFollowFotonConventions) {
                          (s + 20 * M_PI) -
                      1.0),
             1e-6);
-  // f: H = gain/(s/2π + 10); n: DC gain 1; a zero at 0 in n: s/2π.
+  // f: a root r is s = 2πr and the gain is the s-plane gain (foton's "f"):
+  // poles="-10" is H = gain/(s + 20π), a stable low-pass.
   EXPECT_LT(
-      std::abs(response(R"(<param name="poles" value="10"/><param name="plane" value="f"/>)", 1) *
-                   (s / (2 * M_PI) + 10.0) -
+      std::abs(response(R"(<param name="poles" value="-10"/><param name="plane" value="f"/>)", 1) *
+                   (s + 20 * M_PI) -
                1.0),
       1e-6);
+  // n: s = −2πr, each factor normalized by |2πr|: DC gain 1 for a stable
+  // root, −1 for a real root in the right half-plane; a zero at 0: s/2π.
+  EXPECT_NEAR(response(R"(<param name="poles" value="-10"/>)", 0).real(), -1.0, 1e-9);
   EXPECT_NEAR(std::abs(response(R"(<param name="poles" value="10"/>)", 0)), 1.0, 1e-12);
   EXPECT_LT(
       std::abs(
@@ -132,6 +136,26 @@ TEST(Filter, PlanesFollowFotonConventions) {
               (s / (2 * M_PI) / ((1.0 + s / (20 * M_PI)) * (1.0 + s / (2000 * M_PI)))) -
           1.0),
       1e-3);
+}
+
+// Syntax foton accepts: products without '*', roots a+b*i, planes in single
+// quotes, upper-case names, bare numbers.
+TEST(Filter, DesignStringsInEveryFormFotonWrites) {
+  const double rate = 16384;
+  auto response = [&](const std::string& design, double hz) {
+    return Bilinear(ParseDesign(design), rate).Response(hz, rate);
+  };
+  for (double hz : {0.1, 3.0, 50.0}) {
+    const C want = response("zpk([1],[10;10],1,\"n\")*gain(2)", hz);
+    EXPECT_LT(std::abs(response("zpk([1],[10;10],1,\"n\")gain(2)", hz) / want - 1.0), 1e-14);
+    EXPECT_LT(std::abs(response("ZPK([1],[10;10],1,'n') * Gain(2)", hz) / want - 1.0), 1e-14);
+    EXPECT_LT(std::abs(response("zpk([1],[10;10],1,\"n\") 2", hz) / want - 1.0), 1e-14);
+    const C pair = response("zpk([],[-1+2*i;-1-2*i],1,\"f\")", hz);
+    EXPECT_LT(std::abs(response("zpk([],[-1+2i;-1-2i],1,\"f\")", hz) / pair - 1.0), 1e-14);
+    EXPECT_LT(std::abs(response("zpk([],[-1+i*2;-1-i*2],1,\"f\")", hz) / pair - 1.0), 1e-14);
+  }
+  // zpk([],[-1],1,"f") is 1/(s + 2π): stable, DC gain 1/2π.
+  EXPECT_NEAR(response("zpk([],[-1],1,\"f\")", 0).real(), 1 / (2 * M_PI), 1e-12);
 }
 
 TEST(Filter, DesignStringsMatchTheirZpk) {
