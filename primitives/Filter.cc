@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "engine/core/ParamScope.h"
@@ -49,7 +50,7 @@ std::vector<ParamSpec> FilterParams(bool with_roots) {
       Text("design", "", "foton design string, e.g. zpk([1],[10;10],1,\"n\")*gain(3)"),
       Text("foton", "", "CDS filter file"),
       Text("module", "", "filter module (bank) in the foton file"),
-      Text("sections", "", "engaged sections of the module, e.g. \"1 2 5\" (FM1…FM10)"),
+      Text("sections", "", "engaged sections of the module, e.g. \"1 2 5\" (FM1…FM10); \"\": none"),
       Num("prewarp", "0", "Hz", "bilinear transform exact at this frequency (0: none)")};
   p.insert(p.end(), rest.begin(), rest.end());
   return p;
@@ -75,24 +76,40 @@ Cascade FotonCascade(const Params& p, const BuildContext& c) {
   if (!IsRegularFile(path))
     throw ParamError("foton", "foton file '" + path.string() + "' not found");
   const FotonFile file = ReadFoton(path.string());
-  if (file.rate != 0 && file.rate != c.rate)
-    throw ParamError("foton", fmt::format("'{}' (line {}) is sampled at {:g} Hz, the diagram at "
-                                          "{:g} Hz",
-                                          path.string(), file.rate_line, file.rate, c.rate));
+  for (const std::string& w : file.warnings) c.WarnText(w);
   if (!p.Given("module")) throw ParamError("foton", "a foton filter needs module=\"…\"");
-  auto it = file.modules.find(p.Text("module"));
+  const std::string& module = p.Text("module");
+  auto it = file.modules.find(module);
   if (it == file.modules.end()) {
     std::string names;
     for (const auto& [m, s] : file.modules) names += (names.empty() ? "" : ", ") + m;
-    throw ParamError("module", "no module '" + p.Text("module") + "' in '" + path.string() +
-                                   "' (modules: " + names + ")");
+    throw ParamError(
+        "module", "no module '" + module + "' in '" + path.string() + "' (modules: " + names + ")");
   }
-  const auto words = SplitWords(p.Text("sections"));
-  if (words.empty())
+  // The module's own sampling line, else the file's; a file with neither is
+  // taken at the diagram's rate, with a warning.
+  double rate = file.rate;
+  int rate_line = file.rate_line;
+  if (auto m = file.module_rate.find(module); m != file.module_rate.end())
+    rate = m->second.hz, rate_line = m->second.line;
+  if (rate == 0)
+    c.Warn({path.string(), 0}, fmt::format("no sampling rate for module '{}'; its coefficients "
+                                           "are taken as designed for {:g} Hz, the diagram's "
+                                           "rate",
+                                           module, c.rate));
+  else if (rate != c.rate)
+    throw ParamError("foton", fmt::format("'{}' (line {}) samples module '{}' at {:g} Hz, the "
+                                          "diagram at {:g} Hz",
+                                          path.string(), rate_line, module, rate, c.rate));
+  if (!p.Given("sections"))
     throw ParamError("sections",
-                     "sections must name the engaged filters, e.g. \"1 2 5\" (FM1…FM10)");
+                     "sections must name the engaged filters, e.g. \"1 2 5\" (FM1…FM10), or be "
+                     "\"\" for none");
+  // An empty list engages nothing: the module passes its input (with its
+  // offset, gain and limit).
   Cascade out;
-  for (const std::string& w : words) {
+  std::vector<int> engaged;
+  for (const std::string& w : SplitWords(p.Text("sections"))) {
     double v;
     try {
       v = p.Evaluate(w, "sections");
@@ -101,10 +118,14 @@ Cascade FotonCascade(const Params& p, const BuildContext& c) {
     }
     if (v < 1 || v > 10 || v != static_cast<int>(v))
       throw ParamError("sections", "section index " + w + " is outside 1–10");
-    const FotonSection& s = it->second[static_cast<int>(v) - 1];
+    const int fm = static_cast<int>(v);
+    if (std::find(engaged.begin(), engaged.end(), fm) != engaged.end())
+      throw ParamError("sections", "FM" + std::to_string(fm) + " is listed twice");
+    engaged.push_back(fm);
+    const FotonSection& s = it->second[fm - 1];
     if (!s.defined)
-      throw ParamError("sections", "FM" + w + " of module '" + p.Text("module") +
-                                       "' is empty in '" + path.string() + "'");
+      throw ParamError(
+          "sections", "FM" + w + " of module '" + module + "' is empty in '" + path.string() + "'");
     const Cascade part = s.ToCascade();
     out.sections.insert(out.sections.end(), part.sections.begin(), part.sections.end());
   }

@@ -12,6 +12,17 @@ std::string BuildContext::Resolve(const std::string& name) const {
   return (p.is_absolute() ? p : std::filesystem::path(dir) / p).string();
 }
 
+void BuildContext::Warn(const SourceLocation& where, const std::string& message) const {
+  if (!warnings) return;
+  std::string at = where.file.empty() ? "e2esim" : where.file;
+  if (where.line > 0) at += ":" + std::to_string(where.line);
+  warnings->push_back(at + ": warning: " + Printable(message));
+}
+
+void BuildContext::WarnText(const std::string& line) const {
+  if (warnings) warnings->push_back(Printable(line));
+}
+
 Catalogue::Catalogue(std::vector<const PrimitiveType*> types) : types_(std::move(types)) {
   for (size_t i = 1; i < types_.size(); ++i)
     if (!(types_[i - 1]->type < types_[i]->type))

@@ -26,9 +26,15 @@ struct BuildContext {
   long steps = 0;                 // N = round(duration * rate)
   std::string dir;                // folder of the file that declares the block
   std::uint64_t seed_offset = 0;  // --seed
+  // Where a primitive's warnings go ("file:line: warning: …"); may be null.
+  std::vector<std::string>* warnings = nullptr;
 
   // A file named by a parameter: as given if absolute, else relative to dir.
   std::string Resolve(const std::string& name) const;
+  // A warning about something the user may not have meant, at `where`.
+  void Warn(const SourceLocation& where, const std::string& message) const;
+  // A warning already formatted as "file:line: warning: …".
+  void WarnText(const std::string& line) const;
 };
 
 struct PrimitiveType {

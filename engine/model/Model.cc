@@ -72,6 +72,7 @@ class Flattener {
     context_.rate = model_.rate;
     context_.steps = model_.steps;
     context_.seed_offset = options_.seed;
+    context_.warnings = &model_.warnings;
 
     Expand(diagram_.top, "", globals_, {});
     for (const auto& [name, value] : options_.sets)

@@ -34,6 +34,20 @@ bool ToNumber(const std::string& s, double* v) {
 
 FotonFile ReadFoton(const std::string& path) { return ParseFoton(ReadInputFile(path, {}), path); }
 
+namespace {
+// A module by name; one missing from # MODULES is taken, with a warning, as
+// foton and the real-time code take it.
+std::map<std::string, std::array<FotonSection, 10>>::iterator Module(FotonFile& f,
+                                                                     const std::string& name,
+                                                                     size_t line) {
+  auto it = f.modules.find(name);
+  if (it != f.modules.end()) return it;
+  f.warnings.push_back(f.path + ":" + std::to_string(line + 1) + ": warning: module '" + name +
+                       "' is not listed in # MODULES; read all the same");
+  return f.modules.emplace(name, std::array<FotonSection, 10>{}).first;
+}
+}  // namespace
+
 FotonFile ParseFoton(const std::string& text, const std::string& path) {
   std::istringstream in(text);
   FotonFile f;
@@ -68,13 +82,21 @@ FotonFile ParseFoton(const std::string& text, const std::string& path) {
       if (h[0] == "MODULES") {
         for (size_t j = 1; j < h.size(); ++j) f.modules[h[j]];
       } else if (h[0] == "SAMPLING") {
-        if (!ToNumber(h.back(), &f.rate) || !(f.rate > 0))
-          fail(i, "bad sampling rate '" + h.back() + "'");
-        f.rate_line = static_cast<int>(i + 1);
+        // "# SAMPLING RATE 16384" is the file's; "# SAMPLING MODULE 2048" one module's.
+        double rate = 0;
+        if (h.size() < 3 || !ToNumber(h.back(), &rate) || !(rate > 0) || !std::isfinite(rate))
+          fail(i,
+               "bad sampling rate line (expected # SAMPLING RATE <Hz> or # SAMPLING <module> "
+               "<Hz>)");
+        if (h[1] == "RATE") {
+          f.rate = rate;
+          f.rate_line = static_cast<int>(i + 1);
+        } else {
+          f.module_rate[h[1]] = {rate, static_cast<int>(i + 1)};
+        }
       } else if (h[0] == "DESIGN" && h.size() >= 3) {
-        auto it = f.modules.find(h[1]);
+        auto it = Module(f, h[1], i);
         double index;
-        if (it == f.modules.end()) fail(i, "module '" + h[1] + "' is not listed in # MODULES");
         if (!ToNumber(h[2], &index) || index < 0 || index > 9 || index != static_cast<int>(index))
           fail(i, "section index '" + h[2] + "' must be 0–9");
         std::string design;
@@ -94,8 +116,7 @@ FotonFile ParseFoton(const std::string& text, const std::string& path) {
            "a coefficient line needs 12 fields (module, index, type, sections, ramp, "
            "timeout, name, gain, a1 a2 b1 b2); this one has " +
                std::to_string(w.size()));
-    auto it = f.modules.find(w[0]);
-    if (it == f.modules.end()) fail(i, "module '" + w[0] + "' is not listed in # MODULES");
+    auto it = Module(f, w[0], i);
     double index, count, gain;
     if (!ToNumber(w[1], &index) || index < 0 || index > 9 || index != static_cast<int>(index))
       fail(i, "section index '" + w[1] + "' must be 0–9");

@@ -36,9 +36,15 @@ struct FotonSection {
 
 struct FotonFile {
   std::string path;
-  double rate = 0;  // 0: the file gives none
+  double rate = 0;  // "# SAMPLING RATE …"; 0: the file gives none
   int rate_line = 0;
+  struct Rate {
+    double hz;
+    int line;
+  };
+  std::map<std::string, Rate> module_rate;  // "# SAMPLING MODULE …" lines
   std::map<std::string, std::array<FotonSection, 10>> modules;
+  std::vector<std::string> warnings;  // "file:line: warning: …"
 };
 
 // Throws DiagramError at the file's own line for anything malformed.

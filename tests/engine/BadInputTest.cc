@@ -163,7 +163,7 @@ const BadCase kCases[] = {
      "<diagram name=\"d\" rate=\"16384\" duration=\"1\">\n<block name=\"f\" type=\"Filter\">"
      "\n<param name=\"foton\" value=\"good.txt\"/><param name=\"module\" value=\"M\"/>"
      "<param name=\"sections\" value=\"1\"/></block>\n</diagram>",
-     3, "sampled at 2048 Hz, the diagram at 16384 Hz"},
+     3, "samples module 'M' at 2048 Hz, the diagram at 16384 Hz"},
     {"FotonSectionOutside1To10",
      "<diagram name=\"d\" rate=\"2048\" duration=\"1\">\n<block name=\"f\" type=\"Filter\">"
      "<param name=\"foton\" value=\"good.txt\"/><param name=\"module\" value=\"M\"/>\n"

@@ -246,3 +246,57 @@ TEST(FilterBank, AddsOffsetAppliesGainAndLimits) {
 }
 
 }  // namespace e2e::test
+
+namespace e2e::test {
+
+// Files as real detectors have them: a module missing from # MODULES is read
+// (with a warning), a module's own # SAMPLING line is its rate, a file with
+// no rate is taken at the diagram's (with a warning); FM listed twice is an
+// error, and an empty list engages nothing.
+TEST(Foton, FilesAsTheRealTimeCodeReadsThem) {
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/f.txt") << "# MODULES A\n# SAMPLING RATE 16384\n# SAMPLING B 2048\n"
+                                   "A 0 21 1 0 0 a 1 -0.5 0 0 0\n"
+                                   "B 3 21 1 0 0 b 2 -0.5 0 0 0\n";
+  std::ofstream(dir + "/norate.txt") << "# MODULES A\nA 0 21 1 0 0 a 1 -0.5 0 0 0\n";
+  auto check = [&](const std::string& rate, const std::string& block) {
+    std::ofstream(dir + "/d.xml") << "<diagram name=\"d\" rate=\"" << rate << "\" duration=\"1\">\n"
+                                  << block << "\n<probe name=\"y\" signal=\"f.out\"/></diagram>\n";
+    return RunCli("check " + dir + "/d.xml");
+  };
+  // B is not in # MODULES, and samples at 2048 Hz.
+  const CliResult b =
+      check("2048", R"(<block name="f" type="FilterBank"><param name="foton" value="f.txt"/>
+    <param name="module" value="B"/><param name="sections" value="4"/></block>)");
+  EXPECT_EQ(b.status, 0) << b.err;
+  EXPECT_NE(b.err.find("f.txt:5: warning: module 'B' is not listed in # MODULES"),
+            std::string::npos)
+      << b.err;
+  const CliResult a16 =
+      check("16384", R"(<block name="f" type="FilterBank"><param name="foton" value="f.txt"/>
+    <param name="module" value="A"/><param name="sections" value="1"/></block>)");
+  EXPECT_EQ(a16.status, 0) << a16.err;
+  const CliResult b16 =
+      check("16384", R"(<block name="f" type="FilterBank"><param name="foton" value="f.txt"/>
+    <param name="module" value="B"/><param name="sections" value="4"/></block>)");
+  EXPECT_EQ(b16.status, 2);
+  EXPECT_NE(b16.err.find("samples module 'B' at 2048 Hz"), std::string::npos) << b16.err;
+  const CliResult none =
+      check("512", R"(<block name="f" type="FilterBank"><param name="foton" value="norate.txt"/>
+    <param name="module" value="A"/><param name="sections" value="1"/></block>)");
+  EXPECT_EQ(none.status, 0) << none.err;
+  EXPECT_NE(none.err.find("warning: no sampling rate for module 'A'"), std::string::npos)
+      << none.err;
+  const CliResult twice =
+      check("16384", R"(<block name="f" type="FilterBank"><param name="foton" value="f.txt"/>
+    <param name="module" value="A"/><param name="sections" value="1 1"/></block>)");
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.err.find("FM1 is listed twice"), std::string::npos) << twice.err;
+  // All off: the module is its gain.
+  const auto y = RunPrimitive(
+      "FilterBank", {{"foton", dir + "/f.txt"}, {"module", "A"}, {"sections", ""}, {"gain", "3"}},
+      {{1, 2, 4}}, 3, 16384);
+  EXPECT_EQ(y[0], (std::vector<double>{3, 6, 12}));
+}
+
+}  // namespace e2e::test
