@@ -44,6 +44,10 @@ class Filter final : public Primitive<Filter> {
         gain_ * RunAndCommitSections(sections_.data(), count_, *f.in[0] + offset_, f.x), limit_);
   }
   std::optional<SectionBank> Bank() const override;
+  bool TransferAt(double f, double rate, std::vector<Complex>* g) const override {
+    *g = {gain_ * cascade_.Response(f, rate)};
+    return true;
+  }
 
   const Cascade& cascade() const { return cascade_; }
 

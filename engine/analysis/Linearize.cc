@@ -56,6 +56,31 @@ BlockJacobian Differentiate(const Block& block, const std::vector<double>& x0,
   return j;
 }
 
+// Every block's Jacobians about the operating point of step 0 (sources, which
+// have no inputs, get none).
+std::vector<BlockJacobian> OperatingJacobians(const Model& model) {
+  Simulator sim(model);
+  const RunState start = sim.Save();  // the initial state, before the outputs of step 0
+  sim.ComputeOutputs();               // the operating point: step 0
+  const Tick tick{0, 0.0};
+  const int nb = static_cast<int>(model.blocks.size());
+  std::vector<BlockJacobian> jac(nb);
+  for (int b = 0; b < nb; ++b) {
+    const FlatBlock& fb = model.blocks[b];
+    const int nx = static_cast<int>(fb.block->state_names().size());
+    const int nu = static_cast<int>(fb.block->inputs().size());
+    if (nu == 0) continue;
+    const int xo = sim.state_offset(b);
+    std::vector<double> x0(start.x.begin() + xo, start.x.begin() + xo + nx);
+    std::vector<double> u0(nu);
+    for (int i = 0; i < nu; ++i)
+      u0[i] = fb.drivers[i].connected() ? *sim.Signal(fb.drivers[i]) : 0.0;
+    const auto wo = start.words.begin() + sim.word_offset(b);
+    jac[b] = Differentiate(*fb.block, x0, u0, {wo, wo + fb.block->signature().words}, tick);
+  }
+  return jac;
+}
+
 }  // namespace
 
 std::complex<double> LinearModel::Response(double f, int output, int input) const {
@@ -72,10 +97,6 @@ std::complex<double> LinearModel::Response(double f, int output, int input) cons
 LinearModel Linearize(const Model& model,
                       const std::vector<std::vector<std::pair<int, int>>>& inputs,
                       const std::vector<SignalRef>& outputs) {
-  Simulator sim(model);
-  const RunState start = sim.Save();  // the initial state, before the outputs of step 0
-  sim.ComputeOutputs();               // the operating point: step 0
-  const Tick tick{0, 0.0};
   const int nb = static_cast<int>(model.blocks.size());
   // A block without inputs is a source: nothing in the diagram can drive its
   // state, so only its outputs' values at the operating point enter, and its
@@ -96,20 +117,7 @@ LinearModel Linearize(const Model& model,
   const int ne = static_cast<int>(inputs.size());
 
   // Operating point of every block, then its Jacobians.
-  std::vector<BlockJacobian> jac(nb);
-  for (int b = 0; b < nb; ++b) {
-    const FlatBlock& fb = model.blocks[b];
-    const int nx = static_cast<int>(fb.block->state_names().size());
-    const int nu = static_cast<int>(fb.block->inputs().size());
-    if (nu == 0) continue;
-    const int xo = sim.state_offset(b);
-    std::vector<double> x0(start.x.begin() + xo, start.x.begin() + xo + nx);
-    std::vector<double> u0(nu);
-    for (int i = 0; i < nu; ++i)
-      u0[i] = fb.drivers[i].connected() ? *sim.Signal(fb.drivers[i]) : 0.0;
-    const auto wo = start.words.begin() + sim.word_offset(b);
-    jac[b] = Differentiate(*fb.block, x0, u0, {wo, wo + fb.block->signature().words}, tick);
-  }
+  const std::vector<BlockJacobian> jac = OperatingJacobians(model);
 
   // Each signal as a row over (X, e), block by block in execution order.
   std::vector<std::vector<Eigen::RowVectorXd>> sig(nb);
@@ -207,6 +215,66 @@ std::vector<Mode> OscillatingModes(const LinearModel& lin, int* other) {
             [](const Mode& a, const Mode& b) { return a.f_hz < b.f_hz; });
   if (other) *other = rest;
   return modes;
+}
+
+}  // namespace e2e
+
+namespace e2e {
+
+std::vector<std::complex<double>> FrequencyResponse(const Model& model,
+                                                    const std::vector<std::pair<int, int>>& input,
+                                                    SignalRef output,
+                                                    const std::vector<double>& frequencies) {
+  using Cx = std::complex<double>;
+  const std::vector<BlockJacobian> jac = OperatingJacobians(model);
+  const int nb = static_cast<int>(model.blocks.size());
+  // One unknown per output port of every block: y = G(z)·u, u = wiring·y + excitation.
+  std::vector<int> out_offset(nb);
+  int n = 0;
+  for (int b = 0; b < nb; ++b) {
+    out_offset[b] = n;
+    n += static_cast<int>(model.blocks[b].block->outputs().size());
+  }
+  std::vector<Cx> h;
+  std::vector<Cx> exact;
+  for (const double f : frequencies) {
+    const Cx z = std::exp(Cx(0, 2 * M_PI * f / model.rate));
+    Eigen::MatrixXcd m = Eigen::MatrixXcd::Identity(n, n);
+    Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(n);
+    for (int b = 0; b < nb; ++b) {
+      const FlatBlock& fb = model.blocks[b];
+      const int nu = static_cast<int>(fb.block->inputs().size());
+      const int ny = static_cast<int>(fb.block->outputs().size());
+      if (nu == 0) continue;  // a source: its outputs do not move
+      // The block's own transfer matrix at z: exact where the block gives it
+      // (a filter's sections), else from its Jacobians.
+      Eigen::MatrixXcd g(ny, nu);
+      if (fb.block->linear() && fb.block->TransferAt(f, model.rate, &exact)) {
+        for (int r = 0; r < ny; ++r)
+          for (int c = 0; c < nu; ++c) g(r, c) = exact[r * nu + c];
+      } else {
+        const BlockJacobian& j = jac[b];
+        g = j.D.cast<Cx>();
+        if (j.A.rows() > 0) {
+          Eigen::MatrixXcd zi = -j.A.cast<Cx>();
+          zi.diagonal().array() += z;
+          g += j.C.cast<Cx>() * zi.partialPivLu().solve(j.B.cast<Cx>());
+        }
+      }
+      for (int c = 0; c < nu; ++c) {
+        const SignalRef d = fb.drivers[c];
+        double excited = 0;
+        for (const auto& [eb, ei] : input) excited += eb == b && ei == c;
+        for (int r = 0; r < ny; ++r) {
+          if (d.connected()) m(out_offset[b] + r, out_offset[d.block] + d.port) -= g(r, c);
+          rhs(out_offset[b] + r) += g(r, c) * excited;
+        }
+      }
+    }
+    const Eigen::VectorXcd y = m.partialPivLu().solve(rhs);
+    h.push_back(y(out_offset[output.block] + output.port));
+  }
+  return h;
 }
 
 }  // namespace e2e

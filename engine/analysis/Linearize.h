@@ -36,6 +36,18 @@ LinearModel Linearize(const Model& model,
                       const std::vector<std::vector<std::pair<int, int>>>& inputs,
                       const std::vector<SignalRef>& outputs);
 
+// The transfer function from an excitation added at every primitive input of
+// `input` to `output`, at each frequency (Hz), about the same operating point
+// as Linearize. Not through (zI − A)⁻¹ of the whole diagram, whose dense
+// solve loses digits for long cascades of sections near z = 1: each block's
+// own transfer matrix is evaluated at z — exactly for blocks that give it (a
+// filter's product of sections), from the block's small Jacobians otherwise —
+// and the interconnection y = G(z)·(W·y + e) is solved for the signals y.
+std::vector<std::complex<double>> FrequencyResponse(const Model& model,
+                                                    const std::vector<std::pair<int, int>>& input,
+                                                    SignalRef output,
+                                                    const std::vector<double>& frequencies);
+
 struct Mode {
   std::complex<double> s;  // continuous-time eigenvalue rate·ln(z), Im s > 0
   double f_hz, q, gamma;

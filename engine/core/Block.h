@@ -140,6 +140,13 @@ class Block {
   // a filter module of sections with direct feedthrough, input `in`.
   virtual std::optional<SectionBank> Bank() const { return std::nullopt; }
 
+  // The block's transfer matrix at frequency f (Hz) for a linear block, as
+  // outputs × inputs row-major into *g, when the block can evaluate it better
+  // than from its state space (a filter: the product of its sections).
+  virtual bool TransferAt(double /*f*/, double /*rate*/, std::vector<Complex>* /*g*/) const {
+    return false;
+  }
+
   // A line of characteristic numbers for `check` and `modes` (e.g. a
   // mirror's natural frequencies); empty for most blocks.
   virtual std::string Describe() const { return ""; }

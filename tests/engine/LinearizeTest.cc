@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/analysis/Linearize.h"
+#include "primitives/Filter.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -69,6 +70,53 @@ TEST(Linearize, ABlockThatDoesNotDeclareLinearityGetsCorrectSmallSignalModes) {
   const double theta = std::acos(1 - T * T * k / 2);
   EXPECT_NEAR(modes[0].f_hz, theta * rate / (2 * M_PI), 1e-7);
   EXPECT_NEAR(modes[0].gamma, 0, 1e-6);
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+
+// A filter module of 20 sections with resonances near 0.6 Hz at 16384 Hz, in
+// a loop with a gain: the transfer function matches the product of the
+// sections' own responses, closed through the loop, to 1e-9 at every
+// frequency, resonances included. (Through a dense (zI − A)⁻¹ of the 40
+// states it does not.)
+TEST(FrequencyResponse, ALongCascadeIsAsAccurateAsItsSections) {
+  std::string design;
+  for (int j = 0; j < 20; ++j) {
+    const double f = 0.5 + 0.01 * j;
+    design += (j ? "*" : "") + std::string("pole2(") + std::to_string(f) + ",30)*zero2(" +
+              std::to_string(f * 1.03) + ",25)";
+  }
+  const std::string xml = R"(<diagram name="c" rate="16384">
+      <block name="f" type="FilterBank"><param name="design" value=")" +
+                          design + R"("/></block>
+      <block name="k" type="Gain"><param name="k" value="-0.3"/></block>
+      <block name="z" type="Delay"/>
+      <block name="s" type="Sum"/>
+      <connect from="s.out" to="f.in"/><connect from="f.out" to="z.in"/>
+      <connect from="z.out" to="k.in"/><connect from="k.out" to="s.in2"/>
+    </diagram>)";
+  ModelOptions o;
+  o.need_duration = false;
+  const Model m = BuildXml(xml, o);
+  const int fb = m.FindBlock("f");
+  const Cascade& c = dynamic_cast<const Filter&>(*m.blocks[fb].block).cascade();
+  ASSERT_EQ(c.sections.size(), 20u);
+  std::vector<double> f;
+  for (double x = 0.3; x < 1.0; x += 0.0013) f.push_back(x);
+  const auto h = FrequencyResponse(m, m.FindInputs("s.in1"), *m.FindOutput("f.out"), f);
+  const LinearModel lin = Linearize(m, {m.FindInputs("s.in1")}, {*m.FindOutput("f.out")});
+  double worst = 0, worst_dense = 0;
+  for (size_t j = 0; j < f.size(); ++j) {
+    // f.out = F·(e + k·z⁻¹·f.out)  ⇒  f.out/e = F / (1 − k·z⁻¹·F)
+    const Complex zinv = std::exp(Complex(0, -2 * M_PI * f[j] / 16384));
+    const Complex F = c.Response(f[j], 16384);
+    const Complex want = F / (1.0 + 0.3 * zinv * F);
+    worst = std::max(worst, std::abs(h[j] / want - 1.0));
+    worst_dense = std::max(worst_dense, std::abs(lin.Response(f[j]) / want - 1.0));
+  }
+  EXPECT_LT(worst, 1e-9) << "dense (zI - A)^-1 gives " << worst_dense;
 }
 
 }  // namespace e2e::test

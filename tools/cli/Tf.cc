@@ -82,8 +82,7 @@ int TfCommand(const TfArgs& a) {
       coherence.push_back(r.coherence);
     }
   } else {
-    const LinearModel lin = Linearize(m, {input}, {*output});
-    for (double x : f) h.push_back(lin.Response(x));
+    h = FrequencyResponse(m, input, *output, f);
   }
   std::string out = a.measure ? "f,mag,phase_deg,re,im,coherence\n" : "f,mag,phase_deg,re,im\n";
   for (size_t j = 0; j < f.size(); ++j) {
