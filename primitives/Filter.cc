@@ -51,7 +51,8 @@ std::vector<ParamSpec> FilterParams(bool with_roots) {
       Text("foton", "", "CDS filter file"),
       Text("module", "", "filter module (bank) in the foton file"),
       Text("sections", "", "engaged sections of the module, e.g. \"1 2 5\" (FM1…FM10); \"\": none"),
-      Num("prewarp", "0", "Hz", "bilinear transform exact at this frequency (0: none)")};
+      Num("prewarp", "0", "Hz",
+          "0: every root at its own frequency, as foton; F: exact at F only; -1: plain")};
   p.insert(p.end(), rest.begin(), rest.end());
   return p;
 }
@@ -141,8 +142,10 @@ Cascade CascadeFromParams(const Params& p, const BuildContext& c, bool with_root
     throw ParamError(p.Given("foton") ? "foton" : (p.Given("design") ? "design" : "sos"),
                      "give one of zeros/poles, sos, design or foton, not several");
   const double prewarp = p.Number("prewarp");
-  if (prewarp < 0 || prewarp >= c.rate / 2)
-    throw ParamError("prewarp", "prewarp must be between 0 (off) and Nyquist");
+  if (!(prewarp == kPrewarpNone || (prewarp >= 0 && prewarp < c.rate / 2)))
+    throw ParamError("prewarp",
+                     "prewarp must be 0 (each root, as foton), a frequency below Nyquist, or -1 "
+                     "(the plain transform)");
   try {
     if (roots) {
       try {

@@ -1,5 +1,7 @@
 #include "primitives/support/FilterDesign.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -110,10 +112,35 @@ Cascade BilinearScaled(const AnalogZpk& zpk, double rate, double prewarp_hz, dou
   if (zpk.zeros.size() > zpk.poles.size())
     throw std::invalid_argument("more zeros than poles: the filter is not proper");
   double c = 2 * rate;
+  AnalogZpk warped;
   if (prewarp_hz > 0) {
     const double w = kTwoPi * prewarp_hz;
     if (prewarp_hz >= rate / 2) throw std::invalid_argument("prewarp must be below Nyquist");
     c = w / std::tan(w / (2 * rate));
+  } else if (prewarp_hz == kPrewarpEachRoot) {
+    // Foton's rule: each root keeps its angle and moves to the magnitude
+    // whose image under s = 2·rate·(z − 1)/(z + 1) is its own frequency,
+    // |s| → 2·rate·tan(|s|/(2·rate)); the gain moves with the roots so that
+    // the value at DC stays. Roots at or beyond Nyquist cannot be warped.
+    warped = zpk;
+    double scale = 1;
+    auto warp = [&](std::vector<Complex>& roots, bool zero) {
+      for (Complex& r : roots) {
+        const double m = std::abs(r);
+        if (m == 0) continue;
+        if (m / c >= M_PI / 2)
+          throw std::invalid_argument(
+              fmt::format("a {} at {:g} Hz is at or above Nyquist ({:g} Hz)",
+                          zero ? "zero" : "pole", m / kTwoPi, rate / 2));
+        const double f = c * std::tan(m / c) / m;
+        r *= f;
+        scale = zero ? scale / f : scale * f;
+      }
+    };
+    warp(warped.zeros, true);
+    warp(warped.poles, false);
+    warped.gain *= scale;
+    return BilinearScaled(warped, rate, kPrewarpNone, log10_scale);
   }
   // s = c·(z − 1)/(z + 1) maps a root a to z = (c + a)/(c − a); we keep
   // e = 1 − z = −2a/(c − a) and the factor (c − a) of the gain.

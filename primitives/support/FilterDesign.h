@@ -56,9 +56,17 @@ class DesignError : public std::runtime_error {
 AnalogZpk ZpkFromRoots(const std::vector<Complex>& zeros, const std::vector<Complex>& poles,
                        double gain, const std::string& plane);
 
-// The bilinear transform at `rate`, exact at `prewarp_hz` (0: s = 2·rate·(z−1)/(z+1)).
+// The bilinear transform s = c·(z − 1)/(z + 1) at `rate`:
+//   prewarp_hz = kPrewarpEachRoot (0, the default): as foton does it — every
+//     root is first moved along its ray to the magnitude 2·rate·tan(|s|/(2·rate)),
+//     whose image is its own frequency, and the gain with them so that the DC
+//     value stays; c = 2·rate;
+//   prewarp_hz > 0: exact at that one frequency, c = 2πF/tan(πF/rate);
+//   prewarp_hz = kPrewarpNone: the plain transform, c = 2·rate.
 // Throws std::invalid_argument for an improper filter (more zeros than poles).
-Cascade Bilinear(const AnalogZpk& zpk, double rate, double prewarp_hz = 0);
+constexpr double kPrewarpEachRoot = 0;
+constexpr double kPrewarpNone = -1;
+Cascade Bilinear(const AnalogZpk& zpk, double rate, double prewarp_hz = kPrewarpEachRoot);
 // The same for the filter 10^log10_scale · zpk, whose gain may lie outside
 // the range of a double (many roots far from 1 rad/s).
 Cascade BilinearScaled(const AnalogZpk& zpk, double rate, double prewarp_hz, double log10_scale);

@@ -228,7 +228,7 @@ ShapingFilter DesignShapingFilter(const std::function<double(double)>& target, d
     double lg = 0;
     const AnalogZpk zpk = ToZpk(fit, &lg);
     try {
-      out.cascade = BilinearScaled(zpk, fs, 0, lg);
+      out.cascade = BilinearScaled(zpk, fs, kPrewarpNone, lg);  // designed on the warped axis
     } catch (const std::invalid_argument&) {
       continue;
     }
