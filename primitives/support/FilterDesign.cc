@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -268,7 +269,7 @@ namespace {
 // A recursive-descent reader of foton design strings.
 class DesignParser {
  public:
-  explicit DesignParser(const std::string& s) : s_(s) {}
+  DesignParser(const std::string& s, double rate) : s_(s), rate_(rate) {}
 
   AnalogZpk Parse() {
     AnalogZpk out = Term();
@@ -390,6 +391,199 @@ class DesignParser {
     return a[i].number;
   }
 
+  // The roots of c0·s^n + c1·s^(n−1) + … (real coefficients, leading zeros
+  // dropped); the leading coefficient multiplies (numerator) or divides
+  // (denominator) *gain.
+  static std::vector<Complex> PolynomialRoots(const std::vector<Complex>& raw, size_t at,
+                                              double* gain, bool numerator) {
+    std::vector<double> c;
+    for (const Complex& v : raw) {
+      if (v.imag() != 0) throw DesignError(at, "polynomial coefficients must be real");
+      if (!c.empty() || v.real() != 0) c.push_back(v.real());
+    }
+    if (c.empty()) throw DesignError(at, "a polynomial needs a coefficient that is not 0");
+    *gain = numerator ? *gain * c[0] : *gain / c[0];
+    const int n = static_cast<int>(c.size()) - 1;
+    std::vector<Complex> roots;
+    if (n == 0) return roots;
+    // The eigenvalues of the companion matrix.
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
+    for (int j = 0; j < n; ++j) m(0, j) = -c[j + 1] / c[0];
+    for (int i = 1; i < n; ++i) m(i, i - 1) = 1;
+    const Eigen::VectorXcd e = Eigen::EigenSolver<Eigen::MatrixXd>(m, false).eigenvalues();
+    for (int i = 0; i < n; ++i) {
+      Complex r = e(i);
+      if (std::fabs(r.imag()) <= 1e-12 * std::abs(r)) r = r.real();
+      roots.push_back(r);
+    }
+    // Conjugates exactly paired, as the design needs them.
+    for (Complex& r : roots)
+      if (r.imag() < 0) {
+        for (const Complex& q : roots)
+          if (q.imag() > 0 && std::abs(q - std::conj(r)) <= 1e-9 * std::abs(r)) r = std::conj(q);
+      }
+    return roots;
+  }
+
+  // Jacobi elliptic functions by descending Landen transformations
+  // (A. V. Oppenheim's students' classic; here as in S. J. Orfanidis,
+  // "Lecture notes on elliptic filter design", 2006): the moduli k_n.
+  static std::vector<double> Landen(double k) {
+    std::vector<double> v;
+    for (int n = 0; n < 8; ++n) {
+      k = std::pow(k / (1 + std::sqrt(1 - k * k)), 2);
+      v.push_back(k);
+    }
+    return v;
+  }
+  // cd(uK, k) and sn(uK, k), u in units of the quarter period K.
+  static Complex Cde(Complex u, double k) {
+    const auto v = Landen(k);
+    Complex w = std::cos(u * M_PI / 2.0);
+    for (auto n = v.rbegin(); n != v.rend(); ++n) w = (1 + *n) * w / (1.0 + *n * w * w);
+    return w;
+  }
+  static Complex Sne(Complex u, double k) {
+    const auto v = Landen(k);
+    Complex w = std::sin(u * M_PI / 2.0);
+    for (auto n = v.rbegin(); n != v.rend(); ++n) w = (1 + *n) * w / (1.0 + *n * w * w);
+    return w;
+  }
+  // The inverse of Sne (its principal value).
+  static Complex Asne(Complex w, double k) {
+    const auto v = Landen(k);
+    for (size_t n = 0; n < v.size(); ++n) {
+      const double prev = n == 0 ? k : v[n - 1];
+      w = w / (1.0 + std::sqrt(1.0 - w * w * prev * prev)) * 2.0 / (1 + v[n]);
+    }
+    return 2.0 / M_PI * std::asin(w);
+  }
+  // The selectivity k of an order-N elliptic filter of discrimination k1.
+  static double EllipticDegree(int n, double k1) {
+    const double k1p = std::sqrt(1 - k1 * k1);
+    double kp = std::pow(k1p, n);
+    for (int i = 1; i <= n / 2; ++i) kp *= std::pow(Sne((2.0 * i - 1) / n, k1p).real(), 4);
+    return std::sqrt(1 - kp * kp);
+  }
+
+  // butter, cheby1 and ellip: the analog prototype with its edge at 1 rad/s,
+  // each factor normalized to 1 at DC,
+  //   butter(type, N, f)              maximally flat, −3 dB at f
+  //   cheby1(type, N, rp, f)          equiripple passband of rp dB to f
+  //   ellip(type, N, rp, as, f)       rp dB passband ripple, as dB stopband
+  // (gain at DC 1, or 10^(−rp/20) for an even order with ripple), moved to f
+  // (LowPass; HighPass: s → 1/s, then f), and discretized as foton does
+  // these: by the bilinear transform exact at the edge f. The other
+  // factors of a design are prewarped root by root (Bilinear), so the
+  // prototype's roots are stored here already unwarped by that rule: the
+  // product then comes out right.
+  AnalogZpk Classic(const std::string& f, const std::vector<Arg>& a, size_t at) {
+    auto text = [&](size_t i) {
+      if (i >= a.size() || a[i].kind != Arg::kString)
+        throw DesignError(at, f + " needs a type first: \"LowPass\" or \"HighPass\"");
+      std::string t;
+      for (char c : a[i].text) t += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      return t;
+    };
+    const std::string type = text(0);
+    if (type != "lowpass" && type != "highpass")
+      throw DesignError(a[0].at,
+                        f + ": type '" + a[0].text + "' is not read yet (LowPass or HighPass)");
+    const double order = Want(a, 1, f, at);
+    if (order < 1 || order > 20 || order != std::floor(order))
+      throw DesignError(a[1].at, "the order must be a whole number from 1 to 20");
+    const int n = static_cast<int>(order);
+    const size_t edge_arg = f == "butter" ? 2 : f == "cheby1" ? 3 : 4;
+    const double edge = Want(a, edge_arg, f, at);
+    if (!(edge > 0)) throw DesignError(a[edge_arg].at, "the frequency must be positive");
+    std::vector<Complex> zeros, poles;
+    double dc = 1;
+    if (f == "butter") {
+      for (int k = 1; k <= n; ++k)
+        poles.push_back(std::polar(1.0, M_PI * (2.0 * k + n - 1) / (2 * n)));
+    } else if (f == "cheby1") {
+      const double rp = Want(a, 2, f, at);
+      if (!(rp > 0)) throw DesignError(a[2].at, "the ripple (dB) must be positive");
+      const double eps = std::sqrt(std::pow(10.0, rp / 10) - 1);
+      const double mu = std::asinh(1 / eps) / n;
+      for (int k = 1; k <= n; ++k) {
+        const double th = M_PI * (2.0 * k - 1) / (2 * n);
+        poles.push_back(Complex(-std::sinh(mu) * std::sin(th), std::cosh(mu) * std::cos(th)));
+      }
+      if (n % 2 == 0) dc = 1 / std::sqrt(1 + eps * eps);
+    } else {
+      const double rp = Want(a, 2, f, at), rs = Want(a, 3, f, at);
+      if (!(rp > 0)) throw DesignError(a[2].at, "the ripple (dB) must be positive");
+      if (!(rs > rp)) throw DesignError(a[3].at, "the attenuation (dB) must exceed the ripple");
+      const double ep = std::sqrt(std::pow(10.0, rp / 10) - 1);
+      const double es = std::sqrt(std::pow(10.0, rs / 10) - 1);
+      const double k = EllipticDegree(n, ep / es);
+      const Complex v0 = Complex(0, -1) * Asne(Complex(0, 1 / ep), ep / es) / double(n);
+      for (int i = 1; i <= n / 2; ++i) {
+        const double u = (2.0 * i - 1) / n;
+        const Complex z = Complex(0, 1) / (k * Cde(u, k));
+        const Complex p = Complex(0, 1) * Cde(u - Complex(0, 1) * v0, k);
+        zeros.push_back(Complex(0, std::abs(z.imag())));
+        zeros.push_back(Complex(0, -std::abs(z.imag())));
+        poles.push_back(Complex(p.real(), std::abs(p.imag())));
+        poles.push_back(Complex(p.real(), -std::abs(p.imag())));
+      }
+      if (n % 2) poles.push_back(Complex((Complex(0, 1) * Sne(Complex(0, 1) * v0, k)).real(), 0));
+      if (n % 2 == 0) dc = 1 / std::sqrt(1 + ep * ep);
+    }
+    for (Complex& p : poles)
+      if (std::fabs(p.imag()) < 1e-14) p = p.real();
+    const double w = kTwoPi * edge;
+    const bool high = type == "highpass";
+    // The edge to w; HighPass: s → w/s, zeros at infinity become zeros at 0.
+    AnalogZpk out;
+    Complex k = dc;
+    auto place = [&](const std::vector<Complex>& roots, std::vector<Complex>& into, bool zero) {
+      for (const Complex& r : roots) {
+        const Complex s = high ? w / r : w * r;
+        into.push_back(s);
+        // each normalized factor (1 − s/r'): gain 1/(−r') for a zero, −r' for a pole
+        k = zero ? k / (-s) : k * (-s);
+      }
+    };
+    place(zeros, out.zeros, true);
+    place(poles, out.poles, false);
+    if (high) {
+      // (1 − s/(w/r)) for a root at infinity of the prototype: s at 0.
+      for (size_t j = zeros.size(); j < poles.size(); ++j) out.zeros.push_back(0.0);
+      // s → w/s turns dc·Π(1 − s/z)/Π(1 − s/p) into the monic
+      // dc·s^(np−nz)·Π(s − w/z)/Π(s − w/p): H → dc as s → ∞.
+      k = dc;
+    }
+    out.gain = k.real();
+    if (rate_ > 0) {
+      // Exact at the edge: c' = w/tan(w/(2·rate)). A root s under c' lands
+      // where s·(2·rate/c') lands under 2·rate; stored unwarped so that
+      // Bilinear's root-by-root prewarp brings it back there.
+      const double c = 2 * rate_;
+      if (edge >= rate_ / 2) throw DesignError(a[edge_arg].at, "the edge is not below Nyquist");
+      const double cp = w / std::tan(w / c);
+      double gain_scale = 1;
+      auto unwarp = [&](std::vector<Complex>& roots, bool zero) {
+        for (Complex& r : roots) {
+          // The scaling of s itself: (s·cp/c − r) = (cp/c)·(s − r·c/cp), roots at 0 too.
+          gain_scale = zero ? gain_scale * (cp / c) : gain_scale / (cp / c);
+          const Complex target = r * (c / cp);
+          const double m = std::abs(target);
+          if (m == 0) continue;
+          const double m0 = c * std::atan(m / c);
+          r = target * (m0 / m);
+          // Bilinear will multiply the gain by m/m0 per pole (divide per zero).
+          gain_scale = zero ? gain_scale * (m / m0) : gain_scale / (m / m0);
+        }
+      };
+      unwarp(out.zeros, true);
+      unwarp(out.poles, false);
+      out.gain *= gain_scale;
+    }
+    return out;
+  }
+
   // A pair of roots at f Hz with quality factor Q (s-plane, left half).
   static std::vector<Complex> PairAt(double f, double q) {
     const double w = kTwoPi * f;
@@ -401,6 +595,19 @@ class DesignParser {
 
   AnalogZpk Call(const std::string& f, const std::vector<Arg>& a, size_t at) {
     try {
+      if (f == "butter" || f == "cheby1" || f == "ellip") return Classic(f, a, at);
+      if (f == "rpoly") {
+        // rpoly([n0;n1;…],[d0;d1;…],k): k·(n0·s^N + n1·s^(N−1) + …)/(d0·s^M + …),
+        // coefficients of powers of s (rad/s), highest first.
+        if (a.size() < 3 || a[0].kind != Arg::kList || a[1].kind != Arg::kList)
+          throw DesignError(at, "rpoly needs ([numerator], [denominator], gain)");
+        AnalogZpk z;
+        double lead = Want(a, 2, f, at);
+        z.zeros = PolynomialRoots(a[0].list, a[0].at, &lead, true);
+        z.poles = PolynomialRoots(a[1].list, a[1].at, &lead, false);
+        z.gain = lead;
+        return z;
+      }
       if (f == "zpk") {
         if (a.size() < 3 || a[0].kind != Arg::kList || a[1].kind != Arg::kList)
           throw DesignError(at, "zpk needs ([zeros], [poles], gain[, \"plane\"])");
@@ -447,16 +654,21 @@ class DesignParser {
     } catch (const std::invalid_argument& e) {
       throw DesignError(at, e.what());
     }
-    throw DesignError(at, "unknown design function '" + f +
-                              "' (known: zpk, gain, pole, zero, pole2, zero2, resgain, notch)");
+    throw DesignError(
+        at, "unknown design function '" + f +
+                "' (known: zpk, rpoly, gain, pole, zero, pole2, zero2, resgain, notch, butter, "
+                "cheby1, ellip)");
   }
 
   const std::string& s_;
+  double rate_;  // 0: not known (the design stays analog)
   size_t i_ = 0;
 };
 
 }  // namespace
 
-AnalogZpk ParseDesign(const std::string& text) { return DesignParser(text).Parse(); }
+AnalogZpk ParseDesign(const std::string& text, double rate) {
+  return DesignParser(text, rate).Parse();
+}
 
 }  // namespace e2e

@@ -76,7 +76,9 @@ Cascade FromSos(const std::vector<std::array<double, 6>>& sos);
 
 // A foton design string: products of zpk(...), gain(...), pole(...),
 // zero(...), resgain(f,Q,h), notch(f,Q,depth). Throws DesignError.
-AnalogZpk ParseDesign(const std::string& text);
+// `rate` (Hz), when known, lets the designs that foton discretizes at their
+// band edge (butter, cheby1, ellip) come out as foton computes them.
+AnalogZpk ParseDesign(const std::string& text, double rate = 0);
 
 // Parses a complex number "a", "a+bi", "a-bi", "a+i*b", "bi".
 bool ParseComplex(const std::string& text, Complex* value);

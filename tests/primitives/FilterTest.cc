@@ -300,3 +300,43 @@ TEST(Foton, FilesAsTheRealTimeCodeReadsThem) {
 }
 
 }  // namespace e2e::test
+
+namespace e2e::test {
+
+// butter, cheby1 and ellip against their defining properties, at the digital
+// band edge (foton discretizes them exactly at the edge).
+TEST(Filter, ClassicDesignsHaveTheirEdgesAndRipples) {
+  const double rate = 16384;
+  auto mag = [&](const std::string& design, double hz) {
+    return std::abs(Bilinear(ParseDesign(design, rate), rate).Response(hz, rate));
+  };
+  // Butterworth: 1 at DC, 1/√2 at the edge, monotonic; HighPass mirrored.
+  EXPECT_NEAR(mag("butter(\"LowPass\",4,100)", 1e-3), 1.0, 1e-12);
+  EXPECT_NEAR(mag("butter(\"LowPass\",4,100)", 100), 1 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(mag("butter(\"HighPass\",3,20)", 20), 1 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(mag("butter(\"HighPass\",3,20)", 4000), 1.0, 1e-3);
+  EXPECT_LT(mag("butter(\"HighPass\",3,20)", 0.2), 1.1e-6);  // (0.2/20)^3
+  // Chebyshev I, 0.5 dB: the edge at −0.5 dB, the passband within [−0.5, 0] dB.
+  for (int n : {3, 4}) {
+    const std::string d = "cheby1(\"LowPass\"," + std::to_string(n) + ",0.5,50)";
+    EXPECT_NEAR(20 * std::log10(mag(d, 50)), -0.5, 1e-9) << n;
+    for (double f = 1; f < 50; f += 0.5) {
+      const double db = 20 * std::log10(mag(d, f));
+      EXPECT_LE(db, 1e-9);
+      EXPECT_GE(db, -0.5 - 1e-9);
+    }
+  }
+  // Elliptic, 1 dB / 40 dB: the edge at −1 dB, and −40 dB or less beyond
+  // the stopband edge (for order 4 at 10 Hz: 10/k = 15.155 Hz, k the
+  // selectivity of the degree equation).
+  const std::string e = "ellip(\"LowPass\",4,1,40,10)";
+  EXPECT_NEAR(20 * std::log10(mag(e, 10)), -1.0, 1e-9);
+  for (double f = 15.16; f < 8000; f *= 1.05)
+    EXPECT_LE(20 * std::log10(mag(e, f)), -40 + 1e-6) << f;
+  for (double f = 0.1; f < 10; f += 0.1) EXPECT_GE(20 * std::log10(mag(e, f)), -1 - 1e-9) << f;
+  // Refused with the position: a type not read yet, a bad order.
+  EXPECT_THROW(ParseDesign("ellip(\"BandPass\",2,1,40,10,20)", rate), DesignError);
+  EXPECT_THROW(ParseDesign("butter(\"LowPass\",2.5,10)", rate), DesignError);
+}
+
+}  // namespace e2e::test

@@ -50,7 +50,7 @@ TEST(FotonCorpus, EveryDesignThatIsReadGivesFotonsCoefficients) {
         SCOPED_TRACE(module + " FM" + std::to_string(j + 1) + ": " + s.design);
         Cascade mine;
         try {
-          mine = Bilinear(ParseDesign(s.design), file.rate);
+          mine = Bilinear(ParseDesign(s.design, file.rate), file.rate);
         } catch (const DesignError& err) {
           refused.push_back(module + " FM" + std::to_string(j + 1) + " (" + err.what() + ")");
           continue;
