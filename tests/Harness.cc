@@ -1,5 +1,6 @@
 #include "tests/Harness.h"
 
+#include <stdlib.h>
 #include <sys/wait.h>
 
 #include <atomic>
@@ -7,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
 
 #include "engine/run/Simulator.h"
 #include "primitives/Registry.h"
@@ -15,12 +18,14 @@ namespace e2e::test {
 
 namespace fs = std::filesystem;
 
+// A new, empty folder each call (mkdtemp: a process id can come back, and
+// with it the name of an older test's folder).
 std::string TempDir() {
-  static std::atomic<int> counter{0};
-  const fs::path dir = fs::temp_directory_path() / ("e2esim-test-" + std::to_string(::getpid()) +
-                                                    "-" + std::to_string(counter++));
-  fs::create_directories(dir);
-  return dir.string();
+  std::string pattern = (fs::temp_directory_path() / "e2esim-test-XXXXXX").string();
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  if (!::mkdtemp(name.data())) throw std::runtime_error("mkdtemp failed");
+  return name.data();
 }
 
 std::string WriteTemp(const std::string& name, const std::string& text) {

@@ -94,6 +94,9 @@ const char* SignalName(int signo) {
 }  // namespace
 
 int RunCommand(const RunArgs& args) {
+  // From the start: a signal during loading stops the run at its first step,
+  // and none can fall between the temporary file and the handlers.
+  const StopOnSignals stop;
   ModelOptions options;
   options.sets = ParseSets(args.sets);
   options.duration = args.duration;
@@ -119,7 +122,6 @@ int RunCommand(const RunArgs& args) {
   };
   CsvRecorder recorder(model, sim, out);
   try {
-    const StopOnSignals stop;
     RunModel(
         model, sim, [&](long k) { recorder.Record(k); }, progress);
     recorder.Flush();
