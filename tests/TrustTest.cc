@@ -504,6 +504,8 @@ const Case kCases[] = {
 #undef AT2
 #undef CMD
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 class Catalogue : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Catalogue, OneMessageWhereTheMistakeIsTheRightStatusAndNoOutput) {
