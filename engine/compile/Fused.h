@@ -34,8 +34,6 @@ class FusedMatrix final : public Primitive<FusedMatrix> {
   FusedMatrix(int cols, std::vector<double> row_major, const std::vector<std::string>& outputs);
   void Output(const Frame& f, Tick) const override;
   const std::vector<double>* MatrixForm() const override { return &a_; }
-  int rows() const { return rows_; }
-  int cols() const { return cols_; }
 
  private:
   int rows_, cols_;

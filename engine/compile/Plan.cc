@@ -46,7 +46,6 @@ Plan::Plan(const Model& model, Context& c) {
 
   // The copies, each after its frame, in execution order.
   copies_.assign(n, nullptr);
-  frames_.assign(n, nullptr);
   {
     const Arena::Active active(&arena_);
     for (int b : model.order) {
@@ -55,10 +54,9 @@ Plan::Plan(const Model& model, Context& c) {
         throw std::logic_error("block " + model.blocks[b].path +
                                " needs more than 16-byte alignment");
       char* memory = static_cast<char*>(arena_.Allocate(kFrameBytes + block.Size(), 16));
-      frames_[b] = new (memory)
-          Frame{c.inputs.data() + input_offset[b], c.signals.data() + signal_offset_[b],
-                c.x.data() + state_offset_[b], c.words.data() + word_offset_[b],
-                c.scratch.data() + scratch_offset[b]};
+      new (memory) Frame{c.inputs.data() + input_offset[b], c.signals.data() + signal_offset_[b],
+                         c.x.data() + state_offset_[b], c.words.data() + word_offset_[b],
+                         c.scratch.data() + scratch_offset[b]};
       copies_[b] = block.CopyInto(memory + kFrameBytes);
     }
   }

@@ -38,7 +38,6 @@ class Plan {
   Plan& operator=(const Plan&) = delete;
 
   // By model block index.
-  const Frame& frame(int b) const { return *frames_[b]; }
   int signal_offset(int b) const { return signal_offset_[b]; }
   int state_offset(int b) const { return state_offset_[b]; }
   int word_offset(int b) const { return word_offset_[b]; }
@@ -57,7 +56,6 @@ class Plan {
 
   Arena arena_;
   std::vector<Block*> copies_;  // by model index
-  std::vector<Frame*> frames_;
   std::vector<int> signal_offset_, state_offset_, word_offset_;
   std::vector<const Block*> output_order_, with_state_;
   // A copy's address, its low bits saying what to call (copies are 16-byte aligned).

@@ -42,9 +42,6 @@ class ParamScope {
     SourceLocation where;
   };
   Resolved Resolve(const std::string& raw, const SourceLocation& where) const;
-  std::string Text(const std::string& raw, const SourceLocation& where) const {
-    return Resolve(raw, where).text;
-  }
   // Rows separated by ';', entries by spaces, each an expression read where
   // the text was written.
   std::vector<std::vector<double>> Matrix(const std::string& raw,

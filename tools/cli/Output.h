@@ -33,7 +33,6 @@ class OutputTarget {
   std::string KeepPartial(const std::string& last_line);
   // The name to show in messages.
   const std::string& shown() const { return shown_; }
-  bool to_stdout() const { return fd_ == 1 && temp_.empty(); }
 
  private:
   void Close();
