@@ -140,7 +140,7 @@ std::vector<HandSuspension> HandFromModel(const e2e::Model& m, int n) {
     h.ad = rb.Ad();
     h.bd = rb.Bd();
     std::uint64_t no_words[1];
-    rb.Initialize({nullptr, nullptr, h.x.data(), no_words, nullptr});
+    rb.Initialize({nullptr, nullptr, h.x.data(), no_words, nullptr, 0});
     copy(block(p + "osem.U"), h.osem);
     copy(block(p + "input.U4"), h.input);
     copy(block(p + "output.mU"), h.output);

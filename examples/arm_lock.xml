@@ -11,8 +11,9 @@
      the transmitted power rises above 2e-4 W (a third of its peak) and out
      when it falls below 3e-5 W. A passage too fast for the servo to stop
      the mirror within the line width (1.3 nm) leaves the cavity again; a
-     slow one is caught and held. With these seeds the arm locks after about
-     42 s, at the fourth try, and holds for the rest of the run: the
+     slow one is caught and held. With these seeds (and run seed 0) the first
+     passage comes at 17 s, the arm locks at 31 s, at the eighth try, and
+     holds for the rest of the run: the
      transmitted power at its peak, the length held to 1e-11 m RMS.
 
      The loop, open at the ETM force and linearized about the lock
@@ -35,10 +36,10 @@
   <param name="force_limit" value="1e-3"/>    <!-- N -->
 
   <block name="ground_itm" type="SeismicNoise">
-    <param name="model" value="NLNM"/><param name="seed" value="1"/>
+    <param name="model" value="NLNM"/><param name="seed" value="3"/>
   </block>
   <block name="ground_etm" type="SeismicNoise">
-    <param name="model" value="NLNM"/><param name="seed" value="2"/>
+    <param name="model" value="NLNM"/><param name="seed" value="4"/>
   </block>
   <block name="arm" type="ArmCavity"><param name="offset" value="offset"/></block>
 

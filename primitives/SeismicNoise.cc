@@ -18,6 +18,7 @@
 #include "engine/compile/Arena.h"
 #include "engine/core/Catalogue.h"
 #include "engine/core/ParamScope.h"
+#include "engine/core/Streams.h"
 #include "engine/io/Csv.h"
 #include "engine/io/ReadFile.h"
 #include "primitives/support/AsdTarget.h"
@@ -47,7 +48,7 @@ class SeismicNoise final : public Primitive<SeismicNoise> {
   // The generator seeded, and the filter's state drawn from its stationary
   // distribution: x = root·n, n standard normal.
   void Initialize(const Frame& f) const override {
-    SeedGaussian(f.words, seed_);
+    SeedGaussian(f.words, GeneratorSeed(f.stream, seed_));
     const size_t n = 2 * count_;
     std::vector<double> draw(n);
     for (double& d : draw) d = NextGaussian(f.words);
@@ -147,7 +148,7 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
     }
     filter = it->second;
   }
-  return std::make_unique<SeismicNoise>(filter, static_cast<std::uint64_t>(seed) + c.seed_offset);
+  return std::make_unique<SeismicNoise>(filter, static_cast<std::uint64_t>(seed));
 }
 
 }  // namespace
@@ -159,7 +160,7 @@ extern const PrimitiveType kSeismicNoise{
      Text("asd_file", "", "CSV with columns f, asd"),
      Text("model", "", "NLNM or NHNM: Peterson's low/high noise models, in displacement"),
      Num("scale", "1", "", "multiplies the target ASD"),
-     Int("seed", "0", "stream seed; --seed adds to it"),
+     Int("seed", "0", "mixed with the run's seed and the block's path into its stream"),
      Num("fmin", "1e-3", "Hz", "below fmin the target is held flat")},
     Build,
     {{"model", "NLNM"}}};

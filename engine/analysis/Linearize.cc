@@ -33,7 +33,7 @@ BlockJacobian Differentiate(const Block& block, const std::vector<double>& x0,
     x_next.push_back(0);
     words = w0;
     words.push_back(0);
-    const Frame f{in.data(), y_out.data(), x_next.data(), words.data(), scratch.data()};
+    const Frame f{in.data(), y_out.data(), x_next.data(), words.data(), scratch.data(), 0};
     block.Output(f, tick);
     block.Update(f, tick);
     x_next.pop_back();

@@ -1,6 +1,8 @@
 #include "engine/analysis/Measure.h"
 
+#include <Eigen/Dense>
 #include <cmath>
+#include <complex>
 
 #include "engine/model/Scheduler.h"
 #include "engine/run/Simulator.h"
@@ -77,17 +79,41 @@ std::vector<Measured> MeasureTransferFunction(Model& model,
     const long settle = std::lround(std::max(o.settle, 5 / f) * model.rate);
     const double periods = kSegments * std::ceil(std::max(o.cycles, 10 * f) / kSegments);
     const long measure = std::lround(periods * model.rate / f);
-    std::complex<double> ys[kSegments] = {}, es[kSegments] = {};
+    // Per segment, the least-squares fit of a line and the sinusoid,
+    // a + b·u + c·cos(wk) + s·sin(wk) (u the time within the segment), of
+    // the output and of the excitation: the phasor (N/2)(c − i·s) without
+    // what a drift (a slow ground motion, a transient) leaks into it.
+    Eigen::Matrix4d gram[kSegments];
+    Eigen::Vector4d fy[kSegments], fe[kSegments];
+    long count[kSegments] = {};
+    for (int i = 0; i < kSegments; ++i) {
+      gram[i].setZero();
+      fy[i].setZero();
+      fe[i].setZero();
+    }
+    const double length = static_cast<double>(measure) / kSegments;
     for (long k = 0; k < settle + measure; ++k) {
       excitation = o.amplitude * std::sin(w * k);
       sim.Step();
       if (k >= settle) {
-        const int seg = static_cast<int>((k - settle) * kSegments / measure);
-        const std::complex<double> phasor = std::polar(1.0, -w * k);
-        ys[seg] += *y * phasor;
-        es[seg] += excitation * phasor;
+        const long j = k - settle;
+        const int seg = static_cast<int>(j * kSegments / measure);
+        const double u = (j - (seg + 0.5) * length) / length;
+        const Eigen::Vector4d basis(1.0, u, std::cos(w * k), std::sin(w * k));
+        gram[seg].noalias() += basis * basis.transpose();
+        fy[seg] += *y * basis;
+        fe[seg] += excitation * basis;
+        ++count[seg];
       }
       if ((k & 4095) == 4095) sim.CheckFinite();
+    }
+    std::complex<double> ys[kSegments], es[kSegments];
+    for (int i = 0; i < kSegments; ++i) {
+      const Eigen::LDLT<Eigen::Matrix4d> fit(gram[i]);
+      const Eigen::Vector4d cy = fit.solve(fy[i]), ce = fit.solve(fe[i]);
+      const double half = count[i] / 2.0;
+      ys[i] = half * std::complex<double>(cy[2], -cy[3]);
+      es[i] = half * std::complex<double>(ce[2], -ce[3]);
     }
     sim.CheckFinite();
     std::complex<double> sy = 0, se = 0, cross = 0;

@@ -20,8 +20,11 @@ struct MeasureOptions {
 };
 
 // One frequency of a stepped-sine measurement. The demodulated window is
-// cut into 8 segments of whole periods; with Y_i, E_i the output and the
-// excitation demodulated over segment i,
+// cut into 8 segments of whole periods; with Y_i, E_i the phasors of the
+// output and the excitation over segment i — each the sinusoid of a
+// least-squares fit of a line plus the sinusoid, so that a drift (slow
+// ground motion, a decaying transient), which would demodulate alike in
+// every segment, neither biases H nor passes for coherence —
 //   H = Σ Y_i / Σ E_i,   coherence = |Σ Y_i·E_i*|² / (Σ |Y_i|² · Σ |E_i|²),
 // which is 1 for a noiseless linear response and falls as noise or
 // nonlinearity makes the segments disagree.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "engine/core/Streams.h"
+
 namespace e2e {
 
 namespace {
@@ -54,14 +56,15 @@ Plan::Plan(const Model& model, Context& c) {
         throw std::logic_error("block " + model.blocks[b].path +
                                " needs more than 16-byte alignment");
       char* memory = static_cast<char*>(arena_.Allocate(kFrameBytes + block.Size(), 16));
-      new (memory) Frame{c.inputs.data() + input_offset[b], c.signals.data() + signal_offset_[b],
-                         c.x.data() + state_offset_[b], c.words.data() + word_offset_[b],
-                         c.scratch.data() + scratch_offset[b]};
+      new (memory) Frame{c.inputs.data() + input_offset[b],    c.signals.data() + signal_offset_[b],
+                         c.x.data() + state_offset_[b],        c.words.data() + word_offset_[b],
+                         c.scratch.data() + scratch_offset[b], 0};
       copies_[b] = block.CopyInto(memory + kFrameBytes);
     }
   }
   for (int b : model.order) {
     output_order_.push_back(copies_[b]);
+    paths_.push_back(model.blocks[b].path);
     if (!copies_[b]->state_names().empty()) with_state_.push_back(copies_[b]);
   }
 
@@ -93,8 +96,12 @@ Plan::~Plan() {
     if (b) b->~Block();
 }
 
-void Plan::Initialize() const {
-  for (const Block* b : output_order_) b->Initialize(FrameOf(b));
+void Plan::Initialize(std::uint64_t seed) {
+  for (size_t i = 0; i < output_order_.size(); ++i) {
+    const Block* b = output_order_[i];
+    MutableFrameOf(b).stream = BlockStream(seed, paths_[i]);
+    b->Initialize(FrameOf(b));
+  }
 }
 
 void Plan::Outputs(Tick tick) const {

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "engine/compile/Arena.h"
@@ -42,7 +43,9 @@ class Plan {
   int state_offset(int b) const { return state_offset_[b]; }
   int word_offset(int b) const { return word_offset_[b]; }
 
-  void Initialize() const;        // every block's initial state
+  // Every block's initial state, its random stream drawn from `seed`
+  // (engine/core/Streams.h).
+  void Initialize(std::uint64_t seed);
   void Outputs(Tick tick) const;  // every output, in schedule order
   void Updates(Tick tick) const;  // every update
   void Step(Tick tick) const;     // the sequence above
@@ -53,11 +56,13 @@ class Plan {
   static const Frame& FrameOf(const Block* b) {
     return *reinterpret_cast<const Frame*>(reinterpret_cast<const char*>(b) - kFrameBytes);
   }
+  static Frame& MutableFrameOf(const Block* b) { return const_cast<Frame&>(FrameOf(b)); }
 
   Arena arena_;
   std::vector<Block*> copies_;  // by model index
   std::vector<int> signal_offset_, state_offset_, word_offset_;
   std::vector<const Block*> output_order_, with_state_;
+  std::vector<std::string> paths_;  // in output order
   // A copy's address, its low bits saying what to call (copies are 16-byte aligned).
   enum Op : std::uintptr_t { kOutput = 0, kUpdate = 1, kBoth = 2, kOpBits = 3 };
   std::vector<std::uintptr_t> program_;

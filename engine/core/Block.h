@@ -97,6 +97,9 @@ struct Frame {
   double* x;
   std::uint64_t* words;
   double* scratch;
+  // The run's random stream for this block (engine/core/Streams.h), set
+  // before Initialize; a block that draws random numbers seeds from it.
+  std::uint64_t stream;
 };
 
 struct Tick {

@@ -25,7 +25,6 @@ struct BuildContext {
   double rate = 16384;            // Hz
   long steps = 0;                 // N = round(duration * rate)
   std::string dir;                // folder of the file that declares the block
-  std::uint64_t seed_offset = 0;  // --seed
   // Where a primitive's warnings go ("file:line: warning: …"); may be null.
   std::vector<std::string>* warnings = nullptr;
 

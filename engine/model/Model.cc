@@ -79,7 +79,6 @@ class Flattener {
     ReadTiming();
     context_.rate = model_.rate;
     context_.steps = model_.steps;
-    context_.seed_offset = options_.seed;
     context_.warnings = &model_.warnings;
 
     Expand(diagram_.top, "", globals_, {});

@@ -20,9 +20,11 @@ Simulator::Simulator(const Model& model)
   Reset();
 }
 
-void Simulator::Reset() {
+void Simulator::Reset() { Reset(model_.seed); }
+
+void Simulator::Reset(std::uint64_t seed) {
   k_ = 0;
-  plan_.Initialize();
+  plan_.Initialize(seed);
 }
 
 void Simulator::ComputeOutputs() { plan_.Outputs({k_, k_ * dt_}); }

@@ -36,8 +36,10 @@ class Simulator {
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
 
-  // Initial state, time back to step 0.
+  // Initial state, time back to step 0; random streams from the model's
+  // seed, or from `seed` (engine/core/Streams.h).
   void Reset();
+  void Reset(std::uint64_t seed);
   void ComputeOutputs();
   void Advance();
   void Step();

@@ -196,7 +196,11 @@ TEST(MeasuredTf, SwitchesNoiseOffUnlessAskedAndReportsCoherence) {
   MeasureOptions mo;
   mo.settle = 20;
   mo.amplitude = 1e-12;  // far below the ground motion (1e-7 m and more)
-  for (const bool noise : {false, true}) {
+  // Noise on: three realizations (a drift of the ground, which demodulates
+  // alike in every segment, must not pass for coherence).
+  for (int trial = 0; trial < 4; ++trial) {
+    const bool noise = trial > 0;
+    o.seed = noise ? trial - 1 : 0;
     Model m = BuildXml(xml, o);
     mo.noise = noise;
     const auto r =

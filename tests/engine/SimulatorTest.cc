@@ -185,7 +185,9 @@ TEST(Simulator, TwoSimulatorsOfOneModelRunAtOnceInTwoThreads) {
     EXPECT_EQ(a, alone);
     EXPECT_EQ(b, alone);
     // The noise did move the mirror.
-    EXPECT_GT(*std::max_element(alone.begin(), alone.end()), 0);
+    EXPECT_GT(*std::max_element(alone.begin(), alone.end()) -
+                  *std::min_element(alone.begin(), alone.end()),
+              0);
   }
 }
 

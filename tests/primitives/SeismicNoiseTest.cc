@@ -90,26 +90,6 @@ TEST(SeismicNoise, SeedsReproduceAndDecorrelate) {
   EXPECT_LT(std::fabs(xy / std::sqrt(xx * yy)), 5 / std::sqrt(double(x1.size()) / 10));
 }
 
-TEST(SeismicNoise, CommandLineSeedOffsetsEverySeed) {
-  ModelOptions with_offset;
-  with_offset.seed = 2;
-  const std::string xml = R"(<diagram name="s" rate="64" duration="10">
-      <block name="n" type="SeismicNoise"><param name="asd" value="1:1e-6"/>
-        <param name="seed" value="SEED"/></block>
-      <block name="w" type="WhiteNoise"><param name="seed" value="SEED"/></block>
-      <probe name="n" signal="n.out"/><probe name="w" signal="w.out"/></diagram>)";
-  auto with = [&](const std::string& seed) {
-    std::string s = xml;
-    for (size_t at; (at = s.find("SEED")) != std::string::npos;) s.replace(at, 4, seed);
-    return s;
-  };
-  Model offset = BuildXml(with("3"), with_offset);
-  Model plain = BuildXml(with("5"));
-  auto a = RunProbes(offset), b = RunProbes(plain);
-  EXPECT_EQ(a["n"], b["n"]);
-  EXPECT_EQ(a["w"], b["w"]);
-}
-
 TEST(SeismicNoise, IsStationaryFromTheFirstStep) {
   // Over many seeds, the first sample has the variance of the long run.
   const std::string asd = "0.01:1e-6 1:1e-8";  // dominated by slow motion
