@@ -267,6 +267,15 @@ bool IsHdf5File(const std::string& path) {
 
 std::vector<double> ReadHdf5Dataset(const std::string& path, const std::string& dataset,
                                     double* dx) {
+  return ReadHdf5Numbers(path, dataset, dx, false);
+}
+
+std::vector<double> ReadHdf5Values(const std::string& path, const std::string& dataset) {
+  return ReadHdf5Numbers(path, dataset, nullptr, true);
+}
+
+std::vector<double> ReadHdf5Numbers(const std::string& path, const std::string& dataset,
+                                    double* dx, bool any_rank) {
   Quiet();
   const Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0) throw std::runtime_error("'" + path + "' is not a readable HDF5 file");
@@ -290,11 +299,10 @@ std::vector<double> ReadHdf5Dataset(const std::string& path, const std::string& 
   const Handle type{H5Dget_type(d.id), H5Tclose};
   const int rank = space.id >= 0 ? H5Sget_simple_extent_ndims(space.id) : -1;
   const H5T_class_t cls = type.id >= 0 ? H5Tget_class(type.id) : H5T_NO_CLASS;
-  if (rank != 1 || (cls != H5T_FLOAT && cls != H5T_INTEGER))
+  if ((rank != 1 && !(any_rank && rank >= 0)) || (cls != H5T_FLOAT && cls != H5T_INTEGER))
     throw std::runtime_error("the dataset '" + dataset + "' in '" + path +
                              "' is not a one-dimensional series of numbers");
-  hsize_t n = 0;
-  H5Sget_simple_extent_dims(space.id, &n, nullptr);
+  const hsize_t n = static_cast<hsize_t>(H5Sget_simple_extent_npoints(space.id));
   std::vector<double> values(n);
   if (n > 0 && H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
     throw std::runtime_error("cannot read the dataset '" + dataset + "' of '" + path + "'");

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -103,8 +104,10 @@ class FlushSubnormals {
 // with a RunError that names the first signal that had one and its step;
 // `record` never sees a probed value that is not finite.
 // With `values`, they are brought to each step before `record` (Probes.h).
+// The run starts from Reset(), or Reset(*seed) when given.
 class ProbeValues;
 void RunModel(const Model& model, Simulator& sim, const std::function<void(long)>& record,
-              const std::function<void(long)>& progress = nullptr, ProbeValues* values = nullptr);
+              const std::function<void(long)>& progress = nullptr, ProbeValues* values = nullptr,
+              std::optional<std::uint64_t> seed = {});
 
 }  // namespace e2e

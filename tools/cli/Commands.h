@@ -71,6 +71,20 @@ struct PlotArgs {
 };
 int PlotCommand(const PlotArgs& args);
 
+struct SweepArgs {
+  std::string diagram, output;
+  std::vector<std::string> sets, probes;
+  long seeds = 1;
+  std::uint64_t seed = 0;
+  int threads = 0;  // 0: every core
+  std::string reduce = "none", members;
+  std::optional<double> duration, rate;
+  long segment = 0;  // --reduce asd: samples per Welch segment
+  bool resume = false, quiet = false;
+};
+int SweepCommand(const SweepArgs& args);
+int MergeCommand(const std::vector<std::string>& parts, const std::string& output);
+
 // "--set a.b=3" arguments into a map; throws DiagramError on a malformed one.
 std::map<std::string, std::string> ParseSets(const std::vector<std::string>& sets);
 

@@ -75,4 +75,28 @@ std::string JsonText(const std::string& s) {
   return out + "\"";
 }
 
+namespace {
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void AskToStop(int signo) { stop_signal = signo; }
+constexpr int kStopSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+}  // namespace
+
+StopOnSignals::StopOnSignals() {
+  stop_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = AskToStop;
+  sigemptyset(&sa.sa_mask);
+  for (int i = 0; i < 3; ++i) sigaction(kStopSignals[i], &sa, &saved_[i]);
+}
+
+StopOnSignals::~StopOnSignals() {
+  for (int i = 0; i < 3; ++i) sigaction(kStopSignals[i], &saved_[i], nullptr);
+}
+
+int StopSignal() { return stop_signal; }
+
+const char* SignalName(int signo) {
+  return signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : "SIGHUP";
+}
+
 }  // namespace e2e

@@ -1,6 +1,7 @@
 // What the subcommands share: options, output, numbers.
 #pragma once
 
+#include <csignal>
 #include <string>
 #include <vector>
 
@@ -32,5 +33,20 @@ void AddCommandLineProbes(Model& m, const std::vector<std::string>& patterns);
 
 // `s` as a JSON string, quoted and escaped.
 std::string JsonText(const std::string& s);
+
+// Catches SIGINT, SIGTERM and SIGHUP for its lifetime (the previous
+// handlers come back): StopSignal() then says which one came, or 0.
+class StopOnSignals {
+ public:
+  StopOnSignals();
+  ~StopOnSignals();
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+
+ private:
+  struct sigaction saved_[3];
+};
+int StopSignal();
+const char* SignalName(int signo);
 
 }  // namespace e2e

@@ -21,32 +21,9 @@ namespace e2e {
 
 namespace {
 
-// The signal that asked the run to stop (SIGINT, SIGTERM, SIGHUP), or 0.
-volatile std::sig_atomic_t stop_signal = 0;
-extern "C" void AskToStop(int signo) { stop_signal = signo; }
-
 struct Interrupted {
   int signo;
   long step;
-};
-
-// Catches the stopping signals for its lifetime; the previous handlers come back.
-class StopOnSignals {
- public:
-  StopOnSignals() {
-    stop_signal = 0;
-    struct sigaction sa {};
-    sa.sa_handler = AskToStop;
-    sigemptyset(&sa.sa_mask);
-    for (int i = 0; i < 3; ++i) sigaction(kSignals[i], &sa, &saved_[i]);
-  }
-  ~StopOnSignals() {
-    for (int i = 0; i < 3; ++i) sigaction(kSignals[i], &saved_[i], nullptr);
-  }
-
- private:
-  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
-  struct sigaction saved_[3];
 };
 
 // Streams probe rows as CSV: "t,<probes>", one row for every step at which
@@ -65,7 +42,7 @@ class CsvRecorder {
   }
 
   void Record(long k) {
-    if (stop_signal) throw Interrupted{stop_signal, k};
+    if (StopSignal()) throw Interrupted{StopSignal(), k};
     bool any = every_.empty();
     for (long e : every_) any |= k % e == 0;
     if (!any) return;
@@ -116,7 +93,7 @@ class Hdf5Recorder {
   }
 
   void Record(long k) {
-    if (stop_signal) throw Interrupted{stop_signal, k};
+    if (StopSignal()) throw Interrupted{StopSignal(), k};
     for (size_t i = 0; i < every_.size(); ++i)
       if (k % every_[i] == 0) writer_.Append(i, values_[i]);
     if ((k & 65535) == 65535) {
@@ -147,10 +124,6 @@ class Hdf5Recorder {
   std::vector<long> every_;
   std::chrono::steady_clock::time_point last_flush_;
 };
-
-const char* SignalName(int signo) {
-  return signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : "SIGHUP";
-}
 
 }  // namespace
 

@@ -117,6 +117,38 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--columns", plot.columns, "comma-separated columns to plot (default: all)");
   plot_cmd->add_option("--xrange", plot.xrange, "A:B, the part of the x axis shown (default: all)");
 
+  SweepArgs sweep;
+  auto* sweep_cmd = app.add_subcommand(
+      "sweep", "run a diagram over parameter values and seeds, on threads (docs/sweeps.md)");
+  sweep_cmd->add_option("diagram", sweep.diagram, "diagram file")->required();
+  sweep_cmd->add_option("--set", sweep.sets,
+                        "NAME=a:b:n, NAME=a:b:n:log, NAME=v1,v2,... or NAME=v (repeatable: "
+                        "their cartesian product)");
+  sweep_cmd->add_option("--seeds", sweep.seeds, "noise realizations per setting (default 1)");
+  sweep_cmd->add_option("--seed", sweep.seed, "run seed of the first realization (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  sweep_cmd->add_option("-j,--threads", sweep.threads, "threads (default: every core)")
+      ->check(CLI::PositiveNumber);
+  sweep_cmd->add_option("-o,--output", sweep.output, "RESULTS.h5, or a folder for CSV files")
+      ->required();
+  sweep_cmd->add_option("--reduce", sweep.reduce,
+                        "none (every member's probes), asd, rms or minmax");
+  sweep_cmd->add_option("--segment", sweep.segment, "--reduce asd: samples per Welch segment");
+  sweep_cmd->add_option("--members", sweep.members, "I:J: run members I to J-1 only");
+  sweep_cmd->add_flag("--resume", sweep.resume,
+                      "go on with the sweep that RESULTS.h5 holds, skipping finished members");
+  sweep_cmd->add_option("--duration", sweep.duration, "seconds (overrides the diagram's)");
+  sweep_cmd->add_option("--rate", sweep.rate, "Hz (overrides the diagram's)");
+  sweep_cmd->add_option("--probe", sweep.probes, "SIGNAL: also record it (wildcards * ** ?)");
+  sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress");
+
+  std::vector<std::string> merge_parts;
+  std::string merge_out;
+  auto* merge_cmd =
+      app.add_subcommand("merge", "merge the files of one sweep run in parts (--members I:J)");
+  merge_cmd->add_option("parts", merge_parts, "the parts' HDF5 files")->required();
+  merge_cmd->add_option("-o,--output", merge_out, "the merged HDF5 file")->required();
+
   // An unknown command is named, with the ones there are.
   if (argc > 1 && argv[1][0] != '-') {
     std::vector<std::string> names;
@@ -164,6 +196,8 @@ int main(int argc, char** argv) {
     if (*draw_cmd) return finish(DrawCommand(draw));
     if (*asd_cmd) return finish(AsdCommand(asd));
     if (*plot_cmd) return finish(PlotCommand(plot));
+    if (*sweep_cmd) return finish(SweepCommand(sweep));
+    if (*merge_cmd) return finish(MergeCommand(merge_parts, merge_out));
   } catch (const DiagramError& e) {
     std::cerr << e.what() << "\n";
     return 2;

@@ -1,0 +1,364 @@
+#include "engine/sweep/Sweep.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdlib>
+#include <deque>
+#include <thread>
+
+#include "engine/compile/Fuse.h"
+#include "engine/core/Error.h"
+#include "engine/io/Csv.h"
+#include "engine/run/Probes.h"
+#include "engine/run/Simulator.h"
+
+namespace e2e {
+
+namespace {
+
+std::vector<std::string> Split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  size_t from = 0;
+  for (size_t at; (at = s.find(sep, from)) != std::string::npos; from = at + 1)
+    out.push_back(s.substr(from, at - from));
+  out.push_back(s.substr(from));
+  return out;
+}
+
+bool ReadNumber(const std::string& s, double* v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  *v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && std::isfinite(*v);
+}
+
+std::string Text(double v) {
+  std::string s;
+  AppendNumber(s, v);
+  return s;
+}
+
+std::string Json(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\')
+      out += std::string("\\") + c;
+    else if (static_cast<unsigned char>(c) < 0x20)
+      out += fmt::format("\\u{:04x}", c);
+    else
+      out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+SweepAxis ParseSweepAxis(const std::string& arg) {
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw DiagramError(
+        {}, "--set needs NAME=VALUE or NAME=a:b:n[:log] or NAME=v1,v2,…, not '" + arg + "'");
+  SweepAxis axis{arg.substr(0, eq), {}};
+  const std::string value = arg.substr(eq + 1);
+  const SourceLocation where{"--set " + axis.name, 0};
+  if (value.find(':') != std::string::npos) {
+    const auto parts = Split(value, ':');
+    const bool log = parts.size() == 4 && parts[3] == "log";
+    if (parts.size() != 3 && !log)
+      throw DiagramError(where, "a range is a:b:n or a:b:n:log, not '" + value + "'");
+    double a, b, n;
+    if (!ReadNumber(parts[0], &a) || !ReadNumber(parts[1], &b))
+      throw DiagramError(
+          where, "the ends of a range are numbers, not '" + parts[0] + "' and '" + parts[1] + "'");
+    if (!ReadNumber(parts[2], &n) || n < 1 || n != std::floor(n) || n > 1e7)
+      throw DiagramError(
+          where, "the number of values is a whole number from 1 up, not '" + parts[2] + "'");
+    if (log && !(a > 0 && b > 0))
+      throw DiagramError(where,
+                         "a log range needs ends above 0, not " + parts[0] + " and " + parts[1]);
+    const long count = static_cast<long>(n);
+    for (long i = 0; i < count; ++i) {
+      const double f = count == 1 ? 0.0 : static_cast<double>(i) / (count - 1);
+      const double v = count > 1 && i == count - 1 ? b : log ? a * std::pow(b / a, f) : a + (b - a) * f;
+      axis.values.push_back(Text(v));
+    }
+  } else {
+    axis.values = Split(value, ',');
+    for (const auto& v : axis.values)
+      if (v.empty()) throw DiagramError(where, "an empty value in '" + value + "'");
+  }
+  return axis;
+}
+
+Reduce ParseReduce(const std::string& text) {
+  if (text.empty() || text == "none") return Reduce::kNone;
+  if (text == "asd") return Reduce::kAsd;
+  if (text == "rms") return Reduce::kRms;
+  if (text == "minmax") return Reduce::kMinMax;
+  throw DiagramError({"--reduce", 0}, "'" + text + "' is not one of asd, rms, minmax");
+}
+
+const char* ReduceName(Reduce r) {
+  switch (r) {
+    case Reduce::kAsd:
+      return "asd";
+    case Reduce::kRms:
+      return "rms";
+    case Reduce::kMinMax:
+      return "minmax";
+    default:
+      return "none";
+  }
+}
+
+long SweepDefinition::settings() const {
+  long n = 1;
+  for (const SweepAxis& a : axes) n *= static_cast<long>(a.values.size());
+  return n;
+}
+
+std::vector<std::string> SweepDefinition::Setting(long s) const {
+  std::vector<std::string> out(axes.size());
+  for (size_t i = axes.size(); i-- > 0;) {
+    const long n = static_cast<long>(axes[i].values.size());
+    out[i] = axes[i].values[s % n];
+    s /= n;
+  }
+  return out;
+}
+
+std::string SweepDefinition::Describe() const {
+  std::string out = "{\"diagram\": " + Json(diagram) + ", \"axes\": [";
+  for (size_t i = 0; i < axes.size(); ++i) {
+    out += (i ? ", " : "") + std::string("{\"name\": ") + Json(axes[i].name) + ", \"values\": [";
+    for (size_t j = 0; j < axes[i].values.size(); ++j)
+      out += (j ? ", " : "") + Json(axes[i].values[j]);
+    out += "]}";
+  }
+  out += fmt::format("], \"seeds\": {}, \"base_seed\": {}", seeds, base_seed);
+  out += ", \"duration\": " + (duration ? Text(*duration) : std::string("null"));
+  out += ", \"rate\": " + (rate ? Text(*rate) : std::string("null"));
+  out += ", \"probes\": [";
+  for (size_t i = 0; i < probes.size(); ++i) out += (i ? ", " : "") + Json(probes[i]);
+  out += "], \"reduce\": " + Json(ReduceName(reduce));
+  if (reduce == Reduce::kAsd)
+    out += fmt::format(", \"segment\": {}, \"overlap\": {}, \"window\": {}", welch.segment,
+                       Text(welch.overlap), Json(welch.window));
+  return out + "}";
+}
+
+SweepRunner::Worker::Worker() = default;
+SweepRunner::Worker::~Worker() = default;
+SweepRunner::~SweepRunner() = default;
+
+SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& primitives)
+    : definition_(definition), primitives_(primitives), diagram_(LoadDiagram(definition.diagram)) {
+  if (definition_.seeds < 1) throw DiagramError({"--seeds", 0}, "give 1 or more seeds");
+  for (size_t i = 0; i < definition_.axes.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (definition_.axes[i].name == definition_.axes[j].name)
+        throw DiagramError({"--set " + definition_.axes[i].name, 0}, "given twice");
+  const std::shared_ptr<const Model> first = Build(0);  // its DiagramError is the sweep's
+  models_[0].model = first;
+  for (const Probe& p : first->probes) {
+    const std::string unit =
+        p.is_state() ? "" : first->blocks[p.signal.block].block->outputs()[p.signal.port].unit;
+    probes_.push_back({p.name, first->ProbeTarget(p), unit, p.every / first->rate});
+  }
+  if (probes_.empty())
+    throw DiagramError({definition_.diagram, 0},
+                       "the diagram has no probes: a sweep would record nothing (add <probe> or "
+                       "--probe SIGNAL)");
+}
+
+std::shared_ptr<const Model> SweepRunner::Build(long setting) const {
+  ModelOptions options;
+  const auto values = definition_.Setting(setting);
+  for (size_t i = 0; i < definition_.axes.size(); ++i)
+    options.sets[definition_.axes[i].name] = values[i];
+  options.duration = definition_.duration;
+  options.rate = definition_.rate;
+  auto model =
+      std::make_shared<Model>(BuildModel(diagram_, definition_.diagram, primitives_, options));
+  if (!definition_.probes.empty()) {
+    try {
+      AddProbes(*model, definition_.probes);
+    } catch (const std::invalid_argument& e) {
+      throw DiagramError({}, std::string("--probe ") + e.what());
+    }
+  }
+  FuseLinearBlocks(*model);
+  return model;
+}
+
+std::shared_ptr<const Model> SweepRunner::ModelOf(long setting, std::string* failure) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = models_.find(setting);
+    if (it != models_.end()) {
+      *failure = it->second.failure;
+      return it->second.model;
+    }
+  }
+  // Built outside the lock (several settings at once); the first to finish keeps its own.
+  Built built;
+  try {
+    built.model = Build(setting);
+  } catch (const DiagramError& e) {
+    built.failure = e.what();
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Keep a few: the settings in progress are among the most recent.
+  while (models_.size() > 16) models_.erase(models_.begin());
+  auto [it, fresh] = models_.emplace(setting, std::move(built));
+  (void)fresh;
+  *failure = it->second.failure;
+  return it->second.model;
+}
+
+MemberResult SweepRunner::Run(long member, Worker& worker) {
+  if (member < 0 || member >= definition_.members())
+    throw std::out_of_range(fmt::format("member {} of {}", member, definition_.members()));
+  const auto start = std::chrono::steady_clock::now();
+  MemberResult r;
+  r.member = member;
+  const long setting = definition_.SettingOf(member);
+  if (worker.setting != setting) {
+    worker.sim.reset();
+    worker.model = ModelOf(setting, &r.message);
+    worker.setting = setting;
+    if (worker.model) worker.sim = std::make_unique<Simulator>(*worker.model);
+  }
+  if (!worker.model) {
+    if (r.message.empty()) ModelOf(setting, &r.message);
+    return r;
+  }
+  const Model& m = *worker.model;
+  Simulator& sim = *worker.sim;
+  const size_t n = m.probes.size();
+  std::vector<std::vector<double>> series(n);
+  for (size_t i = 0; i < n; ++i) series[i].reserve(m.steps / m.probes[i].every + 1);
+  try {
+    ProbeValues values(m, sim);
+    std::vector<long> every;
+    for (const Probe& p : m.probes) every.push_back(p.every);
+    RunModel(
+        m, sim,
+        [&](long k) {
+          for (size_t i = 0; i < n; ++i)
+            if (k % every[i] == 0) series[i].push_back(values[i]);
+        },
+        nullptr, &values, definition_.SeedOf(member));
+    switch (definition_.reduce) {
+      case Reduce::kNone:
+        r.data = std::move(series);
+        break;
+      case Reduce::kAsd:
+        for (size_t i = 0; i < n; ++i) {
+          Spectrum s = WelchAsd(series[i], m.rate / every[i], definition_.welch);
+          r.data.push_back(std::move(s.asd));
+          if (i == 0) r.frequencies = std::move(s.f);
+        }
+        break;
+      case Reduce::kRms:
+        for (const auto& x : series) {
+          double sum = 0;
+          for (double v : x) sum += v * v;
+          r.data.push_back({std::sqrt(sum / static_cast<double>(x.size()))});
+        }
+        break;
+      case Reduce::kMinMax:
+        for (const auto& x : series) {
+          const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+          r.data.push_back({*lo, *hi});
+        }
+        break;
+    }
+    r.ok = true;
+  } catch (const RunError& e) {
+    r.message = e.what();
+  } catch (const std::exception& e) {  // an ASD of too few samples, …
+    r.message = e.what();
+  }
+  if (!r.ok) r.data.clear();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return NAN;
+  std::sort(values.begin(), values.end());
+  const double at = q * static_cast<double>(values.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(at));
+  const size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (at - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+}  // namespace e2e
+
+namespace e2e {
+
+long RunMembers(SweepRunner& runner, const std::vector<long>& members, int threads,
+                const std::function<void(MemberResult&&)>& done,
+                const std::function<bool()>& stop) {
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(members.size())));
+  std::atomic<size_t> next{0};
+  std::atomic<bool> halt{false};
+  std::mutex mutex;
+  std::condition_variable ready;
+  std::deque<MemberResult> finished;
+  int running = threads;
+  std::exception_ptr failure;
+  auto work = [&] {
+    SweepRunner::Worker worker;
+    try {
+      for (size_t i; !halt && (i = next++) < members.size();) {
+        MemberResult r = runner.Run(members[i], worker);
+        std::lock_guard<std::mutex> lock(mutex);
+        finished.push_back(std::move(r));
+        ready.notify_one();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!failure) failure = std::current_exception();
+      halt = true;
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    --running;
+    ready.notify_one();
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+  long count = 0;
+  try {
+    for (;;) {
+      std::unique_lock<std::mutex> lock(mutex);
+      ready.wait_for(lock, std::chrono::milliseconds(200),
+                     [&] { return !finished.empty() || running == 0; });
+      if (finished.empty() && running == 0) break;
+      if (stop && stop()) halt = true;
+      while (!finished.empty()) {
+        MemberResult r = std::move(finished.front());
+        finished.pop_front();
+        lock.unlock();
+        done(std::move(r));
+        ++count;
+        lock.lock();
+      }
+    }
+  } catch (...) {
+    halt = true;
+    for (auto& t : pool) t.join();
+    throw;
+  }
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return count;
+}
+
+}  // namespace e2e

@@ -1,0 +1,150 @@
+// Sweeps and ensembles: one diagram run many times, over the cartesian
+// product of parameter values and over noise realizations (docs/sweeps.md).
+//
+// Members are numbered setting-major: member m is setting m / seeds, and
+// realization j = m % seeds of it, whose run seed is base_seed + j; the
+// random streams of a run follow from its seed (engine/core/Streams.h), so
+// `e2esim run --seed base_seed+j --set …` reproduces any member, and the
+// members' results do not depend on which thread, process or machine ran
+// them, nor in what order. The realizations of one setting are independent;
+// realization j of two settings is the same noise (common random numbers:
+// settings are compared on the same ground motion).
+//
+// The diagram is parsed once; each setting's model is built once and shared
+// read-only by the threads that run its members, each with its own plan.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/analysis/Spectrum.h"
+#include "engine/core/Catalogue.h"
+#include "engine/diagram/Diagram.h"
+#include "engine/model/Model.h"
+
+namespace e2e {
+
+class Simulator;
+
+// One swept parameter and its values, each text read as `--set` reads it.
+struct SweepAxis {
+  std::string name;
+  std::vector<std::string> values;
+};
+
+// "NAME=a:b:n" (n values from a to b), "NAME=a:b:n:log" (log-spaced,
+// a, b > 0), "NAME=v1,v2,…" or "NAME=v". Throws DiagramError at "--set NAME".
+SweepAxis ParseSweepAxis(const std::string& arg);
+
+enum class Reduce { kNone, kAsd, kRms, kMinMax };
+// "none", "asd", "rms", "minmax"; throws DiagramError at "--reduce".
+Reduce ParseReduce(const std::string& text);
+const char* ReduceName(Reduce r);
+
+struct SweepDefinition {
+  std::string diagram;
+  std::vector<SweepAxis> axes;
+  long seeds = 1;
+  std::uint64_t base_seed = 0;
+  std::optional<double> duration, rate;
+  std::vector<std::string> probes;  // --probe patterns, after the diagram's own
+  Reduce reduce = Reduce::kNone;
+  WelchOptions welch;  // --reduce asd
+
+  long settings() const;
+  long members() const { return settings() * seeds; }
+  long SettingOf(long member) const { return member / seeds; }
+  std::uint64_t SeedOf(long member) const {
+    return base_seed + static_cast<std::uint64_t>(member % seeds);
+  }
+  // The value of each axis at setting s (the first axis varies slowest).
+  std::vector<std::string> Setting(long s) const;
+  // The definition as canonical JSON: what a results file records, and
+  // what --resume and merge compare.
+  std::string Describe() const;
+};
+
+// What a member gave: its series, or their statistics.
+struct MemberResult {
+  long member = 0;
+  bool ok = false;
+  std::string message;  // why it failed
+  double seconds = 0;   // wall time of its build and run
+  // Per probe: the recorded series (kNone), the ASD (kAsd), {rms} (kRms),
+  // {min, max} (kMinMax).
+  std::vector<std::vector<double>> data;
+  std::vector<double> frequencies;  // kAsd: of data[i] (per probe, all alike)
+};
+
+// The probes of the sweep's members: names, what they record, units and
+// seconds between samples. Taken from the first setting's model.
+struct SweepProbe {
+  std::string name, channel, unit;
+  double dx = 0;
+};
+
+class SweepRunner {
+ public:
+  // Parses the diagram and builds setting 0 (a DiagramError from either is
+  // the sweep's: the whole sweep is refused before any member runs).
+  SweepRunner(const SweepDefinition& definition, const Catalogue& primitives);
+  ~SweepRunner();
+  const SweepDefinition& definition() const { return definition_; }
+  const std::vector<SweepProbe>& probes() const { return probes_; }
+
+  // What one thread keeps between members: the plan of the setting it ran last.
+  class Worker {
+   public:
+    Worker();
+    ~Worker();
+
+   private:
+    friend class SweepRunner;
+    long setting = -1;
+    std::shared_ptr<const Model> model;
+    std::unique_ptr<Simulator> sim;
+  };
+  // Runs member m. Safe to call from several threads, each with its own
+  // Worker. A failure (a setting the diagram refuses, a value that became
+  // non-finite) is the result's message; it throws only for a bad index.
+  MemberResult Run(long member, Worker& worker);
+
+ private:
+  std::shared_ptr<const Model> Build(long setting) const;  // throws DiagramError
+  std::shared_ptr<const Model> ModelOf(long setting, std::string* failure);
+  SweepDefinition definition_;
+  const Catalogue& primitives_;
+  Diagram diagram_;
+  std::vector<SweepProbe> probes_;
+  std::mutex mutex_;
+  struct Built {
+    std::shared_ptr<const Model> model;
+    std::string failure;
+  };
+  std::map<long, Built> models_;
+};
+
+// The q-quantile (0 ≤ q ≤ 1) of `values` by linear interpolation between
+// order statistics (numpy's default); NaN when empty.
+double Quantile(std::vector<double> values, double q);
+
+}  // namespace e2e
+
+namespace e2e {
+
+// Runs the given members on `threads` threads (each with its own Worker);
+// `done` is called on the calling thread with each result as it finishes
+// (in no fixed order), and `stop` is polled there between results: when it
+// says true no further member starts, those running finish, and the call
+// returns. Returns the number of members run.
+long RunMembers(SweepRunner& runner, const std::vector<long>& members, int threads,
+                const std::function<void(MemberResult&&)>& done,
+                const std::function<bool()>& stop = nullptr);
+
+}  // namespace e2e

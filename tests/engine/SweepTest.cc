@@ -1,0 +1,231 @@
+// Sweeps (engine/sweep/Sweep.h, e2esim sweep and merge): members as the
+// runs they stand for, bit for bit whatever the threads, statistics against
+// their definitions, failures recorded, interrupted sweeps resumed, parts
+// merged, bad input refused.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "engine/analysis/Spectrum.h"
+#include "engine/core/Error.h"
+#include "engine/io/Csv.h"
+#include "engine/io/Hdf5.h"
+#include "engine/sweep/Sweep.h"
+#include "tests/Harness.h"
+
+namespace e2e::test {
+namespace {
+
+// Two noise sources through a filter whose gain is a diagram parameter.
+const char* kNoisy = R"x(<diagram name="s" rate="256" duration="8">
+  <param name="k" value="1"/>
+  <block name="g" type="WhiteNoise"/>
+  <block name="h" type="SeismicNoise"><param name="asd" value="0.5:1e-3 20:1e-5"/></block>
+  <block name="f" type="Filter"><param name="design" value="zpk([],[2;2],k,&quot;n&quot;)"/></block>
+  <block name="sum" type="Sum"/>
+  <connect from="g.out" to="f.in"/><connect from="f.out" to="sum.in1"/>
+  <connect from="h.out" to="sum.in2"/>
+  <probe name="y" signal="sum.out"/><probe name="g" signal="g.out" every="2"/>
+</diagram>)x";
+
+std::vector<double> Dataset(const std::string& file, const std::string& name) {
+  return ReadHdf5Values(file, name);
+}
+
+std::map<std::string, std::vector<double>> RunAs(const std::string& xml, double k,
+                                                 std::uint64_t seed) {
+  ModelOptions o;
+  o.sets["k"] = fmt::format("{}", k);
+  o.seed = seed;
+  Model m = BuildXml(xml, o);
+  return RunProbes(m);
+}
+
+TEST(Sweep, AxesParseAsRangesLogRangesAndLists) {
+  EXPECT_EQ(ParseSweepAxis("k=0:1:5").values,
+            (std::vector<std::string>{"0", "0.25", "0.5", "0.75", "1"}));
+  EXPECT_EQ(ParseSweepAxis("a.b=1:100:3:log").values, (std::vector<std::string>{"1", "10", "100"}));
+  EXPECT_EQ(ParseSweepAxis("p=SOS,LOS").values, (std::vector<std::string>{"SOS", "LOS"}));
+  EXPECT_EQ(ParseSweepAxis("k=2*pi").values, (std::vector<std::string>{"2*pi"}));
+  EXPECT_EQ(ParseSweepAxis("k=3:7:1").values, (std::vector<std::string>{"3"}));
+  for (const char* bad : {"k", "=1", "k=1:2", "k=a:2:3", "k=1:2:0", "k=1:2:2.5", "k=0:1:3:log",
+                          "k=1:2:3:lin", "k=1,,2"})
+    EXPECT_THROW(ParseSweepAxis(bad), DiagramError) << bad;
+  SweepDefinition d;
+  d.axes = {ParseSweepAxis("a=1,2,3"), ParseSweepAxis("b=x,y")};
+  d.seeds = 4;
+  EXPECT_EQ(d.members(), 24);
+  EXPECT_EQ(d.Setting(0), (std::vector<std::string>{"1", "x"}));
+  EXPECT_EQ(d.Setting(1), (std::vector<std::string>{"1", "y"}));
+  EXPECT_EQ(d.Setting(5), (std::vector<std::string>{"3", "y"}));
+  EXPECT_EQ(d.SettingOf(23), 5);
+  EXPECT_EQ(d.SeedOf(23), 3u);
+}
+
+// Every member's series is the run it stands for (run --seed base+j --set k=…)
+// bit for bit, with -j 1 and -j 2 alike, and the file says which member is which.
+TEST(Sweep, MembersAreTheirRunsBitForBitWhateverTheThreads) {
+  const std::string dir = TempDir(), xml = WriteTemp("s.xml", kNoisy);
+  const std::string one = dir + "/one.h5", two = dir + "/two.h5";
+  auto cmd = [&](const std::string& out, int j) {
+    return fmt::format("sweep {} --set k=0.5,2 --seeds 3 --seed 10 -j {} --quiet -o {}", xml, j,
+                       out);
+  };
+  CliResult r = RunCli(cmd(one, 1));
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunCli(cmd(two, 2));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Dataset(two, "/members/setting"), (std::vector<double>{0, 0, 0, 1, 1, 1}));
+  EXPECT_EQ(Dataset(two, "/members/seed"), (std::vector<double>{10, 11, 12, 10, 11, 12}));
+  EXPECT_EQ(Dataset(two, "/members/k"), (std::vector<double>{0.5, 0.5, 0.5, 2, 2, 2}));
+  EXPECT_EQ(Dataset(two, "/members/status"), std::vector<double>(6, 1.0));
+  double dx = 0;
+  for (int m = 0; m < 6; ++m) {
+    auto run = RunAs(kNoisy, m < 3 ? 0.5 : 2, 10 + m % 3);
+    const std::string base = fmt::format("/runs/{:06d}/", m);
+    EXPECT_EQ(ReadHdf5Dataset(two, base + "y", &dx), run["y"]) << m;
+    EXPECT_EQ(dx, 1.0 / 256);
+    EXPECT_EQ(ReadHdf5Dataset(two, base + "g", &dx), run["g"]) << m;
+    EXPECT_EQ(dx, 2.0 / 256);
+    EXPECT_EQ(Dataset(one, base + "y"), run["y"]) << m;
+  }
+  // The realizations of one setting are independent; realization j of two
+  // settings is the same noise (the white source, before the gain).
+  EXPECT_EQ(Dataset(two, "/runs/000000/g"), Dataset(two, "/runs/000003/g"));
+  EXPECT_NE(Dataset(two, "/runs/000000/g"), Dataset(two, "/runs/000001/g"));
+}
+
+// --reduce rms, minmax and asd against the members' own series.
+TEST(Sweep, ReducedStatisticsAreThoseOfTheMembersSeries) {
+  const std::string dir = TempDir(), xml = WriteTemp("s.xml", kNoisy);
+  for (const char* reduce : {"rms", "minmax", "asd"}) {
+    const std::string out = dir + "/" + reduce + ".h5";
+    const CliResult r = RunCli(
+        fmt::format("sweep {} --set k=1:3:2 --seeds 3 --reduce {} --segment 256 --quiet -o {}", xml,
+                    reduce, out));
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::vector<std::vector<double>> asds;
+    for (int m = 0; m < 6; ++m) {
+      auto run = RunAs(kNoisy, m < 3 ? 1 : 3, m % 3);
+      const auto& y = run["y"];
+      if (std::string(reduce) == "rms") {
+        double s = 0;
+        for (double v : y) s += v * v;
+        EXPECT_DOUBLE_EQ(Dataset(out, "/rms/y")[m], std::sqrt(s / y.size()));
+      } else if (std::string(reduce) == "minmax") {
+        EXPECT_EQ(Dataset(out, "/min/y")[m], *std::min_element(y.begin(), y.end()));
+        EXPECT_EQ(Dataset(out, "/max/g")[m], *std::max_element(run["g"].begin(), run["g"].end()));
+      } else {
+        WelchOptions w;
+        w.segment = 256;
+        asds.push_back(WelchAsd(y, 256, w).asd);
+      }
+    }
+    if (std::string(reduce) != "asd") continue;
+    const auto median = Dataset(out, "/asd/y/median"), p95 = Dataset(out, "/asd/y/p95");
+    const auto f = Dataset(out, "/asd/y/f");
+    ASSERT_EQ(f.size(), 129u);
+    ASSERT_EQ(median.size(), 2 * f.size());
+    for (size_t j = 0; j < f.size(); ++j)
+      for (int s = 0; s < 2; ++s) {
+        std::vector<double> v = {asds[3 * s][j], asds[3 * s + 1][j], asds[3 * s + 2][j]};
+        std::sort(v.begin(), v.end());
+        EXPECT_EQ(median[s * f.size() + j], v[1]);  // of three: the middle one
+        EXPECT_DOUBLE_EQ(p95[s * f.size() + j], v[1] + 0.9 * (v[2] - v[1]));
+      }
+  }
+}
+
+// A setting the diagram refuses, and one whose run blows up: their members
+// are recorded with the message, the others run, the exit status is 1.
+TEST(Sweep, FailingMembersAreRecordedAndTheOthersGoOn) {
+  const std::string dir = TempDir(), out = dir + "/f.h5";
+  const std::string xml = WriteTemp("f.xml", R"(<diagram name="f" rate="100" duration="20">
+    <param name="sigma" value="1"/><param name="a" value="0.5"/>
+    <block name="g" type="WhiteNoise"><param name="sigma" value="sigma"/></block>
+    <block name="loop" type="Sum"/><block name="d" type="Delay"/><block name="k" type="Gain"><param name="k" value="a"/></block>
+    <connect from="g.out" to="loop.in1"/><connect from="loop.out" to="d.in"/>
+    <connect from="d.out" to="k.in"/><connect from="k.out" to="loop.in2"/>
+    <probe name="y" signal="loop.out"/></diagram>)");
+  const CliResult r =
+      RunCli("sweep " + xml +
+             " --set sigma=1,-1 --set a=0.5,1e30 --seeds 2 --reduce rms --quiet -o " + out);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("members failed"), std::string::npos) << r.err;
+  const auto status = Dataset(out, "/members/status");
+  // Settings (sigma, a): (1, 0.5) runs; (1, 1e30) overflows; sigma = -1 is refused.
+  EXPECT_EQ(status, (std::vector<double>{1, 1, 2, 2, 2, 2, 2, 2}));
+  const auto rms = Dataset(out, "/rms/y");
+  EXPECT_GT(rms[0], 1.0);
+  EXPECT_TRUE(std::isnan(rms[2]));
+}
+
+// A sweep run in parts (--members) and resumed, or merged, gives the file
+// of the whole sweep run at once; a file of another sweep is refused.
+TEST(Sweep, ResumedAndMergedSweepsEqualTheWholeSweep) {
+  const std::string dir = TempDir(), xml = WriteTemp("s.xml", kNoisy);
+  const std::string args = " --set k=1:2:3 --seeds 2 --reduce asd --segment 128 --quiet -o ";
+  ASSERT_EQ(RunCli("sweep " + xml + args + dir + "/whole.h5").status, 0);
+  ASSERT_EQ(RunCli("sweep " + xml + args + dir + "/part.h5 --members 0:2").status, 0);
+  EXPECT_EQ(Dataset(dir + "/part.h5", "/members/status"), (std::vector<double>{1, 1, 0, 0, 0, 0}));
+  const CliResult resumed = RunCli("sweep " + xml + args + dir + "/part.h5 --resume");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  ASSERT_EQ(RunCli("sweep " + xml + args + dir + "/a.h5 --members 0:3").status, 0);
+  ASSERT_EQ(RunCli("sweep " + xml + args + dir + "/b.h5 --members 3:").status, 0);
+  const CliResult merged = RunCli("merge " + dir + "/a.h5 " + dir + "/b.h5 -o " + dir + "/m.h5");
+  ASSERT_EQ(merged.status, 0) << merged.err;
+  for (const char* name : {"/members/status", "/asd/y/members", "/asd/y/median", "/asd/g/p05"}) {
+    const auto whole = Dataset(dir + "/whole.h5", name);
+    EXPECT_EQ(Dataset(dir + "/part.h5", name), whole) << name;
+    EXPECT_EQ(Dataset(dir + "/m.h5", name), whole) << name;
+  }
+  // Another definition on resume; two parts that ran one member.
+  const CliResult other =
+      RunCli("sweep " + xml + " --set k=1:2:4 --seeds 2 --reduce asd --segment 128 --quiet -o " +
+             dir + "/part.h5 --resume");
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("holds another sweep"), std::string::npos) << other.err;
+  const CliResult twice = RunCli("merge " + dir + "/a.h5 " + dir + "/whole.h5 -o " + dir + "/x.h5");
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.err.find("run by two parts"), std::string::npos) << twice.err;
+}
+
+TEST(Sweep, BadInputIsRefusedWithExitTwo) {
+  const std::string dir = TempDir(), xml = WriteTemp("s.xml", kNoisy);
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"--set k=1:2", "a range is a:b:n"},
+           {"--set k=0:1:3:log", "log range"},
+           {"--set nope=1,2", "no parameter 'nope'"},
+           {"--seeds 0", "seeds"},
+           {"--reduce median", "not one of asd, rms, minmax"},
+           {"--members 5:2", "holds no member"},
+           {"--set k=1,2 --set k=3,4", "given twice"},
+           {"--probe nothing.out", "--probe"},
+           {"--resume -o " + dir + "/folder", "--resume needs"},
+       }) {
+    const std::string out = args.find(" -o ") == std::string::npos ? " -o " + dir + "/x.h5" : "";
+    const CliResult r = RunCli("sweep " + xml + " --quiet " + args + out);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+// The CSV folder: members.csv and one file per member, the run's columns.
+TEST(Sweep, AFolderOfCsvFilesHoldsTheSameMembers) {
+  const std::string dir = TempDir(), xml = WriteTemp("s.xml", kNoisy);
+  ASSERT_EQ(RunCli("sweep " + xml + " --set k=2 --seeds 2 --quiet -o " + dir + "/out").status, 0);
+  const CsvTable t = ReadCsv(dir + "/out/member_000001.csv", true);
+  auto run = RunAs(kNoisy, 2, 1);
+  EXPECT_EQ(t.columns[t.Find("y")], run["y"]);
+  std::ifstream in(dir + "/out/members.csv");
+  const std::string members((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(members.find("member,setting,seed,k,status,seconds,message"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace e2e::test

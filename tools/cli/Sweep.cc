@@ -1,0 +1,270 @@
+// e2esim sweep: one diagram over parameter values and seeds, on threads
+// (docs/sweeps.md); e2esim merge: the parts of a sweep run in pieces.
+#include "engine/sweep/Sweep.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "engine/core/Error.h"
+#include "engine/io/Csv.h"
+#include "engine/io/Hdf5.h"
+#include "engine/io/SweepFile.h"
+#include "primitives/Registry.h"
+#include "tools/cli/Common.h"
+#include "tools/cli/Output.h"
+#include "tools/cli/SweepCommon.h"
+
+namespace e2e {
+
+namespace {
+
+// A folder of CSV files: members.csv, and by --reduce member_<m>.csv
+// (t and the probes), asd_<probe>.csv (f, then median, p05 and p95 of each
+// setting), rms.csv or minmax.csv (a row per member).
+class CsvFolder {
+ public:
+  CsvFolder(const std::string& dir, const SweepDefinition& d, const std::vector<SweepProbe>& probes)
+      : dir_(dir), d_(d), probes_(probes), results_(d.members()) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !std::filesystem::is_directory(dir))
+      throw RunError("cannot create the folder '" + dir + "': " + ec.message());
+  }
+  void Write(MemberResult&& r) {
+    if (d_.reduce == Reduce::kNone && r.ok) {
+      const double dt = probes_[0].dx;
+      std::string text = "t";
+      for (const auto& p : probes_) text += "," + p.name;
+      text += "\n";
+      size_t rows = 0;
+      for (const auto& x : r.data) rows = std::max(rows, x.size());
+      std::vector<long> every;
+      double finest = dt;
+      for (const auto& p : probes_) finest = std::min(finest, p.dx);
+      for (const auto& p : probes_) every.push_back(std::lround(p.dx / finest));
+      for (size_t k = 0; k < rows * static_cast<size_t>(every[0]); ++k) {
+        bool any = false;
+        for (size_t i = 0; i < probes_.size(); ++i)
+          any |= k % every[i] == 0 && k / every[i] < r.data[i].size();
+        if (!any) continue;
+        AppendNumber(text, static_cast<double>(k) * finest);
+        for (size_t i = 0; i < probes_.size(); ++i) {
+          text += ',';
+          if (k % every[i] == 0 && k / every[i] < r.data[i].size())
+            AppendNumber(text, r.data[i][k / every[i]]);
+        }
+        text += '\n';
+      }
+      Save(fmt::format("member_{:06d}.csv", r.member), text);
+      r.data.clear();
+    }
+    results_[r.member] = std::move(r);
+  }
+  void Finish() {
+    std::string t = "member,setting,seed";
+    for (const auto& a : d_.axes) t += "," + a.name;
+    t += ",status,seconds,message\n";
+    for (long m = 0; m < d_.members(); ++m) {
+      const auto& r = results_[m];
+      const bool run = r.has_value();
+      t += fmt::format("{},{},{}", m, d_.SettingOf(m), d_.SeedOf(m));
+      for (const auto& v : d_.Setting(d_.SettingOf(m))) t += "," + Quote(v);
+      t += run ? (r->ok ? ",ok," : ",failed,") : ",not run,";
+      if (run) AppendNumber(t, r->seconds);
+      t += "," + (run ? Quote(r->message) : std::string()) + "\n";
+    }
+    Save("members.csv", t);
+    if (d_.reduce == Reduce::kRms || d_.reduce == Reduce::kMinMax) {
+      const bool rms = d_.reduce == Reduce::kRms;
+      std::string s = "member";
+      for (const auto& p : probes_)
+        s += rms ? "," + p.name : "," + p.name + "_min," + p.name + "_max";
+      s += "\n";
+      for (long m = 0; m < d_.members(); ++m) {
+        s += std::to_string(m);
+        for (size_t i = 0; i < probes_.size(); ++i)
+          for (size_t j = 0; j < (rms ? 1u : 2u); ++j) {
+            s += ',';
+            const auto& r = results_[m];
+            if (r && r->ok) AppendNumber(s, r->data[i][j]);
+          }
+        s += "\n";
+      }
+      Save(rms ? "rms.csv" : "minmax.csv", s);
+    }
+    if (d_.reduce == Reduce::kAsd) {
+      std::vector<double> f;
+      for (const auto& r : results_)
+        if (r && r->ok) f = r->frequencies;
+      for (size_t i = 0; i < probes_.size(); ++i) {
+        std::string s = "f";
+        for (long k = 0; k < d_.settings(); ++k)
+          s += fmt::format(",s{0}_median,s{0}_p05,s{0}_p95", k);
+        s += "\n";
+        for (size_t j = 0; j < f.size(); ++j) {
+          AppendNumber(s, f[j]);
+          for (long k = 0; k < d_.settings(); ++k) {
+            std::vector<double> column;
+            for (long r = 0; r < d_.seeds; ++r) {
+              const auto& res = results_[k * d_.seeds + r];
+              if (res && res->ok) column.push_back(res->data[i][j]);
+            }
+            for (const double q : {0.5, 0.05, 0.95}) {
+              s += ',';
+              if (!column.empty()) AppendNumber(s, Quantile(column, q));
+            }
+          }
+          s += "\n";
+        }
+        Save("asd_" + probes_[i].name + ".csv", s);
+      }
+    }
+  }
+
+ private:
+  static std::string Quote(const std::string& v) {
+    if (v.find_first_of(",\"\n") == std::string::npos) return v;
+    std::string q = "\"";
+    for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  }
+  void Save(const std::string& name, const std::string& text) {
+    OutputTarget out(dir_ + "/" + name, OutputTarget::Kind::kStream);
+    out.Write(text);
+    out.Commit();
+  }
+  std::string dir_;
+  const SweepDefinition& d_;
+  std::vector<SweepProbe> probes_;
+  std::vector<std::optional<MemberResult>> results_;
+};
+
+}  // namespace
+
+SweepDefinition DefinitionOf(const SweepArgs& args) {
+  SweepDefinition d;
+  d.diagram = args.diagram;
+  for (const auto& s : args.sets) d.axes.push_back(ParseSweepAxis(s));
+  if (args.seeds < 1) throw DiagramError({"--seeds", 0}, "give 1 or more seeds");
+  d.seeds = args.seeds;
+  d.base_seed = args.seed;
+  d.duration = args.duration;
+  d.rate = args.rate;
+  d.probes = args.probes;
+  d.reduce = ParseReduce(args.reduce);
+  if (args.segment < 0) throw DiagramError({"--segment", 0}, "give a positive number of samples");
+  d.welch.segment = static_cast<size_t>(args.segment);
+  return d;
+}
+
+std::string MemberFailure(const MemberResult& r) {
+  return fmt::format("e2esim: member {} failed: {}", r.member, r.message);
+}
+
+int SweepCommand(const SweepArgs& args) {
+  const StopOnSignals stop;
+  const SweepDefinition d = DefinitionOf(args);
+  if (args.output.empty())
+    throw DiagramError({"-o", 0}, "give -o RESULTS.h5 (or a folder for CSV files)");
+  const bool hdf5 = HasHdf5Extension(args.output);
+  if (args.resume && !hdf5) throw DiagramError({"--resume", 0}, "--resume needs -o NAME.h5");
+  auto [from, to] = args.members.empty() ? std::pair<long, long>{0, d.members()}
+                                         : ParseMemberRange(args.members, d.members());
+  SweepRunner runner(d, StandardPrimitives());
+  std::optional<SweepFile> file;
+  std::optional<CsvFolder> folder;
+  if (hdf5)
+    file.emplace(args.output, d, runner.probes(), args.resume);
+  else
+    folder.emplace(args.output, d, runner.probes());
+  std::vector<long> todo;
+  for (long m = from; m < to; ++m)
+    if (!file || file->status()[m] == 0) todo.push_back(m);
+  const int threads =
+      args.threads > 0 ? args.threads : std::max(1u, std::thread::hardware_concurrency());
+  SweepProgress progress(static_cast<long>(todo.size()), !args.quiet && isatty(STDERR_FILENO));
+  long failed = 0;
+  std::string first_failure;
+  RunMembers(
+      runner, todo, threads,
+      [&](MemberResult&& r) {
+        if (!r.ok && failed++ == 0) first_failure = MemberFailure(r);
+        progress.Done(r.ok);
+        if (file)
+          file->Write(r);
+        else
+          folder->Write(std::move(r));
+      },
+      [&] { return StopSignal() != 0; });
+  progress.End();
+  long missing = 0, all_failed = 0;
+  if (file)
+    for (long m = 0; m < d.members(); ++m)
+      missing += file->status()[m] == 0, all_failed += file->status()[m] == 2;
+  const std::string status =
+      StopSignal() ? fmt::format("interrupted by {}: {} members not run (--resume goes on)",
+                                 SignalName(StopSignal()), missing)
+      : missing    ? fmt::format("incomplete: {} of {} members not run", missing, d.members())
+      : all_failed ? fmt::format("complete; {} of {} members failed", all_failed, d.members())
+                   : std::string("complete");
+  if (file) file->Finish(status);
+  if (folder) folder->Finish();
+  if (StopSignal()) {
+    std::cerr << "e2esim: error: stopped by " << SignalName(StopSignal())
+              << "; the members run so far are in " << args.output
+              << (hdf5 ? " (--resume goes on)" : "") << "\n";
+    return 128 + StopSignal();
+  }
+  if (failed) {
+    std::cerr << first_failure << "\n"
+              << fmt::format(
+                     "e2esim: error: {} of {} members failed; each one's message is in {}\n",
+                     failed, todo.size(),
+                     hdf5 ? args.output + " (/members/message)" : args.output + "/members.csv");
+    return 1;
+  }
+  return 0;
+}
+
+int MergeCommand(const std::vector<std::string>& parts, const std::string& output) {
+  if (output.empty()) throw DiagramError({"-o", 0}, "give -o MERGED.h5");
+  const long missing = MergeSweepFiles(parts, output);
+  if (missing) {
+    std::cerr << fmt::format("e2esim: warning: {} members were run by none of the parts\n",
+                             missing);
+  }
+  return 0;
+}
+
+}  // namespace e2e
+
+namespace e2e {
+
+void SweepProgress::Done(bool ok) {
+  ++done_;
+  failed_ += !ok;
+  if (!show_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_ < std::chrono::milliseconds(250) && done_ < total_) return;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double left = elapsed / done_ * (total_ - done_);
+  const std::string when =
+      left >= 60 ? fmt::format("{:.0f} min {:.0f} s", std::floor(left / 60), std::fmod(left, 60))
+                 : fmt::format("{:.0f} s", left);
+  std::fprintf(stderr, "\r\033[Ke2esim: %ld/%ld members, %ld failed, about %s left", done_, total_,
+               failed_, when.c_str());
+}
+
+void SweepProgress::End() {
+  if (show_) std::fputs("\r\033[K", stderr);
+}
+
+}  // namespace e2e

@@ -1,0 +1,31 @@
+// What `e2esim sweep` and `e2esim-mpi sweep` share.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+#include "engine/sweep/Sweep.h"
+#include "tools/cli/Commands.h"
+
+namespace e2e {
+
+// The definition the command line gives; throws DiagramError.
+SweepDefinition DefinitionOf(const SweepArgs& args);
+std::string MemberFailure(const MemberResult& r);
+
+// "e2esim: 120/1000 members, 2 failed, about 3 min 20 s left" on a terminal.
+class SweepProgress {
+ public:
+  SweepProgress(long total, bool show) : total_(total), show_(show) {
+    start_ = last_ = std::chrono::steady_clock::now();
+  }
+  void Done(bool ok);
+  void End();
+
+ private:
+  long total_, done_ = 0, failed_ = 0;
+  bool show_;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+}  // namespace e2e
