@@ -211,3 +211,51 @@ def test_the_worked_example_of_docs_python_md(tmp_path):
     # two 30 Hz poles, 2·atan(f/30).
     assert abs(margin - (90 - 2 * np.degrees(np.arctan(ugf / 30)))) < 1.0
     assert (tmp_path / "loop_margin_run.png").stat().st_size > 1000
+
+
+SEISMIC = os.path.join(SRC, "examples", "seismic_sos.xml")
+
+
+@pytest.mark.parametrize("reduce", ["none", "rms", "asd"])
+def test_sweep_is_the_command_lines_sweep_bit_for_bit(tmp_path, reduce):
+    import h5py
+
+    out = tmp_path / "s.h5"
+    cli("sweep", SEISMIC, "--duration", "4", "--set", "sus.g_x=0:2:2", "--set",
+        "sus.g_pitch=1,3", "--seeds", "2", "--seed", "5", "--reduce", reduce, "--segment", "256",
+        "--quiet", "-j", "2", "-o", str(out))
+    r = e2esim.sweep(SEISMIC, set={"sus.g_x": "0:2:2", "sus.g_pitch": [1, 3]}, seeds=2, seed=5,
+                     duration=4, reduce=reduce, segment=256, threads=1)
+    assert len(r.members["seed"]) == 8 and r.failed == []
+    with h5py.File(out) as f:
+        assert list(r.members["seed"]) == list(f["members/seed"][:])
+        assert list(r.members["setting"]) == list(f["members/setting"][:])
+        assert [float(v) for v in r.settings["sus.g_pitch"]] == list(f["settings/sus.g_pitch"][:])
+        for p in r.probes:
+            if reduce == "none":
+                for m in range(8):
+                    assert np.array_equal(r.runs[m][p], f[f"runs/{m:06d}/{p}"][:])
+            elif reduce == "rms":
+                assert np.array_equal(r.rms[p], f[f"rms/{p}"][:])
+            else:
+                assert np.array_equal(r.f, f[f"asd/{p}/f"][:])
+                for name in ["median", "p05", "p95"]:
+                    assert np.array_equal(getattr(r, name)[p], f[f"asd/{p}/{name}"][:])
+                assert np.array_equal(r.asd[p], f[f"asd/{p}/members"][:])
+
+
+def test_sweep_member_is_the_run_with_its_seed_and_setting():
+    r = e2esim.sweep(SEISMIC, set={"sus.g_x": [0.5, 2.0]}, seeds=2, seed=3, duration=2)
+    run = e2esim.load(SEISMIC, set={"sus.g_x": "2.0"}, duration=2, seed=4).run()
+    for p in r.probes:
+        assert np.array_equal(r.runs[3][p], run[p])
+
+
+def test_sweep_records_a_failing_member_and_raises_for_a_bad_definition():
+    r = e2esim.sweep(SEISMIC, set={"sus.g_x": [1, -1e9]}, duration=1, reduce="rms")
+    assert r.failed == [1] and "infinite" in r.members["message"][1]
+    assert np.isnan(r.rms["x"][1]) and r.rms["x"][0] > 0
+    with pytest.raises(e2esim.Error):
+        e2esim.sweep(SEISMIC, set={"sus.g_x": "1:2"}, duration=1)
+    with pytest.raises(e2esim.Error):
+        e2esim.sweep(SEISMIC, set={"sus.nothing": [1]}, duration=1)

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include "engine/analysis/Linearize.h"
 #include "engine/compile/Fuse.h"
@@ -18,6 +19,7 @@
 #include "engine/model/Scheduler.h"
 #include "engine/run/Probes.h"
 #include "engine/run/Simulator.h"
+#include "engine/sweep/Sweep.h"
 #include "primitives/Registry.h"
 
 namespace py = pybind11;
@@ -370,6 +372,150 @@ class PyModel {
   Model model_;
 };
 
+// e2esim.sweep: the members of a sweep as `e2esim sweep` computes them
+// (engine/sweep/Sweep.h), returned instead of written.
+py::dict Sweep(const std::string& file, const std::vector<std::string>& axes, long seeds,
+               std::uint64_t seed, int threads, const std::string& reduce,
+               std::optional<double> duration, std::optional<double> rate,
+               const std::vector<std::string>& probes, long segment) {
+  SweepDefinition d;
+  d.diagram = file;
+  for (const auto& a : axes) d.axes.push_back(ParseSweepAxis(a));
+  if (seeds < 1) throw DiagramError({"seeds", 0}, "give 1 or more seeds");
+  if (segment < 0) throw DiagramError({"segment", 0}, "give a positive number of samples");
+  d.seeds = seeds;
+  d.base_seed = seed;
+  d.duration = duration;
+  d.rate = rate;
+  d.probes = probes;
+  d.reduce = ParseReduce(reduce);
+  d.welch.segment = static_cast<size_t>(segment);
+  SweepRunner runner(d, StandardPrimitives());
+  const long members = d.members();
+  std::vector<long> all(members);
+  for (long m = 0; m < members; ++m) all[m] = m;
+  std::vector<MemberResult> results(members);
+  {
+    py::gil_scoped_release release;
+    RunMembers(runner, all,
+               threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()),
+               [&](MemberResult&& r) { results[r.member] = std::move(r); });
+  }
+  auto array = [](const std::vector<double>& v) { return py::array_t<double>(v.size(), v.data()); };
+  py::dict out, member;
+  std::vector<std::int64_t> setting(members), status(members);
+  std::vector<std::uint64_t> seed_of(members);
+  std::vector<double> seconds(members);
+  py::list messages;
+  for (long m = 0; m < members; ++m) {
+    setting[m] = d.SettingOf(m);
+    seed_of[m] = d.SeedOf(m);
+    status[m] = results[m].ok ? 1 : 2;
+    seconds[m] = results[m].seconds;
+    messages.append(results[m].message);
+  }
+  member["setting"] = py::array_t<std::int64_t>(members, setting.data());
+  member["seed"] = py::array_t<std::uint64_t>(members, seed_of.data());
+  member["status"] = py::array_t<std::int64_t>(members, status.data());
+  member["seconds"] = array(seconds);
+  member["message"] = messages;
+  py::dict settings;
+  for (size_t a = 0; a < d.axes.size(); ++a) {
+    py::list values;
+    for (long s = 0; s < d.settings(); ++s) values.append(d.Setting(s)[a]);
+    settings[py::str(d.axes[a].name)] = values;
+  }
+  out["members"] = member;
+  out["settings"] = settings;
+  out["definition"] = d.Describe();
+  py::list names, dx, units;
+  for (const SweepProbe& p : runner.probes()) {
+    names.append(p.name);
+    dx.append(p.dx);
+    units.append(p.unit);
+  }
+  out["probes"] = names;
+  out["dx"] = dx;
+  out["units"] = units;
+  const size_t n = runner.probes().size();
+  const double nan = NAN;
+  auto per_member = [&](size_t i, size_t j) {
+    std::vector<double> v(members, nan);
+    for (long m = 0; m < members; ++m)
+      if (results[m].ok) v[m] = results[m].data[i][j];
+    return array(v);
+  };
+  switch (d.reduce) {
+    case Reduce::kNone: {
+      py::list runs;
+      for (long m = 0; m < members; ++m) {
+        py::dict r;
+        if (results[m].ok)
+          for (size_t i = 0; i < n; ++i)
+            r[py::str(runner.probes()[i].name)] = array(results[m].data[i]);
+        runs.append(r);
+      }
+      out["runs"] = runs;
+      break;
+    }
+    case Reduce::kRms: {
+      py::dict rms;
+      for (size_t i = 0; i < n; ++i) rms[py::str(runner.probes()[i].name)] = per_member(i, 0);
+      out["rms"] = rms;
+      break;
+    }
+    case Reduce::kMinMax: {
+      py::dict lo, hi;
+      for (size_t i = 0; i < n; ++i) {
+        lo[py::str(runner.probes()[i].name)] = per_member(i, 0);
+        hi[py::str(runner.probes()[i].name)] = per_member(i, 1);
+      }
+      out["min"] = lo;
+      out["max"] = hi;
+      break;
+    }
+    case Reduce::kAsd: {
+      std::vector<double> f;
+      for (const auto& r : results)
+        if (r.ok) f = r.frequencies;
+      const size_t nf = f.size();
+      py::dict asd, median, p05, p95;
+      for (size_t i = 0; i < n; ++i) {
+        std::vector<double> rows(members * nf, nan), q50(d.settings() * nf), q05(q50.size()),
+            q95(q50.size());
+        for (long m = 0; m < members; ++m)
+          if (results[m].ok)
+            std::copy(results[m].data[i].begin(), results[m].data[i].end(), rows.begin() + m * nf);
+        for (long s = 0; s < d.settings(); ++s)
+          for (size_t j = 0; j < nf; ++j) {
+            std::vector<double> column;
+            for (long r = 0; r < d.seeds; ++r)
+              if (results[s * d.seeds + r].ok) column.push_back(rows[(s * d.seeds + r) * nf + j]);
+            q50[s * nf + j] = Quantile(column, 0.5);
+            q05[s * nf + j] = Quantile(column, 0.05);
+            q95[s * nf + j] = Quantile(column, 0.95);
+          }
+        const py::str name(runner.probes()[i].name);
+        auto matrix = [&](const std::vector<double>& v, long rows_n) {
+          return py::array_t<double>(
+              {static_cast<py::ssize_t>(rows_n), static_cast<py::ssize_t>(nf)}, v.data());
+        };
+        asd[name] = matrix(rows, members);
+        median[name] = matrix(q50, d.settings());
+        p05[name] = matrix(q05, d.settings());
+        p95[name] = matrix(q95, d.settings());
+      }
+      out["f"] = array(f);
+      out["asd"] = asd;
+      out["median"] = median;
+      out["p05"] = p05;
+      out["p95"] = p95;
+      break;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 }  // namespace e2e
@@ -398,6 +544,9 @@ PYBIND11_MODULE(_e2esim, m) {
       raise("RunError", e.what(), "", 0);
     }
   });
+  m.def("_sweep", &Sweep, py::arg("file"), py::arg("axes"), py::arg("seeds"), py::arg("seed"),
+        py::arg("threads"), py::arg("reduce"), py::arg("duration"), py::arg("rate"),
+        py::arg("probes"), py::arg("segment"));
   py::class_<PySimulator>(m, "Simulator")
       .def("set_input", &PySimulator::SetInput, py::arg("name"), py::arg("value"))
       .def("step", &PySimulator::Step, py::arg("n") = 1)

@@ -10,7 +10,7 @@ See docs/python.md for the whole interface and a worked example.
 
 import numpy as _np
 
-__all__ = ["load", "Model", "Result", "StateSpace", "Simulator", "Error", "RunError"]
+__all__ = ["load", "sweep", "SweepResult", "Model", "Result", "StateSpace", "Simulator", "Error", "RunError"]
 
 
 class Error(Exception):
@@ -157,3 +157,49 @@ def load(path, set=None, rate=None, duration=None, seed=0):
     """Loads a diagram. `set`: {name: value} as --set; `rate`, `duration`,
     `seed` as the command line's options."""
     return Model(path, set=set, rate=rate, duration=duration, seed=seed)
+
+
+def _axis_text(name, values):
+    """An axis as `--set` gives it: NAME=a:b:n[:log] as a string, or a list."""
+    if isinstance(values, str):
+        return f"{name}={values}"
+    texts = []
+    for v in values:
+        if isinstance(v, (float, _np.floating)):
+            texts.append(repr(float(v)))
+        else:
+            texts.append(str(v))
+    if not texts or any("," in t or t == "" for t in texts):
+        raise Error(f"sweep: the values of {name} must be a non-empty list of values without commas")
+    return f"{name}=" + ",".join(texts)
+
+
+class SweepResult:
+    """What `e2esim sweep` writes to its HDF5 file, as numpy arrays:
+
+    `members["setting" | "seed" | "status" | "seconds" | "message"]`, one
+    entry per member (status 1 ok, 2 failed); `settings[name]` the values of
+    each setting; `probes`, `dx`, `units`; and by `reduce`: `runs[m][probe]`
+    (none), `rms[probe]` (rms), `min[probe]`, `max[probe]` (minmax), or `f`,
+    `asd[probe]` (members × f), `median[probe]`, `p05[probe]`, `p95[probe]`
+    (settings × f) (asd)."""
+
+    def __init__(self, raw):
+        self.__dict__.update(raw)
+        self.failed = [m for m, s in enumerate(self.members["status"]) if s != 1]
+
+    def __repr__(self):
+        n = len(self.members["seed"])
+        return f"<e2esim.SweepResult: {n} members, {len(self.failed)} failed>"
+
+
+def sweep(path, set=None, seeds=1, seed=0, threads=0, reduce="none", duration=None, rate=None,
+          probes=(), segment=0):
+    """Runs a sweep as `e2esim sweep` does (docs/sweeps.md) and returns its
+    results. `set` maps a parameter's name to a list of values or to a range
+    "a:b:n" / "a:b:n:log" (their cartesian product, the first slowest);
+    member m is setting m // seeds with run seed `seed + m % seeds`.
+    A failing member is recorded (`members["message"]`), not raised."""
+    axes = [_axis_text(k, v) for k, v in (set or {}).items()]
+    return SweepResult(_e2esim._sweep(str(path), axes, int(seeds), int(seed), int(threads),
+                                      str(reduce), duration, rate, list(probes), int(segment)))
