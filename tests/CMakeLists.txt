@@ -18,3 +18,11 @@ if(E2ESIM_PYTHON_BUILT)
   set_tests_properties(Python.pytest PROPERTIES TIMEOUT 300 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;E2ESIM_EXE=$<TARGET_FILE:e2esim>;E2ESIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# e2esim-mpi on two ranks against the threaded sweep (needs Open MPI's mpirun).
+if(E2ESIM_MPI_BUILT AND E2ESIM_PYTHON_BUILT)
+  add_test(NAME Mpi.sweep
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/mpi)
+  set_tests_properties(Mpi.sweep PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "E2ESIM_EXE=$<TARGET_FILE:e2esim>;E2ESIM_MPI_EXE=$<TARGET_FILE:e2esim-mpi>;E2ESIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -169,6 +170,16 @@ std::string MemberFailure(const MemberResult& r) {
 }
 
 int SweepCommand(const SweepArgs& args) {
+  const int threads =
+      args.threads > 0 ? args.threads : std::max(1u, std::thread::hardware_concurrency());
+  return SweepCommandWith(args, [threads](SweepRunner& runner, const std::vector<long>& todo,
+                                          const std::function<void(MemberResult &&)>& done,
+                                          const std::function<bool()>& stop) {
+    RunMembers(runner, todo, threads, done, stop);
+  });
+}
+
+int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
   const StopOnSignals stop;
   const SweepDefinition d = DefinitionOf(args);
   if (args.output.empty())
@@ -187,13 +198,11 @@ int SweepCommand(const SweepArgs& args) {
   std::vector<long> todo;
   for (long m = from; m < to; ++m)
     if (!file || file->status()[m] == 0) todo.push_back(m);
-  const int threads =
-      args.threads > 0 ? args.threads : std::max(1u, std::thread::hardware_concurrency());
   SweepProgress progress(static_cast<long>(todo.size()), !args.quiet && isatty(STDERR_FILENO));
   long failed = 0;
   std::string first_failure;
-  RunMembers(
-      runner, todo, threads,
+  execute(
+      runner, todo,
       [&](MemberResult&& r) {
         if (!r.ok && failed++ == 0) first_failure = MemberFailure(r);
         progress.Done(r.ok);
@@ -246,6 +255,28 @@ int MergeCommand(const std::vector<std::string>& parts, const std::string& outpu
 }  // namespace e2e
 
 namespace e2e {
+
+void AddSweepOptions(CLI::App* cmd, SweepArgs& sweep) {
+  cmd->add_option("diagram", sweep.diagram, "diagram file")->required();
+  cmd->add_option("--set", sweep.sets,
+                  "NAME=a:b:n, NAME=a:b:n:log, NAME=v1,v2,... or NAME=v (repeatable: their "
+                  "cartesian product)");
+  cmd->add_option("--seeds", sweep.seeds, "noise realizations per setting (default 1)");
+  cmd->add_option("--seed", sweep.seed, "run seed of the first realization (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("-j,--threads", sweep.threads, "threads (default: every core)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("-o,--output", sweep.output, "RESULTS.h5, or a folder for CSV files")->required();
+  cmd->add_option("--reduce", sweep.reduce, "none (every member's probes), asd, rms or minmax");
+  cmd->add_option("--segment", sweep.segment, "--reduce asd: samples per Welch segment");
+  cmd->add_option("--members", sweep.members, "I:J: run members I to J-1 only");
+  cmd->add_flag("--resume", sweep.resume,
+                "go on with the sweep that RESULTS.h5 holds, skipping finished members");
+  cmd->add_option("--duration", sweep.duration, "seconds (overrides the diagram's)");
+  cmd->add_option("--rate", sweep.rate, "Hz (overrides the diagram's)");
+  cmd->add_option("--probe", sweep.probes, "SIGNAL: also record it (wildcards * ** ?)");
+  cmd->add_flag("--quiet", sweep.quiet, "no progress");
+}
 
 void SweepProgress::Done(bool ok) {
   ++done_;

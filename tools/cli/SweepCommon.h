@@ -2,12 +2,30 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "engine/sweep/Sweep.h"
 #include "tools/cli/Commands.h"
 
+namespace CLI {
+class App;
+}
+
 namespace e2e {
+
+// The options of `sweep`, for e2esim and e2esim-mpi.
+void AddSweepOptions(CLI::App* cmd, SweepArgs& sweep);
+
+// Runs the members `todo`, handing each result to `done` on the calling
+// thread, until done or `stop` says so.
+using SweepExecutor = std::function<void(SweepRunner& runner, const std::vector<long>& todo,
+                                         const std::function<void(MemberResult&&)>& done,
+                                         const std::function<bool()>& stop)>;
+// `e2esim sweep` with the members run by `execute`: the definition, the
+// output, resuming, progress, the exit status.
+int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute);
 
 // The definition the command line gives; throws DiagramError.
 SweepDefinition DefinitionOf(const SweepArgs& args);

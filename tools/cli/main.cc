@@ -10,6 +10,7 @@
 #include "engine/core/Catalogue.h"
 #include "engine/core/Error.h"
 #include "tools/cli/Commands.h"
+#include "tools/cli/SweepCommon.h"
 
 int main(int argc, char** argv) {
   using namespace e2e;
@@ -120,27 +121,7 @@ int main(int argc, char** argv) {
   SweepArgs sweep;
   auto* sweep_cmd = app.add_subcommand(
       "sweep", "run a diagram over parameter values and seeds, on threads (docs/sweeps.md)");
-  sweep_cmd->add_option("diagram", sweep.diagram, "diagram file")->required();
-  sweep_cmd->add_option("--set", sweep.sets,
-                        "NAME=a:b:n, NAME=a:b:n:log, NAME=v1,v2,... or NAME=v (repeatable: "
-                        "their cartesian product)");
-  sweep_cmd->add_option("--seeds", sweep.seeds, "noise realizations per setting (default 1)");
-  sweep_cmd->add_option("--seed", sweep.seed, "run seed of the first realization (default 0)")
-      ->check(CLI::NonNegativeNumber);
-  sweep_cmd->add_option("-j,--threads", sweep.threads, "threads (default: every core)")
-      ->check(CLI::PositiveNumber);
-  sweep_cmd->add_option("-o,--output", sweep.output, "RESULTS.h5, or a folder for CSV files")
-      ->required();
-  sweep_cmd->add_option("--reduce", sweep.reduce,
-                        "none (every member's probes), asd, rms or minmax");
-  sweep_cmd->add_option("--segment", sweep.segment, "--reduce asd: samples per Welch segment");
-  sweep_cmd->add_option("--members", sweep.members, "I:J: run members I to J-1 only");
-  sweep_cmd->add_flag("--resume", sweep.resume,
-                      "go on with the sweep that RESULTS.h5 holds, skipping finished members");
-  sweep_cmd->add_option("--duration", sweep.duration, "seconds (overrides the diagram's)");
-  sweep_cmd->add_option("--rate", sweep.rate, "Hz (overrides the diagram's)");
-  sweep_cmd->add_option("--probe", sweep.probes, "SIGNAL: also record it (wildcards * ** ?)");
-  sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress");
+  AddSweepOptions(sweep_cmd, sweep);
 
   std::vector<std::string> merge_parts;
   std::string merge_out;

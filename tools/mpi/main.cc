@@ -1,0 +1,262 @@
+// e2esim-mpi: `e2esim sweep` across the ranks of an MPI job (docs/sweeps.md).
+//
+//   mpirun -n R e2esim-mpi sweep DIAGRAM.xml [the options of e2esim sweep]
+//
+// Rank 0 owns the output (the same file `e2esim sweep` writes) and hands
+// members out one at a time as ranks become free; it also runs members
+// itself on a second thread. Every other rank loads the diagram, then
+// asks for a member, runs it, sends its result back and asks again. Each
+// member's result depends only on the member (engine/sweep/Sweep.h), so the
+// file equals the threaded run's bit for bit. One rank per core: a rank
+// runs one member at a time (-j is not used).
+#include <mpi.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <deque>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "engine/core/Error.h"
+#include "primitives/Registry.h"
+#include "tools/cli/Commands.h"
+#include "tools/cli/SweepCommon.h"
+
+namespace e2e {
+namespace {
+
+constexpr int kResult = 1;  // worker → 0: a result (or nothing yet); asks for the next member
+constexpr int kMember = 2;  // 0 → worker: the member to run, −1: no more
+
+void Put(std::vector<char>& b, const void* p, size_t n) {
+  const char* c = static_cast<const char*>(p);
+  b.insert(b.end(), c, c + n);
+}
+template <typename T>
+void PutValue(std::vector<char>& b, T v) {
+  Put(b, &v, sizeof v);
+}
+void PutDoubles(std::vector<char>& b, const std::vector<double>& v) {
+  PutValue<std::uint64_t>(b, v.size());
+  Put(b, v.data(), v.size() * sizeof(double));
+}
+
+std::vector<char> Serialize(const MemberResult& r) {
+  std::vector<char> b;
+  PutValue<std::int64_t>(b, r.member);
+  PutValue<char>(b, r.ok);
+  PutValue<double>(b, r.seconds);
+  PutValue<std::uint64_t>(b, r.message.size());
+  Put(b, r.message.data(), r.message.size());
+  PutValue<std::uint64_t>(b, r.data.size());
+  for (const auto& v : r.data) PutDoubles(b, v);
+  PutDoubles(b, r.frequencies);
+  return b;
+}
+
+class Reader {
+ public:
+  explicit Reader(const std::vector<char>& b) : b_(b) {}
+  template <typename T>
+  T Value() {
+    T v;
+    Take(&v, sizeof v);
+    return v;
+  }
+  std::vector<double> Doubles() {
+    std::vector<double> v(Value<std::uint64_t>());
+    Take(v.data(), v.size() * sizeof(double));
+    return v;
+  }
+  std::string Text() {
+    std::string s(Value<std::uint64_t>(), '\0');
+    Take(s.data(), s.size());
+    return s;
+  }
+
+ private:
+  void Take(void* p, size_t n) {
+    if (at_ + n > b_.size()) throw RunError("e2esim-mpi: a truncated message from a rank");
+    std::memcpy(p, b_.data() + at_, n);
+    at_ += n;
+  }
+  const std::vector<char>& b_;
+  size_t at_ = 0;
+};
+
+MemberResult Deserialize(const std::vector<char>& b) {
+  Reader in(b);
+  MemberResult r;
+  r.member = in.Value<std::int64_t>();
+  r.ok = in.Value<char>();
+  r.seconds = in.Value<double>();
+  r.message = in.Text();
+  r.data.resize(in.Value<std::uint64_t>());
+  for (auto& v : r.data) v = in.Doubles();
+  r.frequencies = in.Doubles();
+  return r;
+}
+
+// Ranks 1 …: ask, run, answer, until told there is no more.
+void Work(SweepRunner& runner) {
+  SweepRunner::Worker worker;
+  std::vector<char> message;  // the first request carries no result
+  for (;;) {
+    MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, kResult,
+             MPI_COMM_WORLD);
+    std::int64_t member = -1;
+    MPI_Recv(&member, 1, MPI_INT64_T, 0, kMember, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (member < 0) return;
+    message = Serialize(runner.Run(member, worker));
+  }
+}
+
+// After rank 0 has read the diagram and opened its output, it says whether
+// the sweep goes on (1) or not (0: a mistake it has reported); the others
+// wait for that before asking for members.
+void Go(int go) { MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD); }
+
+// Rank 0: hands out `todo`, runs members on a thread of its own, and passes
+// every result to `done` on this thread.
+void Coordinate(SweepRunner& runner, const std::vector<long>& todo, int ranks,
+                const std::function<void(MemberResult&&)>& done,
+                const std::function<bool()>& stop) {
+  Go(1);
+  std::mutex mutex;
+  size_t next = 0;
+  bool halt = false;
+  auto take = [&]() -> long {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (halt || next >= todo.size()) return -1;
+    return todo[next++];
+  };
+  std::deque<MemberResult> local;
+  std::atomic<bool> local_running{true};
+  std::exception_ptr failure;
+  std::thread own([&] {
+    SweepRunner::Worker worker;
+    try {
+      for (long m; (m = take()) >= 0;) {
+        MemberResult r = runner.Run(m, worker);
+        std::lock_guard<std::mutex> lock(mutex);
+        local.push_back(std::move(r));
+      }
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    local_running = false;
+  });
+  int workers = ranks - 1;
+  std::vector<char> buffer;
+  while (workers > 0 || local_running) {
+    bool idle = true;
+    int flag = 0;
+    MPI_Status status;
+    if (workers > 0) MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &status);
+    if (flag) {
+      idle = false;
+      int size = 0;
+      MPI_Get_count(&status, MPI_CHAR, &size);
+      buffer.resize(size);
+      MPI_Recv(buffer.data(), size, MPI_CHAR, status.MPI_SOURCE, kResult, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
+      if (size > 0) done(Deserialize(buffer));
+      if (stop && stop()) {
+        std::lock_guard<std::mutex> lock(mutex);
+        halt = true;
+      }
+      const std::int64_t member = take();
+      MPI_Send(&member, 1, MPI_INT64_T, status.MPI_SOURCE, kMember, MPI_COMM_WORLD);
+      if (member < 0) --workers;
+    }
+    std::deque<MemberResult> ready;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      ready.swap(local);
+    }
+    for (auto& r : ready) {
+      idle = false;
+      done(std::move(r));
+    }
+    if (stop && stop()) {
+      std::lock_guard<std::mutex> lock(mutex);
+      halt = true;
+    }
+    if (idle) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  own.join();
+  for (auto& r : local) done(std::move(r));
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace
+}  // namespace e2e
+
+int main(int argc, char** argv) {
+  using namespace e2e;
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  CLI::App app{"e2esim-mpi — e2esim sweep across the ranks of an MPI job"};
+  app.require_subcommand(1);
+  SweepArgs args;
+  AddSweepOptions(app.add_subcommand("sweep", "run a diagram over parameter values and seeds"),
+                  args);
+  int status = 0;
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Every rank parses the same arguments: rank 0 says what is wrong.
+    const int code = rank == 0 ? app.exit(e) : (e.get_exit_code() ? 2 : 0);
+    MPI_Finalize();
+    return code == 0 ? 0 : 2;
+  }
+  args.quiet = args.quiet || rank != 0;
+  if (rank != 0) {
+    std::unique_ptr<SweepRunner> runner;
+    try {
+      runner = std::make_unique<SweepRunner>(DefinitionOf(args), StandardPrimitives());
+    } catch (const std::exception&) {  // rank 0 meets the same and reports it
+    }
+    int go = 0;
+    MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (go && !runner) {
+      std::cerr << "e2esim-mpi: error: rank " << rank << " cannot load the diagram rank 0 loaded\n";
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    try {
+      if (go) Work(*runner);
+    } catch (const std::exception& e) {
+      std::cerr << "e2esim-mpi: error: rank " << rank << ": " << e.what() << "\n";
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    MPI_Finalize();
+    return 0;
+  }
+  bool started = false, finished = false;
+  try {
+    status = SweepCommandWith(args, [&](SweepRunner& runner, const std::vector<long>& todo,
+                                        const std::function<void(MemberResult &&)>& done,
+                                        const std::function<bool()>& stop) {
+      started = true;
+      Coordinate(runner, todo, ranks, done, stop);
+      finished = true;
+    });
+  } catch (const DiagramError& e) {
+    std::cerr << e.what() << "\n";
+    status = 2;
+  } catch (const std::exception& e) {
+    std::cerr << "e2esim-mpi: error: " << e.what() << "\n";
+    status = 1;
+  }
+  if (!started) Go(0);                                     // refused before any member ran
+  if (started && !finished) MPI_Abort(MPI_COMM_WORLD, 1);  // the ranks may be waiting
+  MPI_Finalize();
+  return status;
+}
