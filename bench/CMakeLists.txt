@@ -9,3 +9,6 @@ target_link_libraries(suspension_bench PRIVATE e2e_primitives benchmark::benchma
 add_executable(arm_bench arm_bench.cc)
 target_link_libraries(arm_bench PRIVATE e2e_primitives benchmark::benchmark)
 target_compile_definitions(arm_bench PRIVATE E2ESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(sweep_bench sweep_bench.cc)
+target_link_libraries(sweep_bench PRIVATE e2e_primitives)
+target_compile_definitions(sweep_bench PRIVATE E2ESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
