@@ -4,6 +4,9 @@
 // merged, bad input refused.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -192,6 +195,55 @@ TEST(Sweep, ResumedAndMergedSweepsEqualTheWholeSweep) {
   const CliResult twice = RunCli("merge " + dir + "/a.h5 " + dir + "/whole.h5 -o " + dir + "/x.h5");
   EXPECT_EQ(twice.status, 2);
   EXPECT_NE(twice.err.find("run by two parts"), std::string::npos) << twice.err;
+}
+
+// A sweep stopped by SIGINT finishes and writes the members running, exits
+// with 128 + SIGINT and says so in the file; one killed outright leaves the
+// members written so far. Either, resumed, gives the whole sweep's results.
+TEST(Sweep, AnInterruptedOrKilledSweepResumesToTheWholeSweep) {
+  const std::string dir = TempDir(), xml = WriteTemp("s.xml", kNoisy);
+  const std::string args =
+      " --rate 16384 --duration 8 --set k=1:2:2 --seeds 100 --reduce rms -j 1 --quiet -o ";
+  // Reading the file while the sweep writes it (HDF5 locks files by default).
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
+  ASSERT_EQ(RunCli("sweep " + xml + args + dir + "/whole.h5").status, 0);
+  const auto whole = Dataset(dir + "/whole.h5", "/rms/y");
+  for (const int signo : {SIGINT, SIGKILL}) {
+    const std::string out = dir + (signo == SIGINT ? "/int.h5" : "/kill.h5");
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const std::string cmd = std::string(E2ESIM_EXE) + " sweep " + xml + args + out;
+      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
+      _exit(99);
+    }
+    // Until some members are written (the status dataset says so).
+    for (int i = 0; i < 600; ++i) {
+      usleep(20000);
+      if (!std::filesystem::exists(out)) continue;
+      try {
+        const auto st = Dataset(out, "/members/status");
+        if (std::count(st.begin(), st.end(), 1.0) >= 5) break;
+      } catch (const std::exception&) {  // being written
+      }
+    }
+    kill(pid, signo);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (signo == SIGINT) {
+      ASSERT_TRUE(WIFEXITED(status));
+      EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
+    } else {
+      EXPECT_TRUE(WIFSIGNALED(status));
+    }
+    const auto st = Dataset(out, "/members/status");
+    const long done = std::count(st.begin(), st.end(), 1.0);
+    EXPECT_GE(done, 5);
+    EXPECT_LT(done, 200) << "the sweep ended before the signal";
+    const CliResult resumed = RunCli("sweep " + xml + args + out + " --resume");
+    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    EXPECT_EQ(Dataset(out, "/members/status"), std::vector<double>(200, 1.0));
+    EXPECT_EQ(Dataset(out, "/rms/y"), whole);
+  }
 }
 
 TEST(Sweep, BadInputIsRefusedWithExitTwo) {
