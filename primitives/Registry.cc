@@ -4,7 +4,10 @@
 #include "primitives/Registry.h"
 
 #define E2E_PRIMITIVES(X) \
+  X(ADC)                  \
   X(Constant)             \
+  X(DAC)                  \
+  X(Decimate)             \
   X(Delay)                \
   X(FabryPerot)           \
   X(FileSource)           \
@@ -14,6 +17,7 @@
   X(Integrator)           \
   X(Matrix)               \
   X(Product)              \
+  X(Ramp)                 \
   X(RigidBody)            \
   X(Saturation)           \
   X(SeismicNoise)         \
@@ -22,6 +26,7 @@
   X(Sum)                  \
   X(Switch)               \
   X(Threshold)            \
+  X(Upsample)             \
   X(WhiteNoise)
 
 namespace e2e {

@@ -75,7 +75,7 @@ std::vector<std::vector<double>> RunPrimitive(const std::string& type,
   Diagram d;
   d.top.name = "harness";
   d.top.dir = ".";
-  BlockDef b{"dut", type, {}, {"harness", 1}, "."};
+  BlockDef b{"dut", type, {}, {"harness", 1}, ".", ""};
   for (const auto& [k, v] : params) b.params.push_back({k, v, {"harness", 1}});
   d.top.blocks.push_back(b);
   ModelOptions options;

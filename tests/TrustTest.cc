@@ -315,6 +315,38 @@ const Case kCases[] = {
      D("<block name=\"z\" type=\"Delay\"><param name=\"samples\" value=\"2e6\"/>"
        "</block>"),
      RUN, 2, AT2, "at most 1000000"},
+    {"RateDoesNotDivide",
+     D("<block name=\"g\" type=\"Gain\" rate=\"300\"><param name=\"k\" value=\"1\"/></block>"), RUN,
+     2, AT2, "does not divide the diagram's rate 1024 Hz (the nearest that does: 341.333 Hz)"},
+    {"RateFasterThanTheDiagram",
+     D("<block name=\"g\" type=\"Gain\" rate=\"2048\"><param name=\"k\" value=\"1\"/></block>"),
+     RUN, 2, AT2, "(it is faster)"},
+    {"RateNotPositive",
+     D("<block name=\"g\" type=\"Gain\" rate=\"-8\"><param name=\"k\" value=\"1\"/></block>"), RUN,
+     2, AT2, "must be a positive number of Hz"},
+    {"RampNegativeTime",
+     D("<block name=\"r\" type=\"Ramp\"><param name=\"duration\" value=\"-1\"/></block>"), RUN, 2,
+     AT2, "ramp time must be a finite number of seconds"},
+    {"AdcBits", D("<block name=\"a\" type=\"ADC\"><param name=\"bits\" value=\"40\"/></block>"),
+     RUN, 2, AT2, "bits must be from 2 to 32"},
+    {"AdcRange", D("<block name=\"a\" type=\"ADC\"><param name=\"range\" value=\"0\"/></block>"),
+     RUN, 2, AT2, "range must be a finite number of volts"},
+    {"DacLimit", D("<block name=\"a\" type=\"DAC\"><param name=\"limit\" value=\"1e6\"/></block>"),
+     RUN, 2, AT2, "limit is a whole number of counts from 1 to 32768"},
+    {"DecimateRcgAtTheWrongRate",
+     D("<block name=\"d\" type=\"Decimate\"><param name=\"factor\" value=\"4\"/></block>"), RUN, 2,
+     AT2, "designed at 65536 Hz"},
+    {"DecimateBadFilter",
+     D("<block name=\"d\" type=\"Decimate\"><param name=\"factor\" value=\"4\"/>"
+       "<param name=\"filter\" value=\"fir\"/></block>"),
+     RUN, 2, AT2, "filter is rcg"},
+    {"UpsampleReadsTheWrongRate",
+     D("<block name=\"s\" type=\"Sine\" rate=\"512\"><param name=\"frequency\" "
+       "value=\"1\"/></block>\n"
+       "<block name=\"u\" type=\"Upsample\"><param name=\"factor\" value=\"4\"/>"
+       "<param name=\"filter\" value=\"none\"/></block>\n"
+       "<connect from=\"s.out\" to=\"u.in\"/>"),
+     RUN, 2, "$D/d.xml:3: error: ", "it reads a signal at 256 Hz, but 's' runs at 512 Hz"},
     {"WhiteNoiseNegativeSigma",
      D("<block name=\"w\" type=\"WhiteNoise\"><param name=\"sigma\" "
        "value=\"-1\"/></block>"),

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <stdexcept>
 
 #include "engine/run/Simulator.h"
 
@@ -79,7 +81,8 @@ std::vector<BlockJacobian> OperatingJacobians(const Model& model) {
     for (int i = 0; i < nu; ++i)
       u0[i] = fb.drivers[i].connected() ? *sim.Signal(fb.drivers[i]) : 0.0;
     const auto wo = start.words.begin() + sim.word_offset(b);
-    jac[b] = Differentiate(*fb.block, x0, u0, {wo, wo + fb.block->signature().words}, tick);
+    const Block& as = fb.block->SmallSignal() ? *fb.block->SmallSignal() : *fb.block;
+    jac[b] = Differentiate(as, x0, u0, {wo, wo + as.signature().words}, tick);
   }
   return jac;
 }
@@ -116,6 +119,145 @@ Eigen::VectorXd Balance(Eigen::MatrixXd& a) {
 
 }  // namespace
 
+namespace {
+
+// A multi-rate diagram, step by step over its hyper-period (the least common
+// multiple N of the blocks' periods): with the outputs of every block that
+// runs slower than the diagram as states of their own (they hold between
+// the block's steps), step k of the period is linear in the augmented state
+// Z = (X, held outputs) and the excitations e:
+//   Z_{k+1} = M_k·Z_k + N_k·e_k,   y_k = C_k·Z_k + D_k·e_k
+// where a block off its step (k % P ≠ 0) keeps its state and outputs.
+struct LiftedSteps {
+  long period = 1;
+  std::vector<std::string> names;  // of Z
+  std::vector<Eigen::MatrixXd> M, N, C, D;
+};
+
+long Lcm(long a, long b) { return a / std::gcd(a, b) * b; }
+
+LiftedSteps Lift(const Model& model, const std::vector<std::vector<std::pair<int, int>>>& inputs,
+                 const std::vector<SignalRef>& outputs) {
+  const int nb = static_cast<int>(model.blocks.size());
+  LiftedSteps l;
+  for (const FlatBlock& fb : model.blocks) {
+    l.period = Lcm(l.period, fb.period);
+    if (l.period > 1000000)
+      throw std::invalid_argument("the blocks' rates have a common period of more than 10^6 steps");
+  }
+  std::vector<int> x_at(nb, 0), h_at(nb, -1);
+  int n = 0;
+  for (int b = 0; b < nb; ++b) {
+    const FlatBlock& fb = model.blocks[b];
+    x_at[b] = n;
+    if (fb.block->inputs().empty()) continue;
+    for (const auto& s : fb.block->state_names()) l.names.push_back(fb.path + "." + s), ++n;
+  }
+  for (int b = 0; b < nb; ++b) {
+    const FlatBlock& fb = model.blocks[b];
+    if (fb.period == 1 || fb.block->inputs().empty()) continue;
+    h_at[b] = n;
+    for (const auto& o : fb.block->outputs())
+      l.names.push_back(fb.path + "." + o.name + "(held)"), ++n;
+  }
+  const int ne = static_cast<int>(inputs.size());
+  std::vector<BlockJacobian> jac = OperatingJacobians(model);
+  for (long k = 0; k < l.period; ++k) {
+    // An Upsample's zero padding depends on its step: its Jacobians at this one.
+    for (int b = 0; b < nb; ++b) {
+      const FlatBlock& fb = model.blocks[b];
+      if (fb.block->signature().upsamples == 0 || k % fb.period != 0) continue;
+      const std::vector<double> x0(fb.block->state_names().size(), 0.0),
+          u0(fb.block->inputs().size(), 0.0);
+      jac[b] = Differentiate(*fb.block, x0, u0, {}, {k / fb.period, k / model.rate});
+    }
+    std::vector<std::vector<Eigen::RowVectorXd>> sig(nb);
+    auto input_row = [&](int b, int i) {
+      Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(n + ne);
+      const SignalRef d = model.blocks[b].drivers[i];
+      if (d.connected() && !sig[d.block].empty()) row = sig[d.block][d.port];
+      for (int e = 0; e < ne; ++e)
+        for (const auto& [eb, ei] : inputs[e])
+          if (eb == b && ei == i) row(n + e) += 1;
+      return row;
+    };
+    for (int b : model.order) {
+      const FlatBlock& fb = model.blocks[b];
+      const int nx = static_cast<int>(fb.block->state_names().size());
+      const int nu = static_cast<int>(fb.block->inputs().size());
+      const int ny = static_cast<int>(fb.block->outputs().size());
+      sig[b].assign(ny, Eigen::RowVectorXd::Zero(n + ne));
+      if (nu == 0) continue;
+      if (k % fb.period != 0) {
+        for (int r = 0; r < ny; ++r) sig[b][r](h_at[b] + r) = 1;
+        continue;
+      }
+      for (int r = 0; r < ny; ++r) {
+        for (int c = 0; c < nx; ++c) sig[b][r](x_at[b] + c) += jac[b].C(r, c);
+        if (fb.block->HasFeedthrough())
+          for (int i = 0; i < nu; ++i)
+            if (jac[b].D(r, i) != 0) sig[b][r] += jac[b].D(r, i) * input_row(b, i);
+      }
+    }
+    Eigen::MatrixXd next = Eigen::MatrixXd::Zero(n, n + ne);
+    for (int b = 0; b < nb; ++b) {
+      const FlatBlock& fb = model.blocks[b];
+      const int nx = static_cast<int>(fb.block->state_names().size());
+      const int nu = static_cast<int>(fb.block->inputs().size());
+      if (nu == 0) continue;
+      const bool on = k % fb.period == 0;
+      for (int c = 0; c < nx; ++c) {
+        if (!on) {
+          next(x_at[b] + c, x_at[b] + c) = 1;
+          continue;
+        }
+        for (int j = 0; j < nx; ++j) next(x_at[b] + c, x_at[b] + j) += jac[b].A(c, j);
+        for (int i = 0; i < nu; ++i)
+          if (jac[b].B(c, i) != 0) next.row(x_at[b] + c) += jac[b].B(c, i) * input_row(b, i);
+      }
+      if (h_at[b] >= 0)
+        for (size_t r = 0; r < fb.block->outputs().size(); ++r) next.row(h_at[b] + r) = sig[b][r];
+    }
+    l.M.push_back(next.leftCols(n));
+    l.N.push_back(next.rightCols(ne));
+    Eigen::MatrixXd cy(outputs.size(), n), dy(outputs.size(), ne);
+    for (size_t o = 0; o < outputs.size(); ++o) {
+      const Eigen::RowVectorXd& row = sig[outputs[o].block][outputs[o].port];
+      cy.row(o) = row.leftCols(n);
+      dy.row(o) = row.rightCols(ne);
+    }
+    l.C.push_back(cy);
+    l.D.push_back(dy);
+  }
+  return l;
+}
+
+bool Multirate(const Model& model) {
+  for (const FlatBlock& fb : model.blocks)
+    if (fb.period != 1 || fb.block->signature().upsamples > 0) return true;
+  return false;
+}
+
+// The lifted model over one period, at rate/N: A = M_{N−1}⋯M_0, the
+// excitation held over the period, y sampled at its first step.
+LinearModel LiftedModel(const Model& model, const LiftedSteps& l) {
+  LinearModel lin;
+  lin.rate = model.rate / static_cast<double>(l.period);
+  lin.state_names = l.names;
+  const int n = static_cast<int>(l.names.size());
+  lin.A = Eigen::MatrixXd::Identity(n, n);
+  lin.B = Eigen::MatrixXd::Zero(n, l.N[0].cols());
+  for (long k = 0; k < l.period; ++k) {
+    lin.A = l.M[k] * lin.A;
+    lin.B = l.M[k] * lin.B + l.N[k];
+  }
+  lin.C = l.C[0];
+  lin.D = l.D[0];
+  return lin;
+}
+
+}  // namespace
+
 std::complex<double> LinearModel::Response(double f, int output, int input) const {
   using Cx = std::complex<double>;
   const Cx z = std::exp(Cx(0, 2 * M_PI * f / rate));
@@ -130,6 +272,7 @@ std::complex<double> LinearModel::Response(double f, int output, int input) cons
 LinearModel Linearize(const Model& model,
                       const std::vector<std::vector<std::pair<int, int>>>& inputs,
                       const std::vector<SignalRef>& outputs) {
+  if (Multirate(model)) return LiftedModel(model, Lift(model, inputs, outputs));
   const int nb = static_cast<int>(model.blocks.size());
   // A block without inputs is a source: nothing in the diagram can drive its
   // state, so only its outputs' values at the operating point enter, and its
@@ -257,11 +400,51 @@ std::vector<Mode> OscillatingModes(const LinearModel& lin, int* other) {
 
 namespace e2e {
 
+namespace {
+
+// The response at the excitation's own frequency of the periodic steady
+// state of a multi-rate diagram (what a stepped-sine measurement
+// demodulates): with e_k = e^{iωk}, Z_k = e^{iωk}·ζ_k where
+// ζ_{k+1} = e^{−iω}(M_k ζ_k + N_k) and ζ_N = ζ_0, and
+// H = (1/N) Σ_k (C_k ζ_k + D_k). The other harmonics (ω + 2πm/N, the images
+// the slow rates make) are not part of H.
+std::vector<std::complex<double>> HarmonicResponse(const Model& model,
+                                                   const std::vector<std::pair<int, int>>& input,
+                                                   SignalRef output,
+                                                   const std::vector<double>& frequencies) {
+  using Cx = std::complex<double>;
+  const LiftedSteps l = Lift(model, {input}, {output});
+  const int n = static_cast<int>(l.names.size());
+  Eigen::MatrixXcd phi = Eigen::MatrixXcd::Identity(n, n);
+  for (long k = 0; k < l.period; ++k) phi = l.M[k].cast<Cx>() * phi;
+  std::vector<Cx> h;
+  for (const double f : frequencies) {
+    const Cx turn = std::exp(Cx(0, -2 * M_PI * f / model.rate));
+    Eigen::VectorXcd zeta = Eigen::VectorXcd::Zero(n);
+    for (long k = 0; k < l.period; ++k)
+      zeta = turn * (l.M[k].cast<Cx>() * zeta + l.N[k].col(0).cast<Cx>());
+    const Cx all = std::pow(turn, static_cast<double>(l.period));
+    Eigen::MatrixXcd lhs = -all * phi;
+    lhs.diagonal().array() += 1.0;
+    zeta = n ? Eigen::VectorXcd(lhs.partialPivLu().solve(zeta)) : zeta;
+    Cx sum = 0;
+    for (long k = 0; k < l.period; ++k) {
+      sum += (l.C[k].row(0).cast<Cx>() * zeta)(0) + l.D[k](0, 0);
+      zeta = turn * (l.M[k].cast<Cx>() * zeta + l.N[k].col(0).cast<Cx>());
+    }
+    h.push_back(sum / static_cast<double>(l.period));
+  }
+  return h;
+}
+
+}  // namespace
+
 std::vector<std::complex<double>> FrequencyResponse(const Model& model,
                                                     const std::vector<std::pair<int, int>>& input,
                                                     SignalRef output,
                                                     const std::vector<double>& frequencies) {
   using Cx = std::complex<double>;
+  if (Multirate(model)) return HarmonicResponse(model, input, output, frequencies);
   const std::vector<BlockJacobian> jac = OperatingJacobians(model);
   const int nb = static_cast<int>(model.blocks.size());
   // One unknown per output port of every block: y = G(z)·u, u = wiring·y + excitation.

@@ -63,8 +63,12 @@ class Fuser {
     return v && *v == 0.0;
   }
 
-  // The matrix of a memoryless linear block, or nullptr.
-  const std::vector<double>* MatrixOf(int b) const { return m_.blocks[b].block->MatrixForm(); }
+  // The matrix of a memoryless linear block, or nullptr. Blocks at a rate
+  // of their own (period > 1) are left as drawn: fused with a neighbour they
+  // would run, or be bypassed, at the neighbour's rate.
+  const std::vector<double>* MatrixOf(int b) const {
+    return m_.blocks[b].period == 1 ? m_.blocks[b].block->MatrixForm() : nullptr;
+  }
 
   // Replaces block b by a Matrix of the given entries and drivers.
   // The matrix keeps the names of the outputs it computes (`rows` of the
@@ -229,7 +233,8 @@ class Fuser {
         const int f = uses_[b][k][0].block;
         // A filter module with feedthrough, read once, by the output matrix
         // (the same for every channel).
-        ok = m_.blocks[f].block->Bank() && !dead_[f] && !probed_[f][0] && uses_[f][0].size() == 1;
+        ok = m_.blocks[f].block->Bank() && m_.blocks[f].period == 1 && !dead_[f] &&
+             !probed_[f][0] && uses_[f][0].size() == 1;
         for (int j = 0; j < k && ok; ++j) ok = filter[j] != f;
         if (!ok) break;
         if (out < 0) out = uses_[f][0][0].block;

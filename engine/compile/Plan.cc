@@ -64,8 +64,13 @@ Plan::Plan(const Model& model, Context& c) {
   }
   for (int b : model.order) {
     output_order_.push_back(copies_[b]);
+    output_period_.push_back(model.blocks[b].period);
+    multirate_ |= model.blocks[b].period != 1;
     paths_.push_back(model.blocks[b].path);
-    if (!copies_[b]->state_names().empty()) with_state_.push_back(copies_[b]);
+    if (!copies_[b]->state_names().empty()) {
+      with_state_.push_back(copies_[b]);
+      update_period_.push_back(model.blocks[b].period);
+    }
   }
 
   // Step(): a block's update goes right after the last output it needs, its
@@ -85,9 +90,15 @@ Plan::Plan(const Model& model, Context& c) {
     const auto& after = updates_after[i];
     const bool both = std::find(after.begin(), after.end(), b) != after.end();
     program_.push_back(reinterpret_cast<std::uintptr_t>(b) | (both ? kBoth : kOutput));
+    program_period_.push_back(model.blocks[model.order[i]].period);
     // The others are independent of each other: any order will do.
     for (const Block* u : after)
-      if (u != b) program_.push_back(reinterpret_cast<std::uintptr_t>(u) | kUpdate);
+      if (u != b) {
+        program_.push_back(reinterpret_cast<std::uintptr_t>(u) | kUpdate);
+        program_period_.push_back(
+            update_period_[std::find(with_state_.begin(), with_state_.end(), u) -
+                           with_state_.begin()]);
+      }
   }
 }
 
@@ -105,14 +116,33 @@ void Plan::Initialize(std::uint64_t seed) {
 }
 
 void Plan::Outputs(Tick tick) const {
+  if (multirate_) {
+    for (size_t i = 0; i < output_order_.size(); ++i) {
+      const long p = output_period_[i];
+      if (tick.k % p == 0)
+        output_order_[i]->Output(FrameOf(output_order_[i]), {tick.k / p, tick.t});
+    }
+    return;
+  }
   for (const Block* b : output_order_) b->Output(FrameOf(b), tick);
 }
 
 void Plan::Updates(Tick tick) const {
+  if (multirate_) {
+    for (size_t i = 0; i < with_state_.size(); ++i) {
+      const long p = update_period_[i];
+      if (tick.k % p == 0) with_state_[i]->Update(FrameOf(with_state_[i]), {tick.k / p, tick.t});
+    }
+    return;
+  }
   for (const Block* b : with_state_) b->Update(FrameOf(b), tick);
 }
 
 void Plan::Step(Tick tick) const {
+  if (multirate_) {
+    StepMultirate(tick);
+    return;
+  }
   for (const std::uintptr_t op : program_) {
     const Block* b = reinterpret_cast<const Block*>(op & ~std::uintptr_t{kOpBits});
     switch (op & kOpBits) {
@@ -124,6 +154,26 @@ void Plan::Step(Tick tick) const {
         break;
       default:
         b->Update(FrameOf(b), tick);
+    }
+  }
+}
+
+void Plan::StepMultirate(Tick tick) const {
+  for (size_t i = 0; i < program_.size(); ++i) {
+    const long p = program_period_[i];
+    if (tick.k % p != 0) continue;
+    const Tick own{tick.k / p, tick.t};
+    const std::uintptr_t op = program_[i];
+    const Block* b = reinterpret_cast<const Block*>(op & ~std::uintptr_t{kOpBits});
+    switch (op & kOpBits) {
+      case kOutput:
+        b->Output(FrameOf(b), own);
+        break;
+      case kBoth:
+        b->OutputAndUpdate(FrameOf(b), own);
+        break;
+      default:
+        b->Update(FrameOf(b), own);
     }
   }
 }

@@ -11,6 +11,10 @@
 //     known (right after the last output it reads); where that is b's own
 //     Update, one OutputAndUpdate(b)
 //
+// A block with a rate of its own (FlatBlock::period P > 1) is called only on
+// the steps k with k % P == 0, with its own step index k / P; between them
+// its outputs keep their values (held) and its state does not move.
+//
 // A block reads and writes only its own state, so this gives to the bit
 // what all outputs then all updates give, but a box instance's constants
 // are read once per step while they are in the cache.
@@ -49,6 +53,7 @@ class Plan {
   void Outputs(Tick tick) const;  // every output, in schedule order
   void Updates(Tick tick) const;  // every update
   void Step(Tick tick) const;     // the sequence above
+  bool multirate() const { return multirate_; }
 
  private:
   // Each copy sits this many bytes after its frame.
@@ -58,6 +63,7 @@ class Plan {
   }
   static Frame& MutableFrameOf(const Block* b) { return const_cast<Frame&>(FrameOf(b)); }
 
+  void StepMultirate(Tick tick) const;
   Arena arena_;
   std::vector<Block*> copies_;  // by model index
   std::vector<int> signal_offset_, state_offset_, word_offset_;
@@ -66,6 +72,10 @@ class Plan {
   // A copy's address, its low bits saying what to call (copies are 16-byte aligned).
   enum Op : std::uintptr_t { kOutput = 0, kUpdate = 1, kBoth = 2, kOpBits = 3 };
   std::vector<std::uintptr_t> program_;
+  // Multi-rate: each copy's period (by output order, and by program entry);
+  // empty when every block runs at the diagram's rate.
+  std::vector<long> output_period_, update_period_, program_period_;
+  bool multirate_ = false;
 };
 
 }  // namespace e2e

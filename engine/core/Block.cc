@@ -53,6 +53,16 @@ Signature& Signature::Noise() {
   return *this;
 }
 
+Signature& Signature::Decimates(long factor) {
+  decimates = factor;
+  return *this;
+}
+
+Signature& Signature::Upsamples(long factor) {
+  upsamples = factor;
+  return *this;
+}
+
 void Signature::Resolve() {
   for (size_t o = 0; o < outputs.size(); ++o)
     if (all_inputs_[o]) {

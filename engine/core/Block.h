@@ -76,6 +76,12 @@ class Signature {
   Signature& Linear(bool linear = true);
   // A random source (noise): a measured transfer function switches it off.
   Signature& Noise();
+  // A rate changer by `factor` (primitives/Converters.cc): a Decimate's
+  // readers run at its rate / factor; an Upsample reads a signal at its
+  // rate / factor, and its Output depends on its step index (zero padding),
+  // so the linearization takes its Jacobians at every step.
+  Signature& Decimates(long factor);
+  Signature& Upsamples(long factor);
 
   std::vector<PortSpec> inputs, outputs;
   std::vector<std::string> states;
@@ -83,6 +89,7 @@ class Signature {
   int words = 0, scratch = 0;
   bool linear = false;
   bool noise = false;
+  long decimates = 0, upsamples = 0;
 
  private:
   friend class Block;
@@ -155,6 +162,11 @@ class Block {
   virtual bool TransferAt(double /*f*/, double /*rate*/, std::vector<Complex>* /*g*/) const {
     return false;
   }
+
+  // A linear block with this one's ports that stands for it in the
+  // linearization (a quantizer's mean gain: rounding is a noise, not a
+  // gain of 0 between steps of one count), or nullptr: the block itself.
+  virtual const Block* SmallSignal() const { return nullptr; }
 
   // A line of characteristic numbers for `check` and `modes` (e.g. a
   // mirror's natural frequencies); empty for most blocks.

@@ -22,7 +22,8 @@ struct BlockDef {
   std::string type;
   std::vector<ParamDef> params;
   SourceLocation where;
-  std::string dir;  // folder of the declaring file, for file parameters
+  std::string dir;   // folder of the declaring file, for file parameters
+  std::string rate;  // rate="…" (Hz, an expression): the block's or the instance's; "" inherits
 };
 
 struct ConnectDef {

@@ -227,8 +227,12 @@ class FileReader {
         CheckEmpty(f, n);
         box.params.push_back({Name(f, n), Required(f, n, "value"), f.At(n)});
       } else if (name == "block") {
-        CheckAttributes(f, n, {"name", "type"});
-        BlockDef b{Name(f, n), Required(f, n, "type"), {}, f.At(n), f.dir};
+        CheckAttributes(f, n, {"name", "type", "rate"});
+        BlockDef b{Name(f, n), Required(f, n, "type"), {}, f.At(n), f.dir, ""};
+        if (n.attribute("rate")) {
+          b.rate = n.attribute("rate").value();
+          if (b.rate.empty()) throw DiagramError(f.At(n), "rate=\"\" gives no rate");
+        }
         for (pugi::xml_node p : n.children()) {
           CheckNode(f, p);
           if (std::string(p.name()) != "param")

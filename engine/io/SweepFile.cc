@@ -434,6 +434,12 @@ long MergeSweepFiles(const std::vector<std::string>& parts, const std::string& o
     std::vector<std::int8_t> theirs;
     std::vector<double> seconds;
     std::vector<char*> messages;
+    struct FreeStrings {  // the strings HDF5 allocated, however the merge ends
+      std::vector<char*>& s;
+      ~FreeStrings() {
+        for (char* m : s) H5free_memory(m);
+      }
+    } free_strings{messages};
     if (!ReadAll(part.id, "/members/status", H5T_NATIVE_INT8, &theirs) ||
         !ReadAll(part.id, "/members/seconds", H5T_NATIVE_DOUBLE, &seconds) ||
         !ReadAll(part.id, "/members/message", text.id, &messages))
@@ -495,7 +501,6 @@ long MergeSweepFiles(const std::vector<std::string>& parts, const std::string& o
       if (!ok) throw RunError(fmt::format("cannot merge member {} into '{}'", m, out));
       status[m] = theirs[m];
     }
-    H5Dvlen_reclaim(text.id, H5S_ALL, H5P_DEFAULT, messages.data());
   }
   long missing = 0, failed = 0;
   for (const auto s : status) missing += s == 0, failed += s == 2;

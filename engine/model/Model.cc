@@ -164,8 +164,37 @@ class Flattener {
     if (it != pending_sets_.end()) used_sets_.insert(it->second);
   }
 
+  // The period of a block or instance: its rate="…", which divides the
+  // diagram's rate, or the enclosing one's.
+  long PeriodOf(const BlockDef& b, const std::string& path, const ParamScope& scope,
+                long outer) const {
+    if (b.rate.empty()) return outer;
+    const double rate = scope.Number(b.rate, b.where);
+    if (!(rate > 0) || !std::isfinite(rate))
+      throw DiagramError(b.where, fmt::format("the rate of '{}' must be a positive number of Hz, "
+                                              "not {:g}",
+                                              path, rate));
+    const double ratio = model_.rate / rate;
+    const double whole = std::round(ratio);
+    if (whole < 1 || std::fabs(ratio - whole) > 1e-9 * ratio)
+      throw DiagramError(b.where,
+                         fmt::format("the rate of '{}', {:g} Hz, does not divide the diagram's "
+                                     "rate {:g} Hz{}",
+                                     path, rate, model_.rate,
+                                     ratio >= 1 ? fmt::format(" (the nearest that does: {:g} Hz)",
+                                                              model_.rate / whole)
+                                                : std::string(" (it is faster)")));
+    const long period = static_cast<long>(whole);
+    if (period % outer != 0 && outer > 1)
+      throw DiagramError(b.where,
+                         fmt::format("'{}' at {:g} Hz sits in an instance that runs at {:g} Hz; "
+                                     "a block inside runs at that rate or a slower one it divides",
+                                     path, rate, model_.rate / outer));
+    return period;
+  }
+
   void Expand(const BoxDef& box, const std::string& prefix, const ParamScope& scope,
-              std::vector<std::string> stack) {
+              std::vector<std::string> stack, long period = 1) {
     std::map<std::string, SourceLocation> names;
     for (const BlockDef& b : box.blocks) {
       if (names.count(b.name))
@@ -175,8 +204,9 @@ class Flattener {
       const std::string path = prefix + b.name;
       pending_sets_.clear();
       auto given = UseSiteParams(b, path);
+      const long own = PeriodOf(b, path, scope, period);
       if (const PrimitiveType* info = primitives_.Find(b.type)) {
-        AddPrimitive(*info, b, path, scope, given);
+        AddPrimitive(*info, b, path, scope, given, own);
       } else if (auto it = diagram_.boxes.find(b.type); it != diagram_.boxes.end()) {
         const BoxDef& inner = *it->second;
         std::vector<std::string> chain = stack;
@@ -206,7 +236,7 @@ class Flattener {
         for (const PortDef& out : inner.outputs) AddNode(path + "." + out.name, {NodeKind::BoxOut});
         instance_ports_[path] = {&inner, nullptr};
         model_.box_types[path] = inner.name;
-        Expand(inner, path + ".", child, chain);
+        Expand(inner, path + ".", child, chain, own);
       } else {
         std::vector<std::string> all = primitives_.Names();
         for (const auto& [name, def] : diagram_.boxes) all.push_back(name);
@@ -229,7 +259,8 @@ class Flattener {
   }
 
   void AddPrimitive(const PrimitiveType& info, const BlockDef& b, const std::string& path,
-                    const ParamScope& scope, const std::map<std::string, ParamDef>& given) {
+                    const ParamScope& scope, const std::map<std::string, ParamDef>& given,
+                    long period) {
     std::vector<std::string> known;
     for (const ParamSpec& s : info.params) known.push_back(s.name);
     for (const auto& [name, p] : given)
@@ -274,6 +305,8 @@ class Flattener {
     }
     BuildContext ctx = context_;
     ctx.dir = b.dir;
+    ctx.rate = model_.rate / period;
+    ctx.steps = (model_.steps + period - 1) / period;
     std::unique_ptr<const Block> block;
     try {
       block = info.build(params, ctx);
@@ -291,6 +324,7 @@ class Flattener {
     fb.path = path;
     fb.type = b.type;
     fb.where = b.where;
+    fb.period = period;
     fb.drivers.assign(block->inputs().size(), SignalRef{});
     fb.driver_where.assign(block->inputs().size(), SourceLocation{});
     fb.block = std::move(block);
@@ -413,6 +447,7 @@ class Flattener {
                                     ": warning: input '" + node + "' is not connected; it reads 0");
       }
     }
+    CheckRates();
     for (const auto& [name, n] : nodes_)
       if (n.kind == NodeKind::BoxOut) model_.box_outputs[name] = Trace(name, nullptr);
     std::set<std::string> names;
@@ -429,6 +464,40 @@ class Flattener {
         p.every = r.every;
         p.where = r.where;
         model_.probes.push_back(std::move(p));
+      }
+    }
+  }
+
+  // Between rates: an Upsample must read the rate it upsamples from; a
+  // Decimate's readers should run at the rate it decimates to; a signal
+  // read at a slower rate than it is made, without a Decimate between, is
+  // sampled with whatever lies above the slow Nyquist frequency (a warning).
+  void CheckRates() {
+    auto hz = [&](long period) { return fmt::format("{:g} Hz", model_.rate / period); };
+    auto at = [](const SourceLocation& w) { return w.file + ":" + std::to_string(w.line); };
+    for (const FlatBlock& fb : model_.blocks) {
+      const Signature& sig = fb.block->signature();
+      for (size_t i = 0; i < fb.drivers.size(); ++i) {
+        const SignalRef d = fb.drivers[i];
+        if (!d.connected()) continue;
+        const FlatBlock& from = model_.blocks[d.block];
+        if (sig.upsamples > 0 && from.period != fb.period * sig.upsamples)
+          throw DiagramError(
+              fb.where, fmt::format("Upsample '{}' (factor {}) runs at {}: it reads "
+                                    "a signal at {}, but '{}' runs at {}",
+                                    fb.path, sig.upsamples, hz(fb.period),
+                                    hz(fb.period * sig.upsamples), from.path, hz(from.period)));
+        const long decimates = from.block->signature().decimates;
+        if (decimates > 0 && fb.period != from.period * decimates)
+          model_.warnings.push_back(fmt::format(
+              "{}: warning: '{}' at {} reads Decimate '{}', which decimates to {}", at(fb.where),
+              fb.path, hz(fb.period), from.path, hz(from.period * decimates)));
+        if (fb.period > from.period && decimates == 0 && !from.block->ConstantValue())
+          model_.warnings.push_back(fmt::format(
+              "{}: warning: '{}' at {} samples '{}.{}' made at {} without an anti-alias filter "
+              "(a Decimate) between them",
+              at(fb.where), fb.path, hz(fb.period), from.path, from.block->outputs()[d.port].name,
+              hz(from.period)));
       }
     }
   }

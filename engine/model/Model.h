@@ -27,6 +27,10 @@ struct FlatBlock {
   std::string type;
   std::unique_ptr<const Block> block;
   SourceLocation where;
+  // The block runs at rate / period, on the steps k with k % period == 0
+  // (rate="…" on the block or an enclosing instance); between them its
+  // outputs hold.
+  long period = 1;
   std::vector<SignalRef> drivers;            // one per input
   std::vector<SourceLocation> driver_where;  // the connect that drives each input
 };

@@ -15,6 +15,7 @@ struct RunState {
   long step = 0;
   std::vector<double> x;             // continuous states, in Model order
   std::vector<std::uint64_t> words;  // discrete states (random generators)
+  std::vector<double> held;          // multi-rate: every signal (slow outputs hold); else empty
 };
 
 struct Context {

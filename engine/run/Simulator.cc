@@ -49,6 +49,12 @@ void Simulator::Save(RunState* s) const {
   s->step = k_;
   s->x.assign(context_.x.begin(), context_.x.end() - 1);
   s->words.assign(context_.words.begin(), context_.words.end() - 1);
+  // With several rates a slow block's outputs hold between its steps: they
+  // are part of what the run carries.
+  if (plan_.multirate())
+    s->held.assign(context_.signals.begin(), context_.signals.end() - 1);
+  else
+    s->held.clear();
 }
 
 void Simulator::Restore(const RunState& s) {
@@ -60,6 +66,8 @@ void Simulator::Restore(const RunState& s) {
   k_ = s.step;
   std::copy(s.x.begin(), s.x.end(), context_.x.begin());
   std::copy(s.words.begin(), s.words.end(), context_.words.begin());
+  if (s.held.size() + 1 == context_.signals.size())
+    std::copy(s.held.begin(), s.held.end(), context_.signals.begin());
 }
 
 std::string Simulator::FirstNonFinite() const {

@@ -15,7 +15,7 @@ void PrintPrimitive(const PrimitiveType& info) {
   // the engine uses.
   Diagram d;
   d.top.name = "list";
-  BlockDef b{"sample", info.type, {}, {}, "."};
+  BlockDef b{"sample", info.type, {}, {}, ".", ""};
   for (const auto& [name, value] : info.sample) b.params.push_back({name, value, {}});
   d.top.blocks.push_back(b);
   ModelOptions options;
