@@ -12,3 +12,5 @@ target_compile_definitions(arm_bench PRIVATE E2ESIM_SOURCE_DIR="${PROJECT_SOURCE
 add_executable(sweep_bench sweep_bench.cc)
 target_link_libraries(sweep_bench PRIVATE e2e_primitives)
 target_compile_definitions(sweep_bench PRIVATE E2ESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(multirate_bench multirate_bench.cc)
+target_link_libraries(multirate_bench PRIVATE e2e_primitives benchmark::benchmark)

@@ -6,8 +6,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/analysis/Linearize.h"
 #include "engine/io/Csv.h"
+#include "primitives/support/FilterDesign.h"
 #include "tests/Harness.h"
+
+namespace e2e {
+bool RcgDecimationFilter(long factor, Cascade* out);
+}
 
 namespace e2e::test {
 
@@ -125,6 +131,65 @@ TEST(Docs, CatalogueIsTheOutputOfList) {
   ASSERT_EQ(r.status, 0);
   EXPECT_EQ(doc.substr(open + 4, close - open - 4), r.out)
       << "docs/catalogue.md is out of date: run tools/catalogue";
+}
+
+// examples/multirate_sos.xml: the x loop with its controller at 2048 Hz
+// against the same loop at one rate, C₆₅₅₃₆(e^{iω})·G(ω). Read in the
+// controller's 2048 Hz frame, the slow loop is C₂₀₄₈(e^{i32ω}) times the
+// fast path folded by the sampling onto ω: Σ_m U(ω_m)·G(ω_m)·F(ω_m) over
+// the images ω_m = ω + 2πm/32 — with the real-time code's filters
+// U = 32·F/32 (zero padding ×32, then F), with filter="none" U = the hold
+// (1/32)(1 − e^{−i32ω})/(1 − e^{−iω}), F = 1, whose delay of 15.5 steps at
+// 65536 Hz is the sampling theory's. G(ω_m) from the single-rate loop.
+TEST(Examples, MultirateLoopIsTheSampledLoop) {
+  ModelOptions o;
+  o.need_duration = false;
+  o.sets = {{"close", "0"}};
+  auto loop = [&](std::map<std::string, std::string> more, const std::vector<double>& f) {
+    ModelOptions m = o;
+    for (auto& [k, v] : more) m.sets[k] = v;
+    Model model = LoadModel(E2ESIM_EXAMPLES "/multirate_sos.xml", StandardPrimitives(), m);
+    return FrequencyResponse(model, model.FindInputs("ctrl.output.C1"),
+                             *model.FindAnyOutput("ctrl.control.C1"), f);
+  };
+  using Cx = std::complex<double>;
+  const std::vector<double> f = {0.3, 3, 30, 100, 300};
+  std::vector<double> images;
+  for (double x : f)
+    for (int m = 0; m < 32; ++m) images.push_back(x + 2048.0 * m);
+  const auto single = loop({{"ctrl_rate", "65536"}, {"rate_filter", "none"}}, images);
+  const auto rcg = loop({}, f);
+  const auto held = loop({{"rate_filter", "none"}}, f);
+  Cascade fir;
+  ASSERT_TRUE(RcgDecimationFilter(32, &fir));
+  const AnalogZpk c = ParseDesign("zpk([0],[30;30],6.283185307179586,\"n\")");
+  const Cascade slow = Bilinear(c, 2048), fast = Bilinear(c, 65536);
+  auto hold = [](double hz) {
+    const double w = 2 * M_PI * hz / 65536;
+    return (1.0 - std::exp(Cx(0, -32 * w))) / (32.0 * (1.0 - std::exp(Cx(0, -w))));
+  };
+  for (size_t j = 0; j < f.size(); ++j) {
+    Cx with_filters = 0, with_hold = 0;
+    for (int m = 0; m < 32; ++m) {
+      const double fm = images[32 * j + m];
+      const Cx g = single[32 * j + m] / fast.Response(fm, 65536);
+      const Cx ff = fir.Response(fm, 65536);
+      with_filters += ff * g * ff;
+      with_hold += hold(fm) * g;
+    }
+    const Cx cs = slow.Response(f[j], 2048);
+    // To 2e-6 at 0.3 Hz, 1e-8 at 30 Hz: the lifted solve's rounding, its
+    // states spanning counts to nanometres (not yet balanced), at low f.
+    EXPECT_LT(std::abs(rcg[j] / (cs * with_filters) - 1.0), 1e-5) << f[j];
+    EXPECT_LT(std::abs(held[j] / (cs * with_hold) - 1.0), 1e-5) << f[j];
+  }
+  // The hold's phase at 100 Hz is its delay, −ω·15.5 (−8.5°).
+  EXPECT_NEAR(std::arg(hold(100)), -15.5 * 2 * M_PI * 100 / 65536, 1e-12);
+  // And it runs: damped, the mirror follows the ground at 0.9 Hz.
+  ASSERT_EQ(RunCli("run " E2ESIM_EXAMPLES "/multirate_sos.xml --duration 2 --quiet -o " +
+                   TempDir() + "/m.csv")
+                .status,
+            0);
 }
 
 }  // namespace e2e::test

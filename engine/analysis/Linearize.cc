@@ -406,7 +406,8 @@ namespace {
 // state of a multi-rate diagram (what a stepped-sine measurement
 // demodulates): with e_k = e^{iωk}, Z_k = e^{iωk}·ζ_k where
 // ζ_{k+1} = e^{−iω}(M_k ζ_k + N_k) and ζ_N = ζ_0, and
-// H = (1/N) Σ_k (C_k ζ_k + D_k). The other harmonics (ω + 2πm/N, the images
+// H = (1/N) Σ_k (C_k ζ_k + D_k) — over the output block's own steps only
+// when it runs slower (P/N Σ_{k % P = 0}). The other harmonics (ω + 2πm/N, the images
 // the slow rates make) are not part of H.
 std::vector<std::complex<double>> HarmonicResponse(const Model& model,
                                                    const std::vector<std::pair<int, int>>& input,
@@ -414,6 +415,7 @@ std::vector<std::complex<double>> HarmonicResponse(const Model& model,
                                                    const std::vector<double>& frequencies) {
   using Cx = std::complex<double>;
   const LiftedSteps l = Lift(model, {input}, {output});
+  const long every = model.blocks[output.block].period;
   const int n = static_cast<int>(l.names.size());
   Eigen::MatrixXcd phi = Eigen::MatrixXcd::Identity(n, n);
   for (long k = 0; k < l.period; ++k) phi = l.M[k].cast<Cx>() * phi;
@@ -427,12 +429,14 @@ std::vector<std::complex<double>> HarmonicResponse(const Model& model,
     Eigen::MatrixXcd lhs = -all * phi;
     lhs.diagonal().array() += 1.0;
     zeta = n ? Eigen::VectorXcd(lhs.partialPivLu().solve(zeta)) : zeta;
+    // A slow output is read at its own steps (as a measurement in its own
+    // real-time model reads it), not as the held signal between them.
     Cx sum = 0;
     for (long k = 0; k < l.period; ++k) {
-      sum += (l.C[k].row(0).cast<Cx>() * zeta)(0) + l.D[k](0, 0);
+      if (k % every == 0) sum += (l.C[k].row(0).cast<Cx>() * zeta)(0) + l.D[k](0, 0);
       zeta = turn * (l.M[k].cast<Cx>() * zeta + l.N[k].col(0).cast<Cx>());
     }
-    h.push_back(sum / static_cast<double>(l.period));
+    h.push_back(sum * static_cast<double>(every) / static_cast<double>(l.period));
   }
   return h;
 }

@@ -71,6 +71,8 @@ std::vector<Measured> MeasureTransferFunction(Model& model,
   Simulator sim(model);
   const FlushSubnormals flush;
   const double* y = sim.Signal(output);
+  // A slow output is read at its own steps, as its own real-time model reads it.
+  const long every = model.blocks[output.block].period;
   constexpr int kSegments = 8;
   std::vector<Measured> out;
   for (double f : frequencies) {
@@ -95,7 +97,7 @@ std::vector<Measured> MeasureTransferFunction(Model& model,
     for (long k = 0; k < settle + measure; ++k) {
       excitation = o.amplitude * std::sin(w * k);
       sim.Step();
-      if (k >= settle) {
+      if (k >= settle && k % every == 0) {
         const long j = k - settle;
         const int seg = static_cast<int>(j * kSegments / measure);
         const double u = (j - (seg + 0.5) * length) / length;

@@ -27,7 +27,9 @@ struct MeasureOptions {
 // every segment, neither biases H nor passes for coherence —
 //   H = Σ Y_i / Σ E_i,   coherence = |Σ Y_i·E_i*|² / (Σ |Y_i|² · Σ |E_i|²),
 // which is 1 for a noiseless linear response and falls as noise or
-// nonlinearity makes the segments disagree.
+// nonlinearity makes the segments disagree. An output that runs slower than
+// the diagram is read at its own steps only (a measurement in its own
+// real-time model), not as the held signal between them.
 struct Measured {
   std::complex<double> h;
   double coherence;

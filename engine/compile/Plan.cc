@@ -1,6 +1,7 @@
 #include "engine/compile/Plan.h"
 
 #include <algorithm>
+#include <numeric>
 #include <stdexcept>
 
 #include "engine/core/Streams.h"
@@ -100,6 +101,21 @@ Plan::Plan(const Model& model, Context& c) {
                            with_state_.begin()]);
       }
   }
+  if (multirate_) ListPhases();
+}
+
+void Plan::ListPhases() {
+  long common = 1;
+  for (const long p : program_period_) {
+    common = common / std::gcd(common, p) * p;
+    if (common > 4096) return;  // a long common period: the steps test k % P instead
+  }
+  phase_ops_.assign(static_cast<size_t>(common), {});
+  for (long phase = 0; phase < common; ++phase)
+    for (size_t i = 0; i < program_.size(); ++i)
+      if (phase % program_period_[i] == 0)
+        phase_ops_[phase].push_back(
+            {program_[i], common / program_period_[i], phase / program_period_[i]});
 }
 
 Plan::~Plan() {
@@ -159,6 +175,29 @@ void Plan::Step(Tick tick) const {
 }
 
 void Plan::StepMultirate(Tick tick) const {
+  if (!phase_ops_.empty()) {
+    // The entries that run at this phase of the common period, listed once.
+    // A block's own step k / P is q·(L/P) + phase/P, with q = k / L: no
+    // division per block.
+    const long common = static_cast<long>(phase_ops_.size());
+    const long q = tick.k / common;
+    for (const PhaseOp& e : phase_ops_[tick.k - q * common]) {
+      const Tick own{q * e.periods + e.offset, tick.t};
+      const std::uintptr_t op = e.op;
+      const Block* b = reinterpret_cast<const Block*>(op & ~std::uintptr_t{kOpBits});
+      switch (op & kOpBits) {
+        case kOutput:
+          b->Output(FrameOf(b), own);
+          break;
+        case kBoth:
+          b->OutputAndUpdate(FrameOf(b), own);
+          break;
+        default:
+          b->Update(FrameOf(b), own);
+      }
+    }
+    return;
+  }
   for (size_t i = 0; i < program_.size(); ++i) {
     const long p = program_period_[i];
     if (tick.k % p != 0) continue;

@@ -64,6 +64,7 @@ class Plan {
   static Frame& MutableFrameOf(const Block* b) { return const_cast<Frame&>(FrameOf(b)); }
 
   void StepMultirate(Tick tick) const;
+  void ListPhases();
   Arena arena_;
   std::vector<Block*> copies_;  // by model index
   std::vector<int> signal_offset_, state_offset_, word_offset_;
@@ -76,6 +77,13 @@ class Plan {
   // empty when every block runs at the diagram's rate.
   std::vector<long> output_period_, update_period_, program_period_;
   bool multirate_ = false;
+  // Multi-rate, when the common period L of the rates is at most 4096: for
+  // each phase k % L, the program entries that run then (and their periods).
+  struct PhaseOp {
+    std::uintptr_t op;
+    long periods, offset;  // L / P and phase / P: the block's own step is q·periods + offset
+  };
+  std::vector<std::vector<PhaseOp>> phase_ops_;
 };
 
 }  // namespace e2e
