@@ -144,7 +144,9 @@ TEST(Docs, CatalogueIsTheOutputOfList) {
 TEST(Examples, MultirateLoopIsTheSampledLoop) {
   ModelOptions o;
   o.need_duration = false;
-  o.sets = {{"close", "0"}};
+  // The pitch and yaw loops open too: closed, they would run at 2048 Hz in
+  // one diagram and at 65536 Hz in the other, and x couples to pitch.
+  o.sets = {{"close", "0"}, {"g_pitch", "0"}, {"g_yaw", "0"}};
   auto loop = [&](std::map<std::string, std::string> more, const std::vector<double>& f) {
     ModelOptions m = o;
     for (auto& [k, v] : more) m.sets[k] = v;
@@ -162,8 +164,9 @@ TEST(Examples, MultirateLoopIsTheSampledLoop) {
   const auto held = loop({{"rate_filter", "none"}}, f);
   Cascade fir;
   ASSERT_TRUE(RcgDecimationFilter(32, &fir));
-  const AnalogZpk c = ParseDesign("zpk([0],[30;30],6.283185307179586,\"n\")");
-  const Cascade slow = Bilinear(c, 2048), fast = Bilinear(c, 65536);
+  const std::string design = "zpk([0],[30;30],6.283185307179586,\"n\")";
+  const Cascade slow = Bilinear(ParseDesign(design, 2048), 2048),
+                fast = Bilinear(ParseDesign(design, 65536), 65536);
   auto hold = [](double hz) {
     const double w = 2 * M_PI * hz / 65536;
     return (1.0 - std::exp(Cx(0, -32 * w))) / (32.0 * (1.0 - std::exp(Cx(0, -w))));
@@ -180,8 +183,8 @@ TEST(Examples, MultirateLoopIsTheSampledLoop) {
     const Cx cs = slow.Response(f[j], 2048);
     // To 2e-6 at 0.3 Hz, 1e-8 at 30 Hz: the lifted solve's rounding, its
     // states spanning counts to nanometres (not yet balanced), at low f.
-    EXPECT_LT(std::abs(rcg[j] / (cs * with_filters) - 1.0), 1e-5) << f[j];
-    EXPECT_LT(std::abs(held[j] / (cs * with_hold) - 1.0), 1e-5) << f[j];
+    EXPECT_LT(std::abs(rcg[j] / (cs * with_filters) - 1.0), 1e-9) << f[j];
+    EXPECT_LT(std::abs(held[j] / (cs * with_hold) - 1.0), 1e-9) << f[j];
   }
   // The hold's phase at 100 Hz is its delay, −ω·15.5 (−8.5°).
   EXPECT_NEAR(std::arg(hold(100)), -15.5 * 2 * M_PI * 100 / 65536, 1e-12);

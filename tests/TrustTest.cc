@@ -347,6 +347,26 @@ const Case kCases[] = {
        "<param name=\"filter\" value=\"none\"/></block>\n"
        "<connect from=\"s.out\" to=\"u.in\"/>"),
      RUN, 2, "$D/d.xml:3: error: ", "it reads a signal at 256 Hz, but 's' runs at 512 Hz"},
+    {"EventUnknownParameter",
+     D("<block name=\"g\" type=\"Gain\"><param name=\"k\" value=\"1\"/></block>\n"
+       "<event time=\"0.05\" set=\"g.q=2\"/>"),
+     RUN, 2, "$D/d.xml:3: error: ", "event g.q=2: 'Gain' has no parameter 'q'"},
+    {"EventOutsideTheRun",
+     D("<block name=\"g\" type=\"Gain\"><param name=\"k\" value=\"1\"/></block>\n"
+       "<event time=\"0.5\" set=\"g.k=2\"/>"),
+     RUN, 2, "$D/d.xml:3: error: ", "outside the run (0 to 0.1 s)"},
+    {"EventNegativeTime",
+     D("<block name=\"g\" type=\"Gain\"><param name=\"k\" value=\"1\"/></block>\n"
+       "<event time=\"-1\" set=\"g.k=2\"/>"),
+     RUN, 2, "$D/d.xml:3: error: ", "outside the run"},
+    {"EventChangesStructure",
+     D("<block name=\"f\" type=\"Filter\"><param name=\"design\" "
+       "value=\"zpk([],[1],1)\"/></block>\n"
+       "<event time=\"0.05\" set=\"f.design=zpk([],[1;2;3],1)\"/>"),
+     RUN, 2, "$D/d.xml:3: error: ", "changes the structure of 'f'"},
+    {"EventCommandLineMalformed",
+     D("<block name=\"g\" type=\"Gain\"><param name=\"k\" value=\"1\"/></block>"),
+     RUN " --event 0.05", 2, CMD, "--event takes T:NAME=VALUE"},
     {"WhiteNoiseNegativeSigma",
      D("<block name=\"w\" type=\"WhiteNoise\"><param name=\"sigma\" "
        "value=\"-1\"/></block>"),
@@ -870,9 +890,10 @@ TEST(Trust, NestingIsBoundedAndFast) {
 
 // An undamped mode has Q = ∞ and γ = 0, not a huge Q of either sign.
 TEST(Trust, AnUndampedModeIsUndamped) {
-  Model m = BuildXml(R"(<diagram name="u" rate="16384">
+  Model m = BuildXml(
+      R"(<diagram name="u" rate="16384">
       <block name="m" type="RigidBody"><param name="preset" value="SOS"/></block></diagram>)",
-                     {.sets = {}, .rate = {}, .duration = {}, .seed = 0, .need_duration = false});
+      {.sets = {}, .events = {}, .rate = {}, .duration = {}, .seed = 0, .need_duration = false});
   const LinearModel lin = Linearize(m, {}, {});
   const auto modes = OscillatingModes(lin);
   ASSERT_EQ(modes.size(), 3u);

@@ -417,8 +417,12 @@ std::vector<std::complex<double>> HarmonicResponse(const Model& model,
   const LiftedSteps l = Lift(model, {input}, {output});
   const long every = model.blocks[output.block].period;
   const int n = static_cast<int>(l.names.size());
-  Eigen::MatrixXcd phi = Eigen::MatrixXcd::Identity(n, n);
-  for (long k = 0; k < l.period; ++k) phi = l.M[k].cast<Cx>() * phi;
+  // Φ balanced (D⁻¹ΦD, powers of two): its states span counts to
+  // nanometres, and the periodic solve below would lose digits to it.
+  Eigen::MatrixXd real_phi = Eigen::MatrixXd::Identity(n, n);
+  for (long k = 0; k < l.period; ++k) real_phi = l.M[k] * real_phi;
+  const Eigen::VectorXd scale = n ? Balance(real_phi) : Eigen::VectorXd();
+  const Eigen::MatrixXcd phi = real_phi.cast<Cx>();
   std::vector<Cx> h;
   for (const double f : frequencies) {
     const Cx turn = std::exp(Cx(0, -2 * M_PI * f / model.rate));
@@ -428,7 +432,10 @@ std::vector<std::complex<double>> HarmonicResponse(const Model& model,
     const Cx all = std::pow(turn, static_cast<double>(l.period));
     Eigen::MatrixXcd lhs = -all * phi;
     lhs.diagonal().array() += 1.0;
-    zeta = n ? Eigen::VectorXcd(lhs.partialPivLu().solve(zeta)) : zeta;
+    if (n) {
+      const Eigen::VectorXcd scaled = zeta.cwiseQuotient(scale.cast<Cx>());
+      zeta = Eigen::VectorXcd(lhs.partialPivLu().solve(scaled)).cwiseProduct(scale.cast<Cx>());
+    }
     // A slow output is read at its own steps (as a measurement in its own
     // real-time model reads it), not as the held signal between them.
     Cx sum = 0;

@@ -341,6 +341,10 @@ class Fuser {
 
 }  // namespace
 
-int FuseLinearBlocks(Model& model, bool controllers) { return Fuser(model).Run(controllers); }
+int FuseLinearBlocks(Model& model, bool controllers) {
+  // Events swap blocks by index during a run: the diagram runs as drawn.
+  if (!model.events.empty()) return 0;
+  return Fuser(model).Run(controllers);
+}
 
 }  // namespace e2e

@@ -118,6 +118,16 @@ void Plan::ListPhases() {
             {program_[i], common / program_period_[i], phase / program_period_[i]});
 }
 
+void Plan::Replace(int b, const Block& fresh) {
+  Block* old = copies_[b];
+  if (fresh.Size() != old->Size() || fresh.Align() > 16)
+    throw std::logic_error("Plan::Replace: a block of another layout");
+  const Arena::Active active(&arena_);
+  void* memory = old;
+  old->~Block();
+  copies_[b] = fresh.CopyInto(memory);
+}
+
 Plan::~Plan() {
   for (Block* b : copies_)
     if (b) b->~Block();

@@ -39,6 +39,12 @@ struct ProbeDef {
   SourceLocation where;
 };
 
+// <event time="T" set="NAME=VALUE"/>: a parameter changed during a run.
+struct EventDef {
+  std::string time, set;
+  SourceLocation where;
+};
+
 struct PortDef {
   std::string name;
   SourceLocation where;
@@ -64,6 +70,7 @@ struct Diagram {
   SourceLocation rate_where;
   SourceLocation duration_where;
   std::map<std::string, std::shared_ptr<BoxDef>> boxes;
+  std::vector<EventDef> events;
 };
 
 // Reads a diagram file and every library it includes (relative to the

@@ -255,6 +255,10 @@ class FileReader {
         ProbeDef p{n.attribute("name") ? Name(f, n) : "", Required(f, n, "signal"), "1", f.At(n)};
         if (n.attribute("every")) p.every = n.attribute("every").value();
         box.probes.push_back(std::move(p));
+      } else if (is_top && name == "event") {
+        CheckAttributes(f, n, {"time", "set"});
+        CheckEmpty(f, n);
+        diagram_.events.push_back({Required(f, n, "time"), Required(f, n, "set"), f.At(n)});
       } else if (!is_top && (name == "input" || name == "output")) {
         CheckAttributes(f, n, {"name"});
         CheckEmpty(f, n);

@@ -701,11 +701,96 @@ SignalRef RequireOutput(const Model& m, const std::string& name) {
   throw std::invalid_argument("no output port '" + name + "'" + PortCandidates(m, false, name));
 }
 
+namespace {
+
+// The events of the diagram and of --event, in time order, each with the
+// diagram built with every change up to it; refused where written if the
+// time is outside the run, the name is not a parameter, or the change
+// alters the diagram's structure (its blocks and their states).
+void AddEvents(Model& model, const Diagram& diagram, const std::string& file,
+               const Catalogue& primitives, const ModelOptions& options) {
+  std::vector<Event> events;
+  ParamScope globals;
+  for (const ParamDef& p : diagram.top.params) {
+    auto set = options.sets.find(p.name);
+    globals.Define(p.name, set == options.sets.end() ? p.value : set->second, p.where);
+  }
+  auto add = [&](const std::string& time, const std::string& set, const SourceLocation& where) {
+    const auto eq = set.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == set.size())
+      throw DiagramError(where, "an event sets NAME=VALUE, not '" + set + "'");
+    Event e;
+    e.time = globals.Number(time, where);
+    e.name = set.substr(0, eq);
+    e.value = set.substr(eq + 1);
+    e.where = where;
+    if (!std::isfinite(e.time) || e.time < 0 || e.time >= model.duration)
+      throw DiagramError(
+          where, fmt::format("the event's time {:g} s is outside the run (0 to {:g} s)", e.time,
+                             model.duration));
+    if (e.name == "rate" || e.name == "duration")
+      throw DiagramError(where, "an event cannot change the " + e.name + " of the run");
+    e.step = static_cast<long>(std::ceil(e.time * model.rate - 1e-9));
+    events.push_back(std::move(e));
+  };
+  for (const EventDef& d : diagram.events) add(d.time, d.set, d.where);
+  for (const std::string& text : options.events) {
+    const auto colon = text.find(':');
+    if (colon == std::string::npos)
+      throw DiagramError({"--event", 0}, "--event takes T:NAME=VALUE, not '" + text + "'");
+    add(text.substr(0, colon), text.substr(colon + 1), {"--event " + text, 0});
+  }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Event& a, const Event& b) { return a.step < b.step; });
+  ModelOptions changed = options;
+  changed.events.clear();
+  for (Event& e : events) {
+    changed.sets[e.name] = e.value;
+    Diagram plain = diagram;
+    plain.events.clear();
+    auto m = std::make_shared<Model>();
+    m->name = diagram.top.name;
+    try {
+      Flattener(plain, file, primitives, changed, *m).Run();
+    } catch (const DiagramError& err) {
+      throw DiagramError(
+          e.where,
+          "event " + e.name + "=" + e.value + ": " + err.message() +
+              (err.where().line ? fmt::format(" (at {}:{})", err.where().file, err.where().line)
+                                : std::string()));
+    }
+    if (m->blocks.size() != model.blocks.size())
+      throw DiagramError(e.where,
+                         "event " + e.name + "=" + e.value +
+                             " changes the diagram's blocks; an event may change values only");
+    for (size_t b = 0; b < m->blocks.size(); ++b) {
+      const Block& was = *model.blocks[b].block;
+      const Block& now = *m->blocks[b].block;
+      if (m->blocks[b].path != model.blocks[b].path || m->blocks[b].type != model.blocks[b].type ||
+          was.state_names() != now.state_names() ||
+          was.signature().words != now.signature().words ||
+          was.signature().scratch != now.signature().scratch ||
+          was.inputs().size() != now.inputs().size() ||
+          was.outputs().size() != now.outputs().size() || was.Size() != now.Size() ||
+          was.HasFeedthrough() != now.HasFeedthrough())
+        throw DiagramError(e.where, "event " + e.name + "=" + e.value +
+                                        " changes the structure of '" + model.blocks[b].path +
+                                        "' (its states or ports); an event may change values only");
+    }
+    e.model = std::move(m);
+  }
+  model.events = std::move(events);
+}
+
+}  // namespace
+
 Model BuildModel(const Diagram& diagram, const std::string& file, const Catalogue& primitives,
                  const ModelOptions& options) {
   Model model;
   model.name = diagram.top.name;
   Flattener(diagram, file, primitives, options, model).Run();
+  if ((!diagram.events.empty() || !options.events.empty()) && model.steps > 0)
+    AddEvents(model, diagram, file, primitives, options);
   return model;
 }
 

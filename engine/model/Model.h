@@ -49,10 +49,22 @@ struct Probe {
 
 struct ModelOptions {
   std::map<std::string, std::string> sets;  // --set NAME=VALUE
+  std::vector<std::string> events;          // --event T:NAME=VALUE
   std::optional<double> rate;               // --rate
   std::optional<double> duration;           // --duration
   std::uint64_t seed = 0;                   // --seed
   bool need_duration = true;                // `run` needs one; `check`, `modes`, `tf` do not
+};
+
+// A parameter changed during the run: from step `step` on (the first with
+// t ≥ time), the blocks are those of `model`, the diagram built with every
+// change up to this one (docs/multirate.md, "Events").
+struct Event {
+  double time = 0;
+  long step = 0;
+  std::string name, value;
+  SourceLocation where;
+  std::shared_ptr<const class Model> model;
 };
 
 class Model {
@@ -65,6 +77,7 @@ class Model {
   std::vector<FlatBlock> blocks;
   std::vector<int> order;  // execution order (indices into blocks)
   std::vector<Probe> probes;
+  std::vector<Event> events;  // in time order
   std::vector<std::string> warnings;
   // The diagram's own parameters as the run read them (--set applied), in
   // file order, and every --set given; the run's seed offset (--seed).

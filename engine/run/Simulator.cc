@@ -22,7 +22,14 @@ Simulator::Simulator(const Model& model)
 
 void Simulator::Reset() { Reset(model_.seed); }
 
+void Simulator::Apply(const Model& changed) {
+  for (size_t b = 0; b < changed.blocks.size(); ++b)
+    plan_.Replace(static_cast<int>(b), *changed.blocks[b].block);
+  changed_ = &changed != &model_;
+}
+
 void Simulator::Reset(std::uint64_t seed) {
+  if (changed_) Apply(model_);
   k_ = 0;
   plan_.Initialize(seed);
 }
@@ -151,6 +158,7 @@ void RunModel(const Model& model, Simulator& sim, const std::function<void(long)
   if (values) values->Begin();
   RunState checkpoint;
   sim.Save(&checkpoint);
+  size_t next_event = 0;
   auto fail = [&]() {
     sim.Restore(checkpoint);
     while (sim.step() < model.steps) {
@@ -160,6 +168,11 @@ void RunModel(const Model& model, Simulator& sim, const std::function<void(long)
     throw RunError("a value became non-finite, but stepping again did not reproduce it");
   };
   for (long k = 0; k < model.steps; ++k) {
+    if (next_event < model.events.size() && model.events[next_event].step == k) {
+      while (next_event < model.events.size() && model.events[next_event].step == k)
+        sim.Apply(*model.events[next_event++].model);
+      sim.Save(&checkpoint);  // a failure is looked for with these blocks
+    }
     sim.Step();
     for (const double* v : probed)
       if (!std::isfinite(*v)) fail();

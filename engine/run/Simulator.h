@@ -41,6 +41,10 @@ class Simulator {
   // seed, or from `seed` (engine/core/Streams.h).
   void Reset();
   void Reset(std::uint64_t seed);
+  // An event: the blocks become those of `changed` (the model built with the
+  // event's value; same blocks and layout), the run's values stay.
+  // Reset() puts the model's own blocks back.
+  void Apply(const Model& changed);
   void ComputeOutputs();
   void Advance();
   void Step();
@@ -77,6 +81,7 @@ class Simulator {
   Plan plan_;
   long k_ = 0;
   double dt_;
+  bool changed_ = false;
 };
 
 // While alive, arithmetic on this thread flushes results too small to be

@@ -16,6 +16,7 @@ struct RunArgs {
   std::optional<double> duration, rate;
   std::vector<std::string> sets;
   std::vector<std::string> probes;  // --probe SIGNAL (or a wildcard), added to the diagram's
+  std::vector<std::string> events;  // --event T:NAME=VALUE
   std::uint64_t seed = 0;
   bool quiet = false;
   bool keep_partial = false;  // on SIGINT/SIGTERM/SIGHUP, keep the rows so far as OUTPUT.partial

@@ -136,6 +136,7 @@ int RunCommand(const RunArgs& args) {
   options.duration = args.duration;
   options.rate = args.rate;
   options.seed = args.seed;
+  options.events = args.events;
   Model model = LoadWithStandardPrimitives(args.diagram, options);
   AddCommandLineProbes(model, args.probes);
   if (model.probes.empty() && !args.quiet)

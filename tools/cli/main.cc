@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
                                             : std::string();
           },
           "N ≥ 0"));
+  run_cmd->add_option("--event", run.events,
+                      "T:NAME=VALUE: set a parameter from the first step with t >= T");
   run_cmd->add_flag("--quiet", run.quiet, "no progress, no warnings");
   run_cmd->add_flag("--keep-partial", run.keep_partial,
                     "when stopped by a signal, keep the rows so far as OUTPUT.partial");

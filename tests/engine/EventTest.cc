@@ -1,0 +1,58 @@
+// Events: a parameter changed during a run (<event time= set=>, run --event).
+#include <gtest/gtest.h>
+
+#include "engine/io/Csv.h"
+#include "tests/Harness.h"
+
+namespace e2e::test {
+namespace {
+
+const char* kGainAndIntegrator = R"(<diagram name="e" rate="1000" duration="0.03">
+  <param name="gain" value="1"/>
+  <block name="c" type="Constant"><param name="value" value="1"/></block>
+  <block name="g" type="Gain"><param name="k" value="gain"/></block>
+  <block name="i" type="Integrator"/>
+  <connect from="c.out" to="g.in"/><connect from="g.out" to="i.in"/>
+  <event time="0.0105" set="gain=3"/>
+  <event time="0.02" set="c.value=-1"/>
+  <probe name="y" signal="g.out"/><probe name="x" signal="i.out"/>
+</diagram>)";
+
+// A change at T takes effect at the first step with t ≥ T (k = 11 for
+// 10.5 ms at 1 kHz; k = 20 for 20 ms exactly), and the states carry on.
+TEST(Events, TakeEffectAtTheFirstStepAtOrAfterTheirTime) {
+  Model m = BuildXml(kGainAndIntegrator);
+  ASSERT_EQ(m.events.size(), 2u);
+  EXPECT_EQ(m.events[0].step, 11);
+  EXPECT_EQ(m.events[1].step, 20);
+  auto r = RunProbes(m);
+  double integral = 0;
+  for (long k = 0; k < 30; ++k) {
+    const double expect = k < 11 ? 1.0 : (k < 20 ? 3.0 : -3.0);
+    EXPECT_EQ(r["y"][k], expect) << k;
+    EXPECT_DOUBLE_EQ(r["x"][k], integral) << k;  // forward Euler: the state before this step
+    integral += expect / 1000;
+  }
+  // A second run of the same simulator starts from the diagram's own values.
+  auto again = RunProbes(m);
+  EXPECT_EQ(again["y"], r["y"]);
+}
+
+// run --event T:NAME=VALUE does what <event> does.
+TEST(Events, CommandLineEventsAreDiagramEvents) {
+  const std::string dir = TempDir();
+  std::string plain = kGainAndIntegrator;
+  for (const char* e : {"  <event time=\"0.0105\" set=\"gain=3\"/>\n",
+                        "  <event time=\"0.02\" set=\"c.value=-1\"/>\n"})
+    plain.erase(plain.find(e), std::string(e).size());
+  const std::string a = WriteTemp("a.xml", kGainAndIntegrator), b = WriteTemp("b.xml", plain);
+  ASSERT_EQ(RunCli("run " + a + " -o " + dir + "/a.csv").status, 0);
+  const CliResult r =
+      RunCli("run " + b + " --event 0.0105:gain=3 --event 0.02:c.value=-1 -o " + dir + "/b.csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const CsvTable ta = ReadCsv(dir + "/a.csv", true), tb = ReadCsv(dir + "/b.csv", true);
+  EXPECT_EQ(ta.columns, tb.columns);
+}
+
+}  // namespace
+}  // namespace e2e::test
