@@ -37,6 +37,7 @@
 #include "engine/core/Catalogue.h"
 #include "engine/core/Streams.h"
 #include "engine/kernels/Sections.h"
+#include "primitives/Filter.h"
 #include "primitives/support/FilterDesign.h"
 #include "primitives/support/Random.h"
 
@@ -180,16 +181,7 @@ Cascade RateFilter(const Params& p, const BuildContext& c, long factor, bool* ze
   if (p.Given("design")) {
     if (p.Given("filter"))
       throw ParamError("filter", "give either filter=\"rcg\"|\"none\" or design, not both");
-    const std::string& text = p.Text("design");
-    try {
-      const DesignNames names = [&](const std::string& e) { return p.Evaluate(e, "design"); };
-      return Bilinear(ParseDesign(text, c.rate, names), c.rate, kPrewarpEachRoot);
-    } catch (const DesignError& e) {
-      throw ParamError("design", "in design '" + text + "' at character " +
-                                     std::to_string(e.position() + 1) + ": " + e.what());
-    } catch (const std::invalid_argument& e) {
-      throw ParamError("design", "design '" + text + "': " + e.what());
-    }
+    return DesignCascade(p, c, kPrewarpEachRoot);
   }
   if (kind == "none") return Cascade{};
   if (kind != "rcg")

@@ -135,6 +135,19 @@ Cascade FotonCascade(const Params& p, const BuildContext& c) {
 
 }  // namespace
 
+Cascade DesignCascade(const Params& p, const BuildContext& c, double prewarp) {
+  const std::string& text = p.Text("design");
+  try {
+    const DesignNames names = [&](const std::string& e) { return p.Evaluate(e, "design"); };
+    return Bilinear(ParseDesign(text, c.rate, names), c.rate, prewarp);
+  } catch (const DesignError& e) {
+    throw ParamError("design", "in design '" + text + "' at character " +
+                                   std::to_string(e.position() + 1) + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw ParamError("design", "design '" + text + "': " + e.what());
+  }
+}
+
 Cascade CascadeFromParams(const Params& p, const BuildContext& c, bool with_roots) {
   const bool roots = with_roots && (p.Given("zeros") || p.Given("poles"));
   const int ways = roots + p.Given("sos") + p.Given("design") + p.Given("foton");
@@ -171,18 +184,7 @@ Cascade CascadeFromParams(const Params& p, const BuildContext& c, bool with_root
         throw ParamError("sos", e.what());
       }
     }
-    if (p.Given("design")) {
-      const std::string& text = p.Text("design");
-      try {
-        const DesignNames names = [&](const std::string& e) { return p.Evaluate(e, "design"); };
-        return Bilinear(ParseDesign(text, c.rate, names), c.rate, prewarp);
-      } catch (const DesignError& e) {
-        throw ParamError("design", "in design '" + text + "' at character " +
-                                       std::to_string(e.position() + 1) + ": " + e.what());
-      } catch (const std::invalid_argument& e) {
-        throw ParamError("design", "design '" + text + "': " + e.what());
-      }
-    }
+    if (p.Given("design")) return DesignCascade(p, c, prewarp);
     if (p.Given("foton")) return FotonCascade(p, c);
   } catch (const std::invalid_argument& e) {
     throw ParamError("sos", e.what());

@@ -63,6 +63,9 @@ class Filter final : public Primitive<Filter> {
 // The parameters that describe F; `with_roots`: zeros/poles/gain/plane too.
 std::vector<ParamSpec> FilterParams(bool with_roots);
 
+// The cascade of the `design` parameter (a foton design string) at the
+// block's rate; throws ParamError about `design`.
+Cascade DesignCascade(const Params& p, const BuildContext& c, double prewarp);
 // The cascade that the parameters of a Filter or FilterBank describe.
 Cascade CascadeFromParams(const Params& p, const BuildContext& c, bool with_roots);
 

@@ -170,17 +170,7 @@ void Plan::Step(Tick tick) const {
     return;
   }
   for (const std::uintptr_t op : program_) {
-    const Block* b = reinterpret_cast<const Block*>(op & ~std::uintptr_t{kOpBits});
-    switch (op & kOpBits) {
-      case kOutput:
-        b->Output(FrameOf(b), tick);
-        break;
-      case kBoth:
-        b->OutputAndUpdate(FrameOf(b), tick);
-        break;
-      default:
-        b->Update(FrameOf(b), tick);
-    }
+    Run(op, tick);
   }
 }
 
@@ -193,18 +183,7 @@ void Plan::StepMultirate(Tick tick) const {
     const long q = tick.k / common;
     for (const PhaseOp& e : phase_ops_[tick.k - q * common]) {
       const Tick own{q * e.periods + e.offset, tick.t};
-      const std::uintptr_t op = e.op;
-      const Block* b = reinterpret_cast<const Block*>(op & ~std::uintptr_t{kOpBits});
-      switch (op & kOpBits) {
-        case kOutput:
-          b->Output(FrameOf(b), own);
-          break;
-        case kBoth:
-          b->OutputAndUpdate(FrameOf(b), own);
-          break;
-        default:
-          b->Update(FrameOf(b), own);
-      }
+      Run(e.op, own);
     }
     return;
   }
@@ -212,18 +191,7 @@ void Plan::StepMultirate(Tick tick) const {
     const long p = program_period_[i];
     if (tick.k % p != 0) continue;
     const Tick own{tick.k / p, tick.t};
-    const std::uintptr_t op = program_[i];
-    const Block* b = reinterpret_cast<const Block*>(op & ~std::uintptr_t{kOpBits});
-    switch (op & kOpBits) {
-      case kOutput:
-        b->Output(FrameOf(b), own);
-        break;
-      case kBoth:
-        b->OutputAndUpdate(FrameOf(b), own);
-        break;
-      default:
-        b->Update(FrameOf(b), own);
-    }
+    Run(program_[i], own);
   }
 }
 

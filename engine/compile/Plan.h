@@ -67,6 +67,20 @@ class Plan {
   static Frame& MutableFrameOf(const Block* b) { return const_cast<Frame&>(FrameOf(b)); }
 
   void StepMultirate(Tick tick) const;
+  // One program entry: what its low bits say to call on the copy.
+  static void Run(std::uintptr_t op, Tick tick) {
+    const Block* b = reinterpret_cast<const Block*>(op & ~std::uintptr_t{kOpBits});
+    switch (op & kOpBits) {
+      case kOutput:
+        b->Output(FrameOf(b), tick);
+        break;
+      case kBoth:
+        b->OutputAndUpdate(FrameOf(b), tick);
+        break;
+      default:
+        b->Update(FrameOf(b), tick);
+    }
+  }
   void ListPhases();
   Arena arena_;
   std::vector<Block*> copies_;  // by model index

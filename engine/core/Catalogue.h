@@ -22,9 +22,9 @@ namespace e2e {
 
 // What a block needs to know about the run it is built for.
 struct BuildContext {
-  double rate = 16384;            // Hz
-  long steps = 0;                 // N = round(duration * rate)
-  std::string dir;                // folder of the file that declares the block
+  double rate = 16384;  // Hz
+  long steps = 0;       // N = round(duration * rate)
+  std::string dir;      // folder of the file that declares the block
   // Where a primitive's warnings go ("file:line: warning: …"); may be null.
   std::vector<std::string>* warnings = nullptr;
 

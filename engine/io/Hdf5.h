@@ -123,7 +123,7 @@ std::vector<double> ReadHdf5Dataset(const std::string& path, const std::string& 
                                     double* dx = nullptr);
 // A numeric dataset of any rank, its values in row-major order.
 std::vector<double> ReadHdf5Values(const std::string& path, const std::string& dataset);
-std::vector<double> ReadHdf5Numbers(const std::string& path, const std::string& dataset,
-                                    double* dx, bool any_rank);
+std::vector<double> ReadHdf5Numbers(const std::string& path, const std::string& dataset, double* dx,
+                                    bool any_rank);
 
 }  // namespace e2e

@@ -84,7 +84,9 @@ SweepAxis ParseSweepAxis(const std::string& arg) {
     const long count = static_cast<long>(n);
     for (long i = 0; i < count; ++i) {
       const double f = count == 1 ? 0.0 : static_cast<double>(i) / (count - 1);
-      const double v = count > 1 && i == count - 1 ? b : log ? a * std::pow(b / a, f) : a + (b - a) * f;
+      const double v = count > 1 && i == count - 1 ? b
+                       : log                       ? a * std::pow(b / a, f)
+                                                   : a + (b - a) * f;
       axis.values.push_back(Text(v));
     }
   } else {

@@ -54,8 +54,9 @@ const Mirror kLOS{10.5, 0.125, 0.10, 0.442, 6.83e-3, 1.67e-2, 0.126, 0.04, 0.2, 
 
 TEST(Modes, MatchTheEigenvaluesOfTheEquationsOfMotion) {
   for (const Mirror& mir : {kSOS, kLOS}) {
-    Model m = BuildXml(mir.Xml(16384),
-                       {.sets = {}, .events = {}, .rate = {}, .duration = {}, .seed = 0, .need_duration = false});
+    Model m = BuildXml(
+        mir.Xml(16384),
+        {.sets = {}, .events = {}, .rate = {}, .duration = {}, .seed = 0, .need_duration = false});
     const LinearModel lin = Linearize(m, {}, {});
     const auto modes = OscillatingModes(lin);
     ASSERT_EQ(modes.size(), 3u);
@@ -127,8 +128,9 @@ std::vector<Cx> PlanarPoles(const Mirror& mir) {
 TEST(TransferFunction, PositionAndPitchMatchTheDerivedClosedForms) {
   const double rate = 2048;
   for (const Mirror& mir : {kSOS, kLOS}) {
-    Model m = BuildXml(mir.Xml(rate),
-                       {.sets = {}, .events = {}, .rate = {}, .duration = {}, .seed = 0, .need_duration = false});
+    Model m = BuildXml(
+        mir.Xml(rate),
+        {.sets = {}, .events = {}, .rate = {}, .duration = {}, .seed = 0, .need_duration = false});
     const auto in = m.FindInputs("mirror.x_sp");
     const LinearModel lin =
         Linearize(m, {in}, {*m.FindOutput("mirror.x"), *m.FindOutput("mirror.pitch")});
