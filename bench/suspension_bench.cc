@@ -25,6 +25,7 @@
 
 #include "bench/AllocationCounter.h"
 #include "engine/compile/Fuse.h"
+#include "engine/core/Streams.h"
 #include "engine/model/Model.h"
 #include "engine/run/Simulator.h"
 #include "primitives/Registry.h"
@@ -153,7 +154,9 @@ std::vector<HandSuspension> HandFromModel(const e2e::Model& m, int n) {
       std::fill(h.filter_state[k], h.filter_state[k] + 4, 0.0);
     }
     h.sigma = 1e-9;
-    h.rng.Seed(static_cast<std::uint64_t>(i));
+    // The stream the engine gives block g<i> with run seed 0 (engine/core/Streams.h).
+    h.rng.Seed(e2e::GeneratorSeed(e2e::BlockStream(0, "g" + std::to_string(i)),
+                                  static_cast<std::uint64_t>(i)));
   }
   return out;
 }
