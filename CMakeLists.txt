@@ -25,6 +25,11 @@ if(E2ESIM_FUZZ)
   set(BUILD_TESTING OFF CACHE BOOL "" FORCE)
 endif()
 add_compile_options(-Wall -Wextra)
+# a·b + c contracted into fused multiply-adds where the target has them
+# (GNU C++'s default, made explicit): on x86-64 only the functions compiled
+# for FMA, the fast batches of engine/compile/Batch.h; the scalar engine and
+# the exact batches are compiled for targets without FMA.
+add_compile_options(-ffp-contract=fast)
 if(E2ESIM_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -4,6 +4,8 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "engine/kernels/LaneMath.h"
+
 namespace e2e {
 
 MirrorParameters MirrorParameters::Preset(const std::string& name) {
@@ -81,6 +83,81 @@ void RigidBody::Update(const Frame& f, Tick) const {
   const Eigen::Matrix<double, 5, 1> u(*in[0], *in[1], *in[2], *in[3], *in[4]);
   const StateVector next = ad_ * state + bd_ * u;
   state = next;
+}
+
+namespace {
+
+// RigidBody as lanes (engine/compile/Lanes.h). Update computes, per lane,
+// what Eigen computes for ad·x + bd·u with fixed sizes: each row's sum
+// over the columns in order, starting from the first product, the two
+// products' rows then added (checked bit for bit in tests/engine/BatchTest).
+// Inputs nothing drives are skipped. Constants per lane: Ad (row-major),
+// then Bd.
+class RigidBodyLanes final : public LaneKernel {
+ public:
+  RigidBodyLanes(const std::vector<std::vector<double>>& k, int stride, const LaneOptions& o)
+      : k_(k, stride) {
+    run_ = lanes::Dispatch<RigidBodyLanes>::Pick(o.fma, k_.uniform());
+  }
+  void Output(const LaneFrame& f, int n, Tick) const override {
+    for (int r = 0; r < 3; ++r)
+      std::copy(f.x + r * f.stride_x, f.x + r * f.stride_x + n, f.out + r * f.stride);
+  }
+  void Update(const LaneFrame& f, int n, Tick) const override { run_(*this, f, n, 1); }
+
+  template <bool kFma, bool kUniform>
+  E2E_LANE_INLINE static void Body(const RigidBodyLanes& k, const LaneFrame& f, int n, int) {
+    using lanes::At;
+    using lanes::G;
+    using lanes::Load;
+    using lanes::Madd;
+    using lanes::V;
+    const double* c = k.k_.For(f);
+    const int cs = k.k_.stride();
+    int first = -1;
+    for (int j = 0; j < 5 && first < 0; ++j)
+      if (f.in[j]) first = j;
+    for (int g = 0; g < n; g += G) {
+      V x[6], next[6];
+      for (int j = 0; j < 6; ++j) x[j] = Load(f.x + j * f.stride_x + g);
+      for (int i = 0; i < 6; ++i) {
+        V s = At<kUniform>(c, cs, 6 * i, g) * x[0];
+        for (int j = 1; j < 6; ++j) s = Madd<kFma>(At<kUniform>(c, cs, 6 * i + j, g), x[j], s);
+        if (first >= 0) {
+          V q = At<kUniform>(c, cs, 36 + 5 * i + first, g) * Load(f.in[first] + g);
+          for (int j = first + 1; j < 5; ++j)
+            if (f.in[j])
+              q = Madd<kFma>(At<kUniform>(c, cs, 36 + 5 * i + j, g), Load(f.in[j] + g), q);
+          s = s + q;
+        }
+        next[i] = s;
+      }
+      for (int i = 0; i < 6; ++i) lanes::Store(f.x + i * f.stride_x + g, next[i]);
+    }
+  }
+
+ private:
+  LaneConstants k_;
+  lanes::Dispatch<RigidBodyLanes>::Fn run_;
+};
+
+}  // namespace
+
+std::shared_ptr<const LaneKernel> RigidBody::Lanes(const std::vector<const Block*>& lanes,
+                                                   const LaneOptions& options) const {
+  std::vector<std::vector<double>> k;
+  for (const Block* b : lanes) {
+    const auto* r = dynamic_cast<const RigidBody*>(b);
+    if (!r) return nullptr;
+    std::vector<double> v;
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) v.push_back(r->ad_(i, j));
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 5; ++j) v.push_back(r->bd_(i, j));
+    k.push_back(std::move(v));
+  }
+  const int stride = static_cast<int>((lanes.size() + kLaneGroup - 1) / kLaneGroup * kLaneGroup);
+  return std::make_shared<RigidBodyLanes>(k, stride, options);
 }
 
 std::string RigidBody::Describe() const {

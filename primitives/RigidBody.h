@@ -47,6 +47,8 @@ class RigidBody final : public Primitive<RigidBody> {
   void Output(const Frame& f, Tick) const override;
   void Update(const Frame& f, Tick) const override;
   std::string Describe() const override;
+  std::shared_ptr<const LaneKernel> Lanes(const std::vector<const Block*>& lanes,
+                                          const LaneOptions& options) const override;
 
   const MirrorParameters& parameters() const { return p_; }
   const Eigen::Matrix<double, 6, 6>& Ad() const { return ad_; }

@@ -1,7 +1,15 @@
 // WhiteNoise: out = sigma·n_k, n_k independent standard Gaussian samples
 // (support/Random.h). No inputs; the generator is the block's discrete state,
 // seeded from the run's stream for the block (engine/core/Streams.h).
+#include <cstring>
+
 #include "engine/core/Catalogue.h"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "engine/compile/Lanes.h"
 #include "engine/core/Streams.h"
 #include "primitives/support/Random.h"
 
@@ -19,11 +27,146 @@ class WhiteNoise final : public Primitive<WhiteNoise> {
     SeedGaussian(f.words, GeneratorSeed(f.stream, seed_));
   }
   void Output(const Frame& f, Tick) const override { f.out[0] = sigma_ * NextGaussian(f.words); }
+  std::shared_ptr<const LaneKernel> Lanes(const std::vector<const Block*>& lanes,
+                                          const LaneOptions& options) const override;
+  double sigma() const { return sigma_; }
 
  private:
   double sigma_;
   std::uint64_t seed_;
 };
+
+// Lanes: each lane's own generator (the words of a lane are its scalar
+// block's). Exact: one after another, the scalar engine's numbers. Fast
+// (with AVX2 and glibc's vector math, libmvec): four lanes at once — the
+// same xoshiro256** bits and the same uniforms, the Box–Muller logarithm,
+// sine and cosine from libmvec (within 4 ulp of libm's), so each sample is
+// within a few ulp of the exact one and the streams stay the same streams.
+#if E2E_LANES_X86 && defined(E2ESIM_HAVE_LIBMVEC)
+extern "C" {
+__m256d _ZGVdN4v_log(__m256d);
+__m256d _ZGVdN4v_sin(__m256d);
+__m256d _ZGVdN4v_cos(__m256d);
+}
+
+namespace vector_gaussian {
+
+E2E_TARGET_FMA inline __m256i Rotl(__m256i x, int k) {
+  return _mm256_or_si256(_mm256_slli_epi64(x, k), _mm256_srli_epi64(x, 64 - k));
+}
+
+// xoshiro256** for four generators; returns each one's next 64 bits.
+E2E_TARGET_FMA inline __m256i Next(__m256i s[4]) {
+  const __m256i five = _mm256_add_epi64(_mm256_slli_epi64(s[1], 2), s[1]);
+  const __m256i r7 = Rotl(five, 7);
+  const __m256i result = _mm256_add_epi64(_mm256_slli_epi64(r7, 3), r7);
+  const __m256i t = _mm256_slli_epi64(s[1], 17);
+  s[2] = _mm256_xor_si256(s[2], s[0]);
+  s[3] = _mm256_xor_si256(s[3], s[1]);
+  s[1] = _mm256_xor_si256(s[1], s[2]);
+  s[0] = _mm256_xor_si256(s[0], s[3]);
+  s[2] = _mm256_xor_si256(s[2], t);
+  s[3] = Rotl(s[3], 45);
+  return result;
+}
+
+// (bits >> 11) as a double, exactly (53 bits: two exact halves).
+E2E_TARGET_FMA inline __m256d Top53(__m256i bits) {
+  const __m256i v = _mm256_srli_epi64(bits, 11);
+  const __m256i magic = _mm256_set1_epi64x(0x4330000000000000LL);  // 2^52
+  const __m256d two52 = _mm256_set1_pd(4503599627370496.0);
+  const __m256i lo = _mm256_and_si256(v, _mm256_set1_epi64x(0xffffffffLL));
+  const __m256i hi = _mm256_srli_epi64(v, 32);
+  const __m256d dlo = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(lo, magic)), two52);
+  const __m256d dhi = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(hi, magic)), two52);
+  return _mm256_add_pd(_mm256_mul_pd(dhi, _mm256_set1_pd(4294967296.0)), dlo);
+}
+
+// Four lanes' samples, words at w + l·kGaussianWords; all four have a
+// spare, or none has (else the caller draws them one by one).
+E2E_TARGET_FMA void Four(std::uint64_t* w, const double* sigma, double* out) {
+  constexpr int n = kGaussianWords;
+  if (w[5]) {
+    for (int l = 0; l < 4; ++l) {
+      double spare;
+      std::memcpy(&spare, &w[l * n + 4], sizeof spare);
+      w[l * n + 5] = 0;
+      out[l] = sigma[l] * spare;
+    }
+    return;
+  }
+  __m256i s[4];
+  for (int i = 0; i < 4; ++i)
+    s[i] = _mm256_set_epi64x(static_cast<long long>(w[3 * n + i]),
+                             static_cast<long long>(w[2 * n + i]), static_cast<long long>(w[n + i]),
+                             static_cast<long long>(w[i]));
+  const __m256d scale = _mm256_set1_pd(0x1.0p-53);
+  const __m256d u1 = _mm256_mul_pd(_mm256_add_pd(Top53(Next(s)), _mm256_set1_pd(1.0)), scale);
+  const __m256d u2 = _mm256_mul_pd(Top53(Next(s)), scale);
+  const __m256d r = _mm256_sqrt_pd(_mm256_mul_pd(_mm256_set1_pd(-2.0), _ZGVdN4v_log(u1)));
+  const __m256d angle = _mm256_mul_pd(_mm256_set1_pd(2.0 * M_PI), u2);
+  const __m256d spare = _mm256_mul_pd(r, _ZGVdN4v_sin(angle));
+  const __m256d sample = _mm256_mul_pd(r, _ZGVdN4v_cos(angle));
+  alignas(32) std::uint64_t words[4][4];
+  alignas(32) double sp[4], sa[4];
+  for (int i = 0; i < 4; ++i) _mm256_store_si256(reinterpret_cast<__m256i*>(words[i]), s[i]);
+  _mm256_store_pd(sp, spare);
+  _mm256_store_pd(sa, sample);
+  for (int l = 0; l < 4; ++l) {
+    for (int i = 0; i < 4; ++i) w[l * n + i] = words[i][l];
+    std::memcpy(&w[l * n + 4], &sp[l], sizeof(double));
+    w[l * n + 5] = 1;
+    out[l] = sigma[l] * sa[l];
+  }
+}
+
+}  // namespace vector_gaussian
+#define E2E_VECTOR_GAUSSIAN 1
+#else
+#define E2E_VECTOR_GAUSSIAN 0
+#endif
+
+class WhiteNoiseLanes final : public LaneKernel {
+ public:
+  WhiteNoiseLanes(std::vector<double> sigma, bool fast)
+      : sigma_(std::move(sigma)), vector_(fast && E2E_VECTOR_GAUSSIAN && HaveFma()) {}
+  bool Random() const override { return true; }
+  void Output(const LaneFrame& f, int n, Tick) const override {
+    const double* sigma = sigma_.data() + f.first_lane;
+    int l = 0;
+#if E2E_VECTOR_GAUSSIAN
+    if (vector_) {
+      constexpr int w = kGaussianWords;
+      for (; l + 4 <= n; l += 4) {
+        std::uint64_t* words = f.words + static_cast<long>(l) * w;
+        const std::uint64_t spare = words[5];
+        if (words[w + 5] != spare || words[2 * w + 5] != spare || words[3 * w + 5] != spare) {
+          for (int k = 0; k < 4; ++k) f.out[l + k] = sigma[l + k] * NextGaussian(words + k * w);
+          continue;
+        }
+        vector_gaussian::Four(words, sigma + l, f.out + l);
+      }
+    }
+#endif
+    for (; l < n; ++l)
+      f.out[l] = sigma[l] * NextGaussian(f.words + static_cast<long>(l) * kGaussianWords);
+  }
+
+ private:
+  std::vector<double> sigma_;
+  bool vector_;
+};
+
+std::shared_ptr<const LaneKernel> WhiteNoise::Lanes(const std::vector<const Block*>& lanes,
+                                                    const LaneOptions& options) const {
+  std::vector<double> sigma;
+  for (const Block* b : lanes) {
+    const auto* w = dynamic_cast<const WhiteNoise*>(b);
+    if (!w) return nullptr;
+    sigma.push_back(w->sigma());
+  }
+  return std::make_shared<WhiteNoiseLanes>(std::move(sigma), options.fma);
+}
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   if (p.Number("sigma") < 0) throw ParamError("sigma", "sigma must not be negative");

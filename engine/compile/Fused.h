@@ -34,6 +34,8 @@ class FusedMatrix final : public Primitive<FusedMatrix> {
   FusedMatrix(int cols, std::vector<double> row_major, const std::vector<std::string>& outputs);
   void Output(const Frame& f, Tick) const override;
   const std::vector<double>* MatrixForm() const override { return &a_; }
+  std::shared_ptr<const LaneKernel> Lanes(const std::vector<const Block*>& lanes,
+                                          const LaneOptions& options) const override;
 
  private:
   int rows_, cols_;
@@ -62,6 +64,8 @@ class FusedController final : public Primitive<FusedController> {
   void Output(const Frame& f, Tick) const override;
   void Update(const Frame& f, Tick) const override;
   void OutputAndUpdate(const Frame& f, Tick) const override;
+  std::shared_ptr<const LaneKernel> Lanes(const std::vector<const Block*>& lanes,
+                                          const LaneOptions& options) const override;
 
  private:
   // Σ_j I_kj·in_j for every channel k.

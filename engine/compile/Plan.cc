@@ -57,9 +57,13 @@ Plan::Plan(const Model& model, Context& c) {
         throw std::logic_error("block " + model.blocks[b].path +
                                " needs more than 16-byte alignment");
       char* memory = static_cast<char*>(arena_.Allocate(kFrameBytes + block.Size(), 16));
-      new (memory) Frame{c.inputs.data() + input_offset[b],    c.signals.data() + signal_offset_[b],
-                         c.x.data() + state_offset_[b],        c.words.data() + word_offset_[b],
-                         c.scratch.data() + scratch_offset[b], 0};
+      new (memory) Frame{c.inputs.data() + input_offset[b],
+                         c.signals.data() + signal_offset_[b],
+                         c.x.data() + state_offset_[b],
+                         c.words.data() + word_offset_[b],
+                         c.scratch.data() + scratch_offset[b],
+                         0,
+                         0};
       copies_[b] = block.CopyInto(memory + kFrameBytes);
     }
   }
@@ -137,6 +141,7 @@ void Plan::Initialize(std::uint64_t seed) {
   for (size_t i = 0; i < output_order_.size(); ++i) {
     const Block* b = output_order_[i];
     MutableFrameOf(b).stream = BlockStream(seed, paths_[i]);
+    MutableFrameOf(b).run_seed = seed;
     b->Initialize(FrameOf(b));
   }
 }

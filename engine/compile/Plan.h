@@ -54,6 +54,8 @@ class Plan {
   void Updates(Tick tick) const;  // every update
   void Step(Tick tick) const;     // the sequence above
   bool multirate() const { return multirate_; }
+  // The copies, by model index.
+  const std::vector<Block*>& copies() const { return copies_; }
   // Puts a copy of `fresh` in the place of block b's (an event: the same
   // type and layout, other values); its states and outputs stay.
   void Replace(int b, const Block& fresh);

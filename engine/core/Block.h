@@ -107,6 +107,9 @@ struct Frame {
   // The run's random stream for this block (engine/core/Streams.h), set
   // before Initialize; a block that draws random numbers seeds from it.
   std::uint64_t stream;
+  // The run's seed itself, for a block that holds others (a batch,
+  // engine/compile/Batch.h) and derives their streams from their paths.
+  std::uint64_t run_seed = 0;
 };
 
 struct Tick {
@@ -121,6 +124,9 @@ struct SectionBank {
   int count;
   double offset, gain, limit;
 };
+
+class LaneKernel;
+struct LaneOptions;
 
 class Block {
  public:
@@ -168,6 +174,13 @@ class Block {
   // gain of 0 between steps of one count), or nullptr: the block itself.
   virtual const Block* SmallSignal() const { return nullptr; }
 
+  // The blocks `lanes` (this one first, all of this type) stepped at once
+  // as lanes of one kernel (engine/compile/Lanes.h), or nullptr when the
+  // type has no lane kernel or the lanes differ in structure.
+  virtual std::shared_ptr<const LaneKernel> Lanes(const std::vector<const Block*>& /*lanes*/,
+                                                  const LaneOptions& /*options*/) const {
+    return nullptr;
+  }
   // A line of characteristic numbers for `check` and `modes` (e.g. a
   // mirror's natural frequencies); empty for most blocks.
   virtual std::string Describe() const { return ""; }

@@ -572,12 +572,15 @@ std::optional<SignalRef> Model::FindAnyOutput(const std::string& dotted) const {
 
 std::string Model::SignalName(SignalRef s) const {
   if (!s.connected()) return "(unconnected)";
-  return blocks[s.block].path + "." + blocks[s.block].block->outputs()[s.port].name;
+  // A block made at load time may sit at the top level: no path of its own.
+  const std::string& path = blocks[s.block].path;
+  return (path.empty() ? "" : path + ".") + blocks[s.block].block->outputs()[s.port].name;
 }
 
 std::string Model::ProbeTarget(const Probe& p) const {
   if (!p.is_state()) return SignalName(p.signal);
-  return blocks[p.signal.block].path + "." + blocks[p.signal.block].block->state_names()[p.state];
+  const std::string& path = blocks[p.signal.block].path;
+  return (path.empty() ? "" : path + ".") + blocks[p.signal.block].block->state_names()[p.state];
 }
 
 bool MatchesWildcard(const std::string& pattern, const std::string& text) {

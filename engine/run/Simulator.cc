@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/compile/Batch.h"
 #include "engine/core/Error.h"
 #include "engine/run/Probes.h"
 
@@ -19,6 +20,15 @@ Simulator::Simulator(const Model& model)
     : model_(model), plan_(model, context_), dt_(1.0 / model.rate) {
   Reset();
 }
+
+Simulator::Simulator(const Model& model, int threads) : Simulator(model) {
+  if (threads > 1) {
+    team_ = std::make_unique<LaneTeam>(threads);
+    UseTeam(plan_.copies(), team_.get());
+  }
+}
+
+Simulator::~Simulator() = default;
 
 void Simulator::Reset() { Reset(model_.seed); }
 

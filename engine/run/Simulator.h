@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,11 @@ namespace e2e {
 class Simulator {
  public:
   explicit Simulator(const Model& model);
+  // `threads` > 1: the model's batches (engine/compile/Batch.h) share their
+  // lanes among that many threads, this one included; the results are
+  // those of one thread to the bit.
+  Simulator(const Model& model, int threads);
+  ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
 
@@ -78,6 +84,7 @@ class Simulator {
  private:
   const Model& model_;
   Context context_;
+  std::unique_ptr<class LaneTeam> team_;
   Plan plan_;
   long k_ = 0;
   double dt_;

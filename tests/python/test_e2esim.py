@@ -259,3 +259,31 @@ def test_sweep_records_a_failing_member_and_raises_for_a_bad_definition():
         e2esim.sweep(SEISMIC, set={"sus.g_x": "1:2"}, duration=1)
     with pytest.raises(e2esim.Error):
         e2esim.sweep(SEISMIC, set={"sus.nothing": [1]}, duration=1)
+
+
+def test_batches_and_threads_give_the_scalar_runs_numbers(tmp_path):
+    # Twelve identical suspension boxes (other gains): one batch of lanes.
+    blocks = "".join(
+        f'<block name="s{i}" type="SuspendedMirror"><param name="pitch0" value="1e-6"/>'
+        f'<param name="g_x" value="{8 + i}"/><param name="g_pitch" value="9"/></block>'
+        f'<block name="n{i}" type="WhiteNoise"><param name="sigma" value="1e-9"/>'
+        f'<param name="seed" value="{i}"/></block><connect from="n{i}.out" to="s{i}.x_sp"/>'
+        for i in range(12))
+    path = tmp_path / "many.xml"
+    path.write_text('<diagram name="many" rate="16384" duration="0.1">'
+                    '<include file="suspension.xml"/>' + blocks +
+                    '<probe signal="s0.mirror.x"/><probe signal="s11.mirror.pitch_dot"/></diagram>')
+    m = e2esim.load(str(path))
+    off = m.run(batch="off")
+    table = read_csv(cli("run", str(path), "--quiet", "--threads", "2"))
+    for r in (m.run(), m.run(threads=2)):
+        for name in off.names:
+            assert np.array_equal(r[name], off[name]), name
+            assert np.array_equal(r[name], column(table[name])), name
+    fast = m.run(batch="fast")
+    for name in off.names:
+        assert np.allclose(fast[name], off[name], rtol=0, atol=1e-12 * np.abs(off[name]).max())
+    with pytest.raises(ValueError, match="batch must be"):
+        m.run(batch="quick")
+    with pytest.raises(ValueError, match="threads"):
+        m.run(threads=0)

@@ -19,8 +19,10 @@ struct RunArgs {
   std::vector<std::string> events;  // --event T:NAME=VALUE
   std::uint64_t seed = 0;
   bool quiet = false;
-  bool keep_partial = false;  // on SIGINT/SIGTERM/SIGHUP, keep the rows so far as OUTPUT.partial
-  bool float32 = false;       // HDF5: store the probes as float32 (lossy)
+  bool keep_partial = false;    // on SIGINT/SIGTERM/SIGHUP, keep the rows so far as OUTPUT.partial
+  bool float32 = false;         // HDF5: store the probes as float32 (lossy)
+  std::string batch = "exact";  // engine/compile/Batch.h: exact, fast or off
+  int threads = 1;
 };
 
 int RunCommand(const RunArgs& args);

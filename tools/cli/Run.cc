@@ -9,6 +9,7 @@
 #include <iostream>
 #include <optional>
 
+#include "engine/compile/Batch.h"
 #include "engine/compile/Fuse.h"
 #include "engine/io/Csv.h"
 #include "engine/io/Hdf5.h"
@@ -143,7 +144,21 @@ int RunCommand(const RunArgs& args) {
     std::cerr << "e2esim: warning: the diagram has no probes; the output has the column t only\n";
   if (!args.quiet) PrintWarnings(model);
   FuseLinearBlocks(model);  // folds linear chains and controllers (engine/compile/Fuse.h)
-  Simulator sim(model);
+  BatchReport batches;
+  if (args.batch != "off") {
+    LaneOptions lanes;
+    lanes.fma = args.batch == "fast";
+    batches =
+        BatchInstances(model, lanes);  // identical instances as lanes (engine/compile/Batch.h)
+  }
+  if (args.threads > 1 && batches.batched.empty() && !args.quiet) {
+    std::string why = args.batch == "off" ? "--batch off" : "no batch of identical box instances";
+    for (const auto& [box, reason] : batches.scalar) why += fmt::format("; {}: {}", box, reason);
+    std::cerr << "e2esim: warning: --threads " << args.threads
+              << " shares nothing: the threads share batches' lanes, and there is none (" << why
+              << ")\n";
+  }
+  Simulator sim(model, args.threads);
 
   const bool hdf5 = HasHdf5Extension(args.output);
   if (args.float32 && !hdf5)

@@ -31,7 +31,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", run.sets, "NAME=VALUE: a diagram or block parameter");
   run_cmd->add_option("--probe", run.probes,
                       "SIGNAL: also record an output, box port or state (wildcards * ** ?)");
-  run_cmd->add_option("--seed", run.seed, "added to every seed of the diagram")
+  run_cmd
+      ->add_option("--seed", run.seed,
+                   "the run's seed: every random source's stream derives from it")
       ->check(CLI::Validator(
           [](std::string& v) {
             return v.empty() || v[0] == '-' ? std::string("must be a whole number from 0 up")
@@ -43,6 +45,13 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--quiet", run.quiet, "no progress, no warnings");
   run_cmd->add_flag("--keep-partial", run.keep_partial,
                     "when stopped by a signal, keep the rows so far as OUTPUT.partial");
+  run_cmd
+      ->add_option("--batch", run.batch,
+                   "identical box instances as one SIMD batch: exact (the default; the "
+                   "numbers of scalar steps), fast (fused multiply-adds) or off")
+      ->check(CLI::IsMember({"exact", "fast", "off"}));
+  run_cmd->add_option("--threads", run.threads, "threads that share the batches' lanes")
+      ->check(CLI::Range(1, 256));
   run_cmd->add_flag(
       "--float32", run.float32,
       "HDF5 output: store the probes as float32 (7 digits, lossy; a third of the size)");

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "engine/analysis/Linearize.h"
+#include "engine/compile/Batch.h"
 #include "engine/compile/Fuse.h"
 #include "engine/core/Error.h"
 #include "engine/model/Scheduler.h"
@@ -220,7 +221,11 @@ class PyModel {
 
   // As `e2esim run` does it: loaded with the duration, probes added, linear
   // chains fused, run; every probe's samples (steps 0, every, 2·every, …).
-  py::dict Run(std::optional<double> duration, std::vector<std::string> probes, bool only) {
+  py::dict Run(std::optional<double> duration, std::vector<std::string> probes, bool only,
+               const std::string& batch, int threads) {
+    if (batch != "exact" && batch != "fast" && batch != "off")
+      throw std::invalid_argument("batch must be 'exact', 'fast' or 'off', not '" + batch + "'");
+    if (threads < 1) throw std::invalid_argument("threads must be at least 1");
     Model m = LoadModel(o_.file, StandardPrimitives(), o_.For(true, duration));
     if (only) m.probes.clear();
     try {
@@ -229,7 +234,12 @@ class PyModel {
       throw DiagramError({}, std::string("probe ") + e.what());
     }
     FuseLinearBlocks(m);
-    Simulator sim(m);
+    if (batch != "off") {
+      LaneOptions lanes;
+      lanes.fma = batch == "fast";
+      BatchInstances(m, lanes);
+    }
+    Simulator sim(m, threads);
     ProbeValues values(m, sim);
     std::vector<std::vector<double>> data(m.probes.size());
     for (size_t i = 0; i < m.probes.size(); ++i)
@@ -563,7 +573,8 @@ PYBIND11_MODULE(_e2esim, m) {
       .def(py::init<std::string, std::map<std::string, std::string>, std::optional<double>,
                     std::optional<double>, std::uint64_t>(),
            py::arg("file"), py::arg("sets"), py::arg("rate"), py::arg("duration"), py::arg("seed"))
-      .def("_run", &PyModel::Run, py::arg("duration"), py::arg("probes"), py::arg("only"))
+      .def("_run", &PyModel::Run, py::arg("duration"), py::arg("probes"), py::arg("only"),
+           py::arg("batch"), py::arg("threads"))
       .def("_linearize", &PyModel::Linearized, py::arg("inputs"), py::arg("outputs"))
       .def("_modes", &PyModel::Modes)
       .def("_tf", &PyModel::Tf, py::arg("input"), py::arg("output"), py::arg("f"))

@@ -124,11 +124,13 @@ class Model:
     probes = property(lambda self: self._m.probes)
     warnings = property(lambda self: self._m.warnings)
 
-    def run(self, duration=None, probes=None, only=False):
+    def run(self, duration=None, probes=None, only=False, batch="exact", threads=1):
         """Runs the diagram as `e2esim run` does (bit for bit) and returns a
         Result. `probes`: more signals, ports, states or wildcards to record;
-        `only=True` records those and not the diagram's own probes."""
-        return Result(self._m._run(duration, list(probes or []), bool(only)))
+        `only=True` records those and not the diagram's own probes.
+        `batch`, `threads`: as `run --batch` ("exact", "fast" or "off") and
+        `run --threads`."""
+        return Result(self._m._run(duration, list(probes or []), bool(only), str(batch), int(threads)))
 
     def simulator(self):
         """A Simulator to step by step: set_input(name, value or array),

@@ -1,0 +1,121 @@
+// Lanes: K copies of one block stepped at once (engine/compile/Batch.h).
+//
+// A primitive that can run as lanes gives a LaneKernel (Block::Lanes) for
+// a list of blocks of its type with one structure (any parameter values).
+// The kernel keeps their constants as structure of arrays and steps a run
+// of lanes in groups of kLaneGroup, each group one pass over the lanes'
+// values side by side, so the compiler makes one SIMD instruction of the
+// same operation on 4 (AVX2) or 2 (SSE2) lanes.
+//
+// Values during a run, for lanes [0, n) of a call (n a multiple of
+// kLaneGroup; the pointers already placed at the call's first lane):
+//
+//   in[i]     input i of lane l at in[i][l]; nullptr: 0 in every lane
+//             (nothing drives it), and the kernel may skip its terms
+//   out       output j of lane l at out[j·stride + l]
+//   x         state s of lane l at x[s·stride_x + l]
+//   scratch   scratch s of lane l at scratch[s·stride_x + l]
+//   words     lane l's words, one lane after another (words + l·count):
+//             random generators stay scalar per lane
+//   first_lane  the call's first lane in the batch, where a kernel's
+//             per-lane constants start (LaneConstants::For)
+//
+// Exact arithmetic (LaneOptions::fma false): each lane computes what the
+// block's own Output and Update compute, the same operations in the same
+// order, so a batch gives the scalar engine's numbers (equal as numbers: a
+// skipped term b·0 can only change the sign of a zero). With fma, a·b + c
+// is one rounding (fused multiply-add) where the hardware has it: each
+// such sum differs from the exact mode by at most half an ulp per term.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/core/Block.h"
+
+namespace e2e {
+
+constexpr int kLaneGroup = 8;
+
+struct LaneOptions {
+  bool fma = false;  // fused multiply-adds (and vector random numbers): not bit for bit
+};
+
+struct LaneFrame {
+  const double* const* in;
+  double* out;
+  int stride;  // of out
+  double* x;
+  double* scratch;
+  int stride_x;  // of x and scratch
+  std::uint64_t* words;
+  int first_lane;  // the batch's lane at index 0 of the pointers above
+};
+
+class LaneKernel {
+ public:
+  virtual ~LaneKernel() = default;
+  // lanes [0, n) of the frame; n % kLaneGroup == 0. Lanes past the batch's
+  // last (padding) have zero constants and may compute anything finite.
+  virtual void Output(const LaneFrame& f, int n, Tick tick) const = 0;
+  virtual void Update(const LaneFrame&, int, Tick) const {}
+  virtual void OutputAndUpdate(const LaneFrame& f, int n, Tick tick) const {
+    Output(f, n, tick);
+    Update(f, n, tick);
+  }
+  // Whether the kernel draws random numbers per lane from words (it then
+  // runs only real lanes: words of padding lanes are not there).
+  virtual bool Random() const { return false; }
+};
+
+// Constants per lane, structure of arrays: value i of lane l at
+// data[i·stride + l]; or, when every lane has the same values, once
+// (stride 0), so that a step reads them from the cache and broadcasts.
+class LaneConstants {
+ public:
+  LaneConstants() = default;
+  // values[l] is lane l's list; all of one length. `lanes` ≥ values.size(),
+  // a multiple of kLaneGroup; padding lanes get zeros.
+  LaneConstants(const std::vector<std::vector<double>>& values, int lanes);
+  bool uniform() const { return stride_ == 0; }
+  // The constants from the call's first lane on.
+  const double* For(const LaneFrame& f) const {
+    return data_.data() + (stride_ == 0 ? 0 : f.first_lane);
+  }
+  const double* data() const { return data_.data(); }
+  int stride() const { return stride_; }
+
+ private:
+  std::vector<double> data_;
+  int stride_ = 0;
+};
+
+// Kernels from what blocks declare (engine/core/Block.h), or nullptr: a
+// memoryless linear map (MatrixForm; its Output computes each
+// out_i = Σ_j M_ij·in_j from 0 in the order of j, as Gain, Sum and Matrix
+// do), and a filter module (Bank: two states and one scratch per section).
+std::shared_ptr<const LaneKernel> MatrixFormLanes(const std::vector<const Block*>& lanes,
+                                                  const LaneOptions& options);
+std::shared_ptr<const LaneKernel> BankLanes(const std::vector<const Block*>& lanes,
+                                            const LaneOptions& options);
+
+// How kernels pick their instruction set: AVX2 (and FMA) when the machine
+// has them, else the compiler's baseline (SSE2 on x86-64).
+bool HaveAvx2();
+bool HaveFma();
+
+}  // namespace e2e
+
+// Functions compiled for AVX2, or AVX2 with FMA, within a generic build; a
+// kernel's body is a template forced inline into each of them.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define E2E_LANES_X86 1
+#define E2E_TARGET_AVX2 __attribute__((target("avx2")))
+#define E2E_TARGET_FMA __attribute__((target("avx2,fma")))
+#else
+#define E2E_LANES_X86 0
+#define E2E_TARGET_AVX2
+#define E2E_TARGET_FMA
+#endif
+#define E2E_LANE_INLINE inline __attribute__((always_inline))

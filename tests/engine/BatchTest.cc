@@ -1,0 +1,272 @@
+// Batches of identical box instances (engine/compile/Batch.h): the scalar
+// engine's numbers bit for bit (exact), on any number of threads, fast mode
+// within its stated rounding, and the cases that must stay scalar.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <optional>
+
+#include "engine/compile/Batch.h"
+#include "engine/compile/Fuse.h"
+#include "engine/run/Simulator.h"
+#include "tests/Harness.h"
+
+namespace e2e::test {
+namespace {
+
+// n seismically driven suspensions; instance i has its own gains, noise
+// level, seed and damping filter (same section count, other corners).
+std::string Suspensions(int n, const std::string& extra = "", bool vary = true) {
+  std::string x = R"(<diagram name="b" rate="16384" duration="0.25">
+  <include file="suspension.xml"/>
+  <box name="Driven">
+    <param name="g" value="12"/><param name="sigma" value="1e-9"/><param name="seed" value="0"/>
+    <param name="damper" value='zpk([0],[30;30],6.283185307179586,"n")'/>
+    <output name="x"/><input name="push"/>
+    <block name="ground" type="WhiteNoise">
+      <param name="sigma" value="sigma"/><param name="seed" value="seed"/></block>
+    <block name="sus" type="SuspendedMirror">
+      <param name="pitch0" value="1e-6"/><param name="yaw0" value="2e-6"/>
+      <param name="g_x" value="g"/><param name="g_pitch" value="9.7"/><param name="g_yaw" value="g/2"/>
+      <param name="filter_x" value="damper"/>
+    </block>
+    <connect from="ground.out" to="sus.x_sp"/>
+    <connect from="push" to="sus.F_x"/>
+    <connect from="sus.x" to="x"/>
+  </box>
+)";
+  for (int i = 0; i < n; ++i) {
+    x += "  <block name=\"d" + std::to_string(i) + "\" type=\"Driven\">";
+    if (vary)
+      x += "<param name=\"g\" value=\"" + std::to_string(8 + i % 7) + "\"/><param name=\"sigma\" " +
+           "value=\"" + std::to_string(1 + i % 3) + "e-9\"/><param name=\"damper\" " +
+           "value='zpk([0],[" + std::to_string(25 + i % 11) + ";" + std::to_string(25 + i % 11) +
+           "],6.283185307179586,\"n\")'/>";
+    x += "<param name=\"seed\" value=\"" + std::to_string(i) + "\"/></block>\n";
+  }
+  return x + extra + "</diagram>\n";
+}
+
+const char* kProbes = R"(  <probe signal="d0.x"/><probe signal="d1.sus.mirror.pitch"/>
+  <probe signal="d2.sus.mirror.x_dot"/><probe signal="d3.ground.out"/>
+  <probe signal="d12.sus.mirror.yaw"/><probe signal="d11.sus.mirror.yaw_dot"/>
+)";
+
+Model Load(const std::string& xml, bool batch, bool fma = false, BatchReport* report = nullptr) {
+  Model m = BuildXml(xml);
+  FuseLinearBlocks(m);
+  if (batch) {
+    LaneOptions o;
+    o.fma = fma;
+    const BatchReport r = BatchInstances(m, o);
+    if (report) *report = r;
+  }
+  return m;
+}
+
+// Every probe at every step, run on `threads` threads; `flush`: with
+// subnormals flushed from after the threads start, as `run` does it.
+std::vector<std::vector<double>> Record(const Model& m, int threads, long steps = -1,
+                                        bool flush = false) {
+  Simulator sim(m, threads);
+  std::optional<FlushSubnormals> flushing;
+  if (flush) flushing.emplace();
+  std::vector<const double*> at;
+  for (const Probe& p : m.probes)
+    at.push_back(p.is_state() ? sim.states().data() + sim.state_offset(p.signal.block) + p.state
+                              : sim.Signal(p.signal));
+  std::vector<std::vector<double>> out(m.probes.size());
+  if (steps < 0) steps = m.steps;
+  for (long k = 0; k < steps; ++k) {
+    sim.Step();
+    for (size_t i = 0; i < at.size(); ++i) out[i].push_back(*at[i]);
+  }
+  return out;
+}
+
+TEST(Batch, IdenticalInstancesRunAsOneBlockWithTheScalarNumbers) {
+  // 13 lanes: not a whole number of vector groups (padding lanes).
+  const std::string xml = Suspensions(13, kProbes);
+  BatchReport report;
+  const Model scalar = Load(xml, false), batched = Load(xml, true, false, &report);
+  ASSERT_EQ(report.batched.size(), 1u);
+  EXPECT_EQ(report.batched[0].box, "Driven");
+  EXPECT_EQ(report.batched[0].instances, 13);
+  EXPECT_EQ(report.batched[0].blocks, 3);  // noise, mirror, fused controller
+  EXPECT_EQ(batched.blocks.size(), 1u);
+  const auto a = Record(scalar, 1), b = Record(batched, 1);
+  ASSERT_EQ(a.size(), 6u);
+  for (size_t p = 0; p < a.size(); ++p) {
+    EXPECT_EQ(a[p], b[p]) << scalar.probes[p].name;
+    EXPECT_GT(std::fabs(a[p].back()), 0) << scalar.probes[p].name;  // something moved
+  }
+  // The probes keep the diagram's names.
+  EXPECT_EQ(batched.ProbeTarget(batched.probes[2]), "d2.sus.mirror.x_dot");
+}
+
+TEST(Batch, ManyChunksAndTwoThreadsGiveTheSameBits) {
+  // 600 lanes: ten chunks of 64, shared between two threads.
+  const std::string xml = Suspensions(600, kProbes + std::string(R"(  <probe signal="d599.x"/>
+  <probe signal="d333.sus.mirror.pitch_dot"/>
+)"));
+  const Model scalar = Load(xml, false), batched = Load(xml, true);
+  const long steps = 600;
+  const auto a = Record(scalar, 1, steps), one = Record(batched, 1, steps),
+             two = Record(batched, 2, steps);
+  for (size_t p = 0; p < a.size(); ++p) {
+    EXPECT_EQ(a[p], one[p]) << scalar.probes[p].name;
+    EXPECT_EQ(one[p], two[p]) << scalar.probes[p].name;
+  }
+}
+
+TEST(Batch, WorkerThreadsComputeInTheCallersArithmeticMode) {
+  // Motions decaying through the subnormal range: flushed to zero on every
+  // thread as on the caller's (as `run` does), or the lanes on the worker
+  // would take other values.
+  // Probes on lanes of the second thread's half (lanes 320 … 599).
+  std::string xml = Suspensions(600,
+                                "<probe signal=\"d599.sus.mirror.pitch\"/>"
+                                "<probe signal=\"d450.sus.mirror.yaw\"/>"
+                                "<probe signal=\"d400.sus.mirror.yaw_dot\"/>",
+                                false);
+  const std::string initial =
+      R"(<param name="pitch0" value="1e-6"/><param name="yaw0" value="2e-6"/>)";
+  xml.replace(xml.find(initial), initial.size(),
+              R"(<param name="pitch0" value="1e-305"/><param name="yaw0" value="1e-307"/>)");
+  const std::string noise = R"(name="sigma" value="1e-9")";
+  xml.replace(xml.find(noise), noise.size(), R"(name="sigma" value="0")");
+  const Model scalar = Load(xml, false), batched = Load(xml, true);
+  const auto a = Record(scalar, 1, 4000, true), two = Record(batched, 2, 4000, true);
+  bool near_subnormal = false;
+  for (size_t p = 0; p < a.size(); ++p) {
+    EXPECT_EQ(a[p], two[p]) << scalar.probes[p].name;
+    for (double v : a[p]) near_subnormal |= v != 0 && std::fabs(v) < 1e-306;
+  }
+  EXPECT_TRUE(near_subnormal);  // the run reaches the range the test is about
+}
+
+TEST(Batch, FastModeDiffersOnlyByRounding) {
+  const std::string xml = Suspensions(16, kProbes);
+  const Model exact = Load(xml, true), fast = Load(xml, true, true);
+  const auto a = Record(exact, 1), b = Record(fast, 1);
+  bool any_difference = false;
+  for (size_t p = 0; p < a.size(); ++p) {
+    double scale = 0, worst = 0;
+    for (size_t k = 0; k < a[p].size(); ++k) {
+      scale = std::max(scale, std::fabs(a[p][k]));
+      worst = std::max(worst, std::fabs(a[p][k] - b[p][k]));
+    }
+    EXPECT_LT(worst, 1e-12 * scale) << exact.probes[p].name;
+    any_difference |= worst > 0;
+  }
+  // On a machine with FMA the fast kernels do round differently.
+  if (HaveFma()) {
+    EXPECT_TRUE(any_difference);
+  }
+}
+
+TEST(Batch, InstancesOfAnotherStructureStayApartAndCorrect) {
+  // d5 has a four-pole damping filter: another structure, alone, scalar.
+  std::string xml = Suspensions(13, kProbes, false);
+  const std::string d5 = "<block name=\"d5\" type=\"Driven\">";
+  xml.insert(xml.find(d5) + d5.size(),
+             "<param name=\"damper\" value='zpk([0],[30;30;300;300],6.283185307179586,\"n\")'/>");
+  BatchReport report;
+  const Model scalar = Load(xml, false), batched = Load(xml, true, false, &report);
+  ASSERT_EQ(report.batched.size(), 1u);
+  EXPECT_EQ(report.batched[0].instances, 12);
+  const auto a = Record(scalar, 1), b = Record(batched, 1);
+  for (size_t p = 0; p < a.size(); ++p) EXPECT_EQ(a[p], b[p]) << scalar.probes[p].name;
+}
+
+TEST(Batch, CouplingThroughOutsideBlocks) {
+  // Each mirror's position pushes the next suspension (no feedthrough in
+  // the mirror: the batch as one block closes no loop) ...
+  std::string extra;
+  for (int i = 0; i < 6; ++i)
+    extra += "<block name=\"k" + std::to_string(i) +
+             "\" type=\"Gain\"><param name=\"k\" value=\"-3\"/></block><connect from=\"d" +
+             std::to_string(i) + ".x\" to=\"k" + std::to_string(i) + ".in\"/><connect from=\"k" +
+             std::to_string(i) + ".out\" to=\"d" + std::to_string((i + 1) % 6) + ".push\"/>\n";
+  const std::string xml =
+      Suspensions(6, extra + "<probe signal=\"d0.x\"/><probe signal=\"d5.x\"/>");
+  BatchReport report;
+  const Model scalar = Load(xml, false), batched = Load(xml, true, false, &report);
+  ASSERT_EQ(report.batched.size(), 1u);
+  const auto a = Record(scalar, 1), b = Record(batched, 1);
+  for (size_t p = 0; p < a.size(); ++p) EXPECT_EQ(a[p], b[p]);
+  EXPECT_GT(std::fabs(a[0].back()), 0);
+}
+
+TEST(Batch, AFeedthroughLoopAcrossInstancesKeepsThemScalar) {
+  // A box whose output reads its input directly; instance a feeds b and b
+  // feeds a through a delay: as one block the batch would read its own output.
+  const std::string xml = R"(<diagram name="l" rate="1000" duration="0.05">
+  <box name="Pass"><input name="in"/><output name="out"/>
+    <block name="f" type="Filter"><param name="design" value='zpk([20],[10],0.5,"n")'/></block>
+    <connect from="in" to="f.in"/><connect from="f.out" to="out"/>
+  </box>
+  <block name="a" type="Pass"/><block name="b" type="Pass"/>
+  <block name="one" type="Constant"><param name="value" value="1"/></block>
+  <block name="s" type="Sum"><param name="signs" value="++"/></block>
+  <block name="z" type="Delay"/>
+  <connect from="one.out" to="s.in1"/><connect from="z.out" to="s.in2"/>
+  <connect from="s.out" to="a.in"/><connect from="a.out" to="b.in"/><connect from="b.out" to="z.in"/>
+  <probe signal="b.out"/>
+</diagram>)";
+  BatchReport report;
+  const Model scalar = Load(xml, false), batched = Load(xml, true, false, &report);
+  EXPECT_TRUE(report.batched.empty());
+  bool said = false;
+  for (const auto& [box, why] : report.scalar) said |= why.find("loop") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_EQ(Record(scalar, 1), Record(batched, 1));
+}
+
+TEST(Batch, ABlockWithoutLaneKernelKeepsTheBoxScalarAndSaysWhich) {
+  const std::string xml = R"(<diagram name="l" rate="1000" duration="0.02">
+  <box name="Held"><output name="out"/>
+    <block name="n" type="WhiteNoise"/><block name="z" type="Delay"/>
+    <connect from="n.out" to="z.in"/><connect from="z.out" to="out"/>
+  </box>
+  <block name="a" type="Held"/><block name="b" type="Held"/>
+  <probe signal="a.out"/>
+</diagram>)";
+  BatchReport report;
+  const Model m = Load(xml, true, false, &report);
+  EXPECT_TRUE(report.batched.empty());
+  ASSERT_FALSE(report.scalar.empty());
+  EXPECT_NE(report.scalar[0].second.find("(Delay) has no lane kernel"), std::string::npos)
+      << report.scalar[0].second;
+  EXPECT_EQ(m.blocks.size(), 4u);
+}
+
+TEST(Batch, CommandLine) {
+  const std::string dir = TempDir();
+  const std::string file = WriteTemp("s.xml", Suspensions(13, kProbes));
+  ASSERT_EQ(RunCli("run " + file + " --quiet --batch off -o " + dir + "/off.csv").status, 0);
+  ASSERT_EQ(RunCli("run " + file + " --quiet -o " + dir + "/on.csv").status, 0);
+  ASSERT_EQ(RunCli("run " + file + " --quiet --threads 2 -o " + dir + "/two.csv").status, 0);
+  auto read = [](const std::string& p) {
+    std::ifstream f(p);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  EXPECT_EQ(read(dir + "/off.csv"), read(dir + "/on.csv"));
+  EXPECT_EQ(read(dir + "/on.csv"), read(dir + "/two.csv"));
+  EXPECT_GT(read(dir + "/on.csv").size(), 1000u);
+  // Threads with nothing to share: said.
+  const std::string lone = WriteTemp("lone.xml", Suspensions(1, "<probe signal=\"d0.x\"/>"));
+  const CliResult w = RunCli("run " + lone + " --threads 2 -o " + dir + "/lone.csv");
+  EXPECT_EQ(w.status, 0);
+  EXPECT_NE(w.err.find("--threads 2 shares nothing"), std::string::npos) << w.err;
+  // Bad values: refused before anything runs.
+  for (const char* bad : {"--batch quick", "--threads 0", "--threads x"}) {
+    const CliResult r = RunCli("run " + file + " " + bad + " -o " + dir + "/bad.csv");
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << bad << ": " << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace e2e::test
