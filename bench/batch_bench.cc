@@ -1,0 +1,447 @@
+// Batches and threads (engine/compile/Batch.h): N seismically driven damped
+// suspensions at 16384 Hz, the engine against the same arithmetic written
+// tightly by hand. One command prints the whole table:
+//
+//   build/bench/batch_bench [N ...]        (default 1 10 100 1000 10000)
+//
+// Each suspension is a box of a WhiteNoise (its suspension point) and the
+// SuspendedMirror of boxes/suspension.xml (RigidBody, OSEM sensors, input
+// matrix, three damping filter modules of two sections, output and coil
+// matrices): per step one Gaussian sample and about 115 multiply-adds once
+// the matrices are folded.
+//
+// Columns, ns per suspension-step (median of 5, the configurations of one N
+// interleaved) and the real-time factor RTF (simulated s per wall s):
+//   scalar     the engine as `run --batch off` runs it (fused, one block call each)
+//   batched    `run` (exact: the scalar engine's numbers)
+//   fast       `run --batch fast` (fused multiply-adds)
+//   2 threads  `run --threads 2` (exact)
+//   2t fast    `run --threads 2 --batch fast`
+//   hand       a tight scalar loop: sensor and input matrices folded into one
+//              3×3, output and coil matrices into another, only the mirror's
+//              driven inputs applied, sections as the engine's
+//   hand SIMD  the same across suspensions with AVX2 and FMA intrinsics
+//              (constants broadcast): what the hardware allows
+//   arith      hand SIMD without the noise: the arithmetic alone
+// the ratios batched/hand and fast/hand, and the memory of the engine's
+// model (batched) per suspension.
+//
+// Every configuration is checked first: batched and 2 threads equal the
+// scalar engine bit for bit, fast and the hand-written loops agree to 1e-12.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bench/AllocationCounter.h"
+#include "engine/compile/Batch.h"
+#include "engine/compile/Fuse.h"
+#include "engine/core/Streams.h"
+#include "engine/model/Model.h"
+#include "engine/run/Simulator.h"
+#include "primitives/Registry.h"
+#include "primitives/RigidBody.h"
+#include "primitives/support/Random.h"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+namespace {
+
+constexpr double kRate = 16384;
+
+std::string DiagramFile(int n) {
+  const std::string path = "/tmp/e2esim-batch-bench-" + std::to_string(n) + ".xml";
+  std::ofstream f(path);
+  f << "<diagram name=\"bench\" rate=\"16384\" duration=\"1\">\n"
+       "<include file=\"suspension.xml\"/>\n"
+       "<box name=\"Driven\"><param name=\"seed\" value=\"0\"/><output name=\"x\"/>\n"
+       "<block name=\"ground\" type=\"WhiteNoise\"><param name=\"sigma\" value=\"1e-9\"/>"
+       "<param name=\"seed\" value=\"seed\"/></block>\n"
+       "<block name=\"sus\" type=\"SuspendedMirror\">"
+       "<param name=\"pitch0\" value=\"1e-6\"/><param name=\"yaw0\" value=\"1e-6\"/>"
+       "<param name=\"g_x\" value=\"12\"/><param name=\"g_pitch\" value=\"9.7\"/>"
+       "<param name=\"g_yaw\" value=\"10.7\"/>"
+       "<param name=\"filter_x\" value='zpk([0],[30;30;300;300],6.283185307179586,\"n\")'/>"
+       "<param name=\"filter_pitch\" value='zpk([0],[30;30;300;300],6.283185307179586,\"n\")'/>"
+       "<param name=\"filter_yaw\" value='zpk([0],[30;30;300;300],6.283185307179586,\"n\")'/>"
+       "</block>\n<connect from=\"ground.out\" to=\"sus.x_sp\"/>"
+       "<connect from=\"sus.x\" to=\"x\"/></box>\n";
+  for (int i = 0; i < n; ++i)
+    f << "<block name=\"s" << i << "\" type=\"Driven\"><param name=\"seed\" value=\"" << i
+      << "\"/></block>\n";
+  f << "</diagram>\n";
+  return path;
+}
+
+e2e::Model Build(int n) {
+  e2e::ModelOptions o;
+  o.duration = 1;
+  return e2e::LoadModel(DiagramFile(n), e2e::StandardPrimitives(), o);
+}
+
+// ---- By hand ---------------------------------------------------------------------
+
+// The constants of one suspension, read back from the engine's blocks (as
+// drawn), folded.
+struct Folded {
+  double ad[36], bd[30];  // row-major
+  double sense[9];        // (x, pitch, yaw) → controller inputs x1..x3: input·osem
+  double drive[9];        // channels C1..C3 → forces f1..f3: coil·output
+  e2e::Section sections[3][2];
+  double gain[3];
+  double sigma;
+};
+
+Folded FoldedFromModel(const e2e::Model& m, const std::string& p) {
+  auto block = [&](const std::string& path) -> const e2e::Block& {
+    return *m.blocks.at(m.FindBlock(p + path)).block;
+  };
+  Folded k{};
+  const auto& rb = dynamic_cast<const e2e::RigidBody&>(block("sus.mirror"));
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) k.ad[6 * i + j] = rb.Ad()(i, j);
+    for (int j = 0; j < 5; ++j) k.bd[5 * i + j] = rb.Bd()(i, j);
+  }
+  const auto& osem = *block("sus.osem.U").MatrixForm();       // 4×3
+  const auto& input = *block("sus.input.U4").MatrixForm();    // 4×4
+  const auto& output = *block("sus.output.mU").MatrixForm();  // 4×4
+  const auto& coil = *block("sus.coils.f").MatrixForm();      // 3×4
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double s = 0, d = 0;
+      for (int q = 0; q < 4; ++q) {
+        s += input[4 * i + q] * osem[3 * q + j];
+        d += coil[4 * i + q] * output[4 * q + j];
+      }
+      k.sense[3 * i + j] = s;
+      k.drive[3 * i + j] = d;
+    }
+  const char* banks[3] = {"sus.control.G1", "sus.control.G2", "sus.control.G3"};
+  for (int c = 0; c < 3; ++c) {
+    const e2e::SectionBank bank = *block(banks[c]).Bank();
+    k.gain[c] = bank.gain;
+    for (int j = 0; j < 2; ++j) k.sections[c][j] = bank.sections[j];
+  }
+  k.sigma = 1e-9;
+  return k;
+}
+
+std::uint64_t GroundSeed(int i) {  // the stream the engine gives s<i>.ground with run seed 0
+  return e2e::GeneratorSeed(e2e::BlockStream(0, "s" + std::to_string(i) + ".ground"),
+                            static_cast<std::uint64_t>(i));
+}
+
+struct HandState {
+  double x[6];
+  double filter[3][4];
+  std::uint64_t words[e2e::kGaussianWords];
+};
+
+// The tight scalar loop: one suspension-step; returns the mirror's x.
+inline double TightStep(const Folded& k, HandState& h) {
+  const double y0 = h.x[0], y1 = h.x[1], y2 = h.x[2];
+  const double ground = k.sigma * e2e::NextGaussian(h.words);
+  double f[3], c[3];
+  for (int ch = 0; ch < 3; ++ch) {
+    double u = k.sense[3 * ch] * y0 + k.sense[3 * ch + 1] * y1 + k.sense[3 * ch + 2] * y2;
+    double* s = h.filter[ch];
+    for (int j = 0; j < 2; ++j, s += 2) {
+      const e2e::Section& q = k.sections[ch][j];
+      const double x1 = s[0], x2 = s[1];
+      const double out = q.b0 * u + q.c0 * x1 + q.c1 * x2;
+      s[0] = x1 + x2;
+      s[1] = x2 + (u - q.d0 * x1 - q.d1 * x2);
+      u = out;
+    }
+    c[ch] = k.gain[ch] * u;
+  }
+  for (int i = 0; i < 3; ++i)
+    f[i] = k.drive[3 * i] * c[0] + k.drive[3 * i + 1] * c[1] + k.drive[3 * i + 2] * c[2];
+  double next[6];
+  for (int i = 0; i < 6; ++i) {
+    const double* a = k.ad + 6 * i;
+    const double* b = k.bd + 5 * i;
+    next[i] = a[0] * h.x[0] + a[1] * h.x[1] + a[2] * h.x[2] + a[3] * h.x[3] + a[4] * h.x[4] +
+              a[5] * h.x[5] + b[0] * ground + b[2] * f[0] + b[3] * f[1] + b[4] * f[2];
+  }
+  std::copy(next, next + 6, h.x);
+  return y0;
+}
+
+// The same across suspensions, four at a time: states as structure of
+// arrays, constants broadcast (the bench's suspensions are identical).
+struct SimdState {
+  int n = 0;                      // padded to 4
+  std::vector<double> x, filter;  // x[i·n + l], filter[(4ch + s)·n + l]
+  std::vector<std::uint64_t> words;
+  std::vector<double> ground;
+};
+
+// n suspensions at rest (padded to 4), generators unseeded.
+SimdState MakeSimd(int n) {
+  SimdState s;
+  s.n = (n + 3) / 4 * 4;
+  s.x.assign(6 * s.n, 0.0);
+  s.filter.assign(12 * s.n, 0.0);
+  s.words.assign(static_cast<size_t>(s.n) * e2e::kGaussianWords, 0);
+  s.ground.assign(s.n, 0.0);
+  return s;
+}
+
+#if defined(__x86_64__)
+__attribute__((target("avx2,fma"))) void SimdStep(const Folded& k, SimdState& s, int real,
+                                                  bool noise) {
+  const int n = s.n;
+  if (noise)
+    for (int l = 0; l < real; ++l)
+      s.ground[l] =
+          k.sigma * e2e::NextGaussian(&s.words[static_cast<size_t>(l) * e2e::kGaussianWords]);
+  double* x = s.x.data();
+  double* fs = s.filter.data();
+  for (int l = 0; l < n; l += 4) {
+    __m256d xv[6];
+    for (int i = 0; i < 6; ++i) xv[i] = _mm256_loadu_pd(x + i * n + l);
+    __m256d c[3];
+    for (int ch = 0; ch < 3; ++ch) {
+      __m256d u = _mm256_mul_pd(_mm256_set1_pd(k.sense[3 * ch]), xv[0]);
+      u = _mm256_fmadd_pd(_mm256_set1_pd(k.sense[3 * ch + 1]), xv[1], u);
+      u = _mm256_fmadd_pd(_mm256_set1_pd(k.sense[3 * ch + 2]), xv[2], u);
+      for (int j = 0; j < 2; ++j) {
+        const e2e::Section& q = k.sections[ch][j];
+        double* p1 = fs + (4 * ch + 2 * j) * n + l;
+        double* p2 = p1 + n;
+        const __m256d x1 = _mm256_loadu_pd(p1), x2 = _mm256_loadu_pd(p2);
+        const __m256d out = _mm256_fmadd_pd(
+            _mm256_set1_pd(q.c1), x2,
+            _mm256_fmadd_pd(_mm256_set1_pd(q.c0), x1, _mm256_mul_pd(_mm256_set1_pd(q.b0), u)));
+        _mm256_storeu_pd(p1, _mm256_add_pd(x1, x2));
+        _mm256_storeu_pd(
+            p2, _mm256_add_pd(x2, _mm256_fnmadd_pd(_mm256_set1_pd(q.d1), x2,
+                                                   _mm256_fnmadd_pd(_mm256_set1_pd(q.d0), x1, u))));
+        u = out;
+      }
+      c[ch] = _mm256_mul_pd(_mm256_set1_pd(k.gain[ch]), u);
+    }
+    __m256d f[3];
+    for (int i = 0; i < 3; ++i)
+      f[i] = _mm256_fmadd_pd(_mm256_set1_pd(k.drive[3 * i + 2]), c[2],
+                             _mm256_fmadd_pd(_mm256_set1_pd(k.drive[3 * i + 1]), c[1],
+                                             _mm256_mul_pd(_mm256_set1_pd(k.drive[3 * i]), c[0])));
+    const __m256d g = _mm256_loadu_pd(s.ground.data() + l);
+    for (int i = 0; i < 6; ++i) {
+      const double* a = k.ad + 6 * i;
+      const double* bb = k.bd + 5 * i;
+      __m256d v = _mm256_mul_pd(_mm256_set1_pd(a[0]), xv[0]);
+      for (int j = 1; j < 6; ++j) v = _mm256_fmadd_pd(_mm256_set1_pd(a[j]), xv[j], v);
+      v = _mm256_fmadd_pd(_mm256_set1_pd(bb[0]), g, v);
+      for (int j = 0; j < 3; ++j) v = _mm256_fmadd_pd(_mm256_set1_pd(bb[2 + j]), f[j], v);
+      _mm256_storeu_pd(x + i * n + l, v);
+    }
+  }
+}
+#endif
+
+// ---- Timing --------------------------------------------------------------------
+
+double Seconds(const std::function<void(long)>& steps, long count) {
+  const auto t0 = std::chrono::steady_clock::now();
+  steps(count);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// ns per suspension-step: steps enough for ~0.25 s, median of 5.
+double Time(const std::function<void(long)>& steps, int n) {
+  long count = 16;
+  steps(count);
+  while (Seconds(steps, count) < 0.05) count *= 2;
+  count = std::max(1L, static_cast<long>(count * 0.25 / Seconds(steps, count)));
+  std::vector<double> t;
+  for (int r = 0; r < 5; ++r) t.push_back(Seconds(steps, count) * 1e9 / (count * double(n)));
+  std::nth_element(t.begin(), t.begin() + 2, t.end());
+  return t[2];
+}
+
+struct Engine {
+  e2e::Model model;
+  std::unique_ptr<e2e::Simulator> sim;
+  double mib = 0;
+};
+
+// probed: the mirror positions recorded (probes are outputs of a batch).
+Engine MakeEngine(int n, const char* batch, int threads, bool probed = false) {
+  Engine e;
+  const long before = e2e::bench::bytes.load();
+  e.model = Build(n);
+  if (probed) {
+    std::vector<std::string> names;
+    for (int i = 0; i < n; ++i) names.push_back("s" + std::to_string(i) + ".sus.mirror.x");
+    e2e::AddProbes(e.model, names);
+  }
+  e2e::FuseLinearBlocks(e.model);
+  if (std::string(batch) != "off") {
+    e2e::LaneOptions o;
+    o.fma = std::string(batch) == "fast";
+    e2e::BatchInstances(e.model, o);
+  }
+  e.sim = std::make_unique<e2e::Simulator>(e.model, threads);
+  e.mib = (e2e::bench::bytes.load() - before) / 1048576.0;
+  return e;
+}
+
+// The worst relative difference of the mirror positions from the scalar
+// engine's over `steps`, for an engine, a tight loop and a SIMD loop.
+struct Agreement {
+  double batched = 0, threads = 0, fast = 0, hand = 0, simd = 0;
+};
+
+Agreement Check(int n, long steps) {
+  const e2e::FlushSubnormals flush;
+  Engine scalar = MakeEngine(n, "off", 1, true), batched = MakeEngine(n, "exact", 1, true),
+         threads = MakeEngine(n, "exact", 2, true), fast = MakeEngine(n, "fast", 1, true);
+  auto xs = [&](Engine& e) {
+    std::vector<const double*> p;
+    for (int i = 0; i < n; ++i) p.push_back(e.sim->Signal(e.model.probes[i].signal));
+    return p;
+  };
+  const auto xa = xs(scalar), xb = xs(batched), xt = xs(threads), xf = xs(fast);
+  e2e::Model drawn = Build(n);
+  std::vector<Folded> k;
+  std::vector<HandState> hand(n);
+  SimdState simd = MakeSimd(n);
+  for (int i = 0; i < n; ++i) {
+    k.push_back(FoldedFromModel(drawn, "s" + std::to_string(i) + "."));
+    HandState& h = hand[i];
+    std::fill(&h.filter[0][0], &h.filter[0][0] + 12, 0.0);
+    e2e::SeedGaussian(h.words, GroundSeed(i));
+    std::copy(h.words, h.words + e2e::kGaussianWords, &simd.words[i * e2e::kGaussianWords]);
+    const auto& rb = dynamic_cast<const e2e::RigidBody&>(
+        *drawn.blocks[drawn.FindBlock("s" + std::to_string(i) + ".sus.mirror")].block);
+    std::uint64_t none[1];
+    rb.Initialize({nullptr, nullptr, h.x, none, nullptr, 0});
+    for (int j = 0; j < 6; ++j) simd.x[j * simd.n + i] = h.x[j];
+  }
+  Agreement a;
+  double scale = 0;
+  for (long s = 0; s < steps; ++s) {
+    scalar.sim->Step();
+    batched.sim->Step();
+    threads.sim->Step();
+    fast.sim->Step();
+    std::vector<double> simd_x(simd.x.begin(), simd.x.begin() + n);
+#if defined(__x86_64__)
+    if (e2e::HaveFma()) SimdStep(k[0], simd, n, true);
+#endif
+    for (int i = 0; i < n; ++i) {
+      const double want = *xa[i];
+      scale = std::max(scale, std::fabs(want));
+      if (*xb[i] != want) a.batched = std::max(a.batched, 1.0);
+      if (*xt[i] != want) a.threads = std::max(a.threads, 1.0);
+      a.fast = std::max(a.fast, std::fabs(*xf[i] - want));
+      a.hand = std::max(a.hand, std::fabs(TightStep(k[i], hand[i]) - want));
+      if (e2e::HaveFma()) a.simd = std::max(a.simd, std::fabs(simd_x[i] - want));
+    }
+  }
+  a.fast /= scale;
+  a.hand /= scale;
+  a.simd /= scale;
+  return a;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> sizes;
+  for (int i = 1; i < argc; ++i) sizes.push_back(std::atoi(argv[i]));
+  if (sizes.empty()) sizes = {1, 10, 100, 1000, 10000};
+
+  const Agreement a = Check(12, 3 * static_cast<long>(kRate));
+  std::printf(
+      "checked over 3 s of 12 suspensions: batched %s, 2 threads %s the scalar engine; "
+      "fast %.1e, hand %.1e, hand SIMD %.1e relative\n",
+      a.batched == 0 ? "equal to" : "DIFFERENT FROM",
+      a.threads == 0 ? "equal to" : "DIFFERENT FROM", a.fast, a.hand, a.simd);
+  if (a.batched != 0 || a.threads != 0 || !(a.fast < 1e-12) || !(a.hand < 1e-12) ||
+      !(a.simd < 1e-12))
+    return 1;
+
+  std::printf(
+      "\nN damped suspensions with seismic noise at 16384 Hz: ns per suspension-step "
+      "(median of 5), real-time factor\n");
+  std::printf("%6s %8s %8s %8s %9s %8s %8s %9s %8s | %7s %7s %7s %7s | %6s %6s %8s\n", "N",
+              "scalar", "batched", "fast", "2 threads", "2t fast", "hand", "hand SIMD", "arith",
+              "RTF bat", "RTF fast", "RTF 2tf", "RTF hand", "bat/h", "fast/h", "KiB/susp");
+  const e2e::FlushSubnormals flush;
+  for (const int n : sizes) {
+    Engine scalar = MakeEngine(n, "off", 1);
+    Engine batched = MakeEngine(n, "exact", 1);
+    Engine fast = MakeEngine(n, "fast", 1);
+    Engine two = MakeEngine(n, "exact", 2);
+    Engine two_fast = MakeEngine(n, "fast", 2);
+    e2e::Model drawn = Build(n);
+    const Folded k = FoldedFromModel(drawn, "s0.");
+    std::vector<HandState> hand(n);
+    for (int i = 0; i < n; ++i) {
+      hand[i] = HandState{};
+      e2e::SeedGaussian(hand[i].words, GroundSeed(i));
+      hand[i].x[1] = hand[i].x[2] = 1e-6;
+    }
+    SimdState simd = MakeSimd(n);
+    for (int i = 0; i < n; ++i)
+      e2e::SeedGaussian(&simd.words[i * e2e::kGaussianWords], GroundSeed(i));
+    double sink = 0;
+    auto run = [](Engine& e) {
+      return [&e](long c) {
+        for (long s = 0; s < c; ++s) e.sim->Step();
+      };
+    };
+    const double t_scalar = Time(run(scalar), n), t_batched = Time(run(batched), n),
+                 t_fast = Time(run(fast), n), t_two = Time(run(two), n),
+                 t_two_fast = Time(run(two_fast), n);
+    const double t_hand = Time(
+        [&](long c) {
+          for (long s = 0; s < c; ++s)
+            for (int i = 0; i < n; ++i) sink += TightStep(k, hand[i]);
+        },
+        n);
+    double t_simd = NAN, t_arith = NAN;
+#if defined(__x86_64__)
+    if (e2e::HaveFma()) {
+      t_simd = Time(
+          [&](long c) {
+            for (long s = 0; s < c; ++s) SimdStep(k, simd, n, true);
+          },
+          n);
+      t_arith = Time(
+          [&](long c) {
+            for (long s = 0; s < c; ++s) SimdStep(k, simd, n, false);
+          },
+          n);
+    }
+#endif
+    auto rtf = [n](double ns) { return 1e9 / (ns * n * kRate); };
+    std::printf(
+        "%6d %8.1f %8.1f %8.1f %9.1f %8.1f %8.1f %9.1f %8.1f | %7.2f %7.2f %7.2f %7.2f | %6.2f "
+        "%6.2f "
+        "%8.2f\n",
+        n, t_scalar, t_batched, t_fast, t_two, t_two_fast, t_hand, t_simd, t_arith, rtf(t_batched),
+        rtf(t_fast), rtf(t_two_fast), rtf(t_hand), t_batched / t_hand, t_fast / t_hand,
+        batched.mib * 1024 / n);
+    std::fflush(stdout);
+    if (sink == 12345) std::puts("");
+  }
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  std::printf(
+      "(RTF: simulated s per wall s; KiB/susp: the batched model's memory per "
+      "suspension; peak resident memory %.0f MiB)\n",
+      u.ru_maxrss / 1024.0);
+  return 0;
+}
