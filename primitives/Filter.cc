@@ -72,6 +72,39 @@ std::vector<Complex> Roots(const Params& p, const std::string& name) {
 }
 
 Cascade FotonCascade(const Params& p, const BuildContext& c) {
+  const FotonModule m = ReadFotonModule(p, c);
+  Cascade out;
+  for (const int fm : m.engaged) {
+    const Cascade part = m.fms[fm - 1].ToCascade();
+    out.sections.insert(out.sections.end(), part.sections.begin(), part.sections.end());
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<int> FotonModule::Parse(const Params& p, const std::string& param) const {
+  std::vector<int> list;
+  for (const std::string& w : SplitWords(p.Text(param))) {
+    double v;
+    try {
+      v = p.Evaluate(w, param);
+    } catch (const DiagramError&) {
+      throw ParamError(param, "'" + w + "' is not a section number 1–10");
+    }
+    if (v < 1 || v > 10 || v != static_cast<int>(v))
+      throw ParamError(param, "section index " + w + " is outside 1–10");
+    const int fm = static_cast<int>(v);
+    if (std::find(list.begin(), list.end(), fm) != list.end())
+      throw ParamError(param, "FM" + std::to_string(fm) + " is listed twice");
+    if (!fms[fm - 1].defined)
+      throw ParamError(param, "FM" + w + " of module '" + module + "' is empty in '" + path + "'");
+    list.push_back(fm);
+  }
+  return list;
+}
+
+FotonModule ReadFotonModule(const Params& p, const BuildContext& c) {
   namespace fs = std::filesystem;
   const fs::path path = c.Resolve(p.Text("foton"));
   if (!IsRegularFile(path))
@@ -108,32 +141,13 @@ Cascade FotonCascade(const Params& p, const BuildContext& c) {
                      "\"\" for none");
   // An empty list engages nothing: the module passes its input (with its
   // offset, gain and limit).
-  Cascade out;
-  std::vector<int> engaged;
-  for (const std::string& w : SplitWords(p.Text("sections"))) {
-    double v;
-    try {
-      v = p.Evaluate(w, "sections");
-    } catch (const DiagramError&) {
-      throw ParamError("sections", "'" + w + "' is not a section number 1–10");
-    }
-    if (v < 1 || v > 10 || v != static_cast<int>(v))
-      throw ParamError("sections", "section index " + w + " is outside 1–10");
-    const int fm = static_cast<int>(v);
-    if (std::find(engaged.begin(), engaged.end(), fm) != engaged.end())
-      throw ParamError("sections", "FM" + std::to_string(fm) + " is listed twice");
-    engaged.push_back(fm);
-    const FotonSection& s = it->second[fm - 1];
-    if (!s.defined)
-      throw ParamError(
-          "sections", "FM" + w + " of module '" + module + "' is empty in '" + path.string() + "'");
-    const Cascade part = s.ToCascade();
-    out.sections.insert(out.sections.end(), part.sections.begin(), part.sections.end());
-  }
+  FotonModule out;
+  out.fms = it->second;
+  out.path = path.string();
+  out.module = module;
+  out.engaged = out.Parse(p, "sections");
   return out;
 }
-
-}  // namespace
 
 Cascade DesignCascade(const Params& p, const BuildContext& c, double prewarp) {
   const std::string& text = p.Text("design");

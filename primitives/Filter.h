@@ -22,6 +22,7 @@
 #include "engine/compile/Arena.h"
 #include "engine/core/Catalogue.h"
 #include "engine/kernels/Sections.h"
+#include "primitives/support/Foton.h"
 
 namespace e2e {
 
@@ -66,6 +67,18 @@ std::vector<ParamSpec> FilterParams(bool with_roots);
 // The cascade of the `design` parameter (a foton design string) at the
 // block's rate; throws ParamError about `design`.
 Cascade DesignCascade(const Params& p, const BuildContext& c, double prewarp);
+// The module of a foton file that foton= and module= name, checked against
+// the diagram's rate, and its engaged sections (sections=, FM numbers 1–10
+// in the order given); throws ParamError.
+struct FotonModule {
+  std::array<FotonSection, 10> fms;
+  std::string path, module;
+  std::vector<int> engaged;
+  // A list of FM numbers in parameter `param`: each defined, none twice.
+  std::vector<int> Parse(const Params& p, const std::string& param) const;
+};
+FotonModule ReadFotonModule(const Params& p, const BuildContext& c);
+
 // The cascade that the parameters of a Filter or FilterBank describe.
 Cascade CascadeFromParams(const Params& p, const BuildContext& c, bool with_roots);
 

@@ -720,7 +720,9 @@ void AddEvents(Model& model, const Diagram& diagram, const std::string& file,
   }
   auto add = [&](const std::string& time, const std::string& set, const SourceLocation& where) {
     const auto eq = set.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == set.size())
+    // An empty VALUE is a value (a filter module's sections="": all off); the
+    // parameter's own reading refuses it where it means nothing.
+    if (eq == std::string::npos || eq == 0)
       throw DiagramError(where, "an event sets NAME=VALUE, not '" + set + "'");
     Event e;
     e.time = globals.Number(time, where);

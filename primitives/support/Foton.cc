@@ -123,6 +123,13 @@ FotonFile ParseFoton(const std::string& text, const std::string& path) {
     if (!ToNumber(w[3], &count) || count < 1 || count > 10 || count != static_cast<int>(count))
       fail(i, "the number of sections '" + w[3] + "' must be 1–10");
     if (!ToNumber(w[7], &gain) || !std::isfinite(gain)) fail(i, "bad gain '" + w[7] + "'");
+    double type, ramp, timeout;
+    if (!ToNumber(w[2], &type) || type < 0 || type != static_cast<int>(type))
+      fail(i, "the switching type '" + w[2] + "' must be a whole number (10·input + output)");
+    if (!ToNumber(w[4], &ramp) || !std::isfinite(ramp) || ramp < 0)
+      fail(i, "the ramp '" + w[4] + "' must be a number from 0 up");
+    if (!ToNumber(w[5], &timeout) || !std::isfinite(timeout) || timeout < 0)
+      fail(i, "the timeout '" + w[5] + "' must be a number from 0 up");
     FotonSection& s = it->second[static_cast<int>(index)];
     if (s.defined)
       fail(i, "FM" + std::to_string(static_cast<int>(index) + 1) + " of '" + w[0] +
@@ -130,6 +137,9 @@ FotonFile ParseFoton(const std::string& text, const std::string& path) {
     s.defined = true;
     s.name = w[6];
     s.gain = gain;
+    s.type = static_cast<int>(type);
+    s.ramp = ramp;
+    s.timeout = timeout;
     s.line = static_cast<int>(i + 1);
     s.coefficients.push_back(numbers(i, w, 8, 4));
     if (w.size() > 12) fail(i, "extra fields after the coefficients");

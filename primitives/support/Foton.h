@@ -28,6 +28,14 @@ struct FotonSection {
   bool defined = false;
   std::string name;
   double gain = 1;
+  // How the real-time module switches the section in and out (the line's
+  // type, ramp and timeout fields): type = 10·input + output, input 1 the
+  // section's history always running, 2 its history zeroed while it is off;
+  // output 1 immediately, 2 a linear ramp over `ramp` samples, 3 when input
+  // and output are within `ramp` of each other, 4 at a zero crossing of the
+  // input — 3 and 4 at the latest after `timeout` samples.
+  int type = 21;
+  double ramp = 0, timeout = 0;
   std::vector<std::array<double, 4>> coefficients;  // a1 a2 b1 b2
   std::string design;
   int line = 0;
