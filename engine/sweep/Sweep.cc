@@ -11,6 +11,7 @@
 #include <deque>
 #include <thread>
 
+#include "engine/compile/Batch.h"
 #include "engine/compile/Fuse.h"
 #include "engine/core/Error.h"
 #include "engine/io/Csv.h"
@@ -195,6 +196,9 @@ std::shared_ptr<const Model> SweepRunner::Build(long setting) const {
     }
   }
   FuseLinearBlocks(*model);
+  // Identical instances as lanes, as `run` does (exact: the numbers of
+  // `run` bit for bit).
+  BatchInstances(*model, LaneOptions{});
   return model;
 }
 

@@ -1,6 +1,10 @@
 // e2esim check: load and schedule; print the execution order and warnings.
 #include <fmt/format.h>
 
+#include "engine/compile/Batch.h"
+#include "engine/compile/Fuse.h"
+#include "engine/diagram/Diagram.h"
+#include "primitives/Registry.h"
 #include "tools/cli/Common.h"
 
 namespace e2e {
@@ -9,7 +13,9 @@ int CheckCommand(const std::string& diagram, const std::vector<std::string>& set
   ModelOptions options;
   options.sets = ParseSets(sets);
   options.need_duration = false;
-  Model m = LoadWithStandardPrimitives(diagram, options);
+  // Read once (the diagram may come from standard input), built twice.
+  const Diagram text = LoadDiagram(diagram);
+  Model m = BuildModel(text, diagram, StandardPrimitives(), options);
   fmt::print("{}: {} blocks, rate {} Hz, duration {} s ({} steps)\n", m.name, m.blocks.size(),
              m.rate, m.duration, m.steps);
   fmt::print("execution order:\n");
@@ -24,6 +30,19 @@ int CheckCommand(const std::string& diagram, const std::vector<std::string>& set
     for (const Probe& p : m.probes)
       fmt::print("  {:<20} {}{}\n", p.name, m.ProbeTarget(p),
                  p.every > 1 ? fmt::format("  every {}", p.every) : "");
+  }
+  // What `run` makes of it: the box instances it steps together as lanes
+  // (engine/compile/Batch.h), and the boxes of several instances that stay
+  // one by one, with the reason.
+  Model running = BuildModel(text, diagram, StandardPrimitives(), options);
+  FuseLinearBlocks(running);
+  const BatchReport batches = BatchInstances(running, LaneOptions{});
+  if (!batches.batched.empty() || !batches.scalar.empty()) {
+    fmt::print("run batches:\n");
+    for (const auto& g : batches.batched)
+      fmt::print("  {} instances of {} as lanes of one block ({} blocks each after fusion)\n",
+                 g.instances, g.box, g.blocks);
+    for (const auto& [box, why] : batches.scalar) fmt::print("  {} one by one: {}\n", box, why);
   }
   PrintWarnings(m);
   return 0;
