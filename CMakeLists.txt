@@ -30,6 +30,11 @@ add_compile_options(-Wall -Wextra)
 # for FMA, the fast batches of engine/compile/Batch.h; the scalar engine and
 # the exact batches are compiled for targets without FMA.
 add_compile_options(-ffp-contract=fast)
+# GCC notes that vectors passed by value change ABI with the target; the
+# lane kernels' vectors never cross a call (engine/kernels/LaneMath.h).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-psabi)
+endif()
 if(E2ESIM_WERROR)
   add_compile_options(-Werror)
 endif()

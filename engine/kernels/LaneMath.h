@@ -7,9 +7,8 @@
 #include "engine/compile/Lanes.h"
 
 // The vectors below never cross a call (every function is forced inline),
-// so the note that their calling convention depends on the target is moot,
-// in this header and in the kernels that include it.
-#pragma GCC diagnostic ignored "-Wpsabi"
+// so GCC's note that their calling convention depends on the target is
+// moot (silenced with -Wno-psabi in CMakeLists.txt).
 
 namespace e2e::lanes {
 
