@@ -97,7 +97,7 @@ struct BatchImpl {
   bool self_driven = false;
 };
 
-// Sets the fields of a lane frame for the lanes [c0, c0 + n).
+// One call of a batch: each thread runs its share of the chunks with it.
 struct Job {
   const BatchImpl* impl;
   const Frame* frame;

@@ -10,11 +10,12 @@
 // SIMD instructions instead of once per instance.
 //
 // A batch is formed only when
-//   - every block of the box has a lane kernel (RigidBody, WhiteNoise,
-//     Filter and FilterBank with feedthrough, the fused matrices and
-//     controllers; others keep the instances scalar),
-//   - the instances run at the diagram's rate, have no probed states of
-//     blocks that fusion left, and
+//   - every block of the box has a lane kernel (RigidBody, WhiteNoise, the
+//     fused controller, and any block that declares a matrix — Gain, Sum,
+//     Matrix, fused matrices — or a filter module with feedthrough —
+//     Filter, FilterBank; others keep the instances scalar),
+//   - the instances run at the diagram's rate and the diagram has no
+//     events, and
 //   - treating the batch as one block leaves the schedule free of loops
 //     (a signal from one instance through outside blocks into another's
 //     feedthrough path is a loop of the batch with itself).
@@ -25,8 +26,9 @@
 //
 // Lanes run in chunks of 64 (values of one chunk stay in the L1 cache
 // from one kernel to the next). With a LaneTeam of T threads the chunks
-// are divided among them; lanes are independent, so the result is the same
-// to the bit for any T.
+// are divided among them (batches of at least 8 chunks; below, a share is
+// shorter than handing it over); lanes are independent, so the result is
+// the same to the bit for any T.
 //
 // Arithmetic: LaneOptions::fma false (the default of `run`) gives the
 // scalar engine's numbers; with fma, see engine/compile/Lanes.h.
