@@ -765,7 +765,7 @@ class Batcher {
       pos.scratch_row = scratch_row;
       scratch_row += pos.scratch;
       pos.word_base = words;
-      words += static_cast<long>(pos.words) * lanes;
+      words += static_cast<long>(pos.words) * stride;  // padded too: each position's on a line
       pos.for_outputs = w.for_outputs[p];
       for (const Instance& in : gr.lanes) {
         FlatBlock& fb = m_.blocks[in.blocks[p]];
@@ -862,6 +862,7 @@ class Batcher {
         }
     }
     s.Words(static_cast<int>(words));
+    s.CacheLineAligned();
     s.Scratch(impl->scratch_rows * stride);
     bool linear = true;
     for (const Position& pos : impl->positions) linear = linear && pos.lanes[0]->linear();

@@ -1,6 +1,7 @@
 #include "engine/compile/Plan.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <numeric>
 #include <stdexcept>
 
@@ -19,9 +20,25 @@ Plan::Plan(const Model& model, Context& c) {
   word_offset_.resize(n);
   std::vector<size_t> scratch_offset(n), input_offset(n);
   size_t outputs = 0, states = 0, words = 0, scratch = 0, inputs = 0;
+  // A block that asks for it (Signature::CacheLineAligned: a batch, whose
+  // rows threads share out) has each of its runs start and end on a 64-byte
+  // line, so that no line holds values of two threads (or of its and
+  // another block's) and its rows' vector loads do not straddle lines.
+  constexpr size_t kLine = 64 / sizeof(double);  // values (and words) per line
+  bool any_aligned = false;
+  auto line_up = [](size_t& at) { at = (at + kLine - 1) / kLine * kLine; };
+  auto align_all = [&] {
+    line_up(outputs);
+    line_up(states);
+    line_up(words);
+    line_up(scratch);
+  };
   // Storage in execution order, so that one step walks memory forward.
   for (int b : model.order) {
     const Block& block = *model.blocks[b].block;
+    const bool aligned = block.signature().cache_line_aligned;
+    any_aligned |= aligned;
+    if (aligned) align_all();
     signal_offset_[b] = static_cast<int>(outputs);
     state_offset_[b] = static_cast<int>(states);
     word_offset_[b] = static_cast<int>(words);
@@ -32,11 +49,29 @@ Plan::Plan(const Model& model, Context& c) {
     words += block.signature().words;
     scratch += block.signature().scratch;
     inputs += block.inputs().size();
+    if (aligned) align_all();
   }
-  c.signals.assign(outputs + 1, 0.0);
-  c.x.assign(states + 1, 0.0);
-  c.words.assign(words + 1, 0);
-  c.scratch.assign(scratch + 1, 0.0);
+  const size_t slack = any_aligned ? kLine : 0;
+  c.signals.assign(outputs + slack + 1, 0.0);
+  c.x.assign(states + slack + 1, 0.0);
+  c.words.assign(words + slack + 1, 0);
+  c.scratch.assign(scratch + slack + 1, 0.0);
+  if (any_aligned) {
+    // The vectors' memory is 16-byte aligned: every offset moves by the
+    // values up to the first line (the values before it stay 0, unused).
+    auto shift = [](const void* data) {
+      const auto address = reinterpret_cast<std::uintptr_t>(data);
+      return static_cast<int>((64 - address % 64) % 64 / 8);
+    };
+    const int ds = shift(c.signals.data()), dx = shift(c.x.data()), dw = shift(c.words.data()),
+              dc = shift(c.scratch.data());
+    for (int b : model.order) {
+      signal_offset_[b] += ds;
+      state_offset_[b] += dx;
+      word_offset_[b] += dw;
+      scratch_offset[b] += static_cast<size_t>(dc);
+    }
+  }
   c.inputs.assign(inputs + 1, nullptr);
   for (int b : model.order) {
     const FlatBlock& fb = model.blocks[b];

@@ -63,6 +63,11 @@ Signature& Signature::Upsamples(long factor) {
   return *this;
 }
 
+Signature& Signature::CacheLineAligned() {
+  cache_line_aligned = true;
+  return *this;
+}
+
 void Signature::Resolve() {
   for (size_t o = 0; o < outputs.size(); ++o)
     if (all_inputs_[o]) {

@@ -82,6 +82,10 @@ class Signature {
   // so the linearization takes its Jacobians at every step.
   Signature& Decimates(long factor);
   Signature& Upsamples(long factor);
+  // Its states, words, scratch and outputs are rows that threads share out
+  // by cache lines (engine/compile/Batch.h): the plan starts each of them
+  // on a 64-byte boundary.
+  Signature& CacheLineAligned();
 
   std::vector<PortSpec> inputs, outputs;
   std::vector<std::string> states;
@@ -90,6 +94,7 @@ class Signature {
   bool linear = false;
   bool noise = false;
   long decimates = 0, upsamples = 0;
+  bool cache_line_aligned = false;
 
  private:
   friend class Block;

@@ -166,6 +166,26 @@ TEST(Batch, FastModeDiffersOnlyByRounding) {
   }
 }
 
+TEST(Batch, ItsValuesStartOnCacheLines) {
+  // A batch's rows are shared out among threads by chunks of 64 lanes: each
+  // row starts on a 64-byte line, so no line holds two threads' values.
+  // Here after a scalar block, whose values come first.
+  std::string xml = Suspensions(13, kProbes);
+  xml.insert(xml.rfind("</diagram>"), R"(  <block name="lone" type="Integrator"/>
+)");
+  const Model batched = Load(xml, true);
+  Simulator sim(batched);
+  int checked = 0;
+  for (size_t b = 0; b < batched.blocks.size(); ++b) {
+    if (batched.blocks[b].type != "Batch") continue;
+    ++checked;
+    const auto line = [](const void* p) { return reinterpret_cast<std::uintptr_t>(p) % 64; };
+    EXPECT_EQ(line(sim.states().data() + sim.state_offset(static_cast<int>(b))), 0u);
+    EXPECT_EQ(line(sim.Signal({static_cast<int>(b), 0})), 0u);
+  }
+  EXPECT_EQ(checked, 1);
+}
+
 TEST(Batch, InstancesOfAnotherStructureStayApartAndCorrect) {
   // d5 has a four-pole damping filter: another structure, alone, scalar.
   std::string xml = Suspensions(13, kProbes, false);
