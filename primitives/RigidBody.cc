@@ -97,7 +97,7 @@ class RigidBodyLanes final : public LaneKernel {
  public:
   RigidBodyLanes(const std::vector<std::vector<double>>& k, int stride, const LaneOptions& o)
       : k_(k, stride) {
-    run_ = lanes::Dispatch<RigidBodyLanes>::Pick(o.fma, k_.uniform());
+    run_ = lanes::Dispatch<RigidBodyLanes>::Pick(o, k_.uniform());
   }
   void Output(const LaneFrame& f, int n, Tick) const override {
     for (int r = 0; r < 3; ++r)
@@ -105,7 +105,7 @@ class RigidBodyLanes final : public LaneKernel {
   }
   void Update(const LaneFrame& f, int n, Tick) const override { run_(*this, f, n, 1); }
 
-  template <bool kFma, bool kUniform>
+  template <bool kFma, bool kUniform, int G>
   E2E_LANE_INLINE static void Body(const RigidBodyLanes& k, const LaneFrame& f, int n, int) {
     // The driven inputs, in order, listed once: each group loads them once,
     // and the rows' sums over them have a length known to the compiler.
@@ -115,28 +115,28 @@ class RigidBodyLanes final : public LaneKernel {
       if (f.in[j]) in[driven] = f.in[j], column[driven++] = 36 + j;
     switch (driven) {
       case 0:
-        return Rows<kFma, kUniform, 0>(k, f, n, in, column);
+        return Rows<kFma, kUniform, G, 0>(k, f, n, in, column);
       case 1:
-        return Rows<kFma, kUniform, 1>(k, f, n, in, column);
+        return Rows<kFma, kUniform, G, 1>(k, f, n, in, column);
       case 2:
-        return Rows<kFma, kUniform, 2>(k, f, n, in, column);
+        return Rows<kFma, kUniform, G, 2>(k, f, n, in, column);
       case 3:
-        return Rows<kFma, kUniform, 3>(k, f, n, in, column);
+        return Rows<kFma, kUniform, G, 3>(k, f, n, in, column);
       case 4:
-        return Rows<kFma, kUniform, 4>(k, f, n, in, column);
+        return Rows<kFma, kUniform, G, 4>(k, f, n, in, column);
       default:
-        return Rows<kFma, kUniform, 5>(k, f, n, in, column);
+        return Rows<kFma, kUniform, G, 5>(k, f, n, in, column);
     }
   }
 
-  template <bool kFma, bool kUniform, int kDriven>
+  template <bool kFma, bool kUniform, int G, int kDriven>
   E2E_LANE_INLINE static void Rows(const RigidBodyLanes& k, const LaneFrame& f, int n,
                                    const double* const* in, const int* column) {
-    using lanes::At;
-    using lanes::G;
-    using lanes::Load;
     using lanes::Madd;
-    using lanes::V;
+    using V = lanes::VecOf<G>;
+    auto At = [](const double* data, int stride, int i, int l)
+                  E2E_LANE_INLINE_LAMBDA { return lanes::At<kUniform, V>(data, stride, i, l); };
+    auto Load = [](const double* p) E2E_LANE_INLINE_LAMBDA { return lanes::Load<V>(p); };
     const double* c = k.k_.For(f);
     const int cs = k.k_.stride();
     double* const x0 = f.x;
@@ -147,14 +147,14 @@ class RigidBodyLanes final : public LaneKernel {
       for (int d = 0; d < kDriven; ++d) u[d] = Load(in[d] + g);
 #pragma GCC unroll 6
       for (int i = 0; i < 6; ++i) {
-        V s = At<kUniform>(c, cs, 6 * i, g) * x[0];
+        V s = At(c, cs, 6 * i, g) * x[0];
 #pragma GCC unroll 5
-        for (int j = 1; j < 6; ++j) s = Madd<kFma>(At<kUniform>(c, cs, 6 * i + j, g), x[j], s);
+        for (int j = 1; j < 6; ++j) s = Madd<kFma>(At(c, cs, 6 * i + j, g), x[j], s);
         if constexpr (kDriven > 0) {
-          V q = At<kUniform>(c, cs, column[0] + 5 * i, g) * u[0];
+          V q = At(c, cs, column[0] + 5 * i, g) * u[0];
 #pragma GCC unroll 5
           for (int d = 1; d < kDriven; ++d)
-            q = Madd<kFma>(At<kUniform>(c, cs, column[d] + 5 * i, g), u[d], q);
+            q = Madd<kFma>(At(c, cs, column[d] + 5 * i, g), u[d], q);
           s = s + q;
         }
         next[i] = s;

@@ -1,6 +1,12 @@
 // WhiteNoise: out = sigma·n_k, n_k independent standard Gaussian samples
 // (support/Random.h). No inputs; the generator is the block's discrete state,
 // seeded from the run's stream for the block (engine/core/Streams.h).
+// GCC 12's AVX-512 intrinsics (shifts, rotations, gathers) start from an
+// "undefined" register, which its -Wmaybe-uninitialized takes for an
+// uninitialized value; the pragma comes before their header is read.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <cstring>
 
 #include "engine/core/Catalogue.h"
@@ -41,7 +47,8 @@ class WhiteNoise final : public Primitive<WhiteNoise> {
 // (with AVX2 and glibc's vector math, libmvec): four lanes at once — the
 // same xoshiro256** bits and the same uniforms, the Box–Muller logarithm,
 // sine and cosine from libmvec (within 4 ulp of libm's), so each sample is
-// within a few ulp of the exact one and the streams stay the same streams.
+// within a few ulp of the exact one and the streams stay the same streams;
+// eight lanes at once where the machine has AVX-512.
 #if E2E_LANES_X86 && defined(E2ESIM_HAVE_LIBMVEC)
 // Declared for the AVX2 target they are built for: their vector
 // arguments pass in ymm registers (clang refuses the call otherwise).
@@ -49,6 +56,9 @@ extern "C" {
 E2E_TARGET_FMA __m256d _ZGVdN4v_log(__m256d);
 E2E_TARGET_FMA __m256d _ZGVdN4v_sin(__m256d);
 E2E_TARGET_FMA __m256d _ZGVdN4v_cos(__m256d);
+E2E_TARGET_AVX512 __m512d _ZGVeN8v_log(__m512d);
+E2E_TARGET_AVX512 __m512d _ZGVeN8v_sin(__m512d);
+E2E_TARGET_AVX512 __m512d _ZGVeN8v_cos(__m512d);
 }
 
 namespace vector_gaussian {
@@ -122,6 +132,55 @@ E2E_TARGET_FMA void Four(std::uint64_t* w, const double* sigma, double* out) {
   }
 }
 
+// The same for eight lanes with AVX-512 (one register each): xoshiro256**
+// with its rotations in one instruction, (bits >> 11) converted exactly
+// (below 2^53), libmvec's 8-lane logarithm, sine and cosine.
+E2E_TARGET_AVX512 inline __m512i Next8(__m512i s[4]) {
+  const __m512i five = _mm512_add_epi64(_mm512_slli_epi64(s[1], 2), s[1]);
+  const __m512i r7 = _mm512_rol_epi64(five, 7);
+  const __m512i result = _mm512_add_epi64(_mm512_slli_epi64(r7, 3), r7);
+  const __m512i t = _mm512_slli_epi64(s[1], 17);
+  s[2] = _mm512_xor_si512(s[2], s[0]);
+  s[3] = _mm512_xor_si512(s[3], s[1]);
+  s[1] = _mm512_xor_si512(s[1], s[2]);
+  s[0] = _mm512_xor_si512(s[0], s[3]);
+  s[2] = _mm512_xor_si512(s[2], t);
+  s[3] = _mm512_rol_epi64(s[3], 45);
+  return result;
+}
+
+E2E_TARGET_AVX512 void Eight(std::uint64_t* w, const double* sigma, double* out) {
+  constexpr int n = kGaussianWords;
+  // Lane l's word i at w[l·n + i].
+  const __m512i lane =
+      _mm512_mullo_epi64(_mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0), _mm512_set1_epi64(n));
+  const __m512d sig = _mm512_loadu_pd(sigma);
+  if (w[5]) {
+    const __m512d spare = _mm512_i64gather_pd(_mm512_add_epi64(lane, _mm512_set1_epi64(4)), w, 8);
+    _mm512_i64scatter_epi64(w, _mm512_add_epi64(lane, _mm512_set1_epi64(5)), _mm512_setzero_si512(),
+                            8);
+    _mm512_storeu_pd(out, _mm512_mul_pd(sig, spare));
+    return;
+  }
+  __m512i s[4];
+  for (int i = 0; i < 4; ++i)
+    s[i] = _mm512_i64gather_epi64(_mm512_add_epi64(lane, _mm512_set1_epi64(i)), w, 8);
+  const __m512d scale = _mm512_set1_pd(0x1.0p-53);
+  const __m512d u1 = _mm512_mul_pd(
+      _mm512_add_pd(_mm512_cvtepu64_pd(_mm512_srli_epi64(Next8(s), 11)), _mm512_set1_pd(1.0)),
+      scale);
+  const __m512d u2 = _mm512_mul_pd(_mm512_cvtepu64_pd(_mm512_srli_epi64(Next8(s), 11)), scale);
+  const __m512d r = _mm512_sqrt_pd(_mm512_mul_pd(_mm512_set1_pd(-2.0), _ZGVeN8v_log(u1)));
+  const __m512d angle = _mm512_mul_pd(_mm512_set1_pd(2.0 * M_PI), u2);
+  const __m512d spare = _mm512_mul_pd(r, _ZGVeN8v_sin(angle));
+  const __m512d sample = _mm512_mul_pd(r, _ZGVeN8v_cos(angle));
+  for (int i = 0; i < 4; ++i)
+    _mm512_i64scatter_epi64(w, _mm512_add_epi64(lane, _mm512_set1_epi64(i)), s[i], 8);
+  _mm512_i64scatter_pd(w, _mm512_add_epi64(lane, _mm512_set1_epi64(4)), spare, 8);
+  _mm512_i64scatter_epi64(w, _mm512_add_epi64(lane, _mm512_set1_epi64(5)), _mm512_set1_epi64(1), 8);
+  _mm512_storeu_pd(out, _mm512_mul_pd(sig, sample));
+}
+
 }  // namespace vector_gaussian
 #define E2E_VECTOR_GAUSSIAN 1
 #else
@@ -130,13 +189,29 @@ E2E_TARGET_FMA void Four(std::uint64_t* w, const double* sigma, double* out) {
 
 class WhiteNoiseLanes final : public LaneKernel {
  public:
-  WhiteNoiseLanes(std::vector<double> sigma, bool fast)
-      : sigma_(std::move(sigma)), vector_(fast && E2E_VECTOR_GAUSSIAN && HaveFma()) {}
+  WhiteNoiseLanes(std::vector<double> sigma, const LaneOptions& o)
+      : sigma_(std::move(sigma)),
+        vector_(o.fma && E2E_VECTOR_GAUSSIAN && HaveFma()),
+        wide_(vector_ && o.wide && HaveAvx512()) {}
   bool Random() const override { return true; }
   void Output(const LaneFrame& f, int n, Tick) const override {
     const double* sigma = sigma_.data() + f.first_lane;
     int l = 0;
 #if E2E_VECTOR_GAUSSIAN
+    if (wide_) {
+      constexpr int w = kGaussianWords;
+      for (; l + 8 <= n; l += 8) {
+        std::uint64_t* words = f.words + static_cast<long>(l) * w;
+        const std::uint64_t spare = words[5];
+        bool same = true;
+        for (int k = 1; k < 8; ++k) same = same && words[k * w + 5] == spare;
+        if (!same) {
+          for (int k = 0; k < 8; ++k) f.out[l + k] = sigma[l + k] * NextGaussian(words + k * w);
+          continue;
+        }
+        vector_gaussian::Eight(words, sigma + l, f.out + l);
+      }
+    }
     if (vector_) {
       constexpr int w = kGaussianWords;
       for (; l + 4 <= n; l += 4) {
@@ -156,7 +231,7 @@ class WhiteNoiseLanes final : public LaneKernel {
 
  private:
   std::vector<double> sigma_;
-  bool vector_;
+  bool vector_, wide_;
 };
 
 std::shared_ptr<const LaneKernel> WhiteNoise::Lanes(const std::vector<const Block*>& lanes,
@@ -167,7 +242,7 @@ std::shared_ptr<const LaneKernel> WhiteNoise::Lanes(const std::vector<const Bloc
     if (!w) return nullptr;
     sigma.push_back(w->sigma());
   }
-  return std::make_shared<WhiteNoiseLanes>(std::move(sigma), options.fma);
+  return std::make_shared<WhiteNoiseLanes>(std::move(sigma), options);
 }
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {

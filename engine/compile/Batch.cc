@@ -57,6 +57,16 @@ bool HaveFma() {
 #endif
 }
 
+bool HaveAvx512() {
+#if E2E_LANES_X86
+  static const bool yes = HaveFma() && __builtin_cpu_supports("avx512f") &&
+                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+  return yes;
+#else
+  return false;
+#endif
+}
+
 // ---- The batch block -------------------------------------------------------------
 
 namespace {

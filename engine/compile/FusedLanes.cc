@@ -10,7 +10,6 @@ namespace e2e {
 
 namespace {
 
-using lanes::G;
 using lanes::Madd;
 
 // out_i = Σ_j a_ij·in_j, from 0, j in order (the GatherKernel's sums);
@@ -20,13 +19,13 @@ class MatrixLanes final : public LaneKernel {
   MatrixLanes(int rows, int cols, const std::vector<std::vector<double>>& a, int stride,
               const LaneOptions& o)
       : rows_(rows), cols_(cols), a_(a, stride) {
-    run_ = lanes::Dispatch<MatrixLanes>::Pick(o.fma, a_.uniform());
+    run_ = lanes::Dispatch<MatrixLanes>::Pick(o, a_.uniform());
   }
   void Output(const LaneFrame& f, int n, Tick) const override { run_(*this, f, n, 0); }
 
-  template <bool kFma, bool kUniform>
+  template <bool kFma, bool kUniform, int G>
   E2E_LANE_INLINE static void Body(const MatrixLanes& k, const LaneFrame& f, int n, int) {
-    using lanes::V;
+    using V = lanes::VecOf<G>;
     const double* a = k.a_.For(f);
     const int as = k.a_.stride();
     for (int g = 0; g < n; g += G)
@@ -34,8 +33,8 @@ class MatrixLanes final : public LaneKernel {
         V s{};
         for (int j = 0; j < k.cols_; ++j)
           if (f.in[j])
-            s = Madd<kFma>(lanes::At<kUniform>(a, as, i * k.cols_ + j, g), lanes::Load(f.in[j] + g),
-                           s);
+            s = Madd<kFma>(lanes::At<kUniform, V>(a, as, i * k.cols_ + j, g),
+                           lanes::Load<V>(f.in[j] + g), s);
         lanes::Store(f.out + i * f.stride + g, s);
       }
   }
@@ -58,27 +57,28 @@ class ControllerLanes final : public LaneKernel {
   ControllerLanes(Shape shape, const std::vector<std::vector<double>>& k, int stride,
                   const LaneOptions& o)
       : s_(std::move(shape)), k_(k, stride) {
-    run_ = lanes::Dispatch<ControllerLanes>::Pick(o.fma, k_.uniform());
+    run_ = lanes::Dispatch<ControllerLanes>::Pick(o, k_.uniform());
   }
   void Output(const LaneFrame& f, int n, Tick) const override { run_(*this, f, n, 0); }
   void Update(const LaneFrame& f, int n, Tick) const override { run_(*this, f, n, 1); }
   void OutputAndUpdate(const LaneFrame& f, int n, Tick) const override { run_(*this, f, n, 2); }
 
-  template <bool kFma, bool kUniform>
+  template <bool kFma, bool kUniform, int G>
   E2E_LANE_INLINE static void Body(const ControllerLanes& k, const LaneFrame& f, int n, int op) {
     if (op == 0) {
-      Step<kFma, kUniform, 0>(k, f, n);
+      Step<kFma, kUniform, G, 0>(k, f, n);
     } else if (op == 1) {
-      Step<kFma, kUniform, 1>(k, f, n);
+      Step<kFma, kUniform, G, 1>(k, f, n);
     } else {
-      Step<kFma, kUniform, 2>(k, f, n);
+      Step<kFma, kUniform, G, 2>(k, f, n);
     }
   }
 
-  template <bool kFma, bool kUniform, int kOp>
+  template <bool kFma, bool kUniform, int G, int kOp>
   E2E_LANE_INLINE static void Step(const ControllerLanes& k, const LaneFrame& f, int n) {
-    using lanes::At;
-    using lanes::V;
+    using V = lanes::VecOf<G>;
+    auto At = [](const double* data, int stride, int i, int l)
+                  E2E_LANE_INLINE_LAMBDA { return lanes::At<kUniform, V>(data, stride, i, l); };
     const Shape& s = k.s_;
     const double* c = k.k_.For(f);
     const int cs = k.k_.stride();
@@ -108,22 +108,21 @@ class ControllerLanes final : public LaneKernel {
         continue;
       }
       V u_in[FusedController::kMax], out[FusedController::kMax];
-      for (int d = 0; d < driven; ++d) u_in[d] = lanes::Load(in[d] + g);
+      for (int d = 0; d < driven; ++d) u_in[d] = lanes::Load<V>(in[d] + g);
       for (int ch = 0; ch < channels; ++ch) {
         V u{};
         for (int d = 0; d < driven; ++d)
-          u = Madd<kFma>(At<kUniform>(c, cs, ch * inputs + column[d], g), u_in[d], u);
-        u = u + At<kUniform>(c, cs, offset_at + ch, g);
+          u = Madd<kFma>(At(c, cs, ch * inputs + column[d], g), u_in[d], u);
+        u = u + At(c, cs, offset_at + ch, g);
         u = lanes::Cascade<kFma, kUniform, kOp>(c, cs, sections_at + 5 * first[ch], count[ch], u,
                                                 x + 2 * first[ch] * sx + g,
                                                 scratch + first[ch] * sx + g, sx, g);
-        out[ch] = lanes::Limit(At<kUniform>(c, cs, gain_at + ch, g) * u,
-                               At<kUniform>(c, cs, limit_at + ch, g));
+        out[ch] = lanes::Limit(At(c, cs, gain_at + ch, g) * u, At(c, cs, limit_at + ch, g));
       }
       for (int i = 0; i < outputs; ++i) {
         V y{};
         for (int ch = 0; ch < channels; ++ch)
-          y = Madd<kFma>(At<kUniform>(c, cs, o_at + i * channels + ch, g), out[ch], y);
+          y = Madd<kFma>(At(c, cs, o_at + i * channels + ch, g), out[ch], y);
         lanes::Store(out0 + i * so + g, y);
       }
     }

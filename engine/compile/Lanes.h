@@ -40,6 +40,9 @@ constexpr int kLaneGroup = 8;
 
 struct LaneOptions {
   bool fma = false;  // fused multiply-adds (and vector random numbers): not bit for bit
+  // With fma, on a machine with AVX-512: vectors of 8 lanes (else 4). The
+  // same operations per lane either way.
+  bool wide = true;
 };
 
 struct LaneFrame {
@@ -104,6 +107,7 @@ std::shared_ptr<const LaneKernel> BankLanes(const std::vector<const Block*>& lan
 // has them, else the compiler's baseline (SSE2 on x86-64).
 bool HaveAvx2();
 bool HaveFma();
+bool HaveAvx512();  // F, DQ and VL
 
 }  // namespace e2e
 
@@ -113,9 +117,12 @@ bool HaveFma();
 #define E2E_LANES_X86 1
 #define E2E_TARGET_AVX2 __attribute__((target("avx2")))
 #define E2E_TARGET_FMA __attribute__((target("avx2,fma")))
+#define E2E_TARGET_AVX512 __attribute__((target("avx2,fma,avx512f,avx512dq,avx512vl")))
 #else
 #define E2E_LANES_X86 0
 #define E2E_TARGET_AVX2
 #define E2E_TARGET_FMA
+#define E2E_TARGET_AVX512
 #endif
 #define E2E_LANE_INLINE inline __attribute__((always_inline))
+#define E2E_LANE_INLINE_LAMBDA __attribute__((always_inline))

@@ -13,48 +13,74 @@
 namespace e2e::lanes {
 
 // Lanes per vector: one AVX2 register (two SSE2 registers); kLaneGroup is
-// a multiple.
+// a multiple. The fast kernels on a machine with AVX-512 take vectors of
+// 8 (kWide), one register each.
 constexpr int G = 4;
-static_assert(kLaneGroup % G == 0, "groups of whole vectors");
+constexpr int kWide = 8;
+static_assert(kLaneGroup % G == 0 && kLaneGroup % kWide == 0, "groups of whole vectors");
 
-// A vector of lanes: GCC's vector extension, which the compiler lowers to
+// A vector of W lanes: GCC's vector extension, which the compiler lowers to
 // the target's registers. Each lane's operation is the IEEE operation of
 // the scalar code: exact (see Madd for fused multiply-adds).
-typedef double V __attribute__((vector_size(G * sizeof(double))));
+// (Spelled out per width: GCC drops an attribute of an alias template.)
+template <int W>
+struct VecType;
+template <>
+struct VecType<4> {
+  typedef double type __attribute__((vector_size(4 * sizeof(double))));
+};
+template <>
+struct VecType<8> {
+  typedef double type __attribute__((vector_size(8 * sizeof(double))));
+};
+template <int W>
+using VecOf = typename VecType<W>::type;
+using V = VecOf<G>;
+static_assert(sizeof(VecOf<G>) == G * sizeof(double) &&
+              sizeof(VecOf<kWide>) == kWide * sizeof(double));
 
-E2E_LANE_INLINE V Load(const double* p) {
-  V v;
+template <class T = V>
+E2E_LANE_INLINE T Load(const double* p) {
+  T v;
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
-E2E_LANE_INLINE void Store(double* p, V v) { __builtin_memcpy(p, &v, sizeof v); }
-E2E_LANE_INLINE V Splat(double x) { return V{} + x; }
+template <class T>
+E2E_LANE_INLINE void Store(double* p, T v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
+template <class T = V>
+E2E_LANE_INLINE T Splat(double x) {
+  return T{} + x;
+}
 
 // Constant i of the group starting at lane l: once for all lanes
 // (kUniform) or per lane.
-template <bool kUniform>
-E2E_LANE_INLINE V At(const double* data, int stride, int i, int l) {
+template <bool kUniform, class T = V>
+E2E_LANE_INLINE T At(const double* data, int stride, int i, int l) {
   if constexpr (kUniform) {
-    return Splat(data[i]);
+    return Splat<T>(data[i]);
   } else {
-    return Load(data + i * stride + l);
+    return Load<T>(data + i * stride + l);
   }
 }
 
 // a·b + c. In the functions compiled for FMA (the kFma instantiations,
-// E2E_TARGET_FMA) the compiler contracts it, and every other a·b ± c of
-// the kernel, into one fused multiply-add (-ffp-contract=fast, set for the
-// project); the exact ones are compiled for targets without FMA (AVX2,
-// the x86-64 baseline), as the scalar engine is, so they keep two roundings.
-template <bool kFma>
-E2E_LANE_INLINE V Madd(V a, V b, V c) {
+// E2E_TARGET_FMA and E2E_TARGET_AVX512) the compiler contracts it, and
+// every other a·b ± c of the kernel, into one fused multiply-add
+// (-ffp-contract=fast, set for the project); the exact ones are compiled
+// for targets without FMA (AVX2, the x86-64 baseline), as the scalar
+// engine is, so they keep two roundings.
+template <bool kFma, class T>
+E2E_LANE_INLINE T Madd(T a, T b, T c) {
   return a * b + c;
 }
 
 // The scalar engine's limit (ApplyLimit, engine/kernels/Sections.h) per lane.
-E2E_LANE_INLINE V Limit(V y, V limit) {
-  const V lo = -limit;
-  const V clamped = (y < lo) ? lo : ((limit < y) ? limit : y);
+template <class T>
+E2E_LANE_INLINE T Limit(T y, T limit) {
+  const T lo = -limit;
+  const T clamped = (y < lo) ? lo : ((limit < y) ? limit : y);
   return (limit > 0) ? clamped : y;
 }
 
@@ -65,51 +91,59 @@ E2E_LANE_INLINE V Limit(V y, V limit) {
 // v (rows `stride` apart, the group at lane 0 of each, its constants at l0).
 //   kOp 0: u ← the output, inputs noted in v;  kOp 2: output and states;
 //   kOp 1: the states from v.
-template <bool kFma, bool kUniform, int kOp>
-E2E_LANE_INLINE V Cascade(const double* k, int ks, int first, int count, V u, double* x, double* v,
+template <bool kFma, bool kUniform, int kOp, class T>
+E2E_LANE_INLINE T Cascade(const double* k, int ks, int first, int count, T u, double* x, double* v,
                           int stride, int l0) {
   for (int j = 0; j < count; ++j) {
     const int c = first + 5 * j;
     double* x1 = x + (2 * j) * stride;
     double* x2 = x + (2 * j + 1) * stride;
-    const V a = Load(x1), b = Load(x2);
-    const V in = kOp == 1 ? Load(v + j * stride) : u;
+    const T a = Load<T>(x1), b = Load<T>(x2);
+    const T in = kOp == 1 ? Load<T>(v + j * stride) : u;
     if constexpr (kOp != 1) {
       u = Madd<kFma>(
-          At<kUniform>(k, ks, c + 2, l0), b,
-          Madd<kFma>(At<kUniform>(k, ks, c + 1, l0), a, At<kUniform>(k, ks, c, l0) * in));
+          At<kUniform, T>(k, ks, c + 2, l0), b,
+          Madd<kFma>(At<kUniform, T>(k, ks, c + 1, l0), a, At<kUniform, T>(k, ks, c, l0) * in));
       if constexpr (kOp == 0) Store(v + j * stride, in);
     }
     if constexpr (kOp != 0) {
       Store(x1, a + b);
-      const V d0 = At<kUniform>(k, ks, c + 3, l0), d1 = At<kUniform>(k, ks, c + 4, l0);
+      const T d0 = At<kUniform, T>(k, ks, c + 3, l0), d1 = At<kUniform, T>(k, ks, c + 4, l0);
       Store(x2, b + (in - d0 * a - d1 * b));
     }
   }
   return u;
 }
 
-// Picks K::Body<kFma, kUniform>(kernel, frame, n, op) for the machine:
-// compiled for AVX2 with FMA (fast), AVX2 (exact) or the baseline.
+// Picks K::Body<kFma, kUniform, W>(kernel, frame, n, op) for the machine:
+// compiled for AVX-512 with vectors of 8 (fast, where the machine has it),
+// AVX2 with FMA (fast), AVX2 (exact) or the baseline, the last three with
+// vectors of 4.
 template <class K>
 struct Dispatch {
   using Fn = void (*)(const K&, const LaneFrame&, int, int);
   template <bool U>
   static void Base(const K& k, const LaneFrame& f, int n, int op) {
-    K::template Body<false, U>(k, f, n, op);
+    K::template Body<false, U, G>(k, f, n, op);
   }
 #if E2E_LANES_X86
   template <bool U>
   E2E_TARGET_AVX2 static void Avx2(const K& k, const LaneFrame& f, int n, int op) {
-    K::template Body<false, U>(k, f, n, op);
+    K::template Body<false, U, G>(k, f, n, op);
   }
   template <bool U>
   E2E_TARGET_FMA static void Fma(const K& k, const LaneFrame& f, int n, int op) {
-    K::template Body<true, U>(k, f, n, op);
+    K::template Body<true, U, G>(k, f, n, op);
+  }
+  template <bool U>
+  E2E_TARGET_AVX512 static void Avx512(const K& k, const LaneFrame& f, int n, int op) {
+    K::template Body<true, U, kWide>(k, f, n, op);
   }
 #endif
-  static Fn Pick(bool fma, bool uniform) {
+  static Fn Pick(const LaneOptions& o, bool uniform) {
+    const bool fma = o.fma;
 #if E2E_LANES_X86
+    if (fma && o.wide && HaveAvx512()) return uniform ? &Avx512<true> : &Avx512<false>;
     if (fma && HaveFma()) return uniform ? &Fma<true> : &Fma<false>;
     if (HaveAvx2()) return uniform ? &Avx2<true> : &Avx2<false>;
 #endif

@@ -53,12 +53,14 @@ const char* kProbes = R"(  <probe signal="d0.x"/><probe signal="d1.sus.mirror.pi
   <probe signal="d12.sus.mirror.yaw"/><probe signal="d11.sus.mirror.yaw_dot"/>
 )";
 
-Model Load(const std::string& xml, bool batch, bool fma = false, BatchReport* report = nullptr) {
+Model Load(const std::string& xml, bool batch, bool fma = false, BatchReport* report = nullptr,
+           bool wide = true) {
   Model m = BuildXml(xml);
   FuseLinearBlocks(m);
   if (batch) {
     LaneOptions o;
     o.fma = fma;
+    o.wide = wide;
     const BatchReport r = BatchInstances(m, o);
     if (report) *report = r;
   }
@@ -147,22 +149,38 @@ TEST(Batch, WorkerThreadsComputeInTheCallersArithmeticMode) {
 }
 
 TEST(Batch, FastModeDiffersOnlyByRounding) {
-  const std::string xml = Suspensions(16, kProbes);
-  const Model exact = Load(xml, true), fast = Load(xml, true, true);
-  const auto a = Record(exact, 1), b = Record(fast, 1);
-  bool any_difference = false;
-  for (size_t p = 0; p < a.size(); ++p) {
-    double scale = 0, worst = 0;
-    for (size_t k = 0; k < a[p].size(); ++k) {
-      scale = std::max(scale, std::fabs(a[p][k]));
-      worst = std::max(worst, std::fabs(a[p][k] - b[p][k]));
+  // 13 lanes: a group of 8, one of 4 and one lane alone (the vector
+  // Gaussians' three paths); 16: two whole groups of 8. Vectors of 4 and,
+  // where the machine has AVX-512, of 8.
+  for (const int lanes : {13, 16}) {
+    const std::string xml = Suspensions(lanes, kProbes);
+    const Model exact = Load(xml, true);
+    const auto a = Record(exact, 1);
+    std::vector<std::vector<std::vector<double>>> by_width;
+    for (const bool wide : {false, true}) {
+      const Model fast = Load(xml, true, true, nullptr, wide);
+      const auto b = Record(fast, 1);
+      bool any_difference = false;
+      for (size_t p = 0; p < a.size(); ++p) {
+        double scale = 0, worst = 0;
+        for (size_t k = 0; k < a[p].size(); ++k) {
+          scale = std::max(scale, std::fabs(a[p][k]));
+          worst = std::max(worst, std::fabs(a[p][k] - b[p][k]));
+        }
+        EXPECT_LT(worst, 1e-12 * scale)
+            << exact.probes[p].name << " lanes " << lanes << " wide " << wide;
+        any_difference |= worst > 0;
+      }
+      // On a machine with FMA the fast kernels do round differently.
+      if (HaveFma()) {
+        EXPECT_TRUE(any_difference);
+      }
+      by_width.push_back(b);
     }
-    EXPECT_LT(worst, 1e-12 * scale) << exact.probes[p].name;
-    any_difference |= worst > 0;
-  }
-  // On a machine with FMA the fast kernels do round differently.
-  if (HaveFma()) {
-    EXPECT_TRUE(any_difference);
+    // Without AVX-512 the two are one path, the same to the bit.
+    if (!HaveAvx512()) {
+      EXPECT_EQ(by_width[0], by_width[1]);
+    }
   }
 }
 
