@@ -94,24 +94,19 @@ E2E_TARGET_FMA inline __m256d Top53(__m256i bits) {
   return _mm256_add_pd(_mm256_mul_pd(dhi, _mm256_set1_pd(4294967296.0)), dlo);
 }
 
-// Four lanes' samples, words at w + l·kGaussianWords; all four have a
-// spare, or none has (else the caller draws them one by one).
-E2E_TARGET_FMA void Four(std::uint64_t* w, const double* sigma, double* out) {
-  constexpr int n = kGaussianWords;
-  if (w[5]) {
-    for (int l = 0; l < 4; ++l) {
-      double spare;
-      std::memcpy(&spare, &w[l * n + 4], sizeof spare);
-      w[l * n + 5] = 0;
-      out[l] = sigma[l] * spare;
-    }
+// Four lanes' samples. Their words are rows (LaneKernel::WordsByRow):
+// word i of lane l at w[i·stride + l]. All four have a spare, or none has
+// (else the caller draws them one by one).
+E2E_TARGET_FMA void Four(std::uint64_t* w, long stride, const double* sigma, double* out) {
+  auto row = [&](int i) { return reinterpret_cast<__m256i*>(w + i * stride); };
+  const __m256d sig = _mm256_loadu_pd(sigma);
+  if (w[5 * stride]) {
+    _mm256_storeu_si256(row(5), _mm256_setzero_si256());
+    _mm256_storeu_pd(out, _mm256_mul_pd(sig, _mm256_loadu_pd(reinterpret_cast<double*>(row(4)))));
     return;
   }
   __m256i s[4];
-  for (int i = 0; i < 4; ++i)
-    s[i] = _mm256_set_epi64x(static_cast<long long>(w[3 * n + i]),
-                             static_cast<long long>(w[2 * n + i]), static_cast<long long>(w[n + i]),
-                             static_cast<long long>(w[i]));
+  for (int i = 0; i < 4; ++i) s[i] = _mm256_loadu_si256(row(i));
   const __m256d scale = _mm256_set1_pd(0x1.0p-53);
   const __m256d u1 = _mm256_mul_pd(_mm256_add_pd(Top53(Next(s)), _mm256_set1_pd(1.0)), scale);
   const __m256d u2 = _mm256_mul_pd(Top53(Next(s)), scale);
@@ -119,17 +114,10 @@ E2E_TARGET_FMA void Four(std::uint64_t* w, const double* sigma, double* out) {
   const __m256d angle = _mm256_mul_pd(_mm256_set1_pd(2.0 * M_PI), u2);
   const __m256d spare = _mm256_mul_pd(r, _ZGVdN4v_sin(angle));
   const __m256d sample = _mm256_mul_pd(r, _ZGVdN4v_cos(angle));
-  alignas(32) std::uint64_t words[4][4];
-  alignas(32) double sp[4], sa[4];
-  for (int i = 0; i < 4; ++i) _mm256_store_si256(reinterpret_cast<__m256i*>(words[i]), s[i]);
-  _mm256_store_pd(sp, spare);
-  _mm256_store_pd(sa, sample);
-  for (int l = 0; l < 4; ++l) {
-    for (int i = 0; i < 4; ++i) w[l * n + i] = words[i][l];
-    std::memcpy(&w[l * n + 4], &sp[l], sizeof(double));
-    w[l * n + 5] = 1;
-    out[l] = sigma[l] * sa[l];
-  }
+  for (int i = 0; i < 4; ++i) _mm256_storeu_si256(row(i), s[i]);
+  _mm256_storeu_pd(reinterpret_cast<double*>(row(4)), spare);
+  _mm256_storeu_si256(row(5), _mm256_set1_epi64x(1));
+  _mm256_storeu_pd(out, _mm256_mul_pd(sig, sample));
 }
 
 // The same for eight lanes with AVX-512 (one register each): xoshiro256**
@@ -149,22 +137,16 @@ E2E_TARGET_AVX512 inline __m512i Next8(__m512i s[4]) {
   return result;
 }
 
-E2E_TARGET_AVX512 void Eight(std::uint64_t* w, const double* sigma, double* out) {
-  constexpr int n = kGaussianWords;
-  // Lane l's word i at w[l·n + i].
-  const __m512i lane =
-      _mm512_mullo_epi64(_mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0), _mm512_set1_epi64(n));
+E2E_TARGET_AVX512 void Eight(std::uint64_t* w, long stride, const double* sigma, double* out) {
+  auto row = [&](int i) { return static_cast<void*>(w + i * stride); };
   const __m512d sig = _mm512_loadu_pd(sigma);
-  if (w[5]) {
-    const __m512d spare = _mm512_i64gather_pd(_mm512_add_epi64(lane, _mm512_set1_epi64(4)), w, 8);
-    _mm512_i64scatter_epi64(w, _mm512_add_epi64(lane, _mm512_set1_epi64(5)), _mm512_setzero_si512(),
-                            8);
-    _mm512_storeu_pd(out, _mm512_mul_pd(sig, spare));
+  if (w[5 * stride]) {
+    _mm512_storeu_si512(row(5), _mm512_setzero_si512());
+    _mm512_storeu_pd(out, _mm512_mul_pd(sig, _mm512_loadu_pd(row(4))));
     return;
   }
   __m512i s[4];
-  for (int i = 0; i < 4; ++i)
-    s[i] = _mm512_i64gather_epi64(_mm512_add_epi64(lane, _mm512_set1_epi64(i)), w, 8);
+  for (int i = 0; i < 4; ++i) s[i] = _mm512_loadu_si512(row(i));
   const __m512d scale = _mm512_set1_pd(0x1.0p-53);
   const __m512d u1 = _mm512_mul_pd(
       _mm512_add_pd(_mm512_cvtepu64_pd(_mm512_srli_epi64(Next8(s), 11)), _mm512_set1_pd(1.0)),
@@ -174,10 +156,9 @@ E2E_TARGET_AVX512 void Eight(std::uint64_t* w, const double* sigma, double* out)
   const __m512d angle = _mm512_mul_pd(_mm512_set1_pd(2.0 * M_PI), u2);
   const __m512d spare = _mm512_mul_pd(r, _ZGVeN8v_sin(angle));
   const __m512d sample = _mm512_mul_pd(r, _ZGVeN8v_cos(angle));
-  for (int i = 0; i < 4; ++i)
-    _mm512_i64scatter_epi64(w, _mm512_add_epi64(lane, _mm512_set1_epi64(i)), s[i], 8);
-  _mm512_i64scatter_pd(w, _mm512_add_epi64(lane, _mm512_set1_epi64(4)), spare, 8);
-  _mm512_i64scatter_epi64(w, _mm512_add_epi64(lane, _mm512_set1_epi64(5)), _mm512_set1_epi64(1), 8);
+  for (int i = 0; i < 4; ++i) _mm512_storeu_si512(row(i), s[i]);
+  _mm512_storeu_pd(row(4), spare);
+  _mm512_storeu_si512(row(5), _mm512_set1_epi64(1));
   _mm512_storeu_pd(out, _mm512_mul_pd(sig, sample));
 }
 
@@ -194,35 +175,34 @@ class WhiteNoiseLanes final : public LaneKernel {
         vector_(o.fma && E2E_VECTOR_GAUSSIAN && HaveFma()),
         wide_(vector_ && o.wide && HaveAvx512()) {}
   bool Random() const override { return true; }
+  // The vector generators read each word of 4 or 8 lanes with one load.
+  bool WordsByRow() const override { return vector_; }
   void Output(const LaneFrame& f, int n, Tick) const override {
     const double* sigma = sigma_.data() + f.first_lane;
     int l = 0;
 #if E2E_VECTOR_GAUSSIAN
-    if (wide_) {
-      constexpr int w = kGaussianWords;
-      for (; l + 8 <= n; l += 8) {
-        std::uint64_t* words = f.words + static_cast<long>(l) * w;
-        const std::uint64_t spare = words[5];
-        bool same = true;
-        for (int k = 1; k < 8; ++k) same = same && words[k * w + 5] == spare;
-        if (!same) {
-          for (int k = 0; k < 8; ++k) f.out[l + k] = sigma[l + k] * NextGaussian(words + k * w);
-          continue;
-        }
-        vector_gaussian::Eight(words, sigma + l, f.out + l);
-      }
-    }
     if (vector_) {
-      constexpr int w = kGaussianWords;
+      const long stride = f.stride_x;
+      // Groups whose lanes all have a spare, or none has; others (and the
+      // last lanes) one by one.
+      auto same = [&](int first, int count) {
+        const std::uint64_t* flag = f.words + 5 * stride + first;
+        for (int k = 1; k < count; ++k)
+          if (flag[k] != flag[0]) return false;
+        return true;
+      };
+      if (wide_)
+        for (; l + 8 <= n && same(l, 8); l += 8)
+          vector_gaussian::Eight(f.words + l, stride, sigma + l, f.out + l);
       for (; l + 4 <= n; l += 4) {
-        std::uint64_t* words = f.words + static_cast<long>(l) * w;
-        const std::uint64_t spare = words[5];
-        if (words[w + 5] != spare || words[2 * w + 5] != spare || words[3 * w + 5] != spare) {
-          for (int k = 0; k < 4; ++k) f.out[l + k] = sigma[l + k] * NextGaussian(words + k * w);
-          continue;
+        if (same(l, 4)) {
+          vector_gaussian::Four(f.words + l, stride, sigma + l, f.out + l);
+        } else {
+          for (int k = l; k < l + 4; ++k) f.out[k] = sigma[k] * ByRow(f.words + k, stride);
         }
-        vector_gaussian::Four(words, sigma + l, f.out + l);
       }
+      for (; l < n; ++l) f.out[l] = sigma[l] * ByRow(f.words + l, stride);
+      return;
     }
 #endif
     for (; l < n; ++l)
@@ -230,6 +210,15 @@ class WhiteNoiseLanes final : public LaneKernel {
   }
 
  private:
+  // One lane's sample from words kept as rows.
+  static double ByRow(std::uint64_t* w, long stride) {
+    std::uint64_t one[kGaussianWords];
+    for (int i = 0; i < kGaussianWords; ++i) one[i] = w[i * stride];
+    const double x = NextGaussian(one);
+    for (int i = 0; i < kGaussianWords; ++i) w[i * stride] = one[i];
+    return x;
+  }
+
   std::vector<double> sigma_;
   bool vector_, wide_;
 };

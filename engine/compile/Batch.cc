@@ -85,7 +85,7 @@ struct Position {
   std::vector<std::string> paths;                   // each lane's block path: its stream
   int outputs = 0, states = 0, words = 0, scratch = 0;
   int out_row = 0, x_row = 0, scratch_row = 0;
-  long word_base = 0;        // in words: lane l's at word_base + l·words
+  long word_base = 0;        // in words: lane l's at word_base + l·words (or by rows)
   std::vector<int> sources;  // per input: internal row ≥ 0, external −1 − e, or kZeroSource
   bool for_outputs = false;  // needed by the batch's outputs (Output phase)
 };
@@ -139,8 +139,13 @@ class BatchBlock final : public Primitive<BatchBlock> {
         p.lanes[l]->Initialize(one);
         for (int s = 0; s < p.states; ++s)
           f.x[static_cast<size_t>(p.x_row + s) * b.stride + l] = x[s];
-        std::copy(words.begin(), words.begin() + p.words,
-                  f.words + p.word_base + static_cast<long>(l) * p.words);
+        if (p.kernel->WordsByRow()) {
+          for (int i = 0; i < p.words; ++i)
+            f.words[p.word_base + static_cast<long>(i) * b.stride + l] = words[i];
+        } else {
+          std::copy(words.begin(), words.begin() + p.words,
+                    f.words + p.word_base + static_cast<long>(l) * p.words);
+        }
       }
   }
   void Output(const Frame& f, Tick tick) const override { Run(f, 0, tick); }
@@ -211,14 +216,15 @@ class BatchBlock final : public Primitive<BatchBlock> {
                      : (s >= 0 ? signals + static_cast<size_t>(s) * b.stride + c0
                                : gathered + static_cast<size_t>(-1 - s) * b.stride + c0);
       }
-      const LaneFrame lf{ins,
-                         signals + static_cast<size_t>(p.out_row) * b.stride + c0,
-                         b.stride,
-                         f.x + static_cast<size_t>(p.x_row) * b.stride + c0,
-                         f.scratch + static_cast<size_t>(p.scratch_row) * b.stride + c0,
-                         b.stride,
-                         f.words + p.word_base + static_cast<long>(c0) * p.words,
-                         c0};
+      const LaneFrame lf{
+          ins,
+          signals + static_cast<size_t>(p.out_row) * b.stride + c0,
+          b.stride,
+          f.x + static_cast<size_t>(p.x_row) * b.stride + c0,
+          f.scratch + static_cast<size_t>(p.scratch_row) * b.stride + c0,
+          b.stride,
+          f.words + p.word_base + static_cast<long>(c0) * (p.kernel->WordsByRow() ? 1 : p.words),
+          c0};
       const int count = p.kernel->Random() ? real : n;
       if (count == 0) continue;
       switch (op.kind) {

@@ -16,7 +16,9 @@
 //   x         state s of lane l at x[s·stride_x + l]
 //   scratch   scratch s of lane l at scratch[s·stride_x + l]
 //   words     lane l's words, one lane after another (words + l·count):
-//             random generators stay scalar per lane
+//             random generators stay scalar per lane; or, for a kernel
+//             whose WordsByRow(), as rows: word i of lane l at
+//             words[i·stride_x + l] (vector generators)
 //   first_lane  the call's first lane in the batch, where a kernel's
 //             per-lane constants start (LaneConstants::For)
 //
@@ -70,6 +72,8 @@ class LaneKernel {
   // Whether the kernel draws random numbers per lane from words (it then
   // runs only real lanes: words of padding lanes are not there).
   virtual bool Random() const { return false; }
+  // Whether it keeps its words as rows (see LaneFrame above).
+  virtual bool WordsByRow() const { return false; }
 };
 
 // Constants per lane, structure of arrays: value i of lane l at
