@@ -1,3 +1,4 @@
+#include <algorithm>
 // Batches of identical box instances (engine/compile/Batch.h): the scalar
 // engine's numbers bit for bit (exact), on any number of threads, fast mode
 // within its stated rounding, and the cases that must stay scalar.
@@ -235,6 +236,87 @@ TEST(Batch, CouplingThroughOutsideBlocks) {
   const auto a = Record(scalar, 1), b = Record(batched, 1);
   for (size_t p = 0; p < a.size(); ++p) EXPECT_EQ(a[p], b[p]);
   EXPECT_GT(std::fabs(a[0].back()), 0);
+}
+
+// Controllers (matrix, filter modules, matrix, fused) of several shapes:
+// square ones run unrolled (n×n×n), others and those with an input nothing
+// drives run the general loop. Each gives the scalar engine's numbers in
+// exact mode and differs only by rounding in fast mode.
+TEST(Batch, ControllersOfEveryShapeGiveTheScalarNumbers) {
+  struct Shape {
+    const char* in_rows;  // the input matrix (channels × inputs)
+    int channels;
+    const char* out_rows;  // the output matrix (outputs × channels)
+    bool second_input;     // the box's second input connected
+  };
+  const Shape shapes[] = {{"1", 1, "1", true},
+                          {"1 2; 3 -1", 2, "1 1; 1 -1", true},
+                          {"1 2; 3 -1", 2, "1 1; 1 -1", false},
+                          {"1 2; 0.5 1; -1 1", 3, "1 -2 1", true},
+                          {"1 2 1; -1 1 0.5; 1 1 -2", 3, "1 0.5 2; 0.25 1 -1; 2 1 1", true}};
+  for (const Shape& shape : shapes) {
+    const std::string rows = shape.in_rows;
+    const int inputs = 1 + static_cast<int>(std::count(rows.begin(), rows.end(), ' ')) /
+                               std::max(1, shape.channels);
+    const std::string out_rows = shape.out_rows;
+    const int outputs = 1 + static_cast<int>(std::count(out_rows.begin(), out_rows.end(), ';'));
+    std::string box = R"(<box name="C"><param name="p" value="10"/>)";
+    for (int j = 1; j <= 3; ++j) box += "<input name=\"u" + std::to_string(j) + "\"/>";
+    for (int i = 1; i <= outputs; ++i) box += "<output name=\"y" + std::to_string(i) + "\"/>";
+    box += R"(
+    <block name="in" type="Matrix"><param name="rows" value=")" +
+           std::string(shape.in_rows) + R"("/></block>
+    <block name="out" type="Matrix"><param name="rows" value=")" +
+           std::string(shape.out_rows) + "\"/></block>\n";
+    for (int ch = 1; ch <= shape.channels; ++ch) {
+      const std::string f = "f" + std::to_string(ch);
+      box += "<block name=\"" + f + "\" type=\"Filter\"><param name=\"design\" value='zpk([p*" +
+             std::to_string(ch) + "],[p;30;50],10,\"n\")'/></block>\n<connect from=\"in.out" +
+             std::to_string(ch) + "\" to=\"" + f + ".in\"/><connect from=\"" + f +
+             ".out\" to=\"out.in" + std::to_string(ch) + "\"/>\n";
+    }
+    for (int j = 1; j <= inputs; ++j)
+      if (j == 1 || shape.second_input)
+        box += "<connect from=\"u" + std::to_string(j) + "\" to=\"in.in" + std::to_string(j) +
+               "\"/>\n";
+    for (int i = 1; i <= outputs; ++i)
+      box +=
+          "<connect from=\"out.out" + std::to_string(i) + "\" to=\"y" + std::to_string(i) + "\"/>";
+    box += "</box>\n";
+    std::string xml = R"(<diagram name="c" rate="2048" duration="0.2">
+)" + box;
+    for (int i = 0; i < 11; ++i) {
+      const std::string d = "d" + std::to_string(i);
+      xml += "<block name=\"" + d + "\" type=\"C\"><param name=\"p\" value=\"" +
+             std::to_string(5 + i) + "\"/></block>\n";
+      for (int j = 1; j <= 3; ++j) {
+        const std::string sine = "s" + std::to_string(i) + "_" + std::to_string(j);
+        xml += "<block name=\"" + sine + "\" type=\"Sine\"><param name=\"frequency\" value=\"" +
+               std::to_string(3 + i + 7 * j) + "\"/></block><connect from=\"" + sine +
+               ".out\" to=\"" + d + ".u" + std::to_string(j) + "\"/>\n";
+      }
+      for (int o = 1; o <= outputs; ++o)
+        xml += "<probe signal=\"" + d + ".y" + std::to_string(o) + "\"/>\n";
+    }
+    xml += "</diagram>\n";
+    SCOPED_TRACE(shape.in_rows + std::string(" / ") + shape.out_rows);
+    BatchReport report;
+    const Model scalar = Load(xml, false), exact = Load(xml, true, false, &report),
+                fast = Load(xml, true, true);
+    ASSERT_EQ(report.batched.size(), 1u);
+    EXPECT_EQ(report.batched[0].blocks, 1);  // the whole box one fused controller
+    const auto a = Record(scalar, 1), b = Record(exact, 1), c = Record(fast, 1);
+    for (size_t p = 0; p < a.size(); ++p) {
+      EXPECT_EQ(a[p], b[p]) << scalar.probes[p].name;
+      double scale = 0, worst = 0;
+      for (size_t k = 0; k < a[p].size(); ++k) {
+        scale = std::max(scale, std::fabs(a[p][k]));
+        worst = std::max(worst, std::fabs(a[p][k] - c[p][k]));
+      }
+      EXPECT_GT(scale, 0) << scalar.probes[p].name;
+      EXPECT_LT(worst, 1e-12 * scale) << scalar.probes[p].name;
+    }
+  }
 }
 
 TEST(Batch, AFeedthroughLoopAcrossInstancesKeepsThemScalar) {
