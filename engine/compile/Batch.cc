@@ -71,7 +71,7 @@ bool HaveAvx512() {
 
 namespace {
 
-constexpr int kChunk = 64;  // lanes per chunk
+constexpr int kChunk = 128;  // lanes per chunk
 // Chunks a batch needs before its lanes are shared among threads: below,
 // a step's share is shorter than handing it over (about a microsecond).
 constexpr int kChunksToShare = 8;

@@ -24,7 +24,7 @@
 // paths; the states keep their names, so probes, FirstNonFinite and
 // messages name the diagram's signals.
 //
-// Lanes run in chunks of 64 (values of one chunk stay in the L1 cache
+// Lanes run in chunks of 128 (values of one chunk stay in the L1 cache
 // from one kernel to the next). With a LaneTeam of T threads the chunks
 // are divided among them (batches of at least 8 chunks; below, a share is
 // shorter than handing it over); lanes are independent, so the result is
