@@ -20,9 +20,11 @@
 //   hand       a tight scalar loop: sensor and input matrices folded into one
 //              3×3, output and coil matrices into another, only the mirror's
 //              driven inputs applied, sections as the engine's
-//   hand SIMD  the same across suspensions with AVX2 and FMA intrinsics
+//   hand SIMD  the same across suspensions with AVX2 and FMA
 //              (constants broadcast): what the hardware allows
 //   arith      hand SIMD without the noise: the arithmetic alone
+//   h AVX512   hand SIMD with AVX-512 (8 lanes per vector), where the machine
+//   arith512   has it, with and without the noise
 // the ratios batched/hand and fast/hand, and the memory of the engine's
 // model (batched) per suspension.
 //
@@ -179,16 +181,16 @@ inline double TightStep(const Folded& k, HandState& h) {
 // The same across suspensions, four at a time: states as structure of
 // arrays, constants broadcast (the bench's suspensions are identical).
 struct SimdState {
-  int n = 0;                      // padded to 4
+  int n = 0;                      // padded to 8
   std::vector<double> x, filter;  // x[i·n + l], filter[(4ch + s)·n + l]
   std::vector<std::uint64_t> words;
   std::vector<double> ground;
 };
 
-// n suspensions at rest (padded to 4), generators unseeded.
+// n suspensions at rest (padded to 8), generators unseeded.
 SimdState MakeSimd(int n) {
   SimdState s;
-  s.n = (n + 3) / 4 * 4;
+  s.n = (n + 7) / 8 * 8;
   s.x.assign(6 * s.n, 0.0);
   s.filter.assign(12 * s.n, 0.0);
   s.words.assign(static_cast<size_t>(s.n) * e2e::kGaussianWords, 0);
@@ -197,55 +199,69 @@ SimdState MakeSimd(int n) {
 }
 
 #if defined(__x86_64__)
+// The SIMD loop, written once for registers of W bits (256: AVX2 and FMA,
+// 4 lanes; 512: AVX-512, 8 lanes) with the intrinsics of that width.
+#define E2E_SIMD_STEP(W, VT)                                                                     \
+  const int n = s.n;                                                                             \
+  if (noise)                                                                                     \
+    for (int l = 0; l < real; ++l)                                                               \
+      s.ground[l] =                                                                              \
+          k.sigma * e2e::NextGaussian(&s.words[static_cast<size_t>(l) * e2e::kGaussianWords]);   \
+  double* x = s.x.data();                                                                        \
+  double* fs = s.filter.data();                                                                  \
+  for (int l = 0; l < n; l += (W / 64)) {                                                        \
+    VT xv[6];                                                                                    \
+    for (int i = 0; i < 6; ++i) xv[i] = _mm##W##_loadu_pd(x + i * n + l);                        \
+    VT c[3];                                                                                     \
+    for (int ch = 0; ch < 3; ++ch) {                                                             \
+      VT u = _mm##W##_mul_pd(_mm##W##_set1_pd(k.sense[3 * ch]), xv[0]);                          \
+      u = _mm##W##_fmadd_pd(_mm##W##_set1_pd(k.sense[3 * ch + 1]), xv[1], u);                    \
+      u = _mm##W##_fmadd_pd(_mm##W##_set1_pd(k.sense[3 * ch + 2]), xv[2], u);                    \
+      for (int j = 0; j < 2; ++j) {                                                              \
+        const e2e::Section& q = k.sections[ch][j];                                               \
+        double* p1 = fs + (4 * ch + 2 * j) * n + l;                                              \
+        double* p2 = p1 + n;                                                                     \
+        const VT x1 = _mm##W##_loadu_pd(p1), x2 = _mm##W##_loadu_pd(p2);                         \
+        const VT out =                                                                           \
+            _mm##W##_fmadd_pd(_mm##W##_set1_pd(q.c1), x2,                                        \
+                              _mm##W##_fmadd_pd(_mm##W##_set1_pd(q.c0), x1,                      \
+                                                _mm##W##_mul_pd(_mm##W##_set1_pd(q.b0), u)));    \
+        _mm##W##_storeu_pd(p1, _mm##W##_add_pd(x1, x2));                                         \
+        _mm##W##_storeu_pd(                                                                      \
+            p2, _mm##W##_add_pd(                                                                 \
+                    x2, _mm##W##_fnmadd_pd(_mm##W##_set1_pd(q.d1), x2,                           \
+                                           _mm##W##_fnmadd_pd(_mm##W##_set1_pd(q.d0), x1, u)))); \
+        u = out;                                                                                 \
+      }                                                                                          \
+      c[ch] = _mm##W##_mul_pd(_mm##W##_set1_pd(k.gain[ch]), u);                                  \
+    }                                                                                            \
+    VT f[3];                                                                                     \
+    for (int i = 0; i < 3; ++i)                                                                  \
+      f[i] = _mm##W##_fmadd_pd(                                                                  \
+          _mm##W##_set1_pd(k.drive[3 * i + 2]), c[2],                                            \
+          _mm##W##_fmadd_pd(_mm##W##_set1_pd(k.drive[3 * i + 1]), c[1],                          \
+                            _mm##W##_mul_pd(_mm##W##_set1_pd(k.drive[3 * i]), c[0])));           \
+    const VT g = _mm##W##_loadu_pd(s.ground.data() + l);                                         \
+    for (int i = 0; i < 6; ++i) {                                                                \
+      const double* a = k.ad + 6 * i;                                                            \
+      const double* bb = k.bd + 5 * i;                                                           \
+      VT v = _mm##W##_mul_pd(_mm##W##_set1_pd(a[0]), xv[0]);                                     \
+      for (int j = 1; j < 6; ++j) v = _mm##W##_fmadd_pd(_mm##W##_set1_pd(a[j]), xv[j], v);       \
+      v = _mm##W##_fmadd_pd(_mm##W##_set1_pd(bb[0]), g, v);                                      \
+      for (int j = 0; j < 3; ++j) v = _mm##W##_fmadd_pd(_mm##W##_set1_pd(bb[2 + j]), f[j], v);   \
+      _mm##W##_storeu_pd(x + i * n + l, v);                                                      \
+    }                                                                                            \
+  }
+
 __attribute__((target("avx2,fma"))) void SimdStep(const Folded& k, SimdState& s, int real,
                                                   bool noise) {
-  const int n = s.n;
-  if (noise)
-    for (int l = 0; l < real; ++l)
-      s.ground[l] =
-          k.sigma * e2e::NextGaussian(&s.words[static_cast<size_t>(l) * e2e::kGaussianWords]);
-  double* x = s.x.data();
-  double* fs = s.filter.data();
-  for (int l = 0; l < n; l += 4) {
-    __m256d xv[6];
-    for (int i = 0; i < 6; ++i) xv[i] = _mm256_loadu_pd(x + i * n + l);
-    __m256d c[3];
-    for (int ch = 0; ch < 3; ++ch) {
-      __m256d u = _mm256_mul_pd(_mm256_set1_pd(k.sense[3 * ch]), xv[0]);
-      u = _mm256_fmadd_pd(_mm256_set1_pd(k.sense[3 * ch + 1]), xv[1], u);
-      u = _mm256_fmadd_pd(_mm256_set1_pd(k.sense[3 * ch + 2]), xv[2], u);
-      for (int j = 0; j < 2; ++j) {
-        const e2e::Section& q = k.sections[ch][j];
-        double* p1 = fs + (4 * ch + 2 * j) * n + l;
-        double* p2 = p1 + n;
-        const __m256d x1 = _mm256_loadu_pd(p1), x2 = _mm256_loadu_pd(p2);
-        const __m256d out = _mm256_fmadd_pd(
-            _mm256_set1_pd(q.c1), x2,
-            _mm256_fmadd_pd(_mm256_set1_pd(q.c0), x1, _mm256_mul_pd(_mm256_set1_pd(q.b0), u)));
-        _mm256_storeu_pd(p1, _mm256_add_pd(x1, x2));
-        _mm256_storeu_pd(
-            p2, _mm256_add_pd(x2, _mm256_fnmadd_pd(_mm256_set1_pd(q.d1), x2,
-                                                   _mm256_fnmadd_pd(_mm256_set1_pd(q.d0), x1, u))));
-        u = out;
-      }
-      c[ch] = _mm256_mul_pd(_mm256_set1_pd(k.gain[ch]), u);
-    }
-    __m256d f[3];
-    for (int i = 0; i < 3; ++i)
-      f[i] = _mm256_fmadd_pd(_mm256_set1_pd(k.drive[3 * i + 2]), c[2],
-                             _mm256_fmadd_pd(_mm256_set1_pd(k.drive[3 * i + 1]), c[1],
-                                             _mm256_mul_pd(_mm256_set1_pd(k.drive[3 * i]), c[0])));
-    const __m256d g = _mm256_loadu_pd(s.ground.data() + l);
-    for (int i = 0; i < 6; ++i) {
-      const double* a = k.ad + 6 * i;
-      const double* bb = k.bd + 5 * i;
-      __m256d v = _mm256_mul_pd(_mm256_set1_pd(a[0]), xv[0]);
-      for (int j = 1; j < 6; ++j) v = _mm256_fmadd_pd(_mm256_set1_pd(a[j]), xv[j], v);
-      v = _mm256_fmadd_pd(_mm256_set1_pd(bb[0]), g, v);
-      for (int j = 0; j < 3; ++j) v = _mm256_fmadd_pd(_mm256_set1_pd(bb[2 + j]), f[j], v);
-      _mm256_storeu_pd(x + i * n + l, v);
-    }
-  }
+  E2E_SIMD_STEP(256, __m256d)
+}
+__attribute__((target("avx2,fma,avx512f,avx512dq,avx512vl"))) void Simd512Step(const Folded& k,
+                                                                               SimdState& s,
+                                                                               int real,
+                                                                               bool noise) {
+  E2E_SIMD_STEP(512, __m512d)
 }
 #endif
 
@@ -299,7 +315,7 @@ Engine MakeEngine(int n, const char* batch, int threads, bool probed = false) {
 // The worst relative difference of the mirror positions from the scalar
 // engine's over `steps`, for an engine, a tight loop and a SIMD loop.
 struct Agreement {
-  double batched = 0, threads = 0, fast = 0, hand = 0, simd = 0;
+  double batched = 0, threads = 0, fast = 0, hand = 0, simd = 0, simd512 = 0;
 };
 
 Agreement Check(int n, long steps) {
@@ -315,18 +331,19 @@ Agreement Check(int n, long steps) {
   e2e::Model drawn = Build(n);
   std::vector<Folded> k;
   std::vector<HandState> hand(n);
-  SimdState simd = MakeSimd(n);
+  SimdState simd = MakeSimd(n), simd8 = MakeSimd(n);
   for (int i = 0; i < n; ++i) {
     k.push_back(FoldedFromModel(drawn, "s" + std::to_string(i) + "."));
     HandState& h = hand[i];
     std::fill(&h.filter[0][0], &h.filter[0][0] + 12, 0.0);
     e2e::SeedGaussian(h.words, GroundSeed(i));
     std::copy(h.words, h.words + e2e::kGaussianWords, &simd.words[i * e2e::kGaussianWords]);
+    std::copy(h.words, h.words + e2e::kGaussianWords, &simd8.words[i * e2e::kGaussianWords]);
     const auto& rb = dynamic_cast<const e2e::RigidBody&>(
         *drawn.blocks[drawn.FindBlock("s" + std::to_string(i) + ".sus.mirror")].block);
     std::uint64_t none[1];
     rb.Initialize({nullptr, nullptr, h.x, none, nullptr, 0});
-    for (int j = 0; j < 6; ++j) simd.x[j * simd.n + i] = h.x[j];
+    for (int j = 0; j < 6; ++j) simd.x[j * simd.n + i] = simd8.x[j * simd8.n + i] = h.x[j];
   }
   Agreement a;
   double scale = 0;
@@ -335,9 +352,11 @@ Agreement Check(int n, long steps) {
     batched.sim->Step();
     threads.sim->Step();
     fast.sim->Step();
-    std::vector<double> simd_x(simd.x.begin(), simd.x.begin() + n);
+    std::vector<double> simd_x(simd.x.begin(), simd.x.begin() + n),
+        simd8_x(simd8.x.begin(), simd8.x.begin() + n);
 #if defined(__x86_64__)
     if (e2e::HaveFma()) SimdStep(k[0], simd, n, true);
+    if (e2e::HaveAvx512()) Simd512Step(k[0], simd8, n, true);
 #endif
     for (int i = 0; i < n; ++i) {
       const double want = *xa[i];
@@ -347,11 +366,13 @@ Agreement Check(int n, long steps) {
       a.fast = std::max(a.fast, std::fabs(*xf[i] - want));
       a.hand = std::max(a.hand, std::fabs(TightStep(k[i], hand[i]) - want));
       if (e2e::HaveFma()) a.simd = std::max(a.simd, std::fabs(simd_x[i] - want));
+      if (e2e::HaveAvx512()) a.simd512 = std::max(a.simd512, std::fabs(simd8_x[i] - want));
     }
   }
   a.fast /= scale;
   a.hand /= scale;
   a.simd /= scale;
+  a.simd512 /= scale;
   return a;
 }
 
@@ -365,19 +386,20 @@ int main(int argc, char** argv) {
   const Agreement a = Check(12, 3 * static_cast<long>(kRate));
   std::printf(
       "checked over 3 s of 12 suspensions: batched %s, 2 threads %s the scalar engine; "
-      "fast %.1e, hand %.1e, hand SIMD %.1e relative\n",
+      "fast %.1e, hand %.1e, hand SIMD %.1e, hand AVX-512 %.1e relative\n",
       a.batched == 0 ? "equal to" : "DIFFERENT FROM",
-      a.threads == 0 ? "equal to" : "DIFFERENT FROM", a.fast, a.hand, a.simd);
+      a.threads == 0 ? "equal to" : "DIFFERENT FROM", a.fast, a.hand, a.simd, a.simd512);
   if (a.batched != 0 || a.threads != 0 || !(a.fast < 1e-12) || !(a.hand < 1e-12) ||
-      !(a.simd < 1e-12))
+      !(a.simd < 1e-12) || !(a.simd512 < 1e-12))
     return 1;
 
   std::printf(
       "\nN damped suspensions with seismic noise at 16384 Hz: ns per suspension-step "
       "(median of 5), real-time factor\n");
-  std::printf("%6s %8s %8s %8s %9s %8s %8s %9s %8s | %7s %7s %7s %7s | %6s %6s %8s\n", "N",
+  std::printf("%6s %8s %8s %8s %9s %8s %8s %9s %8s %8s %8s | %7s %7s %7s %7s | %6s %6s %8s\n", "N",
               "scalar", "batched", "fast", "2 threads", "2t fast", "hand", "hand SIMD", "arith",
-              "RTF bat", "RTF fast", "RTF 2tf", "RTF hand", "bat/h", "fast/h", "KiB/susp");
+              "h AVX512", "arith512", "RTF bat", "RTF fast", "RTF 2tf", "RTF hand", "bat/h",
+              "fast/h", "KiB/susp");
   const e2e::FlushSubnormals flush;
   for (const int n : sizes) {
     Engine scalar = MakeEngine(n, "off", 1);
@@ -411,7 +433,7 @@ int main(int argc, char** argv) {
             for (int i = 0; i < n; ++i) sink += TightStep(k, hand[i]);
         },
         n);
-    double t_simd = NAN, t_arith = NAN;
+    double t_simd = NAN, t_arith = NAN, t_simd8 = NAN, t_arith8 = NAN;
 #if defined(__x86_64__)
     if (e2e::HaveFma()) {
       t_simd = Time(
@@ -425,15 +447,29 @@ int main(int argc, char** argv) {
           },
           n);
     }
+    if (e2e::HaveAvx512()) {
+      SimdState simd8 = MakeSimd(n);
+      for (int i = 0; i < n; ++i)
+        e2e::SeedGaussian(&simd8.words[i * e2e::kGaussianWords], GroundSeed(i));
+      t_simd8 = Time(
+          [&](long c) {
+            for (long s = 0; s < c; ++s) Simd512Step(k, simd8, n, true);
+          },
+          n);
+      t_arith8 = Time(
+          [&](long c) {
+            for (long s = 0; s < c; ++s) Simd512Step(k, simd8, n, false);
+          },
+          n);
+    }
 #endif
     auto rtf = [n](double ns) { return 1e9 / (ns * n * kRate); };
     std::printf(
-        "%6d %8.1f %8.1f %8.1f %9.1f %8.1f %8.1f %9.1f %8.1f | %7.2f %7.2f %7.2f %7.2f | %6.2f "
-        "%6.2f "
-        "%8.2f\n",
-        n, t_scalar, t_batched, t_fast, t_two, t_two_fast, t_hand, t_simd, t_arith, rtf(t_batched),
-        rtf(t_fast), rtf(t_two_fast), rtf(t_hand), t_batched / t_hand, t_fast / t_hand,
-        batched.mib * 1024 / n);
+        "%6d %8.1f %8.1f %8.1f %9.1f %8.1f %8.1f %9.1f %8.1f %8.1f %8.1f | %7.2f %7.2f %7.2f %7.2f "
+        "| %6.2f %6.2f %8.2f\n",
+        n, t_scalar, t_batched, t_fast, t_two, t_two_fast, t_hand, t_simd, t_arith, t_simd8,
+        t_arith8, rtf(t_batched), rtf(t_fast), rtf(t_two_fast), rtf(t_hand), t_batched / t_hand,
+        t_fast / t_hand, batched.mib * 1024 / n);
     std::fflush(stdout);
     if (sink == 12345) std::puts("");
   }
