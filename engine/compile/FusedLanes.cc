@@ -59,7 +59,7 @@ class ControllerLanes final : public LaneKernel {
       : s_(std::move(shape)), k_(k, stride) {
     run_ = lanes::Dispatch<ControllerLanes>::Pick(o, k_.uniform());
     // Square shapes up to 6 (a filter module alone is 1×1×1; a suspension's
-    // degrees of freedom n×n×n) run unrolled (Fixed).
+    // degrees of freedom n×n×n) run unrolled (Step<…, n>).
     if (s_.inputs == s_.channels && s_.channels == s_.outputs && s_.inputs <= 6)
       square_ = s_.inputs;
   }
@@ -101,70 +101,19 @@ class ControllerLanes final : public LaneKernel {
   template <bool kFma, bool kUniform, int G, int kN>
   E2E_LANE_INLINE static void Square(const ControllerLanes& k, const LaneFrame& f, int n, int op) {
     if (op == 0) {
-      Fixed<kFma, kUniform, G, 0, kN, kN, kN>(k, f, n);
+      Step<kFma, kUniform, G, 0, kN>(k, f, n);
     } else if (op == 1) {
-      Fixed<kFma, kUniform, G, 1, kN, kN, kN>(k, f, n);
+      Step<kFma, kUniform, G, 1, kN>(k, f, n);
     } else {
-      Fixed<kFma, kUniform, G, 2, kN, kN, kN>(k, f, n);
+      Step<kFma, kUniform, G, 2, kN>(k, f, n);
     }
   }
 
-  // Step for a shape known at compile time, every input driven: the loops
-  // over inputs, channels and outputs unrolled, their values in registers.
-  // The same operations in the same order as Step.
-  template <bool kFma, bool kUniform, int G, int kOp, int kIn, int kCh, int kOut>
-  E2E_LANE_INLINE static void Fixed(const ControllerLanes& k, const LaneFrame& f, int n) {
-    const int* const first = k.s_.first.data();
-    const int* const count = k.s_.count.data();
-    using V = lanes::VecOf<G>;
-    auto At = [](const double* data, int stride, int i, int l)
-                  E2E_LANE_INLINE_LAMBDA { return lanes::At<kUniform, V>(data, stride, i, l); };
-    const double* c = k.k_.For(f);
-    const int cs = k.k_.stride();
-    constexpr int o_at = kCh * kIn, offset_at = o_at + kOut * kCh;
-    constexpr int gain_at = offset_at + kCh, limit_at = gain_at + kCh;
-    constexpr int sections_at = limit_at + kCh;
-    double* const x = f.x;
-    double* const scratch = f.scratch;
-    double* const out0 = f.out;
-    const int sx = f.stride_x, so = f.stride;
-    const double* in[kIn];
-    for (int j = 0; j < kIn; ++j) in[j] = f.in[j];
-    for (int g = 0; g < n; g += G) {
-      if constexpr (kOp == 1) {
-#pragma GCC unroll 8
-        for (int ch = 0; ch < kCh; ++ch)
-          lanes::Cascade<kFma, kUniform, 1>(c, cs, sections_at + 5 * first[ch], count[ch], V{},
-                                            x + 2 * first[ch] * sx + g,
-                                            scratch + first[ch] * sx + g, sx, g);
-        continue;
-      }
-      V u_in[kIn], out[kCh];
-#pragma GCC unroll 8
-      for (int d = 0; d < kIn; ++d) u_in[d] = lanes::Load<V>(in[d] + g);
-#pragma GCC unroll 8
-      for (int ch = 0; ch < kCh; ++ch) {
-        V u{};
-#pragma GCC unroll 8
-        for (int d = 0; d < kIn; ++d) u = Madd<kFma>(At(c, cs, ch * kIn + d, g), u_in[d], u);
-        u = u + At(c, cs, offset_at + ch, g);
-        u = lanes::Cascade<kFma, kUniform, kOp>(c, cs, sections_at + 5 * first[ch], count[ch], u,
-                                                x + 2 * first[ch] * sx + g,
-                                                scratch + first[ch] * sx + g, sx, g);
-        out[ch] = lanes::Limit(At(c, cs, gain_at + ch, g) * u, At(c, cs, limit_at + ch, g));
-      }
-#pragma GCC unroll 8
-      for (int i = 0; i < kOut; ++i) {
-        V y{};
-#pragma GCC unroll 8
-        for (int ch = 0; ch < kCh; ++ch)
-          y = Madd<kFma>(At(c, cs, o_at + i * kCh + ch, g), out[ch], y);
-        lanes::Store(out0 + i * so + g, y);
-      }
-    }
-  }
-
-  template <bool kFma, bool kUniform, int G, int kOp>
+  // kN > 0: the shape kN×kN×kN with every input driven, known at compile
+  // time, so that the loops over inputs, channels and outputs unroll and
+  // their values stay in registers; 0: the shape of s_. The same operations
+  // in the same order either way.
+  template <bool kFma, bool kUniform, int G, int kOp, int kN = 0>
   E2E_LANE_INLINE static void Step(const ControllerLanes& k, const LaneFrame& f, int n) {
     using V = lanes::VecOf<G>;
     auto At = [](const double* data, int stride, int i, int l)
@@ -175,7 +124,9 @@ class ControllerLanes final : public LaneKernel {
     // The shape in locals, and the driven inputs listed once (in order, so
     // each sum adds the same terms in the same order): a group loads each
     // input once, not once per channel.
-    const int inputs = s.inputs, channels = s.channels, outputs = s.outputs;
+    const int inputs = kN ? kN : s.inputs, channels = kN ? kN : s.channels,
+              outputs = kN ? kN : s.outputs;
+    constexpr int kMax = kN ? kN : FusedController::kMax;
     const int* const first = s.first.data();
     const int* const count = s.count.data();
     const int o_at = channels * inputs, offset_at = o_at + outputs * channels;
@@ -185,32 +136,44 @@ class ControllerLanes final : public LaneKernel {
     double* const scratch = f.scratch;
     double* const out0 = f.out;
     const int sx = f.stride_x, so = f.stride;
-    const double* in[FusedController::kMax];
-    int column[FusedController::kMax], driven = 0;
-    for (int j = 0; j < inputs; ++j)
-      if (f.in[j]) in[driven] = f.in[j], column[driven++] = j;
+    const double* in[kMax];
+    int column[kMax], listed = 0;
+    if constexpr (kN > 0) {
+      for (int j = 0; j < kN; ++j) in[j] = f.in[j];  // every one driven (Body checks)
+    } else {
+      for (int j = 0; j < inputs; ++j)
+        if (f.in[j]) in[listed] = f.in[j], column[listed++] = j;
+    }
+    const int driven = kN ? kN : listed;
+    auto col = [&](int d) E2E_LANE_INLINE_LAMBDA { return kN ? d : column[d]; };
     for (int g = 0; g < n; g += G) {
       if constexpr (kOp == 1) {
+#pragma GCC unroll 8
         for (int ch = 0; ch < channels; ++ch)
           lanes::Cascade<kFma, kUniform, 1>(c, cs, sections_at + 5 * first[ch], count[ch], V{},
                                             x + 2 * first[ch] * sx + g,
                                             scratch + first[ch] * sx + g, sx, g);
         continue;
       }
-      V u_in[FusedController::kMax], out[FusedController::kMax];
+      V u_in[kMax], out[kMax];
+#pragma GCC unroll 8
       for (int d = 0; d < driven; ++d) u_in[d] = lanes::Load<V>(in[d] + g);
+#pragma GCC unroll 8
       for (int ch = 0; ch < channels; ++ch) {
         V u{};
+#pragma GCC unroll 8
         for (int d = 0; d < driven; ++d)
-          u = Madd<kFma>(At(c, cs, ch * inputs + column[d], g), u_in[d], u);
+          u = Madd<kFma>(At(c, cs, ch * inputs + col(d), g), u_in[d], u);
         u = u + At(c, cs, offset_at + ch, g);
         u = lanes::Cascade<kFma, kUniform, kOp>(c, cs, sections_at + 5 * first[ch], count[ch], u,
                                                 x + 2 * first[ch] * sx + g,
                                                 scratch + first[ch] * sx + g, sx, g);
         out[ch] = lanes::Limit(At(c, cs, gain_at + ch, g) * u, At(c, cs, limit_at + ch, g));
       }
+#pragma GCC unroll 8
       for (int i = 0; i < outputs; ++i) {
         V y{};
+#pragma GCC unroll 8
         for (int ch = 0; ch < channels; ++ch)
           y = Madd<kFma>(At(c, cs, o_at + i * channels + ch, g), out[ch], y);
         lanes::Store(out0 + i * so + g, y);
@@ -222,7 +185,7 @@ class ControllerLanes final : public LaneKernel {
   Shape s_;
   LaneConstants k_;
   lanes::Dispatch<ControllerLanes>::Fn run_;
-  int square_ = 0;  // n for a shape n×n×n that Fixed runs, else 0
+  int square_ = 0;  // n for a shape n×n×n that Step<…, n> runs, else 0
 };
 
 int Padded(size_t lanes) {
