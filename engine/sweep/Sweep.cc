@@ -11,8 +11,7 @@
 #include <deque>
 #include <thread>
 
-#include "engine/compile/Batch.h"
-#include "engine/compile/Fuse.h"
+#include "engine/compile/Compile.h"
 #include "engine/core/Error.h"
 #include "engine/io/Csv.h"
 #include "engine/run/Probes.h"
@@ -188,17 +187,10 @@ std::shared_ptr<const Model> SweepRunner::Build(long setting) const {
   options.rate = definition_.rate;
   auto model =
       std::make_shared<Model>(BuildModel(diagram_, definition_.diagram, primitives_, options));
-  if (!definition_.probes.empty()) {
-    try {
-      AddProbes(*model, definition_.probes);
-    } catch (const std::invalid_argument& e) {
-      throw DiagramError({}, std::string("--probe ") + e.what());
-    }
-  }
-  FuseLinearBlocks(*model);
-  // Identical instances as lanes, as `run` does (exact: the numbers of
-  // `run` bit for bit).
-  BatchInstances(*model, LaneOptions{});
+  // As `run` does it (exact batches: the numbers of `run` bit for bit).
+  CompileOptions compile;
+  compile.probes = definition_.probes;
+  CompileForRun(*model, compile);
   return model;
 }
 

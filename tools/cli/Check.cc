@@ -1,8 +1,7 @@
 // e2esim check: load and schedule; print the execution order and warnings.
 #include <fmt/format.h>
 
-#include "engine/compile/Batch.h"
-#include "engine/compile/Fuse.h"
+#include "engine/compile/Compile.h"
 #include "engine/diagram/Diagram.h"
 #include "primitives/Registry.h"
 #include "tools/cli/Common.h"
@@ -35,8 +34,7 @@ int CheckCommand(const std::string& diagram, const std::vector<std::string>& set
   // (engine/compile/Batch.h), and the boxes of several instances that stay
   // one by one, with the reason.
   Model running = BuildModel(text, diagram, StandardPrimitives(), options);
-  FuseLinearBlocks(running);
-  const BatchReport batches = BatchInstances(running, LaneOptions{});
+  const BatchReport batches = CompileForRun(running, {}).batches;
   if (!batches.batched.empty() || !batches.scalar.empty()) {
     fmt::print("run batches:\n");
     for (const auto& g : batches.batched)

@@ -9,8 +9,7 @@
 #include <iostream>
 #include <optional>
 
-#include "engine/compile/Batch.h"
-#include "engine/compile/Fuse.h"
+#include "engine/compile/Compile.h"
 #include "engine/io/Csv.h"
 #include "engine/io/Hdf5.h"
 #include "engine/run/Probes.h"
@@ -139,18 +138,14 @@ int RunCommand(const RunArgs& args) {
   options.seed = args.seed;
   options.events = args.events;
   Model model = LoadWithStandardPrimitives(args.diagram, options);
-  AddCommandLineProbes(model, args.probes);
+  CompileOptions compile;
+  compile.probes = args.probes;
+  compile.batching = ParseBatching(args.batch);
+  // Probes, fusion, batches: engine/compile/Compile.h.
+  const BatchReport batches = CompileForRun(model, compile).batches;
   if (model.probes.empty() && !args.quiet)
     std::cerr << "e2esim: warning: the diagram has no probes; the output has the column t only\n";
   if (!args.quiet) PrintWarnings(model);
-  FuseLinearBlocks(model);  // folds linear chains and controllers (engine/compile/Fuse.h)
-  BatchReport batches;
-  if (args.batch != "off") {
-    LaneOptions lanes;
-    lanes.fma = args.batch == "fast";
-    batches =
-        BatchInstances(model, lanes);  // identical instances as lanes (engine/compile/Batch.h)
-  }
   if (args.threads > 1 && batches.batched.empty() && !args.quiet) {
     std::string why = args.batch == "off" ? "--batch off" : "no batch of identical box instances";
     for (const auto& [box, reason] : batches.scalar) why += fmt::format("; {}: {}", box, reason);

@@ -14,8 +14,7 @@
 #include <thread>
 
 #include "engine/analysis/Linearize.h"
-#include "engine/compile/Batch.h"
-#include "engine/compile/Fuse.h"
+#include "engine/compile/Compile.h"
 #include "engine/core/Error.h"
 #include "engine/model/Scheduler.h"
 #include "engine/run/Probes.h"
@@ -223,22 +222,14 @@ class PyModel {
   // chains fused, run; every probe's samples (steps 0, every, 2·every, …).
   py::dict Run(std::optional<double> duration, std::vector<std::string> probes, bool only,
                const std::string& batch, int threads) {
-    if (batch != "exact" && batch != "fast" && batch != "off")
-      throw std::invalid_argument("batch must be 'exact', 'fast' or 'off', not '" + batch + "'");
+    CompileOptions compile;
+    compile.batching = ParseBatching(batch);
     if (threads < 1) throw std::invalid_argument("threads must be at least 1");
     Model m = LoadModel(o_.file, StandardPrimitives(), o_.For(true, duration));
     if (only) m.probes.clear();
-    try {
-      AddProbes(m, probes);
-    } catch (const std::invalid_argument& e) {
-      throw DiagramError({}, std::string("probe ") + e.what());
-    }
-    FuseLinearBlocks(m);
-    if (batch != "off") {
-      LaneOptions lanes;
-      lanes.fma = batch == "fast";
-      BatchInstances(m, lanes);
-    }
+    compile.probes = probes;
+    compile.probe_label = "probe";
+    CompileForRun(m, compile);  // engine/compile/Compile.h, as `e2esim run`
     Simulator sim(m, threads);
     ProbeValues values(m, sim);
     std::vector<std::vector<double>> data(m.probes.size());

@@ -1,0 +1,35 @@
+#include "engine/compile/Compile.h"
+
+#include <stdexcept>
+
+#include "engine/compile/Fuse.h"
+#include "engine/core/Error.h"
+
+namespace e2e {
+
+CompileOptions::Batching ParseBatching(const std::string& text) {
+  if (text == "exact") return CompileOptions::Batching::kExact;
+  if (text == "fast") return CompileOptions::Batching::kFast;
+  if (text == "off") return CompileOptions::Batching::kOff;
+  throw std::invalid_argument("batch must be 'exact', 'fast' or 'off', not '" + text + "'");
+}
+
+CompileReport CompileForRun(Model& model, const CompileOptions& options) {
+  if (!options.probes.empty()) {
+    try {
+      AddProbes(model, options.probes);
+    } catch (const std::invalid_argument& e) {
+      throw DiagramError({}, options.probe_label + " " + e.what());
+    }
+  }
+  CompileReport report;
+  report.fused = FuseLinearBlocks(model);
+  if (options.batching != CompileOptions::Batching::kOff) {
+    LaneOptions lanes;
+    lanes.fma = options.batching == CompileOptions::Batching::kFast;
+    report.batches = BatchInstances(model, lanes);
+  }
+  return report;
+}
+
+}  // namespace e2e
