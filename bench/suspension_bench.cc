@@ -139,7 +139,7 @@ std::vector<HandSuspension> HandFromModel(const e2e::Model& m, int n) {
     HandSuspension& h = out[i];
     const auto& rb = dynamic_cast<const e2e::RigidBody&>(block(p + "mirror"));
     h.ad = rb.Ad();
-    h.bd = rb.Bd();
+    h.bd = rb.Bd().leftCols<5>();
     std::uint64_t no_words[1];
     rb.Initialize({nullptr, nullptr, h.x.data(), no_words, nullptr, 0});
     copy(block(p + "osem.U"), h.osem);

@@ -64,7 +64,7 @@ class MeanGain final : public Primitive<MeanGain> {
 
 Signature AdcSignature(double noise) {
   Signature s;
-  s.In("in", "V").Out("out", "counts", Through::All);
+  s.In("in", "V").Out("out", "counts", Through::All).Samples();
   if (noise > 0) s.Words(kGaussianWords);
   return s;
 }
@@ -99,7 +99,7 @@ class Adc final : public Primitive<Adc> {
 class Dac final : public Primitive<Dac> {
  public:
   Dac(double limit, double volts_per_count)
-      : Primitive(Signature().In("in", "counts").Out("out", "V", Through::All)),
+      : Primitive(Signature().In("in", "counts").Out("out", "V", Through::All).Samples()),
         small_(std::make_shared<MeanGain>(volts_per_count)),
         limit_(limit),
         volts_(volts_per_count) {}

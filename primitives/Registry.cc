@@ -19,13 +19,16 @@
   X(Product)              \
   X(Ramp)                 \
   X(RigidBody)            \
+  X(SampleHold)           \
   X(Saturation)           \
   X(SeismicNoise)         \
   X(Sine)                 \
+  X(StateSpace)           \
   X(Step)                 \
   X(Sum)                  \
   X(Switch)               \
   X(Threshold)            \
+  X(TransferFunction)     \
   X(Upsample)             \
   X(WhiteNoise)
 

@@ -23,47 +23,89 @@ MirrorParameters MirrorParameters::Preset(const std::string& name) {
 }
 
 Eigen::Matrix<double, 6, 6> MirrorParameters::A() const {
-  const double wx2 = omega_x2(), wt2 = omega_pitch2(), wp2 = omega_yaw2();
+  // λ = 1 without a load: the products below are then the seed's exactly.
+  const double lf = load_factor();
+  const double wx2 = omega_x2() * lf, wt2 = omega_pitch2() * lf, wp2 = omega_yaw2() * lf;
+  const double kappa = m_load * g * d_load / I_pitch;
   Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
   a(0, 3) = a(1, 4) = a(2, 5) = 1;
-  a(3, 0) = -wx2, a(3, 1) = wx2 * b, a(3, 3) = -gamma_x;            // eq. (69)
-  a(4, 0) = wt2 / (l + b), a(4, 1) = -wt2, a(4, 4) = -gamma_pitch;  // eq. (70)
-  a(5, 2) = -wp2, a(5, 5) = -gamma_yaw;                             // eq. (71)
+  a(3, 0) = -wx2, a(3, 1) = wx2 * b, a(3, 3) = -gamma_x;                    // eq. (69)
+  a(4, 0) = wt2 / (l + b), a(4, 1) = -wt2 - kappa, a(4, 4) = -gamma_pitch;  // eq. (70)
+  a(5, 2) = -wp2, a(5, 5) = -gamma_yaw;                                     // eq. (71)
   return a;
 }
 
-Eigen::Matrix<double, 6, 5> MirrorParameters::B() const {
-  Eigen::Matrix<double, 6, 5> bm = Eigen::Matrix<double, 6, 5>::Zero();
-  bm(3, 0) = omega_x2();                 // x_sp
-  bm(4, 0) = -omega_pitch2() / (l + b);  // x_sp
-  bm(5, 1) = omega_yaw2();               // yaw_sp
-  bm(3, 2) = 1 / m;                      // F_x
-  bm(4, 3) = 1 / I_pitch;                // tau_pitch
-  bm(5, 4) = 1 / I_yaw;                  // tau_yaw
+Eigen::Matrix<double, 6, 7> MirrorParameters::B() const {
+  const double lf = load_factor();
+  Eigen::Matrix<double, 6, 7> bm = Eigen::Matrix<double, 6, 7>::Zero();
+  bm(3, 0) = omega_x2() * lf;                     // x_sp
+  bm(4, 0) = -(omega_pitch2() * lf) / (l + b);    // x_sp
+  bm(5, 1) = omega_yaw2() * lf;                   // yaw_sp
+  bm(3, 2) = 1 / m;                               // F_x
+  bm(4, 3) = 1 / I_pitch;                         // tau_pitch
+  bm(5, 4) = 1 / I_yaw;                           // tau_yaw
+  bm(3, 5) = 1 / m, bm(4, 5) = d_load / I_pitch;  // F_load, at d_load below the centre
+  bm(5, 6) = 1 / I_yaw;                           // tau_yaw_load
   return bm;
+}
+
+Eigen::Matrix<double, 6, 6> MirrorParameters::C() const {
+  Eigen::Matrix<double, 6, 6> c = Eigen::Matrix<double, 6, 6>::Zero();
+  c(0, 0) = c(1, 1) = c(2, 2) = 1;
+  const double kf = tension() / l, ky = tension() * R1 * R2 / l;
+  c(3, 0) = kf, c(3, 1) = -kf * b;  // F_sp
+  c(4, 2) = ky;                     // tau_yaw_sp
+  c(5, 0) = 1, c(5, 1) = d_load;    // x_low
+  return c;
+}
+
+Eigen::Matrix<double, 6, 7> MirrorParameters::D() const {
+  Eigen::Matrix<double, 6, 7> d = Eigen::Matrix<double, 6, 7>::Zero();
+  d(3, 0) = -tension() / l;
+  d(4, 1) = -tension() * R1 * R2 / l;
+  return d;
 }
 
 namespace {
 Signature MirrorSignature() {
   Signature s;
   s.In("x_sp", "m").In("yaw_sp", "rad").In("F_x", "N").In("tau_pitch", "N·m").In("tau_yaw", "N·m");
+  s.In("F_load", "N").In("tau_yaw_load", "N·m");
   s.Out("x", "m", Through::None)
       .Out("pitch", "rad", Through::None)
-      .Out("yaw", "rad", Through::None);
+      .Out("yaw", "rad", Through::None)
+      .Out("F_sp", "N", std::vector<int>{0})
+      .Out("tau_yaw_sp", "N·m", std::vector<int>{1})
+      .Out("x_low", "m", Through::None);
   for (const char* n : {"x", "pitch", "yaw", "x_dot", "pitch_dot", "yaw_dot"}) s.State(n);
   return s.Linear();
 }
 }  // namespace
 
 RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& initial)
-    : Primitive(MirrorSignature()), p_(p), initial_(initial) {  // ad_ and bd_ are set below
-  // Zero-order hold: exp of the augmented matrix over one step.
+    : Primitive(MirrorSignature()),
+      kf_(p.tension() / p.l),
+      ky_(p.tension() * p.R1 * p.R2 / p.l),
+      p_(p),
+      initial_(initial) {  // ad_ and bd_ are set below
+  // Zero-order hold: exp of the augmented matrix over one step, for the
+  // five inputs of the seed model; F_load acts as F_x plus d_load·tau_pitch
+  // and tau_yaw_load as tau_yaw, so their columns follow from those.
+  const Eigen::Matrix<double, 6, 7> b = p.B();
   Eigen::Matrix<double, 11, 11> aug = Eigen::Matrix<double, 11, 11>::Zero();
   aug.topLeftCorner<6, 6>() = p.A();
-  aug.topRightCorner<6, 5>() = p.B();
+  aug.topRightCorner<6, 5>() = b.leftCols<5>();
   const Eigen::Matrix<double, 11, 11> e = (aug / rate).exp();
   ad_ = e.topLeftCorner<6, 6>();
-  bd_ = e.topRightCorner<6, 5>();
+  bd_.leftCols<5>() = e.topRightCorner<6, 5>();
+  bd_.col(5) = bd_.col(2) + p.d_load * bd_.col(3);
+  bd_.col(6) = bd_.col(4);
+  auto form = std::make_shared<ContinuousForm>();
+  form->a = p.A();
+  form->b = b;
+  form->c = p.C();
+  form->d = p.D();
+  continuous_ = std::move(form);
 }
 
 void RigidBody::Initialize(const Frame& f) const {
@@ -75,12 +117,14 @@ void RigidBody::Output(const Frame& f, Tick) const {
   f.out[0] = f.x[0];
   f.out[1] = f.x[1];
   f.out[2] = f.x[2];
+  Reactions<double>(f.x, *f.in[0], *f.in[1], kf_, p_.b, ky_, p_.d_load, f.out + 3);
 }
 
 void RigidBody::Update(const Frame& f, Tick) const {
   Eigen::Map<StateVector> state(f.x);
   const double* const* in = f.in;
-  const Eigen::Matrix<double, 5, 1> u(*in[0], *in[1], *in[2], *in[3], *in[4]);
+  Eigen::Matrix<double, 7, 1> u;
+  u << *in[0], *in[1], *in[2], *in[3], *in[4], *in[5], *in[6];
   const StateVector next = ad_ * state + bd_ * u;
   state = next;
 }
@@ -92,7 +136,8 @@ namespace {
 // over the columns in order, starting from the first product, the two
 // products' rows then added (checked bit for bit in tests/engine/BatchTest).
 // Inputs nothing drives are skipped. Constants per lane: Ad (row-major),
-// then Bd.
+// then Bd, then T/l, b, T·R1·R2/l and d_load for the outputs that read
+// the suspension point (RigidBody::Reactions, as the scalar Output).
 class RigidBodyLanes final : public LaneKernel {
  public:
   RigidBodyLanes(const std::vector<std::vector<double>>& k, int stride, const LaneOptions& o)
@@ -102,16 +147,28 @@ class RigidBodyLanes final : public LaneKernel {
   void Output(const LaneFrame& f, int n, Tick) const override {
     for (int r = 0; r < 3; ++r)
       std::copy(f.x + r * f.stride_x, f.x + r * f.stride_x + n, f.out + r * f.stride);
+    const double* c = k_.For(f);
+    const int cs = k_.stride();
+    auto constant = [&](int i, int l) { return cs == 0 ? c[i] : c[i * cs + l]; };
+    for (int l = 0; l < n; ++l) {
+      const double x[3] = {f.x[l], f.x[f.stride_x + l], f.x[2 * f.stride_x + l]};
+      double out[3];
+      RigidBody::Reactions<double>(x, f.in[0] ? f.in[0][l] : 0.0, f.in[1] ? f.in[1][l] : 0.0,
+                                   constant(kReactions, l), constant(kReactions + 1, l),
+                                   constant(kReactions + 2, l), constant(kReactions + 3, l), out);
+      for (int r = 0; r < 3; ++r) f.out[(3 + r) * f.stride + l] = out[r];
+    }
   }
+  static constexpr int kInputs = 7, kReactions = 36 + 6 * kInputs;
   void Update(const LaneFrame& f, int n, Tick) const override { run_(*this, f, n, 1); }
 
   template <bool kFma, bool kUniform, int G>
   E2E_LANE_INLINE static void Body(const RigidBodyLanes& k, const LaneFrame& f, int n, int) {
     // The driven inputs, in order, listed once: each group loads them once,
     // and the rows' sums over them have a length known to the compiler.
-    const double* in[5];
-    int column[5], driven = 0;
-    for (int j = 0; j < 5; ++j)
+    const double* in[kInputs];
+    int column[kInputs], driven = 0;
+    for (int j = 0; j < kInputs; ++j)
       if (f.in[j]) in[driven] = f.in[j], column[driven++] = 36 + j;
     switch (driven) {
       case 0:
@@ -124,8 +181,12 @@ class RigidBodyLanes final : public LaneKernel {
         return Rows<kFma, kUniform, G, 3>(k, f, n, in, column);
       case 4:
         return Rows<kFma, kUniform, G, 4>(k, f, n, in, column);
-      default:
+      case 5:
         return Rows<kFma, kUniform, G, 5>(k, f, n, in, column);
+      case 6:
+        return Rows<kFma, kUniform, G, 6>(k, f, n, in, column);
+      default:
+        return Rows<kFma, kUniform, G, 7>(k, f, n, in, column);
     }
   }
 
@@ -151,10 +212,10 @@ class RigidBodyLanes final : public LaneKernel {
 #pragma GCC unroll 5
         for (int j = 1; j < 6; ++j) s = Madd<kFma>(At(c, cs, 6 * i + j, g), x[j], s);
         if constexpr (kDriven > 0) {
-          V q = At(c, cs, column[0] + 5 * i, g) * u[0];
-#pragma GCC unroll 5
+          V q = At(c, cs, column[0] + kInputs * i, g) * u[0];
+#pragma GCC unroll 7
           for (int d = 1; d < kDriven; ++d)
-            q = Madd<kFma>(At(c, cs, column[d] + 5 * i, g), u[d], q);
+            q = Madd<kFma>(At(c, cs, column[d] + kInputs * i, g), u[d], q);
           s = s + q;
         }
         next[i] = s;
@@ -180,7 +241,8 @@ std::shared_ptr<const LaneKernel> RigidBody::Lanes(const std::vector<const Block
     for (int i = 0; i < 6; ++i)
       for (int j = 0; j < 6; ++j) v.push_back(r->ad_(i, j));
     for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 5; ++j) v.push_back(r->bd_(i, j));
+      for (int j = 0; j < 7; ++j) v.push_back(r->bd_(i, j));
+    for (double c : {r->kf_, r->p_.b, r->ky_, r->p_.d_load}) v.push_back(c);
     k.push_back(std::move(v));
   }
   const int stride = static_cast<int>((lanes.size() + kLaneGroup - 1) / kLaneGroup * kLaneGroup);
@@ -240,6 +302,10 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   if (!(mp.I_yaw > 0)) throw ParamError("I_yaw", "I_yaw must be positive");
   mp.g = p.Number("g");
   if (!(mp.g > 0)) throw ParamError("g", "g must be positive");
+  mp.m_load = p.Number("m_load");
+  mp.d_load = p.Number("d_load");
+  if (mp.m_load < 0) throw ParamError("m_load", "m_load must not be negative");
+  if (mp.d_load < 0) throw ParamError("d_load", "d_load must not be negative");
   mp.gamma_x = p.Number("gamma_x");
   mp.gamma_pitch = p.Number("gamma_pitch");
   mp.gamma_yaw = p.Number("gamma_yaw");
@@ -268,6 +334,9 @@ extern const PrimitiveType kRigidBody{
      Num("I_pitch", "", "kg·m²", "default I2 of eq. (2)"),
      Num("I_yaw", "", "kg·m²", "default I2 of eq. (2)"),
      Num("g", "9.81", "m/s²", ""),
+     Num("m_load", "0", "kg",
+         "the mass hanging from this body (a lower stage): its wires carry it too"),
+     Num("d_load", "0", "m", "depth below the centre of mass where the load hangs (x_low, F_load)"),
      Num("gamma_x", "0", "1/s", "viscous damping"),
      Num("gamma_pitch", "0", "1/s", ""),
      Num("gamma_yaw", "0", "1/s", ""),

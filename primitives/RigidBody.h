@@ -3,23 +3,39 @@
 //
 //   inputs   x_sp [m], yaw_sp [rad]        suspension point
 //            F_x [N], tau_pitch, tau_yaw [N·m]   applied forces and torques
+//            F_load [N], tau_yaw_load [N·m]      what a body hanging from this
+//                                                one applies at its attachment
 //   outputs  x [m], pitch [rad], yaw [rad]  (no feedthrough)
+//            F_sp [N], tau_yaw_sp [N·m]     what the wires apply to the
+//                                           suspension point (read x_sp, yaw_sp)
+//            x_low [m]                      the load's attachment point, x + d_load·θ
 //   states   x, pitch, yaw, x_dot, pitch_dot, yaw_dot
 //
-//   ẍ + γx·ẋ + ωx²·x = ωx²·(x_sp + b·θ) + F_x/m                     eq. (69)
-//   θ̈ + γθ·θ̇ + ωθ²·θ = ωθ²/(l + b)·(x − x_sp) + τ_pitch/I_pitch     eq. (70)
-//   φ̈ + γφ·φ̇ + ωφ²·φ = ωφ²·φ_sp + τ_yaw/I_yaw                       eq. (71)
+//   ẍ + γx·ẋ + ωx²·x = ωx²·(x_sp + b·θ) + (F_x + F_load)/m           eq. (69)
+//   θ̈ + γθ·θ̇ + ωθ²·θ = ωθ²/(l + b)·(x − x_sp) − κ·θ
+//                       + (τ_pitch + d_load·F_load)/I_pitch           eq. (70)
+//   φ̈ + γφ·φ̇ + ωφ²·φ = ωφ²·φ_sp + (τ_yaw + τ_yaw_load)/I_yaw         eq. (71)
 //
-//   ωx² = g/l,  ωθ² = m·g·b·(l + b)/(I_pitch·l),  ωφ² = m·g·R1·R2/(I_yaw·l)
+//   ωx² = λ·g/l,  ωθ² = λ·m·g·b·(l + b)/(I_pitch·l),  ωφ² = λ·m·g·R1·R2/(I_yaw·l)
+//   λ = 1 + m_load/m (the wires carry the load too),  κ = m_load·g·d_load/I_pitch
 //                                                           eqs. (29)–(31)
 //
-// Discretized exactly for inputs held over each step (zero-order hold):
-// X_{k+1} = Ad·X_k + Bd·U_k with [Ad Bd; 0 I] = exp([A B; 0 0]·dt).
+// With T = (m + m_load)·g the wires' tension and α = (x − b·θ − x_sp)/l
+// their angle, the wires pull the suspension point with F_sp = T·α and
+// twist it with τ_yaw_sp = T·R1·R2/l·(φ − φ_sp). A body hangs from another
+// by two connections: upper.x_low → lower.x_sp, lower.F_sp → upper.F_load
+// (and yaw alike), with upper.m_load the mass below it; the model then steps
+// the chain as one continuous system (engine/model/Continuous.h).
+//
+// Continuous (Block::Continuous): alone, discretized exactly for inputs
+// held over each step (zero-order hold): X_{k+1} = Ad·X_k + Bd·U_k with
+// [Ad Bd; 0 I] = exp([A B; 0 0]·dt).
 #pragma once
 
 #include <Eigen/Dense>
 
 #include "engine/core/Catalogue.h"
+#include "engine/core/Continuous.h"
 
 namespace e2e {
 
@@ -28,15 +44,20 @@ struct MirrorParameters {
   double I_pitch, I_yaw;         // kg·m²
   double g = 9.81;
   double gamma_x = 0, gamma_pitch = 0, gamma_yaw = 0;  // 1/s
+  double m_load = 0, d_load = 0;  // kg hanging below, m below the centre of mass
 
   // Tables 1 and 2; the moments of inertia from eq. (2).
   static MirrorParameters Preset(const std::string& name);  // "SOS" or "LOS"
   double omega_x2() const { return g / l; }
   double omega_pitch2() const { return m * g * b * (l + b) / (I_pitch * l); }
   double omega_yaw2() const { return m * g * R1 * R2 / (I_yaw * l); }
-  // The continuous model dX/dt = A·X + B·U.
+  double load_factor() const { return 1 + m_load / m; }  // λ: exactly 1 without a load
+  double tension() const { return (m + m_load) * g; }
+  // The continuous model dX/dt = A·X + B·U, Y = C·X + D·U.
   Eigen::Matrix<double, 6, 6> A() const;
-  Eigen::Matrix<double, 6, 5> B() const;
+  Eigen::Matrix<double, 6, 7> B() const;
+  Eigen::Matrix<double, 6, 6> C() const;
+  Eigen::Matrix<double, 6, 7> D() const;
 };
 
 class RigidBody final : public Primitive<RigidBody> {
@@ -49,16 +70,28 @@ class RigidBody final : public Primitive<RigidBody> {
   std::string Describe() const override;
   std::shared_ptr<const LaneKernel> Lanes(const std::vector<const Block*>& lanes,
                                           const LaneOptions& options) const override;
+  const ContinuousForm* Continuous() const override { return continuous_.get(); }
 
   const MirrorParameters& parameters() const { return p_; }
   const Eigen::Matrix<double, 6, 6>& Ad() const { return ad_; }
-  const Eigen::Matrix<double, 6, 5>& Bd() const { return bd_; }
+  const Eigen::Matrix<double, 6, 7>& Bd() const { return bd_; }
+
+  // The outputs F_sp, tau_yaw_sp and x_low from the state and x_sp, yaw_sp,
+  // for doubles and for lanes alike (one expression: bit for bit the same).
+  template <class T>
+  static void Reactions(const T* x, T x_sp, T yaw_sp, T kf, T b, T ky, T d, T* out) {
+    out[0] = kf * ((x[0] - b * x[1]) - x_sp);
+    out[1] = ky * (x[2] - yaw_sp);
+    out[2] = x[0] + d * x[1];
+  }
 
  private:
   Eigen::Matrix<double, 6, 6> ad_;  // first: what Update reads every step
-  Eigen::Matrix<double, 6, 5> bd_;
+  Eigen::Matrix<double, 6, 7> bd_;
+  double kf_, ky_;  // T/l and T·R1·R2/l
   MirrorParameters p_;
   StateVector initial_;
+  std::shared_ptr<const ContinuousForm> continuous_;
 };
 
 }  // namespace e2e

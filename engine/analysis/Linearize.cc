@@ -151,14 +151,14 @@ LiftedSteps Lift(const Model& model, const std::vector<std::vector<std::pair<int
     const FlatBlock& fb = model.blocks[b];
     x_at[b] = n;
     if (fb.block->inputs().empty()) continue;
-    for (const auto& s : fb.block->state_names()) l.names.push_back(fb.path + "." + s), ++n;
+    for (const auto& s : fb.block->state_names()) l.names.push_back(Dotted(fb.path, s)), ++n;
   }
   for (int b = 0; b < nb; ++b) {
     const FlatBlock& fb = model.blocks[b];
     if (fb.period == 1 || fb.block->inputs().empty()) continue;
     h_at[b] = n;
     for (const auto& o : fb.block->outputs())
-      l.names.push_back(fb.path + "." + o.name + "(held)"), ++n;
+      l.names.push_back(Dotted(fb.path, o.name) + "(held)"), ++n;
   }
   const int ne = static_cast<int>(inputs.size());
   std::vector<BlockJacobian> jac = OperatingJacobians(model);
@@ -286,7 +286,7 @@ LinearModel Linearize(const Model& model,
     offset[b] = n;
     if (fb.block->inputs().empty()) continue;
     for (const auto& s : fb.block->state_names()) {
-      lin.state_names.push_back(fb.path + "." + s);
+      lin.state_names.push_back(Dotted(fb.path, s));
       ++n;
     }
   }

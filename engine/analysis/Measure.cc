@@ -36,7 +36,7 @@ void AddExcitation(Model& model, const std::vector<std::pair<int, int>>& targets
     if (adder < 0) {
       FlatBlock fb;
       fb.path =
-          model.blocks[b].path + "." + model.blocks[b].block->inputs()[i].name + ".excitation";
+          Dotted(model.blocks[b].path, model.blocks[b].block->inputs()[i].name) + ".excitation";
       fb.type = "Excitation";
       fb.block = std::make_unique<Excitation>(value);
       fb.drivers = {driver};

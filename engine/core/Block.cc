@@ -48,6 +48,11 @@ Signature& Signature::Linear(bool l) {
   return *this;
 }
 
+Signature& Signature::Samples() {
+  samples = true;
+  return *this;
+}
+
 Signature& Signature::Noise() {
   noise = true;
   return *this;

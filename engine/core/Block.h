@@ -86,6 +86,11 @@ class Signature {
   // by cache lines (engine/compile/Batch.h): the plan starts each of them
   // on a 64-byte boundary.
   Signature& CacheLineAligned();
+  // A sampler: a block without state that still stands for a sampled
+  // signal (an ADC's quantizer, a sample-and-hold). Like any block with
+  // discrete state, it bounds continuous groups (engine/model/Continuous.h):
+  // what it reads is sampled at the step, what it drives is held.
+  Signature& Samples();
 
   std::vector<PortSpec> inputs, outputs;
   std::vector<std::string> states;
@@ -95,6 +100,7 @@ class Signature {
   bool noise = false;
   long decimates = 0, upsamples = 0;
   bool cache_line_aligned = false;
+  bool samples = false;
 
  private:
   friend class Block;
@@ -132,6 +138,7 @@ struct SectionBank {
 
 class LaneKernel;
 struct LaneOptions;
+struct ContinuousForm;
 
 class Block {
  public:
@@ -158,6 +165,14 @@ class Block {
     Output(f, tick);
     Update(f, tick);
   }
+
+  // Continuous physics (engine/core/Continuous.h): dx/dt = A·x + B·u,
+  // y = C·x + D·u over the declared states, inputs and outputs. A block that
+  // gives it is continuous: its Output and Update are the exact zero-order
+  // hold of that system over one step, and where it is coupled to other
+  // continuous blocks through blocks without state, the model steps the
+  // whole coupled system instead (engine/model/Continuous.h).
+  virtual const ContinuousForm* Continuous() const { return nullptr; }
 
   // Capabilities that load-time fusion reads (engine/compile/Fuse.h):
   // a memoryless linear map out = M·in (row-major, rows = outputs);

@@ -69,6 +69,9 @@ struct Diagram {
   std::string duration;
   SourceLocation rate_where;
   SourceLocation duration_where;
+  // How nonlinear continuous groups are integrated (engine/model/Continuous.h).
+  std::string integrator;  // "rk4" (the default when empty)
+  std::string substeps;    // an expression; "1" when empty
   std::map<std::string, std::shared_ptr<BoxDef>> boxes;
   std::vector<EventDef> events;
 };

@@ -90,7 +90,7 @@ class FileReader {
                          "an included file must be a <library>, not <" + root_name + ">");
 
     if (top) {
-      CheckAttributes(f, root, {"name", "rate", "dt", "duration"});
+      CheckAttributes(f, root, {"name", "rate", "dt", "duration", "integrator", "substeps"});
       diagram_.top.name = root.attribute("name").as_string("diagram");
       diagram_.top.where = f.At(root);
       diagram_.top.dir = f.dir;
@@ -100,6 +100,8 @@ class FileReader {
       if (root.attribute("rate")) diagram_.rate = root.attribute("rate").value();
       if (root.attribute("dt")) diagram_.dt = root.attribute("dt").value();
       if (root.attribute("duration")) diagram_.duration = root.attribute("duration").value();
+      diagram_.integrator = root.attribute("integrator").as_string();
+      diagram_.substeps = root.attribute("substeps").as_string();
       ReadBody(f, root, diagram_.top, /*is_top=*/true);
     } else {
       CheckAttributes(f, root, {"name"});

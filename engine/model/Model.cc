@@ -16,6 +16,7 @@
 
 #include "engine/core/ParamScope.h"
 #include "engine/diagram/Diagram.h"
+#include "engine/model/Continuous.h"
 #include "engine/model/Scheduler.h"
 
 namespace e2e {
@@ -89,10 +90,27 @@ class Flattener {
         throw DiagramError(kCommandLine,
                            "--set " + name + ": there is no block parameter of that path");
     Wire();
+    ReadIntegrator();
+    FormContinuousGroups(model_);  // engine/model/Continuous.h
     model_.order = ScheduleOrder(model_);
   }
 
  private:
+  void ReadIntegrator() {
+    const SourceLocation where = diagram_.top.where;
+    if (!diagram_.integrator.empty() && diagram_.integrator != "rk4")
+      throw DiagramError(where, "integrator=\"" + diagram_.integrator +
+                                    "\" is not one there is (rk4: the classical fourth-order "
+                                    "Runge–Kutta, for nonlinear continuous groups)");
+    if (diagram_.substeps.empty()) return;
+    const double n = globals_.Number(diagram_.substeps, where);
+    if (!(n >= 1 && n <= 1e6 && n == std::floor(n)))
+      throw DiagramError(where, fmt::format("substeps must be a whole number from 1 to 1e6, not "
+                                            "{:g}",
+                                            n));
+    model_.integrator.substeps = static_cast<int>(n);
+  }
+
   void ReadTiming() {
     const SourceLocation rate_where =
         options_.rate ? SourceLocation{"--rate", 0} : diagram_.rate_where;
@@ -561,26 +579,41 @@ int Model::FindBlock(const std::string& path) const {
   return -1;
 }
 
-std::optional<SignalRef> Model::FindOutput(const std::string& dotted) const {
-  const auto dot = dotted.rfind('.');
-  if (dot == std::string::npos) return std::nullopt;
-  const int b = FindBlock(dotted.substr(0, dot));
-  if (b < 0) return std::nullopt;
-  const auto& outs = blocks[b].block->outputs();
-  for (size_t i = 0; i < outs.size(); ++i)
-    if (outs[i].name == dotted.substr(dot + 1)) return SignalRef{b, static_cast<int>(i)};
+namespace {
+
+// The block whose path and one of whose port names make `dotted`: "a.b.x"
+// is port "x" of block "a.b", or port "b.x" of a block "a" that stands for
+// several (a continuous group, engine/model/Continuous.h; a fused block).
+template <class Ports, class Make>
+auto FindPort(const std::vector<FlatBlock>& blocks, const std::string& dotted, Ports ports,
+              Make make) -> decltype(make(0, 0)) {
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    const std::string& path = blocks[b].path;
+    if (!path.empty() && (dotted.size() <= path.size() + 1 ||
+                          dotted.compare(0, path.size(), path) != 0 || dotted[path.size()] != '.'))
+      continue;
+    const std::string port = path.empty() ? dotted : dotted.substr(path.size() + 1);
+    const auto& list = ports(*blocks[b].block);
+    for (size_t i = 0; i < list.size(); ++i)
+      if (list[i].name == port) return make(static_cast<int>(b), static_cast<int>(i));
+  }
   return std::nullopt;
 }
 
+}  // namespace
+
+std::optional<SignalRef> Model::FindOutput(const std::string& dotted) const {
+  return FindPort(
+      blocks, dotted, [](const Block& b) -> const std::vector<PortSpec>& { return b.outputs(); },
+      [](int b, int i) {
+        return std::optional<SignalRef>(SignalRef{b, i});
+      });
+}
+
 std::optional<std::pair<int, int>> Model::FindInput(const std::string& dotted) const {
-  const auto dot = dotted.rfind('.');
-  if (dot == std::string::npos) return std::nullopt;
-  const int b = FindBlock(dotted.substr(0, dot));
-  if (b < 0) return std::nullopt;
-  const auto& ins = blocks[b].block->inputs();
-  for (size_t i = 0; i < ins.size(); ++i)
-    if (ins[i].name == dotted.substr(dot + 1)) return std::make_pair(b, static_cast<int>(i));
-  return std::nullopt;
+  return FindPort(
+      blocks, dotted, [](const Block& b) -> const std::vector<PortSpec>& { return b.inputs(); },
+      [](int b, int i) { return std::optional<std::pair<int, int>>(std::make_pair(b, i)); });
 }
 
 std::vector<std::pair<int, int>> Model::FindInputs(const std::string& dotted) const {

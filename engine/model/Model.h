@@ -67,6 +67,22 @@ struct Event {
   std::shared_ptr<const class Model> model;
 };
 
+// How nonlinear continuous groups are integrated (engine/model/Continuous.h):
+// `<diagram integrator="rk4" substeps="N">`.
+struct IntegratorSettings {
+  std::string method = "rk4";
+  int substeps = 1;
+};
+
+// One continuous group as `check` prints it.
+struct ContinuousGroupInfo {
+  std::string path;                     // the innermost box instance holding all members
+  std::vector<std::string> members;     // their paths
+  std::vector<std::string> continuous;  // the members with continuous state
+  bool linear = true;
+  int states = 0;
+};
+
 class Model {
  public:
   std::string file;
@@ -79,6 +95,8 @@ class Model {
   std::vector<Probe> probes;
   std::vector<Event> events;  // in time order
   std::vector<std::string> warnings;
+  IntegratorSettings integrator;
+  std::vector<ContinuousGroupInfo> groups;  // engine/model/Continuous.h
   // The diagram's own parameters as the run read them (--set applied), in
   // file order, and every --set given; the run's seed offset (--seed).
   std::vector<std::pair<std::string, std::string>> parameters;
@@ -129,6 +147,12 @@ SignalRef RequireOutput(const Model& m, const std::string& name);
 // by their paths, after the diagram's own; throws std::invalid_argument
 // ("PATTERN: why") for one that names nothing or repeats a probe's name.
 void AddProbes(Model& m, const std::vector<std::string>& patterns);
+
+// "path.name", or "name" for a block at the top level made at load time
+// (a continuous group or a fused block may have the empty path).
+inline std::string Dotted(const std::string& path, const std::string& name) {
+  return path.empty() ? name : path + "." + name;
+}
 
 // Whether `text` matches the probe wildcard `pattern` (see MatchProbes).
 bool MatchesWildcard(const std::string& pattern, const std::string& text);

@@ -220,14 +220,18 @@ TEST(Batch, InstancesOfAnotherStructureStayApartAndCorrect) {
 }
 
 TEST(Batch, CouplingThroughOutsideBlocks) {
-  // Each mirror's position pushes the next suspension (no feedthrough in
-  // the mirror: the batch as one block closes no loop) ...
+  // Each mirror's position, sampled, pushes the next suspension (no
+  // feedthrough in the mirror: the batch as one block closes no loop) ...
+  // Sampled: through a Gain alone the push would be a physical coupling,
+  // and the six mirrors one continuous system (engine/model/Continuous.h).
   std::string extra;
-  for (int i = 0; i < 6; ++i)
-    extra += "<block name=\"k" + std::to_string(i) +
-             "\" type=\"Gain\"><param name=\"k\" value=\"-3\"/></block><connect from=\"d" +
-             std::to_string(i) + ".x\" to=\"k" + std::to_string(i) + ".in\"/><connect from=\"k" +
-             std::to_string(i) + ".out\" to=\"d" + std::to_string((i + 1) % 6) + ".push\"/>\n";
+  for (int i = 0; i < 6; ++i) {
+    const std::string n = std::to_string(i), next = std::to_string((i + 1) % 6);
+    extra += "<block name=\"h" + n + "\" type=\"SampleHold\"/><block name=\"k" + n +
+             "\" type=\"Gain\"><param name=\"k\" value=\"-3\"/></block><connect from=\"d" + n +
+             ".x\" to=\"h" + n + ".in\"/><connect from=\"h" + n + ".out\" to=\"k" + n +
+             ".in\"/><connect from=\"k" + n + ".out\" to=\"d" + next + ".push\"/>\n";
+  }
   const std::string xml =
       Suspensions(6, extra + "<probe signal=\"d0.x\"/><probe signal=\"d5.x\"/>");
   BatchReport report;

@@ -207,13 +207,39 @@ TEST(RigidBody, PrintedTablesAgreeWithinTheirRoundingOnceTheirInertiaIsUsed) {
   EXPECT_NEAR(sos.omega3, 0.856, 0.0005);
 }
 
-TEST(RigidBody, OutputsHaveNoFeedthroughAndStatesAreNamed) {
+TEST(RigidBody, OnlyTheReactionsReadTheSuspensionPointDirectly) {
   Model m = BuildXml(MirrorXml(""));
   const Block& b = *m.blocks[0].block;
-  EXPECT_FALSE(b.HasFeedthrough());
   EXPECT_EQ(b.state_names(),
             (std::vector<std::string>{"x", "pitch", "yaw", "x_dot", "pitch_dot", "yaw_dot"}));
-  EXPECT_EQ(b.inputs().size(), 5u);
+  ASSERT_EQ(b.inputs().size(), 7u);
+  ASSERT_EQ(b.outputs().size(), 6u);
+  for (int o : {0, 1, 2, 5}) EXPECT_FALSE(b.outputs()[o].feedthrough()) << o;
+  EXPECT_EQ(b.outputs()[3].reads, std::vector<int>{0});  // F_sp reads x_sp
+  EXPECT_EQ(b.outputs()[4].reads, std::vector<int>{1});  // tau_yaw_sp reads yaw_sp
+  for (int i : {2, 3, 4, 5, 6}) EXPECT_FALSE(b.ReadsDirectly(i)) << i;
+}
+
+TEST(RigidBody, TheWiresPullTheSuspensionPointWithTheTensionTimesTheirAngle) {
+  // F_sp = T·(x − b·θ − x_sp)/l and τ_yaw_sp = T·R1·R2/l·(φ − φ_sp), T = (m + m_load)·g;
+  // x_low = x + d_load·θ. The state from the initial values, the
+  // suspension point from Constants.
+  const std::string xml = R"(<diagram name="r" rate="1000" duration="0.001">
+    <block name="xs" type="Constant"><param name="value" value="2e-6"/></block>
+    <block name="ys" type="Constant"><param name="value" value="3e-6"/></block>
+    <block name="mirror" type="RigidBody"><param name="preset" value="LOS"/>
+      <param name="m_load" value="4"/><param name="d_load" value="0.05"/>
+      <param name="x0" value="1e-5"/><param name="pitch0" value="2e-5"/><param name="yaw0" value="-1e-5"/>
+    </block>
+    <connect from="xs.out" to="mirror.x_sp"/><connect from="ys.out" to="mirror.yaw_sp"/>
+    <probe name="f" signal="mirror.F_sp"/><probe name="t" signal="mirror.tau_yaw_sp"/>
+    <probe name="low" signal="mirror.x_low"/></diagram>)";
+  Model m = BuildXml(xml);
+  auto r = RunProbes(m);
+  const double T = (10.5 + 4) * 9.81, l = 0.442, b = 6.83e-3;
+  EXPECT_NEAR(r["f"][0], T * (1e-5 - b * 2e-5 - 2e-6) / l, 1e-18);
+  EXPECT_NEAR(r["t"][0], T * 1.67e-2 * 0.126 / l * (-1e-5 - 3e-6), 1e-18);
+  EXPECT_NEAR(r["low"][0], 1e-5 + 0.05 * 2e-5, 1e-20);
 }
 
 TEST(RigidBody, ResultsDoNotDependOnTheStepBeyondTheHold) {

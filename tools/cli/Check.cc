@@ -24,6 +24,18 @@ int CheckCommand(const std::string& diagram, const std::vector<std::string>& set
     fmt::print("  {:4}  {:<32} {:<14}{}\n", ++i, fb.path, fb.type,
                fb.block->HasFeedthrough() ? "" : "  (no feedthrough)");
   }
+  if (!m.groups.empty()) {
+    // engine/model/Continuous.h: each stepped as one continuous system.
+    fmt::print("continuous groups:\n");
+    for (const ContinuousGroupInfo& g : m.groups) {
+      std::string members;
+      for (const std::string& b : g.members) members += (members.empty() ? "" : ", ") + b;
+      fmt::print("  {:<32} {} states, {}: {}\n", g.path.empty() ? "(top level)" : g.path, g.states,
+                 g.linear ? "linear, exact hold"
+                          : fmt::format("nonlinear, rk4 with {} sub-steps", m.integrator.substeps),
+                 members);
+    }
+  }
   if (!m.probes.empty()) {
     fmt::print("probes:\n");
     for (const Probe& p : m.probes)

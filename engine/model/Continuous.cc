@@ -1,0 +1,567 @@
+#include "engine/model/Continuous.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <map>
+#include <memory>
+#include <numeric>
+
+#include "engine/core/Continuous.h"
+#include "engine/core/Error.h"
+
+namespace e2e {
+
+namespace {
+
+enum class Kind { kDiscrete, kContinuous, kAlgebraic };
+
+Kind KindOf(const Block& b) {
+  if (b.Continuous()) return Kind::kContinuous;
+  const Signature& s = b.signature();
+  if (s.states.empty() && s.words == 0 && s.scratch == 0 && !s.noise && !s.samples &&
+      s.decimates == 0 && s.upsamples == 0 && !s.inputs.empty())
+    return Kind::kAlgebraic;
+  return Kind::kDiscrete;
+}
+
+// The innermost box instance that holds both dotted paths ("" for the top level).
+std::string CommonBox(const std::string& a, const std::string& b) {
+  size_t end = 0;
+  for (size_t i = 0; i < a.size() && i < b.size() && a[i] == b[i]; ++i)
+    if (a[i] == '.') end = i;
+  if (a == b) end = a.rfind('.') == std::string::npos ? 0 : a.rfind('.');
+  return a.substr(0, end);
+}
+
+// One member of a group as the group steps it.
+struct Member {
+  std::shared_ptr<const Block> block;
+  bool continuous = false;
+  int x = 0, nx = 0;  // its states in the group's x
+  int u = 0, nu = 0;  // its inputs in the group's w and u
+  int y = 0, ny = 0;  // its outputs in the group's y
+  // Member input i: the group output that drives it, or -1 (from outside).
+  std::vector<int> driver;
+};
+
+// A continuous group: see engine/model/Continuous.h.
+class ContinuousGroup final : public Primitive<ContinuousGroup> {
+ public:
+  struct Assembly {
+    Signature signature;
+    std::vector<Member> members;  // in an order that evaluates a nonlinear group
+    int nx = 0, nu = 0, ny = 0;
+    bool linear = true;
+  };
+
+  ContinuousGroup(Assembly a, double dt, const IntegratorSettings& integrator)
+      : Primitive(std::move(a.signature)),
+        members_(std::move(a.members)),
+        nx_(a.nx),
+        nu_(a.nu),
+        ny_(a.ny),
+        linear_(a.linear),
+        dt_(dt),
+        substeps_(integrator.substeps) {
+    if (linear_) Assemble();
+  }
+
+  void Initialize(const Frame& f) const override {
+    for (const Member& m : members_) {
+      if (!m.continuous) continue;
+      Frame own = f;
+      own.x = f.x + m.x;
+      m.block->Initialize(own);
+    }
+  }
+
+  void Output(const Frame& f, Tick tick) const override {
+    if (linear_) {
+      Eigen::Map<const Eigen::VectorXd> x(f.x, nx_);
+      Eigen::Map<Eigen::VectorXd> y(f.out, ny_);
+      y.noalias() = c_ * x + y0_;
+      for (size_t k = 0; k < feed_.size(); ++k) y += d_feed_.col(k) * *f.in[feed_[k]];
+      return;
+    }
+    double* w = f.scratch;
+    Gather(f, w);
+    Evaluate(f.x, w, f.scratch + nu_, f.out, tick);
+  }
+
+  void Update(const Frame& f, Tick tick) const override {
+    double* w = f.scratch;
+    Gather(f, w);
+    Eigen::Map<Eigen::VectorXd> x(f.x, nx_);
+    if (linear_) {
+      Eigen::Map<const Eigen::VectorXd> wv(w, nu_);
+      Eigen::VectorXd next = ad_ * x + bd_ * wv + ed_;
+      x = next;
+      return;
+    }
+    // The classical Runge–Kutta over substeps_ equal sub-steps, w held.
+    double* u = w + nu_;
+    double* y = u + nu_;
+    double* k1 = y + ny_;
+    double* k2 = k1 + nx_;
+    double* k3 = k2 + nx_;
+    double* k4 = k3 + nx_;
+    double* xs = k4 + nx_;
+    const double h = dt_ / substeps_;
+    Eigen::Map<Eigen::VectorXd> v1(k1, nx_), v2(k2, nx_), v3(k3, nx_), v4(k4, nx_), vs(xs, nx_);
+    for (int s = 0; s < substeps_; ++s) {
+      Derivative(f.x, w, u, y, k1, tick);
+      vs = x + 0.5 * h * v1;
+      Derivative(xs, w, u, y, k2, tick);
+      vs = x + 0.5 * h * v2;
+      Derivative(xs, w, u, y, k3, tick);
+      vs = x + h * v3;
+      Derivative(xs, w, u, y, k4, tick);
+      x += (h / 6) * (v1 + 2 * v2 + 2 * v3 + v4);
+    }
+  }
+
+  std::string Describe() const override {
+    int continuous = 0;
+    for (const Member& m : members_) continuous += m.continuous;
+    return fmt::format("continuous group of {} blocks ({} with state, {} states), {}",
+                       members_.size(), continuous, nx_,
+                       linear_ ? "linear: the exact zero-order hold of the whole"
+                               : fmt::format("nonlinear: rk4 with {} sub-steps", substeps_));
+  }
+
+ private:
+  void Gather(const Frame& f, double* w) const {
+    for (int j = 0; j < nu_; ++j) w[j] = *f.in[j];
+  }
+
+  // The members' outputs y and inputs u for the state x and outer inputs w,
+  // members in order (each after the members it reads directly).
+  void Evaluate(const double* x, const double* w, double* u, double* y, Tick tick) const {
+    for (const Member& m : members_) {
+      for (int i = 0; i < m.nu; ++i)
+        u[m.u + i] = w[m.u + i] + (m.driver[i] >= 0 ? y[m.driver[i]] : 0.0);
+      if (m.continuous) {
+        const ContinuousForm& c = *m.block->Continuous();
+        Eigen::Map<Eigen::VectorXd> ym(y + m.y, m.ny);
+        ym.noalias() = c.c * Eigen::Map<const Eigen::VectorXd>(x + m.x, m.nx);
+        if (c.d.size()) ym.noalias() += c.d * Eigen::Map<const Eigen::VectorXd>(u + m.u, m.nu);
+        continue;
+      }
+      std::array<const double*, kMaxPorts> in;
+      for (int i = 0; i < m.nu; ++i) in[i] = u + m.u + i;
+      Frame own{in.data(), y + m.y, nullptr, nullptr, nullptr, 0};
+      m.block->Output(own, tick);
+    }
+    // The inputs again, now that every output is known: a member's input
+    // that it does not read directly may come from a member after it.
+    for (const Member& m : members_)
+      for (int i = 0; i < m.nu; ++i)
+        if (m.driver[i] >= 0) u[m.u + i] = w[m.u + i] + y[m.driver[i]];
+  }
+
+  // dx/dt at x for w held.
+  void Derivative(const double* x, const double* w, double* u, double* y, double* dx,
+                  Tick tick) const {
+    Evaluate(x, w, u, y, tick);
+    for (const Member& m : members_) {
+      if (!m.continuous) continue;
+      const ContinuousForm& c = *m.block->Continuous();
+      Eigen::Map<Eigen::VectorXd> d(dx + m.x, m.nx);
+      d.noalias() = c.a * Eigen::Map<const Eigen::VectorXd>(x + m.x, m.nx);
+      d.noalias() += c.b * Eigen::Map<const Eigen::VectorXd>(u + m.u, m.nu);
+    }
+  }
+
+  // The linear group as one system, then its exact hold over dt.
+  void Assemble() {
+    Eigen::MatrixXd ac = Eigen::MatrixXd::Zero(nx_, nx_), bc = Eigen::MatrixXd::Zero(nx_, nu_);
+    Eigen::MatrixXd cc = Eigen::MatrixXd::Zero(ny_, nx_), dc = Eigen::MatrixXd::Zero(ny_, nu_);
+    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(nu_, ny_);
+    Eigen::VectorXd c0 = Eigen::VectorXd::Zero(ny_);
+    for (const Member& m : members_) {
+      for (int i = 0; i < m.nu; ++i)
+        if (m.driver[i] >= 0) g(m.u + i, m.driver[i]) = 1;
+      if (m.continuous) {
+        const ContinuousForm& c = *m.block->Continuous();
+        ac.block(m.x, m.x, m.nx, m.nx) = c.a;
+        bc.block(m.x, m.u, m.nx, m.nu) = c.b;
+        cc.block(m.y, m.x, m.ny, m.nx) = c.c;
+        if (c.d.size()) dc.block(m.y, m.u, m.ny, m.nu) = c.d;
+        continue;
+      }
+      // A linear block without state: its affine map from unit differences.
+      std::vector<double> in(m.nu, 0.0), out(m.ny, 0.0);
+      std::array<const double*, kMaxPorts> ptr;
+      for (int i = 0; i < m.nu; ++i) ptr[i] = &in[i];
+      Frame own{ptr.data(), out.data(), nullptr, nullptr, nullptr, 0};
+      m.block->Output(own, {0, 0.0});
+      for (int r = 0; r < m.ny; ++r) c0(m.y + r) = out[r];
+      for (int i = 0; i < m.nu; ++i) {
+        in[i] = 1;
+        m.block->Output(own, {0, 0.0});
+        for (int r = 0; r < m.ny; ++r) dc(m.y + r, m.u + i) = out[r] - c0(m.y + r);
+        in[i] = 0;
+      }
+    }
+    // u = w + G·y, y = Cc·x + Dc·u + c0  →  (I − G·Dc)·u = w + G·Cc·x + G·c0.
+    const Eigen::MatrixXd l = Eigen::MatrixXd::Identity(nu_, nu_) - g * dc;
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(l);
+    if (nu_ > 0 && !lu.isInvertible())
+      throw std::runtime_error(
+          "the couplings inside it are a singular algebraic loop (no unique solution)");
+    const Eigen::MatrixXd k = nu_ > 0 ? Eigen::MatrixXd(lu.inverse()) : Eigen::MatrixXd(0, 0);
+    const Eigen::MatrixXd kg = k * g;
+    const Eigen::MatrixXd a = ac + bc * kg * cc;
+    const Eigen::MatrixXd b = bc * k;
+    const Eigen::VectorXd e = bc * kg * c0;
+    c_ = cc + dc * kg * cc;
+    Eigen::MatrixXd d = dc * k;
+    y0_ = c0 + dc * kg * c0;
+    // Only the dependences the structure has (no rounding residue where an
+    // output does not read an input), and only the inputs some output reads.
+    for (int r = 0; r < ny_; ++r)
+      for (int j = 0; j < nu_; ++j)
+        if (std::find(outputs()[r].reads.begin(), outputs()[r].reads.end(), j) ==
+            outputs()[r].reads.end())
+          d(r, j) = 0;
+    for (int j = 0; j < nu_; ++j)
+      if (ReadsDirectly(j)) feed_.push_back(j);
+    d_feed_.resize(ny_, static_cast<Eigen::Index>(feed_.size()));
+    for (size_t k2 = 0; k2 < feed_.size(); ++k2) d_feed_.col(k2) = d.col(feed_[k2]);
+    HeldStep held = ZeroOrderHold(a, b, dt_, e);
+    ad_ = std::move(held.ad);
+    bd_ = std::move(held.bd);
+    ed_ = std::move(held.ed);
+  }
+
+ public:
+  static constexpr int kMaxPorts = 256;
+
+ private:
+  std::vector<Member> members_;
+  int nx_, nu_, ny_;
+  bool linear_;
+  double dt_;
+  int substeps_;
+  Eigen::MatrixXd ad_, bd_, c_, d_feed_;
+  Eigen::VectorXd ed_, y0_;
+  std::vector<int> feed_;
+};
+
+class Grouper {
+ public:
+  explicit Grouper(Model& m) : m_(m), n_(static_cast<int>(m.blocks.size())) {}
+
+  void Run() {
+    Classify();
+    std::vector<int> group = Components();
+    std::map<int, std::vector<int>> members;
+    for (int b = 0; b < n_; ++b)
+      if (group[b] >= 0) members[group[b]].push_back(b);
+    std::vector<Group> groups;
+    for (auto& [root, list] : members) {
+      bool internal = list.size() > 1;
+      for (int b : list)
+        for (const SignalRef& d : m_.blocks[b].drivers) internal |= d.connected() && d.block == b;
+      if (!internal) continue;
+      // A nonlinear group is evaluated member by member: an algebraic loop
+      // in it is left to the scheduler, which names the cycle.
+      bool linear = true;
+      for (int b : list) linear &= kind_[b] == Kind::kContinuous || m_.blocks[b].block->linear();
+      std::vector<int> order = linear ? list : EvaluationOrder(list);
+      if (!order.empty()) groups.push_back({std::move(order), linear});
+    }
+    if (groups.empty()) return;
+    Replace(groups);
+  }
+
+ private:
+  void Classify() {
+    kind_.resize(n_);
+    for (int b = 0; b < n_; ++b) kind_[b] = KindOf(*m_.blocks[b].block);
+    readers_.assign(n_, {});
+    for (int v = 0; v < n_; ++v)
+      for (const SignalRef& d : m_.blocks[v].drivers)
+        if (d.connected() && m_.blocks[d.block].period == m_.blocks[v].period)
+          readers_[d.block].push_back(v);
+  }
+
+  // Members: continuous blocks, and blocks without state on a path between
+  // continuous blocks through blocks without state (one rate throughout);
+  // joined by the connections between members. Returns a root per member
+  // block, -1 for the others.
+  std::vector<int> Components() {
+    std::vector<char> from(n_, 0), to(n_, 0);
+    std::vector<int> stack;
+    for (int b = 0; b < n_; ++b)
+      if (kind_[b] == Kind::kContinuous)
+        for (int r : readers_[b])
+          if (kind_[r] == Kind::kAlgebraic && !from[r]) from[r] = 1, stack.push_back(r);
+    while (!stack.empty()) {
+      const int b = stack.back();
+      stack.pop_back();
+      for (int r : readers_[b])
+        if (kind_[r] == Kind::kAlgebraic && !from[r]) from[r] = 1, stack.push_back(r);
+    }
+    auto drivers_of = [&](int v, auto visit) {
+      for (const SignalRef& d : m_.blocks[v].drivers)
+        if (d.connected() && m_.blocks[d.block].period == m_.blocks[v].period) visit(d.block);
+    };
+    for (int b = 0; b < n_; ++b)
+      if (kind_[b] == Kind::kContinuous)
+        drivers_of(b, [&](int d) {
+          if (kind_[d] == Kind::kAlgebraic && !to[d]) to[d] = 1, stack.push_back(d);
+        });
+    while (!stack.empty()) {
+      const int b = stack.back();
+      stack.pop_back();
+      drivers_of(b, [&](int d) {
+        if (kind_[d] == Kind::kAlgebraic && !to[d]) to[d] = 1, stack.push_back(d);
+      });
+    }
+    member_.assign(n_, 0);
+    for (int b = 0; b < n_; ++b) member_[b] = kind_[b] == Kind::kContinuous || (from[b] && to[b]);
+    std::vector<int> parent(n_);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int a) {
+      while (parent[a] != a) a = parent[a] = parent[parent[a]];
+      return a;
+    };
+    for (int v = 0; v < n_; ++v) {
+      if (!member_[v]) continue;
+      for (const SignalRef& d : m_.blocks[v].drivers)
+        if (d.connected() && member_[d.block] && m_.blocks[d.block].period == m_.blocks[v].period)
+          parent[find(d.block)] = find(v);
+    }
+    std::vector<int> root(n_, -1);
+    for (int b = 0; b < n_; ++b)
+      if (member_[b]) root[b] = find(b);
+    return root;
+  }
+
+  // Members in an order that evaluates them (each after the members whose
+  // outputs it reads directly); empty when there is an algebraic loop.
+  std::vector<int> EvaluationOrder(const std::vector<int>& list) const {
+    std::map<int, int> at;
+    for (size_t i = 0; i < list.size(); ++i) at[list[i]] = static_cast<int>(i);
+    std::vector<int> pending(list.size(), 0);
+    std::vector<std::vector<int>> next(list.size());
+    for (size_t i = 0; i < list.size(); ++i) {
+      const FlatBlock& fb = m_.blocks[list[i]];
+      for (size_t k = 0; k < fb.drivers.size(); ++k) {
+        const SignalRef d = fb.drivers[k];
+        if (!d.connected() || !at.count(d.block) || !fb.block->ReadsDirectly(static_cast<int>(k)))
+          continue;
+        ++pending[i];
+        next[at[d.block]].push_back(static_cast<int>(i));
+      }
+    }
+    std::vector<int> order, ready;
+    for (size_t i = 0; i < list.size(); ++i)
+      if (!pending[i]) ready.push_back(static_cast<int>(i));
+    while (!ready.empty()) {
+      const int i = ready.front();
+      ready.erase(ready.begin());
+      order.push_back(list[i]);
+      for (int j : next[i])
+        if (--pending[j] == 0) ready.push_back(j);
+    }
+    if (order.size() != list.size()) order.clear();
+    return order;
+  }
+
+  struct Group {
+    std::vector<int> order;  // the members, in evaluation order
+    bool linear;
+  };
+
+  void Replace(const std::vector<Group>& groups) {
+    // Where each member's outputs went: (group block, first output), and its
+    // inputs and states likewise.
+    struct Place {
+      int group = -1, y = 0, u = 0, x = 0;
+    };
+    std::vector<Place> place(n_);
+    std::vector<FlatBlock> made;
+    std::vector<ContinuousGroupInfo> infos;
+    for (const Group& group : groups) {
+      const std::vector<int>& order = group.order;
+      const std::vector<int>& list = order;
+      const bool linear = group.linear;
+      std::string prefix = m_.blocks[list[0]].path;
+      prefix = CommonBox(prefix, prefix);
+      for (int b : list) prefix = CommonBox(prefix + ".", m_.blocks[b].path);
+      auto relative = [&](int b) {
+        const std::string& p = m_.blocks[b].path;
+        return prefix.empty() ? p : p.substr(prefix.size() + 1);
+      };
+      ContinuousGroup::Assembly a;
+      a.linear = linear;
+      const int gi = static_cast<int>(made.size());
+      for (int b : order) {
+        const Block& blk = *m_.blocks[b].block;
+        Place& p = place[b];
+        p.group = gi, p.y = a.ny, p.u = a.nu, p.x = a.nx;
+        a.nx += static_cast<int>(blk.state_names().size());
+        a.nu += static_cast<int>(blk.inputs().size());
+        a.ny += static_cast<int>(blk.outputs().size());
+      }
+      FlatBlock fb;
+      fb.path = prefix;
+      fb.type = "ContinuousGroup";
+      fb.where = m_.blocks[list[0]].where;
+      fb.period = m_.blocks[list[0]].period;
+      ContinuousGroupInfo info;
+      info.path = prefix;
+      info.linear = linear;
+      info.states = a.nx;
+      for (int b : order) {
+        FlatBlock& mb = m_.blocks[b];
+        const Block& blk = *mb.block;
+        const std::string rel = relative(b);
+        info.members.push_back(mb.path);
+        if (kind_[b] == Kind::kContinuous) info.continuous.push_back(mb.path);
+        Member mem;
+        mem.continuous = kind_[b] == Kind::kContinuous;
+        mem.x = place[b].x, mem.nx = static_cast<int>(blk.state_names().size());
+        mem.u = place[b].u, mem.nu = static_cast<int>(blk.inputs().size());
+        mem.y = place[b].y, mem.ny = static_cast<int>(blk.outputs().size());
+        if (mem.nu > ContinuousGroup::kMaxPorts)
+          throw DiagramError(mb.where, fmt::format("'{}' has {} inputs; a member of a continuous "
+                                                   "group may have at most {}",
+                                                   mb.path, mem.nu, ContinuousGroup::kMaxPorts));
+        for (size_t i = 0; i < blk.inputs().size(); ++i) {
+          const SignalRef d = mb.drivers[i];
+          const bool inside = d.connected() && member_[d.block] && place[d.block].group == gi;
+          mem.driver.push_back(inside ? place[d.block].y + d.port : -1);
+          a.signature.In(rel + "." + blk.inputs()[i].name, blk.inputs()[i].unit,
+                         blk.inputs()[i].difference_step);
+          fb.drivers.push_back(inside ? SignalRef{} : d);
+          fb.driver_where.push_back(mb.driver_where[i]);
+        }
+        for (size_t s = 0; s < blk.state_names().size(); ++s)
+          a.signature.State(rel + "." + blk.state_names()[s], blk.signature().state_steps[s]);
+        a.members.push_back(std::move(mem));
+      }
+      // What each group output reads directly: the group inputs that reach
+      // it through feedthrough, inside the group.
+      std::vector<std::vector<char>> out_reads(a.ny, std::vector<char>(a.nu, 0));
+      for (bool changed = true; changed;) {
+        changed = false;
+        for (size_t n = 0; n < order.size(); ++n) {
+          const Block& blk = *m_.blocks[order[n]].block;
+          const Member& mem = a.members[n];
+          for (int o = 0; o < mem.ny; ++o)
+            for (int i : blk.outputs()[o].reads) {
+              std::vector<char>& row = out_reads[mem.y + o];
+              auto mark = [&](int j) {
+                if (!row[j]) row[j] = 1, changed = true;
+              };
+              mark(mem.u + i);
+              if (mem.driver[i] >= 0)
+                for (int j = 0; j < a.nu; ++j)
+                  if (out_reads[mem.driver[i]][j]) mark(j);
+            }
+        }
+      }
+      for (size_t n = 0; n < order.size(); ++n) {
+        const Block& blk = *m_.blocks[order[n]].block;
+        const Member& mem = a.members[n];
+        for (int o = 0; o < mem.ny; ++o) {
+          std::vector<int> reads;
+          for (int j = 0; j < a.nu; ++j)
+            if (out_reads[mem.y + o][j]) reads.push_back(j);
+          a.signature.Out(relative(order[n]) + "." + blk.outputs()[o].name, blk.outputs()[o].unit,
+                          std::move(reads));
+        }
+      }
+      for (size_t i = 0; i < order.size(); ++i)
+        a.members[i].block = std::shared_ptr<const Block>(m_.blocks[order[i]].block.release());
+      if (!linear)
+        a.signature.Scratch(2 * a.nu + a.ny + 5 * a.nx);
+      else
+        a.signature.Scratch(a.nu);
+      a.signature.Linear(linear);
+      try {
+        fb.block = std::make_unique<ContinuousGroup>(
+            std::move(a), static_cast<double>(fb.period) / m_.rate, m_.integrator);
+      } catch (const std::runtime_error& e) {
+        throw DiagramError(fb.where,
+                           "the continuous group of " + Joined(info.members) + ": " + e.what());
+      }
+      made.push_back(std::move(fb));
+      infos.push_back(std::move(info));
+    }
+    Rebuild(place, std::move(made));
+    m_.groups = std::move(infos);
+  }
+
+  static std::string Joined(const std::vector<std::string>& items) {
+    std::string s;
+    for (const auto& i : items) s += (s.empty() ? "" : ", ") + i;
+    return s;
+  }
+
+  // The model's blocks with the members replaced by their groups (each
+  // group where its first member was), every reference remapped.
+  template <class Place>
+  void Rebuild(const std::vector<Place>& place, std::vector<FlatBlock> made) {
+    std::vector<int> index(n_, -1);
+    std::vector<int> group_index(made.size(), -1);
+    std::vector<FlatBlock> blocks;
+    for (int b = 0; b < n_; ++b) {
+      if (place[b].group < 0) {
+        index[b] = static_cast<int>(blocks.size());
+        blocks.push_back(std::move(m_.blocks[b]));
+      } else if (group_index[place[b].group] < 0) {
+        group_index[place[b].group] = static_cast<int>(blocks.size());
+        blocks.push_back(std::move(made[place[b].group]));
+      }
+    }
+    auto output = [&](SignalRef s) {
+      if (!s.connected()) return s;
+      const Place& p = place[s.block];
+      if (p.group < 0) return SignalRef{index[s.block], s.port};
+      return SignalRef{group_index[p.group], p.y + s.port};
+    };
+    for (FlatBlock& fb : blocks)
+      for (SignalRef& d : fb.drivers) d = output(d);
+    for (Probe& p : m_.probes) {
+      if (p.is_state()) {
+        const Place& pl = place[p.signal.block];
+        if (pl.group >= 0) {
+          p.state += pl.x;
+          p.signal.block = group_index[pl.group];
+        } else {
+          p.signal.block = index[p.signal.block];
+        }
+      } else {
+        p.signal = output(p.signal);
+      }
+    }
+    for (auto& [name, fed] : m_.box_inputs)
+      for (auto& [b, i] : fed) {
+        const Place& pl = place[b];
+        if (pl.group >= 0)
+          b = group_index[pl.group], i += pl.u;
+        else
+          b = index[b];
+      }
+    for (auto& [name, s] : m_.box_outputs) s = output(s);
+    m_.blocks = std::move(blocks);
+  }
+
+  Model& m_;
+  const int n_;
+  std::vector<Kind> kind_;
+  std::vector<std::vector<int>> readers_;
+  std::vector<char> member_;
+};
+
+}  // namespace
+
+void FormContinuousGroups(Model& model) { Grouper(model).Run(); }
+
+}  // namespace e2e

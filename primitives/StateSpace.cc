@@ -1,0 +1,158 @@
+#include "primitives/StateSpace.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace e2e {
+
+namespace {
+
+Signature LinearSignature(const ContinuousForm& f, const std::vector<std::string>& inputs,
+                          const std::vector<std::string>& outputs,
+                          const std::vector<std::string>& states) {
+  Signature s;
+  for (const std::string& n : inputs) s.In(n);
+  for (int i = 0; i < f.outputs(); ++i) {
+    std::vector<int> reads;
+    for (int j = 0; j < f.inputs(); ++j)
+      if (f.d(i, j) != 0) reads.push_back(j);
+    s.Out(outputs[i], "", std::move(reads));
+  }
+  for (const std::string& n : states) s.State(n);
+  return s.Linear();
+}
+
+}  // namespace
+
+LinearSystem::LinearSystem(ContinuousForm form, bool continuous, double rate, Eigen::VectorXd x0,
+                           std::vector<std::string> inputs, std::vector<std::string> outputs,
+                           std::vector<std::string> states)
+    : Primitive(LinearSignature(form, inputs, outputs, states)),
+      continuous_(continuous),
+      x0_(std::move(x0)) {
+  if (continuous) {
+    HeldStep h = ZeroOrderHold(form.a, form.b, 1 / rate);
+    ad_ = std::move(h.ad);
+    bd_ = std::move(h.bd);
+  } else {
+    ad_ = form.a;
+    bd_ = form.b;
+  }
+  form_ = std::make_shared<ContinuousForm>(std::move(form));
+}
+
+void LinearSystem::Initialize(const Frame& f) const {
+  Eigen::Map<Eigen::VectorXd>(f.x, x0_.size()) = x0_;
+}
+
+void LinearSystem::Output(const Frame& f, Tick) const {
+  const ContinuousForm& s = *form_;
+  Eigen::Map<const Eigen::VectorXd> x(f.x, s.states());
+  Eigen::Map<Eigen::VectorXd> y(f.out, s.outputs());
+  y.noalias() = s.c * x;
+  for (int j = 0; j < s.inputs(); ++j)
+    if (ReadsDirectly(j)) y += s.d.col(j) * *f.in[j];
+}
+
+void LinearSystem::Update(const Frame& f, Tick) const {
+  const ContinuousForm& s = *form_;
+  Eigen::VectorXd u(s.inputs());
+  for (int j = 0; j < s.inputs(); ++j) u(j) = *f.in[j];
+  Eigen::Map<Eigen::VectorXd> x(f.x, s.states());
+  Eigen::VectorXd next = ad_ * x + bd_ * u;
+  x = next;
+}
+
+std::string LinearSystem::Describe() const {
+  return fmt::format("{} states, {} inputs, {} outputs, {}", form_->states(), form_->inputs(),
+                     form_->outputs(), continuous_ ? "continuous" : "discrete");
+}
+
+void CheckShapes(ContinuousForm& f) {
+  const Eigen::Index n = f.a.rows();
+  if (f.a.cols() != n)
+    throw ParamError("A", fmt::format("A must be square, not {}×{}", f.a.rows(), f.a.cols()));
+  const Eigen::Index m = f.b.size() ? f.b.cols() : f.d.cols();
+  const Eigen::Index p = f.c.size() ? f.c.rows() : f.d.rows();
+  if (f.b.size() == 0) f.b.resize(n, m);
+  if (f.c.size() == 0) f.c.resize(p, n);
+  if (f.b.rows() != n)
+    throw ParamError("B", fmt::format("B has {} rows; it needs one per state, {} (A is {}×{})",
+                                      f.b.rows(), n, n, n));
+  if (f.c.cols() != n)
+    throw ParamError("C",
+                     fmt::format("C has {} columns; it needs one per state, {}", f.c.cols(), n));
+  if (f.d.size() == 0) f.d = Eigen::MatrixXd::Zero(p, m);
+  if (f.d.rows() != p || f.d.cols() != m)
+    throw ParamError("D", fmt::format("D is {}×{}; with B's {} inputs and C's {} outputs it must "
+                                      "be {}×{}",
+                                      f.d.rows(), f.d.cols(), m, p, p, m));
+  if (m == 0) throw ParamError("B", "the system has no inputs: give B (or D)");
+  if (p == 0) throw ParamError("C", "the system has no outputs: give C (or D)");
+  if (m > 256 || p > 256 || n > 512)
+    throw ParamError("A", "a StateSpace has at most 512 states, 256 inputs and 256 outputs");
+  for (const Eigen::MatrixXd* x : {&f.a, &f.b, &f.c, &f.d})
+    if (!x->allFinite()) throw ParamError("A", "the matrices must be finite");
+}
+
+namespace {
+
+Eigen::MatrixXd FromRows(const Params& p, const std::string& name) {
+  if (!p.Given(name)) return {};
+  const auto& rows = p.Matrix(name);
+  if (rows.empty() || (rows.size() == 1 && rows[0].empty())) return {};
+  Eigen::MatrixXd m(rows.size(), rows[0].size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].size() != rows[0].size())
+      throw ParamError(name, fmt::format("{}: row 1 has {} entries, row {} has {}", name,
+                                         rows[0].size(), i + 1, rows[i].size()));
+    for (size_t j = 0; j < rows[i].size(); ++j) m(i, j) = rows[i][j];
+  }
+  return m;
+}
+
+std::vector<std::string> Numbered(const char* stem, Eigen::Index n) {
+  std::vector<std::string> names;
+  for (Eigen::Index i = 0; i < n; ++i) names.push_back(fmt::format("{}{}", stem, i + 1));
+  return names;
+}
+
+std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
+  ContinuousForm f;
+  f.a = FromRows(p, "A");
+  f.b = FromRows(p, "B");
+  f.c = FromRows(p, "C");
+  f.d = FromRows(p, "D");
+  if (f.a.size() == 0) f.a.resize(0, 0);
+  CheckShapes(f);
+  const std::string& domain = p.Text("domain");
+  if (domain != "continuous" && domain != "discrete")
+    throw ParamError("domain", "domain is continuous or discrete, not '" + domain + "'");
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(f.states());
+  if (p.Given("x0")) {
+    const Eigen::MatrixXd given = FromRows(p, "x0");
+    if (given.size() != f.states())
+      throw ParamError("x0", fmt::format("x0 has {} values; the system has {} states", given.size(),
+                                         f.states()));
+    for (Eigen::Index i = 0; i < given.size(); ++i) x0(i) = given.data()[i];
+  }
+  const Eigen::Index m = f.inputs(), o = f.outputs(), n = f.states();
+  return std::make_unique<LinearSystem>(std::move(f), domain == "continuous", c.rate, std::move(x0),
+                                        Numbered("in", m), Numbered("out", o), Numbered("x", n));
+}
+
+}  // namespace
+
+extern const PrimitiveType kStateSpace{
+    "StateSpace",
+    "dx/dt = A·x + B·u, y = C·x + D·u (or x[k+1] = A·x[k] + B·u[k] when discrete)",
+    {MatrixParam("A", "N×N, rows separated by ';' (none: a static gain D)"),
+     MatrixParam("B", "N×M"), MatrixParam("C", "P×N"), MatrixParam("D", "P×M (default zeros)"),
+     Text("domain", "continuous", "continuous (exact hold of the matrices) or discrete"),
+     MatrixParam("x0", "the initial state, N values (default zeros)")},
+    Build,
+    {{"A", "0 1; -39.48 -0.1"}, {"B", "0; 1"}, {"C", "1 0"}},
+    "in1 … inM, out1 … outP and states x1 … xN, from the shapes of B, C and A"};
+
+}  // namespace e2e
