@@ -29,40 +29,46 @@ Eigen::Matrix<double, 6, 6> MirrorParameters::A() const {
   const double kappa = m_load * g * d_load / I_pitch;
   Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
   a(0, 3) = a(1, 4) = a(2, 5) = 1;
-  a(3, 0) = -wx2, a(3, 1) = wx2 * b, a(3, 3) = -gamma_x;                    // eq. (69)
-  a(4, 0) = wt2 / (l + b), a(4, 1) = -wt2 - kappa, a(4, 4) = -gamma_pitch;  // eq. (70)
-  a(5, 2) = -wp2, a(5, 5) = -gamma_yaw;                                     // eq. (71)
+  a(3, 0) = -wx2, a(3, 1) = wx2 * b, a(3, 3) = -gamma_x;                // eq. (69)
+  a(4, 0) = wt2 / (l + b), a(4, 1) = -wt2 - kappa - k_pitch / I_pitch;  // eq. (70)
+  a(4, 4) = -gamma_pitch;
+  a(5, 2) = -wp2, a(5, 5) = -gamma_yaw;  // eq. (71)
   return a;
 }
 
-Eigen::Matrix<double, 6, 7> MirrorParameters::B() const {
+Eigen::Matrix<double, 6, 9> MirrorParameters::B() const {
   const double lf = load_factor();
-  Eigen::Matrix<double, 6, 7> bm = Eigen::Matrix<double, 6, 7>::Zero();
-  bm(3, 0) = omega_x2() * lf;                     // x_sp
-  bm(4, 0) = -(omega_pitch2() * lf) / (l + b);    // x_sp
-  bm(5, 1) = omega_yaw2() * lf;                   // yaw_sp
-  bm(3, 2) = 1 / m;                               // F_x
-  bm(4, 3) = 1 / I_pitch;                         // tau_pitch
-  bm(5, 4) = 1 / I_yaw;                           // tau_yaw
-  bm(3, 5) = 1 / m, bm(4, 5) = d_load / I_pitch;  // F_load, at d_load below the centre
-  bm(5, 6) = 1 / I_yaw;                           // tau_yaw_load
+  Eigen::Matrix<double, 6, 9> bm = Eigen::Matrix<double, 6, 9>::Zero();
+  bm(3, 0) = omega_x2() * lf;                   // x_sp
+  bm(4, 0) = -(omega_pitch2() * lf) / (l + b);  // x_sp
+  bm(5, 1) = omega_yaw2() * lf;                 // yaw_sp
+  bm(3, 2) = 1 / m;                             // F_x
+  bm(4, 3) = 1 / I_pitch;                       // tau_pitch
+  bm(5, 4) = 1 / I_yaw;                         // tau_yaw
+  bm(3, 5) = 1 / m;                             // F_load, at d_load below the centre
+  bm(4, 5) = d_load / I_pitch;
+  bm(5, 6) = 1 / I_yaw;          // tau_yaw_load
+  bm(4, 7) = k_pitch / I_pitch;  // pitch_sp
+  bm(4, 8) = 1 / I_pitch;        // tau_pitch_load
   return bm;
 }
 
-Eigen::Matrix<double, 6, 6> MirrorParameters::C() const {
-  Eigen::Matrix<double, 6, 6> c = Eigen::Matrix<double, 6, 6>::Zero();
+Eigen::Matrix<double, 7, 6> MirrorParameters::C() const {
+  Eigen::Matrix<double, 7, 6> c = Eigen::Matrix<double, 7, 6>::Zero();
   c(0, 0) = c(1, 1) = c(2, 2) = 1;
   const double kf = tension() / l, ky = tension() * R1 * R2 / l;
   c(3, 0) = kf, c(3, 1) = -kf * b;  // F_sp
   c(4, 2) = ky;                     // tau_yaw_sp
   c(5, 0) = 1, c(5, 1) = d_load;    // x_low
+  c(6, 1) = k_pitch;                // tau_pitch_sp
   return c;
 }
 
-Eigen::Matrix<double, 6, 7> MirrorParameters::D() const {
-  Eigen::Matrix<double, 6, 7> d = Eigen::Matrix<double, 6, 7>::Zero();
+Eigen::Matrix<double, 7, 9> MirrorParameters::D() const {
+  Eigen::Matrix<double, 7, 9> d = Eigen::Matrix<double, 7, 9>::Zero();
   d(3, 0) = -tension() / l;
   d(4, 1) = -tension() * R1 * R2 / l;
+  d(6, 7) = -k_pitch;
   return d;
 }
 
@@ -70,13 +76,17 @@ namespace {
 Signature MirrorSignature() {
   Signature s;
   s.In("x_sp", "m").In("yaw_sp", "rad").In("F_x", "N").In("tau_pitch", "N·m").In("tau_yaw", "N·m");
-  s.In("F_load", "N").In("tau_yaw_load", "N·m");
+  // What a body hanging from this one applies, and the suspension point's
+  // pitch: open unless stages are chained.
+  s.OptionalIn("F_load", "N").OptionalIn("tau_yaw_load", "N·m");
+  s.OptionalIn("pitch_sp", "rad").OptionalIn("tau_pitch_load", "N·m");
   s.Out("x", "m", Through::None)
       .Out("pitch", "rad", Through::None)
       .Out("yaw", "rad", Through::None)
       .Out("F_sp", "N", std::vector<int>{0})
       .Out("tau_yaw_sp", "N·m", std::vector<int>{1})
-      .Out("x_low", "m", Through::None);
+      .Out("x_low", "m", Through::None)
+      .Out("tau_pitch_sp", "N·m", std::vector<int>{7});
   for (const char* n : {"x", "pitch", "yaw", "x_dot", "pitch_dot", "yaw_dot"}) s.State(n);
   return s.Linear();
 }
@@ -84,14 +94,14 @@ Signature MirrorSignature() {
 
 RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& initial)
     : Primitive(MirrorSignature()),
-      kf_(p.tension() / p.l),
-      ky_(p.tension() * p.R1 * p.R2 / p.l),
+      k_{p.tension() / p.l, p.b, p.tension() * p.R1 * p.R2 / p.l, p.d_load, p.k_pitch},
       p_(p),
       initial_(initial) {  // ad_ and bd_ are set below
   // Zero-order hold: exp of the augmented matrix over one step, for the
-  // five inputs of the seed model; F_load acts as F_x plus d_load·tau_pitch
-  // and tau_yaw_load as tau_yaw, so their columns follow from those.
-  const Eigen::Matrix<double, 6, 7> b = p.B();
+  // five inputs of the seed model; F_load acts as F_x plus d_load·tau_pitch,
+  // tau_yaw_load as tau_yaw, pitch_sp as k_pitch·tau_pitch and
+  // tau_pitch_load as tau_pitch, so their columns follow from those.
+  const Eigen::Matrix<double, 6, 9> b = p.B();
   Eigen::Matrix<double, 11, 11> aug = Eigen::Matrix<double, 11, 11>::Zero();
   aug.topLeftCorner<6, 6>() = p.A();
   aug.topRightCorner<6, 5>() = b.leftCols<5>();
@@ -100,6 +110,8 @@ RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& 
   bd_.leftCols<5>() = e.topRightCorner<6, 5>();
   bd_.col(5) = bd_.col(2) + p.d_load * bd_.col(3);
   bd_.col(6) = bd_.col(4);
+  bd_.col(7) = p.k_pitch * bd_.col(3);
+  bd_.col(8) = bd_.col(3);
   auto form = std::make_shared<ContinuousForm>();
   form->a = p.A();
   form->b = b;
@@ -117,14 +129,14 @@ void RigidBody::Output(const Frame& f, Tick) const {
   f.out[0] = f.x[0];
   f.out[1] = f.x[1];
   f.out[2] = f.x[2];
-  Reactions<double>(f.x, *f.in[0], *f.in[1], kf_, p_.b, ky_, p_.d_load, f.out + 3);
+  Reactions<double>(f.x, *f.in[0], *f.in[1], *f.in[7], k_, f.out + 3);
 }
 
 void RigidBody::Update(const Frame& f, Tick) const {
   Eigen::Map<StateVector> state(f.x);
   const double* const* in = f.in;
-  Eigen::Matrix<double, 7, 1> u;
-  u << *in[0], *in[1], *in[2], *in[3], *in[4], *in[5], *in[6];
+  Eigen::Matrix<double, 9, 1> u;
+  u << *in[0], *in[1], *in[2], *in[3], *in[4], *in[5], *in[6], *in[7], *in[8];
   const StateVector next = ad_ * state + bd_ * u;
   state = next;
 }
@@ -150,16 +162,16 @@ class RigidBodyLanes final : public LaneKernel {
     const double* c = k_.For(f);
     const int cs = k_.stride();
     auto constant = [&](int i, int l) { return cs == 0 ? c[i] : c[i * cs + l]; };
+    auto in = [&](int j, int l) { return f.in[j] ? f.in[j][l] : 0.0; };
     for (int l = 0; l < n; ++l) {
       const double x[3] = {f.x[l], f.x[f.stride_x + l], f.x[2 * f.stride_x + l]};
-      double out[3];
-      RigidBody::Reactions<double>(x, f.in[0] ? f.in[0][l] : 0.0, f.in[1] ? f.in[1][l] : 0.0,
-                                   constant(kReactions, l), constant(kReactions + 1, l),
-                                   constant(kReactions + 2, l), constant(kReactions + 3, l), out);
-      for (int r = 0; r < 3; ++r) f.out[(3 + r) * f.stride + l] = out[r];
+      double k[5], out[4];
+      for (int i = 0; i < 5; ++i) k[i] = constant(kReactions + i, l);
+      RigidBody::Reactions<double>(x, in(0, l), in(1, l), in(7, l), k, out);
+      for (int r = 0; r < 4; ++r) f.out[(3 + r) * f.stride + l] = out[r];
     }
   }
-  static constexpr int kInputs = 7, kReactions = 36 + 6 * kInputs;
+  static constexpr int kInputs = 9, kReactions = 36 + 6 * kInputs;
   void Update(const LaneFrame& f, int n, Tick) const override { run_(*this, f, n, 1); }
 
   template <bool kFma, bool kUniform, int G>
@@ -185,8 +197,12 @@ class RigidBodyLanes final : public LaneKernel {
         return Rows<kFma, kUniform, G, 5>(k, f, n, in, column);
       case 6:
         return Rows<kFma, kUniform, G, 6>(k, f, n, in, column);
-      default:
+      case 7:
         return Rows<kFma, kUniform, G, 7>(k, f, n, in, column);
+      case 8:
+        return Rows<kFma, kUniform, G, 8>(k, f, n, in, column);
+      default:
+        return Rows<kFma, kUniform, G, 9>(k, f, n, in, column);
     }
   }
 
@@ -213,7 +229,7 @@ class RigidBodyLanes final : public LaneKernel {
         for (int j = 1; j < 6; ++j) s = Madd<kFma>(At(c, cs, 6 * i + j, g), x[j], s);
         if constexpr (kDriven > 0) {
           V q = At(c, cs, column[0] + kInputs * i, g) * u[0];
-#pragma GCC unroll 7
+#pragma GCC unroll 9
           for (int d = 1; d < kDriven; ++d)
             q = Madd<kFma>(At(c, cs, column[d] + kInputs * i, g), u[d], q);
           s = s + q;
@@ -241,8 +257,8 @@ std::shared_ptr<const LaneKernel> RigidBody::Lanes(const std::vector<const Block
     for (int i = 0; i < 6; ++i)
       for (int j = 0; j < 6; ++j) v.push_back(r->ad_(i, j));
     for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 7; ++j) v.push_back(r->bd_(i, j));
-    for (double c : {r->kf_, r->p_.b, r->ky_, r->p_.d_load}) v.push_back(c);
+      for (int j = 0; j < RigidBodyLanes::kInputs; ++j) v.push_back(r->bd_(i, j));
+    for (double c : r->k_) v.push_back(c);
     k.push_back(std::move(v));
   }
   const int stride = static_cast<int>((lanes.size() + kLaneGroup - 1) / kLaneGroup * kLaneGroup);
@@ -276,20 +292,26 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   };
   const Field geometry[] = {{"m", &mp.m}, {"R", &mp.R},   {"H", &mp.H},  {"l", &mp.l},
                             {"b", &mp.b}, {"R1", &mp.R1}, {"R2", &mp.R2}};
+  // R and H serve only the default moments of inertia (eq. 2): a body
+  // given both I_pitch and I_yaw needs neither.
+  const bool inertia = p.Given("I_pitch") && p.Given("I_yaw");
+  auto needed = [&](const std::string& name) { return !inertia || (name != "R" && name != "H"); };
+  if (!preset && inertia) mp.R = mp.H = 0;
   for (const Field& f : geometry) {
     if (p.Given(f.name))
       *f.value = p.Number(f.name);
-    else if (!preset)
+    else if (!preset && needed(f.name))
       throw ParamError(f.name, fmt::format("give preset=\"SOS\" or \"LOS\", or every one of m, R, "
-                                           "H, l, b, R1, R2 ({} is missing)",
+                                           "H, l, b, R1, R2 ({} is missing; R and H may be left "
+                                           "out when I_pitch and I_yaw are given)",
                                            f.name));
   }
   for (const Field& f : geometry) {
     const std::string name = f.name;
-    if (name != "H" && name != "b" && !(*f.value > 0))
+    if (name != "H" && name != "b" && needed(name) && !(*f.value > 0))
       throw ParamError(name, fmt::format("{} must be positive, not {}", name, *f.value));
   }
-  if (mp.H < 0) throw ParamError("H", "H must not be negative");
+  if (mp.H < 0 || mp.R < 0) throw ParamError(mp.H < 0 ? "H" : "R", "R and H must not be negative");
   if (mp.b < 0) throw ParamError("b", "b must not be negative");
   if (mp.b >= mp.l)
     throw ParamError("b", fmt::format("b = {} m must be smaller than l = {} m (the model is for "
@@ -306,6 +328,8 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   mp.d_load = p.Number("d_load");
   if (mp.m_load < 0) throw ParamError("m_load", "m_load must not be negative");
   if (mp.d_load < 0) throw ParamError("d_load", "d_load must not be negative");
+  mp.k_pitch = p.Number("k_pitch");
+  if (mp.k_pitch < 0) throw ParamError("k_pitch", "k_pitch must not be negative");
   mp.gamma_x = p.Number("gamma_x");
   mp.gamma_pitch = p.Number("gamma_pitch");
   mp.gamma_yaw = p.Number("gamma_yaw");
@@ -337,6 +361,8 @@ extern const PrimitiveType kRigidBody{
      Num("m_load", "0", "kg",
          "the mass hanging from this body (a lower stage): its wires carry it too"),
      Num("d_load", "0", "m", "depth below the centre of mass where the load hangs (x_low, F_load)"),
+     Num("k_pitch", "0", "N·m/rad",
+         "pitch stiffness to the suspension point (stretching wires clamped apart along the beam)"),
      Num("gamma_x", "0", "1/s", "viscous damping"),
      Num("gamma_pitch", "0", "1/s", ""),
      Num("gamma_yaw", "0", "1/s", ""),

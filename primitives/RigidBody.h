@@ -5,15 +5,18 @@
 //            F_x [N], tau_pitch, tau_yaw [N·m]   applied forces and torques
 //            F_load [N], tau_yaw_load [N·m]      what a body hanging from this
 //                                                one applies at its attachment
+//            pitch_sp [rad], tau_pitch_load [N·m]  the suspension point's pitch
+//                                                (k_pitch), the load's pitch torque
 //   outputs  x [m], pitch [rad], yaw [rad]  (no feedthrough)
 //            F_sp [N], tau_yaw_sp [N·m]     what the wires apply to the
 //                                           suspension point (read x_sp, yaw_sp)
 //            x_low [m]                      the load's attachment point, x + d_load·θ
+//            tau_pitch_sp [N·m]             k_pitch·(θ − θ_sp), on the suspension point
 //   states   x, pitch, yaw, x_dot, pitch_dot, yaw_dot
 //
 //   ẍ + γx·ẋ + ωx²·x = ωx²·(x_sp + b·θ) + (F_x + F_load)/m           eq. (69)
-//   θ̈ + γθ·θ̇ + ωθ²·θ = ωθ²/(l + b)·(x − x_sp) − κ·θ
-//                       + (τ_pitch + d_load·F_load)/I_pitch           eq. (70)
+//   θ̈ + γθ·θ̇ + ωθ²·θ = ωθ²/(l + b)·(x − x_sp) − κ·θ − k_pitch·(θ − θ_sp)/I_pitch
+//                       + (τ_pitch + d_load·F_load + τ_pitch_load)/I_pitch   eq. (70)
 //   φ̈ + γφ·φ̇ + ωφ²·φ = ωφ²·φ_sp + (τ_yaw + τ_yaw_load)/I_yaw         eq. (71)
 //
 //   ωx² = λ·g/l,  ωθ² = λ·m·g·b·(l + b)/(I_pitch·l),  ωφ² = λ·m·g·R1·R2/(I_yaw·l)
@@ -24,7 +27,12 @@
 // their angle, the wires pull the suspension point with F_sp = T·α and
 // twist it with τ_yaw_sp = T·R1·R2/l·(φ − φ_sp). A body hangs from another
 // by two connections: upper.x_low → lower.x_sp, lower.F_sp → upper.F_load
-// (and yaw alike), with upper.m_load the mass below it; the model then steps
+// (yaw and pitch alike: upper.yaw → lower.yaw_sp, lower.tau_yaw_sp →
+// upper.tau_yaw_load; upper.pitch → lower.pitch_sp, lower.tau_pitch_sp →
+// upper.tau_pitch_load), with upper.m_load the mass below it. k_pitch is
+// the pitch stiffness of wires that stretch, clamped apart along the beam
+// (front and back): a torsion spring between the body and the one it hangs
+// from (0 for the seed model's single loop). The model then steps
 // the chain as one continuous system (engine/model/Continuous.h).
 //
 // Continuous (Block::Continuous): alone, discretized exactly for inputs
@@ -45,6 +53,7 @@ struct MirrorParameters {
   double g = 9.81;
   double gamma_x = 0, gamma_pitch = 0, gamma_yaw = 0;  // 1/s
   double m_load = 0, d_load = 0;  // kg hanging below, m below the centre of mass
+  double k_pitch = 0;             // N·m/rad to the suspension point's pitch
 
   // Tables 1 and 2; the moments of inertia from eq. (2).
   static MirrorParameters Preset(const std::string& name);  // "SOS" or "LOS"
@@ -55,9 +64,9 @@ struct MirrorParameters {
   double tension() const { return (m + m_load) * g; }
   // The continuous model dX/dt = A·X + B·U, Y = C·X + D·U.
   Eigen::Matrix<double, 6, 6> A() const;
-  Eigen::Matrix<double, 6, 7> B() const;
-  Eigen::Matrix<double, 6, 6> C() const;
-  Eigen::Matrix<double, 6, 7> D() const;
+  Eigen::Matrix<double, 6, 9> B() const;
+  Eigen::Matrix<double, 7, 6> C() const;
+  Eigen::Matrix<double, 7, 9> D() const;
 };
 
 class RigidBody final : public Primitive<RigidBody> {
@@ -74,21 +83,24 @@ class RigidBody final : public Primitive<RigidBody> {
 
   const MirrorParameters& parameters() const { return p_; }
   const Eigen::Matrix<double, 6, 6>& Ad() const { return ad_; }
-  const Eigen::Matrix<double, 6, 7>& Bd() const { return bd_; }
+  const Eigen::Matrix<double, 6, 9>& Bd() const { return bd_; }
 
-  // The outputs F_sp, tau_yaw_sp and x_low from the state and x_sp, yaw_sp,
-  // for doubles and for lanes alike (one expression: bit for bit the same).
+  // The outputs F_sp, tau_yaw_sp, x_low and tau_pitch_sp from the state and
+  // the suspension point (x_sp, yaw_sp, pitch_sp), for doubles and for lanes
+  // alike (one expression: bit for bit the same). k: T/l, b, T·R1·R2/l,
+  // d_load, k_pitch.
   template <class T>
-  static void Reactions(const T* x, T x_sp, T yaw_sp, T kf, T b, T ky, T d, T* out) {
-    out[0] = kf * ((x[0] - b * x[1]) - x_sp);
-    out[1] = ky * (x[2] - yaw_sp);
-    out[2] = x[0] + d * x[1];
+  static void Reactions(const T* x, T x_sp, T yaw_sp, T pitch_sp, const T* k, T* out) {
+    out[0] = k[0] * ((x[0] - k[1] * x[1]) - x_sp);
+    out[1] = k[2] * (x[2] - yaw_sp);
+    out[2] = x[0] + k[3] * x[1];
+    out[3] = k[4] * (x[1] - pitch_sp);
   }
 
  private:
   Eigen::Matrix<double, 6, 6> ad_;  // first: what Update reads every step
-  Eigen::Matrix<double, 6, 7> bd_;
-  double kf_, ky_;  // T/l and T·R1·R2/l
+  Eigen::Matrix<double, 6, 9> bd_;
+  double k_[5];  // Reactions' constants
   MirrorParameters p_;
   StateVector initial_;
   std::shared_ptr<const ContinuousForm> continuous_;

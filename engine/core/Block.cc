@@ -15,6 +15,12 @@ Signature& Signature::In(std::string name, std::string unit, double difference_s
   return *this;
 }
 
+Signature& Signature::OptionalIn(std::string name, std::string unit) {
+  inputs.push_back({std::move(name), std::move(unit), {}});
+  inputs.back().optional = true;
+  return *this;
+}
+
 Signature& Signature::Out(std::string name, std::string unit, Through through) {
   outputs.push_back({std::move(name), std::move(unit), {}});
   all_inputs_.push_back(through == Through::All);

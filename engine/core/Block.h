@@ -56,6 +56,9 @@ struct PortSpec {
   // differences (0: the default, 1e-6·max(1, |value|)); a block whose inputs
   // live on another scale (a mirror position against a wavelength) says so.
   double difference_step = 0;
+  // Inputs only: one that is normally left open (a load hanging from a
+  // body that has none): `check` does not warn when nothing drives it.
+  bool optional = false;
 };
 
 // Which inputs an output reads directly.
@@ -65,6 +68,8 @@ class Signature {
  public:
   Signature& In(std::string name, std::string unit = "");
   Signature& In(std::string name, std::string unit, double difference_step);
+  // An input that is normally left open (PortSpec::optional).
+  Signature& OptionalIn(std::string name, std::string unit = "");
   // Through::All means every input declared so far and later.
   Signature& Out(std::string name, std::string unit, Through through);
   Signature& Out(std::string name, std::string unit, std::vector<int> reads);

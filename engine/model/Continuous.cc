@@ -438,6 +438,7 @@ class Grouper {
           mem.driver.push_back(inside ? place[d.block].y + d.port : -1);
           a.signature.In(rel + "." + blk.inputs()[i].name, blk.inputs()[i].unit,
                          blk.inputs()[i].difference_step);
+          a.signature.inputs.back().optional = blk.inputs()[i].optional;
           fb.drivers.push_back(inside ? SignalRef{} : d);
           fb.driver_where.push_back(mb.driver_where[i]);
         }

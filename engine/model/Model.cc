@@ -470,7 +470,7 @@ class Flattener {
           model_.box_inputs[box_input].push_back(
               {static_cast<int>(&fb - model_.blocks.data()), static_cast<int>(i)});
         fb.driver_where[i] = where;
-        if (fb.drivers[i].connected()) continue;
+        if (fb.drivers[i].connected() || fb.block->inputs()[i].optional) continue;
         auto [it, fresh] = unconnected.try_emplace(
             {fb.where.file, fb.where.line, fb.path.substr(fb.path.rfind('.') + 1),
              fb.block->inputs()[i].name},

@@ -212,12 +212,13 @@ TEST(RigidBody, OnlyTheReactionsReadTheSuspensionPointDirectly) {
   const Block& b = *m.blocks[0].block;
   EXPECT_EQ(b.state_names(),
             (std::vector<std::string>{"x", "pitch", "yaw", "x_dot", "pitch_dot", "yaw_dot"}));
-  ASSERT_EQ(b.inputs().size(), 7u);
-  ASSERT_EQ(b.outputs().size(), 6u);
+  ASSERT_EQ(b.inputs().size(), 9u);
+  ASSERT_EQ(b.outputs().size(), 7u);
   for (int o : {0, 1, 2, 5}) EXPECT_FALSE(b.outputs()[o].feedthrough()) << o;
   EXPECT_EQ(b.outputs()[3].reads, std::vector<int>{0});  // F_sp reads x_sp
   EXPECT_EQ(b.outputs()[4].reads, std::vector<int>{1});  // tau_yaw_sp reads yaw_sp
-  for (int i : {2, 3, 4, 5, 6}) EXPECT_FALSE(b.ReadsDirectly(i)) << i;
+  EXPECT_EQ(b.outputs()[6].reads, std::vector<int>{7});  // tau_pitch_sp reads pitch_sp
+  for (int i : {2, 3, 4, 5, 6, 8}) EXPECT_FALSE(b.ReadsDirectly(i)) << i;
 }
 
 TEST(RigidBody, TheWiresPullTheSuspensionPointWithTheTensionTimesTheirAngle) {
