@@ -135,9 +135,14 @@ void RigidBody::Output(const Frame& f, Tick) const {
 void RigidBody::Update(const Frame& f, Tick) const {
   Eigen::Map<StateVector> state(f.x);
   const double* const* in = f.in;
-  Eigen::Matrix<double, 9, 1> u;
-  u << *in[0], *in[1], *in[2], *in[3], *in[4], *in[5], *in[6], *in[7], *in[8];
-  const StateVector next = ad_ * state + bd_ * u;
+  // The seed model's five inputs, then the chaining inputs one by one where
+  // they are not 0 (mostly they are open): the sums in column order, as
+  // the lanes take them (an exact 0 added changes nothing).
+  const Eigen::Matrix<double, 5, 1> u(*in[0], *in[1], *in[2], *in[3], *in[4]);
+  StateVector q = bd_.leftCols<5>() * u;
+  for (int j = 5; j < 9; ++j)
+    if (*in[j] != 0) q += bd_.col(j) * *in[j];
+  const StateVector next = ad_ * state + q;
   state = next;
 }
 
@@ -153,29 +158,16 @@ namespace {
 class RigidBodyLanes final : public LaneKernel {
  public:
   RigidBodyLanes(const std::vector<std::vector<double>>& k, int stride, const LaneOptions& o)
-      : k_(k, stride) {
+      : k_(k, stride), reactions_(o.Read(3) || o.Read(4) || o.Read(5) || o.Read(6)) {
     run_ = lanes::Dispatch<RigidBodyLanes>::Pick(o, k_.uniform());
   }
-  void Output(const LaneFrame& f, int n, Tick) const override {
-    for (int r = 0; r < 3; ++r)
-      std::copy(f.x + r * f.stride_x, f.x + r * f.stride_x + n, f.out + r * f.stride);
-    const double* c = k_.For(f);
-    const int cs = k_.stride();
-    auto constant = [&](int i, int l) { return cs == 0 ? c[i] : c[i * cs + l]; };
-    auto in = [&](int j, int l) { return f.in[j] ? f.in[j][l] : 0.0; };
-    for (int l = 0; l < n; ++l) {
-      const double x[3] = {f.x[l], f.x[f.stride_x + l], f.x[2 * f.stride_x + l]};
-      double k[5], out[4];
-      for (int i = 0; i < 5; ++i) k[i] = constant(kReactions + i, l);
-      RigidBody::Reactions<double>(x, in(0, l), in(1, l), in(7, l), k, out);
-      for (int r = 0; r < 4; ++r) f.out[(3 + r) * f.stride + l] = out[r];
-    }
-  }
+  void Output(const LaneFrame& f, int n, Tick) const override { run_(*this, f, n, 0); }
   static constexpr int kInputs = 9, kReactions = 36 + 6 * kInputs;
   void Update(const LaneFrame& f, int n, Tick) const override { run_(*this, f, n, 1); }
 
   template <bool kFma, bool kUniform, int G>
-  E2E_LANE_INLINE static void Body(const RigidBodyLanes& k, const LaneFrame& f, int n, int) {
+  E2E_LANE_INLINE static void Body(const RigidBodyLanes& k, const LaneFrame& f, int n, int op) {
+    if (op == 0) return Outputs<kUniform, G>(k, f, n);
     // The driven inputs, in order, listed once: each group loads them once,
     // and the rows' sums over them have a length known to the compiler.
     const double* in[kInputs];
@@ -203,6 +195,27 @@ class RigidBodyLanes final : public LaneKernel {
         return Rows<kFma, kUniform, G, 8>(k, f, n, in, column);
       default:
         return Rows<kFma, kUniform, G, 9>(k, f, n, in, column);
+    }
+  }
+
+  // x, pitch, yaw copied; F_sp, tau_yaw_sp, x_low, tau_pitch_sp from
+  // RigidBody::Reactions on vectors of lanes (an input nothing drives is 0).
+  template <bool kUniform, int G>
+  E2E_LANE_INLINE static void Outputs(const RigidBodyLanes& k, const LaneFrame& f, int n) {
+    using V = lanes::VecOf<G>;
+    for (int r = 0; r < 3; ++r)
+      std::copy(f.x + r * f.stride_x, f.x + r * f.stride_x + n, f.out + r * f.stride);
+    if (!k.reactions_) return;
+    const double* c = k.k_.For(f);
+    const int cs = k.k_.stride();
+    auto in = [&](int j, int g)
+                  E2E_LANE_INLINE_LAMBDA { return f.in[j] ? lanes::Load<V>(f.in[j] + g) : V{}; };
+    for (int g = 0; g < n; g += G) {
+      V x[3], kk[5], out[4];
+      for (int r = 0; r < 3; ++r) x[r] = lanes::Load<V>(f.x + r * f.stride_x + g);
+      for (int i = 0; i < 5; ++i) kk[i] = lanes::At<kUniform, V>(c, cs, kReactions + i, g);
+      RigidBody::Reactions<V>(x, in(0, g), in(1, g), in(7, g), kk, out);
+      for (int r = 0; r < 4; ++r) lanes::Store(f.out + (3 + r) * f.stride + g, out[r]);
     }
   }
 
@@ -242,6 +255,7 @@ class RigidBodyLanes final : public LaneKernel {
 
  private:
   LaneConstants k_;
+  bool reactions_;  // some lane's F_sp, tau_yaw_sp, x_low or tau_pitch_sp is read
   lanes::Dispatch<RigidBodyLanes>::Fn run_;
 };
 

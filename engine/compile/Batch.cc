@@ -489,13 +489,35 @@ class Batcher {
     return key;
   }
 
+  // Whether a block or a probe reads the output.
+  bool Read(SignalRef s) {
+    if (read_.empty()) {
+      for (const FlatBlock& fb : m_.blocks)
+        for (const SignalRef& d : fb.drivers)
+          if (d.connected()) read_.insert({d.block, d.port});
+      for (const Probe& pr : m_.probes)
+        if (pr.is_state())
+          for (size_t o = 0; o < m_.blocks[pr.signal.block].block->outputs().size(); ++o)
+            read_.insert({pr.signal.block, static_cast<int>(o)});
+        else
+          read_.insert({pr.signal.block, pr.signal.port});
+      read_.insert({-1, -1});  // filled
+    }
+    return read_.count({s.block, s.port}) > 0;
+  }
+
   bool Kernels(const std::vector<Instance>& list, std::string* why) {
     const size_t n = list[0].blocks.size();
     std::vector<std::shared_ptr<const LaneKernel>> kernels;
     for (size_t p = 0; p < n; ++p) {
       std::vector<const Block*> lanes;
       for (const Instance& in : list) lanes.push_back(m_.blocks[in.blocks[p]].block.get());
-      auto k = lanes[0]->Lanes(lanes, options_);
+      LaneOptions options = options_;
+      options.read.assign(lanes[0]->outputs().size(), false);
+      for (const Instance& in : list)
+        for (size_t o = 0; o < options.read.size(); ++o)
+          if (Read({in.blocks[p], static_cast<int>(o)})) options.read[o] = true;
+      auto k = lanes[0]->Lanes(lanes, options);
       // Or from what the blocks declare: a matrix, a filter module.
       if (!k && lanes[0]->MatrixForm()) k = MatrixFormLanes(lanes, options_);
       if (!k && lanes[0]->Bank()) k = BankLanes(lanes, options_);
@@ -895,6 +917,7 @@ class Batcher {
 
   Model& m_;
   LaneOptions options_;
+  std::set<std::pair<int, int>> read_;  // (block, output) read by a block or a probe
   BatchReport report_;
   std::vector<Group> groups_;
   std::vector<std::vector<std::shared_ptr<const LaneKernel>>> kernels_;

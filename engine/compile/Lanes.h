@@ -45,6 +45,10 @@ struct LaneOptions {
   // With fma, on a machine with AVX-512: vectors of 8 lanes (else 4). The
   // same operations per lane either way.
   bool wide = true;
+  // Per output of the blocks: whether anything reads it (a block, a probe)
+  // in any lane; empty: all are. A kernel may leave an unread output unwritten.
+  std::vector<bool> read;
+  bool Read(int output) const { return read.empty() || read[output]; }
 };
 
 struct LaneFrame {

@@ -108,6 +108,27 @@ TEST(Batch, IdenticalInstancesRunAsOneBlockWithTheScalarNumbers) {
   EXPECT_EQ(batched.ProbeTarget(batched.probes[2]), "d2.sus.mirror.x_dot");
 }
 
+TEST(Batch, TheMirrorsReactionOutputsGiveTheScalarNumbers) {
+  // F_sp reads the noise at x_sp; the lanes compute it with the scalar
+  // expression (RigidBody::Reactions).
+  const std::string probes =
+      "<probe signal=\"d0.sus.mirror.F_sp\"/><probe signal=\"d12.sus.mirror.F_sp\"/>"
+      "<probe signal=\"d5.sus.mirror.tau_yaw_sp\"/><probe signal=\"d7.sus.mirror.x_low\"/>";
+  const std::string xml = Suspensions(13, probes);
+  BatchReport report;
+  const Model scalar = Load(xml, false), batched = Load(xml, true, false, &report),
+              fast = Load(xml, true, true);
+  ASSERT_EQ(report.batched.size(), 1u);
+  const auto a = Record(scalar, 1), b = Record(batched, 1), c = Record(fast, 1);
+  for (size_t p = 0; p < a.size(); ++p) {
+    EXPECT_EQ(a[p], b[p]) << p;
+    double scale = 0;
+    for (double v : a[p]) scale = std::max(scale, std::fabs(v));
+    EXPECT_GT(scale, 0) << p;
+    for (size_t k = 0; k < a[p].size(); ++k) EXPECT_NEAR(a[p][k], c[p][k], 1e-12 * scale);
+  }
+}
+
 TEST(Batch, ManyChunksAndTwoThreadsGiveTheSameBits) {
   // 600 lanes: ten chunks of 64, shared between two threads.
   const std::string xml = Suspensions(600, kProbes + std::string(R"(  <probe signal="d599.x"/>
