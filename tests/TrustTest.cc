@@ -379,6 +379,60 @@ const Case kCases[] = {
      D("<block name=\"w\" type=\"WhiteNoise\"><param name=\"seed\" "
        "value=\"-1\"/></block>"),
      RUN, 2, AT2, "seed must not be negative"},
+    {"StateSpaceNotSquare",
+     D("<block name=\"s\" type=\"StateSpace\"><param name=\"A\" value=\"1 2\"/>"
+       "<param name=\"B\" value=\"1\"/><param name=\"C\" value=\"1\"/></block>"),
+     RUN, 2, AT2, "A must be square"},
+    {"StateSpaceBRows",
+     D("<block name=\"s\" type=\"StateSpace\"><param name=\"A\" value=\"0 1; -1 0\"/>"
+       "<param name=\"B\" value=\"1\"/><param name=\"C\" value=\"1 0\"/></block>"),
+     RUN, 2, AT2, "B has 1 rows; it needs one per state, 2"},
+    {"StateSpaceDShape",
+     D("<block name=\"s\" type=\"StateSpace\"><param name=\"A\" value=\"-1\"/>"
+       "<param name=\"B\" value=\"1\"/><param name=\"C\" value=\"1\"/>"
+       "<param name=\"D\" value=\"1 2\"/></block>"),
+     RUN, 2, AT2, "D is 1×2"},
+    {"StateSpaceNoInputs",
+     D("<block name=\"s\" type=\"StateSpace\"><param name=\"A\" value=\"-1\"/>"
+       "<param name=\"C\" value=\"1\"/></block>"),
+     RUN, 2, AT2, "no inputs"},
+    {"StateSpaceDomain",
+     D("<block name=\"s\" type=\"StateSpace\"><param name=\"D\" value=\"1\"/>"
+       "<param name=\"domain\" value=\"z\"/></block>"),
+     RUN, 2, AT2, "continuous or discrete"},
+    {"StateSpaceX0Count",
+     D("<block name=\"s\" type=\"StateSpace\"><param name=\"A\" value=\"-1\"/>"
+       "<param name=\"B\" value=\"1\"/><param name=\"C\" value=\"1\"/>"
+       "<param name=\"x0\" value=\"1 2\"/></block>"),
+     RUN, 2, AT2, "x0 has 2 values; the system has 1 states"},
+    {"TransferFunctionImproper",
+     D("<block name=\"t\" type=\"TransferFunction\"><param name=\"num\" value=\"1 0 0\"/>"
+       "<param name=\"den\" value=\"1 1\"/></block>"),
+     RUN, 2, AT2, "improper"},
+    {"TransferFunctionBoth",
+     D("<block name=\"t\" type=\"TransferFunction\"><param name=\"den\" value=\"1 1\"/>"
+       "<param name=\"poles\" value=\"-1\"/></block>"),
+     RUN, 2, AT2, "not both"},
+    {"TransferFunctionZeroDen",
+     D("<block name=\"t\" type=\"TransferFunction\"><param name=\"den\" value=\"0 0\"/>"
+       "</block>"),
+     RUN, 2, AT2, "den must not be zero"},
+    {"TransferFunctionLoneComplexPole",
+     D("<block name=\"t\" type=\"TransferFunction\"><param name=\"poles\" "
+       "value=\"-1+2i\"/></block>"),
+     RUN, 2, AT2, "conjugates"},
+    {"RigidBodyNegativeLoad",
+     D("<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" value=\"SOS\"/>"
+       "<param name=\"m_load\" value=\"-1\"/></block>"),
+     RUN, 2, AT2, "m_load must not be negative"},
+    {"DiagramIntegrator",
+     "<diagram name=\"d\" rate=\"1024\" duration=\"0.1\" integrator=\"euler\">\n"
+     "<block name=\"c\" type=\"Constant\"/>\n</diagram>\n",
+     RUN, 2, "$D/d.xml:1: error: ", "integrator=\"euler\" is not one there is"},
+    {"DiagramSubsteps",
+     "<diagram name=\"d\" rate=\"1024\" duration=\"0.1\" substeps=\"2.5\">\n"
+     "<block name=\"c\" type=\"Constant\"/>\n</diagram>\n",
+     RUN, 2, "$D/d.xml:1: error: ", "substeps must be a whole number"},
     {"IntegratorMethod",
      D("<block name=\"i\" type=\"Integrator\"><param name=\"method\" "
        "value=\"rk4\"/></block>"),
