@@ -2,7 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "engine/io/ReadFile.h"
 
 namespace e2e {
 
@@ -118,15 +122,83 @@ std::vector<std::string> Numbered(const char* stem, Eigen::Index n) {
   return names;
 }
 
-std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
+// A matrix of the JSON that `e2esim linearize` writes: rows of numbers.
+Eigen::MatrixXd JsonMatrix(const nlohmann::json& j, const std::string& key,
+                           const std::string& where) {
+  if (!j.contains(key)) throw ParamError("file", where + ": no \"" + key + "\" in the file");
+  const nlohmann::json& rows = j[key];
+  if (!rows.is_array()) throw ParamError("file", where + ": \"" + key + "\" is not a list of rows");
+  if (rows.empty()) return {};
+  const size_t cols = rows[0].is_array() ? rows[0].size() : 0;
+  Eigen::MatrixXd m(rows.size(), cols);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (!rows[i].is_array() || rows[i].size() != cols)
+      throw ParamError("file", fmt::format("{}: row {} of \"{}\" is not a list of {} numbers",
+                                           where, i + 1, key, cols));
+    for (size_t k = 0; k < cols; ++k) {
+      if (!rows[i][k].is_number())
+        throw ParamError("file",
+                         fmt::format("{}: \"{}\"[{}][{}] is not a number", where, key, i, k));
+      m(i, k) = rows[i][k].get<double>();
+    }
+  }
+  return m;
+}
+
+// The discrete state space of a `linearize` JSON file, at `rate`.
+ContinuousForm FromLinearizeFile(const Params& p, const BuildContext& c) {
+  for (const char* n : {"A", "B", "C", "D"})
+    if (p.Given(n)) throw ParamError(n, std::string("give file or ") + n + ", not both");
+  if (p.Given("domain") && p.Text("domain") != "discrete")
+    throw ParamError("domain",
+                     "a linearize file holds a discrete state space: domain=\"discrete\"");
+  const std::string path = c.Resolve(p.Text("file"));
+  if (!IsRegularFile(path)) throw ParamError("file", "state-space file '" + path + "' not found");
+  std::string text;
+  try {
+    text = ReadInputFile(path, {});
+  } catch (const DiagramError& e) {
+    throw ParamError("file", e.what());
+  }
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    const size_t at = std::min(e.byte, text.size());
+    const long line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+    std::string what = e.what();
+    if (auto colon = what.rfind(": "); colon != std::string::npos) what = what.substr(colon + 2);
+    throw ParamError("file", fmt::format("{}:{}: not JSON: {}", path, line, what));
+  }
+  if (!j.is_object() || !j.contains("rate") || !j["rate"].is_number())
+    throw ParamError("file", path + ": not a file of `e2esim linearize` (no \"rate\")");
+  const double rate = j["rate"].get<double>();
+  if (!(std::abs(rate - c.rate) <= 1e-9 * c.rate))
+    throw ParamError("file", fmt::format("{} is a discrete state space at {:g} Hz; this block "
+                                         "runs at {:g} Hz",
+                                         path, rate, c.rate));
   ContinuousForm f;
-  f.a = FromRows(p, "A");
-  f.b = FromRows(p, "B");
-  f.c = FromRows(p, "C");
-  f.d = FromRows(p, "D");
+  f.a = JsonMatrix(j, "A", path);
+  f.b = JsonMatrix(j, "B", path);
+  f.c = JsonMatrix(j, "C", path);
+  f.d = JsonMatrix(j, "D", path);
+  return f;
+}
+
+std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
+  const bool from_file = p.Given("file");
+  ContinuousForm f;
+  if (from_file) {
+    f = FromLinearizeFile(p, c);
+  } else {
+    f.a = FromRows(p, "A");
+    f.b = FromRows(p, "B");
+    f.c = FromRows(p, "C");
+    f.d = FromRows(p, "D");
+  }
   if (f.a.size() == 0) f.a.resize(0, 0);
   CheckShapes(f);
-  const std::string& domain = p.Text("domain");
+  const std::string domain = from_file ? "discrete" : p.Text("domain");
   if (domain != "continuous" && domain != "discrete")
     throw ParamError("domain", "domain is continuous or discrete, not '" + domain + "'");
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(f.states());
@@ -150,7 +222,10 @@ extern const PrimitiveType kStateSpace{
     {MatrixParam("A", "N×N, rows separated by ';' (none: a static gain D)"),
      MatrixParam("B", "N×M"), MatrixParam("C", "P×N"), MatrixParam("D", "P×M (default zeros)"),
      Text("domain", "continuous", "continuous (exact hold of the matrices) or discrete"),
-     MatrixParam("x0", "the initial state, N values (default zeros)")},
+     MatrixParam("x0", "the initial state, N values (default zeros)"),
+     Text("file", "",
+          "instead of A, B, C, D: the JSON that `e2esim linearize` writes (discrete, "
+          "at its rate)")},
     Build,
     {{"A", "0 1; -39.48 -0.1"}, {"B", "0; 1"}, {"C", "1 0"}},
     "in1 … inM, out1 … outP and states x1 … xN, from the shapes of B, C and A"};

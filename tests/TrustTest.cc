@@ -87,6 +87,11 @@ void WriteFiles(const std::string& dir) {
                                             "M 0 1e30 1 0 0 a 1 -0.5 0 0 0\n";
   std::ofstream(dir + "/foton_timeout.txt") << "# MODULES M\n# SAMPLING RATE 1024\n"
                                                "M 0 24 1 0 1e12 a 1 -0.5 0 0 0\n";
+  std::ofstream(dir + "/ss_bad.json") << "{\"rate\": 1024,\n \"A\": [[1, 2],\n [3\n";
+  std::ofstream(dir + "/ss_rate.json") << "{\"rate\": 2048, \"A\": [], \"B\": [], \"C\": [], "
+                                          "\"D\": [[1]]}\n";
+  std::ofstream(dir + "/ss_ragged.json") << "{\"rate\": 1024, \"A\": [[1, 2], [3]], \"B\": [], "
+                                            "\"C\": [], \"D\": [[1]]}\n";
   fs::create_directory(dir + "/folder");
   // A small HDF5 file of matrices (what `e2esim linearize -o ss.h5` writes).
   WriteHdf5Arrays(dir + "/ss.h5",
@@ -405,6 +410,26 @@ const Case kCases[] = {
        "<param name=\"B\" value=\"1\"/><param name=\"C\" value=\"1\"/>"
        "<param name=\"x0\" value=\"1 2\"/></block>"),
      RUN, 2, AT2, "x0 has 2 values; the system has 1 states"},
+    {"StateSpaceFileNotJson",
+     D("<block name=\"s\" type=\"StateSpace\"><param name=\"file\" value=\"ss_bad.json\"/>"
+       "</block>"),
+     RUN, 2, AT2, "ss_bad.json:4: not JSON"},
+    {"StateSpaceFileRate",
+     D("<block name=\"s\" type=\"StateSpace\"><param name=\"file\" value=\"ss_rate.json\"/>"
+       "</block>"),
+     RUN, 2, AT2, "at 2048 Hz; this block runs at 1024 Hz"},
+    {"StateSpaceFileRagged",
+     D("<block name=\"s\" type=\"StateSpace\"><param name=\"file\" "
+       "value=\"ss_ragged.json\"/></block>"),
+     RUN, 2, AT2, "row 2 of \"A\" is not a list of 2 numbers"},
+    {"StateSpaceFileAndMatrices",
+     D("<block name=\"s\" type=\"StateSpace\"><param name=\"file\" value=\"ss_rate.json\"/>"
+       "<param name=\"D\" value=\"1\"/></block>"),
+     RUN, 2, AT2, "give file or D, not both"},
+    {"StateSpaceFileMissing",
+     D("<block name=\"s\" type=\"StateSpace\"><param name=\"file\" value=\"nope.json\"/>"
+       "</block>"),
+     RUN, 2, AT2, "not found"},
     {"TransferFunctionImproper",
      D("<block name=\"t\" type=\"TransferFunction\"><param name=\"num\" value=\"1 0 0\"/>"
        "<param name=\"den\" value=\"1 1\"/></block>"),

@@ -340,3 +340,33 @@ TEST(Continuous, CheckPrintsTheGroups) {
 }
 
 }  // namespace e2e::test
+
+namespace e2e::test {
+
+TEST(Continuous, AStateSpaceFromLinearizeStepsAsTheDiagramItCameFrom) {
+  const std::string mirror = WriteTemp("mirror.xml", R"(<diagram name="m" rate="4096" duration="1">
+    <block name="f" type="Step"><param name="after" value="1e-3"/></block>
+    <block name="mirror" type="RigidBody"><param name="preset" value="SOS"/></block>
+    <connect from="f.out" to="mirror.F_x"/><probe name="x" signal="mirror.x"/></diagram>)");
+  const std::string dir = mirror.substr(0, mirror.rfind('/'));
+  const CliResult lin =
+      RunCli("linearize " + mirror + " --in mirror.F_x --out mirror.x -o " + dir + "/ss.json");
+  ASSERT_EQ(lin.status, 0) << lin.err;
+  std::string xml = R"(<diagram name="s" rate="4096" duration="1">
+    <block name="f" type="Step"><param name="after" value="1e-3"/></block>
+    <block name="ss" type="StateSpace"><param name="file" value=")" +
+                    dir + R"(/ss.json"/></block>
+    <connect from="f.out" to="ss.in1"/><probe name="x" signal="ss.out1"/></diagram>)";
+  Model a = LoadModel(mirror, StandardPrimitives()), b = BuildXml(xml);
+  auto ra = RunProbes(a), rb = RunProbes(b);
+  ASSERT_EQ(ra["x"].size(), rb["x"].size());
+  double scale = 0, worst = 0;
+  for (size_t k = 0; k < ra["x"].size(); ++k) {
+    scale = std::max(scale, std::abs(ra["x"][k]));
+    worst = std::max(worst, std::abs(ra["x"][k] - rb["x"][k]));
+  }
+  EXPECT_GT(scale, 0);
+  EXPECT_LT(worst, 1e-12 * scale);
+}
+
+}  // namespace e2e::test
