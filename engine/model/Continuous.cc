@@ -79,10 +79,16 @@ class ContinuousGroup final : public Primitive<ContinuousGroup> {
 
   void Output(const Frame& f, Tick tick) const override {
     if (linear_) {
-      Eigen::Map<const Eigen::VectorXd> x(f.x, nx_);
+      // C̄ is sparse (most outputs are a state or two): its rows as lists.
+      for (int r = 0; r < ny_; ++r) {
+        double v = y0_[r];
+        for (int e = c_row_[r]; e < c_row_[r + 1]; ++e) v += c_value_[e] * f.x[c_col_[e]];
+        f.out[r] = v;
+      }
+      if (feed_.empty()) return;
       Eigen::Map<Eigen::VectorXd> y(f.out, ny_);
-      y.noalias() = c_ * x + y0_;
-      for (size_t k = 0; k < feed_.size(); ++k) y += d_feed_.col(k) * *f.in[feed_[k]];
+      for (size_t k = 0; k < feed_.size(); ++k)
+        if (const double v = *f.in[feed_[k]]; v != 0) y += d_feed_.col(k) * v;
       return;
     }
     double* w = f.scratch;
@@ -95,8 +101,12 @@ class ContinuousGroup final : public Primitive<ContinuousGroup> {
     Gather(f, w);
     Eigen::Map<Eigen::VectorXd> x(f.x, nx_);
     if (linear_) {
-      Eigen::Map<const Eigen::VectorXd> wv(w, nu_);
-      Eigen::VectorXd next = ad_ * x + bd_ * wv + ed_;
+      // Inputs that are 0 (most: couplings inside the group, open ports)
+      // add nothing: only the others' columns are taken.
+      Eigen::Map<Eigen::VectorXd> next(f.scratch + nu_, nx_);
+      next.noalias() = ad_ * x + ed_;
+      for (int j = 0; j < nu_; ++j)
+        if (w[j] != 0) next += bd_.col(j) * w[j];
       x = next;
       return;
     }
@@ -216,7 +226,13 @@ class ContinuousGroup final : public Primitive<ContinuousGroup> {
     const Eigen::MatrixXd a = ac + bc * kg * cc;
     const Eigen::MatrixXd b = bc * k;
     const Eigen::VectorXd e = bc * kg * c0;
-    c_ = cc + dc * kg * cc;
+    const Eigen::MatrixXd c = cc + dc * kg * cc;
+    c_row_.push_back(0);
+    for (int r = 0; r < ny_; ++r) {
+      for (int j = 0; j < nx_; ++j)
+        if (c(r, j) != 0) c_col_.push_back(j), c_value_.push_back(c(r, j));
+      c_row_.push_back(static_cast<int>(c_col_.size()));
+    }
     Eigen::MatrixXd d = dc * k;
     y0_ = c0 + dc * kg * c0;
     // Only the dependences the structure has (no rounding residue where an
@@ -245,7 +261,9 @@ class ContinuousGroup final : public Primitive<ContinuousGroup> {
   bool linear_;
   double dt_;
   int substeps_;
-  Eigen::MatrixXd ad_, bd_, c_, d_feed_;
+  Eigen::MatrixXd ad_, bd_, d_feed_;
+  std::vector<int> c_row_, c_col_;  // C̄ by rows: entries c_row_[r] … c_row_[r + 1]
+  std::vector<double> c_value_;
   Eigen::VectorXd ed_, y0_;
   std::vector<int> feed_;
 };
@@ -483,7 +501,7 @@ class Grouper {
       if (!linear)
         a.signature.Scratch(2 * a.nu + a.ny + 5 * a.nx);
       else
-        a.signature.Scratch(a.nu);
+        a.signature.Scratch(a.nu + a.nx);
       a.signature.Linear(linear);
       try {
         fb.block = std::make_unique<ContinuousGroup>(
