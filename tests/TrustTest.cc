@@ -430,6 +430,20 @@ const Case kCases[] = {
      D("<block name=\"s\" type=\"StateSpace\"><param name=\"file\" value=\"nope.json\"/>"
        "</block>"),
      RUN, 2, AT2, "not found"},
+    {"GroupSingularLoop",
+     D("<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" value=\"SOS\"/></block>"
+       "<block name=\"s\" type=\"Sum\"/><block name=\"k\" type=\"Gain\"><param name=\"k\" "
+       "value=\"1\"/></block><connect from=\"m.x\" to=\"s.in1\"/><connect from=\"s.out\" "
+       "to=\"k.in\"/><connect from=\"k.out\" to=\"s.in2\"/><connect from=\"s.out\" "
+       "to=\"m.F_x\"/>"),
+     RUN, 2, AT2, "the continuous group of m, s, k: the couplings inside it are a singular"},
+    {"GroupNonlinearLoop",
+     D("<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" value=\"SOS\"/></block>"
+       "<block name=\"s\" type=\"Sum\"/><block name=\"c\" type=\"Saturation\"><param "
+       "name=\"limit\" value=\"1\"/></block><connect from=\"m.x\" to=\"s.in1\"/><connect "
+       "from=\"s.out\" to=\"c.in\"/><connect from=\"c.out\" to=\"s.in2\"/><connect "
+       "from=\"s.out\" to=\"m.F_x\"/>"),
+     RUN, 2, AT2, "algebraic loop: s.out → c.in, c.out → s.in2"},
     {"TransferFunctionImproper",
      D("<block name=\"t\" type=\"TransferFunction\"><param name=\"num\" value=\"1 0 0\"/>"
        "<param name=\"den\" value=\"1 1\"/></block>"),
