@@ -1,0 +1,181 @@
+// What every primitive declares, checked against what it computes: over the
+// whole catalogue (each type's sample, and extra shapes below), an output
+// declared without feedthrough from an input does not change when that input
+// does; OutputAndUpdate is Output then Update to the bit; a block declared
+// linear is affine in its inputs and state (superposition); a continuous
+// block's own step is the exact hold of the matrices it declares.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "engine/core/Continuous.h"
+#include "engine/diagram/Diagram.h"
+#include "primitives/Registry.h"
+#include "tests/Harness.h"
+
+namespace e2e::test {
+
+namespace {
+
+struct Sample {
+  std::string label;
+  Model model;  // owns the block
+  const Block& block() const { return *model.blocks[0].block; }
+};
+
+Sample Build(const std::string& type,
+             const std::vector<std::pair<std::string, std::string>>& params,
+             const std::string& label) {
+  Diagram d;
+  d.top.name = "declarations";
+  BlockDef b{"b", type, {}, {}, ".", ""};
+  for (const auto& [name, value] : params) b.params.push_back({name, value, {}});
+  d.top.blocks.push_back(b);
+  ModelOptions options;
+  options.need_duration = false;
+  options.rate = 1024;
+  return {label, BuildModel(d, "declarations", StandardPrimitives(), options)};
+}
+
+// Every type by its sample, and shapes the samples do not show.
+std::vector<Sample> Samples(std::vector<std::string>* skipped) {
+  std::vector<Sample> out;
+  for (const PrimitiveType* t : StandardPrimitives().types()) {
+    try {
+      out.push_back(Build(t->type, t->sample, t->type));
+    } catch (const std::exception& e) {
+      skipped->push_back(t->type + ": " + e.what());
+    }
+  }
+  out.push_back(
+      Build("StateSpace",
+            {{"A", "0 1; -4 -0.2"}, {"B", "0 1; 1 0"}, {"C", "1 0; 0 1"}, {"D", "0 0.5; 0 0"}},
+            "StateSpace with D"));
+  out.push_back(Build("StateSpace",
+                      {{"A", "0.5"}, {"B", "1"}, {"C", "2"}, {"D", "1"}, {"domain", "discrete"}},
+                      "StateSpace discrete"));
+  out.push_back(Build("TransferFunction", {{"num", "2 1 5"}, {"den", "1 0.4 9"}},
+                      "TransferFunction biproper"));
+  out.push_back(Build("RigidBody",
+                      {{"preset", "LOS"}, {"m_load", "3"}, {"d_load", "0.01"}, {"k_pitch", "2"}},
+                      "RigidBody with a load"));
+  out.push_back(Build("Matrix", {{"rows", "1 2 3; -1 0 4"}}, "Matrix 2x3"));
+  out.push_back(Build("Sum", {{"signs", "+-+"}}, "Sum +-+"));
+  return out;
+}
+
+// One block's values for one call.
+struct Values {
+  std::vector<double> in, out, x, scratch;
+  std::vector<std::uint64_t> words;
+  std::vector<const double*> ptr;
+  Frame Bind() {
+    ptr.resize(in.size());
+    for (size_t i = 0; i < in.size(); ++i) ptr[i] = &in[i];
+    return Frame{ptr.data(), out.data(), x.data(), words.data(), scratch.data(), 7, 0};
+  }
+};
+
+Values Start(const Block& b, std::mt19937_64& rng) {
+  Values v;
+  v.in.resize(b.inputs().size());
+  v.out.assign(b.outputs().size(), 0);
+  v.x.assign(b.state_names().size() + 1, 0);
+  v.scratch.assign(static_cast<size_t>(b.signature().scratch) + 1, 0);
+  v.words.assign(static_cast<size_t>(b.signature().words) + 1, 0);
+  std::uniform_real_distribution<double> u(-1, 1);
+  b.Initialize(v.Bind());
+  for (size_t i = 0; i + 1 < v.x.size(); ++i) v.x[i] += 1e-3 * u(rng);
+  for (double& in : v.in) in = 1e-3 * u(rng);
+  return v;
+}
+
+}  // namespace
+
+TEST(Declarations, HoldForTheWholeCatalogue) {
+  std::vector<std::string> skipped;
+  const std::vector<Sample> samples = Samples(&skipped);
+  // Types whose sample needs a file are left out, and say so.
+  for (const std::string& s : skipped) std::cout << "  not sampled: " << s << "\n";
+  EXPECT_GE(samples.size(), StandardPrimitives().types().size() - skipped.size() + 6);
+  EXPECT_LE(skipped.size(), 3u);
+  std::mt19937_64 rng(3);
+  const Tick tick{5, 5 / 1024.0};
+  int feedthrough_checks = 0, linear_checks = 0;
+  for (const Sample& s : samples) {
+    const Block& b = s.block();
+    SCOPED_TRACE(s.label);
+    const Values start = Start(b, rng);
+    // No feedthrough: an input the output does not read changes nothing.
+    for (size_t i = 0; i < b.inputs().size(); ++i) {
+      Values a = start, c = start;
+      c.in[i] += 0.37;
+      b.Output(a.Bind(), tick);
+      b.Output(c.Bind(), tick);
+      for (size_t o = 0; o < b.outputs().size(); ++o) {
+        const auto& reads = b.outputs()[o].reads;
+        if (std::find(reads.begin(), reads.end(), static_cast<int>(i)) != reads.end()) continue;
+        EXPECT_EQ(a.out[o], c.out[o]) << b.outputs()[o].name << " changes with "
+                                      << b.inputs()[i].name << ", which it does not read";
+        ++feedthrough_checks;
+      }
+    }
+    // OutputAndUpdate is Output then Update.
+    {
+      Values a = start, c = start;
+      Frame fa = a.Bind(), fc = c.Bind();
+      b.Output(fa, tick);
+      b.Update(fa, tick);
+      b.OutputAndUpdate(fc, tick);
+      EXPECT_EQ(a.out, c.out);
+      EXPECT_EQ(a.x, c.x);
+      EXPECT_EQ(a.words, c.words);
+    }
+    // Linear: affine in (inputs, state): F(p + q) + F(0) = F(p) + F(q).
+    if (b.linear() && !b.signature().noise) {
+      Values zero = start, p = start, q = start, pq = start;
+      std::fill(zero.in.begin(), zero.in.end(), 0.0);
+      std::fill(zero.x.begin(), zero.x.end(), 0.0);
+      std::uniform_real_distribution<double> u(-1, 1);
+      for (size_t i = 0; i < q.in.size(); ++i)
+        q.in[i] = 1e-3 * u(rng), pq.in[i] = p.in[i] + q.in[i];
+      for (size_t i = 0; i + 1 < q.x.size(); ++i) q.x[i] = 1e-3 * u(rng), pq.x[i] = p.x[i] + q.x[i];
+      for (Values* v : {&zero, &p, &q, &pq}) {
+        Frame f = v->Bind();
+        b.Output(f, tick);
+        b.Update(f, tick);
+      }
+      double scale = 1e-300;
+      for (double y : pq.out) scale = std::max(scale, std::abs(y));
+      for (double y : pq.x) scale = std::max(scale, std::abs(y));
+      for (size_t o = 0; o < pq.out.size(); ++o)
+        EXPECT_NEAR(pq.out[o] + zero.out[o], p.out[o] + q.out[o], 1e-9 * scale)
+            << b.outputs()[o].name << " is not affine";
+      for (size_t i = 0; i + 1 < pq.x.size(); ++i)
+        EXPECT_NEAR(pq.x[i] + zero.x[i], p.x[i] + q.x[i], 1e-9 * scale)
+            << b.state_names()[i] << " is not affine";
+      ++linear_checks;
+    }
+    // A continuous block steps by the exact hold of what it declares.
+    if (const ContinuousForm* c = b.Continuous()) {
+      Values a = start;
+      Frame f = a.Bind();
+      b.Output(f, tick);
+      b.Update(f, tick);
+      const HeldStep h = ZeroOrderHold(c->a, c->b, 1 / 1024.0);
+      const Eigen::Map<const Eigen::VectorXd> x0(start.x.data(), c->states()),
+          u(start.in.data(), c->inputs());
+      const Eigen::VectorXd y = c->c * x0 + c->d * u, x1 = h.ad * x0 + h.bd * u;
+      for (int o = 0; o < c->outputs(); ++o)
+        EXPECT_NEAR(a.out[o], y(o), 1e-12 * (std::abs(y(o)) + 1e-9)) << b.outputs()[o].name;
+      for (int i = 0; i < c->states(); ++i)
+        EXPECT_NEAR(a.x[i], x1(i), 1e-12 * (std::abs(x1(i)) + 1e-9)) << b.state_names()[i];
+    }
+  }
+  EXPECT_GT(feedthrough_checks, 50);
+  EXPECT_GT(linear_checks, 8);
+}
+
+}  // namespace e2e::test
