@@ -57,9 +57,7 @@ std::vector<ParamSpec> FilterParams(bool with_roots) {
   return p;
 }
 
-namespace {
-
-std::vector<Complex> Roots(const Params& p, const std::string& name) {
+std::vector<Complex> RootsParam(const Params& p, const std::string& name) {
   std::vector<Complex> roots;
   for (const std::string& w : SplitWords(p.Text(name))) {
     Complex c;
@@ -70,6 +68,8 @@ std::vector<Complex> Roots(const Params& p, const std::string& name) {
   }
   return roots;
 }
+
+namespace {
 
 Cascade FotonCascade(const Params& p, const BuildContext& c) {
   const FotonModule m = ReadFotonModule(p, c);
@@ -176,9 +176,9 @@ Cascade CascadeFromParams(const Params& p, const BuildContext& c, bool with_root
   try {
     if (roots) {
       try {
-        return Bilinear(
-            ZpkFromRoots(Roots(p, "zeros"), Roots(p, "poles"), p.Number("gain"), p.Text("plane")),
-            c.rate, prewarp);
+        return Bilinear(ZpkFromRoots(RootsParam(p, "zeros"), RootsParam(p, "poles"),
+                                     p.Number("gain"), p.Text("plane")),
+                        c.rate, prewarp);
       } catch (const std::invalid_argument& e) {
         throw ParamError(p.Given("poles") ? "poles" : "zeros", e.what());
       }

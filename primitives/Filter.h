@@ -79,6 +79,10 @@ struct FotonModule {
 };
 FotonModule ReadFotonModule(const Params& p, const BuildContext& c);
 
+// The roots a list parameter names (zeros=, poles=): numbers, expressions,
+// complex a+bi (TransferFunction reads them the same way).
+std::vector<Complex> RootsParam(const Params& p, const std::string& name);
+
 // The cascade that the parameters of a Filter or FilterBank describe.
 Cascade CascadeFromParams(const Params& p, const BuildContext& c, bool with_roots);
 

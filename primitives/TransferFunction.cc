@@ -16,6 +16,7 @@
 
 #include "engine/core/ParamScope.h"
 #include "engine/core/Params.h"
+#include "primitives/Filter.h"
 #include "primitives/StateSpace.h"
 #include "primitives/support/FilterDesign.h"
 
@@ -27,15 +28,6 @@ std::vector<double> Coefficients(const Params& p, const std::string& name) {
   std::vector<double> c;
   for (const std::string& w : SplitWords(p.Text(name))) c.push_back(p.Evaluate(w, name));
   return c;
-}
-
-std::vector<Complex> Roots(const Params& p, const std::string& name) {
-  std::vector<Complex> roots;
-  for (const std::string& w : SplitWords(p.Text(name))) {
-    Complex c;
-    roots.push_back(ParseComplex(w, &c) ? c : Complex(p.Evaluate(w, name)));
-  }
-  return roots;
 }
 
 // The real polynomial Π(s − r), descending powers; the roots must come in
@@ -74,8 +66,8 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
     den = Coefficients(p, "den");
     if (p.Given("gain")) throw ParamError("gain", "gain goes with zeros and poles; scale num");
   } else {
-    num = FromRoots(Roots(p, "zeros"), "zeros");
-    den = FromRoots(Roots(p, "poles"), "poles");
+    num = FromRoots(RootsParam(p, "zeros"), "zeros");
+    den = FromRoots(RootsParam(p, "poles"), "poles");
     for (double& x : num) x *= p.Number("gain");
   }
   while (den.size() > 1 && den.front() == 0) den.erase(den.begin());
