@@ -395,126 +395,135 @@ class Grouper {
     bool linear;
   };
 
+  // Where each member's outputs, inputs and states went: its group (an
+  // index into the groups made) and its first row there.
+  struct Place {
+    int group = -1, y = 0, u = 0, x = 0;
+  };
+
   void Replace(const std::vector<Group>& groups) {
-    // Where each member's outputs went: (group block, first output), and its
-    // inputs and states likewise.
-    struct Place {
-      int group = -1, y = 0, u = 0, x = 0;
-    };
-    std::vector<Place> place(n_);
+    place_.assign(n_, Place{});
     std::vector<FlatBlock> made;
     std::vector<ContinuousGroupInfo> infos;
     for (const Group& group : groups) {
-      const std::vector<int>& order = group.order;
-      const std::vector<int>& list = order;
-      const bool linear = group.linear;
-      std::string prefix = m_.blocks[list[0]].path;
-      prefix = CommonBox(prefix, prefix);
-      for (int b : list) prefix = CommonBox(prefix + ".", m_.blocks[b].path);
-      auto relative = [&](int b) {
-        const std::string& p = m_.blocks[b].path;
-        return prefix.empty() ? p : p.substr(prefix.size() + 1);
-      };
-      ContinuousGroup::Assembly a;
-      a.linear = linear;
-      const int gi = static_cast<int>(made.size());
-      for (int b : order) {
-        const Block& blk = *m_.blocks[b].block;
-        Place& p = place[b];
-        p.group = gi, p.y = a.ny, p.u = a.nu, p.x = a.nx;
-        a.nx += static_cast<int>(blk.state_names().size());
-        a.nu += static_cast<int>(blk.inputs().size());
-        a.ny += static_cast<int>(blk.outputs().size());
-      }
-      FlatBlock fb;
-      fb.path = prefix;
-      fb.type = "ContinuousGroup";
-      fb.where = m_.blocks[list[0]].where;
-      fb.period = m_.blocks[list[0]].period;
-      ContinuousGroupInfo info;
-      info.path = prefix;
-      info.linear = linear;
-      info.states = a.nx;
-      for (int b : order) {
-        FlatBlock& mb = m_.blocks[b];
-        const Block& blk = *mb.block;
-        const std::string rel = relative(b);
-        info.members.push_back(mb.path);
-        if (kind_[b] == Kind::kContinuous) info.continuous.push_back(mb.path);
-        Member mem;
-        mem.continuous = kind_[b] == Kind::kContinuous;
-        mem.x = place[b].x, mem.nx = static_cast<int>(blk.state_names().size());
-        mem.u = place[b].u, mem.nu = static_cast<int>(blk.inputs().size());
-        mem.y = place[b].y, mem.ny = static_cast<int>(blk.outputs().size());
-        if (mem.nu > ContinuousGroup::kMaxPorts)
-          throw DiagramError(mb.where, fmt::format("'{}' has {} inputs; a member of a continuous "
-                                                   "group may have at most {}",
-                                                   mb.path, mem.nu, ContinuousGroup::kMaxPorts));
-        for (size_t i = 0; i < blk.inputs().size(); ++i) {
-          const SignalRef d = mb.drivers[i];
-          const bool inside = d.connected() && member_[d.block] && place[d.block].group == gi;
-          mem.driver.push_back(inside ? place[d.block].y + d.port : -1);
-          a.signature.In(rel + "." + blk.inputs()[i].name, blk.inputs()[i].unit,
-                         blk.inputs()[i].difference_step);
-          a.signature.inputs.back().optional = blk.inputs()[i].optional;
-          fb.drivers.push_back(inside ? SignalRef{} : d);
-          fb.driver_where.push_back(mb.driver_where[i]);
-        }
-        for (size_t s = 0; s < blk.state_names().size(); ++s)
-          a.signature.State(rel + "." + blk.state_names()[s], blk.signature().state_steps[s]);
-        a.members.push_back(std::move(mem));
-      }
-      // What each group output reads directly: the group inputs that reach
-      // it through feedthrough, inside the group.
-      std::vector<std::vector<char>> out_reads(a.ny, std::vector<char>(a.nu, 0));
-      for (bool changed = true; changed;) {
-        changed = false;
-        for (size_t n = 0; n < order.size(); ++n) {
-          const Block& blk = *m_.blocks[order[n]].block;
-          const Member& mem = a.members[n];
-          for (int o = 0; o < mem.ny; ++o)
-            for (int i : blk.outputs()[o].reads) {
-              std::vector<char>& row = out_reads[mem.y + o];
-              auto mark = [&](int j) {
-                if (!row[j]) row[j] = 1, changed = true;
-              };
-              mark(mem.u + i);
-              if (mem.driver[i] >= 0)
-                for (int j = 0; j < a.nu; ++j)
-                  if (out_reads[mem.driver[i]][j]) mark(j);
-            }
-        }
-      }
+      infos.emplace_back();
+      made.push_back(Make(group, static_cast<int>(made.size()), &infos.back()));
+    }
+    Rebuild(place_, std::move(made));
+    m_.groups = std::move(infos);
+  }
+
+  // The block of one group, its members moved into it.
+  FlatBlock Make(const Group& group, int gi, ContinuousGroupInfo* info) {
+    const std::vector<int>& order = group.order;
+    std::string prefix = CommonBox(m_.blocks[order[0]].path, m_.blocks[order[0]].path);
+    for (int b : order) prefix = CommonBox(prefix + ".", m_.blocks[b].path);
+    ContinuousGroup::Assembly a;
+    a.linear = group.linear;
+    for (int b : order) {
+      const Block& blk = *m_.blocks[b].block;
+      place_[b] = {gi, a.ny, a.nu, a.nx};
+      a.nx += static_cast<int>(blk.state_names().size());
+      a.nu += static_cast<int>(blk.inputs().size());
+      a.ny += static_cast<int>(blk.outputs().size());
+    }
+    FlatBlock fb;
+    fb.path = prefix;
+    fb.type = "ContinuousGroup";
+    fb.where = m_.blocks[order[0]].where;
+    fb.period = m_.blocks[order[0]].period;
+    info->path = prefix;
+    info->linear = group.linear;
+    info->states = a.nx;
+    for (int b : order) {
+      info->members.push_back(m_.blocks[b].path);
+      if (kind_[b] == Kind::kContinuous) info->continuous.push_back(m_.blocks[b].path);
+      a.members.push_back(DeclareMember(b, gi, prefix, &a.signature, &fb));
+    }
+    DeclareOutputs(order, prefix, &a);
+    for (size_t i = 0; i < order.size(); ++i)
+      a.members[i].block = std::shared_ptr<const Block>(m_.blocks[order[i]].block.release());
+    a.signature.Scratch(group.linear ? a.nu + a.nx : 2 * a.nu + a.ny + 5 * a.nx);
+    a.signature.Linear(group.linear);
+    try {
+      fb.block = std::make_unique<ContinuousGroup>(
+          std::move(a), static_cast<double>(fb.period) / m_.rate, m_.integrator);
+    } catch (const std::runtime_error& e) {
+      throw DiagramError(fb.where,
+                         "the continuous group of " + Joined(info->members) + ": " + e.what());
+    }
+    return fb;
+  }
+
+  std::string Relative(int b, const std::string& prefix) const {
+    const std::string& p = m_.blocks[b].path;
+    return prefix.empty() ? p : p.substr(prefix.size() + 1);
+  }
+
+  // Member b of group gi: its inputs and states declared on the group (its
+  // inputs driven from outside wired to the group block), and where it is.
+  Member DeclareMember(int b, int gi, const std::string& prefix, Signature* s, FlatBlock* fb) {
+    const FlatBlock& mb = m_.blocks[b];
+    const Block& blk = *mb.block;
+    const std::string rel = Relative(b, prefix);
+    Member mem;
+    mem.continuous = kind_[b] == Kind::kContinuous;
+    mem.x = place_[b].x, mem.nx = static_cast<int>(blk.state_names().size());
+    mem.u = place_[b].u, mem.nu = static_cast<int>(blk.inputs().size());
+    mem.y = place_[b].y, mem.ny = static_cast<int>(blk.outputs().size());
+    if (mem.nu > ContinuousGroup::kMaxPorts)
+      throw DiagramError(mb.where, fmt::format("'{}' has {} inputs; a member of a continuous "
+                                               "group may have at most {}",
+                                               mb.path, mem.nu, ContinuousGroup::kMaxPorts));
+    for (size_t i = 0; i < blk.inputs().size(); ++i) {
+      const SignalRef d = mb.drivers[i];
+      const bool inside = d.connected() && member_[d.block] && place_[d.block].group == gi;
+      mem.driver.push_back(inside ? place_[d.block].y + d.port : -1);
+      const PortSpec& in = blk.inputs()[i];
+      s->In(rel + "." + in.name, in.unit, in.difference_step);
+      s->inputs.back().optional = in.optional;
+      fb->drivers.push_back(inside ? SignalRef{} : d);
+      fb->driver_where.push_back(mb.driver_where[i]);
+    }
+    for (size_t k = 0; k < blk.state_names().size(); ++k)
+      s->State(rel + "." + blk.state_names()[k], blk.signature().state_steps[k]);
+    return mem;
+  }
+
+  // The group's outputs, each reading directly the group inputs that reach
+  // it through feedthrough inside the group.
+  void DeclareOutputs(const std::vector<int>& order, const std::string& prefix,
+                      ContinuousGroup::Assembly* a) const {
+    std::vector<std::vector<char>> reads(a->ny, std::vector<char>(a->nu, 0));
+    for (bool changed = true; changed;) {
+      changed = false;
       for (size_t n = 0; n < order.size(); ++n) {
         const Block& blk = *m_.blocks[order[n]].block;
-        const Member& mem = a.members[n];
-        for (int o = 0; o < mem.ny; ++o) {
-          std::vector<int> reads;
-          for (int j = 0; j < a.nu; ++j)
-            if (out_reads[mem.y + o][j]) reads.push_back(j);
-          a.signature.Out(relative(order[n]) + "." + blk.outputs()[o].name, blk.outputs()[o].unit,
-                          std::move(reads));
-        }
+        const Member& mem = a->members[n];
+        for (int o = 0; o < mem.ny; ++o)
+          for (int i : blk.outputs()[o].reads) {
+            std::vector<char>& row = reads[mem.y + o];
+            auto mark = [&](int j) {
+              if (!row[j]) row[j] = 1, changed = true;
+            };
+            mark(mem.u + i);
+            if (mem.driver[i] >= 0)
+              for (int j = 0; j < a->nu; ++j)
+                if (reads[mem.driver[i]][j]) mark(j);
+          }
       }
-      for (size_t i = 0; i < order.size(); ++i)
-        a.members[i].block = std::shared_ptr<const Block>(m_.blocks[order[i]].block.release());
-      if (!linear)
-        a.signature.Scratch(2 * a.nu + a.ny + 5 * a.nx);
-      else
-        a.signature.Scratch(a.nu + a.nx);
-      a.signature.Linear(linear);
-      try {
-        fb.block = std::make_unique<ContinuousGroup>(
-            std::move(a), static_cast<double>(fb.period) / m_.rate, m_.integrator);
-      } catch (const std::runtime_error& e) {
-        throw DiagramError(fb.where,
-                           "the continuous group of " + Joined(info.members) + ": " + e.what());
-      }
-      made.push_back(std::move(fb));
-      infos.push_back(std::move(info));
     }
-    Rebuild(place, std::move(made));
-    m_.groups = std::move(infos);
+    for (size_t n = 0; n < order.size(); ++n) {
+      const Block& blk = *m_.blocks[order[n]].block;
+      const Member& mem = a->members[n];
+      for (int o = 0; o < mem.ny; ++o) {
+        std::vector<int> list;
+        for (int j = 0; j < a->nu; ++j)
+          if (reads[mem.y + o][j]) list.push_back(j);
+        a->signature.Out(Relative(order[n], prefix) + "." + blk.outputs()[o].name,
+                         blk.outputs()[o].unit, std::move(list));
+      }
+    }
   }
 
   static std::string Joined(const std::vector<std::string>& items) {
@@ -525,7 +534,6 @@ class Grouper {
 
   // The model's blocks with the members replaced by their groups (each
   // group where its first member was), every reference remapped.
-  template <class Place>
   void Rebuild(const std::vector<Place>& place, std::vector<FlatBlock> made) {
     std::vector<int> index(n_, -1);
     std::vector<int> group_index(made.size(), -1);
@@ -577,6 +585,7 @@ class Grouper {
   std::vector<Kind> kind_;
   std::vector<std::vector<int>> readers_;
   std::vector<char> member_;
+  std::vector<Place> place_;
 };
 
 }  // namespace
