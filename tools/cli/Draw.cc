@@ -69,7 +69,12 @@ std::string DiagramDot(const Model& m, int depth) {
     const std::string n = node_of(fb.path);
     if (n == fb.path) {
       const auto dot = fb.path.rfind('.');
-      labels[n] = (dot == std::string::npos ? fb.path : fb.path.substr(dot + 1)) + "\n" + fb.type;
+      // A continuous group in the place of a box instance is that box.
+      auto t = m.box_types.find(n);
+      const std::string type = fb.type == "ContinuousGroup" && t != m.box_types.end()
+                                   ? t->second + " (continuous group)"
+                                   : fb.type;
+      labels[n] = (dot == std::string::npos ? fb.path : fb.path.substr(dot + 1)) + "\n" + type;
     } else {
       const auto dot = n.rfind('.');
       auto t = m.box_types.find(n);
