@@ -437,7 +437,6 @@ class Grouper {
     info->states = a.nx;
     for (int b : order) {
       info->members.push_back(m_.blocks[b].path);
-      if (kind_[b] == Kind::kContinuous) info->continuous.push_back(m_.blocks[b].path);
       a.members.push_back(DeclareMember(b, gi, prefix, &a.signature, &fb));
     }
     DeclareOutputs(order, prefix, &a);

@@ -76,9 +76,8 @@ struct IntegratorSettings {
 
 // One continuous group as `check` prints it.
 struct ContinuousGroupInfo {
-  std::string path;                     // the innermost box instance holding all members
-  std::vector<std::string> members;     // their paths
-  std::vector<std::string> continuous;  // the members with continuous state
+  std::string path;                  // the innermost box instance holding all members
+  std::vector<std::string> members;  // their paths
   bool linear = true;
   int states = 0;
 };
