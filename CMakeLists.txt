@@ -31,7 +31,7 @@ add_compile_options(-Wall -Wextra)
 # the exact batches are compiled for targets without FMA.
 add_compile_options(-ffp-contract=fast)
 # GCC notes that vectors passed by value change ABI with the target; the
-# lane kernels' vectors never cross a call (engine/kernels/LaneMath.h).
+# lane kernels' vectors never cross a call (engine/core/LaneMath.h).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-psabi)
 endif()

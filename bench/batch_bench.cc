@@ -43,10 +43,12 @@
 
 #include "bench/AllocationCounter.h"
 #include "engine/compile/Batch.h"
+#include "engine/compile/Capabilities.h"
 #include "engine/compile/Fuse.h"
 #include "engine/core/Streams.h"
 #include "engine/model/Model.h"
 #include "engine/run/Simulator.h"
+#include "primitives/Filter.h"
 #include "primitives/Registry.h"
 #include "primitives/RigidBody.h"
 #include "primitives/support/Random.h"
@@ -112,10 +114,10 @@ Folded FoldedFromModel(const e2e::Model& m, const std::string& p) {
     for (int j = 0; j < 6; ++j) k.ad[6 * i + j] = rb.Ad()(i, j);
     for (int j = 0; j < 5; ++j) k.bd[5 * i + j] = rb.Bd()(i, j);
   }
-  const auto& osem = *block("sus.osem.U").MatrixForm();       // 4×3
-  const auto& input = *block("sus.input.U4").MatrixForm();    // 4×4
-  const auto& output = *block("sus.output.mU").MatrixForm();  // 4×4
-  const auto& coil = *block("sus.coils.f").MatrixForm();      // 3×4
+  const auto osem = *e2e::MatrixForm(block("sus.osem.U"));       // 4×3
+  const auto input = *e2e::MatrixForm(block("sus.input.U4"));    // 4×4
+  const auto output = *e2e::MatrixForm(block("sus.output.mU"));  // 4×4
+  const auto coil = *e2e::MatrixForm(block("sus.coils.f"));      // 3×4
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       double s = 0, d = 0;
@@ -128,9 +130,9 @@ Folded FoldedFromModel(const e2e::Model& m, const std::string& p) {
     }
   const char* banks[3] = {"sus.control.G1", "sus.control.G2", "sus.control.G3"};
   for (int c = 0; c < 3; ++c) {
-    const e2e::SectionBank bank = *block(banks[c]).Bank();
-    k.gain[c] = bank.gain;
-    for (int j = 0; j < 2; ++j) k.sections[c][j] = bank.sections[j];
+    const auto& bank = dynamic_cast<const e2e::Filter&>(block(banks[c]));
+    k.gain[c] = bank.gain();
+    for (int j = 0; j < 2; ++j) k.sections[c][j] = bank.cascade().sections[j];
   }
   k.sigma = 1e-9;
   return k;

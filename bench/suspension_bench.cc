@@ -24,10 +24,12 @@
 #include <map>
 
 #include "bench/AllocationCounter.h"
+#include "engine/compile/Capabilities.h"
 #include "engine/compile/Fuse.h"
 #include "engine/core/Streams.h"
 #include "engine/model/Model.h"
 #include "engine/run/Simulator.h"
+#include "primitives/Filter.h"
 #include "primitives/Registry.h"
 #include "primitives/RigidBody.h"
 #include "primitives/support/Random.h"
@@ -131,7 +133,7 @@ std::vector<HandSuspension> HandFromModel(const e2e::Model& m, int n) {
     return *m.blocks.at(m.FindBlock(path)).block;
   };
   auto copy = [](const e2e::Block& b, double* into) {
-    const auto& e = *b.MatrixForm();
+    const auto e = *e2e::MatrixForm(b);
     std::copy(e.begin(), e.end(), into);
   };
   for (int i = 0; i < n; ++i) {
@@ -148,9 +150,9 @@ std::vector<HandSuspension> HandFromModel(const e2e::Model& m, int n) {
     copy(block(p + "coils.f"), h.coil);
     const char* banks[3] = {"control.G1", "control.G2", "control.G3"};
     for (int k = 0; k < 3; ++k) {
-      const e2e::SectionBank bank = *block(p + banks[k]).Bank();
-      h.gain[k] = bank.gain;
-      for (int j = 0; j < 2; ++j) h.sections[k][j] = bank.sections[j];
+      const auto& bank = dynamic_cast<const e2e::Filter&>(block(p + banks[k]));
+      h.gain[k] = bank.gain();
+      for (int j = 0; j < 2; ++j) h.sections[k][j] = bank.cascade().sections[j];
       std::fill(h.filter_state[k], h.filter_state[k] + 4, 0.0);
     }
     h.sigma = 1e-9;

@@ -1,18 +1,18 @@
 // Constant: out = value. No inputs.
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 
 namespace e2e {
 
 namespace {
 
-class Constant final : public Primitive<Constant> {
+class Constant final : public Bodied<Constant> {
  public:
-  explicit Constant(double v) : Primitive(Signature().Out("out", "", Through::None)), value_(v) {}
-  void Output(const Frame& f, Tick) const override { f.out[0] = value_; }
-  std::optional<double> ConstantValue() const override { return value_; }
-
- private:
-  double value_;
+  explicit Constant(double v) : Bodied(Signature().Out("out", "", Through::None), {v}) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    e.out(0, typename E::T{} + e.k(0));
+  }
 };
 
 }  // namespace

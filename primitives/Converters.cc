@@ -33,7 +33,7 @@
 #include <cmath>
 #include <memory>
 
-#include "engine/compile/Arena.h"
+#include "engine/core/Arena.h"
 #include "engine/core/Catalogue.h"
 #include "engine/core/Streams.h"
 #include "engine/kernels/Sections.h"

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 
 namespace e2e {
@@ -20,16 +21,21 @@ Signature DelaySignature(long samples) {
   return s.Linear();
 }
 
-class Delay final : public Primitive<Delay> {
+class Delay final : public Bodied<Delay> {
  public:
   Delay(long samples, double initial)
-      : Primitive(DelaySignature(samples)), samples_(samples), initial_(initial) {}
+      : Bodied(DelaySignature(samples)), samples_(samples), initial_(initial) {}
   void Initialize(const Frame& f) const override { std::fill(f.x, f.x + samples_, initial_); }
-  void Output(const Frame& f, Tick) const override { f.out[0] = f.x[0]; }
-  void Update(const Frame& f, Tick) const override {
-    std::copy(f.x + 1, f.x + samples_, f.x);
-    f.x[samples_ - 1] = *f.in[0];
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    e.out(0, e.x(0));
   }
+  template <class E>
+  E2E_INLINE void Next(E& e) const {
+    for (int i = 0; i + 1 < samples_; ++i) e.set_x(i, e.x(i + 1));
+    e.set_x(static_cast<int>(samples_ - 1), e.in(0));
+  }
+  std::vector<long> Structure() const { return {samples_}; }
 
  private:
   long samples_;

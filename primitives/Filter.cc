@@ -22,20 +22,22 @@ Signature FilterSignature(const Cascade& c, bool linear) {
 }
 }  // namespace
 
+namespace {
+std::vector<double> FilterConstants(const Cascade& c, double offset, double gain, double limit) {
+  std::vector<double> k = {offset, gain, limit};
+  for (const Section& s : c.sections) k.insert(k.end(), {s.b0, s.c0, s.c1, s.d0, s.d1});
+  return k;
+}
+}  // namespace
+
 Filter::Filter(Cascade cascade, double offset, double gain, double limit)
-    : Primitive(FilterSignature(cascade, limit == 0)),
+    : Bodied(FilterSignature(cascade, limit == 0), FilterConstants(cascade, offset, gain, limit)),
       offset_(offset),
       gain_(gain),
       limit_(limit),
       count_(static_cast<int>(cascade.sections.size())),
       feedthrough_(cascade.DirectGain() != 0),
-      sections_(cascade.sections),
       cascade_(std::move(cascade)) {}
-
-std::optional<SectionBank> Filter::Bank() const {
-  if (!feedthrough_) return std::nullopt;
-  return SectionBank{cascade_.sections.data(), count_, offset_, gain_, limit_};
-}
 
 std::vector<ParamSpec> FilterParams(bool with_roots) {
   std::vector<ParamSpec> p;

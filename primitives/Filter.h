@@ -19,45 +19,48 @@
 
 #include <vector>
 
-#include "engine/compile/Arena.h"
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 #include "engine/kernels/Sections.h"
 #include "primitives/support/Foton.h"
 
 namespace e2e {
 
-class Filter final : public Primitive<Filter> {
+// Constants: offset, gain, limit, then b0 c0 c1 d0 d1 of each section.
+class Filter final : public Bodied<Filter> {
  public:
   explicit Filter(Cascade cascade, double offset = 0, double gain = 1, double limit = 0);
 
-  void Output(const Frame& f, Tick) const override {
-    f.out[0] = ApplyLimit(
-        gain_ * RunSections(sections_.data(), count_, *f.in[0] + offset_, f.x, f.scratch), limit_);
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    e.out(0, LimitOf(e.k(1) * CascadeOf<kOutput>(e, 3, 0, 0, count_, e.in(0) + e.k(0)), e.k(2)));
   }
-  void Update(const Frame& f, Tick) const override {
-    // Without feedthrough, Output ran before the input was known; the
+  template <class E>
+  E2E_INLINE void Next(E& e) const {
+    // Without feedthrough, Out ran before the input was known; the
     // sections' inputs are formed here.
-    if (!feedthrough_) RunSections(sections_.data(), count_, *f.in[0] + offset_, f.x, f.scratch);
-    CommitSections(sections_.data(), count_, f.scratch, f.x);
+    if (!feedthrough_) CascadeOf<kOutput>(e, 3, 0, 0, count_, e.in(0) + e.k(0));
+    CascadeOf<kCommit>(e, 3, 0, 0, count_, typename E::T{});
   }
-  void OutputAndUpdate(const Frame& f, Tick) const override {
-    f.out[0] = ApplyLimit(
-        gain_ * RunAndCommitSections(sections_.data(), count_, *f.in[0] + offset_, f.x), limit_);
+  template <class E>
+  E2E_INLINE void OutNext(E& e) const {
+    e.out(0, LimitOf(e.k(1) * CascadeOf<kBoth>(e, 3, 0, 0, count_, e.in(0) + e.k(0)), e.k(2)));
   }
-  std::optional<SectionBank> Bank() const override;
+  std::vector<long> Structure() const { return {count_, feedthrough_}; }
   bool TransferAt(double f, double rate, std::vector<Complex>* g) const override {
     *g = {gain_ * cascade_.Response(f, rate)};
     return true;
   }
 
   const Cascade& cascade() const { return cascade_; }
+  double offset() const { return offset_; }
+  double gain() const { return gain_; }
+  double limit() const { return limit_; }
 
  private:
-  // What a step reads, first; the sections follow the block in a run.
   double offset_, gain_, limit_;
   int count_;
   bool feedthrough_;
-  ArenaArray<Section> sections_;
   Cascade cascade_;
 };
 

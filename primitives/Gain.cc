@@ -1,20 +1,19 @@
 // Gain: out = k·in, direct feedthrough, linear.
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 
 namespace e2e {
 
 namespace {
 
-class Gain final : public Primitive<Gain> {
+class Gain final : public Bodied<Gain> {
  public:
   explicit Gain(double k)
-      : Primitive(Signature().In("in").Out("out", "", Through::All).Linear()), k_(k), m_{k} {}
-  void Output(const Frame& f, Tick) const override { f.out[0] = k_ * *f.in[0]; }
-  const std::vector<double>* MatrixForm() const override { return &m_; }
-
- private:
-  double k_;
-  std::vector<double> m_;
+      : Bodied(Signature().In("in").Out("out", "", Through::All).Linear(), {k}) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    e.out(0, e.k(0) * e.in(0));
+  }
 };
 
 }  // namespace

@@ -17,38 +17,41 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 
 namespace e2e {
 
 namespace {
 
-class Integrator final : public Primitive<Integrator> {
+// Constants: dt, dt/2, limit.
+class Integrator final : public Bodied<Integrator> {
  public:
   Integrator(bool trapezoid, double dt, double initial, double limit)
-      : Primitive(Signature()
-                      .In("in")
-                      .Out("out", "", trapezoid ? Through::All : Through::None)
-                      .State("x")
-                      .Linear(limit == 0)),
+      : Bodied(Signature()
+                   .In("in")
+                   .Out("out", "", trapezoid ? Through::All : Through::None)
+                   .State("x")
+                   .Linear(limit == 0),
+               {dt, dt / 2, limit}),
         trapezoid_(trapezoid),
-        dt_(dt),
-        half_(dt / 2),
-        initial_(initial),
-        limit_(limit) {}
+        initial_(initial) {}
   void Initialize(const Frame& f) const override { f.x[0] = initial_; }
-  void Output(const Frame& f, Tick) const override {
-    f.out[0] = trapezoid_ ? Clamp(f.x[0] + half_ * *f.in[0]) : f.x[0];
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    e.out(0, trapezoid_ ? LimitOf(e.x(0) + e.k(1) * e.in(0), e.k(2)) : e.x(0));
   }
-  void Update(const Frame& f, Tick) const override {
-    const double u = *f.in[0];
-    f.x[0] = trapezoid_ ? Clamp(Clamp(f.x[0] + half_ * u) + half_ * u) : Clamp(f.x[0] + dt_ * u);
+  template <class E>
+  E2E_INLINE void Next(E& e) const {
+    const auto u = e.in(0);
+    e.set_x(0, trapezoid_ ? LimitOf(LimitOf(e.x(0) + e.k(1) * u, e.k(2)) + e.k(1) * u, e.k(2))
+                          : LimitOf(e.x(0) + e.k(0) * u, e.k(2)));
   }
+  std::vector<long> Structure() const { return {trapezoid_}; }
 
  private:
-  double Clamp(double v) const { return limit_ > 0 ? std::clamp(v, -limit_, limit_) : v; }
   bool trapezoid_;
-  double dt_, half_, initial_, limit_;
+  double initial_;
 };
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {

@@ -3,7 +3,7 @@
 // output and coil matrices of a suspension controller are Matrix blocks.
 #include <fmt/format.h>
 
-#include "engine/compile/Arena.h"
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 #include "engine/kernels/Dense.h"
 
@@ -18,25 +18,20 @@ Signature MatrixSignature(int rows, int cols) {
   return s.Linear();
 }
 
-class Matrix final : public Primitive<Matrix> {
+// Each out_i = Σ_j a_ij·in_j from the first product on, in the order of j
+// (engine/kernels/Dense.h).
+class Matrix final : public Bodied<Matrix> {
  public:
-  Matrix(int rows, int cols, std::vector<double> a)
-      : Primitive(MatrixSignature(rows, cols)),
-        rows_(rows),
-        cols_(cols),
-        kernel_(GatherKernelFor(rows, cols)),
-        entries_(a),
-        a_(std::move(a)) {}
-  void Output(const Frame& f, Tick) const override {
-    kernel_(entries_.data(), f.in, f.out, rows_, cols_);
+  Matrix(int rows, int cols, const std::vector<double>& a)
+      : Bodied(MatrixSignature(rows, cols), a), rows_(rows), cols_(cols) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    MatVec(e, rows_, cols_);
   }
-  const std::vector<double>* MatrixForm() const override { return &a_; }
+  std::vector<long> Structure() const { return {rows_, cols_}; }
 
  private:
   int rows_, cols_;
-  GatherKernel kernel_;
-  ArenaArray<double> entries_;  // read every step: beside the block in a run
-  std::vector<double> a_;
 };
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
@@ -51,6 +46,7 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
                                            rows[0].size(), i + 1, rows[i].size()));
     a.insert(a.end(), rows[i].begin(), rows[i].end());
   }
+
   return std::make_unique<Matrix>(static_cast<int>(rows.size()), static_cast<int>(rows[0].size()),
                                   std::move(a));
 }

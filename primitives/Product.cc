@@ -1,14 +1,18 @@
 // Product: out = in1·in2, direct feedthrough; not linear.
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 
 namespace e2e {
 
 namespace {
 
-class Product final : public Primitive<Product> {
+class Product final : public Bodied<Product> {
  public:
-  Product() : Primitive(Signature().In("in1").In("in2").Out("out", "", Through::All)) {}
-  void Output(const Frame& f, Tick) const override { f.out[0] = *f.in[0] * *f.in[1]; }
+  Product() : Bodied(Signature().In("in1").In("in2").Out("out", "", Through::All)) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    e.out(0, e.in(0) * e.in(1));
+  }
 };
 
 }  // namespace

@@ -4,8 +4,6 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "engine/kernels/LaneMath.h"
-
 namespace e2e {
 
 MirrorParameters MirrorParameters::Preset(const std::string& name) {
@@ -93,10 +91,7 @@ Signature MirrorSignature() {
 }  // namespace
 
 RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& initial)
-    : Primitive(MirrorSignature()),
-      k_{p.tension() / p.l, p.b, p.tension() * p.R1 * p.R2 / p.l, p.d_load, p.k_pitch},
-      p_(p),
-      initial_(initial) {  // ad_ and bd_ are set below
+    : Bodied(MirrorSignature()), p_(p), initial_(initial) {  // ad_ and bd_ are set below
   // Zero-order hold: exp of the augmented matrix over one step, for the
   // five inputs of the seed model; F_load acts as F_x plus d_load·tau_pitch,
   // tau_yaw_load as tau_yaw, pitch_sp as k_pitch·tau_pitch and
@@ -118,165 +113,18 @@ RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& 
   form->c = p.C();
   form->d = p.D();
   continuous_ = std::move(form);
+  std::vector<double> k;
+  for (int j = 0; j < 6; ++j)
+    for (int i = 0; i < 6; ++i) k.push_back(ad_(i, j));
+  for (int j = 0; j < kInputs; ++j)
+    for (int i = 0; i < 6; ++i) k.push_back(bd_(i, j));
+  k.insert(k.end(), {p.tension() / p.l, p.b, p.tension() * p.R1 * p.R2 / p.l, p.d_load, p.k_pitch});
+  SetConstants(k);
 }
 
 void RigidBody::Initialize(const Frame& f) const {
   Eigen::Map<StateVector> state(f.x);
   state = initial_;
-}
-
-void RigidBody::Output(const Frame& f, Tick) const {
-  f.out[0] = f.x[0];
-  f.out[1] = f.x[1];
-  f.out[2] = f.x[2];
-  Reactions<double>(f.x, *f.in[0], *f.in[1], *f.in[7], k_, f.out + 3);
-}
-
-void RigidBody::Update(const Frame& f, Tick) const {
-  Eigen::Map<StateVector> state(f.x);
-  const double* const* in = f.in;
-  // The seed model's five inputs, then the chaining inputs one by one where
-  // they are not 0 (mostly they are open): the sums in column order, as
-  // the lanes take them (an exact 0 added changes nothing).
-  const Eigen::Matrix<double, 5, 1> u(*in[0], *in[1], *in[2], *in[3], *in[4]);
-  StateVector q = bd_.leftCols<5>() * u;
-  for (int j = 5; j < 9; ++j)
-    if (*in[j] != 0) q += bd_.col(j) * *in[j];
-  const StateVector next = ad_ * state + q;
-  state = next;
-}
-
-namespace {
-
-// RigidBody as lanes (engine/compile/Lanes.h). Update computes, per lane,
-// what Eigen computes for ad·x + bd·u with fixed sizes: each row's sum
-// over the columns in order, starting from the first product, the two
-// products' rows then added (checked bit for bit in tests/engine/BatchTest).
-// Inputs nothing drives are skipped. Constants per lane: Ad (row-major),
-// then Bd, then T/l, b, T·R1·R2/l and d_load for the outputs that read
-// the suspension point (RigidBody::Reactions, as the scalar Output).
-class RigidBodyLanes final : public LaneKernel {
- public:
-  RigidBodyLanes(const std::vector<std::vector<double>>& k, int stride, const LaneOptions& o)
-      : k_(k, stride), reactions_(o.Read(3) || o.Read(4) || o.Read(5) || o.Read(6)) {
-    run_ = lanes::Dispatch<RigidBodyLanes>::Pick(o, k_.uniform());
-  }
-  void Output(const LaneFrame& f, int n, Tick) const override { run_(*this, f, n, 0); }
-  static constexpr int kInputs = 9, kReactions = 36 + 6 * kInputs;
-  void Update(const LaneFrame& f, int n, Tick) const override { run_(*this, f, n, 1); }
-
-  template <bool kFma, bool kUniform, int G>
-  E2E_LANE_INLINE static void Body(const RigidBodyLanes& k, const LaneFrame& f, int n, int op) {
-    if (op == 0) return Outputs<kUniform, G>(k, f, n);
-    // The driven inputs, in order, listed once: each group loads them once,
-    // and the rows' sums over them have a length known to the compiler.
-    const double* in[kInputs];
-    int column[kInputs], driven = 0;
-    for (int j = 0; j < kInputs; ++j)
-      if (f.in[j]) in[driven] = f.in[j], column[driven++] = 36 + j;
-    switch (driven) {
-      case 0:
-        return Rows<kFma, kUniform, G, 0>(k, f, n, in, column);
-      case 1:
-        return Rows<kFma, kUniform, G, 1>(k, f, n, in, column);
-      case 2:
-        return Rows<kFma, kUniform, G, 2>(k, f, n, in, column);
-      case 3:
-        return Rows<kFma, kUniform, G, 3>(k, f, n, in, column);
-      case 4:
-        return Rows<kFma, kUniform, G, 4>(k, f, n, in, column);
-      case 5:
-        return Rows<kFma, kUniform, G, 5>(k, f, n, in, column);
-      case 6:
-        return Rows<kFma, kUniform, G, 6>(k, f, n, in, column);
-      case 7:
-        return Rows<kFma, kUniform, G, 7>(k, f, n, in, column);
-      case 8:
-        return Rows<kFma, kUniform, G, 8>(k, f, n, in, column);
-      default:
-        return Rows<kFma, kUniform, G, 9>(k, f, n, in, column);
-    }
-  }
-
-  // x, pitch, yaw copied; F_sp, tau_yaw_sp, x_low, tau_pitch_sp from
-  // RigidBody::Reactions on vectors of lanes (an input nothing drives is 0).
-  template <bool kUniform, int G>
-  E2E_LANE_INLINE static void Outputs(const RigidBodyLanes& k, const LaneFrame& f, int n) {
-    using V = lanes::VecOf<G>;
-    for (int r = 0; r < 3; ++r)
-      std::copy(f.x + r * f.stride_x, f.x + r * f.stride_x + n, f.out + r * f.stride);
-    if (!k.reactions_) return;
-    const double* c = k.k_.For(f);
-    const int cs = k.k_.stride();
-    auto in = [&](int j, int g)
-                  E2E_LANE_INLINE_LAMBDA { return f.in[j] ? lanes::Load<V>(f.in[j] + g) : V{}; };
-    for (int g = 0; g < n; g += G) {
-      V x[3], kk[5], out[4];
-      for (int r = 0; r < 3; ++r) x[r] = lanes::Load<V>(f.x + r * f.stride_x + g);
-      for (int i = 0; i < 5; ++i) kk[i] = lanes::At<kUniform, V>(c, cs, kReactions + i, g);
-      RigidBody::Reactions<V>(x, in(0, g), in(1, g), in(7, g), kk, out);
-      for (int r = 0; r < 4; ++r) lanes::Store(f.out + (3 + r) * f.stride + g, out[r]);
-    }
-  }
-
-  template <bool kFma, bool kUniform, int G, int kDriven>
-  E2E_LANE_INLINE static void Rows(const RigidBodyLanes& k, const LaneFrame& f, int n,
-                                   const double* const* in, const int* column) {
-    using lanes::Madd;
-    using V = lanes::VecOf<G>;
-    auto At = [](const double* data, int stride, int i, int l)
-                  E2E_LANE_INLINE_LAMBDA { return lanes::At<kUniform, V>(data, stride, i, l); };
-    auto Load = [](const double* p) E2E_LANE_INLINE_LAMBDA { return lanes::Load<V>(p); };
-    const double* c = k.k_.For(f);
-    const int cs = k.k_.stride();
-    double* const x0 = f.x;
-    const int sx = f.stride_x;
-    for (int g = 0; g < n; g += G) {
-      V x[6], u[kDriven > 0 ? kDriven : 1], next[6];
-      for (int j = 0; j < 6; ++j) x[j] = Load(x0 + j * sx + g);
-      for (int d = 0; d < kDriven; ++d) u[d] = Load(in[d] + g);
-#pragma GCC unroll 6
-      for (int i = 0; i < 6; ++i) {
-        V s = At(c, cs, 6 * i, g) * x[0];
-#pragma GCC unroll 5
-        for (int j = 1; j < 6; ++j) s = Madd<kFma>(At(c, cs, 6 * i + j, g), x[j], s);
-        if constexpr (kDriven > 0) {
-          V q = At(c, cs, column[0] + kInputs * i, g) * u[0];
-#pragma GCC unroll 9
-          for (int d = 1; d < kDriven; ++d)
-            q = Madd<kFma>(At(c, cs, column[d] + kInputs * i, g), u[d], q);
-          s = s + q;
-        }
-        next[i] = s;
-      }
-      for (int i = 0; i < 6; ++i) lanes::Store(x0 + i * sx + g, next[i]);
-    }
-  }
-
- private:
-  LaneConstants k_;
-  bool reactions_;  // some lane's F_sp, tau_yaw_sp, x_low or tau_pitch_sp is read
-  lanes::Dispatch<RigidBodyLanes>::Fn run_;
-};
-
-}  // namespace
-
-std::shared_ptr<const LaneKernel> RigidBody::Lanes(const std::vector<const Block*>& lanes,
-                                                   const LaneOptions& options) const {
-  std::vector<std::vector<double>> k;
-  for (const Block* b : lanes) {
-    const auto* r = dynamic_cast<const RigidBody*>(b);
-    if (!r) return nullptr;
-    std::vector<double> v;
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 6; ++j) v.push_back(r->ad_(i, j));
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < RigidBodyLanes::kInputs; ++j) v.push_back(r->bd_(i, j));
-    for (double c : r->k_) v.push_back(c);
-    k.push_back(std::move(v));
-  }
-  const int stride = static_cast<int>((lanes.size() + kLaneGroup - 1) / kLaneGroup * kLaneGroup);
-  return std::make_shared<RigidBodyLanes>(k, stride, options);
 }
 
 std::string RigidBody::Describe() const {

@@ -42,6 +42,7 @@
 
 #include <Eigen/Dense>
 
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 #include "engine/core/Continuous.h"
 
@@ -69,16 +70,48 @@ struct MirrorParameters {
   Eigen::Matrix<double, 7, 9> D() const;
 };
 
-class RigidBody final : public Primitive<RigidBody> {
+// Constants: Ad (column-major), Bd (column-major), then T/l, b, T·R1·R2/l,
+// d_load and k_pitch for the reactions.
+class RigidBody final : public Bodied<RigidBody> {
  public:
   using StateVector = Eigen::Matrix<double, 6, 1>;
+  static constexpr int kInputs = 9, kBd = 36, kReactions = 36 + 6 * kInputs;
   RigidBody(const MirrorParameters& p, double rate, const StateVector& initial);
   void Initialize(const Frame& f) const override;
-  void Output(const Frame& f, Tick) const override;
-  void Update(const Frame& f, Tick) const override;
+  // x, pitch, yaw; F_sp, tau_yaw_sp, x_low, tau_pitch_sp (where read).
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    using T = typename E::T;
+    T x[3], k[5], out[4];
+    for (int r = 0; r < 3; ++r) e.out(r, x[r] = e.x(r));
+    if (!(e.read(3) || e.read(4) || e.read(5) || e.read(6))) return;
+    for (int i = 0; i < 5; ++i) k[i] = T{} + e.k(kReactions + i);
+    Reactions<T>(x, e.in(0), e.in(1), e.in(7), k, out);
+    for (int r = 0; r < 4; ++r) e.out(3 + r, out[r]);
+  }
+  // x⁺ = Ad·x + Bd·u: each row's sums over the columns in order (Ad·x from
+  // the first product, Bd·u from 0), the two then added; open inputs skipped
+  // (mostly the chaining ones). Column by column, so that the six rows are
+  // independent operations (the compiler's vectors in the scalar engine).
+  template <class E>
+  E2E_INLINE void Next(E& e) const {
+    using T = typename E::T;
+    T s[6], q[6];
+    const T x0 = e.x(0);
+    for (int i = 0; i < 6; ++i) s[i] = e.k(i) * x0;
+    for (int j = 1; j < 6; ++j) {
+      const T xj = e.x(j);
+      for (int i = 0; i < 6; ++i) s[i] = s[i] + e.k(6 * j + i) * xj;
+    }
+    for (int i = 0; i < 6; ++i) q[i] = T{};
+    for (int j = 0; j < kInputs; ++j) {
+      if (e.open(j)) continue;
+      const T u = e.in(j);
+      for (int i = 0; i < 6; ++i) q[i] = q[i] + e.k(kBd + 6 * j + i) * u;
+    }
+    for (int i = 0; i < 6; ++i) e.set_x(i, s[i] + q[i]);
+  }
   std::string Describe() const override;
-  std::shared_ptr<const LaneKernel> Lanes(const std::vector<const Block*>& lanes,
-                                          const LaneOptions& options) const override;
   const ContinuousForm* Continuous() const override { return continuous_.get(); }
 
   const MirrorParameters& parameters() const { return p_; }
@@ -90,7 +123,7 @@ class RigidBody final : public Primitive<RigidBody> {
   // alike (one expression: bit for bit the same). k: T/l, b, T·R1·R2/l,
   // d_load, k_pitch.
   template <class T>
-  static void Reactions(const T* x, T x_sp, T yaw_sp, T pitch_sp, const T* k, T* out) {
+  E2E_INLINE static void Reactions(const T* x, T x_sp, T yaw_sp, T pitch_sp, const T* k, T* out) {
     out[0] = k[0] * ((x[0] - k[1] * x[1]) - x_sp);
     out[1] = k[2] * (x[2] - yaw_sp);
     out[2] = x[0] + k[3] * x[1];
@@ -98,9 +131,8 @@ class RigidBody final : public Primitive<RigidBody> {
   }
 
  private:
-  Eigen::Matrix<double, 6, 6> ad_;  // first: what Update reads every step
+  Eigen::Matrix<double, 6, 6> ad_;
   Eigen::Matrix<double, 6, 9> bd_;
-  double k_[5];  // Reactions' constants
   MirrorParameters p_;
   StateVector initial_;
   std::shared_ptr<const ContinuousForm> continuous_;

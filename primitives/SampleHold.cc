@@ -5,16 +5,20 @@
 // A SampleHold in the path makes it a sampled one instead: what it reads is
 // sampled at the block's steps and what it drives is held over them, as a
 // digital controller sees and drives the plant. Direct feedthrough.
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 
 namespace e2e {
 
 namespace {
 
-class SampleHold final : public Primitive<SampleHold> {
+class SampleHold final : public Bodied<SampleHold> {
  public:
-  SampleHold() : Primitive(Signature().In("in").Out("out", "", Through::All).Linear().Samples()) {}
-  void Output(const Frame& f, Tick) const override { f.out[0] = *f.in[0]; }
+  SampleHold() : Bodied(Signature().In("in").Out("out", "", Through::All).Linear().Samples()) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    e.out(0, e.in(0));
+  }
 };
 
 }  // namespace

@@ -10,25 +10,23 @@
 
 #include <cmath>
 
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 
 namespace e2e {
 
 namespace {
 
-class Saturation final : public Primitive<Saturation> {
+class Saturation final : public Bodied<Saturation> {
  public:
   Saturation(double lower, double upper)
-      : Primitive(Signature().In("in").Out("out", "", Through::All)),
-        lower_(lower),
-        upper_(upper) {}
-  void Output(const Frame& f, Tick) const override {
-    const double u = *f.in[0];
-    f.out[0] = u < lower_ ? lower_ : (u > upper_ ? upper_ : u);
+      : Bodied(Signature().In("in").Out("out", "", Through::All), {lower, upper}) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    using T = typename E::T;
+    const T u = e.in(0), lo = T{} + e.k(0), hi = T{} + e.k(1);
+    e.out(0, Select(u < lo, lo, Select(u > hi, hi, u)));
   }
-
- private:
-  double lower_, upper_;
 };
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {

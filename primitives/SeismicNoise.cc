@@ -15,7 +15,7 @@
 #include <map>
 #include <mutex>
 
-#include "engine/compile/Arena.h"
+#include "engine/core/Arena.h"
 #include "engine/core/Catalogue.h"
 #include "engine/core/ParamScope.h"
 #include "engine/core/Streams.h"

@@ -1,26 +1,23 @@
 // Sine: out = offset + amplitude·sin(2π·frequency·t + phase). No inputs.
 #include <cmath>
 
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 
 namespace e2e {
 
 namespace {
 
-class Sine final : public Primitive<Sine> {
+// Constants: amplitude, 2π·frequency, phase, offset.
+class Sine final : public Bodied<Sine> {
  public:
   Sine(double a, double f, double phase, double offset)
-      : Primitive(Signature().Out("out", "", Through::None)),
-        a_(a),
-        w_(2 * M_PI * f),
-        phase_(phase),
-        offset_(offset) {}
-  void Output(const Frame& f, Tick t) const override {
-    f.out[0] = offset_ + a_ * std::sin(w_ * t.t + phase_);
+      : Bodied(Signature().Out("out", "", Through::None), {a, 2 * M_PI * f, phase, offset}) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    using T = typename E::T;
+    e.out(0, e.k(3) + e.k(0) * Sin(T{} + (e.k(1) * e.t() + e.k(2))));
   }
-
- private:
-  double a_, w_, phase_, offset_;
 };
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 
 namespace e2e {
@@ -15,20 +16,19 @@ long FirstStep(double time, double rate) {
   return k < 0 ? 0 : static_cast<long>(k);
 }
 
-class StepSource final : public Primitive<StepSource> {
+// Constants: the first step with t_k ≥ time (free of rounding in k/rate;
+// a step index below 2^53 is exact as a double), before, after.
+class StepSource final : public Bodied<StepSource> {
  public:
   StepSource(double time, double before, double after, double rate)
-      : Primitive(Signature().Out("out", "", Through::None)),
-        first_(FirstStep(time, rate)),
-        before_(before),
-        after_(after) {}
-  void Output(const Frame& f, Tick t) const override {
-    f.out[0] = t.k >= first_ ? after_ : before_;
+      : Bodied(Signature().Out("out", "", Through::None),
+               {static_cast<double>(FirstStep(time, rate)), before, after}) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    using T = typename E::T;
+    const T k = T{} + static_cast<double>(e.step());
+    e.out(0, Select(k >= T{} + e.k(0), T{} + e.k(2), T{} + e.k(1)));
   }
-
- private:
-  long first_;  // the first step with t_k ≥ time, free of rounding in k/rate
-  double before_, after_;
 };
 
 }  // namespace

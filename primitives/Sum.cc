@@ -2,6 +2,7 @@
 // direct feedthrough, linear.
 #include <fmt/format.h>
 
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 
 namespace e2e {
@@ -14,19 +15,20 @@ Signature SumSignature(size_t n) {
   return s.Out("out", "", Through::All).Linear();
 }
 
-class Sum final : public Primitive<Sum> {
+class Sum final : public Bodied<Sum> {
  public:
-  explicit Sum(std::vector<double> signs)
-      : Primitive(SumSignature(signs.size())), signs_(std::move(signs)) {}
-  void Output(const Frame& f, Tick) const override {
-    double s = 0;
-    for (size_t j = 0; j < signs_.size(); ++j) s += signs_[j] * *f.in[j];
-    f.out[0] = s;
+  explicit Sum(const std::vector<double>& signs)
+      : Bodied(SumSignature(signs.size()), signs), n_(static_cast<int>(signs.size())) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    typename E::T s{};
+    for (int j = 0; j < n_; ++j) s += e.k(j) * e.in(j);
+    e.out(0, s);
   }
-  const std::vector<double>* MatrixForm() const override { return &signs_; }
+  std::vector<long> Structure() const { return {n_}; }
 
  private:
-  std::vector<double> signs_;
+  int n_;
 };
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {

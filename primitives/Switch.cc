@@ -8,23 +8,22 @@
 // Not linear: the linearization holds the selection of the operating point.
 #include <cmath>
 
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 
 namespace e2e {
 
 namespace {
 
-class Switch final : public Primitive<Switch> {
+class Switch final : public Bodied<Switch> {
  public:
   explicit Switch(double threshold)
-      : Primitive(Signature().In("in1").In("in2").In("control").Out("out", "", Through::All)),
-        threshold_(threshold) {}
-  void Output(const Frame& f, Tick) const override {
-    f.out[0] = *f.in[2] >= threshold_ ? *f.in[1] : *f.in[0];
+      : Bodied(Signature().In("in1").In("in2").In("control").Out("out", "", Through::All),
+               {threshold}) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    e.out(0, Select(e.in(2) >= typename E::T{} + e.k(0), e.in(1), e.in(0)));
   }
-
- private:
-  double threshold_;
 };
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {

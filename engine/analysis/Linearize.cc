@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "engine/core/Body.h"
 #include "engine/run/Simulator.h"
 
 namespace e2e {
@@ -24,6 +25,15 @@ BlockJacobian Differentiate(const Block& block, const std::vector<double>& x0,
                             Tick tick) {
   const int nx = static_cast<int>(x0.size()), nu = static_cast<int>(u0.size());
   const int ny = static_cast<int>(block.outputs().size());
+  if (const BodyTable* body = block.body()) {
+    // Written as a body: its exact Jacobians (engine/core/Body.h).
+    const Jacobians d = body->jacobians(block, x0.data(), u0.data(), w0.data(), tick);
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    return {Eigen::Map<const RowMajor>(d.a.data(), nx, nx),
+            Eigen::Map<const RowMajor>(d.b.data(), nx, nu),
+            Eigen::Map<const RowMajor>(d.c.data(), ny, nx),
+            Eigen::Map<const RowMajor>(d.d.data(), ny, nu)};
+  }
   BlockJacobian j{Eigen::MatrixXd::Zero(nx, nx), Eigen::MatrixXd::Zero(nx, nu),
                   Eigen::MatrixXd::Zero(ny, nx), Eigen::MatrixXd::Zero(ny, nu)};
   std::vector<double> x, u, y(ny), xn, scratch(block.signature().scratch + 1);

@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "engine/compile/Capabilities.h"
 #include "engine/core/Streams.h"
 #include "engine/model/Scheduler.h"
 
@@ -17,55 +18,6 @@
 #endif
 
 namespace e2e {
-
-// ---- Lanes.h ----------------------------------------------------------------
-
-LaneConstants::LaneConstants(const std::vector<std::vector<double>>& values, int lanes) {
-  const size_t count = values.empty() ? 0 : values[0].size();
-  bool same = true;
-  for (const auto& v : values) {
-    if (v.size() != count) throw std::logic_error("LaneConstants: lanes of different lengths");
-    same = same && std::equal(v.begin(), v.end(), values[0].begin(),
-                              [](double a, double b) { return a == b || (a != a && b != b); });
-  }
-  if (same) {
-    stride_ = 0;
-    data_ = values.empty() ? std::vector<double>{} : values[0];
-    return;
-  }
-  stride_ = lanes;
-  data_.assign(count * lanes, 0.0);
-  for (size_t l = 0; l < values.size(); ++l)
-    for (size_t i = 0; i < count; ++i) data_[i * lanes + l] = values[l][i];
-}
-
-bool HaveAvx2() {
-#if E2E_LANES_X86
-  static const bool yes = __builtin_cpu_supports("avx2");
-  return yes;
-#else
-  return false;
-#endif
-}
-
-bool HaveFma() {
-#if E2E_LANES_X86
-  static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return yes;
-#else
-  return false;
-#endif
-}
-
-bool HaveAvx512() {
-#if E2E_LANES_X86
-  static const bool yes = HaveFma() && __builtin_cpu_supports("avx512f") &&
-                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
-  return yes;
-#else
-  return false;
-#endif
-}
 
 // ---- The batch block -------------------------------------------------------------
 
@@ -266,6 +218,8 @@ class BatchBlock final : public Primitive<BatchBlock> {
   LaneTeam* team_ = nullptr;
   friend void UseTeam(const std::vector<Block*>&, LaneTeam*);
 };
+
+bool IsBatch(const Block& block) { return dynamic_cast<const BatchBlock*>(&block) != nullptr; }
 
 void UseTeam(const std::vector<Block*>& copies, LaneTeam* team) {
   for (Block* b : copies)
@@ -517,13 +471,13 @@ class Batcher {
       for (const Instance& in : list)
         for (size_t o = 0; o < options.read.size(); ++o)
           if (Read({in.blocks[p], static_cast<int>(o)})) options.read[o] = true;
-      auto k = lanes[0]->Lanes(lanes, options);
-      // Or from what the blocks declare: a matrix, a filter module.
-      if (!k && lanes[0]->MatrixForm()) k = MatrixFormLanes(lanes, options_);
-      if (!k && lanes[0]->Bank()) k = BankLanes(lanes, options_);
+      auto k = LanesOf(lanes, options);
       if (!k) {
         const FlatBlock& fb = m_.blocks[list[0].blocks[p]];
-        *why = fmt::format("{} ({}) has no lane kernel for these instances", fb.path, fb.type);
+        *why =
+            fmt::format(lanes[0]->body() ? "{} ({}) differs in structure between these instances"
+                                         : "{} ({}) is not written as a body (engine/core/Body.h)",
+                        fb.path, fb.type);
         return false;
       }
       if (static_cast<int>(lanes[0]->inputs().size()) > kMaxInputs) {
@@ -900,7 +854,6 @@ class Batcher {
         }
     }
     s.Words(static_cast<int>(words));
-    s.CacheLineAligned();
     s.Scratch(impl->scratch_rows * stride);
     bool linear = true;
     for (const Position& pos : impl->positions) linear = linear && pos.lanes[0]->linear();

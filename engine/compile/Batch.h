@@ -4,7 +4,7 @@
 // same structure (port, state and section counts) and the same internal
 // wiring — any parameter values — become one BatchBlock. Each of the box's
 // blocks (after fusion, engine/compile/Fuse.h) is then one LaneKernel
-// (engine/compile/Lanes.h) over all the instances: instance l is lane l,
+// (engine/core/Lanes.h) over all the instances: instance l is lane l,
 // its values stored side by side with those of the other lanes (structure
 // of arrays), so that one step runs each kernel once over all lanes with
 // SIMD instructions instead of once per instance.
@@ -31,7 +31,7 @@
 // the same to the bit for any T.
 //
 // Arithmetic: LaneOptions::fma false (the default of `run`) gives the
-// scalar engine's numbers; with fma, see engine/compile/Lanes.h.
+// scalar engine's numbers; with fma, see engine/core/Lanes.h.
 #pragma once
 
 #include <atomic>
@@ -42,7 +42,7 @@
 #include <thread>
 #include <vector>
 
-#include "engine/compile/Lanes.h"
+#include "engine/core/Lanes.h"
 #include "engine/model/Model.h"
 
 namespace e2e {
@@ -61,6 +61,11 @@ struct BatchReport {
 // a BatchBlock; reschedules the model. Models with events are left alone
 // (events swap blocks by index).
 BatchReport BatchInstances(Model& model, const LaneOptions& options, int min_instances = 2);
+
+// Whether a block is a batch: its states, words, scratch and outputs are
+// rows that threads share out by cache lines, so the plan starts each of
+// them on a 64-byte boundary (engine/compile/Plan.h).
+bool IsBatch(const Block& block);
 
 // Threads that share a batch's chunks: the caller's own and T − 1 workers.
 // Between jobs a worker spins (a step's batches are microseconds apart),

@@ -1,7 +1,9 @@
 #include "engine/compile/Fuse.h"
 
 #include <algorithm>
+#include <optional>
 
+#include "engine/compile/Capabilities.h"
 #include "engine/compile/Fused.h"
 #include "engine/model/Scheduler.h"
 
@@ -15,22 +17,17 @@ struct Use {
 
 bool SameSignal(SignalRef a, SignalRef b) { return a.block == b.block && a.port == b.port; }
 
-// The innermost box instance that holds both dotted paths ("" for the top level).
-std::string CommonBox(const std::string& a, const std::string& b) {
-  size_t end = 0;
-  for (size_t i = 0; i < a.size() && i < b.size() && a[i] == b[i]; ++i)
-    if (a[i] == '.') end = i;
-  return a.substr(0, end);
-}
-
 class Fuser {
  public:
-  explicit Fuser(Model& m) : m_(m), dead_(m.blocks.size(), false) {}
+  explicit Fuser(Model& m)
+      : m_(m),
+        dead_(m.blocks.size(), false),
+        matrices_(m.blocks.size()),
+        found_(m.blocks.size(), false) {}
 
-  int Run(bool controllers) {
+  int Run() {
     while (Pass()) {
     }
-    if (controllers) FuseControllers();
     return Compact();
   }
 
@@ -59,12 +56,15 @@ class Fuser {
 
   bool ZeroSource(SignalRef s) const {
     if (!s.connected()) return true;
-    const auto v = m_.blocks[s.block].block->ConstantValue();
+    const auto v = ConstantValue(*m_.blocks[s.block].block);
     return v && *v == 0.0;
   }
 
-  // The matrix of a memoryless linear block, or nullptr.
-  const std::vector<double>* MatrixOf(int b) const { return m_.blocks[b].block->MatrixForm(); }
+  // The matrix of a memoryless linear block, or nullptr (found once per block).
+  const std::vector<double>* MatrixOf(int b) {
+    if (!found_[b]) matrices_[b] = MatrixForm(*m_.blocks[b].block), found_[b] = true;
+    return matrices_[b] ? &*matrices_[b] : nullptr;
+  }
 
   // Blocks are fused only with neighbours of their own rate: a block at a
   // rate of its own fused into a faster or slower neighbour would run at the
@@ -87,6 +87,7 @@ class Fuser {
     std::vector<std::string> names;
     for (int r : rows) names.push_back(fb.block->outputs()[r].name);
     fb.block = std::make_unique<FusedMatrix>(static_cast<int>(drivers.size()), std::move(a), names);
+    found_[b] = false;
     fb.type = "FusedMatrix";
     fb.drivers = drivers;
     fb.driver_where.assign(drivers.size(), fb.where);
@@ -98,7 +99,7 @@ class Fuser {
     bool changed = false;
     for (int b = 0; b < static_cast<int>(m_.blocks.size()); ++b) {
       if (dead_[b] || touched[b]) continue;
-      if (m_.blocks[b].block->ConstantValue() && uses_[b][0].empty() && !probed_[b][0]) {
+      if (ConstantValue(*m_.blocks[b].block) && uses_[b][0].empty() && !probed_[b][0]) {
         dead_[b] = true;  // a constant nobody reads any more
         changed = true;
         continue;
@@ -230,106 +231,6 @@ class Fuser {
     return changed;
   }
 
-  // A matrix whose every output feeds one filter, each filter read once by
-  // one other matrix, which reads nothing else: they become one FusedController, in the place of
-  // the second matrix (whose consumers and probes keep their references).
-  void FuseControllers() {
-    CollectUses();
-    for (int b = 0; b < static_cast<int>(m_.blocks.size()); ++b) {
-      if (dead_[b]) continue;
-      if (!MatrixOf(b)) continue;
-      const int channels = static_cast<int>(m_.blocks[b].block->outputs().size());
-      const int in_cols = static_cast<int>(m_.blocks[b].block->inputs().size());
-      if (channels > FusedController::kMax || in_cols > FusedController::kMax) continue;
-      std::vector<int> filter(channels);
-      int out = -1;
-      bool ok = true;
-      for (int k = 0; k < channels && ok; ++k) {
-        ok = uses_[b][k].size() == 1 && !probed_[b][k];
-        if (!ok) break;
-        const int f = uses_[b][k][0].block;
-        // A filter module with feedthrough, read once, by the output matrix
-        // (the same for every channel).
-        ok = m_.blocks[f].block->Bank() && Period(f) == Period(b) && !dead_[f] && !probed_[f][0] &&
-             uses_[f][0].size() == 1;
-        for (int j = 0; j < k && ok; ++j) ok = filter[j] != f;
-        if (!ok) break;
-        if (out < 0) out = uses_[f][0][0].block;
-        ok = uses_[f][0][0].block == out;
-        filter[k] = f;
-      }
-      if (!ok || out < 0 || out == b || dead_[out]) continue;
-      if (!MatrixOf(out) || Period(out) != Period(b)) continue;
-      const int out_rows = static_cast<int>(m_.blocks[out].block->outputs().size());
-      const int out_cols = static_cast<int>(m_.blocks[out].block->inputs().size());
-      if (out_rows > FusedController::kMax || out_cols != channels) continue;
-      // Every input of the output matrix is one of the filters.
-      std::vector<int> column_channel(out_cols, -1);
-      for (int c = 0; c < out_cols; ++c) {
-        const SignalRef d = m_.blocks[out].drivers[c];
-        for (int k = 0; k < channels; ++k)
-          if (d.connected() && d.block == filter[k]) column_channel[c] = k;
-        ok &= column_channel[c] >= 0;
-      }
-      if (!ok) continue;
-      Replace(b, out, filter, column_channel);
-    }
-  }
-
-  // The names of the fused block's ports and states are those of the blocks
-  // it replaces, relative to the innermost box instance they share.
-  void Replace(int in_block, int out_block, const std::vector<int>& filter,
-               const std::vector<int>& column_channel) {
-    std::string prefix = CommonBox(m_.blocks[in_block].path, m_.blocks[out_block].path);
-    for (int f : filter) prefix = CommonBox(prefix + ".", m_.blocks[f].path);
-    auto relative = [&](int b, const std::string& name) {
-      const std::string& p = m_.blocks[b].path;
-      return (prefix.empty() ? p : p.substr(prefix.size() + 1)) + "." + name;
-    };
-    const Block& im = *m_.blocks[in_block].block;
-    const Block& om = *m_.blocks[out_block].block;
-    const std::vector<double>& in_entries = *im.MatrixForm();
-    const int in_cols = static_cast<int>(im.inputs().size());
-    std::vector<FusedController::Channel> channels;
-    std::vector<Section> sections;
-    std::vector<std::string> inputs, outputs, states;
-    bool linear = true;
-    for (const PortSpec& p : im.inputs()) inputs.push_back(relative(in_block, p.name));
-    for (const PortSpec& p : om.outputs()) outputs.push_back(relative(out_block, p.name));
-    // Channels in the order the output matrix reads them (column c reads
-    // channel c), so that its sums add the same terms in the same order; the
-    // input matrix's rows are independent sums, taken in any order.
-    std::vector<double> input;
-    for (int k : column_channel) {
-      input.insert(input.end(), in_entries.begin() + k * in_cols,
-                   in_entries.begin() + (k + 1) * in_cols);
-      const int f = filter[k];
-      const SectionBank bank = *m_.blocks[f].block->Bank();
-      FusedController::Channel h;
-      h.offset = bank.offset;
-      h.gain = bank.gain;
-      h.limit = bank.limit;
-      linear &= bank.limit == 0;
-      h.first = static_cast<int>(sections.size());
-      h.count = bank.count;
-      channels.push_back(h);
-      sections.insert(sections.end(), bank.sections, bank.sections + bank.count);
-      for (const std::string& s : m_.blocks[f].block->state_names())
-        states.push_back(relative(f, s));
-    }
-    std::vector<double> output = *om.MatrixForm();
-    FlatBlock& fb = m_.blocks[out_block];
-    fb.drivers = m_.blocks[in_block].drivers;
-    fb.driver_where = m_.blocks[in_block].driver_where;
-    fb.block =
-        std::make_unique<FusedController>(std::move(input), std::move(channels), sections,
-                                          std::move(output), inputs, outputs, states, linear);
-    fb.type = "FusedController";
-    fb.path = prefix;
-    dead_[in_block] = true;
-    for (int f : filter) dead_[f] = true;
-  }
-
   int Compact() {
     std::vector<int> index(m_.blocks.size(), -1);
     std::vector<FlatBlock> live;
@@ -354,14 +255,16 @@ class Fuser {
   std::vector<bool> dead_;
   std::vector<std::vector<std::vector<Use>>> uses_;
   std::vector<std::vector<bool>> probed_;
+  std::vector<std::optional<std::vector<double>>> matrices_;  // per block, once found_
+  std::vector<bool> found_;
 };
 
 }  // namespace
 
-int FuseLinearBlocks(Model& model, bool controllers) {
+int FuseLinearBlocks(Model& model) {
   // Events swap blocks by index during a run: the diagram runs as drawn.
   if (!model.events.empty()) return 0;
-  return Fuser(model).Run(controllers);
+  return Fuser(model).Run();
 }
 
 }  // namespace e2e

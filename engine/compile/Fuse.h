@@ -1,9 +1,9 @@
 // Load-time fusion of linear blocks, for running.
 //
-// Fusion knows no primitive: it reads the capabilities blocks declare
-// (engine/core/Block.h) — a memoryless linear map (MatrixForm), a constant
-// output (ConstantValue), a filter module of sections (Bank) — and makes the
-// blocks of engine/compile/Fused.h.
+// Fusion knows no primitive: it reads what engine/compile/Capabilities.h
+// derives from blocks' declarations and bodies — a memoryless linear map
+// (MatrixForm), a constant output (ConstantValue) — and makes the
+// FusedMatrix blocks of engine/compile/Fused.h.
 //
 // Blocks with a MatrixForm (Gain, Sum, Matrix) are maps out = M·in. Where a diagram chains them
 // (OSEM sensors → input matrix; output matrix → coils → force sums), the
@@ -16,11 +16,6 @@
 //     bypassed: its consumers read that input's driver;
 //   - a block whose outputs all feed one other linear block is multiplied
 //     into it;
-//   - then a matrix whose every output feeds its own filter module (a Bank:
-//     a Filter or FilterBank with direct feedthrough), each read once by one
-//     other matrix that reads nothing else, become one FusedController:
-//     a suspension's input matrix, damping filters and output matrix run
-//     as one kernel, with the same arithmetic in the same order.
 // Blocks are fused only with blocks of their own rate (the same period:
 // the same sample hits), and what they become keeps that rate; a
 // pass-through at a rate of its own is bypassed only where that changes
@@ -35,8 +30,6 @@
 namespace e2e {
 
 // Returns the number of blocks removed; reschedules the model.
-// `controllers`: also fuse matrix → parallel filters → matrix into one
-// FusedController (engine/compile/Fused.h).
-int FuseLinearBlocks(Model& model, bool controllers = true);
+int FuseLinearBlocks(Model& model);
 
 }  // namespace e2e

@@ -5,13 +5,12 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "engine/compile/Batch.h"
 #include "engine/core/Streams.h"
 
 namespace e2e {
 
-namespace {
-const double kZero = 0.0;  // what an unconnected input reads
-}
+namespace {}
 
 Plan::Plan(const Model& model, Context& c) {
   const size_t n = model.blocks.size();
@@ -20,9 +19,8 @@ Plan::Plan(const Model& model, Context& c) {
   word_offset_.resize(n);
   std::vector<size_t> scratch_offset(n), input_offset(n);
   size_t outputs = 0, states = 0, words = 0, scratch = 0, inputs = 0;
-  // A block that asks for it (Signature::CacheLineAligned: a batch, whose
-  // rows threads share out) has each of its runs start and end on a 64-byte
-  // line, so that no line holds values of two threads (or of its and
+  // A batch (IsBatch, engine/compile/Batch.h: its rows threads share out) has each of its runs
+  // start and end on a 64-byte line, so that no line holds values of two threads (or of its and
   // another block's) and its rows' vector loads do not straddle lines.
   constexpr size_t kLine = 64 / sizeof(double);  // values (and words) per line
   bool any_aligned = false;
@@ -36,7 +34,7 @@ Plan::Plan(const Model& model, Context& c) {
   // Storage in execution order, so that one step walks memory forward.
   for (int b : model.order) {
     const Block& block = *model.blocks[b].block;
-    const bool aligned = block.signature().cache_line_aligned;
+    const bool aligned = IsBatch(block);
     any_aligned |= aligned;
     if (aligned) align_all();
     signal_offset_[b] = static_cast<int>(outputs);
@@ -78,7 +76,7 @@ Plan::Plan(const Model& model, Context& c) {
     for (size_t i = 0; i < fb.drivers.size(); ++i) {
       const SignalRef d = fb.drivers[i];
       c.inputs[input_offset[b] + i] =
-          d.connected() ? c.signals.data() + signal_offset_[d.block] + d.port : &kZero;
+          d.connected() ? c.signals.data() + signal_offset_[d.block] + d.port : &kOpenInput;
     }
   }
 

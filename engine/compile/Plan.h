@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/compile/Arena.h"
+#include "engine/core/Arena.h"
 #include "engine/core/Block.h"
 #include "engine/model/Model.h"
 #include "engine/run/Context.h"

@@ -5,6 +5,8 @@
 
 namespace e2e {
 
+const double kOpenInput = 0.0;
+
 Signature& Signature::In(std::string name, std::string unit) {
   inputs.push_back({std::move(name), std::move(unit), {}});
   return *this;
@@ -71,11 +73,6 @@ Signature& Signature::Decimates(long factor) {
 
 Signature& Signature::Upsamples(long factor) {
   upsamples = factor;
-  return *this;
-}
-
-Signature& Signature::CacheLineAligned() {
-  cache_line_aligned = true;
   return *this;
 }
 

@@ -34,6 +34,7 @@
 // differences.
 #pragma once
 
+#include <complex>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -42,9 +43,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/kernels/Sections.h"
-
 namespace e2e {
+
+using Complex = std::complex<double>;
 
 struct PortSpec {
   std::string name;
@@ -87,10 +88,6 @@ class Signature {
   // so the linearization takes its Jacobians at every step.
   Signature& Decimates(long factor);
   Signature& Upsamples(long factor);
-  // Its states, words, scratch and outputs are rows that threads share out
-  // by cache lines (engine/compile/Batch.h): the plan starts each of them
-  // on a 64-byte boundary.
-  Signature& CacheLineAligned();
   // A sampler: a block without state that still stands for a sampled
   // signal (an ADC's quantizer, a sample-and-hold). Like any block with
   // discrete state, it bounds continuous groups (engine/model/Continuous.h):
@@ -104,7 +101,6 @@ class Signature {
   bool linear = false;
   bool noise = false;
   long decimates = 0, upsamples = 0;
-  bool cache_line_aligned = false;
   bool samples = false;
 
  private:
@@ -112,6 +108,10 @@ class Signature {
   void Resolve();  // Through::All into the list of inputs
   std::vector<bool> all_inputs_;
 };
+
+// What an input nothing drives reads in a run (always 0): a body may skip
+// its terms (engine/core/Body.h, e.open).
+extern const double kOpenInput;
 
 // Where one block's values are during one run.
 struct Frame {
@@ -133,17 +133,8 @@ struct Tick {
   double t;
 };
 
-// A filter module's shape, for fusion: the sections in series between
-// `clamp(gain · F(in + offset), ±limit)` (limit 0: none).
-struct SectionBank {
-  const Section* sections;
-  int count;
-  double offset, gain, limit;
-};
-
-class LaneKernel;
-struct LaneOptions;
 struct ContinuousForm;
+struct BodyTable;
 
 class Block {
  public:
@@ -179,13 +170,9 @@ class Block {
   // whole coupled system instead (engine/model/Continuous.h).
   virtual const ContinuousForm* Continuous() const { return nullptr; }
 
-  // Capabilities that load-time fusion reads (engine/compile/Fuse.h):
-  // a memoryless linear map out = M·in (row-major, rows = outputs);
-  virtual const std::vector<double>* MatrixForm() const { return nullptr; }
-  // an output that never changes;
-  virtual std::optional<double> ConstantValue() const { return std::nullopt; }
-  // a filter module of sections with direct feedthrough, input `in`.
-  virtual std::optional<SectionBank> Bank() const { return std::nullopt; }
+  // The primitive's body (engine/core/Body.h): its step as lanes and its
+  // exact Jacobians; nullptr for a block written only as Output and Update.
+  const BodyTable* body() const { return body_; }
 
   // The block's transfer matrix at frequency f (Hz) for a linear block, as
   // outputs × inputs row-major into *g, when the block can evaluate it better
@@ -199,13 +186,6 @@ class Block {
   // gain of 0 between steps of one count), or nullptr: the block itself.
   virtual const Block* SmallSignal() const { return nullptr; }
 
-  // The blocks `lanes` (this one first, all of this type) stepped at once
-  // as lanes of one kernel (engine/compile/Lanes.h), or nullptr when the
-  // type has no lane kernel or the lanes differ in structure.
-  virtual std::shared_ptr<const LaneKernel> Lanes(const std::vector<const Block*>& /*lanes*/,
-                                                  const LaneOptions& /*options*/) const {
-    return nullptr;
-  }
   // A line of characteristic numbers for `check` and `modes` (e.g. a
   // mirror's natural frequencies); empty for most blocks.
   virtual std::string Describe() const { return ""; }
@@ -219,9 +199,11 @@ class Block {
  protected:
   explicit Block(Signature signature);
   Block(const Block&) = default;
+  void SetBody(const BodyTable* body) { body_ = body; }
 
  private:
   std::shared_ptr<const Signature> signature_;
+  const BodyTable* body_ = nullptr;
 };
 
 // The base of every primitive class T: gives the copy the run plan makes.

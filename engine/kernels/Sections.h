@@ -12,6 +12,8 @@
 #include <complex>
 #include <vector>
 
+#include "engine/core/Number.h"
+
 namespace e2e {
 
 using Complex = std::complex<double>;
@@ -26,39 +28,60 @@ struct Cascade {
   Complex Response(double f_hz, double rate) const;
 };
 
-// The sections s[0..count) with their states x (two per section), in the
-// three ways a step can run them. The output for input u, noting each
-// section's input in v for CommitSections:
-inline double RunSections(const Section* s, int count, double u, const double* x, double* v) {
-  for (int j = 0; j < count; ++j, ++s, x += 2) {
-    v[j] = u;
-    u = s->b0 * u + s->c0 * x[0] + s->c1 * x[1];
-  }
-  return u;
-}
-// the state update from the noted inputs:
-inline void CommitSections(const Section* s, int count, const double* v, double* x) {
-  for (int j = 0; j < count; ++j, ++s, x += 2) {
-    const double x1 = x[0], x2 = x[1];
-    x[0] = x1 + x2;
-    x[1] = x2 + (v[j] - s->d0 * x1 - s->d1 * x2);
-  }
-}
-// and both in one pass, when the input is known by the time of the output.
-inline double RunAndCommitSections(const Section* s, int count, double u, double* x) {
-  for (int j = 0; j < count; ++j, ++s, x += 2) {
-    const double x1 = x[0], x2 = x[1];
-    const double y = s->b0 * u + s->c0 * x1 + s->c1 * x2;
-    x[0] = x1 + x2;
-    x[1] = x2 + (u - s->d0 * x1 - s->d1 * x2);
-    u = y;
+// One cascade in any evaluation E (engine/core/Body.h: a scalar frame,
+// lanes, dual numbers): the constants b0 c0 c1 d0 d1 of section j are
+// e.k(kbase + 5j + 0…4), its states e.x(xbase + 2j), e.x(xbase + 2j + 1),
+// its noted input e.scratch(vbase + j). In the three ways a step runs it:
+//   kOutput: the output for input u, noting each section's input;
+//   kCommit: the state update from the noted inputs (u unused);
+//   kBoth:   both in one pass, when the input is known by the output's time.
+enum CascadeOp { kOutput, kCommit, kBoth };
+template <CascadeOp kOp, class E, class T>
+E2E_INLINE T CascadeOf(const E& e, int kbase, int xbase, int vbase, int count, T u) {
+  for (int j = 0; j < count; ++j) {
+    const int c = kbase + 5 * j, x = xbase + 2 * j;
+    const T x1 = e.x(x), x2 = e.x(x + 1);
+    const T in = kOp == kCommit ? e.scratch(vbase + j) : u;
+    if constexpr (kOp != kCommit) {
+      if constexpr (kOp == kOutput) e.set_scratch(vbase + j, in);
+      u = e.k(c) * in + e.k(c + 1) * x1 + e.k(c + 2) * x2;
+    }
+    if constexpr (kOp != kOutput) {
+      e.set_x(x, x1 + x2);
+      e.set_x(x + 1, x2 + (in - e.k(c + 3) * x1 - e.k(c + 4) * x2));
+    }
   }
   return u;
 }
 
-// A filter module's output limit: y clamped to ±limit, or y when limit is 0.
-inline double ApplyLimit(double y, double limit) {
-  return limit > 0 ? std::clamp(y, -limit, limit) : y;
+// A filter module's output limit (LimitOf, engine/core/Number.h).
+inline double ApplyLimit(double y, double limit) { return LimitOf(y, limit); }
+
+// The same on arrays of sections (for blocks written without a body):
+// states x two per section, noted inputs v.
+struct SectionArrays {
+  const double* konst;
+  double* xs;
+  double* v;
+  double k(int i) const { return konst[i]; }
+  double x(int i) const { return xs[i]; }
+  void set_x(int i, double value) const { xs[i] = value; }
+  double scratch(int i) const { return v[i]; }
+  void set_scratch(int i, double value) const { v[i] = value; }
+};
+static_assert(sizeof(Section) == 5 * sizeof(double), "a section is its five constants");
+inline const double* SectionConstants(const Section* s) { return &s->b0; }
+
+inline double RunSections(const Section* s, int count, double u, const double* x, double* v) {
+  return CascadeOf<kOutput>(SectionArrays{SectionConstants(s), const_cast<double*>(x), v}, 0, 0, 0,
+                            count, u);
+}
+inline void CommitSections(const Section* s, int count, const double* v, double* x) {
+  CascadeOf<kCommit>(SectionArrays{SectionConstants(s), x, const_cast<double*>(v)}, 0, 0, 0, count,
+                     0.0);
+}
+inline double RunAndCommitSections(const Section* s, int count, double u, double* x) {
+  return CascadeOf<kBoth>(SectionArrays{SectionConstants(s), x, nullptr}, 0, 0, 0, count, u);
 }
 
 }  // namespace e2e

@@ -14,6 +14,7 @@
 #include <set>
 #include <tuple>
 
+#include "engine/core/Body.h"
 #include "engine/core/ParamScope.h"
 #include "engine/diagram/Diagram.h"
 #include "engine/model/Continuous.h"
@@ -536,7 +537,7 @@ class Flattener {
           model_.warnings.push_back(fmt::format(
               "{}: warning: '{}' at {} reads Decimate '{}', which decimates to {}", at(fb.where),
               fb.path, hz(fb.period), from.path, hz(from.period * decimates)));
-        if (fb.period > from.period && decimates == 0 && !from.block->ConstantValue())
+        if (fb.period > from.period && decimates == 0 && !ConstantValue(*from.block))
           model_.warnings.push_back(fmt::format(
               "{}: warning: '{}' at {} samples '{}.{}' made at {} without an anti-alias filter "
               "(a Decimate) between them",

@@ -96,7 +96,8 @@ TEST(Batch, IdenticalInstancesRunAsOneBlockWithTheScalarNumbers) {
   ASSERT_EQ(report.batched.size(), 1u);
   EXPECT_EQ(report.batched[0].box, "Driven");
   EXPECT_EQ(report.batched[0].instances, 13);
-  EXPECT_EQ(report.batched[0].blocks, 3);  // noise, mirror, fused controller
+  // noise, mirror, two fused matrices, three filters
+  EXPECT_EQ(report.batched[0].blocks, 7);
   EXPECT_EQ(batched.blocks.size(), 1u);
   const auto a = Record(scalar, 1), b = Record(batched, 1);
   ASSERT_EQ(a.size(), 6u);
@@ -263,9 +264,8 @@ TEST(Batch, CouplingThroughOutsideBlocks) {
   EXPECT_GT(std::fabs(a[0].back()), 0);
 }
 
-// Controllers (matrix, filter modules, matrix, fused) of several shapes:
-// square ones run unrolled (n×n×n), others and those with an input nothing
-// drives run the general loop. Each gives the scalar engine's numbers in
+// Controllers (matrix, filter modules, matrix) of several shapes, some with
+// an input nothing drives. Each gives the scalar engine's numbers in
 // exact mode and differs only by rounding in fast mode.
 TEST(Batch, ControllersOfEveryShapeGiveTheScalarNumbers) {
   struct Shape {
@@ -329,7 +329,9 @@ TEST(Batch, ControllersOfEveryShapeGiveTheScalarNumbers) {
     const Model scalar = Load(xml, false), exact = Load(xml, true, false, &report),
                 fast = Load(xml, true, true);
     ASSERT_EQ(report.batched.size(), 1u);
-    EXPECT_EQ(report.batched[0].blocks, 1);  // the whole box one fused controller
+    // the filters, and the matrices that are not identities, each a body
+    EXPECT_GE(report.batched[0].blocks, shape.channels);
+    EXPECT_LE(report.batched[0].blocks, shape.channels + 2);
     const auto a = Record(scalar, 1), b = Record(exact, 1), c = Record(fast, 1);
     for (size_t p = 0; p < a.size(); ++p) {
       EXPECT_EQ(a[p], b[p]) << scalar.probes[p].name;
@@ -369,10 +371,10 @@ TEST(Batch, AFeedthroughLoopAcrossInstancesKeepsThemScalar) {
   EXPECT_EQ(Record(scalar, 1), Record(batched, 1));
 }
 
-TEST(Batch, ABlockWithoutLaneKernelKeepsTheBoxScalarAndSaysWhich) {
+TEST(Batch, ABlockWithoutABodyKeepsTheBoxScalarAndSaysWhich) {
   const std::string xml = R"(<diagram name="l" rate="1000" duration="0.02">
   <box name="Held"><output name="out"/>
-    <block name="n" type="WhiteNoise"/><block name="z" type="Delay"/>
+    <block name="n" type="WhiteNoise"/><block name="z" type="ADC"/>
     <connect from="n.out" to="z.in"/><connect from="z.out" to="out"/>
   </box>
   <block name="a" type="Held"/><block name="b" type="Held"/>
@@ -382,9 +384,36 @@ TEST(Batch, ABlockWithoutLaneKernelKeepsTheBoxScalarAndSaysWhich) {
   const Model m = Load(xml, true, false, &report);
   EXPECT_TRUE(report.batched.empty());
   ASSERT_FALSE(report.scalar.empty());
-  EXPECT_NE(report.scalar[0].second.find("(Delay) has no lane kernel"), std::string::npos)
+  EXPECT_NE(report.scalar[0].second.find("(ADC) is not written as a body"), std::string::npos)
       << report.scalar[0].second;
   EXPECT_EQ(m.blocks.size(), 4u);
+}
+
+// Any box of identical instances batches: a Delay's body needs nothing more
+// of its author; instances of another structure (another length) say so.
+TEST(Batch, ABodyBatchesWithoutMoreAndAnotherStructureSaysSo) {
+  const std::string xml = R"(<diagram name="l" rate="1000" duration="0.05">
+  <box name="Held"><output name="out"/><param name="n" value="2"/>
+    <block name="n" type="WhiteNoise"/><block name="z" type="Delay"><param name="samples" value="n"/></block>
+    <connect from="n.out" to="z.in"/><connect from="z.out" to="out"/>
+  </box>
+  <block name="a" type="Held"/><block name="b" type="Held"/><block name="c" type="Held"/>
+  <probe signal="a.out"/><probe signal="c.out"/>
+</diagram>)";
+  BatchReport report;
+  const Model scalar = Load(xml, false), batched = Load(xml, true, false, &report);
+  ASSERT_EQ(report.batched.size(), 1u);
+  EXPECT_EQ(report.batched[0].instances, 3);
+  EXPECT_EQ(Record(scalar, 1), Record(batched, 1));
+  std::string other = xml;
+  other.replace(other.find(R"(<block name="c" type="Held"/>)"), 29,
+                R"(<block name="c" type="Held"><param name="n" value="3"/></block>)");
+  BatchReport r2;
+  const Model apart = Load(other, true, false, &r2), apart_scalar = Load(other, false);
+  // a and b still batch; c, of another length, runs apart, as it should.
+  ASSERT_EQ(r2.batched.size(), 1u);
+  EXPECT_EQ(r2.batched[0].instances, 2);
+  EXPECT_EQ(Record(apart_scalar, 1), Record(apart, 1));
 }
 
 TEST(Batch, CommandLine) {

@@ -43,15 +43,16 @@ TEST(Fuse, FoldsTheControllerMatricesAndKeepsTheTrajectory) {
   const size_t before = fused.blocks.size();
   const int removed = FuseLinearBlocks(fused);
   // OSEM·input → one matrix, output·coils → one, the three force sums
-  // bypassed, the G4 constant dropped; then the two matrices and the three
-  // damping filters between them become one controller: 13 blocks become
-  // 3 (noise, mirror, controller).
+  // bypassed, the G4 constant dropped: 13 blocks become 7 (noise, mirror,
+  // two matrices, three damping filters).
   EXPECT_EQ(before, 13u);
-  EXPECT_EQ(removed, 10);
+  EXPECT_EQ(removed, 6);
   std::vector<std::string> types;
   for (const FlatBlock& b : fused.blocks) types.push_back(b.type);
   std::sort(types.begin(), types.end());
-  EXPECT_EQ(types, (std::vector<std::string>{"FusedController", "RigidBody", "WhiteNoise"}));
+  EXPECT_EQ(types,
+            (std::vector<std::string>{"FilterBank", "FilterBank", "FilterBank", "FusedMatrix",
+                                      "FusedMatrix", "RigidBody", "WhiteNoise"}));
   auto a = RunProbes(plain), b = RunProbes(fused);
   for (const char* name : {"x", "pitch", "yaw"})
     EXPECT_LT(WorstRelative(a, b, name), 1e-12) << name;
@@ -75,8 +76,8 @@ TEST(Fuse, ProbedSignalsAreNotFusedAway) {
 }
 
 // Blocks at a rate of their own are fused with neighbours of that rate
-// only: a controller at a quarter of the rate becomes one FusedController at
-// that rate; a pass-through that samples a faster signal for a faster reader
+// only: a controller's matrices at a quarter of the rate fold at that rate;
+// a pass-through that samples a faster signal for a faster reader
 // stays (it holds between its steps); one whose input has its own rate goes.
 TEST(Fuse, BlocksOfOneRateFuseAndKeepTheirRate) {
   const std::string xml = R"xml(<diagram name="m" rate="1024" duration="2">
@@ -106,12 +107,13 @@ TEST(Fuse, BlocksOfOneRateFuseAndKeepTheirRate) {
   FuseLinearBlocks(fused);
   std::map<std::string, long> period_of;
   for (const FlatBlock& b : fused.blocks) period_of[b.type + " " + b.path] = b.period;
-  EXPECT_EQ(period_of.count("FusedController "), 1u);
-  EXPECT_EQ(period_of["FusedController "], 4);
-  EXPECT_EQ(period_of["Gain hold"], 4);  // kept: it holds n between its steps for z
-  EXPECT_GE(fused.FindBlock("g5"), 0);   // g4 folded into it, still at 256 Hz
+  EXPECT_EQ(period_of["Matrix in"], 4);
+  EXPECT_EQ(period_of["FilterBank f1"], 4);
+  EXPECT_EQ(period_of["FusedMatrix through"], 4);  // out folded into through, at 256 Hz
+  EXPECT_EQ(period_of["Gain hold"], 4);            // kept: it holds n between its steps for z
+  EXPECT_GE(fused.FindBlock("g5"), 0);             // g4 folded into it, still at 256 Hz
   EXPECT_EQ(fused.FindBlock("g4"), -1);
-  EXPECT_EQ(fused.FindBlock("through"), -1);  // its input has its own rate
+  EXPECT_EQ(fused.FindBlock("out"), -1);
   EXPECT_EQ(period_of["FusedMatrix g5"], 4);
   EXPECT_GE(fused.FindBlock("fast"), 0);  // not merged across rates
   auto a = RunProbes(plain), b = RunProbes(fused);
@@ -178,13 +180,12 @@ int CountType(const Model& m, const std::string& type) {
                                         [&](const FlatBlock& b) { return b.type == type; }));
 }
 
-TEST(Fuse, MatrixFiltersMatrixBecomeOneControllerWithTheSameNumbers) {
+TEST(Fuse, AControllersFiltersStayBlocksAndItsNumbersStayTheSame) {
   for (const char* limit : {"0", "0.8"}) {
-    Model plain = BuildXml(Controller(limit)), matrices = BuildXml(Controller(limit)),
-          fused = BuildXml(Controller(limit));
-    EXPECT_EQ(FuseLinearBlocks(matrices, false), 0);
-    EXPECT_EQ(FuseLinearBlocks(fused), 4);
-    ASSERT_EQ(CountType(fused, "FusedController"), 1);
+    Model plain = BuildXml(Controller(limit)), fused = BuildXml(Controller(limit));
+    // The matrices have nothing to fold into: the controller runs as drawn.
+    EXPECT_EQ(FuseLinearBlocks(fused), 0);
+    EXPECT_EQ(CountType(fused, "Filter") + CountType(fused, "FilterBank"), 3);
     auto a = RunProbes(plain), b = RunProbes(fused);
     double peak = 0;
     for (const char* name : {"y1", "y2"}) {
@@ -195,48 +196,20 @@ TEST(Fuse, MatrixFiltersMatrixBecomeOneControllerWithTheSameNumbers) {
       }
     }
     EXPECT_GT(peak, 0.1);
-    // The states keep the names of the filters they belong to.
-    const FlatBlock& c =
-        *std::find_if(fused.blocks.begin(), fused.blocks.end(),
-                      [](const FlatBlock& b) { return b.type == "FusedController"; });
-    EXPECT_EQ(c.block->state_names().front(), "f3.sec1.x1");
-    EXPECT_EQ(c.block->state_names().size(), 2u * (3 + 1 + 1));
-    EXPECT_EQ(c.block->linear(), std::string(limit) == "0");
   }
   // The limit does clip: the two runs differ.
   Model a = BuildXml(Controller("0")), b = BuildXml(Controller("0.8"));
   EXPECT_NE(RunProbes(a)["y1"], RunProbes(b)["y1"]);
 }
 
-TEST(Fuse, ControllerIsNotFormedAroundAProbedOrSharedOrStrictlyProperFilter) {
-  const std::string probed = R"(<probe name="f2" signal="f2.out"/>)";
-  const std::string shared = R"(<block name="z" type="Delay"/><connect from="f2.out" to="z.in"/>)";
-  for (const std::string& subst : {probed, shared}) {
-    Model m = BuildXml(Controller("0", subst));
-    FuseLinearBlocks(m);
-    EXPECT_EQ(CountType(m, "FusedController"), 0) << subst;
-    EXPECT_EQ(CountType(m, "Filter"), 1) << subst;
-  }
-  // A filter the output matrix reads twice.
-  std::string twice = Controller("0", R"(<connect from="f2.out" to="out.in4"/>)");
-  twice.replace(twice.find("1 2 3; -4 0.5 6"), 15, "1 2 3 1; -4 0.5 6 1");
-  Model t = BuildXml(twice);
-  FuseLinearBlocks(t);
-  EXPECT_EQ(CountType(t, "FusedController"), 0);
-  Model m = BuildXml(ControllerWithF2("0 1 0 1 -0.5 0"));  // strictly proper
-  FuseLinearBlocks(m);
-  EXPECT_EQ(CountType(m, "FusedController"), 0);
-}
-
-TEST(Fuse, AFusedStateThatBlowsUpIsNamedAsInTheDiagram) {
+TEST(Fuse, AStateThatBlowsUpIsNamedAsInTheDiagram) {
   Model m = BuildXml(ControllerWithF2("1 0 0 1 -2.5 0"));  // a pole at z = 2.5
   FuseLinearBlocks(m);
-  ASSERT_EQ(CountType(m, "FusedController"), 1);
   try {
     RunProbes(m);
     FAIL() << "no error";
   } catch (const RunError& e) {
-    EXPECT_NE(std::string(e.what()).find("out.out"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("out.out1"), std::string::npos) << e.what();
   }
 }
 

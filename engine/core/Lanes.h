@@ -1,7 +1,7 @@
 // Lanes: K copies of one block stepped at once (engine/compile/Batch.h).
 //
-// A primitive that can run as lanes gives a LaneKernel (Block::Lanes) for
-// a list of blocks of its type with one structure (any parameter values).
+// A primitive's body (engine/core/Body.h) gives a LaneKernel for a list of
+// blocks of its type with one structure (any parameter values).
 // The kernel keeps their constants as structure of arrays and steps a run
 // of lanes in groups of kLaneGroup, each group one pass over the lanes'
 // values side by side, so the compiler makes one SIMD instruction of the
@@ -102,15 +102,6 @@ class LaneConstants {
   int stride_ = 0;
 };
 
-// Kernels from what blocks declare (engine/core/Block.h), or nullptr: a
-// memoryless linear map (MatrixForm; its Output computes each
-// out_i = Σ_j M_ij·in_j from 0 in the order of j, as Gain, Sum and Matrix
-// do), and a filter module (Bank: two states and one scratch per section).
-std::shared_ptr<const LaneKernel> MatrixFormLanes(const std::vector<const Block*>& lanes,
-                                                  const LaneOptions& options);
-std::shared_ptr<const LaneKernel> BankLanes(const std::vector<const Block*>& lanes,
-                                            const LaneOptions& options);
-
 // How kernels pick their instruction set: AVX2 (and FMA) when the machine
 // has them, else the compiler's baseline (SSE2 on x86-64).
 bool HaveAvx2();
@@ -133,4 +124,5 @@ bool HaveAvx512();  // F, DQ and VL
 #define E2E_TARGET_AVX512
 #endif
 #define E2E_LANE_INLINE inline __attribute__((always_inline))
+#define E2E_LANE_FLATTEN __attribute__((flatten))
 #define E2E_LANE_INLINE_LAMBDA __attribute__((always_inline))

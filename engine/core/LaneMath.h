@@ -1,10 +1,11 @@
-// The arithmetic of lane kernels (engine/compile/Lanes.h): loops over a
+// The arithmetic of lane kernels (engine/core/Lanes.h): loops over a
 // group of kLaneGroup lanes that the compiler turns into SIMD instructions,
 // in the two modes — exact (the scalar engine's operations in its order)
 // and fused multiply-add — and the choice of instruction set at run time.
 #pragma once
 
-#include "engine/compile/Lanes.h"
+#include "engine/core/Lanes.h"
+#include "engine/core/Number.h"
 
 // The vectors below never cross a call (every function is forced inline),
 // so GCC's note that their calling convention depends on the target is
@@ -19,22 +20,10 @@ constexpr int G = 4;
 constexpr int kWide = 8;
 static_assert(kLaneGroup % G == 0 && kLaneGroup % kWide == 0, "groups of whole vectors");
 
-// A vector of W lanes: GCC's vector extension, which the compiler lowers to
-// the target's registers. Each lane's operation is the IEEE operation of
-// the scalar code: exact (see Madd for fused multiply-adds).
-// (Spelled out per width: GCC drops an attribute of an alias template.)
-template <int W>
-struct VecType;
-template <>
-struct VecType<4> {
-  typedef double type __attribute__((vector_size(4 * sizeof(double))));
-};
-template <>
-struct VecType<8> {
-  typedef double type __attribute__((vector_size(8 * sizeof(double))));
-};
-template <int W>
-using VecOf = typename VecType<W>::type;
+// A vector of W lanes (engine/core/Number.h): GCC's vector extension, which
+// the compiler lowers to the target's registers. Each lane's operation is
+// the IEEE operation of the scalar code: exact (see Madd for fused
+// multiply-adds).
 using V = VecOf<G>;
 static_assert(sizeof(VecOf<G>) == G * sizeof(double) &&
               sizeof(VecOf<kWide>) == kWide * sizeof(double));
@@ -116,28 +105,34 @@ E2E_LANE_INLINE T Cascade(const double* k, int ks, int first, int count, T u, do
 }
 
 // Picks K::Body<kFma, kUniform, W>(kernel, frame, n, op) for the machine:
+// each compiled with everything it calls inlined (flatten), so that a
+// primitive's body, written without attributes, is compiled for the target
+// of the function it runs in.
 // compiled for AVX-512 with vectors of 8 (fast, where the machine has it),
 // AVX2 with FMA (fast), AVX2 (exact) or the baseline, the last three with
 // vectors of 4.
 template <class K>
 struct Dispatch {
-  using Fn = void (*)(const K&, const LaneFrame&, int, int);
+  using Fn = void (*)(const K&, const LaneFrame&, int, int, Tick);
   template <bool U>
-  static void Base(const K& k, const LaneFrame& f, int n, int op) {
-    K::template Body<false, U, G>(k, f, n, op);
+  E2E_LANE_FLATTEN static void Base(const K& k, const LaneFrame& f, int n, int op, Tick t) {
+    K::template Body<false, U, G>(k, f, n, op, t);
   }
 #if E2E_LANES_X86
   template <bool U>
-  E2E_TARGET_AVX2 static void Avx2(const K& k, const LaneFrame& f, int n, int op) {
-    K::template Body<false, U, G>(k, f, n, op);
+  E2E_TARGET_AVX2 E2E_LANE_FLATTEN static void Avx2(const K& k, const LaneFrame& f, int n, int op,
+                                                    Tick t) {
+    K::template Body<false, U, G>(k, f, n, op, t);
   }
   template <bool U>
-  E2E_TARGET_FMA static void Fma(const K& k, const LaneFrame& f, int n, int op) {
-    K::template Body<true, U, G>(k, f, n, op);
+  E2E_TARGET_FMA E2E_LANE_FLATTEN static void Fma(const K& k, const LaneFrame& f, int n, int op,
+                                                  Tick t) {
+    K::template Body<true, U, G>(k, f, n, op, t);
   }
   template <bool U>
-  E2E_TARGET_AVX512 static void Avx512(const K& k, const LaneFrame& f, int n, int op) {
-    K::template Body<true, U, kWide>(k, f, n, op);
+  E2E_TARGET_AVX512 E2E_LANE_FLATTEN static void Avx512(const K& k, const LaneFrame& f, int n,
+                                                        int op, Tick t) {
+    K::template Body<true, U, kWide>(k, f, n, op, t);
   }
 #endif
   static Fn Pick(const LaneOptions& o, bool uniform) {

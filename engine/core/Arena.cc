@@ -1,4 +1,4 @@
-#include "engine/compile/Arena.h"
+#include "engine/core/Arena.h"
 
 namespace e2e {
 

@@ -52,6 +52,13 @@ class ArenaArray {
   ~ArenaArray() {
     if (heap_) delete[] data_;
   }
+  // New contents (a block's constructor that computes them).
+  void Reset(const std::vector<T>& v) {
+    if (heap_) delete[] data_;
+    data_ = nullptr;
+    heap_ = false;
+    Assign(v.data(), v.size());
+  }
   const T* data() const { return data_; }
   std::size_t size() const { return size_; }
   const T& operator[](std::size_t i) const { return data_[i]; }
