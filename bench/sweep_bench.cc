@@ -20,10 +20,10 @@
 #include <vector>
 
 #include "engine/compile/Fuse.h"
-#include "engine/io/SweepFile.h"
 #include "engine/run/Probes.h"
 #include "engine/run/Simulator.h"
 #include "engine/sweep/Sweep.h"
+#include "engine/sweep/SweepFile.h"
 #include "primitives/Registry.h"
 
 namespace {

@@ -14,6 +14,7 @@
   X(Filter)               \
   X(FilterBank)           \
   X(Gain)                 \
+  X(HighPass)             \
   X(Integrator)           \
   X(Matrix)               \
   X(Product)              \

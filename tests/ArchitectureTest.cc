@@ -3,6 +3,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <regex>
+#include <set>
 #include <sstream>
 
 namespace e2e::test {
@@ -51,6 +55,60 @@ TEST(Architecture, EveryPrimitiveSourceIsInTheRegistryTable) {
       EXPECT_NE(table.find("X(" + type + ")"), std::string::npos) << type << " in " << name;
     }
   }
+}
+
+// The folders of engine/ include one another without a cycle: each stage
+// can be read and tested knowing only those below it.
+TEST(Architecture, EngineFoldersIncludeOneAnotherWithoutACycle) {
+  std::map<std::string, std::set<std::string>> uses;
+  const std::regex include("#include \"engine/([a-z]+)/");
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(E2ESIM_SOURCE_DIR) / "engine")) {
+    if (!e.is_regular_file()) continue;
+    const std::string folder = e.path().parent_path().filename().string();
+    const std::string text = Slurp(e.path());
+    for (std::sregex_iterator m(text.begin(), text.end(), include), end; m != end; ++m)
+      if ((*m)[1] != folder) uses[folder].insert((*m)[1]);
+  }
+  EXPECT_GE(uses.size(), 7u);
+  EXPECT_TRUE(uses["core"].empty());
+  // Depth-first search for a way back.
+  std::map<std::string, int> state;  // 1 on the path, 2 done
+  std::vector<std::string> path;
+  std::function<void(const std::string&)> visit = [&](const std::string& f) {
+    state[f] = 1;
+    path.push_back(f);
+    for (const std::string& g : uses[f]) {
+      if (state[g] == 1) {
+        std::string cycle;
+        for (const std::string& p : path) cycle += p + " → ";
+        ADD_FAILURE() << "include cycle: " << cycle << g;
+      } else if (state[g] == 0) {
+        visit(g);
+      }
+    }
+    path.pop_back();
+    state[f] = 2;
+  };
+  for (const auto& [f, _] : uses)
+    if (state[f] == 0) visit(f);
+}
+
+// A primitive is its declarations and its body: no header of the compile
+// stage (fusion, batches, plans) and no SIMD intrinsics — lanes come from
+// the body (engine/core/Body.h).
+TEST(Architecture, PrimitivesIncludeNoCompileHeaderAndNoIntrinsics) {
+  int files = 0;
+  for (const auto& e :
+       fs::recursive_directory_iterator(fs::path(E2ESIM_SOURCE_DIR) / "primitives")) {
+    const std::string ext = e.path().extension().string();
+    if (!e.is_regular_file() || (ext != ".h" && ext != ".cc")) continue;
+    ++files;
+    const std::string text = Slurp(e.path());
+    for (const char* banned : {"#include \"engine/compile/", "immintrin.h", "_mm256_", "_mm512_",
+                               "_mm_", "__m256", "__m512", "xmmintrin.h"})
+      EXPECT_EQ(text.find(banned), std::string::npos) << e.path().string() << ": " << banned;
+  }
+  EXPECT_GT(files, 25);
 }
 
 }  // namespace e2e::test

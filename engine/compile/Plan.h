@@ -29,8 +29,8 @@
 
 #include "engine/core/Arena.h"
 #include "engine/core/Block.h"
+#include "engine/core/Context.h"
 #include "engine/model/Model.h"
-#include "engine/run/Context.h"
 
 namespace e2e {
 

@@ -5,7 +5,7 @@
 // never changed afterwards: every member function is const, and a block's
 // own data are constants (discretized matrices, filter coefficients). All
 // that changes during a run lives in storage the run owns (a Context,
-// engine/run/Context.h) and reaches the block through a Frame:
+// engine/core/Context.h) and reaches the block through a Frame:
 //
 //   in[i]    the value of input i (a pointer to its driver's output)
 //   out[j]   output j, written by Output

@@ -27,8 +27,8 @@
 #include <vector>
 
 #include "engine/compile/Plan.h"
+#include "engine/core/Context.h"
 #include "engine/model/Model.h"
-#include "engine/run/Context.h"
 
 namespace e2e {
 

@@ -3,13 +3,17 @@
 // declared without feedthrough from an input does not change when that input
 // does; OutputAndUpdate is Output then Update to the bit; a block declared
 // linear is affine in its inputs and state (superposition); a continuous
-// block's own step is the exact hold of the matrices it declares.
+// block's own step is the exact hold of the matrices it declares. And for
+// every primitive written as a body: its lanes are the scalar body to the
+// bit (exact) or within 1e-12 (fused multiply-adds), and its Jacobians are
+// those the step has (against central differences).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
+#include "engine/core/Body.h"
 #include "engine/core/Continuous.h"
 #include "engine/diagram/Diagram.h"
 #include "primitives/Registry.h"
@@ -30,7 +34,11 @@ Sample Build(const std::string& type,
              const std::string& label) {
   Diagram d;
   d.top.name = "declarations";
-  BlockDef b{"b", type, {}, {}, ".", ""};
+  BlockDef b;
+  b.name = "b";
+  b.type = type;
+  b.where = SourceLocation{"declarations.xml", 1};
+  b.dir = ".";
   for (const auto& [name, value] : params) b.params.push_back({name, value, {}});
   d.top.blocks.push_back(b);
   ModelOptions options;
@@ -176,6 +184,157 @@ TEST(Declarations, HoldForTheWholeCatalogue) {
   }
   EXPECT_GT(feedthrough_checks, 50);
   EXPECT_GT(linear_checks, 8);
+}
+
+namespace {
+
+// kLanes lanes of one block, each from its own start, through the body's
+// lane kernel (one call of Output then Update, or OutputAndUpdate), and
+// the same lanes one by one through the scalar block.
+constexpr int kLanes = 2 * kLaneGroup;
+
+struct LaneRun {
+  std::vector<std::vector<double>> out, x;
+  std::vector<std::vector<std::uint64_t>> words;
+};
+
+LaneRun ByLanes(const Block& b, const std::vector<Values>& starts, bool fma, bool both, Tick tick) {
+  const Signature& s = b.signature();
+  const int ni = static_cast<int>(s.inputs.size()), no = static_cast<int>(s.outputs.size()),
+            nx = static_cast<int>(s.states.size()), nw = s.words, ns = s.scratch;
+  std::vector<double> in(static_cast<size_t>(ni) * kLanes), out(static_cast<size_t>(no) * kLanes),
+      x(static_cast<size_t>(nx) * kLanes + 1), scratch(static_cast<size_t>(ns) * kLanes + 1);
+  std::vector<std::uint64_t> words(static_cast<size_t>(nw) * kLanes + 1);
+  for (int l = 0; l < kLanes; ++l) {
+    for (int i = 0; i < ni; ++i) in[i * kLanes + l] = starts[l].in[i];
+    for (int i = 0; i < nx; ++i) x[i * kLanes + l] = starts[l].x[i];
+    for (int i = 0; i < nw; ++i) words[i * kLanes + l] = starts[l].words[i];
+  }
+  std::vector<const double*> ins(ni + 1);
+  for (int i = 0; i < ni; ++i) ins[i] = in.data() + i * kLanes;
+  LaneOptions options;
+  options.fma = fma;
+  const std::vector<const Block*> lanes(kLanes, &b);
+  const auto kernel = b.body()->lanes(lanes, options);
+  EXPECT_TRUE(kernel);
+  if (!kernel) return {};
+  const LaneFrame f{ins.data(),     out.data(), kLanes,       x.data(),
+                    scratch.data(), kLanes,     words.data(), 0};
+  if (both) {
+    kernel->OutputAndUpdate(f, kLanes, tick);
+  } else {
+    kernel->Output(f, kLanes, tick);
+    kernel->Update(f, kLanes, tick);
+  }
+  LaneRun r;
+  r.out.assign(kLanes, std::vector<double>(no));
+  r.x.assign(kLanes, std::vector<double>(nx));
+  r.words.assign(kLanes, std::vector<std::uint64_t>(nw));
+  for (int l = 0; l < kLanes; ++l) {
+    for (int i = 0; i < no; ++i) r.out[l][i] = out[i * kLanes + l];
+    for (int i = 0; i < nx; ++i) r.x[l][i] = x[i * kLanes + l];
+    for (int i = 0; i < nw; ++i) r.words[l][i] = words[i * kLanes + l];
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST(Declarations, BodiesAsLanesAreTheScalarBody) {
+  std::vector<std::string> skipped;
+  const std::vector<Sample> samples = Samples(&skipped);
+  std::mt19937_64 rng(11);
+  const Tick tick{5, 5 / 1024.0};
+  int bodies = 0;
+  for (const Sample& s : samples) {
+    const Block& b = s.block();
+    if (!b.body()) continue;
+    SCOPED_TRACE(s.label);
+    ++bodies;
+    std::vector<Values> starts;
+    for (int l = 0; l < kLanes; ++l) {
+      Values v = Start(b, rng);
+      // Each lane its own random stream (a noise source's words differ).
+      Frame f = v.Bind();
+      f.stream = 100 + l;
+      std::fill(v.x.begin(), v.x.end(), 0.0);
+      b.Initialize(f);
+      std::uniform_real_distribution<double> u(-1, 1);
+      for (size_t i = 0; i + 1 < v.x.size(); ++i) v.x[i] += 1e-3 * u(rng);
+      // Every third lane a step ahead in its words (a Gaussian spare held
+      // in some lanes and not in others).
+      if (b.signature().words > 0 && l % 3 == 0) {
+        Values ahead = v;
+        Frame g = ahead.Bind();
+        b.Output(g, tick);
+        v.words = ahead.words;
+      }
+      starts.push_back(v);
+    }
+    for (const bool both : {false, true}) {
+      std::vector<Values> scalar = starts;
+      for (Values& v : scalar) {
+        Frame f = v.Bind();
+        b.Output(f, tick);
+        b.Update(f, tick);
+      }
+      const LaneRun exact = ByLanes(b, starts, false, both, tick);
+      const LaneRun fast = ByLanes(b, starts, true, both, tick);
+      if (exact.out.empty() || fast.out.empty()) continue;
+      for (int l = 0; l < kLanes; ++l) {
+        const std::vector<double> xs(scalar[l].x.begin(), scalar[l].x.end() - 1);
+        const std::vector<std::uint64_t> ws(scalar[l].words.begin(), scalar[l].words.end() - 1);
+        EXPECT_EQ(exact.out[l], scalar[l].out) << "lane " << l;
+        EXPECT_EQ(exact.x[l], xs) << "lane " << l;
+        EXPECT_EQ(exact.words[l], ws) << "lane " << l;
+        for (size_t o = 0; o < xs.size(); ++o)
+          EXPECT_NEAR(fast.x[l][o], xs[o], 1e-12 * (std::abs(xs[o]) + 1e-300)) << "lane " << l;
+        for (size_t o = 0; o < scalar[l].out.size(); ++o)
+          EXPECT_NEAR(fast.out[l][o], scalar[l].out[o],
+                      1e-12 * (std::abs(scalar[l].out[o]) + 1e-300))
+              << "lane " << l;
+      }
+    }
+  }
+  EXPECT_GE(bodies, 18);
+}
+
+TEST(Declarations, BodiesGiveTheJacobiansOfTheirStep) {
+  std::vector<std::string> skipped;
+  const std::vector<Sample> samples = Samples(&skipped);
+  std::mt19937_64 rng(5);
+  const Tick tick{5, 5 / 1024.0};
+  for (const Sample& s : samples) {
+    const Block& b = s.block();
+    if (!b.body() || b.signature().noise) continue;
+    SCOPED_TRACE(s.label);
+    const Values start = Start(b, rng);
+    const Jacobians j =
+        b.body()->jacobians(b, start.x.data(), start.in.data(), start.words.data(), tick);
+    const size_t nx = b.state_names().size(), nu = b.inputs().size(), ny = b.outputs().size();
+    // Central differences of the scalar step, column by column.
+    for (size_t k = 0; k < nx + nu; ++k) {
+      const double h = 1e-6;
+      Values p = start, m = start;
+      (k < nx ? p.x[k] : p.in[k - nx]) += h;
+      (k < nx ? m.x[k] : m.in[k - nx]) -= h;
+      for (Values* v : {&p, &m}) {
+        Frame f = v->Bind();
+        b.Output(f, tick);
+        b.Update(f, tick);
+      }
+      for (size_t r = 0; r < ny; ++r) {
+        const double d = (p.out[r] - m.out[r]) / (2 * h);
+        const double got = k < nx ? j.c[r * nx + k] : j.d[r * nu + k - nx];
+        EXPECT_NEAR(got, d, 1e-6 * (std::abs(d) + 1)) << b.outputs()[r].name << " / " << k;
+      }
+      for (size_t r = 0; r < nx; ++r) {
+        const double d = (p.x[r] - m.x[r]) / (2 * h);
+        const double got = k < nx ? j.a[r * nx + k] : j.b[r * nu + k - nx];
+        EXPECT_NEAR(got, d, 1e-6 * (std::abs(d) + 1)) << b.state_names()[r] << " / " << k;
+      }
+    }
+  }
 }
 
 }  // namespace e2e::test

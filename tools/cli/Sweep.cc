@@ -16,7 +16,7 @@
 #include "engine/core/Error.h"
 #include "engine/io/Csv.h"
 #include "engine/io/Hdf5.h"
-#include "engine/io/SweepFile.h"
+#include "engine/sweep/SweepFile.h"
 #include "primitives/Registry.h"
 #include "tools/cli/Common.h"
 #include "tools/cli/Output.h"

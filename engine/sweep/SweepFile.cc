@@ -1,4 +1,4 @@
-#include "engine/io/SweepFile.h"
+#include "engine/sweep/SweepFile.h"
 
 #include <fmt/format.h>
 #include <hdf5.h>
