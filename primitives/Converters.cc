@@ -33,7 +33,7 @@
 #include <cmath>
 #include <memory>
 
-#include "engine/core/Arena.h"
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 #include "engine/core/Streams.h"
 #include "engine/kernels/Sections.h"
@@ -49,17 +49,21 @@ bool RcgDecimationFilter(long factor, Cascade* out);
 
 namespace {
 
-double RoundHalfAway(double v) { return v >= 0 ? std::floor(v + 0.5) : std::ceil(v - 0.5); }
+// Rounding to the nearest integer, halves away from 0.
+template <class T>
+E2E_INLINE T RoundHalfAway(T v) {
+  return Select(v >= T{}, Floor(v + 0.5), Ceil(v - 0.5));
+}
 
 // What a converter is in the linearization: its gain, without rounding or clipping.
-class MeanGain final : public Primitive<MeanGain> {
+class MeanGain final : public Bodied<MeanGain> {
  public:
   explicit MeanGain(double k)
-      : Primitive(Signature().In("in").Out("out", "", Through::All).Linear()), k_(k) {}
-  void Output(const Frame& f, Tick) const override { f.out[0] = k_ * *f.in[0]; }
-
- private:
-  double k_;
+      : Bodied(Signature().In("in").Out("out", "", Through::All).Linear(), {k}) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    e.out(0, e.k(0) * e.in(0));
+  }
 };
 
 Signature AdcSignature(double noise) {
@@ -69,68 +73,68 @@ Signature AdcSignature(double noise) {
   return s;
 }
 
-class Adc final : public Primitive<Adc> {
+// Constants: counts per volt, the lowest and highest count, the noise (counts RMS).
+class Adc final : public Bodied<Adc> {
  public:
   Adc(double scale, double lo, double hi, double noise, std::uint64_t seed)
-      : Primitive(AdcSignature(noise)),
+      : Bodied(AdcSignature(noise), {scale, lo, hi, noise}),
         small_(std::make_shared<MeanGain>(scale)),
-        scale_(scale),
-        lo_(lo),
-        hi_(hi),
-        noise_(noise),
+        noisy_(noise > 0),
         seed_(seed) {}
   void Initialize(const Frame& f) const override {
-    if (noise_ > 0) SeedGaussian(f.words, GeneratorSeed(f.stream, seed_));
+    if (noisy_) SeedGaussian(f.words, GeneratorSeed(f.stream, seed_));
   }
-  void Output(const Frame& f, Tick) const override {
-    double c = *f.in[0] * scale_;
-    if (noise_ > 0) c += noise_ * NextGaussian(f.words);
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    using T = typename E::T;
+    T c = e.in(0) * e.k(0);
+    if (noisy_) c = c + e.k(3) * NextGaussianOf<T, typename E::U>(WordsOf<E>{e, 0});
     c = RoundHalfAway(c);
-    f.out[0] = c < lo_ ? lo_ : (c > hi_ ? hi_ : c);
+    const T lo = T{} + e.k(1), hi = T{} + e.k(2);
+    e.out(0, Select(c < lo, lo, Select(c > hi, hi, c)));
   }
+  std::vector<long> Structure() const { return {noisy_}; }
   const Block* SmallSignal() const override { return small_.get(); }
 
  private:
   std::shared_ptr<const MeanGain> small_;
-  double scale_, lo_, hi_, noise_;
+  bool noisy_;
   std::uint64_t seed_;
 };
 
-class Dac final : public Primitive<Dac> {
+// Constants: the limit in counts, volts per count.
+class Dac final : public Bodied<Dac> {
  public:
   Dac(double limit, double volts_per_count)
-      : Primitive(Signature().In("in", "counts").Out("out", "V", Through::All).Samples()),
-        small_(std::make_shared<MeanGain>(volts_per_count)),
-        limit_(limit),
-        volts_(volts_per_count) {}
-  void Output(const Frame& f, Tick) const override {
-    double c = RoundHalfAway(*f.in[0]);
-    c = c < -limit_ ? -limit_ : (c > limit_ ? limit_ : c);
-    f.out[0] = c * volts_;
+      : Bodied(Signature().In("in", "counts").Out("out", "V", Through::All).Samples(),
+               {limit, volts_per_count}),
+        small_(std::make_shared<MeanGain>(volts_per_count)) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    using T = typename E::T;
+    const T c = RoundHalfAway(e.in(0)), hi = T{} + e.k(0), lo = -hi;
+    e.out(0, Select(c < lo, lo, Select(c > hi, hi, c)) * e.k(1));
   }
   const Block* SmallSignal() const override { return small_.get(); }
 
  private:
   std::shared_ptr<const MeanGain> small_;
-  double limit_, volts_;
 };
 
-class Ramp final : public Primitive<Ramp> {
+// Constants: from, to, start, duration.
+class Ramp final : public Bodied<Ramp> {
  public:
   Ramp(double from, double to, double start, double duration)
-      : Primitive(Signature().Out("out", "", Through::None)),
-        from_(from),
-        to_(to),
-        start_(start),
-        duration_(duration) {}
-  void Output(const Frame& f, Tick t) const override {
-    double s = duration_ > 0 ? (t.t - start_) / duration_ : (t.t >= start_ ? 1.0 : 0.0);
-    s = s < 0 ? 0 : (s > 1 ? 1 : s);
-    f.out[0] = s == 1 ? to_ : from_ + (to_ - from_) * s;
+      : Bodied(Signature().Out("out", "", Through::None), {from, to, start, duration}) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    using T = typename E::T;
+    const T t = T{} + e.t(), start = T{} + e.k(2), duration = T{} + e.k(3), zero{}, one = T{} + 1.0,
+            from = T{} + e.k(0), to = T{} + e.k(1);
+    T s = Select(duration > zero, (t - start) / duration, Select(t >= start, one, zero));
+    s = Select(s < zero, zero, Select(s > one, one, s));
+    e.out(0, Select(s == one, to, from + (to - from) * s));
   }
-
- private:
-  double from_, to_, start_, duration_;
 };
 
 std::unique_ptr<Block> BuildAdc(const Params& p, const BuildContext&) {
@@ -207,24 +211,33 @@ long Factor(const Params& p) {
 }
 
 // Decimate and Upsample: a cascade at the fast rate; Upsample's zero padding
-// passes the input on the first fast step of each slow one only.
-class RateChange final : public Primitive<RateChange> {
+// passes the input (times the factor) on the first fast step of each slow
+// one only. Constants: the padding gain, then the sections.
+class RateChange final : public Bodied<RateChange> {
  public:
   RateChange(const Cascade& c, long factor, bool up, bool zero_pad)
-      : Primitive(Signature(up, factor, c)),
+      : Bodied(Signature(up, factor, c), Constants(zero_pad ? static_cast<double>(factor) : 0, c)),
         factor_(factor),
-        pad_(zero_pad ? static_cast<double>(factor) : 0.0),
-        count_(static_cast<int>(c.sections.size())),
-        sections_(c.sections) {}
-  void Output(const Frame& f, Tick t) const override {
-    const double u = pad_ == 0 ? *f.in[0] : (t.k % factor_ == 0 ? pad_ * *f.in[0] : 0.0);
-    f.out[0] = RunSections(sections_.data(), count_, u, f.x, f.scratch);
+        pad_(zero_pad),
+        count_(static_cast<int>(c.sections.size())) {}
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    using T = typename E::T;
+    const T u = !pad_ ? e.in(0) : (e.step() % factor_ == 0 ? e.k(0) * e.in(0) : T{});
+    e.out(0, CascadeOf<kOutput>(e, 1, 0, 0, count_, u));
   }
-  void Update(const Frame& f, Tick) const override {
-    CommitSections(sections_.data(), count_, f.scratch, f.x);
+  template <class E>
+  E2E_INLINE void Next(E& e) const {
+    CascadeOf<kCommit>(e, 1, 0, 0, count_, typename E::T{});
   }
+  std::vector<long> Structure() const { return {factor_, pad_, count_}; }
 
  private:
+  static std::vector<double> Constants(double pad, const Cascade& c) {
+    std::vector<double> k = {pad};
+    for (const Section& s : c.sections) k.insert(k.end(), {s.b0, s.c0, s.c1, s.d0, s.d1});
+    return k;
+  }
   static e2e::Signature Signature(bool up, long factor, const Cascade& c) {
     e2e::Signature s;
     s.In("in").Out("out", "", Through::All);
@@ -234,9 +247,8 @@ class RateChange final : public Primitive<RateChange> {
     return up ? s.Upsamples(factor) : s.Decimates(factor);
   }
   long factor_;
-  double pad_;
+  bool pad_;
   int count_;
-  ArenaArray<Section> sections_;
 };
 
 std::unique_ptr<Block> BuildDecimate(const Params& p, const BuildContext& c) {

@@ -15,7 +15,7 @@
 #include <map>
 #include <mutex>
 
-#include "engine/core/Arena.h"
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 #include "engine/core/ParamScope.h"
 #include "engine/core/Streams.h"
@@ -37,12 +37,18 @@ Signature NoiseSignature(size_t sections) {
   return s.Words(kGaussianWords).Scratch(static_cast<int>(sections)).Noise();
 }
 
-class SeismicNoise final : public Primitive<SeismicNoise> {
+std::vector<double> SectionConstants(const Cascade& c) {
+  std::vector<double> k;
+  for (const Section& s : c.sections) k.insert(k.end(), {s.b0, s.c0, s.c1, s.d0, s.d1});
+  return k;
+}
+
+// Constants: the shaping filter's sections.
+class SeismicNoise final : public Bodied<SeismicNoise> {
  public:
   SeismicNoise(const ShapingFilter& filter, std::uint64_t seed)
-      : Primitive(NoiseSignature(filter.cascade.sections.size())),
+      : Bodied(NoiseSignature(filter.cascade.sections.size()), SectionConstants(filter.cascade)),
         count_(static_cast<int>(filter.cascade.sections.size())),
-        sections_(filter.cascade.sections),
         seed_(seed),
         root_(std::make_shared<const std::vector<double>>(StationaryStateRoot(filter.cascade))) {}
   // The generator seeded, and the filter's state drawn from its stationary
@@ -59,16 +65,19 @@ class SeismicNoise final : public Primitive<SeismicNoise> {
     }
   }
   // Output draws the step's white sample; Update advances the filter by it.
-  void Output(const Frame& f, Tick) const override {
-    f.out[0] = RunSections(sections_.data(), count_, NextGaussian(f.words), f.x, f.scratch);
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    const auto n = NextGaussianOf<typename E::T, typename E::U>(WordsOf<E>{e, 0});
+    e.out(0, CascadeOf<kOutput>(e, 0, 0, 0, count_, n));
   }
-  void Update(const Frame& f, Tick) const override {
-    CommitSections(sections_.data(), count_, f.scratch, f.x);
+  template <class E>
+  E2E_INLINE void Next(E& e) const {
+    CascadeOf<kCommit>(e, 0, 0, 0, count_, typename E::T{});
   }
+  std::vector<long> Structure() const { return {count_}; }
 
  private:
   int count_;
-  ArenaArray<Section> sections_;
   std::uint64_t seed_;
   std::shared_ptr<const std::vector<double>> root_;
 };

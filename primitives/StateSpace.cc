@@ -24,7 +24,7 @@ Signature LinearSignature(const ContinuousForm& f, const std::vector<std::string
     s.Out(outputs[i], "", std::move(reads));
   }
   for (const std::string& n : states) s.State(n);
-  return s.Linear();
+  return s.Scratch(f.states()).Linear();
 }
 
 }  // namespace
@@ -32,17 +32,33 @@ Signature LinearSignature(const ContinuousForm& f, const std::vector<std::string
 LinearSystem::LinearSystem(ContinuousForm form, bool continuous, double rate, Eigen::VectorXd x0,
                            std::vector<std::string> inputs, std::vector<std::string> outputs,
                            std::vector<std::string> states)
-    : Primitive(LinearSignature(form, inputs, outputs, states)),
+    : Bodied(LinearSignature(form, inputs, outputs, states)),
       continuous_(continuous),
+      n_(form.states()),
+      m_(form.inputs()),
+      p_(form.outputs()),
       x0_(std::move(x0)) {
+  Eigen::MatrixXd ad = form.a, bd = form.b;
   if (continuous) {
     HeldStep h = ZeroOrderHold(form.a, form.b, 1 / rate);
-    ad_ = std::move(h.ad);
-    bd_ = std::move(h.bd);
-  } else {
-    ad_ = form.a;
-    bd_ = form.b;
+    ad = std::move(h.ad);
+    bd = std::move(h.bd);
   }
+  std::vector<double> k;
+  auto rows = [&](const Eigen::MatrixXd& a) {
+    for (Eigen::Index i = 0; i < a.rows(); ++i)
+      for (Eigen::Index j = 0; j < a.cols(); ++j) k.push_back(a(i, j));
+  };
+  rows(form.c);
+  d_ = static_cast<int>(k.size());
+  rows(form.d);
+  ad_ = static_cast<int>(k.size());
+  rows(ad);
+  bd_ = static_cast<int>(k.size());
+  rows(bd);
+  SetConstants(k);
+  for (int i = 0; i < p_; ++i)
+    for (int j = 0; j < m_; ++j) reads_.push_back(form.d(i, j) != 0);
   form_ = std::make_shared<ContinuousForm>(std::move(form));
 }
 
@@ -50,22 +66,10 @@ void LinearSystem::Initialize(const Frame& f) const {
   Eigen::Map<Eigen::VectorXd>(f.x, x0_.size()) = x0_;
 }
 
-void LinearSystem::Output(const Frame& f, Tick) const {
-  const ContinuousForm& s = *form_;
-  Eigen::Map<const Eigen::VectorXd> x(f.x, s.states());
-  Eigen::Map<Eigen::VectorXd> y(f.out, s.outputs());
-  y.noalias() = s.c * x;
-  for (int j = 0; j < s.inputs(); ++j)
-    if (ReadsDirectly(j)) y += s.d.col(j) * *f.in[j];
-}
-
-void LinearSystem::Update(const Frame& f, Tick) const {
-  const ContinuousForm& s = *form_;
-  Eigen::VectorXd u(s.inputs());
-  for (int j = 0; j < s.inputs(); ++j) u(j) = *f.in[j];
-  Eigen::Map<Eigen::VectorXd> x(f.x, s.states());
-  Eigen::VectorXd next = ad_ * x + bd_ * u;
-  x = next;
+std::vector<long> LinearSystem::Structure() const {
+  std::vector<long> s = {n_, m_, p_};
+  s.insert(s.end(), reads_.begin(), reads_.end());
+  return s;
 }
 
 std::string LinearSystem::Describe() const {

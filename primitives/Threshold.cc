@@ -14,37 +14,35 @@
 
 #include <cmath>
 
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 
 namespace e2e {
 
 namespace {
 
-class Threshold final : public Primitive<Threshold> {
+// Constants: on, off, high, low.
+class Threshold final : public Bodied<Threshold> {
  public:
   Threshold(double on, double off, double high, double low, bool initial)
-      : Primitive(Signature().In("in").Out("out", "", Through::All).Words(1)),
-        on_(on),
-        off_(off),
-        high_(high),
-        low_(low),
+      : Bodied(Signature().In("in").Out("out", "", Through::All).Words(1), {on, off, high, low}),
         initial_(initial) {}
   void Initialize(const Frame& f) const override { f.words[0] = initial_ ? 1 : 0; }
-  // The state is a word, advanced by Output as a random source's is (the
-  // engine calls Output once per step): the block has no Update.
-  void Output(const Frame& f, Tick) const override {
-    const bool s = Next(*f.in[0], f.words[0] != 0);
-    f.words[0] = s ? 1 : 0;
-    f.out[0] = s ? high_ : low_;
+  // The state is a word, advanced by Out as a random source's is (the
+  // engine calls Output once per step): the block has no Next. High from
+  // in ≥ on, low below off, else (in the band, or NaN) held.
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    using T = typename E::T;
+    using U = typename E::U;
+    const T in = e.in(0);
+    const U high = U{} + 1ull, low = U{};
+    const U s = Select(in >= T{} + e.k(0), high, Select(in < T{} + e.k(1), low, e.word(0)));
+    e.set_word(0, s);
+    e.out(0, Select(s != 0ull, T{} + e.k(2), T{} + e.k(3)));
   }
 
  private:
-  bool Next(double in, bool s) const {
-    if (in >= on_) return true;
-    if (in < off_) return false;
-    return s;  // in the band, or NaN: hold
-  }
-  double on_, off_, high_, low_;
   bool initial_;
 };
 

@@ -139,6 +139,8 @@ E2E_NUMBER_FUNCTION(Sin, std::sin, std::cos(a.v))
 E2E_NUMBER_FUNCTION(Cos, std::cos, -std::sin(a.v))
 E2E_NUMBER_FUNCTION(Exp, std::exp, std::exp(a.v))
 E2E_NUMBER_FUNCTION(Log, std::log, 1 / a.v)
+E2E_NUMBER_FUNCTION(Floor, std::floor, 0.0)
+E2E_NUMBER_FUNCTION(Ceil, std::ceil, 0.0)
 #undef E2E_NUMBER_FUNCTION
 
 // Bits: a double's 64 bits as a word and back (scalar or lanes).

@@ -372,9 +372,15 @@ TEST(Batch, AFeedthroughLoopAcrossInstancesKeepsThemScalar) {
 }
 
 TEST(Batch, ABlockWithoutABodyKeepsTheBoxScalarAndSaysWhich) {
+  // A FileSource is data, not a body (one table per instance).
+  std::string rows = "u\n";
+  for (int k = 0; k < 40; ++k) rows += std::to_string(k) + "\n";
+  const std::string csv = WriteTemp("u.csv", rows);
   const std::string xml = R"(<diagram name="l" rate="1000" duration="0.02">
   <box name="Held"><output name="out"/>
-    <block name="n" type="WhiteNoise"/><block name="z" type="ADC"/>
+    <block name="n" type="FileSource"><param name="file" value=")" +
+                          csv + R"("/>
+      <param name="column" value="u"/></block><block name="z" type="Delay"/>
     <connect from="n.out" to="z.in"/><connect from="z.out" to="out"/>
   </box>
   <block name="a" type="Held"/><block name="b" type="Held"/>
@@ -384,7 +390,8 @@ TEST(Batch, ABlockWithoutABodyKeepsTheBoxScalarAndSaysWhich) {
   const Model m = Load(xml, true, false, &report);
   EXPECT_TRUE(report.batched.empty());
   ASSERT_FALSE(report.scalar.empty());
-  EXPECT_NE(report.scalar[0].second.find("(ADC) is not written as a body"), std::string::npos)
+  EXPECT_NE(report.scalar[0].second.find("(FileSource) is not written as a body"),
+            std::string::npos)
       << report.scalar[0].second;
   EXPECT_EQ(m.blocks.size(), 4u);
 }
