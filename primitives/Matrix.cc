@@ -20,18 +20,10 @@ Signature MatrixSignature(int rows, int cols) {
 
 // Each out_i = Σ_j a_ij·in_j from the first product on, in the order of j
 // (engine/kernels/Dense.h).
-class Matrix final : public Bodied<Matrix> {
+class Matrix final : public MatrixBody<Matrix> {
  public:
   Matrix(int rows, int cols, const std::vector<double>& a)
-      : Bodied(MatrixSignature(rows, cols), a), rows_(rows), cols_(cols) {}
-  template <class E>
-  E2E_INLINE void Out(E& e) const {
-    MatVec(e, rows_, cols_);
-  }
-  std::vector<long> Structure() const { return {rows_, cols_}; }
-
- private:
-  int rows_, cols_;
+      : MatrixBody(MatrixSignature(rows, cols), rows, cols, a) {}
 };
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {

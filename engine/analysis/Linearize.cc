@@ -254,10 +254,9 @@ LinearModel LiftedModel(const Model& model, const LiftedSteps& l) {
   LinearModel lin;
   lin.rate = model.rate / static_cast<double>(l.period);
   lin.state_names = l.names;
-  const int n = static_cast<int>(l.names.size());
-  lin.A = Eigen::MatrixXd::Identity(n, n);
-  lin.B = Eigen::MatrixXd::Zero(n, l.N[0].cols());
-  for (long k = 0; k < l.period; ++k) {
+  lin.A = l.M[0];
+  lin.B = l.N[0];
+  for (long k = 1; k < l.period; ++k) {
     lin.A = l.M[k] * lin.A;
     lin.B = l.M[k] * lin.B + l.N[k];
   }
@@ -279,83 +278,11 @@ std::complex<double> LinearModel::Response(double f, int output, int input) cons
   return (C.row(output).cast<Cx>() * v)(0) + D(output, input);
 }
 
+// A diagram at one rate is the lifted model of one step (period 1).
 LinearModel Linearize(const Model& model,
                       const std::vector<std::vector<std::pair<int, int>>>& inputs,
                       const std::vector<SignalRef>& outputs) {
-  if (Multirate(model)) return LiftedModel(model, Lift(model, inputs, outputs));
-  const int nb = static_cast<int>(model.blocks.size());
-  // A block without inputs is a source: nothing in the diagram can drive its
-  // state, so only its outputs' values at the operating point enter, and its
-  // states (a noise generator's shaping filter) are left out.
-  std::vector<int> offset(nb, 0);
-  int n = 0;
-  LinearModel lin;
-  lin.rate = model.rate;
-  for (int b = 0; b < nb; ++b) {
-    const FlatBlock& fb = model.blocks[b];
-    offset[b] = n;
-    if (fb.block->inputs().empty()) continue;
-    for (const auto& s : fb.block->state_names()) {
-      lin.state_names.push_back(Dotted(fb.path, s));
-      ++n;
-    }
-  }
-  const int ne = static_cast<int>(inputs.size());
-
-  // Operating point of every block, then its Jacobians.
-  const std::vector<BlockJacobian> jac = OperatingJacobians(model);
-
-  // Each signal as a row over (X, e), block by block in execution order.
-  std::vector<std::vector<Eigen::RowVectorXd>> sig(nb);
-  auto input_row = [&](int b, int i) {
-    Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(n + ne);
-    const SignalRef d = model.blocks[b].drivers[i];
-    if (d.connected() && !sig[d.block].empty()) row = sig[d.block][d.port];
-    for (int e = 0; e < ne; ++e)
-      for (const auto& [eb, ei] : inputs[e])
-        if (eb == b && ei == i) row(n + e) += 1;
-    return row;
-  };
-  for (int b : model.order) {
-    const FlatBlock& fb = model.blocks[b];
-    const int nx = static_cast<int>(fb.block->state_names().size());
-    const int nu = static_cast<int>(fb.block->inputs().size());
-    const int ny = static_cast<int>(fb.block->outputs().size());
-    sig[b].assign(ny, Eigen::RowVectorXd::Zero(n + ne));
-    if (nu == 0) continue;  // a source
-    for (int r = 0; r < ny; ++r) {
-      for (int k = 0; k < nx; ++k) sig[b][r](offset[b] + k) += jac[b].C(r, k);
-      if (fb.block->HasFeedthrough())
-        for (int i = 0; i < nu; ++i)
-          if (jac[b].D(r, i) != 0) sig[b][r] += jac[b].D(r, i) * input_row(b, i);
-    }
-  }
-  lin.A = Eigen::MatrixXd::Zero(n, n);
-  lin.B = Eigen::MatrixXd::Zero(n, ne);
-  for (int b = 0; b < nb; ++b) {
-    const FlatBlock& fb = model.blocks[b];
-    const int nx = static_cast<int>(fb.block->state_names().size());
-    const int nu = static_cast<int>(fb.block->inputs().size());
-    if (nx == 0 || nu == 0) continue;
-    Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(nx, n + ne);
-    for (int k = 0; k < nx; ++k)
-      for (int c = 0; c < nx; ++c) rows(k, offset[b] + c) += jac[b].A(k, c);
-    for (int i = 0; i < nu; ++i) {
-      const Eigen::RowVectorXd u = input_row(b, i);
-      for (int k = 0; k < nx; ++k)
-        if (jac[b].B(k, i) != 0) rows.row(k) += jac[b].B(k, i) * u;
-    }
-    lin.A.middleRows(offset[b], nx) = rows.leftCols(n);
-    lin.B.middleRows(offset[b], nx) = rows.rightCols(ne);
-  }
-  lin.C = Eigen::MatrixXd::Zero(outputs.size(), n);
-  lin.D = Eigen::MatrixXd::Zero(outputs.size(), ne);
-  for (size_t o = 0; o < outputs.size(); ++o) {
-    const Eigen::RowVectorXd& row = sig[outputs[o].block][outputs[o].port];
-    lin.C.row(o) = row.leftCols(n);
-    lin.D.row(o) = row.rightCols(ne);
-  }
-  return lin;
+  return LiftedModel(model, Lift(model, inputs, outputs));
 }
 
 std::vector<Mode> OscillatingModes(const LinearModel& lin, int* other) {

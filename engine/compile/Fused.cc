@@ -17,9 +17,7 @@ Signature MatrixSignature(int cols, const std::vector<std::string>& outputs) {
 
 FusedMatrix::FusedMatrix(int cols, const std::vector<double>& a,
                          const std::vector<std::string>& outputs)
-    : Bodied(MatrixSignature(cols, outputs), a),
-      rows_(static_cast<int>(outputs.size())),
-      cols_(cols) {
+    : MatrixBody(MatrixSignature(cols, outputs), static_cast<int>(outputs.size()), cols, a) {
   if (cols < 0 || a.size() != outputs.size() * cols)
     throw std::logic_error("FusedMatrix: a shape fusion does not make");
 }

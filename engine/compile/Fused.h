@@ -15,19 +15,11 @@
 
 namespace e2e {
 
-class FusedMatrix final : public Bodied<FusedMatrix> {
+// Each out_i = Σ_j M_ij·in_j from the first product on, in the order of j.
+class FusedMatrix final : public MatrixBody<FusedMatrix> {
  public:
   FusedMatrix(int cols, const std::vector<double>& row_major,
               const std::vector<std::string>& outputs);
-  // Each out_i = Σ_j M_ij·in_j from the first product on, in the order of j.
-  template <class E>
-  E2E_INLINE void Out(E& e) const {
-    MatVec(e, rows_, cols_);
-  }
-  std::vector<long> Structure() const { return {rows_, cols_}; }
-
- private:
-  int rows_, cols_;
 };
 
 }  // namespace e2e

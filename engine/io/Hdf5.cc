@@ -1,7 +1,6 @@
 #include "engine/io/Hdf5.h"
 
 #include <fmt/format.h>
-#include <hdf5.h>
 
 #include <cctype>
 #include <cstring>
@@ -9,60 +8,15 @@
 #include <stdexcept>
 
 #include "engine/core/Error.h"
+#include "engine/io/Hdf5Support.h"
 
 namespace e2e {
 
-namespace {
-
-static_assert(sizeof(hid_t) == sizeof(std::int64_t), "hid_t is a 64-bit integer");
-
-// HDF5 prints its own error stack by default; e2esim reports the failure
-// itself, once. And HDF5 would close at exit whatever is still open, which
-// crashes inside the library for a file whose last write failed (a full
-// disk): e2esim closes what it opened itself, so that is turned off (before
-// the library's first use).
-void Quiet() {
-  static const bool once = [] {
-    H5dont_atexit();
-    return true;
-  }();
-  (void)once;
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-}
-
-// Closes an HDF5 handle on scope exit.
-struct Handle {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~Handle() {
-    if (id >= 0) close(id);
-  }
-};
-
-hid_t TextType() {
-  const hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
-
-bool WriteTextAttribute(hid_t on, const char* name, const std::string& value) {
-  if (H5Aexists(on, name) > 0 && H5Adelete(on, name) < 0) return false;  // rewritten: status
-  const Handle type{TextType(), H5Tclose};
-  const Handle space{H5Screate(H5S_SCALAR), H5Sclose};
-  const Handle attr{H5Acreate2(on, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
-  if (attr.id < 0) return false;
-  const char* text = value.c_str();
-  return H5Awrite(attr.id, type.id, &text) >= 0;
-}
-
-bool WriteNumberAttribute(hid_t on, const char* name, hid_t type, const void* value) {
-  const Handle space{H5Screate(H5S_SCALAR), H5Sclose};
-  const Handle attr{H5Acreate2(on, name, type, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
-  return attr.id >= 0 && H5Awrite(attr.id, type, value) >= 0;
-}
-
-}  // namespace
+using hdf5::Handle;
+using hdf5::Quiet;
+using hdf5::TextType;
+using hdf5::WriteNumberAttribute;
+using hdf5::WriteTextAttribute;
 
 Hdf5Writer::Hdf5Writer(const std::string& path, const std::vector<Series>& series, bool single)
     : path_(path), single_(single) {

@@ -5,6 +5,10 @@
 // Matrix and the fused matrices of engine/compile/Fused.h are this.
 #pragma once
 
+#include <utility>
+#include <vector>
+
+#include "engine/core/Body.h"
 #include "engine/core/Number.h"
 
 namespace e2e {
@@ -63,5 +67,24 @@ E2E_INLINE void MatVec(const E& e, int rows, int cols) {
     e.out(i, s);
   }
 }
+
+// The body of a block that is out = A·in (Matrix, the fused matrices):
+// A's entries are its constants, row-major.
+template <class D>
+class MatrixBody : public Bodied<D> {
+ public:
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    MatVec(e, rows_, cols_);
+  }
+  std::vector<long> Structure() const { return {rows_, cols_}; }
+
+ protected:
+  MatrixBody(Signature s, int rows, int cols, const std::vector<double>& a)
+      : Bodied<D>(std::move(s), a), rows_(rows), cols_(cols) {}
+
+ private:
+  int rows_, cols_;
+};
 
 }  // namespace e2e

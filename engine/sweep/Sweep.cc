@@ -14,6 +14,7 @@
 #include "engine/compile/Compile.h"
 #include "engine/core/Error.h"
 #include "engine/io/Csv.h"
+#include "engine/io/Json.h"
 #include "engine/run/Probes.h"
 #include "engine/run/Simulator.h"
 
@@ -41,19 +42,6 @@ std::string Text(double v) {
   std::string s;
   AppendNumber(s, v);
   return s;
-}
-
-std::string Json(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\')
-      out += std::string("\\") + c;
-    else if (static_cast<unsigned char>(c) < 0x20)
-      out += fmt::format("\\u{:04x}", c);
-    else
-      out += c;
-  }
-  return out + "\"";
 }
 
 }  // namespace
@@ -135,22 +123,23 @@ std::vector<std::string> SweepDefinition::Setting(long s) const {
 }
 
 std::string SweepDefinition::Describe() const {
-  std::string out = "{\"diagram\": " + Json(diagram) + ", \"axes\": [";
+  std::string out = "{\"diagram\": " + JsonString(diagram) + ", \"axes\": [";
   for (size_t i = 0; i < axes.size(); ++i) {
-    out += (i ? ", " : "") + std::string("{\"name\": ") + Json(axes[i].name) + ", \"values\": [";
+    out +=
+        (i ? ", " : "") + std::string("{\"name\": ") + JsonString(axes[i].name) + ", \"values\": [";
     for (size_t j = 0; j < axes[i].values.size(); ++j)
-      out += (j ? ", " : "") + Json(axes[i].values[j]);
+      out += (j ? ", " : "") + JsonString(axes[i].values[j]);
     out += "]}";
   }
   out += fmt::format("], \"seeds\": {}, \"base_seed\": {}", seeds, base_seed);
   out += ", \"duration\": " + (duration ? Text(*duration) : std::string("null"));
   out += ", \"rate\": " + (rate ? Text(*rate) : std::string("null"));
   out += ", \"probes\": [";
-  for (size_t i = 0; i < probes.size(); ++i) out += (i ? ", " : "") + Json(probes[i]);
-  out += "], \"reduce\": " + Json(ReduceName(reduce));
+  for (size_t i = 0; i < probes.size(); ++i) out += (i ? ", " : "") + JsonString(probes[i]);
+  out += "], \"reduce\": " + JsonString(ReduceName(reduce));
   if (reduce == Reduce::kAsd)
     out += fmt::format(", \"segment\": {}, \"overlap\": {}, \"window\": {}", welch.segment,
-                       Text(welch.overlap), Json(welch.window));
+                       Text(welch.overlap), JsonString(welch.window));
   return out + "}";
 }
 

@@ -1,67 +1,24 @@
 #include "engine/sweep/SweepFile.h"
 
 #include <fmt/format.h>
-#include <hdf5.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
 #include "engine/core/Error.h"
+#include "engine/io/Hdf5Support.h"
 
 namespace e2e {
 
+using hdf5::Handle;
+using hdf5::ReadLongAttribute;
+using hdf5::ReadTextAttribute;
+using hdf5::TextType;
+using hdf5::WriteNumberAttribute;
+using hdf5::WriteTextAttribute;
+
 namespace {
-
-struct Handle {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~Handle() {
-    if (id >= 0) close(id);
-  }
-};
-
-hid_t TextType() {
-  const hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
-
-bool TextAttribute(hid_t on, const char* name, const std::string& value) {
-  if (H5Aexists(on, name) > 0 && H5Adelete(on, name) < 0) return false;
-  const Handle type{TextType(), H5Tclose};
-  const Handle space{H5Screate(H5S_SCALAR), H5Sclose};
-  const Handle attr{H5Acreate2(on, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
-  const char* text = value.c_str();
-  return attr.id >= 0 && H5Awrite(attr.id, type.id, &text) >= 0;
-}
-
-bool NumberAttribute(hid_t on, const char* name, hid_t type, const void* value) {
-  if (H5Aexists(on, name) > 0 && H5Adelete(on, name) < 0) return false;
-  const Handle space{H5Screate(H5S_SCALAR), H5Sclose};
-  const Handle attr{H5Acreate2(on, name, type, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
-  return attr.id >= 0 && H5Awrite(attr.id, type, value) >= 0;
-}
-
-std::string ReadTextAttribute(hid_t on, const char* name) {
-  if (H5Aexists(on, name) <= 0) return "";
-  const Handle attr{H5Aopen(on, name, H5P_DEFAULT), H5Aclose};
-  const Handle type{TextType(), H5Tclose};
-  char* text = nullptr;
-  if (attr.id < 0 || H5Aread(attr.id, type.id, &text) < 0 || !text) return "";
-  std::string out = text;
-  H5free_memory(text);
-  return out;
-}
-
-long ReadLongAttribute(hid_t on, const char* name) {
-  std::int64_t v = -1;
-  if (H5Aexists(on, name) <= 0) return -1;
-  const Handle attr{H5Aopen(on, name, H5P_DEFAULT), H5Aclose};
-  if (attr.id < 0 || H5Aread(attr.id, H5T_NATIVE_INT64, &v) < 0) return -1;
-  return static_cast<long>(v);
-}
 
 hid_t Intermediate() {
   const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
@@ -219,15 +176,15 @@ SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
   if (file_ < 0) throw RunError("cannot create the HDF5 file '" + path + "'");
   const std::int64_t m64 = members, s64 = settings, seeds = d.seeds;
   const std::uint64_t base = d.base_seed;
-  Check(TextAttribute(file_, "e2esim", E2ESIM_VERSION) &&
-            TextAttribute(file_, "diagram", d.diagram) &&
-            TextAttribute(file_, "sweep", d.Describe()) &&
-            TextAttribute(file_, "reduce", ReduceName(d.reduce)) &&
-            NumberAttribute(file_, "members", H5T_NATIVE_INT64, &m64) &&
-            NumberAttribute(file_, "settings", H5T_NATIVE_INT64, &s64) &&
-            NumberAttribute(file_, "seeds", H5T_NATIVE_INT64, &seeds) &&
-            NumberAttribute(file_, "base_seed", H5T_NATIVE_UINT64, &base) &&
-            TextAttribute(file_, "status", "running"),
+  Check(WriteTextAttribute(file_, "e2esim", E2ESIM_VERSION) &&
+            WriteTextAttribute(file_, "diagram", d.diagram) &&
+            WriteTextAttribute(file_, "sweep", d.Describe()) &&
+            WriteTextAttribute(file_, "reduce", ReduceName(d.reduce)) &&
+            WriteNumberAttribute(file_, "members", H5T_NATIVE_INT64, &m64) &&
+            WriteNumberAttribute(file_, "settings", H5T_NATIVE_INT64, &s64) &&
+            WriteNumberAttribute(file_, "seeds", H5T_NATIVE_INT64, &seeds) &&
+            WriteNumberAttribute(file_, "base_seed", H5T_NATIVE_UINT64, &base) &&
+            WriteTextAttribute(file_, "status", "running"),
         "the description of the sweep");
   std::vector<std::int64_t> setting(members);
   std::vector<std::uint64_t> seed(members);
@@ -311,11 +268,12 @@ void SweepFile::Write(const MemberResult& r) {
           ok = ok && d.id >= 0 &&
                (n == 0 ||
                 H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()) >= 0) &&
-               TextAttribute(d.id, "name", p.name) && TextAttribute(d.id, "channel", p.channel) &&
-               TextAttribute(d.id, "unit", p.unit) &&
-               NumberAttribute(d.id, "x0", H5T_NATIVE_DOUBLE, &x0) &&
-               NumberAttribute(d.id, "epoch", H5T_NATIVE_DOUBLE, &x0) &&
-               NumberAttribute(d.id, "dx", H5T_NATIVE_DOUBLE, &p.dx);
+               WriteTextAttribute(d.id, "name", p.name) &&
+               WriteTextAttribute(d.id, "channel", p.channel) &&
+               WriteTextAttribute(d.id, "unit", p.unit) &&
+               WriteNumberAttribute(d.id, "x0", H5T_NATIVE_DOUBLE, &x0) &&
+               WriteNumberAttribute(d.id, "epoch", H5T_NATIVE_DOUBLE, &x0) &&
+               WriteNumberAttribute(d.id, "dx", H5T_NATIVE_DOUBLE, &p.dx);
           Check(ok, what + "'s probe " + p.name);
         }
         break;
@@ -377,7 +335,7 @@ void SweepFile::Finish(const std::string& status) {
   if (definition_.reduce == Reduce::kAsd)
     Check(WriteAsdSummaries(file_, definition_.settings(), definition_.seeds, status_, probes_),
           "the ASDs' percentiles");
-  Check(TextAttribute(file_, "status", status), "the status");
+  Check(WriteTextAttribute(file_, "status", status), "the status");
   const herr_t closed = H5Fclose(file_);
   file_ = -1;
   Check(closed >= 0, "the file");
@@ -523,7 +481,7 @@ long MergeSweepFiles(const std::vector<std::string>& parts, const std::string& o
                             ? fmt::format("incomplete: {} of {} members not run", missing, members)
                         : failed ? fmt::format("complete; {} of {} members failed", failed, members)
                                  : std::string("complete");
-  if (!TextAttribute(file.id, "status", s)) throw RunError("cannot write '" + out + "'");
+  if (!WriteTextAttribute(file.id, "status", s)) throw RunError("cannot write '" + out + "'");
   return missing;
 }
 

@@ -62,19 +62,6 @@ void AddCommandLineProbes(Model& m, const std::vector<std::string>& patterns) {
   }
 }
 
-std::string JsonText(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      out += fmt::format("\\u{:04x}", static_cast<int>(c));
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
 namespace {
 volatile std::sig_atomic_t stop_signal = 0;
 extern "C" void AskToStop(int signo) { stop_signal = signo; }

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/Json.h"
 #include "engine/model/Model.h"
 #include "tools/cli/Commands.h"
 
@@ -30,9 +31,6 @@ void PrintWarnings(const Model& m);
 // DiagramError ("--probe X: …") for one that names nothing or repeats a
 // probe's name.
 void AddCommandLineProbes(Model& m, const std::vector<std::string>& patterns);
-
-// `s` as a JSON string, quoted and escaped.
-std::string JsonText(const std::string& s);
 
 // Catches SIGINT, SIGTERM and SIGHUP for its lifetime (the previous
 // handlers come back): StopSignal() then says which one came, or 0.

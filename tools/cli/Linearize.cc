@@ -32,7 +32,7 @@ std::string JsonMatrix(const Eigen::MatrixXd& m) {
 
 std::string JsonNames(const std::vector<std::string>& names) {
   std::string out = "[";
-  for (size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + JsonText(names[i]);
+  for (size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + JsonString(names[i]);
   return out + "]";
 }
 
@@ -76,7 +76,7 @@ int LinearizeCommand(const LinearizeArgs& a) {
     target.Write(fmt::format(
         "{{\n  \"model\": {},\n  \"rate\": {},\n  \"dt\": {},\n  \"states\": {},\n  \"inputs\": "
         "{},\n  \"outputs\": {},\n  \"A\": {},\n  \"B\": {},\n  \"C\": {},\n  \"D\": {}\n}}\n",
-        JsonText(m.name), JsonNumber(lin.rate), JsonNumber(1 / lin.rate),
+        JsonString(m.name), JsonNumber(lin.rate), JsonNumber(1 / lin.rate),
         JsonNames(lin.state_names), JsonNames(a.in), JsonNames(a.out), JsonMatrix(lin.A),
         JsonMatrix(lin.B), JsonMatrix(lin.C), JsonMatrix(lin.D)));
   }

@@ -85,7 +85,8 @@ class Hdf5Recorder {
     std::string sets, params = "{";
     for (const auto& [k, v] : m.sets) sets += (sets.empty() ? "" : " ") + k + "=" + v;
     for (const auto& [k, v] : m.parameters)
-      params += fmt::format("{}{}: {}", params.size() > 1 ? ", " : "", JsonText(k), JsonText(v));
+      params +=
+          fmt::format("{}{}: {}", params.size() > 1 ? ", " : "", JsonString(k), JsonString(v));
     writer_.RootText("sets", sets);
     writer_.RootText("parameters", params + "}");
     writer_.RootText("status", "running");

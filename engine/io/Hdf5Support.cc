@@ -1,0 +1,60 @@
+#include "engine/io/Hdf5Support.h"
+
+#include <cstdint>
+
+namespace e2e::hdf5 {
+
+static_assert(sizeof(hid_t) == sizeof(std::int64_t), "hid_t is a 64-bit integer");
+
+void Quiet() {
+  static const bool once = [] {
+    H5dont_atexit();
+    return true;
+  }();
+  (void)once;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+hid_t TextType() {
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+bool WriteTextAttribute(hid_t on, const char* name, const std::string& value) {
+  if (H5Aexists(on, name) > 0 && H5Adelete(on, name) < 0) return false;
+  const Handle type{TextType(), H5Tclose};
+  const Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  const Handle attr{H5Acreate2(on, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
+  const char* text = value.c_str();
+  return attr.id >= 0 && H5Awrite(attr.id, type.id, &text) >= 0;
+}
+
+bool WriteNumberAttribute(hid_t on, const char* name, hid_t type, const void* value) {
+  if (H5Aexists(on, name) > 0 && H5Adelete(on, name) < 0) return false;
+  const Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  const Handle attr{H5Acreate2(on, name, type, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
+  return attr.id >= 0 && H5Awrite(attr.id, type, value) >= 0;
+}
+
+std::string ReadTextAttribute(hid_t on, const char* name) {
+  if (H5Aexists(on, name) <= 0) return "";
+  const Handle attr{H5Aopen(on, name, H5P_DEFAULT), H5Aclose};
+  const Handle type{TextType(), H5Tclose};
+  char* text = nullptr;
+  if (attr.id < 0 || H5Aread(attr.id, type.id, &text) < 0 || !text) return "";
+  std::string out = text;
+  H5free_memory(text);
+  return out;
+}
+
+long ReadLongAttribute(hid_t on, const char* name) {
+  std::int64_t v = -1;
+  if (H5Aexists(on, name) <= 0) return -1;
+  const Handle attr{H5Aopen(on, name, H5P_DEFAULT), H5Aclose};
+  if (attr.id < 0 || H5Aread(attr.id, H5T_NATIVE_INT64, &v) < 0) return -1;
+  return static_cast<long>(v);
+}
+
+}  // namespace e2e::hdf5

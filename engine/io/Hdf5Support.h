@@ -1,0 +1,41 @@
+// What the HDF5 writers (engine/io/Hdf5.cc, engine/sweep/SweepFile.cc)
+// share: handles closed on scope exit, the library made quiet, and
+// attributes. Includes hdf5.h: for those two files only.
+#pragma once
+
+#include <hdf5.h>
+
+#include <string>
+
+namespace e2e::hdf5 {
+
+// Closes an HDF5 handle on scope exit.
+struct Handle {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  Handle(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() {
+    if (id >= 0) close(id);
+  }
+};
+
+// HDF5 prints its own error stack by default; e2esim reports the failure
+// itself, once. And HDF5 would close at exit whatever is still open, which
+// crashes inside the library for a file whose last write failed (a full
+// disk): e2esim closes what it opened itself, so that is turned off (before
+// the library's first use).
+void Quiet();
+
+// A variable-length UTF-8 string type (the caller closes it).
+hid_t TextType();
+
+// Scalar attributes, written anew where they exist; false on failure.
+bool WriteTextAttribute(hid_t on, const char* name, const std::string& value);
+bool WriteNumberAttribute(hid_t on, const char* name, hid_t type, const void* value);
+// "" or −1 where the attribute is not there or cannot be read.
+std::string ReadTextAttribute(hid_t on, const char* name);
+long ReadLongAttribute(hid_t on, const char* name);
+
+}  // namespace e2e::hdf5
