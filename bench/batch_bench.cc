@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "bench/AllocationCounter.h"
+#include "bench/DampedSuspension.h"
 #include "engine/compile/Batch.h"
 #include "engine/compile/Capabilities.h"
 #include "engine/compile/Fuse.h"
@@ -69,15 +70,8 @@ std::string DiagramFile(int n) {
        "<box name=\"Driven\"><param name=\"seed\" value=\"0\"/><output name=\"x\"/>\n"
        "<block name=\"ground\" type=\"WhiteNoise\"><param name=\"sigma\" value=\"1e-9\"/>"
        "<param name=\"seed\" value=\"seed\"/></block>\n"
-       "<block name=\"sus\" type=\"SuspendedMirror\">"
-       "<param name=\"pitch0\" value=\"1e-6\"/><param name=\"yaw0\" value=\"1e-6\"/>"
-       "<param name=\"g_x\" value=\"12\"/><param name=\"g_pitch\" value=\"9.7\"/>"
-       "<param name=\"g_yaw\" value=\"10.7\"/>"
-       "<param name=\"filter_x\" value='zpk([0],[30;30;300;300],6.283185307179586,\"n\")'/>"
-       "<param name=\"filter_pitch\" value='zpk([0],[30;30;300;300],6.283185307179586,\"n\")'/>"
-       "<param name=\"filter_yaw\" value='zpk([0],[30;30;300;300],6.283185307179586,\"n\")'/>"
-       "</block>\n<connect from=\"ground.out\" to=\"sus.x_sp\"/>"
-       "<connect from=\"sus.x\" to=\"x\"/></box>\n";
+    << e2e::bench::DampedSuspension("sus", e2e::bench::kDamper)
+    << "<connect from=\"ground.out\" to=\"sus.x_sp\"/><connect from=\"sus.x\" to=\"x\"/></box>\n";
   for (int i = 0; i < n; ++i)
     f << "<block name=\"s" << i << "\" type=\"Driven\"><param name=\"seed\" value=\"" << i
       << "\"/></block>\n";

@@ -24,6 +24,7 @@
 #include <map>
 
 #include "bench/AllocationCounter.h"
+#include "bench/DampedSuspension.h"
 #include "engine/compile/Capabilities.h"
 #include "engine/compile/Fuse.h"
 #include "engine/core/Streams.h"
@@ -43,17 +44,12 @@ std::string DiagramFile(int n) {
   std::ofstream f(path);
   f << "<diagram name=\"bench\" rate=\"16384\" duration=\"1\">\n"
        "<include file=\"suspension.xml\"/>\n"
-       "<param name=\"damper\" value='zpk([0],[30;30;300;300],6.283185307179586,\"n\")'/>\n";
+    << "<param name=\"damper\" value='" << e2e::bench::kDamper << "'/>\n";
   for (int i = 0; i < n; ++i) {
     f << "<block name=\"g" << i << "\" type=\"WhiteNoise\"><param name=\"sigma\" value=\"1e-9\"/>"
       << "<param name=\"seed\" value=\"" << i << "\"/></block>\n"
-      << "<block name=\"s" << i << "\" type=\"SuspendedMirror\">"
-      << "<param name=\"pitch0\" value=\"1e-6\"/><param name=\"yaw0\" value=\"1e-6\"/>"
-      << "<param name=\"g_x\" value=\"12\"/><param name=\"g_pitch\" value=\"9.7\"/>"
-      << "<param name=\"g_yaw\" value=\"10.7\"/><param name=\"filter_x\" value=\"damper\"/>"
-      << "<param name=\"filter_pitch\" value=\"damper\"/><param name=\"filter_yaw\" "
-         "value=\"damper\"/>"
-      << "</block>\n<connect from=\"g" << i << ".out\" to=\"s" << i << ".x_sp\"/>\n";
+      << e2e::bench::DampedSuspension("s" + std::to_string(i), "damper") << "<connect from=\"g" << i
+      << ".out\" to=\"s" << i << ".x_sp\"/>\n";
   }
   f << "</diagram>\n";
   return path;
