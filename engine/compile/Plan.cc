@@ -13,11 +13,18 @@ namespace e2e {
 namespace {}
 
 Plan::Plan(const Model& model, Context& c) {
+  Copy(model, c, Layout(model, c));
+  Program(model);
+  if (multirate_) ListPhases();
+}
+
+Plan::Offsets Plan::Layout(const Model& model, Context& c) {
   const size_t n = model.blocks.size();
   signal_offset_.resize(n);
   state_offset_.resize(n);
   word_offset_.resize(n);
-  std::vector<size_t> scratch_offset(n), input_offset(n);
+  Offsets at{std::vector<size_t>(n), std::vector<size_t>(n)};
+  std::vector<size_t>&scratch_offset = at.scratch, &input_offset = at.input;
   size_t outputs = 0, states = 0, words = 0, scratch = 0, inputs = 0;
   // A batch (IsBatch, engine/compile/Batch.h: its rows threads share out) has each of its runs
   // start and end on a 64-byte line, so that no line holds values of two threads (or of its and
@@ -71,6 +78,11 @@ Plan::Plan(const Model& model, Context& c) {
     }
   }
   c.inputs.assign(inputs + 1, nullptr);
+  return at;
+}
+
+void Plan::Copy(const Model& model, Context& c, const Offsets& at) {
+  const std::vector<size_t>&scratch_offset = at.scratch, &input_offset = at.input;
   for (int b : model.order) {
     const FlatBlock& fb = model.blocks[b];
     for (size_t i = 0; i < fb.drivers.size(); ++i) {
@@ -81,7 +93,7 @@ Plan::Plan(const Model& model, Context& c) {
   }
 
   // The copies, each after its frame, in execution order.
-  copies_.assign(n, nullptr);
+  copies_.assign(model.blocks.size(), nullptr);
   {
     const Arena::Active active(&arena_);
     for (int b : model.order) {
@@ -110,10 +122,12 @@ Plan::Plan(const Model& model, Context& c) {
       update_period_.push_back(model.blocks[b].period);
     }
   }
+}
 
-  // Step(): a block's update goes right after the last output it needs, its
-  // own or that of one of its drivers.
-  std::vector<int> position(n, 0);
+// Step(): a block's update goes right after the last output it needs, its
+// own or that of one of its drivers.
+void Plan::Program(const Model& model) {
+  std::vector<int> position(model.blocks.size(), 0);
   for (size_t i = 0; i < model.order.size(); ++i) position[model.order[i]] = static_cast<int>(i);
   std::vector<std::vector<const Block*>> updates_after(model.order.size());
   for (int b : model.order) {
@@ -138,7 +152,6 @@ Plan::Plan(const Model& model, Context& c) {
                            with_state_.begin()]);
       }
   }
-  if (multirate_) ListPhases();
 }
 
 void Plan::ListPhases() {

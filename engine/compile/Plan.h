@@ -85,6 +85,15 @@ class Plan {
     }
   }
   void ListPhases();
+  // The constructor's three parts: where every block's values live (the
+  // scratch and input offsets returned), the copies after their frames,
+  // and the step program.
+  struct Offsets {
+    std::vector<size_t> scratch, input;
+  };
+  Offsets Layout(const Model& model, Context& c);
+  void Copy(const Model& model, Context& c, const Offsets& at);
+  void Program(const Model& model);
   Arena arena_;
   std::vector<Block*> copies_;  // by model index
   std::vector<int> signal_offset_, state_offset_, word_offset_;
