@@ -93,142 +93,162 @@ class Fuser {
     fb.driver_where.assign(drivers.size(), fb.where);
   }
 
+  // One pass over the blocks; whether anything changed. A block changed in
+  // this pass, or next to one that did, waits for the next.
   bool Pass() {
     CollectUses();
-    std::vector<bool> touched(m_.blocks.size(), false);
-    bool changed = false;
+    touched_.assign(m_.blocks.size(), false);
+    changed_ = false;
     for (int b = 0; b < static_cast<int>(m_.blocks.size()); ++b) {
-      if (dead_[b] || touched[b]) continue;
+      if (dead_[b] || touched_[b]) continue;
       if (ConstantValue(*m_.blocks[b].block) && uses_[b][0].empty() && !probed_[b][0]) {
         dead_[b] = true;  // a constant nobody reads any more
-        changed = true;
+        changed_ = true;
         continue;
       }
-      if (!MatrixOf(b)) continue;
+      if (!MatrixOf(b) || Busy(b)) continue;
       const std::vector<double> a = *MatrixOf(b);
-      const FlatBlock& fb = m_.blocks[b];
-      const int rows = static_cast<int>(fb.block->outputs().size());
-      const int cols = static_cast<int>(fb.drivers.size());
-      bool busy = false;  // a neighbour already changed in this pass
-      for (const auto& row : uses_[b])
-        for (const Use& u : row) busy |= touched[u.block];
-      for (const SignalRef& d : fb.drivers) busy |= d.connected() && touched[d.block];
-      if (busy) continue;
-      auto touch = [&]() {
-        touched[b] = true;
-        for (const auto& row : uses_[b])
-          for (const Use& u : row) touched[u.block] = true;
-        changed = true;
-      };
-
-      // Rows and columns that matter.
-      std::vector<int> keep_rows, keep_cols;
-      for (int r = 0; r < rows; ++r)
-        if (!uses_[b][r].empty() || probed_[b][r]) keep_rows.push_back(r);
-      for (int c = 0; c < cols; ++c)
-        if (!ZeroSource(fb.drivers[c])) keep_cols.push_back(c);
-      if (keep_rows.empty()) {
-        dead_[b] = true;
-        touch();
-        continue;
-      }
-      if (static_cast<int>(keep_rows.size()) < rows || static_cast<int>(keep_cols.size()) < cols) {
-        std::vector<double> na;
-        std::vector<SignalRef> nd;
-        for (int c : keep_cols) nd.push_back(fb.drivers[c]);
-        for (int r : keep_rows)
-          for (int c : keep_cols) na.push_back(a[r * cols + c]);
-        for (size_t nr = 0; nr < keep_rows.size(); ++nr)
-          for (const Use& u : uses_[b][keep_rows[nr]])
-            m_.blocks[u.block].drivers[u.input].port = static_cast<int>(nr);
-        for (Probe& p : m_.probes)
-          if (p.signal.block == b && !p.is_state())
-            p.signal.port = static_cast<int>(
-                std::find(keep_rows.begin(), keep_rows.end(), p.signal.port) - keep_rows.begin());
-        Replace(b, keep_rows, nd, std::move(na));
-        touch();
-        continue;
-      }
-
-      // A pass-through: each row copies one input.
-      std::vector<int> source(rows, -1);
-      bool identity = true;
-      for (int r = 0; r < rows && identity; ++r)
-        for (int c = 0; c < cols; ++c) {
-          const double v = a[r * cols + c];
-          if (v == 0) continue;
-          if (v != 1 || source[r] >= 0) identity = false;
-          source[r] = c;
-        }
-      for (int r = 0; r < rows; ++r) identity &= source[r] >= 0;
-      // Bypassed, each output is its input as its readers see it: the same
-      // when the input is made at this block's rate, or when every reader
-      // (and no probe) samples it at this rate.
-      for (int r = 0; r < rows && identity && Period(b) != 1; ++r) {
-        const SignalRef in = fb.drivers[source[r]];
-        if (in.connected() && Period(in.block) == Period(b)) continue;
-        identity = ConsumersAtPeriod(b, Period(b)) && !probed_[b][r];
-      }
-      if (identity) {
-        for (int r = 0; r < rows; ++r) {
-          const SignalRef through = fb.drivers[source[r]];
-          for (const Use& u : uses_[b][r]) m_.blocks[u.block].drivers[u.input] = through;
-          for (Probe& p : m_.probes)
-            if (!p.is_state() && SameSignal(p.signal, {b, r})) p.signal = through;
-        }
-        dead_[b] = true;
-        touch();
-        continue;
-      }
-
-      // All outputs feed one linear consumer: multiply into it.
-      int consumer = -1;
-      bool single = true;
-      for (int r = 0; r < rows; ++r) {
-        if (probed_[b][r]) single = false;
-        for (const Use& u : uses_[b][r]) {
-          if (consumer >= 0 && u.block != consumer) single = false;
-          consumer = u.block;
-        }
-      }
-      if (!single || consumer < 0 || consumer == b || touched[consumer] || !MatrixOf(consumer) ||
-          Period(consumer) != Period(b))
-        continue;
-      const std::vector<double> ca = *MatrixOf(consumer);
-      const FlatBlock& cb = m_.blocks[consumer];
-      const int crows = static_cast<int>(cb.block->outputs().size());
-      const int ccols = static_cast<int>(cb.drivers.size());
-      std::vector<SignalRef> nd;
-      auto column = [&](SignalRef s) {
-        for (size_t k = 0; k < nd.size(); ++k)
-          if (SameSignal(nd[k], s)) return static_cast<int>(k);
-        nd.push_back(s);
-        return static_cast<int>(nd.size() - 1);
-      };
-      std::vector<std::vector<std::pair<int, double>>> terms(crows);
-      for (int j = 0; j < ccols; ++j) {
-        const SignalRef d = cb.drivers[j];
-        for (int i = 0; i < crows; ++i) {
-          const double cij = ca[i * ccols + j];
-          if (d.connected() && d.block == b) {
-            for (int k = 0; k < cols; ++k)
-              terms[i].push_back({column(fb.drivers[k]), cij * a[d.port * cols + k]});
-          } else {
-            terms[i].push_back({column(d), cij});
-          }
-        }
-      }
-      std::vector<double> na(crows * nd.size(), 0.0);
-      for (int i = 0; i < crows; ++i)
-        for (const auto& [k, v] : terms[i]) na[i * nd.size() + k] += v;
-      std::vector<int> all_rows(crows);
-      for (int r = 0; r < crows; ++r) all_rows[r] = r;
-      Replace(consumer, all_rows, nd, std::move(na));
-      dead_[b] = true;
-      touched[consumer] = true;
-      touch();
+      if (!Trim(b, a) && !Bypass(b, a)) MultiplyIntoConsumer(b, a);
     }
-    return changed;
+    return changed_;
+  }
+
+  // A neighbour already changed in this pass.
+  bool Busy(int b) const {
+    bool busy = false;
+    for (const auto& row : uses_[b])
+      for (const Use& u : row) busy |= touched_[u.block];
+    for (const SignalRef& d : m_.blocks[b].drivers) busy |= d.connected() && touched_[d.block];
+    return busy;
+  }
+
+  void Touch(int b) {
+    touched_[b] = true;
+    for (const auto& row : uses_[b])
+      for (const Use& u : row) touched_[u.block] = true;
+    changed_ = true;
+  }
+
+  // Drops the rows nobody reads and the columns fed by nothing (or a 0).
+  bool Trim(int b, const std::vector<double>& a) {
+    const FlatBlock& fb = m_.blocks[b];
+    const int rows = static_cast<int>(fb.block->outputs().size());
+    const int cols = static_cast<int>(fb.drivers.size());
+    std::vector<int> keep_rows, keep_cols;
+    for (int r = 0; r < rows; ++r)
+      if (!uses_[b][r].empty() || probed_[b][r]) keep_rows.push_back(r);
+    for (int c = 0; c < cols; ++c)
+      if (!ZeroSource(fb.drivers[c])) keep_cols.push_back(c);
+    if (keep_rows.empty()) {
+      dead_[b] = true;
+      Touch(b);
+      return true;
+    }
+    if (static_cast<int>(keep_rows.size()) == rows && static_cast<int>(keep_cols.size()) == cols)
+      return false;
+    std::vector<double> na;
+    std::vector<SignalRef> nd;
+    for (int c : keep_cols) nd.push_back(fb.drivers[c]);
+    for (int r : keep_rows)
+      for (int c : keep_cols) na.push_back(a[r * cols + c]);
+    for (size_t nr = 0; nr < keep_rows.size(); ++nr)
+      for (const Use& u : uses_[b][keep_rows[nr]])
+        m_.blocks[u.block].drivers[u.input].port = static_cast<int>(nr);
+    for (Probe& p : m_.probes)
+      if (p.signal.block == b && !p.is_state())
+        p.signal.port = static_cast<int>(
+            std::find(keep_rows.begin(), keep_rows.end(), p.signal.port) - keep_rows.begin());
+    Replace(b, keep_rows, nd, std::move(na));
+    Touch(b);
+    return true;
+  }
+
+  // A pass-through (each row copies one input) is bypassed: each output is
+  // its input as its readers see it — the same when the input is made at
+  // this block's rate, or when every reader (and no probe) samples it at
+  // this rate.
+  bool Bypass(int b, const std::vector<double>& a) {
+    const FlatBlock& fb = m_.blocks[b];
+    const int rows = static_cast<int>(fb.block->outputs().size());
+    const int cols = static_cast<int>(fb.drivers.size());
+    std::vector<int> source(rows, -1);
+    bool identity = true;
+    for (int r = 0; r < rows && identity; ++r)
+      for (int c = 0; c < cols; ++c) {
+        const double v = a[r * cols + c];
+        if (v == 0) continue;
+        if (v != 1 || source[r] >= 0) identity = false;
+        source[r] = c;
+      }
+    for (int r = 0; r < rows; ++r) identity &= source[r] >= 0;
+    for (int r = 0; r < rows && identity && Period(b) != 1; ++r) {
+      const SignalRef in = fb.drivers[source[r]];
+      if (in.connected() && Period(in.block) == Period(b)) continue;
+      identity = ConsumersAtPeriod(b, Period(b)) && !probed_[b][r];
+    }
+    if (!identity) return false;
+    for (int r = 0; r < rows; ++r) {
+      const SignalRef through = fb.drivers[source[r]];
+      for (const Use& u : uses_[b][r]) m_.blocks[u.block].drivers[u.input] = through;
+      for (Probe& p : m_.probes)
+        if (!p.is_state() && SameSignal(p.signal, {b, r})) p.signal = through;
+    }
+    dead_[b] = true;
+    Touch(b);
+    return true;
+  }
+
+  // All outputs feed one linear consumer of this rate: multiplied into it.
+  bool MultiplyIntoConsumer(int b, const std::vector<double>& a) {
+    const FlatBlock& fb = m_.blocks[b];
+    const int rows = static_cast<int>(fb.block->outputs().size());
+    const int cols = static_cast<int>(fb.drivers.size());
+    int consumer = -1;
+    bool single = true;
+    for (int r = 0; r < rows; ++r) {
+      if (probed_[b][r]) single = false;
+      for (const Use& u : uses_[b][r]) {
+        if (consumer >= 0 && u.block != consumer) single = false;
+        consumer = u.block;
+      }
+    }
+    if (!single || consumer < 0 || consumer == b || touched_[consumer] || !MatrixOf(consumer) ||
+        Period(consumer) != Period(b))
+      return false;
+    const std::vector<double> ca = *MatrixOf(consumer);
+    const FlatBlock& cb = m_.blocks[consumer];
+    const int crows = static_cast<int>(cb.block->outputs().size());
+    const int ccols = static_cast<int>(cb.drivers.size());
+    std::vector<SignalRef> nd;
+    auto column = [&](SignalRef s) {
+      for (size_t k = 0; k < nd.size(); ++k)
+        if (SameSignal(nd[k], s)) return static_cast<int>(k);
+      nd.push_back(s);
+      return static_cast<int>(nd.size() - 1);
+    };
+    std::vector<std::vector<std::pair<int, double>>> terms(crows);
+    for (int j = 0; j < ccols; ++j) {
+      const SignalRef d = cb.drivers[j];
+      for (int i = 0; i < crows; ++i) {
+        const double cij = ca[i * ccols + j];
+        if (d.connected() && d.block == b) {
+          for (int k = 0; k < cols; ++k)
+            terms[i].push_back({column(fb.drivers[k]), cij * a[d.port * cols + k]});
+        } else {
+          terms[i].push_back({column(d), cij});
+        }
+      }
+    }
+    std::vector<double> na(crows * nd.size(), 0.0);
+    for (int i = 0; i < crows; ++i)
+      for (const auto& [k, v] : terms[i]) na[i * nd.size() + k] += v;
+    std::vector<int> all_rows(crows);
+    for (int r = 0; r < crows; ++r) all_rows[r] = r;
+    Replace(consumer, all_rows, nd, std::move(na));
+    dead_[b] = true;
+    touched_[consumer] = true;
+    Touch(b);
+    return true;
   }
 
   int Compact() {
@@ -257,6 +277,8 @@ class Fuser {
   std::vector<std::vector<bool>> probed_;
   std::vector<std::optional<std::vector<double>>> matrices_;  // per block, once found_
   std::vector<bool> found_;
+  std::vector<bool> touched_;  // in this pass
+  bool changed_ = false;
 };
 
 }  // namespace
