@@ -724,18 +724,32 @@ class Batcher {
                  std::vector<std::pair<int, int>>* drivers,
                  std::map<std::pair<int, int>, int>* states) {
     const Group& gr = groups_[g];
-    const Wiring& w = wiring_[g];
-    const int lanes = static_cast<int>(gr.lanes.size());
-    const int stride = (lanes + kLaneGroup - 1) / kLaneGroup * kLaneGroup;
-    const int n = static_cast<int>(gr.lanes[0].blocks.size());
     const std::string base = Parent(gr.lanes[0].path);
     bool same_parent = true;
     for (const Instance& in : gr.lanes) same_parent = same_parent && Parent(in.path) == base;
     const std::string prefix = same_parent ? base : "";
-    auto relative = [&](const std::string& path) {
-      return prefix.empty() ? path : path.substr(prefix.size() + 1);
-    };
+    long words = 0;
+    std::shared_ptr<BatchImpl> impl = Layout(g, &words);
+    Programs(g, impl.get());
+    Signature s = BatchSignature(g, at, prefix, words, impl.get(), moved, drivers, states);
+    FlatBlock out;
+    out.path = prefix;
+    out.type = "Batch";
+    out.where = m_.blocks[gr.lanes[0].blocks[0]].where;
+    out.block = std::make_unique<BatchBlock>(std::move(s), std::move(impl));
+    out.drivers.resize(drivers->size());
+    out.driver_where.resize(drivers->size());
+    return out;
+  }
 
+  // Where each position's rows are, its kernel and its lanes' blocks (moved
+  // out of the model), and the rows its inputs read; `words` counts them.
+  std::shared_ptr<BatchImpl> Layout(int g, long* words_out) {
+    const Group& gr = groups_[g];
+    const Wiring& w = wiring_[g];
+    const int lanes = static_cast<int>(gr.lanes.size());
+    const int stride = (lanes + kLaneGroup - 1) / kLaneGroup * kLaneGroup;
+    const int n = static_cast<int>(gr.lanes[0].blocks.size());
     auto impl = std::make_shared<BatchImpl>();
     impl->lanes = lanes;
     impl->stride = stride;
@@ -785,7 +799,17 @@ class Batcher {
     }
     impl->scratch_rows = scratch_base + scratch_row;
 
-    // The step programs.
+    *words_out = words;
+    return impl;
+  }
+
+  // The step programs: the Output phase, the Update phase, and both at once.
+  void Programs(int g, BatchImpl* impl) {
+    const Group& gr = groups_[g];
+    const Wiring& w = wiring_[g];
+    const int n = static_cast<int>(gr.lanes[0].blocks.size());
+    std::map<int, int> position;
+    for (int p = 0; p < n; ++p) position[gr.lanes[0].blocks[p]] = p;
     for (int p : w.order)
       if (w.for_outputs[p]) impl->output_phase.push_back({p, 0});
     for (int p : w.order)
@@ -814,10 +838,23 @@ class Batcher {
           if (u != p) impl->both_phase.push_back({u, 1});
       }
     }
+  }
 
-    // The signature: inputs (e, lane), outputs (o, lane), states (s, lane).
+  // The batch's signature: inputs (e, lane), outputs (o, lane), states (s,
+  // lane), with the diagram's names relative to `prefix`; where the lanes'
+  // outputs and states went (moved, states) and what drives the inputs.
+  Signature BatchSignature(int g, int at, const std::string& prefix, long words, BatchImpl* impl,
+                           std::map<std::pair<int, int>, SignalRef>* moved,
+                           std::vector<std::pair<int, int>>* drivers,
+                           std::map<std::pair<int, int>, int>* states) {
+    const Group& gr = groups_[g];
+    const Wiring& w = wiring_[g];
+    const int lanes = impl->lanes, stride = impl->stride;
+    const int n = static_cast<int>(gr.lanes[0].blocks.size());
+    auto relative = [&](const std::string& path) {
+      return prefix.empty() ? path : path.substr(prefix.size() + 1);
+    };
     Signature s;
-    FlatBlock out;
     for (size_t e = 0; e < w.externals.size(); ++e) {
       const auto [p, i] = w.externals[e];
       for (int l = 0; l < lanes; ++l) {
@@ -859,13 +896,7 @@ class Batcher {
     for (const Position& pos : impl->positions) linear = linear && pos.lanes[0]->linear();
     s.Linear(linear);
 
-    out.path = prefix;
-    out.type = "Batch";
-    out.where = m_.blocks[gr.lanes[0].blocks[0]].where;
-    out.block = std::make_unique<BatchBlock>(std::move(s), std::move(impl));
-    out.drivers.resize(drivers->size());
-    out.driver_where.resize(drivers->size());
-    return out;
+    return s;
   }
 
   Model& m_;
