@@ -375,6 +375,97 @@ class PyModel {
 
 // e2esim.sweep: the members of a sweep as `e2esim sweep` computes them
 // (engine/sweep/Sweep.h), returned instead of written.
+py::array_t<double> Array(const std::vector<double>& v) {
+  return py::array_t<double>(v.size(), v.data());
+}
+
+// Each member's setting, seed, status, time and message; the settings; the
+// definition and the probes.
+py::dict MembersAndProbes(const SweepDefinition& d, const SweepRunner& runner,
+                          const std::vector<MemberResult>& results) {
+  const long members = d.members();
+  py::dict out, member;
+  std::vector<std::int64_t> setting(members), status(members);
+  std::vector<std::uint64_t> seed_of(members);
+  std::vector<double> seconds(members);
+  py::list messages;
+  for (long m = 0; m < members; ++m) {
+    setting[m] = d.SettingOf(m);
+    seed_of[m] = d.SeedOf(m);
+    status[m] = results[m].ok ? 1 : 2;
+    seconds[m] = results[m].seconds;
+    messages.append(results[m].message);
+  }
+  member["setting"] = py::array_t<std::int64_t>(members, setting.data());
+  member["seed"] = py::array_t<std::uint64_t>(members, seed_of.data());
+  member["status"] = py::array_t<std::int64_t>(members, status.data());
+  member["seconds"] = Array(seconds);
+  member["message"] = messages;
+  py::dict settings;
+  for (size_t a = 0; a < d.axes.size(); ++a) {
+    py::list values;
+    for (long s = 0; s < d.settings(); ++s) values.append(d.Setting(s)[a]);
+    settings[py::str(d.axes[a].name)] = values;
+  }
+  out["members"] = member;
+  out["settings"] = settings;
+  out["definition"] = d.Describe();
+  py::list names, dx, units;
+  for (const SweepProbe& p : runner.probes()) {
+    names.append(p.name);
+    dx.append(p.dx);
+    units.append(p.unit);
+  }
+  out["probes"] = names;
+  out["dx"] = dx;
+  out["units"] = units;
+  return out;
+}
+
+// The spectra of an ASD sweep: per member, and the median and 5 and 95 %
+// quantiles over the seeds of each setting.
+void AsdResults(const SweepDefinition& d, const SweepRunner& runner,
+                const std::vector<MemberResult>& results, py::dict& out) {
+  const long members = d.members();
+  const size_t n = runner.probes().size();
+  const double nan = NAN;
+  std::vector<double> f;
+  for (const auto& r : results)
+    if (r.ok) f = r.frequencies;
+  const size_t nf = f.size();
+  py::dict asd, median, p05, p95;
+  for (size_t i = 0; i < n; ++i) {
+    std::vector<double> rows(members * nf, nan), q50(d.settings() * nf), q05(q50.size()),
+        q95(q50.size());
+    for (long m = 0; m < members; ++m)
+      if (results[m].ok)
+        std::copy(results[m].data[i].begin(), results[m].data[i].end(), rows.begin() + m * nf);
+    for (long s = 0; s < d.settings(); ++s)
+      for (size_t j = 0; j < nf; ++j) {
+        std::vector<double> column;
+        for (long r = 0; r < d.seeds; ++r)
+          if (results[s * d.seeds + r].ok) column.push_back(rows[(s * d.seeds + r) * nf + j]);
+        q50[s * nf + j] = Quantile(column, 0.5);
+        q05[s * nf + j] = Quantile(column, 0.05);
+        q95[s * nf + j] = Quantile(column, 0.95);
+      }
+    const py::str name(runner.probes()[i].name);
+    auto matrix = [&](const std::vector<double>& v, long rows_n) {
+      return py::array_t<double>({static_cast<py::ssize_t>(rows_n), static_cast<py::ssize_t>(nf)},
+                                 v.data());
+    };
+    asd[name] = matrix(rows, members);
+    median[name] = matrix(q50, d.settings());
+    p05[name] = matrix(q05, d.settings());
+    p95[name] = matrix(q95, d.settings());
+  }
+  out["f"] = Array(f);
+  out["asd"] = asd;
+  out["median"] = median;
+  out["p05"] = p05;
+  out["p95"] = p95;
+}
+
 py::dict Sweep(const std::string& file, const std::vector<std::string>& axes, long seeds,
                std::uint64_t seed, int threads, const std::string& reduce,
                std::optional<double> duration, std::optional<double> rate,
@@ -402,49 +493,14 @@ py::dict Sweep(const std::string& file, const std::vector<std::string>& axes, lo
                threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()),
                [&](MemberResult&& r) { results[r.member] = std::move(r); });
   }
-  auto array = [](const std::vector<double>& v) { return py::array_t<double>(v.size(), v.data()); };
-  py::dict out, member;
-  std::vector<std::int64_t> setting(members), status(members);
-  std::vector<std::uint64_t> seed_of(members);
-  std::vector<double> seconds(members);
-  py::list messages;
-  for (long m = 0; m < members; ++m) {
-    setting[m] = d.SettingOf(m);
-    seed_of[m] = d.SeedOf(m);
-    status[m] = results[m].ok ? 1 : 2;
-    seconds[m] = results[m].seconds;
-    messages.append(results[m].message);
-  }
-  member["setting"] = py::array_t<std::int64_t>(members, setting.data());
-  member["seed"] = py::array_t<std::uint64_t>(members, seed_of.data());
-  member["status"] = py::array_t<std::int64_t>(members, status.data());
-  member["seconds"] = array(seconds);
-  member["message"] = messages;
-  py::dict settings;
-  for (size_t a = 0; a < d.axes.size(); ++a) {
-    py::list values;
-    for (long s = 0; s < d.settings(); ++s) values.append(d.Setting(s)[a]);
-    settings[py::str(d.axes[a].name)] = values;
-  }
-  out["members"] = member;
-  out["settings"] = settings;
-  out["definition"] = d.Describe();
-  py::list names, dx, units;
-  for (const SweepProbe& p : runner.probes()) {
-    names.append(p.name);
-    dx.append(p.dx);
-    units.append(p.unit);
-  }
-  out["probes"] = names;
-  out["dx"] = dx;
-  out["units"] = units;
+  py::dict out = MembersAndProbes(d, runner, results);
   const size_t n = runner.probes().size();
   const double nan = NAN;
   auto per_member = [&](size_t i, size_t j) {
     std::vector<double> v(members, nan);
     for (long m = 0; m < members; ++m)
       if (results[m].ok) v[m] = results[m].data[i][j];
-    return array(v);
+    return Array(v);
   };
   switch (d.reduce) {
     case Reduce::kNone: {
@@ -453,7 +509,7 @@ py::dict Sweep(const std::string& file, const std::vector<std::string>& axes, lo
         py::dict r;
         if (results[m].ok)
           for (size_t i = 0; i < n; ++i)
-            r[py::str(runner.probes()[i].name)] = array(results[m].data[i]);
+            r[py::str(runner.probes()[i].name)] = Array(results[m].data[i]);
         runs.append(r);
       }
       out["runs"] = runs;
@@ -475,44 +531,9 @@ py::dict Sweep(const std::string& file, const std::vector<std::string>& axes, lo
       out["max"] = hi;
       break;
     }
-    case Reduce::kAsd: {
-      std::vector<double> f;
-      for (const auto& r : results)
-        if (r.ok) f = r.frequencies;
-      const size_t nf = f.size();
-      py::dict asd, median, p05, p95;
-      for (size_t i = 0; i < n; ++i) {
-        std::vector<double> rows(members * nf, nan), q50(d.settings() * nf), q05(q50.size()),
-            q95(q50.size());
-        for (long m = 0; m < members; ++m)
-          if (results[m].ok)
-            std::copy(results[m].data[i].begin(), results[m].data[i].end(), rows.begin() + m * nf);
-        for (long s = 0; s < d.settings(); ++s)
-          for (size_t j = 0; j < nf; ++j) {
-            std::vector<double> column;
-            for (long r = 0; r < d.seeds; ++r)
-              if (results[s * d.seeds + r].ok) column.push_back(rows[(s * d.seeds + r) * nf + j]);
-            q50[s * nf + j] = Quantile(column, 0.5);
-            q05[s * nf + j] = Quantile(column, 0.05);
-            q95[s * nf + j] = Quantile(column, 0.95);
-          }
-        const py::str name(runner.probes()[i].name);
-        auto matrix = [&](const std::vector<double>& v, long rows_n) {
-          return py::array_t<double>(
-              {static_cast<py::ssize_t>(rows_n), static_cast<py::ssize_t>(nf)}, v.data());
-        };
-        asd[name] = matrix(rows, members);
-        median[name] = matrix(q50, d.settings());
-        p05[name] = matrix(q05, d.settings());
-        p95[name] = matrix(q95, d.settings());
-      }
-      out["f"] = array(f);
-      out["asd"] = asd;
-      out["median"] = median;
-      out["p05"] = p05;
-      out["p95"] = p95;
+    case Reduce::kAsd:
+      AsdResults(d, runner, results, out);
       break;
-    }
   }
   return out;
 }
