@@ -146,6 +146,75 @@ struct LiftedSteps {
 
 long Lcm(long a, long b) { return a / std::gcd(a, b) * b; }
 
+// The rows of one step k of the lifted model: every signal, then the next
+// Z, as rows over (Z, e).
+struct StepRows {
+  const Model& model;
+  const std::vector<std::vector<std::pair<int, int>>>& inputs;
+  const std::vector<int>&x_at, &h_at;
+  const std::vector<BlockJacobian>& jac;
+  int n, ne;
+  std::vector<std::vector<Eigen::RowVectorXd>> sig;
+
+  // Input i of block b: its driver's row, plus the excitations added there.
+  Eigen::RowVectorXd InputRow(int b, int i) const {
+    Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(n + ne);
+    const SignalRef d = model.blocks[b].drivers[i];
+    if (d.connected() && !sig[d.block].empty()) row = sig[d.block][d.port];
+    for (int e = 0; e < ne; ++e)
+      for (const auto& [eb, ei] : inputs[e])
+        if (eb == b && ei == i) row(n + e) += 1;
+    return row;
+  }
+
+  // Every signal in execution order; a block off its step holds its outputs.
+  void Signals(long k) {
+    sig.assign(model.blocks.size(), {});
+    for (int b : model.order) {
+      const FlatBlock& fb = model.blocks[b];
+      const int nx = static_cast<int>(fb.block->state_names().size());
+      const int nu = static_cast<int>(fb.block->inputs().size());
+      const int ny = static_cast<int>(fb.block->outputs().size());
+      sig[b].assign(ny, Eigen::RowVectorXd::Zero(n + ne));
+      if (nu == 0) continue;
+      if (k % fb.period != 0) {
+        for (int r = 0; r < ny; ++r) sig[b][r](h_at[b] + r) = 1;
+        continue;
+      }
+      for (int r = 0; r < ny; ++r) {
+        for (int c = 0; c < nx; ++c) sig[b][r](x_at[b] + c) += jac[b].C(r, c);
+        if (fb.block->HasFeedthrough())
+          for (int i = 0; i < nu; ++i)
+            if (jac[b].D(r, i) != 0) sig[b][r] += jac[b].D(r, i) * InputRow(b, i);
+      }
+    }
+  }
+
+  // The next Z: states stepped (or kept, off their step), outputs held.
+  Eigen::MatrixXd Next(long k) const {
+    Eigen::MatrixXd next = Eigen::MatrixXd::Zero(n, n + ne);
+    for (int b = 0; b < static_cast<int>(model.blocks.size()); ++b) {
+      const FlatBlock& fb = model.blocks[b];
+      const int nx = static_cast<int>(fb.block->state_names().size());
+      const int nu = static_cast<int>(fb.block->inputs().size());
+      if (nu == 0) continue;
+      const bool on = k % fb.period == 0;
+      for (int c = 0; c < nx; ++c) {
+        if (!on) {
+          next(x_at[b] + c, x_at[b] + c) = 1;
+          continue;
+        }
+        for (int j = 0; j < nx; ++j) next(x_at[b] + c, x_at[b] + j) += jac[b].A(c, j);
+        for (int i = 0; i < nu; ++i)
+          if (jac[b].B(c, i) != 0) next.row(x_at[b] + c) += jac[b].B(c, i) * InputRow(b, i);
+      }
+      if (h_at[b] >= 0)
+        for (size_t r = 0; r < fb.block->outputs().size(); ++r) next.row(h_at[b] + r) = sig[b][r];
+    }
+    return next;
+  }
+};
+
 LiftedSteps Lift(const Model& model, const std::vector<std::vector<std::pair<int, int>>>& inputs,
                  const std::vector<SignalRef>& outputs) {
   const int nb = static_cast<int>(model.blocks.size());
@@ -181,58 +250,14 @@ LiftedSteps Lift(const Model& model, const std::vector<std::vector<std::pair<int
           u0(fb.block->inputs().size(), 0.0);
       jac[b] = Differentiate(*fb.block, x0, u0, {}, {k / fb.period, k / model.rate});
     }
-    std::vector<std::vector<Eigen::RowVectorXd>> sig(nb);
-    auto input_row = [&](int b, int i) {
-      Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(n + ne);
-      const SignalRef d = model.blocks[b].drivers[i];
-      if (d.connected() && !sig[d.block].empty()) row = sig[d.block][d.port];
-      for (int e = 0; e < ne; ++e)
-        for (const auto& [eb, ei] : inputs[e])
-          if (eb == b && ei == i) row(n + e) += 1;
-      return row;
-    };
-    for (int b : model.order) {
-      const FlatBlock& fb = model.blocks[b];
-      const int nx = static_cast<int>(fb.block->state_names().size());
-      const int nu = static_cast<int>(fb.block->inputs().size());
-      const int ny = static_cast<int>(fb.block->outputs().size());
-      sig[b].assign(ny, Eigen::RowVectorXd::Zero(n + ne));
-      if (nu == 0) continue;
-      if (k % fb.period != 0) {
-        for (int r = 0; r < ny; ++r) sig[b][r](h_at[b] + r) = 1;
-        continue;
-      }
-      for (int r = 0; r < ny; ++r) {
-        for (int c = 0; c < nx; ++c) sig[b][r](x_at[b] + c) += jac[b].C(r, c);
-        if (fb.block->HasFeedthrough())
-          for (int i = 0; i < nu; ++i)
-            if (jac[b].D(r, i) != 0) sig[b][r] += jac[b].D(r, i) * input_row(b, i);
-      }
-    }
-    Eigen::MatrixXd next = Eigen::MatrixXd::Zero(n, n + ne);
-    for (int b = 0; b < nb; ++b) {
-      const FlatBlock& fb = model.blocks[b];
-      const int nx = static_cast<int>(fb.block->state_names().size());
-      const int nu = static_cast<int>(fb.block->inputs().size());
-      if (nu == 0) continue;
-      const bool on = k % fb.period == 0;
-      for (int c = 0; c < nx; ++c) {
-        if (!on) {
-          next(x_at[b] + c, x_at[b] + c) = 1;
-          continue;
-        }
-        for (int j = 0; j < nx; ++j) next(x_at[b] + c, x_at[b] + j) += jac[b].A(c, j);
-        for (int i = 0; i < nu; ++i)
-          if (jac[b].B(c, i) != 0) next.row(x_at[b] + c) += jac[b].B(c, i) * input_row(b, i);
-      }
-      if (h_at[b] >= 0)
-        for (size_t r = 0; r < fb.block->outputs().size(); ++r) next.row(h_at[b] + r) = sig[b][r];
-    }
+    StepRows rows{model, inputs, x_at, h_at, jac, n, ne, {}};
+    rows.Signals(k);
+    const Eigen::MatrixXd next = rows.Next(k);
     l.M.push_back(next.leftCols(n));
     l.N.push_back(next.rightCols(ne));
     Eigen::MatrixXd cy(outputs.size(), n), dy(outputs.size(), ne);
     for (size_t o = 0; o < outputs.size(); ++o) {
-      const Eigen::RowVectorXd& row = sig[outputs[o].block][outputs[o].port];
+      const Eigen::RowVectorXd& row = rows.sig[outputs[o].block][outputs[o].port];
       cy.row(o) = row.leftCols(n);
       dy.row(o) = row.rightCols(ne);
     }
