@@ -19,54 +19,54 @@
 
 namespace e2e {
 
-int ModesCommand(const std::string& diagram, const std::vector<std::string>& sets, bool json,
-                 const std::string& normalize) {
-  Model m = LoadWithStandardPrimitives(diagram, AnalysisOptions(sets));
-  const LinearModel lin = Linearize(m, {}, {});
-  int other = 0;
-  std::vector<Mode> modes = OscillatingModes(lin, &other);
-  const std::vector<Eigenvalue> eig = Eigenvalues(lin);
-  const Eigenvalue::Stability stability = Stability(eig);
-  auto mode_stability = [](const Mode& md) {
-    return md.gamma > 0 ? "stable" : md.gamma == 0 ? "marginal" : "unstable";
-  };
-  if (!normalize.empty()) {
-    const auto it = std::find(lin.state_names.begin(), lin.state_names.end(), normalize);
-    if (it == lin.state_names.end()) {
-      std::string names;
-      for (const auto& s : lin.state_names) names += (names.empty() ? "" : ", ") + s;
-      throw DiagramError({}, "--normalize: no state '" + normalize + "' (states: " + names + ")");
-    }
-    const size_t k = it - lin.state_names.begin();
-    for (Mode& md : modes) {
-      const std::complex<double> scale = md.vector[k];
-      if (std::abs(scale) > 1e-12)
-        for (auto& c : md.vector) c /= scale;
-    }
+namespace {
+
+const char* ModeStability(const Mode& md) {
+  return md.gamma > 0 ? "stable" : md.gamma == 0 ? "marginal" : "unstable";
+}
+
+// Eigenvectors scaled so that state `normalize` has component 1.
+void Normalize(const LinearModel& lin, const std::string& normalize, std::vector<Mode>* modes) {
+  const auto it = std::find(lin.state_names.begin(), lin.state_names.end(), normalize);
+  if (it == lin.state_names.end()) {
+    std::string names;
+    for (const auto& s : lin.state_names) names += (names.empty() ? "" : ", ") + s;
+    throw DiagramError({}, "--normalize: no state '" + normalize + "' (states: " + names + ")");
   }
-  if (json) {
-    std::string out = "{\"modes\": [";
-    for (size_t j = 0; j < modes.size(); ++j) {
-      const Mode& md = modes[j];
-      out += fmt::format(
-          "{}\n  {{\"f_hz\": {}, \"q\": {}, \"gamma\": {}, \"stability\": \"{}\", \"vector\": {{",
-          j ? "," : "", JsonNumber(md.f_hz), JsonNumber(md.q), JsonNumber(md.gamma),
-          mode_stability(md));
-      for (size_t k = 0; k < md.vector.size(); ++k)
-        out += fmt::format("{}\"{}\": [{}, {}]", k ? ", " : "", lin.state_names[k],
-                           JsonNumber(md.vector[k].real()), JsonNumber(md.vector[k].imag()));
-      out += "}}";
-    }
-    out += fmt::format("\n], \"stability\": \"{}\", \"eigenvalues\": [", StabilityName(stability));
-    for (size_t j = 0; j < eig.size(); ++j)
-      out += fmt::format("{}\n  {{\"z\": [{}, {}], \"s\": [{}, {}], \"stability\": \"{}\"}}",
-                         j ? "," : "", JsonNumber(eig[j].z.real()), JsonNumber(eig[j].z.imag()),
-                         JsonNumber(eig[j].s.real()), JsonNumber(eig[j].s.imag()),
-                         StabilityName(eig[j].stability));
-    out += "\n]}\n";
-    std::fputs(out.c_str(), stdout);
-    return 0;
+  const size_t k = it - lin.state_names.begin();
+  for (Mode& md : *modes) {
+    const std::complex<double> scale = md.vector[k];
+    if (std::abs(scale) > 1e-12)
+      for (auto& c : md.vector) c /= scale;
   }
+}
+
+void PrintJson(const LinearModel& lin, const std::vector<Mode>& modes,
+               const std::vector<Eigenvalue>& eig, Eigenvalue::Stability stability) {
+  std::string out = "{\"modes\": [";
+  for (size_t j = 0; j < modes.size(); ++j) {
+    const Mode& md = modes[j];
+    out += fmt::format(
+        "{}\n  {{\"f_hz\": {}, \"q\": {}, \"gamma\": {}, \"stability\": \"{}\", \"vector\": {{",
+        j ? "," : "", JsonNumber(md.f_hz), JsonNumber(md.q), JsonNumber(md.gamma),
+        ModeStability(md));
+    for (size_t k = 0; k < md.vector.size(); ++k)
+      out += fmt::format("{}{}: [{}, {}]", k ? ", " : "", JsonString(lin.state_names[k]),
+                         JsonNumber(md.vector[k].real()), JsonNumber(md.vector[k].imag()));
+    out += "}}";
+  }
+  out += fmt::format("\n], \"stability\": \"{}\", \"eigenvalues\": [", StabilityName(stability));
+  for (size_t j = 0; j < eig.size(); ++j)
+    out += fmt::format("{}\n  {{\"z\": [{}, {}], \"s\": [{}, {}], \"stability\": \"{}\"}}",
+                       j ? "," : "", JsonNumber(eig[j].z.real()), JsonNumber(eig[j].z.imag()),
+                       JsonNumber(eig[j].s.real()), JsonNumber(eig[j].s.imag()),
+                       StabilityName(eig[j].stability));
+  out += "\n]}\n";
+  std::fputs(out.c_str(), stdout);
+}
+
+void PrintText(const Model& m, const LinearModel& lin, const std::vector<Mode>& modes, int other,
+               const std::vector<Eigenvalue>& eig, Eigenvalue::Stability stability) {
   fmt::print("{}: {} states, {} oscillating modes, {} other eigenvalues; the diagram is {}\n",
              m.name, lin.state_names.size(), modes.size(), other,
              stability == Eigenvalue::kStable     ? "stable"
@@ -88,7 +88,7 @@ int ModesCommand(const std::string& diagram, const std::vector<std::string>& set
                            lin.state_names[idx[k]], std::abs(c), std::arg(c) * 180 / M_PI);
     }
     fmt::print("  {:>4}  {:>12.6f}  {:>12.5g}  {:>12.5g}  {:>8}   {}\n", j + 1, md.f_hz, md.q,
-               md.gamma, mode_stability(md), parts);
+               md.gamma, ModeStability(md), parts);
   }
   // Every eigenvalue, the real ones too (an integrator, a runaway).
   fmt::print("eigenvalues ({}):\n  {:>24}  {:>26}  {:>8}\n", eig.size(), "z", "s = rate·ln z [1/s]",
@@ -100,6 +100,23 @@ int ModesCommand(const std::string& diagram, const std::vector<std::string>& set
     const std::string d = fb.block->Describe();
     if (!d.empty()) fmt::print("{}: {}\n", fb.path, d);
   }
+}
+
+}  // namespace
+
+int ModesCommand(const std::string& diagram, const std::vector<std::string>& sets, bool json,
+                 const std::string& normalize) {
+  Model m = LoadWithStandardPrimitives(diagram, AnalysisOptions(sets));
+  const LinearModel lin = Linearize(m, {}, {});
+  int other = 0;
+  std::vector<Mode> modes = OscillatingModes(lin, &other);
+  const std::vector<Eigenvalue> eig = Eigenvalues(lin);
+  const Eigenvalue::Stability stability = Stability(eig);
+  if (!normalize.empty()) Normalize(lin, normalize, &modes);
+  if (json)
+    PrintJson(lin, modes, eig, stability);
+  else
+    PrintText(m, lin, modes, other, eig, stability);
   return 0;
 }
 
