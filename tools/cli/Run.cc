@@ -126,12 +126,8 @@ class Hdf5Recorder {
   std::chrono::steady_clock::time_point last_flush_;
 };
 
-}  // namespace
-
-int RunCommand(const RunArgs& args) {
-  // From the start: a signal during loading stops the run at its first step,
-  // and none can fall between the temporary file and the handlers.
-  const StopOnSignals stop;
+// Loaded and compiled as `run` executes it, with the warnings it gives.
+Model LoadForRun(const RunArgs& args) {
   ModelOptions options;
   options.sets = ParseSets(args.sets);
   options.duration = args.duration;
@@ -154,6 +150,16 @@ int RunCommand(const RunArgs& args) {
               << " shares nothing: the threads share batches' lanes, and there is none (" << why
               << ")\n";
   }
+  return model;
+}
+
+}  // namespace
+
+int RunCommand(const RunArgs& args) {
+  // From the start: a signal during loading stops the run at its first step,
+  // and none can fall between the temporary file and the handlers.
+  const StopOnSignals stop;
+  Model model = LoadForRun(args);
   Simulator sim(model, args.threads);
 
   const bool hdf5 = HasHdf5Extension(args.output);
