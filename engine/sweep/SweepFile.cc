@@ -242,62 +242,71 @@ std::int64_t SweepFile::Dataset(const std::string& name) {
   return d;
 }
 
+void SweepFile::WriteRun(const MemberResult& r) {
+  const std::string what = fmt::format("member {}", r.member);
+  const std::string group = RunName(r.member);
+  if (H5Lexists(file_, "/runs", H5P_DEFAULT) > 0 &&
+      H5Lexists(file_, group.c_str(), H5P_DEFAULT) > 0)
+    H5Ldelete(file_, group.c_str(), H5P_DEFAULT);  // left by an interrupted sweep
+  for (size_t i = 0; i < probes_.size(); ++i) {
+    const SweepProbe& p = probes_[i];
+    const std::vector<double>& x = r.data[i];
+    const hsize_t n = x.size(), chunk = std::min<hsize_t>(std::max<hsize_t>(n, 1), 16384);
+    const Handle space{H5Screate_simple(1, &n, nullptr), H5Sclose};
+    const Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+    bool ok = H5Pset_chunk(dcpl.id, 1, &chunk) >= 0 && H5Pset_shuffle(dcpl.id) >= 0 &&
+              H5Pset_deflate(dcpl.id, 1) >= 0;
+    const Handle lcpl{Intermediate(), H5Pclose};
+    const Handle d{H5Dcreate2(file_, (group + "/" + p.name).c_str(), H5T_IEEE_F64LE, space.id,
+                              lcpl.id, dcpl.id, H5P_DEFAULT),
+                   H5Dclose};
+    const double x0 = 0;
+    ok = ok && d.id >= 0 &&
+         (n == 0 ||
+          H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()) >= 0) &&
+         WriteTextAttribute(d.id, "name", p.name) &&
+         WriteTextAttribute(d.id, "channel", p.channel) &&
+         WriteTextAttribute(d.id, "unit", p.unit) &&
+         WriteNumberAttribute(d.id, "x0", H5T_NATIVE_DOUBLE, &x0) &&
+         WriteNumberAttribute(d.id, "epoch", H5T_NATIVE_DOUBLE, &x0) &&
+         WriteNumberAttribute(d.id, "dx", H5T_NATIVE_DOUBLE, &p.dx);
+    Check(ok, what + "'s probe " + p.name);
+  }
+}
+
+void SweepFile::WriteSpectra(const MemberResult& r) {
+  const hsize_t m = r.member;
+  const std::string what = fmt::format("member {}", r.member);
+  for (size_t i = 0; i < probes_.size(); ++i) {
+    const std::string base = "/asd/" + probes_[i].name;
+    const hsize_t nf = r.data[i].size();
+    if (H5Lexists(file_, "/asd", H5P_DEFAULT) <= 0 ||
+        H5Lexists(file_, base.c_str(), H5P_DEFAULT) <= 0) {
+      const double nan = NAN;
+      const Handle rows{CreateDataset(file_, base + "/members", H5T_IEEE_F64LE,
+                                      {hsize_t(definition_.members()), nf}, &nan),
+                        H5Dclose};
+      const Handle f{CreateDataset(file_, base + "/f", H5T_IEEE_F64LE, {nf}, nullptr), H5Dclose};
+      Check(rows.id >= 0 && f.id >= 0 &&
+                H5Dwrite(f.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                         r.frequencies.data()) >= 0,
+            base);
+    }
+    const Handle rows{Dataset(base + "/members"), H5Dclose};
+    Check(WriteRow(rows.id, H5T_NATIVE_DOUBLE, m, nf, r.data[i].data()), what);
+  }
+}
+
 void SweepFile::Write(const MemberResult& r) {
   const hsize_t m = r.member;
   const std::string what = fmt::format("member {}", r.member);
   if (r.ok) {
     switch (definition_.reduce) {
-      case Reduce::kNone: {
-        const std::string group = RunName(r.member);
-        if (H5Lexists(file_, "/runs", H5P_DEFAULT) > 0 &&
-            H5Lexists(file_, group.c_str(), H5P_DEFAULT) > 0)
-          H5Ldelete(file_, group.c_str(), H5P_DEFAULT);  // left by an interrupted sweep
-        for (size_t i = 0; i < probes_.size(); ++i) {
-          const SweepProbe& p = probes_[i];
-          const std::vector<double>& x = r.data[i];
-          const hsize_t n = x.size(), chunk = std::min<hsize_t>(std::max<hsize_t>(n, 1), 16384);
-          const Handle space{H5Screate_simple(1, &n, nullptr), H5Sclose};
-          const Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
-          bool ok = H5Pset_chunk(dcpl.id, 1, &chunk) >= 0 && H5Pset_shuffle(dcpl.id) >= 0 &&
-                    H5Pset_deflate(dcpl.id, 1) >= 0;
-          const Handle lcpl{Intermediate(), H5Pclose};
-          const Handle d{H5Dcreate2(file_, (group + "/" + p.name).c_str(), H5T_IEEE_F64LE, space.id,
-                                    lcpl.id, dcpl.id, H5P_DEFAULT),
-                         H5Dclose};
-          const double x0 = 0;
-          ok = ok && d.id >= 0 &&
-               (n == 0 ||
-                H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()) >= 0) &&
-               WriteTextAttribute(d.id, "name", p.name) &&
-               WriteTextAttribute(d.id, "channel", p.channel) &&
-               WriteTextAttribute(d.id, "unit", p.unit) &&
-               WriteNumberAttribute(d.id, "x0", H5T_NATIVE_DOUBLE, &x0) &&
-               WriteNumberAttribute(d.id, "epoch", H5T_NATIVE_DOUBLE, &x0) &&
-               WriteNumberAttribute(d.id, "dx", H5T_NATIVE_DOUBLE, &p.dx);
-          Check(ok, what + "'s probe " + p.name);
-        }
+      case Reduce::kNone:
+        WriteRun(r);
         break;
-      }
       case Reduce::kAsd:
-        for (size_t i = 0; i < probes_.size(); ++i) {
-          const std::string base = "/asd/" + probes_[i].name;
-          const hsize_t nf = r.data[i].size();
-          if (H5Lexists(file_, "/asd", H5P_DEFAULT) <= 0 ||
-              H5Lexists(file_, base.c_str(), H5P_DEFAULT) <= 0) {
-            const double nan = NAN;
-            const Handle rows{CreateDataset(file_, base + "/members", H5T_IEEE_F64LE,
-                                            {hsize_t(definition_.members()), nf}, &nan),
-                              H5Dclose};
-            const Handle f{CreateDataset(file_, base + "/f", H5T_IEEE_F64LE, {nf}, nullptr),
-                           H5Dclose};
-            Check(rows.id >= 0 && f.id >= 0 &&
-                      H5Dwrite(f.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                               r.frequencies.data()) >= 0,
-                  base);
-          }
-          const Handle rows{Dataset(base + "/members"), H5Dclose};
-          Check(WriteRow(rows.id, H5T_NATIVE_DOUBLE, m, nf, r.data[i].data()), what);
-        }
+        WriteSpectra(r);
         break;
       case Reduce::kRms:
         for (size_t i = 0; i < probes_.size(); ++i) {

@@ -51,6 +51,10 @@ class SweepFile {
  private:
   std::int64_t Dataset(const std::string& name);
   void Check(bool ok, const std::string& what) const;
+  // A member's results, by the sweep's reduction: every probe's series
+  // (none), its spectra (asd).
+  void WriteRun(const MemberResult& r);
+  void WriteSpectra(const MemberResult& r);
   std::string path_;
   SweepDefinition definition_;
   std::vector<SweepProbe> probes_;
