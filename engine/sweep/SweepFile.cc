@@ -370,9 +370,10 @@ std::pair<long, long> ParseMemberRange(const std::string& text, long members) {
   return {from, to};
 }
 
-long MergeSweepFiles(const std::vector<std::string>& parts, const std::string& out) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  if (parts.empty()) throw DiagramError({}, "merge: give the parts' files");
+namespace {
+
+// The sweep definition the parts share (an error if one holds another).
+std::string CommonDefinition(const std::vector<std::string>& parts) {
   std::string definition;
   for (const auto& p : parts) {
     if (H5Fis_hdf5(p.c_str()) <= 0) throw DiagramError({p, 0}, "not an HDF5 file a sweep wrote");
@@ -383,6 +384,92 @@ long MergeSweepFiles(const std::vector<std::string>& parts, const std::string& o
     if (d != definition)
       throw DiagramError({p, 0}, "holds another sweep than " + parts[0] + " (" + d + ")");
   }
+  return definition;
+}
+
+// The probes' datasets of a part (the kind of its sweep).
+std::vector<std::string> ProbeTables(hid_t part) {
+  std::vector<std::string> tables;
+  for (const char* group : {"/rms", "/min", "/max", "/asd"}) {
+    if (H5Lexists(part, group, H5P_DEFAULT) <= 0) continue;
+    const Handle g{H5Gopen2(part, group, H5P_DEFAULT), H5Gclose};
+    hsize_t count = 0;
+    H5Gget_num_objs(g.id, &count);
+    for (hsize_t i = 0; i < count; ++i) {
+      char name[1024];
+      H5Gget_objname_by_idx(g.id, i, name, sizeof name);
+      tables.push_back(std::string(group) + "/" + name + (group[1] == 'a' ? "/members" : ""));
+    }
+  }
+  return tables;
+}
+
+// Member m of `part` copied into `file`: its run or its rows, its seconds,
+// message and status; false on a failed write.
+bool MergeMember(hid_t file, hid_t part, long m, const std::string& reduce,
+                 const std::vector<std::string>& tables, const std::vector<std::int8_t>& theirs,
+                 const std::vector<double>& seconds, const std::vector<char*>& messages,
+                 hid_t text) {
+  bool ok = true;
+  if (reduce == "none") {
+    const std::string run = RunName(m);
+    if (H5Lexists(file, "/runs", H5P_DEFAULT) <= 0) {
+      const Handle g{H5Gcreate2(file, "/runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose};
+    }
+    if (theirs[m] == 1)
+      ok = H5Ocopy(part, run.c_str(), file, run.c_str(), H5P_DEFAULT, H5P_DEFAULT) >= 0;
+  }
+  for (const std::string& t : tables) {
+    if (theirs[m] != 1) break;
+    std::vector<hsize_t> dims;
+    const std::vector<double> all = ReadDoubles(part, t, &dims);
+    const size_t width = dims.size() == 2 ? dims[1] : 1;
+    if (H5Lexists(file, t.c_str(), H5P_DEFAULT) <= 0) {  // the first part ran none
+      const double nan = NAN;
+      std::vector<hsize_t> shape = dims;
+      const Handle d{CreateDataset(file, t, H5T_IEEE_F64LE, shape, &nan), H5Dclose};
+      ok = ok && d.id >= 0;
+      if (t.rfind("/asd/", 0) == 0) {
+        const std::string f = t.substr(0, t.size() - 8) + "/f";
+        if (H5Lexists(file, f.c_str(), H5P_DEFAULT) <= 0)
+          ok = ok && H5Ocopy(part, f.c_str(), file, f.c_str(), H5P_DEFAULT, H5P_DEFAULT) >= 0;
+      }
+    }
+    const Handle d{H5Dopen2(file, t.c_str(), H5P_DEFAULT), H5Dclose};
+    ok = ok && d.id >= 0 && all.size() >= (m + 1) * width &&
+         WriteRow(d.id, H5T_NATIVE_DOUBLE, m, width, &all[m * width]);
+  }
+  const Handle st{H5Dopen2(file, "/members/status", H5P_DEFAULT), H5Dclose};
+  const Handle sec{H5Dopen2(file, "/members/seconds", H5P_DEFAULT), H5Dclose};
+  const Handle msg{H5Dopen2(file, "/members/message", H5P_DEFAULT), H5Dclose};
+  ok = ok && WriteRow(sec.id, H5T_NATIVE_DOUBLE, m, 1, &seconds[m]) &&
+       WriteRow(msg.id, text, m, 1, &messages[m]) &&
+       WriteRow(st.id, H5T_NATIVE_INT8, m, 1, &theirs[m]);
+  return ok;
+}
+
+// The ASDs' percentiles over the seeds, recomputed from every member merged.
+bool RefreshSpectra(hid_t file, long settings, long seeds, const std::vector<std::int8_t>& status) {
+  std::vector<SweepProbe> probes;
+  if (H5Lexists(file, "/asd", H5P_DEFAULT) > 0) {
+    const Handle g{H5Gopen2(file, "/asd", H5P_DEFAULT), H5Gclose};
+    hsize_t count = 0;
+    H5Gget_num_objs(g.id, &count);
+    for (hsize_t i = 0; i < count; ++i) {
+      char name[1024];
+      H5Gget_objname_by_idx(g.id, i, name, sizeof name);
+      probes.push_back({name, "", "", 0});
+    }
+  }
+  return WriteAsdSummaries(file, settings, seeds, status, probes);
+}
+
+}  // namespace
+
+long MergeSweepFiles(const std::vector<std::string>& parts, const std::string& out) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (parts.empty()) throw DiagramError({}, "merge: give the parts' files");
+  CommonDefinition(parts);
   std::error_code ec;
   std::filesystem::copy_file(parts[0], out, std::filesystem::copy_options::overwrite_existing, ec);
   if (ec) throw RunError("cannot write '" + out + "': " + ec.message());
@@ -411,81 +498,20 @@ long MergeSweepFiles(const std::vector<std::string>& parts, const std::string& o
         !ReadAll(part.id, "/members/seconds", H5T_NATIVE_DOUBLE, &seconds) ||
         !ReadAll(part.id, "/members/message", text.id, &messages))
       throw RunError("cannot read the members of '" + parts[k] + "'");
-    // The probes' datasets of this kind of sweep.
-    std::vector<std::string> tables;
-    for (const char* group : {"/rms", "/min", "/max", "/asd"}) {
-      if (H5Lexists(part.id, group, H5P_DEFAULT) <= 0) continue;
-      const Handle g{H5Gopen2(part.id, group, H5P_DEFAULT), H5Gclose};
-      hsize_t count = 0;
-      H5Gget_num_objs(g.id, &count);
-      for (hsize_t i = 0; i < count; ++i) {
-        char name[1024];
-        H5Gget_objname_by_idx(g.id, i, name, sizeof name);
-        tables.push_back(std::string(group) + "/" + name + (group[1] == 'a' ? "/members" : ""));
-      }
-    }
+    const std::vector<std::string> tables = ProbeTables(part.id);
     for (long m = 0; m < members; ++m) {
       if (theirs[m] == 0) continue;
       if (status[m] != 0)
         throw DiagramError({parts[k], 0}, fmt::format("member {} was run by two parts", m));
-      bool ok = true;
-      if (reduce == "none") {
-        const std::string run = RunName(m);
-        if (H5Lexists(file.id, "/runs", H5P_DEFAULT) <= 0) {
-          const Handle g{H5Gcreate2(file.id, "/runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                         H5Gclose};
-        }
-        if (theirs[m] == 1)
-          ok = H5Ocopy(part.id, run.c_str(), file.id, run.c_str(), H5P_DEFAULT, H5P_DEFAULT) >= 0;
-      }
-      for (const std::string& t : tables) {
-        if (theirs[m] != 1) break;
-        std::vector<hsize_t> dims;
-        const std::vector<double> all = ReadDoubles(part.id, t, &dims);
-        const size_t width = dims.size() == 2 ? dims[1] : 1;
-        if (H5Lexists(file.id, t.c_str(), H5P_DEFAULT) <= 0) {  // the first part ran none
-          const double nan = NAN;
-          std::vector<hsize_t> shape = dims;
-          const Handle d{CreateDataset(file.id, t, H5T_IEEE_F64LE, shape, &nan), H5Dclose};
-          ok = ok && d.id >= 0;
-          if (t.rfind("/asd/", 0) == 0) {
-            const std::string f = t.substr(0, t.size() - 8) + "/f";
-            if (H5Lexists(file.id, f.c_str(), H5P_DEFAULT) <= 0)
-              ok = ok &&
-                   H5Ocopy(part.id, f.c_str(), file.id, f.c_str(), H5P_DEFAULT, H5P_DEFAULT) >= 0;
-          }
-        }
-        const Handle d{H5Dopen2(file.id, t.c_str(), H5P_DEFAULT), H5Dclose};
-        ok = ok && d.id >= 0 && all.size() >= (m + 1) * width &&
-             WriteRow(d.id, H5T_NATIVE_DOUBLE, m, width, &all[m * width]);
-      }
-      const Handle st{H5Dopen2(file.id, "/members/status", H5P_DEFAULT), H5Dclose};
-      const Handle sec{H5Dopen2(file.id, "/members/seconds", H5P_DEFAULT), H5Dclose};
-      const Handle msg{H5Dopen2(file.id, "/members/message", H5P_DEFAULT), H5Dclose};
-      ok = ok && WriteRow(sec.id, H5T_NATIVE_DOUBLE, m, 1, &seconds[m]) &&
-           WriteRow(msg.id, text.id, m, 1, &messages[m]) &&
-           WriteRow(st.id, H5T_NATIVE_INT8, m, 1, &theirs[m]);
-      if (!ok) throw RunError(fmt::format("cannot merge member {} into '{}'", m, out));
+      if (!MergeMember(file.id, part.id, m, reduce, tables, theirs, seconds, messages, text.id))
+        throw RunError(fmt::format("cannot merge member {} into '{}'", m, out));
       status[m] = theirs[m];
     }
   }
   long missing = 0, failed = 0;
   for (const auto s : status) missing += s == 0, failed += s == 2;
-  if (reduce == "asd") {
-    std::vector<SweepProbe> probes;
-    if (H5Lexists(file.id, "/asd", H5P_DEFAULT) > 0) {
-      const Handle g{H5Gopen2(file.id, "/asd", H5P_DEFAULT), H5Gclose};
-      hsize_t count = 0;
-      H5Gget_num_objs(g.id, &count);
-      for (hsize_t i = 0; i < count; ++i) {
-        char name[1024];
-        H5Gget_objname_by_idx(g.id, i, name, sizeof name);
-        probes.push_back({name, "", "", 0});
-      }
-    }
-    if (!WriteAsdSummaries(file.id, settings, seeds, status, probes))
-      throw RunError("cannot write the ASDs' percentiles to '" + out + "'");
-  }
+  if (reduce == "asd" && !RefreshSpectra(file.id, settings, seeds, status))
+    throw RunError("cannot write the ASDs' percentiles to '" + out + "'");
   const std::string s = missing
                             ? fmt::format("incomplete: {} of {} members not run", missing, members)
                         : failed ? fmt::format("complete; {} of {} members failed", failed, members)
