@@ -49,19 +49,20 @@ std::map<std::string, std::array<FotonSection, 10>>::iterator Module(FotonFile& 
 }
 }  // namespace
 
-FotonFile ParseFoton(const std::string& text, const std::string& path) {
-  std::istringstream in(text);
-  FotonFile f;
-  f.path = path;
+namespace {
+
+// The lines of one file, read into a FotonFile; each method takes line i
+// (and may consume the lines that continue it).
+struct FotonParser {
+  const std::string& path;
   std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines.push_back(line);
-  }
-  auto fail = [&](size_t i, const std::string& msg) {
+  FotonFile f;
+
+  [[noreturn]] void fail(size_t i, const std::string& msg) const {
     throw DiagramError({path, static_cast<int>(i + 1)}, msg);
-  };
-  auto numbers = [&](size_t i, const std::vector<std::string>& w, size_t from, size_t count) {
+  }
+  std::array<double, 4> numbers(size_t i, const std::vector<std::string>& w, size_t from,
+                                size_t count) const {
     std::array<double, 4> c{};
     for (size_t j = 0; j < count; ++j) {
       if (from + j >= w.size()) fail(i, "expected 4 coefficients a1 a2 b1 b2");
@@ -69,49 +70,45 @@ FotonFile ParseFoton(const std::string& text, const std::string& path) {
         fail(i, "'" + w[from + j] + "' is not a finite number");
     }
     return c;
-  };
-  for (size_t i = 0; i < lines.size(); ++i) {
-    const std::vector<std::string> w = SplitWords(lines[i]);
-    if (w.empty()) continue;
-    if (w[0][0] == '#') {
-      std::vector<std::string> h = w;
-      if (h[0] == "#")
-        h.erase(h.begin());
-      else
-        h[0] = h[0].substr(1);
-      if (h.empty()) continue;
-      if (h[0] == "MODULES") {
-        for (size_t j = 1; j < h.size(); ++j) f.modules[h[j]];
-      } else if (h[0] == "SAMPLING") {
-        // "# SAMPLING RATE 16384" is the file's; "# SAMPLING MODULE 2048" one module's.
-        double rate = 0;
-        if (h.size() < 3 || !ToNumber(h.back(), &rate) || !(rate > 0) || !std::isfinite(rate))
-          fail(i,
-               "bad sampling rate line (expected # SAMPLING RATE <Hz> or # SAMPLING <module> "
-               "<Hz>)");
-        if (h[1] == "RATE") {
-          f.rate = rate;
-          f.rate_line = static_cast<int>(i + 1);
-        } else {
-          f.module_rate[h[1]] = {rate, static_cast<int>(i + 1)};
-        }
-      } else if (h[0] == "DESIGN" && h.size() >= 3) {
-        auto it = Module(f, h[1], i);
-        double index;
-        if (!ToNumber(h[2], &index) || index < 0 || index > 9 || index != static_cast<int>(index))
-          fail(i, "section index '" + h[2] + "' must be 0–9");
-        std::string design;
-        for (size_t j = 3; j < h.size(); ++j) design += h[j];
-        while (!design.empty() && design.back() == '\\' && i + 1 < lines.size()) {
-          design.pop_back();
-          std::string next = Trim(lines[++i]);
-          if (!next.empty() && next[0] == '#') next = Trim(next.substr(1));
-          for (const auto& part : SplitWords(next)) design += part;
-        }
-        it->second[static_cast<int>(index)].design = design;
+  }
+
+  // A comment line: # MODULES, # SAMPLING, # DESIGN (others are ignored).
+  void Header(size_t& i, const std::vector<std::string>& h) {
+    if (h[0] == "MODULES") {
+      for (size_t j = 1; j < h.size(); ++j) f.modules[h[j]];
+    } else if (h[0] == "SAMPLING") {
+      // "# SAMPLING RATE 16384" is the file's; "# SAMPLING MODULE 2048" one module's.
+      double rate = 0;
+      if (h.size() < 3 || !ToNumber(h.back(), &rate) || !(rate > 0) || !std::isfinite(rate))
+        fail(i,
+             "bad sampling rate line (expected # SAMPLING RATE <Hz> or # SAMPLING <module> "
+             "<Hz>)");
+      if (h[1] == "RATE") {
+        f.rate = rate;
+        f.rate_line = static_cast<int>(i + 1);
+      } else {
+        f.module_rate[h[1]] = {rate, static_cast<int>(i + 1)};
       }
-      continue;
+    } else if (h[0] == "DESIGN" && h.size() >= 3) {
+      auto it = Module(f, h[1], i);
+      double index;
+      if (!ToNumber(h[2], &index) || index < 0 || index > 9 || index != static_cast<int>(index))
+        fail(i, "section index '" + h[2] + "' must be 0–9");
+      std::string design;
+      for (size_t j = 3; j < h.size(); ++j) design += h[j];
+      while (!design.empty() && design.back() == '\\' && i + 1 < lines.size()) {
+        design.pop_back();
+        std::string next = Trim(lines[++i]);
+        if (!next.empty() && next[0] == '#') next = Trim(next.substr(1));
+        for (const auto& part : SplitWords(next)) design += part;
+      }
+      it->second[static_cast<int>(index)].design = design;
     }
+  }
+
+  // A filter's line: module, index, type, sections, ramp, timeout, name,
+  // gain and its first section's a1 a2 b1 b2; then its other sections.
+  void Coefficients(size_t& i, const std::vector<std::string>& w) {
     if (w.size() < 12)
       fail(i,
            "a coefficient line needs 12 fields (module, index, type, sections, ramp, "
@@ -154,7 +151,33 @@ FotonFile ParseFoton(const std::string& text, const std::string& path) {
       s.coefficients.push_back(numbers(i, more, 0, 4));
     }
   }
-  return f;
+};
+
+}  // namespace
+
+FotonFile ParseFoton(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
+  FotonParser p{path, {}, {}};
+  p.f.path = path;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    p.lines.push_back(line);
+  }
+  for (size_t i = 0; i < p.lines.size(); ++i) {
+    const std::vector<std::string> w = SplitWords(p.lines[i]);
+    if (w.empty()) continue;
+    if (w[0][0] != '#') {
+      p.Coefficients(i, w);
+      continue;
+    }
+    std::vector<std::string> h = w;
+    if (h[0] == "#")
+      h.erase(h.begin());
+    else
+      h[0] = h[0].substr(1);
+    if (!h.empty()) p.Header(i, h);
+  }
+  return p.f;
 }
 
 }  // namespace e2e
