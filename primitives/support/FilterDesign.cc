@@ -552,7 +552,14 @@ class DesignParser {
   // other factors of a design are prewarped root by root (Bilinear), so the
   // roots are stored here already unwarped by that rule: the product then
   // comes out right.
-  AnalogZpk Classic(const std::string& f, const std::vector<Arg>& a, size_t at) {
+  // What a classic design says: its band and edges (Hz), and its order.
+  struct Band {
+    std::string type;
+    bool high, pass, stop;
+    int n;
+    double edge, edge2;
+  };
+  Band ClassicBand(const std::string& f, const std::vector<Arg>& a, size_t at) const {
     auto text = [&](size_t i) {
       if (i >= a.size() || a[i].kind != Arg::kString)
         throw DesignError(at, f + " needs a type first: \"LowPass\", \"HighPass\", "
@@ -595,8 +602,16 @@ class DesignParser {
     if (rate_ > 0 && std::max(edge, edge2) >= rate_ / 2)
       throw DesignError(a[edge_arg].at, "the edge is not below Nyquist");
 
-    std::vector<Complex> zeros, poles;
-    double dc = 1;
+    return {type, high, pass, stop, n, edge, edge2};
+  }
+
+  // The normalized analog prototype's roots and its DC gain.
+  void Prototype(const std::string& f, const std::vector<Arg>& a, size_t at, int n,
+                 std::vector<Complex>* zeros_out, std::vector<Complex>* poles_out,
+                 double* dc_out) const {
+    std::vector<Complex>& zeros = *zeros_out;
+    std::vector<Complex>& poles = *poles_out;
+    double& dc = *dc_out;
     if (f == "butter") {
       for (int k = 1; k <= n; ++k)
         poles.push_back(std::polar(1.0, M_PI * (2.0 * k + n - 1) / (2 * n)));
@@ -645,7 +660,15 @@ class DesignParser {
       if (std::fabs(p.imag()) < 1e-14 * std::abs(p)) p = p.real();
     for (Complex& z : zeros)
       if (std::fabs(z.real()) < 1e-14 * std::abs(z)) z = Complex(0, z.imag());
+  }
 
+  // The prototype moved to the band's edges (prewarped), its gain set, and
+  // stored unwarped.
+  AnalogZpk Transform(const Band& band, const std::vector<Complex>& zeros,
+                      const std::vector<Complex>& poles, double dc) const {
+    const std::string& type = band.type;
+    const bool high = band.high, pass = band.pass, stop = band.stop;
+    const double edge = band.edge, edge2 = band.edge2;
     // The edges, prewarped.
     const double c = 2 * rate_;
     auto warp = [&](double hz) {
@@ -714,6 +737,14 @@ class DesignParser {
       out.gain *= gain_scale;
     }
     return out;
+  }
+
+  AnalogZpk Classic(const std::string& f, const std::vector<Arg>& a, size_t at) const {
+    const Band band = ClassicBand(f, a, at);
+    std::vector<Complex> zeros, poles;
+    double dc = 1;
+    Prototype(f, a, at, band.n, &zeros, &poles, &dc);
+    return Transform(band, zeros, poles, dc);
   }
 
   // A pair of roots at f Hz with quality factor Q (s-plane, left half).
