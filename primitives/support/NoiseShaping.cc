@@ -83,83 +83,95 @@ AnalogZpk ToZpk(const Fit& fit, double* log10_gain) {
 
 }  // namespace
 
-ShapingFilter DesignShapingFilter(const std::function<double(double)>& target, double rate,
-                                  double fmin) {
-  const double fs = rate;
-  auto warp = [&](double f) { return fs / M_PI * std::tan(M_PI * f / fs); };
-  auto level = [&](double f) {  // log10 of the wanted |H| at digital frequency f
-    return std::log10(target(std::max(f, fmin)) * std::sqrt(fs / 2));
-  };
-  // The fitting grid, 40 points a decade, in digital frequency.
-  const double f_lo = fmin / 10, f_hi = 0.45 * fs;
-  std::vector<double> fa, want, base;
-  for (double u = std::log10(f_lo); u <= std::log10(f_hi); u += 0.025) {
-    const double f = std::pow(10.0, u);
-    fa.push_back(warp(f));
-    want.push_back(level(f));
-    base.push_back(f >= 3 * fmin && f <= fs / 4 ? 1.0 : 0.3);
-  }
-  const size_t m = fa.size();
-  std::vector<double> weight = base;
+namespace {
 
-  // 1. Corners by slope tracking over the warped axis.
-  const double tau = 0.05;
-  std::vector<double> zeros, poles;
-  double slope_filter = 0, excess = 0;
-  std::vector<double> knees;
-  double last_slope = 0;
-  for (size_t i = 1; i < m; ++i) {
-    const double du = std::log10(fa[i]) - std::log10(fa[i - 1]);
-    const double slope = (want[i] - want[i - 1]) / du;
-    // Ground motion and instrument noise change by a few decades per decade;
-    // a filter that followed much more would need hundreds of sections.
-    if (!(std::fabs(slope) <= kMaxSlope))
-      throw std::invalid_argument(
-          fmt::format("the target changes by {:.3g} decades per decade near {:.4g} Hz; a "
-                      "shaping filter follows at most {:g}",
-                      std::fabs(slope), fa[i], kMaxSlope));
-    if (i > 1 && std::fabs(slope - last_slope) > 0.25 &&
-        (knees.empty() || std::log10(fa[i - 1] / knees.back()) > 0.15))
-      knees.push_back(fa[i - 1]);
-    last_slope = slope;
-    excess += (slope_filter - slope) * du;
-    while (excess > tau) {
-      poles.push_back(fa[i]);
-      slope_filter -= 1;
-      excess -= du;
-      if (excess <= tau) break;
-    }
-    while (excess < -tau) {
-      zeros.push_back(fa[i]);
-      slope_filter += 1;
-      excess += du;
-      if (excess >= -tau) break;
-    }
-  }
-  const double far = fa.back() * 30;
-  while (zeros.size() > poles.size()) poles.push_back(far);
+// The fit of a shaping filter to a target over a grid of (warped) digital
+// frequencies: the rational log-magnitude fit, its weights, and the steps
+// of the design.
+struct ShapingFit {
+  const std::function<double(double)>& target;
+  double fs, fmin;
+  std::vector<double> fa, want, base, weight;
+  size_t m = 0;
   Fit fit;
-  fit.zeros = PairUp(zeros, far);
-  fit.poles = PairUp(poles, far);
-  while (fit.zeros.size() > fit.poles.size()) fit.poles.push_back({std::log10(far), -0.3});
-  // A cancelling pole and zero pair at each knee of the target gives the
-  // fit room to follow it.
-  for (double k : knees) {
-    fit.zeros.push_back({std::log10(k), -0.15});
-    fit.poles.push_back({std::log10(k), -0.15});
-  }
-  double sum = 0, wsum = 0;
-  for (size_t i = 0; i < m; ++i) {
-    sum += base[i] * (want[i] - fit.LogMagnitude(fa[i]));
-    wsum += base[i];
-  }
-  fit.log_gain = sum / wsum;
 
-  std::vector<double*> params = fit.Parameters();
-  const int np = static_cast<int>(params.size());
+  double Warp(double f) const { return fs / M_PI * std::tan(M_PI * f / fs); }
+  double Level(double f) const {  // log10 of the wanted |H| at digital frequency f
+    return std::log10(target(std::max(f, fmin)) * std::sqrt(fs / 2));
+  }
+
+  // The fitting grid, 40 points a decade, in digital frequency.
+  void Grid() {
+    const double f_lo = fmin / 10, f_hi = 0.45 * fs;
+    for (double u = std::log10(f_lo); u <= std::log10(f_hi); u += 0.025) {
+      const double f = std::pow(10.0, u);
+      fa.push_back(Warp(f));
+      want.push_back(Level(f));
+      base.push_back(f >= 3 * fmin && f <= fs / 4 ? 1.0 : 0.3);
+    }
+    m = fa.size();
+    weight = base;
+  }
+
+  // 1. Corners by slope tracking over the warped axis; a cancelling pair at
+  // each knee; the gain by the weighted mean.
+  void Corners() {
+    const double tau = 0.05;
+    std::vector<double> zeros, poles;
+    double slope_filter = 0, excess = 0;
+    std::vector<double> knees;
+    double last_slope = 0;
+    for (size_t i = 1; i < m; ++i) {
+      const double du = std::log10(fa[i]) - std::log10(fa[i - 1]);
+      const double slope = (want[i] - want[i - 1]) / du;
+      // Ground motion and instrument noise change by a few decades per decade;
+      // a filter that followed much more would need hundreds of sections.
+      if (!(std::fabs(slope) <= kMaxSlope))
+        throw std::invalid_argument(
+            fmt::format("the target changes by {:.3g} decades per decade near {:.4g} Hz; a "
+                        "shaping filter follows at most {:g}",
+                        std::fabs(slope), fa[i], kMaxSlope));
+      if (i > 1 && std::fabs(slope - last_slope) > 0.25 &&
+          (knees.empty() || std::log10(fa[i - 1] / knees.back()) > 0.15))
+        knees.push_back(fa[i - 1]);
+      last_slope = slope;
+      excess += (slope_filter - slope) * du;
+      while (excess > tau) {
+        poles.push_back(fa[i]);
+        slope_filter -= 1;
+        excess -= du;
+        if (excess <= tau) break;
+      }
+      while (excess < -tau) {
+        zeros.push_back(fa[i]);
+        slope_filter += 1;
+        excess += du;
+        if (excess >= -tau) break;
+      }
+    }
+    const double far = fa.back() * 30;
+    while (zeros.size() > poles.size()) poles.push_back(far);
+    fit.zeros = PairUp(zeros, far);
+    fit.poles = PairUp(poles, far);
+    while (fit.zeros.size() > fit.poles.size()) fit.poles.push_back({std::log10(far), -0.3});
+    // A cancelling pole and zero pair at each knee of the target gives the
+    // fit room to follow it.
+    for (double k : knees) {
+      fit.zeros.push_back({std::log10(k), -0.15});
+      fit.poles.push_back({std::log10(k), -0.15});
+    }
+    double sum = 0, wsum = 0;
+    for (size_t i = 0; i < m; ++i) {
+      sum += base[i] * (want[i] - fit.LogMagnitude(fa[i]));
+      wsum += base[i];
+    }
+    fit.log_gain = sum / wsum;
+  }
+
+  // The weighted residuals and, if asked, their Jacobian over the parameters.
   // For g = ½·log10 D, D = (1 − x²)² + (x/Q)², x = f/f0:
   // ∂g/∂log10 f0 = −x·D'(x)/(2D),  ∂g/∂log10 Q = −(x/Q)²/D.
-  auto evaluate = [&](Eigen::VectorXd& r, Eigen::MatrixXd* jac) {
+  void Evaluate(int np, Eigen::VectorXd& r, Eigen::MatrixXd* jac) const {
     r.resize(m);
     if (jac) jac->setZero(m, np);
     for (size_t i = 0; i < m; ++i) {
@@ -184,15 +196,16 @@ ShapingFilter DesignShapingFilter(const std::function<double(double)>& target, d
       if (jac) (*jac)(i, 0) = weight[i];
       r(i) = weight[i] * (v - want[i]);
     }
-  };
+  }
 
-  ShapingFilter best;
-  best.max_error_db = 1e9;
-  for (int round = 0; round < 5; ++round) {
-    // 2. Levenberg–Marquardt on the weighted log-magnitude error.
-    Eigen::VectorXd r, r_new;
+  // 2. Levenberg–Marquardt on the weighted log-magnitude error; r: the
+  // residuals at the end.
+  void LevenbergMarquardt(Eigen::VectorXd& r) {
+    std::vector<double*> params = fit.Parameters();
+    const int np = static_cast<int>(params.size());
+    Eigen::VectorXd r_new;
     Eigen::MatrixXd j;
-    evaluate(r, &j);
+    Evaluate(np, r, &j);
     double lambda = 1e-3;
     for (int iter = 0; iter < 60; ++iter) {
       const Eigen::MatrixXd jtj = j.transpose() * j;
@@ -209,12 +222,12 @@ ShapingFilter DesignShapingFilter(const std::function<double(double)>& target, d
         }
         for (auto* list : {&fit.zeros, &fit.poles})
           for (Pair& p : *list) p.lq = std::clamp(p.lq, -4.0, 1.3);
-        evaluate(r_new, nullptr);
+        Evaluate(np, r_new, nullptr);
         if (r_new.squaredNorm() < r.squaredNorm()) {
           improved = true;
           converged = r.squaredNorm() - r_new.squaredNorm() < 1e-8 * r.squaredNorm();
           lambda = std::max(lambda / 3, 1e-9);
-          evaluate(r, &j);
+          Evaluate(np, r, &j);
         } else {
           for (int k = 0; k < np; ++k) *params[k] = saved[k];
           lambda *= 4;
@@ -222,32 +235,57 @@ ShapingFilter DesignShapingFilter(const std::function<double(double)>& target, d
       }
       if (!improved || converged) break;
     }
+  }
 
-    // 3. Discretize and measure the error of the digital filter itself.
-    ShapingFilter out;
+  // 3. Discretized, with the error of the digital filter itself; false if
+  // the fit does not discretize.
+  bool Discretize(ShapingFilter* out_filter) const {
+    ShapingFilter& out = *out_filter;
     double lg = 0;
     const AnalogZpk zpk = ToZpk(fit, &lg);
     try {
       out.cascade = BilinearScaled(zpk, fs, kPrewarpNone, lg);  // designed on the warped axis
     } catch (const std::invalid_argument&) {
-      continue;
+      return false;
     }
     out.fmin = 3 * fmin;
     out.fmax = fs / 4;
     for (double u = std::log10(3 * fmin); u <= std::log10(fs / 4); u += 0.01) {
       const double f = std::pow(10.0, u);
-      const double err = 20 * (std::log10(std::abs(out.cascade.Response(f, fs))) - level(f));
+      const double err = 20 * (std::log10(std::abs(out.cascade.Response(f, fs))) - Level(f));
       out.max_error_db = std::max(out.max_error_db, std::fabs(err));
       if (!std::isfinite(err)) out.max_error_db = INFINITY;
     }
-    if (out.max_error_db < best.max_error_db) best = out;
-    if (best.max_error_db < 0.15) break;
-    // Toward the minimax fit: weigh each point by its error (Lawson).
+    return true;
+  }
+
+  // Toward the minimax fit: weigh each point by its error (Lawson).
+  void Reweigh(const Eigen::VectorXd& r) {
     double mean = 0;
     for (size_t i = 0; i < m; ++i) mean += std::fabs(r(i) / weight[i]) / m;
     for (size_t i = 0; i < m; ++i)
       weight[i] =
           std::min(weight[i] * std::sqrt(0.2 + std::fabs(r(i) / weight[i]) / mean), 20 * base[i]);
+  }
+};
+
+}  // namespace
+
+ShapingFilter DesignShapingFilter(const std::function<double(double)>& target, double rate,
+                                  double fmin) {
+  ShapingFit s{target, rate, fmin, {}, {}, {}, {}, 0, {}};
+  s.Grid();
+  s.Corners();
+  ShapingFilter best;
+  best.max_error_db = 1e9;
+  for (int round = 0; round < 5; ++round) {
+    Eigen::VectorXd r;
+    s.LevenbergMarquardt(r);
+    ShapingFilter out;
+    if (!s.Discretize(&out)) continue;
+    if (out.max_error_db < best.max_error_db) best = out;
+    if (best.max_error_db < 0.15) break;
+    s.Reweigh(r);
   }
   if (best.cascade.sections.empty() || !(best.max_error_db < 1e9))
     throw std::invalid_argument(
