@@ -109,71 +109,53 @@ Cascade Bilinear(const AnalogZpk& zpk, double rate, double prewarp_hz) {
   return BilinearScaled(zpk, rate, prewarp_hz, 0);
 }
 
-Cascade BilinearScaled(const AnalogZpk& zpk, double rate, double prewarp_hz, double log10_scale) {
-  if (zpk.zeros.size() > zpk.poles.size())
-    throw std::invalid_argument("more zeros than poles: the filter is not proper");
-  double c = 2 * rate;
+namespace {
+
+// Foton's rule: each root keeps its angle and moves to the magnitude whose
+// image under s = 2·rate·(z − 1)/(z + 1) is its own frequency,
+// |s| → 2·rate·tan(|s|/(2·rate)); the gain moves with the roots so that the
+// value at DC stays. Roots at or beyond Nyquist cannot be warped.
+AnalogZpk WarpEachRoot(const AnalogZpk& zpk, double rate) {
+  const double c = 2 * rate;
   AnalogZpk warped;
-  if (prewarp_hz > 0) {
-    const double w = kTwoPi * prewarp_hz;
-    if (prewarp_hz >= rate / 2) throw std::invalid_argument("prewarp must be below Nyquist");
-    c = w / std::tan(w / (2 * rate));
-  } else if (prewarp_hz == kPrewarpEachRoot) {
-    // Foton's rule: each root keeps its angle and moves to the magnitude
-    // whose image under s = 2·rate·(z − 1)/(z + 1) is its own frequency,
-    // |s| → 2·rate·tan(|s|/(2·rate)); the gain moves with the roots so that
-    // the value at DC stays. Roots at or beyond Nyquist cannot be warped.
-    warped = zpk;
-    double scale = 1;
-    auto warp = [&](std::vector<Complex>& roots, bool zero) {
-      for (Complex& r : roots) {
-        const double m = std::abs(r);
-        if (m == 0) continue;
-        if (m / c >= M_PI / 2)
-          throw std::invalid_argument(
-              fmt::format("a {} at {:g} Hz is at or above Nyquist ({:g} Hz)",
-                          zero ? "zero" : "pole", m / kTwoPi, rate / 2));
-        const double f = c * std::tan(m / c) / m;
-        r *= f;
-        scale = zero ? scale / f : scale * f;
-      }
-    };
-    warp(warped.zeros, true);
-    warp(warped.poles, false);
-    warped.gain *= scale;
-    return BilinearScaled(warped, rate, kPrewarpNone, log10_scale);
-  }
-  // s = c·(z − 1)/(z + 1) maps a root a to z = (c + a)/(c − a); we keep
-  // e = 1 − z = −2a/(c − a) and the factor (c − a) of the gain.
-  Complex k = zpk.gain;
-  std::vector<Complex> ez, ep;
+  warped = zpk;
+  double scale = 1;
+  auto warp = [&](std::vector<Complex>& roots, bool zero) {
+    for (Complex& r : roots) {
+      const double m = std::abs(r);
+      if (m == 0) continue;
+      if (m / c >= M_PI / 2)
+        throw std::invalid_argument(fmt::format("a {} at {:g} Hz is at or above Nyquist ({:g} Hz)",
+                                                zero ? "zero" : "pole", m / kTwoPi, rate / 2));
+      const double f = c * std::tan(m / c) / m;
+      r *= f;
+      scale = zero ? scale / f : scale * f;
+    }
+  };
+  warp(warped.zeros, true);
+  warp(warped.poles, false);
+  warped.gain *= scale;
+  return warped;
+}
+
+// The gain k·Π(c − z)/Π(c − p) summed in logarithms: for many roots far
+// from 1 rad/s, whose products leave the range of a double on the way.
+Complex LogGain(const AnalogZpk& zpk, double c, double log10_scale) {
+  double lg = (zpk.gain == 0.0 ? -INFINITY : std::log10(std::abs(zpk.gain))) + log10_scale;
+  Complex phase = zpk.gain == 0.0 ? 1.0 : zpk.gain / std::abs(zpk.gain);
   for (Complex a : zpk.zeros) {
-    if (std::abs(c - a) == 0) throw std::invalid_argument("a zero maps to z = ∞");
-    k *= c - a;
-    ez.push_back(-2.0 * a / (c - a));
+    lg += std::log10(std::abs(c - a));
+    phase *= (c - a) / std::abs(c - a);
   }
   for (Complex a : zpk.poles) {
-    if (std::abs(c - a) == 0) throw std::invalid_argument("a pole maps to z = ∞");
-    k /= c - a;
-    ep.push_back(-2.0 * a / (c - a));
+    lg -= std::log10(std::abs(c - a));
+    phase /= (c - a) / std::abs(c - a);
   }
-  if (log10_scale != 0 || !std::isfinite(k.real()) || (k == 0.0 && zpk.gain != 0.0)) {
-    // Many roots far from 1 rad/s: the products leave the range of a double
-    // on the way. The same gain, summed in logarithms.
-    double lg = (zpk.gain == 0.0 ? -INFINITY : std::log10(std::abs(zpk.gain))) + log10_scale;
-    Complex phase = zpk.gain == 0.0 ? 1.0 : zpk.gain / std::abs(zpk.gain);
-    for (Complex a : zpk.zeros) {
-      lg += std::log10(std::abs(c - a));
-      phase *= (c - a) / std::abs(c - a);
-    }
-    for (Complex a : zpk.poles) {
-      lg -= std::log10(std::abs(c - a));
-      phase /= (c - a) / std::abs(c - a);
-    }
-    k = std::pow(10.0, lg) * phase;
-    if (!std::isfinite(k.real()))
-      throw std::invalid_argument("the filter's gain is out of the range of a double");
-  }
+  return std::pow(10.0, lg) * phase;
+}
+
+// The sections of roots e = 1 − z (poles ep, zeros ez) and gain k.
+Cascade SectionsOf(std::vector<Complex> ez, std::vector<Complex> ep, Complex k) {
   while (ez.size() < ep.size()) ez.push_back(2.0);  // zeros at z = −1 (s = ∞)
   if (ep.size() % 2) {
     ep.push_back(1.0);  // pole and zero at z = 0: an even number of roots
@@ -199,6 +181,41 @@ Cascade BilinearScaled(const AnalogZpk& zpk, double rate, double prewarp_hz, dou
   first.c0 *= k.real();
   first.c1 *= k.real();
   return out;
+}
+
+}  // namespace
+
+Cascade BilinearScaled(const AnalogZpk& zpk, double rate, double prewarp_hz, double log10_scale) {
+  if (zpk.zeros.size() > zpk.poles.size())
+    throw std::invalid_argument("more zeros than poles: the filter is not proper");
+  double c = 2 * rate;
+  if (prewarp_hz > 0) {
+    const double w = kTwoPi * prewarp_hz;
+    if (prewarp_hz >= rate / 2) throw std::invalid_argument("prewarp must be below Nyquist");
+    c = w / std::tan(w / (2 * rate));
+  } else if (prewarp_hz == kPrewarpEachRoot) {
+    return BilinearScaled(WarpEachRoot(zpk, rate), rate, kPrewarpNone, log10_scale);
+  }
+  // s = c·(z − 1)/(z + 1) maps a root a to z = (c + a)/(c − a); we keep
+  // e = 1 − z = −2a/(c − a) and the factor (c − a) of the gain.
+  Complex k = zpk.gain;
+  std::vector<Complex> ez, ep;
+  for (Complex a : zpk.zeros) {
+    if (std::abs(c - a) == 0) throw std::invalid_argument("a zero maps to z = ∞");
+    k *= c - a;
+    ez.push_back(-2.0 * a / (c - a));
+  }
+  for (Complex a : zpk.poles) {
+    if (std::abs(c - a) == 0) throw std::invalid_argument("a pole maps to z = ∞");
+    k /= c - a;
+    ep.push_back(-2.0 * a / (c - a));
+  }
+  if (log10_scale != 0 || !std::isfinite(k.real()) || (k == 0.0 && zpk.gain != 0.0)) {
+    k = LogGain(zpk, c, log10_scale);
+    if (!std::isfinite(k.real()))
+      throw std::invalid_argument("the filter's gain is out of the range of a double");
+  }
+  return SectionsOf(std::move(ez), std::move(ep), k);
 }
 
 Cascade FromSos(const std::vector<std::array<double, 6>>& sos) {
