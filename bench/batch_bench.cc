@@ -374,6 +374,86 @@ Agreement Check(int n, long steps) {
 
 }  // namespace
 
+// The hand-written SIMD loops (AVX2 with FMA; AVX-512), with and without the
+// noise; NaN where the machine has not the instructions.
+void SimdTimes(const Folded& k, int n, double* t_simd, double* t_arith, double* t_simd8,
+               double* t_arith8) {
+  SimdState simd = MakeSimd(n);
+  for (int i = 0; i < n; ++i)
+    e2e::SeedGaussian(&simd.words[i * e2e::kGaussianWords], GroundSeed(i));
+#if defined(__x86_64__)
+  if (e2e::HaveFma()) {
+    *t_simd = Time(
+        [&](long c) {
+          for (long s = 0; s < c; ++s) SimdStep(k, simd, n, true);
+        },
+        n);
+    *t_arith = Time(
+        [&](long c) {
+          for (long s = 0; s < c; ++s) SimdStep(k, simd, n, false);
+        },
+        n);
+  }
+  if (e2e::HaveAvx512()) {
+    SimdState simd8 = MakeSimd(n);
+    for (int i = 0; i < n; ++i)
+      e2e::SeedGaussian(&simd8.words[i * e2e::kGaussianWords], GroundSeed(i));
+    *t_simd8 = Time(
+        [&](long c) {
+          for (long s = 0; s < c; ++s) Simd512Step(k, simd8, n, true);
+        },
+        n);
+    *t_arith8 = Time(
+        [&](long c) {
+          for (long s = 0; s < c; ++s) Simd512Step(k, simd8, n, false);
+        },
+        n);
+  }
+#endif
+}
+
+// One row of the table: N suspensions in every mode and by hand.
+void PrintRow(int n) {
+  Engine scalar = MakeEngine(n, "off", 1);
+  Engine batched = MakeEngine(n, "exact", 1);
+  Engine fast = MakeEngine(n, "fast", 1);
+  Engine two = MakeEngine(n, "exact", 2);
+  Engine two_fast = MakeEngine(n, "fast", 2);
+  e2e::Model drawn = Build(n);
+  const Folded k = FoldedFromModel(drawn, "s0.");
+  std::vector<HandState> hand(n);
+  for (int i = 0; i < n; ++i) {
+    hand[i] = HandState{};
+    e2e::SeedGaussian(hand[i].words, GroundSeed(i));
+    hand[i].x[1] = hand[i].x[2] = 1e-6;
+  }
+  double sink = 0;
+  auto run = [](Engine& e) {
+    return [&e](long c) {
+      for (long s = 0; s < c; ++s) e.sim->Step();
+    };
+  };
+  const double t_scalar = Time(run(scalar), n), t_batched = Time(run(batched), n),
+               t_fast = Time(run(fast), n), t_two = Time(run(two), n),
+               t_two_fast = Time(run(two_fast), n);
+  const double t_hand = Time(
+      [&](long c) {
+        for (long s = 0; s < c; ++s)
+          for (int i = 0; i < n; ++i) sink += TightStep(k, hand[i]);
+      },
+      n);
+  double t_simd = NAN, t_arith = NAN, t_simd8 = NAN, t_arith8 = NAN;
+  SimdTimes(k, n, &t_simd, &t_arith, &t_simd8, &t_arith8);
+  auto rtf = [n](double ns) { return 1e9 / (ns * n * kRate); };
+  std::printf(
+      "%6d %8.1f %8.1f %8.1f %9.1f %8.1f %8.1f %9.1f %8.1f %8.1f %8.1f | %7.2f %7.2f %7.2f %7.2f "
+      "| %6.2f %6.2f %8.2f\n",
+      n, t_scalar, t_batched, t_fast, t_two, t_two_fast, t_hand, t_simd, t_arith, t_simd8, t_arith8,
+      rtf(t_batched), rtf(t_fast), rtf(t_two_fast), rtf(t_hand), t_batched / t_hand,
+      t_fast / t_hand, batched.mib * 1024 / n);
+  std::fflush(stdout);
+}
+
 int main(int argc, char** argv) {
   std::vector<int> sizes;
   for (int i = 1; i < argc; ++i) sizes.push_back(std::atoi(argv[i]));
@@ -397,78 +477,7 @@ int main(int argc, char** argv) {
               "h AVX512", "arith512", "RTF bat", "RTF fast", "RTF 2tf", "RTF hand", "bat/h",
               "fast/h", "KiB/susp");
   const e2e::FlushSubnormals flush;
-  for (const int n : sizes) {
-    Engine scalar = MakeEngine(n, "off", 1);
-    Engine batched = MakeEngine(n, "exact", 1);
-    Engine fast = MakeEngine(n, "fast", 1);
-    Engine two = MakeEngine(n, "exact", 2);
-    Engine two_fast = MakeEngine(n, "fast", 2);
-    e2e::Model drawn = Build(n);
-    const Folded k = FoldedFromModel(drawn, "s0.");
-    std::vector<HandState> hand(n);
-    for (int i = 0; i < n; ++i) {
-      hand[i] = HandState{};
-      e2e::SeedGaussian(hand[i].words, GroundSeed(i));
-      hand[i].x[1] = hand[i].x[2] = 1e-6;
-    }
-    SimdState simd = MakeSimd(n);
-    for (int i = 0; i < n; ++i)
-      e2e::SeedGaussian(&simd.words[i * e2e::kGaussianWords], GroundSeed(i));
-    double sink = 0;
-    auto run = [](Engine& e) {
-      return [&e](long c) {
-        for (long s = 0; s < c; ++s) e.sim->Step();
-      };
-    };
-    const double t_scalar = Time(run(scalar), n), t_batched = Time(run(batched), n),
-                 t_fast = Time(run(fast), n), t_two = Time(run(two), n),
-                 t_two_fast = Time(run(two_fast), n);
-    const double t_hand = Time(
-        [&](long c) {
-          for (long s = 0; s < c; ++s)
-            for (int i = 0; i < n; ++i) sink += TightStep(k, hand[i]);
-        },
-        n);
-    double t_simd = NAN, t_arith = NAN, t_simd8 = NAN, t_arith8 = NAN;
-#if defined(__x86_64__)
-    if (e2e::HaveFma()) {
-      t_simd = Time(
-          [&](long c) {
-            for (long s = 0; s < c; ++s) SimdStep(k, simd, n, true);
-          },
-          n);
-      t_arith = Time(
-          [&](long c) {
-            for (long s = 0; s < c; ++s) SimdStep(k, simd, n, false);
-          },
-          n);
-    }
-    if (e2e::HaveAvx512()) {
-      SimdState simd8 = MakeSimd(n);
-      for (int i = 0; i < n; ++i)
-        e2e::SeedGaussian(&simd8.words[i * e2e::kGaussianWords], GroundSeed(i));
-      t_simd8 = Time(
-          [&](long c) {
-            for (long s = 0; s < c; ++s) Simd512Step(k, simd8, n, true);
-          },
-          n);
-      t_arith8 = Time(
-          [&](long c) {
-            for (long s = 0; s < c; ++s) Simd512Step(k, simd8, n, false);
-          },
-          n);
-    }
-#endif
-    auto rtf = [n](double ns) { return 1e9 / (ns * n * kRate); };
-    std::printf(
-        "%6d %8.1f %8.1f %8.1f %9.1f %8.1f %8.1f %9.1f %8.1f %8.1f %8.1f | %7.2f %7.2f %7.2f %7.2f "
-        "| %6.2f %6.2f %8.2f\n",
-        n, t_scalar, t_batched, t_fast, t_two, t_two_fast, t_hand, t_simd, t_arith, t_simd8,
-        t_arith8, rtf(t_batched), rtf(t_fast), rtf(t_two_fast), rtf(t_hand), t_batched / t_hand,
-        t_fast / t_hand, batched.mib * 1024 / n);
-    std::fflush(stdout);
-    if (sink == 12345) std::puts("");
-  }
+  for (const int n : sizes) PrintRow(n);
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   std::printf(
