@@ -4,6 +4,9 @@
 
 #include <string>
 
+#include "engine/model/Model.h"
+#include "primitives/Registry.h"
+
 namespace e2e::bench {
 
 // A SuspendedMirror block named `name`, its damping filters `filter` (a
@@ -20,5 +23,12 @@ inline std::string DampedSuspension(const std::string& name, const std::string& 
 
 // The damping filter: a velocity damper rolled off at 30 and 300 Hz.
 constexpr const char* kDamper = "zpk([0],[30;30;300;300],6.283185307179586,\"n\")";
+
+// A benchmark's diagram file, loaded for one simulated second.
+inline Model LoadOneSecond(const std::string& path) {
+  ModelOptions o;
+  o.duration = 1;
+  return LoadModel(path, StandardPrimitives(), o);
+}
 
 }  // namespace e2e::bench

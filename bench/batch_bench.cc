@@ -79,11 +79,7 @@ std::string DiagramFile(int n) {
   return path;
 }
 
-e2e::Model Build(int n) {
-  e2e::ModelOptions o;
-  o.duration = 1;
-  return e2e::LoadModel(DiagramFile(n), e2e::StandardPrimitives(), o);
-}
+e2e::Model Build(int n) { return e2e::bench::LoadOneSecond(DiagramFile(n)); }
 
 // ---- By hand ---------------------------------------------------------------------
 
