@@ -5,7 +5,6 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -61,13 +60,16 @@ TEST(Architecture, EveryPrimitiveSourceIsInTheRegistryTable) {
 // can be read and tested knowing only those below it.
 TEST(Architecture, EngineFoldersIncludeOneAnotherWithoutACycle) {
   std::map<std::string, std::set<std::string>> uses;
-  const std::regex include("#include \"engine/([a-z]+)/");
+  const std::string include = "#include \"engine/";
   for (const auto& e : fs::recursive_directory_iterator(fs::path(E2ESIM_SOURCE_DIR) / "engine")) {
     if (!e.is_regular_file()) continue;
     const std::string folder = e.path().parent_path().filename().string();
     const std::string text = Slurp(e.path());
-    for (std::sregex_iterator m(text.begin(), text.end(), include), end; m != end; ++m)
-      if ((*m)[1] != folder) uses[folder].insert((*m)[1]);
+    for (size_t at = 0; (at = text.find(include, at)) != std::string::npos;) {
+      at += include.size();
+      const std::string used = text.substr(at, text.find('/', at) - at);
+      if (used != folder) uses[folder].insert(used);
+    }
   }
   EXPECT_GE(uses.size(), 7u);
   EXPECT_TRUE(uses["core"].empty());
