@@ -8,6 +8,7 @@
 #include <memory>
 #include <numeric>
 
+#include "engine/core/Body.h"
 #include "engine/core/Continuous.h"
 #include "engine/core/Error.h"
 
@@ -46,51 +47,270 @@ struct Member {
   std::vector<int> driver;
 };
 
-// A continuous group: see engine/model/Continuous.h.
-class ContinuousGroup final : public Primitive<ContinuousGroup> {
+// What a group is made of: its signature and members, as Grouper::Make
+// assembles them.
+struct Assembly {
+  Signature signature;
+  std::vector<Member> members;  // in an order that evaluates a nonlinear group
+  int nx = 0, nu = 0, ny = 0;
+  bool linear = true;
+};
+
+constexpr int kMaxPorts = 256;  // inputs of one member
+
+void InitializeMembers(const std::vector<Member>& members, const Frame& f) {
+  for (const Member& m : members) {
+    if (!m.continuous) continue;
+    Frame own = f;
+    own.x = f.x + m.x;
+    m.block->Initialize(own);
+  }
+}
+
+std::string DescribeGroup(const std::vector<Member>& members, int nx, const std::string& how) {
+  int continuous = 0;
+  for (const Member& m : members) continuous += m.continuous;
+  return fmt::format("continuous group of {} blocks ({} with state, {} states), {}", members.size(),
+                     continuous, nx, how);
+}
+
+// A linear group as one system before the hold:
+//   dx/dt = a·x + b·w + e,   y = c·x + d·w + y0.
+struct LinearAssembly {
+  Eigen::MatrixXd a, b, c, d;
+  Eigen::VectorXd e, y0;
+};
+
+// The members' matrices joined through the couplings u = w + G·y inside the
+// group; a linear algebraic loop among them is solved.
+LinearAssembly AssembleLinear(const std::vector<Member>& members, int nx, int nu, int ny) {
+  Eigen::MatrixXd ac = Eigen::MatrixXd::Zero(nx, nx), bc = Eigen::MatrixXd::Zero(nx, nu);
+  Eigen::MatrixXd cc = Eigen::MatrixXd::Zero(ny, nx), dc = Eigen::MatrixXd::Zero(ny, nu);
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(nu, ny);
+  Eigen::VectorXd c0 = Eigen::VectorXd::Zero(ny);
+  for (const Member& m : members) {
+    for (int i = 0; i < m.nu; ++i)
+      if (m.driver[i] >= 0) g(m.u + i, m.driver[i]) = 1;
+    if (m.continuous) {
+      const ContinuousForm& c = *m.block->Continuous();
+      ac.block(m.x, m.x, m.nx, m.nx) = c.a;
+      bc.block(m.x, m.u, m.nx, m.nu) = c.b;
+      cc.block(m.y, m.x, m.ny, m.nx) = c.c;
+      if (c.d.size()) dc.block(m.y, m.u, m.ny, m.nu) = c.d;
+      continue;
+    }
+    // A linear block without state: its affine map from unit differences.
+    std::vector<double> in(m.nu, 0.0), out(m.ny, 0.0);
+    std::array<const double*, kMaxPorts> ptr;
+    for (int i = 0; i < m.nu; ++i) ptr[i] = &in[i];
+    Frame own{ptr.data(), out.data(), nullptr, nullptr, nullptr, 0};
+    m.block->Output(own, {0, 0.0});
+    for (int r = 0; r < m.ny; ++r) c0(m.y + r) = out[r];
+    for (int i = 0; i < m.nu; ++i) {
+      in[i] = 1;
+      m.block->Output(own, {0, 0.0});
+      for (int r = 0; r < m.ny; ++r) dc(m.y + r, m.u + i) = out[r] - c0(m.y + r);
+      in[i] = 0;
+    }
+  }
+  // u = w + G·y, y = Cc·x + Dc·u + c0  →  (I − G·Dc)·u = w + G·Cc·x + G·c0.
+  const Eigen::MatrixXd l = Eigen::MatrixXd::Identity(nu, nu) - g * dc;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(l);
+  if (nu > 0 && !lu.isInvertible())
+    throw std::runtime_error(
+        "the couplings inside it are a singular algebraic loop (no unique solution)");
+  const Eigen::MatrixXd k = nu > 0 ? Eigen::MatrixXd(lu.inverse()) : Eigen::MatrixXd(0, 0);
+  const Eigen::MatrixXd kg = k * g;
+  LinearAssembly s;
+  s.a = ac + bc * kg * cc;
+  s.b = bc * k;
+  s.e = bc * kg * c0;
+  s.c = cc + dc * kg * cc;
+  s.d = dc * k;
+  s.y0 = c0 + dc * kg * c0;
+  return s;
+}
+
+// A matrix's entries that are not zero, by rows, and their values appended
+// to the constants: entries row[r] … row[r + 1] of col.
+struct Pattern {
+  std::vector<int> row, col;
+  int first = 0;  // where its values start among the constants
+};
+
+Pattern PatternOf(const Eigen::MatrixXd& m, std::vector<double>* k) {
+  Pattern p;
+  p.first = static_cast<int>(k->size());
+  p.row.push_back(0);
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      if (m(r, j) != 0) p.col.push_back(static_cast<int>(j)), k->push_back(m(r, j));
+    p.row.push_back(static_cast<int>(p.col.size()));
+  }
+  return p;
+}
+
+// A linear group (see engine/model/Continuous.h): the exact hold of the
+// whole, x⁺ = Ad·x + Bd·w + ed, y = C·x + D·w + y0, as a body. Its matrices
+// are constants, only their entries that are not zero, so that instances of
+// one box (the same couplings, other masses and lengths) batch as lanes;
+// an input nothing drives (a coupling inside the group, an open port) adds
+// nothing.
+class LinearGroup final : public Bodied<LinearGroup> {
  public:
-  struct Assembly {
-    Signature signature;
-    std::vector<Member> members;  // in an order that evaluates a nonlinear group
-    int nx = 0, nu = 0, ny = 0;
-    bool linear = true;
+  LinearGroup(Assembly a, double dt)
+      : Bodied(std::move(a.signature)),
+        members_(std::move(a.members)),
+        nx_(a.nx),
+        nu_(a.nu),
+        ny_(a.ny) {
+    LinearAssembly s = AssembleLinear(members_, nx_, nu_, ny_);
+    // Only the dependences the structure has (no rounding residue where an
+    // output does not read an input).
+    for (int r = 0; r < ny_; ++r)
+      for (int j = 0; j < nu_; ++j)
+        if (std::find(outputs()[r].reads.begin(), outputs()[r].reads.end(), j) ==
+            outputs()[r].reads.end())
+          s.d(r, j) = 0;
+    const HeldStep held = ZeroOrderHold(s.a, s.b, dt, s.e);
+    std::vector<double> k;
+    SplitRows(held.ad, &k);
+    bd_ = PatternOf(held.bd.transpose(), &k);  // by columns
+    c_ = PatternOf(s.c, &k);
+    d_ = PatternOf(s.d, &k);
+    ed_ = static_cast<int>(k.size());
+    k.insert(k.end(), held.ed.data(), held.ed.data() + nx_);
+    y0_ = static_cast<int>(k.size());
+    k.insert(k.end(), s.y0.data(), s.y0.data() + ny_);
+    SetConstants(k);
+  }
+
+  void Initialize(const Frame& f) const override { InitializeMembers(members_, f); }
+
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    for (int r = 0; r < ny_; ++r) {
+      if (!e.read(r)) continue;
+      typename E::T v = e.k(y0_ + r);
+      for (int i = c_.row[r]; i < c_.row[r + 1]; ++i) v = v + e.k(c_.first + i) * e.x(c_.col[i]);
+      for (int i = d_.row[r]; i < d_.row[r + 1]; ++i)
+        if (!e.open(d_.col[i])) v = v + e.k(d_.first + i) * e.in(d_.col[i]);
+      e.out(r, v);
+    }
+  }
+  // x⁺ formed in scratch (one value per state), then kept. Rows of Ad
+  // with the same entries are taken four at a time (each state read once
+  // for four sums); a row left over is summed in four interleaved parts, so
+  // that its additions do not wait on one another. Bd is taken by columns,
+  // only those of inputs that something drives.
+  template <class E>
+  E2E_INLINE void Next(E& e) const {
+    using T = typename E::T;
+    for (const Rows& q : quads_) {
+      T a0{}, a1{}, a2{}, a3{};
+      for (int i = q.begin, c = q.first; i < q.end; ++i, c += 4) {
+        const T x = e.x(cols_[i]);
+        a0 = a0 + e.k(c) * x;
+        a1 = a1 + e.k(c + 1) * x;
+        a2 = a2 + e.k(c + 2) * x;
+        a3 = a3 + e.k(c + 3) * x;
+      }
+      e.set_scratch(q.row[0], e.k(ed_ + q.row[0]) + a0);
+      e.set_scratch(q.row[1], e.k(ed_ + q.row[1]) + a1);
+      e.set_scratch(q.row[2], e.k(ed_ + q.row[2]) + a2);
+      e.set_scratch(q.row[3], e.k(ed_ + q.row[3]) + a3);
+    }
+    for (const Rows& q : singles_) {
+      T part[4] = {T{}, T{}, T{}, T{}};
+      int i = q.begin, c = q.first;
+      for (; i + 4 <= q.end; i += 4, c += 4)
+        for (int p = 0; p < 4; ++p) part[p] = part[p] + e.k(c + p) * e.x(cols_[i + p]);
+      for (int p = 0; i < q.end; ++i, ++c, ++p) part[p] = part[p] + e.k(c) * e.x(cols_[i]);
+      e.set_scratch(q.row[0], e.k(ed_ + q.row[0]) + ((part[0] + part[1]) + (part[2] + part[3])));
+    }
+    for (int j = 0; j < nu_; ++j) {
+      if (e.open(j)) continue;
+      const T w = e.in(j);
+      for (int i = bd_.row[j]; i < bd_.row[j + 1]; ++i)
+        e.set_scratch(bd_.col[i], e.scratch(bd_.col[i]) + e.k(bd_.first + i) * w);
+    }
+    for (int r = 0; r < nx_; ++r) e.set_x(r, e.scratch(r));
+  }
+
+  std::vector<long> Structure() const {
+    std::vector<long> s{nx_, nu_, ny_};
+    for (const std::vector<Rows>* list : {&quads_, &singles_})
+      for (const Rows& q : *list)
+        s.insert(s.end(), {q.row[0], q.row[1], q.row[2], q.row[3], q.begin, q.end});
+    s.insert(s.end(), cols_.begin(), cols_.end());
+    for (const Pattern* p : {&bd_, &c_, &d_}) {
+      s.push_back(static_cast<long>(p->col.size()));
+      s.insert(s.end(), p->row.begin(), p->row.end());
+      s.insert(s.end(), p->col.begin(), p->col.end());
+    }
+    return s;
+  }
+
+  std::string Describe() const override {
+    return DescribeGroup(members_, nx_, "linear: the exact zero-order hold of the whole");
+  }
+
+ private:
+  std::vector<Member> members_;
+  int nx_, nu_, ny_;
+  // Ad's rows: four of one pattern (their entries' columns cols_[begin …
+  // end), their values interleaved from constant `first` on; or one.
+  struct Rows {
+    int row[4] = {0, 0, 0, 0};
+    int begin = 0, end = 0, first = 0;
   };
 
-  ContinuousGroup(Assembly a, double dt, const IntegratorSettings& integrator)
+  void SplitRows(const Eigen::MatrixXd& ad, std::vector<double>* k) {
+    std::map<std::vector<int>, std::vector<int>> by_pattern;
+    for (int r = 0; r < nx_; ++r) {
+      std::vector<int> cols;
+      for (int j = 0; j < nx_; ++j)
+        if (ad(r, j) != 0) cols.push_back(j);
+      by_pattern[cols].push_back(r);
+    }
+    for (const auto& [cols, rows] : by_pattern)
+      for (size_t at = 0; at < rows.size();) {
+        const int n = rows.size() - at >= 4 ? 4 : 1;
+        Rows q;
+        for (int p = 0; p < n; ++p) q.row[p] = rows[at + p];
+        q.begin = static_cast<int>(cols_.size());
+        cols_.insert(cols_.end(), cols.begin(), cols.end());
+        q.end = static_cast<int>(cols_.size());
+        q.first = static_cast<int>(k->size());
+        for (int j : cols)
+          for (int p = 0; p < n; ++p) k->push_back(ad(q.row[p], j));
+        (n == 4 ? quads_ : singles_).push_back(q);
+        at += n;
+      }
+  }
+
+  std::vector<Rows> quads_, singles_;
+  std::vector<int> cols_;
+  Pattern bd_, c_, d_;   // bd_ by columns: Bd's column j is its row j
+  int ed_ = 0, y0_ = 0;  // where ed and y0 start among the constants
+};
+
+// A nonlinear group: its members evaluated in order, integrated by the
+// classical Runge–Kutta over equal sub-steps of each step, inputs held.
+class NonlinearGroup final : public Primitive<NonlinearGroup> {
+ public:
+  NonlinearGroup(Assembly a, double dt, const IntegratorSettings& integrator)
       : Primitive(std::move(a.signature)),
         members_(std::move(a.members)),
         nx_(a.nx),
         nu_(a.nu),
         ny_(a.ny),
-        linear_(a.linear),
         dt_(dt),
-        substeps_(integrator.substeps) {
-    if (linear_) Assemble();
-  }
+        substeps_(integrator.substeps) {}
 
-  void Initialize(const Frame& f) const override {
-    for (const Member& m : members_) {
-      if (!m.continuous) continue;
-      Frame own = f;
-      own.x = f.x + m.x;
-      m.block->Initialize(own);
-    }
-  }
+  void Initialize(const Frame& f) const override { InitializeMembers(members_, f); }
 
   void Output(const Frame& f, Tick tick) const override {
-    if (linear_) {
-      // C̄ is sparse (most outputs are a state or two): its rows as lists.
-      for (int r = 0; r < ny_; ++r) {
-        double v = y0_[r];
-        for (int e = c_row_[r]; e < c_row_[r + 1]; ++e) v += c_value_[e] * f.x[c_col_[e]];
-        f.out[r] = v;
-      }
-      if (feed_.empty()) return;
-      Eigen::Map<Eigen::VectorXd> y(f.out, ny_);
-      for (size_t k = 0; k < feed_.size(); ++k)
-        if (const double v = *f.in[feed_[k]]; v != 0) y += d_feed_.col(k) * v;
-      return;
-    }
     double* w = f.scratch;
     Gather(f, w);
     Evaluate(f.x, w, f.scratch + nu_, f.out, tick);
@@ -100,17 +320,6 @@ class ContinuousGroup final : public Primitive<ContinuousGroup> {
     double* w = f.scratch;
     Gather(f, w);
     Eigen::Map<Eigen::VectorXd> x(f.x, nx_);
-    if (linear_) {
-      // Inputs that are 0 (most: couplings inside the group, open ports)
-      // add nothing: only the others' columns are taken.
-      Eigen::Map<Eigen::VectorXd> next(f.scratch + nu_, nx_);
-      next.noalias() = ad_ * x + ed_;
-      for (int j = 0; j < nu_; ++j)
-        if (w[j] != 0) next += bd_.col(j) * w[j];
-      x = next;
-      return;
-    }
-    // The classical Runge–Kutta over substeps_ equal sub-steps, w held.
     double* u = w + nu_;
     double* y = u + nu_;
     double* k1 = y + ny_;
@@ -133,12 +342,7 @@ class ContinuousGroup final : public Primitive<ContinuousGroup> {
   }
 
   std::string Describe() const override {
-    int continuous = 0;
-    for (const Member& m : members_) continuous += m.continuous;
-    return fmt::format("continuous group of {} blocks ({} with state, {} states), {}",
-                       members_.size(), continuous, nx_,
-                       linear_ ? "linear: the exact zero-order hold of the whole"
-                               : fmt::format("nonlinear: rk4 with {} sub-steps", substeps_));
+    return DescribeGroup(members_, nx_, fmt::format("nonlinear: rk4 with {} sub-steps", substeps_));
   }
 
  private:
@@ -184,88 +388,10 @@ class ContinuousGroup final : public Primitive<ContinuousGroup> {
     }
   }
 
-  // The linear group as one system, then its exact hold over dt.
-  void Assemble() {
-    Eigen::MatrixXd ac = Eigen::MatrixXd::Zero(nx_, nx_), bc = Eigen::MatrixXd::Zero(nx_, nu_);
-    Eigen::MatrixXd cc = Eigen::MatrixXd::Zero(ny_, nx_), dc = Eigen::MatrixXd::Zero(ny_, nu_);
-    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(nu_, ny_);
-    Eigen::VectorXd c0 = Eigen::VectorXd::Zero(ny_);
-    for (const Member& m : members_) {
-      for (int i = 0; i < m.nu; ++i)
-        if (m.driver[i] >= 0) g(m.u + i, m.driver[i]) = 1;
-      if (m.continuous) {
-        const ContinuousForm& c = *m.block->Continuous();
-        ac.block(m.x, m.x, m.nx, m.nx) = c.a;
-        bc.block(m.x, m.u, m.nx, m.nu) = c.b;
-        cc.block(m.y, m.x, m.ny, m.nx) = c.c;
-        if (c.d.size()) dc.block(m.y, m.u, m.ny, m.nu) = c.d;
-        continue;
-      }
-      // A linear block without state: its affine map from unit differences.
-      std::vector<double> in(m.nu, 0.0), out(m.ny, 0.0);
-      std::array<const double*, kMaxPorts> ptr;
-      for (int i = 0; i < m.nu; ++i) ptr[i] = &in[i];
-      Frame own{ptr.data(), out.data(), nullptr, nullptr, nullptr, 0};
-      m.block->Output(own, {0, 0.0});
-      for (int r = 0; r < m.ny; ++r) c0(m.y + r) = out[r];
-      for (int i = 0; i < m.nu; ++i) {
-        in[i] = 1;
-        m.block->Output(own, {0, 0.0});
-        for (int r = 0; r < m.ny; ++r) dc(m.y + r, m.u + i) = out[r] - c0(m.y + r);
-        in[i] = 0;
-      }
-    }
-    // u = w + G·y, y = Cc·x + Dc·u + c0  →  (I − G·Dc)·u = w + G·Cc·x + G·c0.
-    const Eigen::MatrixXd l = Eigen::MatrixXd::Identity(nu_, nu_) - g * dc;
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(l);
-    if (nu_ > 0 && !lu.isInvertible())
-      throw std::runtime_error(
-          "the couplings inside it are a singular algebraic loop (no unique solution)");
-    const Eigen::MatrixXd k = nu_ > 0 ? Eigen::MatrixXd(lu.inverse()) : Eigen::MatrixXd(0, 0);
-    const Eigen::MatrixXd kg = k * g;
-    const Eigen::MatrixXd a = ac + bc * kg * cc;
-    const Eigen::MatrixXd b = bc * k;
-    const Eigen::VectorXd e = bc * kg * c0;
-    const Eigen::MatrixXd c = cc + dc * kg * cc;
-    c_row_.push_back(0);
-    for (int r = 0; r < ny_; ++r) {
-      for (int j = 0; j < nx_; ++j)
-        if (c(r, j) != 0) c_col_.push_back(j), c_value_.push_back(c(r, j));
-      c_row_.push_back(static_cast<int>(c_col_.size()));
-    }
-    Eigen::MatrixXd d = dc * k;
-    y0_ = c0 + dc * kg * c0;
-    // Only the dependences the structure has (no rounding residue where an
-    // output does not read an input), and only the inputs some output reads.
-    for (int r = 0; r < ny_; ++r)
-      for (int j = 0; j < nu_; ++j)
-        if (std::find(outputs()[r].reads.begin(), outputs()[r].reads.end(), j) ==
-            outputs()[r].reads.end())
-          d(r, j) = 0;
-    for (int j = 0; j < nu_; ++j)
-      if (ReadsDirectly(j)) feed_.push_back(j);
-    d_feed_.resize(ny_, static_cast<Eigen::Index>(feed_.size()));
-    for (size_t k2 = 0; k2 < feed_.size(); ++k2) d_feed_.col(k2) = d.col(feed_[k2]);
-    HeldStep held = ZeroOrderHold(a, b, dt_, e);
-    ad_ = std::move(held.ad);
-    bd_ = std::move(held.bd);
-    ed_ = std::move(held.ed);
-  }
-
- public:
-  static constexpr int kMaxPorts = 256;
-
- private:
   std::vector<Member> members_;
   int nx_, nu_, ny_;
-  bool linear_;
   double dt_;
   int substeps_;
-  Eigen::MatrixXd ad_, bd_, d_feed_;
-  std::vector<int> c_row_, c_col_;  // C̄ by rows: entries c_row_[r] … c_row_[r + 1]
-  std::vector<double> c_value_;
-  Eigen::VectorXd ed_, y0_;
-  std::vector<int> feed_;
 };
 
 class Grouper {
@@ -418,7 +544,7 @@ class Grouper {
     const std::vector<int>& order = group.order;
     std::string prefix = CommonBox(m_.blocks[order[0]].path, m_.blocks[order[0]].path);
     for (int b : order) prefix = CommonBox(prefix + ".", m_.blocks[b].path);
-    ContinuousGroup::Assembly a;
+    Assembly a;
     a.linear = group.linear;
     for (int b : order) {
       const Block& blk = *m_.blocks[b].block;
@@ -442,11 +568,14 @@ class Grouper {
     DeclareOutputs(order, prefix, &a);
     for (size_t i = 0; i < order.size(); ++i)
       a.members[i].block = std::shared_ptr<const Block>(m_.blocks[order[i]].block.release());
-    a.signature.Scratch(group.linear ? a.nu + a.nx : 2 * a.nu + a.ny + 5 * a.nx);
+    a.signature.Scratch(group.linear ? a.nx : 2 * a.nu + a.ny + 5 * a.nx);
     a.signature.Linear(group.linear);
+    const double dt = static_cast<double>(fb.period) / m_.rate;
     try {
-      fb.block = std::make_unique<ContinuousGroup>(
-          std::move(a), static_cast<double>(fb.period) / m_.rate, m_.integrator);
+      if (group.linear)
+        fb.block = std::make_unique<LinearGroup>(std::move(a), dt);
+      else
+        fb.block = std::make_unique<NonlinearGroup>(std::move(a), dt, m_.integrator);
     } catch (const std::runtime_error& e) {
       throw DiagramError(fb.where,
                          "the continuous group of " + Joined(info->members) + ": " + e.what());
@@ -470,10 +599,10 @@ class Grouper {
     mem.x = place_[b].x, mem.nx = static_cast<int>(blk.state_names().size());
     mem.u = place_[b].u, mem.nu = static_cast<int>(blk.inputs().size());
     mem.y = place_[b].y, mem.ny = static_cast<int>(blk.outputs().size());
-    if (mem.nu > ContinuousGroup::kMaxPorts)
+    if (mem.nu > kMaxPorts)
       throw DiagramError(mb.where, fmt::format("'{}' has {} inputs; a member of a continuous "
                                                "group may have at most {}",
-                                               mb.path, mem.nu, ContinuousGroup::kMaxPorts));
+                                               mb.path, mem.nu, kMaxPorts));
     for (size_t i = 0; i < blk.inputs().size(); ++i) {
       const SignalRef d = mb.drivers[i];
       const bool inside = d.connected() && member_[d.block] && place_[d.block].group == gi;
@@ -491,8 +620,7 @@ class Grouper {
 
   // The group's outputs, each reading directly the group inputs that reach
   // it through feedthrough inside the group.
-  void DeclareOutputs(const std::vector<int>& order, const std::string& prefix,
-                      ContinuousGroup::Assembly* a) const {
+  void DeclareOutputs(const std::vector<int>& order, const std::string& prefix, Assembly* a) const {
     std::vector<std::vector<char>> reads(a->ny, std::vector<char>(a->nu, 0));
     for (bool changed = true; changed;) {
       changed = false;

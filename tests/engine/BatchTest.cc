@@ -423,6 +423,53 @@ TEST(Batch, ABodyBatchesWithoutMoreAndAnotherStructureSaysSo) {
   EXPECT_EQ(Record(apart_scalar, 1), Record(apart, 1));
 }
 
+// A continuous group is a body: instances of a multistage suspension (the
+// quadruple's 24 states as one linear group, other test masses and wire
+// lengths per instance, each damped by a digital filter at its top mass)
+// batch as lanes, the scalar numbers to the bit, fast mode within 1e-12.
+TEST(Batch, MultistageSuspensionsBatchAsLanes) {
+  std::string xml = R"(<diagram name="q" rate="2048" duration="0.5">
+  <include file="multistage.xml"/>
+  <box name="Damped"><param name="m3" value="39.6"/><param name="l3" value="0.6"/>
+    <param name="seed" value="1"/><output name="x"/>
+    <block name="ground" type="WhiteNoise"><param name="sigma" value="1e-7"/>
+      <param name="seed" value="seed"/></block>
+    <block name="sus" type="QuadPendulum"><param name="m3" value="m3"/><param name="l3" value="l3"/></block>
+    <block name="damp" type="Filter"><param name="design" value='zpk([0],[5;5],-2000,"n")'/></block>
+    <connect from="ground.out" to="sus.x_sp"/>
+    <connect from="sus.x_top" to="damp.in"/><connect from="damp.out" to="sus.F_top"/>
+    <connect from="sus.x_tm" to="x"/>
+  </box>
+)";
+  for (int i = 0; i < 9; ++i)
+    xml += "<block name=\"d" + std::to_string(i) +
+           "\" type=\"Damped\"><param name=\"m3\" value=\"" + std::to_string(30 + i) +
+           "\"/><param name=\"l3\" value=\"" + std::to_string(0.5 + 0.02 * i) +
+           "\"/><param name=\"seed\" value=\"" + std::to_string(i + 1) + "\"/></block>\n";
+  xml += R"(<probe signal="d0.x"/><probe signal="d8.x"/><probe signal="d3.sus.top.body.pitch"/>
+  <probe signal="d5.sus.uim.body.x_dot"/><probe signal="d7.damp.out"/></diagram>)";
+  BatchReport report;
+  const Model scalar = Load(xml, false), batched = Load(xml, true, false, &report),
+              fast = Load(xml, true, true);
+  ASSERT_EQ(report.batched.size(), 1u);
+  EXPECT_EQ(report.batched[0].instances, 9);
+  EXPECT_TRUE(report.scalar.empty());
+  const auto a = Record(scalar, 1), b = Record(batched, 1), c = Record(fast, 1);
+  ASSERT_EQ(a.size(), 5u);
+  for (size_t p = 0; p < a.size(); ++p) {
+    EXPECT_EQ(a[p], b[p]) << scalar.probes[p].name;
+    double scale = 0, worst = 0;
+    for (size_t k = 0; k < a[p].size(); ++k) {
+      scale = std::max(scale, std::fabs(a[p][k]));
+      worst = std::max(worst, std::fabs(a[p][k] - c[p][k]));
+    }
+    EXPECT_GT(scale, 0) << scalar.probes[p].name;  // something moved
+    EXPECT_LT(worst, 1e-12 * scale) << scalar.probes[p].name;
+  }
+  // Other test masses are other numbers: the lanes are not copies.
+  EXPECT_NE(a[0], a[1]);
+}
+
 TEST(Batch, CommandLine) {
   const std::string dir = TempDir();
   const std::string file = WriteTemp("s.xml", Suspensions(13, kProbes));
