@@ -33,8 +33,10 @@
 #include <cmath>
 #include <complex>
 
+#include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 #include "engine/core/Params.h"
+#include "primitives/support/Phasor.h"
 
 namespace e2e {
 
@@ -43,7 +45,7 @@ namespace {
 constexpr double kC = 299792458.0;
 using C = std::complex<double>;
 
-class FabryPerot final : public Primitive<FabryPerot> {
+class FabryPerot final : public Bodied<FabryPerot> {
  public:
   struct Spec {
     double length, power, wavelength, f_mod, depth, t_in, t_end, loss_in, loss_end, offset,
@@ -51,139 +53,195 @@ class FabryPerot final : public Primitive<FabryPerot> {
     bool steady;  // start with the fields of the static cavity (else: empty)
   };
   explicit FabryPerot(const Spec& s)
-      : Primitive(Signature()
-                      .In("x_in", "m", s.wavelength * 1e-9)
-                      .In("x_end", "m", s.wavelength * 1e-9)
-                      .In("dnu", "Hz", 1e-9 * kC / (2 * s.length))
-                      .Out("P_circ", "W", Through::All)
-                      .Out("P_trans", "W", Through::All)
-                      .Out("P_refl", "W", Through::All)
-                      .Out("pdh_I", "W", Through::All)
-                      .Out("pdh_Q", "W", Through::All)
-                      .Out("F_in", "N", Through::All)
-                      .Out("F_end", "N", Through::All)
-                      .State("Ec_re")
-                      .State("Ec_im")
-                      .State("Eu_re")
-                      .State("Eu_im")
-                      .State("El_re")
-                      .State("El_im")),
+      : Bodied(Signature()
+                   .In("x_in", "m", s.wavelength * 1e-9)
+                   .In("x_end", "m", s.wavelength * 1e-9)
+                   .In("dnu", "Hz", 1e-9 * kC / (2 * s.length))
+                   .Out("P_circ", "W", Through::All)
+                   .Out("P_trans", "W", Through::All)
+                   .Out("P_refl", "W", Through::All)
+                   .Out("pdh_I", "W", Through::All)
+                   .Out("pdh_Q", "W", Through::All)
+                   .Out("F_in", "N", Through::All)
+                   .Out("F_end", "N", Through::All)
+                   .State("Ec_re")
+                   .State("Ec_im")
+                   .State("Eu_re")
+                   .State("Eu_im")
+                   .State("El_re")
+                   .State("El_im")),
         s_(s) {
-    r_in_ = std::sqrt(1 - s.t_in - s.loss_in);
-    r_end_ = std::sqrt(1 - s.t_end - s.loss_end);
-    tin_ = std::sqrt(s.t_in);
-    log_rr_ = std::log(r_in_ * r_end_);
+    const double r_in = std::sqrt(1 - s.t_in - s.loss_in);
+    const double r_end = std::sqrt(1 - s.t_end - s.loss_end);
     const double tau = 2 * s.length / kC;
-    n_ = 1 / (s.rate * tau);
-    k0_ = 2 * M_PI / s.wavelength;
-    omega_ = 2 * M_PI * s.f_mod;
+    const double n = 1 / (s.rate * tau);
+    const double log_rr = std::log(r_in * r_end);
+    const double omega = 2 * M_PI * s.f_mod;
+    const double a0 = std::cyl_bessel_j(0.0, s.depth) * std::sqrt(s.power);
+    const double a1 = std::cyl_bessel_j(1.0, s.depth) * std::sqrt(s.power);
+    std::vector<double> k(kConstants);
+    k[kRR] = std::exp(log_rr);
+    k[kRRn] = std::exp(n * log_rr);
+    k[kN] = n;
+    k[kK0] = 2 * M_PI / s.wavelength;
+    k[kOmegaC] = omega / kC;
+    k[kDnuL] = 2 * s.length * 2 * M_PI / kC;
+    k[kDnuC] = 2 * M_PI / kC;
     // The sidebands' static round-trip phase 2L·Ω/c, reduced mod 2π.
-    side_ = std::remainder(2 * s.length * omega_ / kC, 2 * M_PI);
-    a_[0] = std::cyl_bessel_j(0.0, s.depth) * std::sqrt(s.power);
-    a_[1] = std::cyl_bessel_j(1.0, s.depth) * std::sqrt(s.power);
-    a_[2] = -a_[1];
-    demod_ = std::polar(1.0, -s.demod_deg * M_PI / 180);
+    k[kSide] = std::remainder(2 * s.length * omega / kC, 2 * M_PI);
+    k[kOffset] = s.offset;
+    k[kTin] = std::sqrt(s.t_in);
+    k[kRin] = r_in;
+    k[kRend2] = r_end * r_end;
+    k[kTend] = s.t_end;
+    k[kA0] = a0;
+    k[kA1] = a1;
+    k[kIncident] = a0 * a0 + 2 * a1 * a1;
+    k[kDemodRe] = std::cos(s.demod_deg * M_PI / 180);
+    k[kDemodIm] = -std::sin(s.demod_deg * M_PI / 180);
+    SetConstants(k);
+    log_rr_ = log_rr;
+    a_[0] = a0, a_[1] = a1, a_[2] = -a1;
   }
 
   // The fields at t = 0: those of the cavity lit for long with the mirrors at
   // x_in = x_end = 0 and dnu = 0 (the infinite round-trip sum t·a/(1 − M)),
   // or none.
   void Initialize(const Frame& f) const override {
-    C e[3];
+    const double tin = constants()[kTin];
     for (int j = 0; j < 3; ++j) {
-      const C m = std::exp(LogM(j, s_.offset, 0));
-      e[j] = s_.steady ? tin_ * a_[j] / (1.0 - m) : C(0);
+      const double sign = j == 0 ? 0 : (j == 1 ? 1 : -1);
+      const double phi =
+          std::remainder(2 * s_.offset * (constants()[kK0] + sign * constants()[kOmegaC]) +
+                             sign * constants()[kSide],
+                         2 * M_PI);
+      const C m = std::exp(C(log_rr_, -phi));
+      const C e = s_.steady ? tin * a_[j] / (1.0 - m) : C(0);
+      f.x[2 * j] = e.real();
+      f.x[2 * j + 1] = e.imag();
     }
-    Store(f, e);
   }
 
-  void Output(const Frame& f, Tick) const override {
-    C e[3];
-    Evolve(f, e);
-    Emit(f, e);
+  template <class E>
+  E2E_INLINE void Out(E& e) const {
+    Phasor<typename E::T> f[3];
+    Evolve(e, f);
+    Emit(e, f);
   }
-  void Update(const Frame& f, Tick) const override {
-    C e[3];
-    Evolve(f, e);
-    Store(f, e);
+  template <class E>
+  E2E_INLINE void Next(E& e) const {
+    Phasor<typename E::T> f[3];
+    Evolve(e, f);
+    Store(e, f);
   }
-  void OutputAndUpdate(const Frame& f, Tick) const override {
-    C e[3];
-    Evolve(f, e);
-    Emit(f, e);
-    Store(f, e);
+  template <class E>
+  E2E_INLINE void OutNext(E& e) const {
+    Phasor<typename E::T> f[3];
+    Evolve(e, f);
+    Emit(e, f);
+    Store(e, f);
   }
 
   std::string Describe() const override {
     const double tau = 2 * s_.length / kC;
-    const double pole = -std::log(r_in_ * r_end_) / tau / (2 * M_PI);
-    const double finesse = M_PI * std::sqrt(r_in_ * r_end_) / (1 - r_in_ * r_end_);
+    const double rr = constants()[kRR];
+    const double pole = -std::log(rr) / tau / (2 * M_PI);
+    const double finesse = M_PI * std::sqrt(rr) / (1 - rr);
     return fmt::format(
         "cavity pole {:.6g} Hz, finesse {:.6g}, FSR {:.6g} Hz, {:.6g} round trips "
         "per step",
-        pole, finesse, 1 / tau, n_);
+        pole, finesse, 1 / tau, constants()[kN]);
   }
 
  private:
-  // ln M_j for the cavity's change dl (offset included) and the laser's dnu.
-  C LogM(int j, double dl, double dnu) const {
-    const double sign = j == 0 ? 0 : (j == 1 ? 1 : -1);
-    // φ = 2·dl·ω_j/c + 2L·(2π·dnu + jΩ)/c, the second part reduced mod 2π
-    const double phi = std::remainder(
-        2 * dl * (k0_ + (2 * M_PI * dnu + sign * omega_) / kC) +
-            std::remainder(2 * s_.length * 2 * M_PI * dnu / kC, 2 * M_PI) + sign * side_,
-        2 * M_PI);
-    return C(log_rr_, -phi);
-  }
+  // The constants of an instance.
+  enum : int {
+    kRR,        // r_in·r_end
+    kRRn,       // (r_in·r_end)^n
+    kN,         // round trips per step
+    kK0,        // 2π/λ
+    kOmegaC,    // Ω/c
+    kDnuL,      // 2L·2π/c: the round-trip phase per Hz of dnu
+    kDnuC,      // 2π/c
+    kSide,      // the sidebands' static round-trip phase, mod 2π
+    kOffset,    // m
+    kTin,       // t_in (amplitude)
+    kRin,       // r_in
+    kRend2,     // r_end²
+    kTend,      // T_end (power)
+    kA0,        // carrier amplitude J0(Γ)·√P
+    kA1,        // upper sideband J1(Γ)·√P (the lower: −)
+    kIncident,  // incident power
+    kDemodRe,   // e^{−i·demod_phase}
+    kDemodIm,
+    kConstants
+  };
 
-  // The fields at the end of this step, from those at its start.
-  void Evolve(const Frame& f, C* e) const {
-    const double dl = s_.offset + *f.in[1] - *f.in[0];
-    const double dnu = *f.in[2];
+  // The fields at the end of this step, from those at its start: for each
+  // component j, M_j = r_in·r_end·e^{−iφ_j}, G_j = M_j^n, with
+  // φ = 2·dl·ω_j/c + 2L·(2π·dnu + jΩ)/c, the second part reduced mod 2π.
+  template <class E>
+  E2E_INLINE void Evolve(E& e, Phasor<typename E::T>* f) const {
+    using T = typename E::T;
+    const T dl = e.k(kOffset) + e.in(1) - e.in(0);
+    const T dnu = e.in(2);
+    const T base = WrapPhase(e.k(kDnuL) * dnu);
     for (int j = 0; j < 3; ++j) {
-      const C log_m = LogM(j, dl, dnu);
-      const C m = std::exp(log_m);
-      const C g = std::exp(n_ * log_m);
-      const C x(f.x[2 * j], f.x[2 * j + 1]);
-      e[j] = g * x + tin_ * a_[j] * (1.0 - g) / (1.0 - m);
+      const double sign = j == 0 ? 0 : (j == 1 ? 1 : -1);
+      // The length's part is reduced before it is added to (a multiply-add
+      // there would round a phase of thousands of radians, which the
+      // cavity's finesse amplifies: fast mode would drift from exact).
+      const T length = WrapPhase(2 * dl * (e.k(kK0) + (e.k(kDnuC) * dnu + sign * e.k(kOmegaC))));
+      const T phi = WrapPhase(length + base + sign * e.k(kSide));
+      const Phasor<T> m = Polar(e.k(kRR), -phi);
+      const Phasor<T> g = Polar(e.k(kRRn), -(e.k(kN) * phi));
+      const Phasor<T> x{e.x(2 * j), e.x(2 * j + 1)};
+      const Phasor<T> one{T{} + 1.0, T{}};
+      const T a = j == 2 ? -e.k(kA1) : e.k(j == 0 ? kA0 : kA1);
+      f[j] = g * x + Scale(e.k(kTin) * a, (one - g) / (one - m));
     }
   }
 
-  void Emit(const Frame& f, const C* e) const {
-    double circ = 0, refl = 0, incident = 0;
-    C r[3];
+  template <class E>
+  E2E_INLINE void Emit(E& e, const Phasor<typename E::T>* f) const {
+    using T = typename E::T;
+    T circ{}, refl{};
+    Phasor<T> r[3];
     for (int j = 0; j < 3; ++j) {
-      circ += std::norm(e[j]);
+      circ = circ + Norm(f[j]);
       // The reflected field: −r_in·a + t_in·(the field returning from the end
       // mirror), that returning field being (E − t_in·a)/r_in.
-      r[j] = -r_in_ * a_[j] + tin_ / r_in_ * (e[j] - tin_ * a_[j]);
-      refl += std::norm(r[j]);
-      incident += a_[j] * a_[j];
+      const T a = T{} + (j == 2 ? -e.k(kA1) : e.k(j == 0 ? kA0 : kA1));
+      const Phasor<T> incident{a, T{}};
+      r[j] = Scale(-e.k(kRin), incident) +
+             Scale(e.k(kTin) / e.k(kRin), f[j] - Scale(e.k(kTin), incident));
+      refl = refl + Norm(r[j]);
     }
-    const C beat = (r[1] * std::conj(r[0]) + r[0] * std::conj(r[2])) * demod_;
-    f.out[0] = circ;
-    f.out[1] = s_.t_end * circ;
-    f.out[2] = refl;
-    f.out[3] = 2 * beat.real();
-    f.out[4] = 2 * beat.imag();
+    const Phasor<T> demod{T{} + e.k(kDemodRe), T{} + e.k(kDemodIm)};
+    const Phasor<T> beat = (r[1] * Conj(r[0]) + r[0] * Conj(r[2])) * demod;
+    e.out(0, circ);
+    e.out(1, e.k(kTend) * circ);
+    e.out(2, refl);
+    e.out(3, 2 * beat.re);
+    e.out(4, 2 * beat.im);
     // The outer face takes the incident and reflected light's momentum (+x);
     // the inner face that of the light leaving it (P_circ) and of the light
     // coming back from the end mirror (r_end²·P_circ), both towards −x.
-    f.out[5] = (incident + refl - (1 + r_end_ * r_end_) * circ) / kC;
-    f.out[6] = (2 - s_.t_end) * circ / kC;
+    e.out(5, (e.k(kIncident) + refl - (1 + e.k(kRend2)) * circ) / kC);
+    e.out(6, (2 - e.k(kTend)) * circ / kC);
   }
 
-  static void Store(const Frame& f, const C* e) {
+  template <class E>
+  E2E_INLINE static void Store(E& e, const Phasor<typename E::T>* f) {
     for (int j = 0; j < 3; ++j) {
-      f.x[2 * j] = e[j].real();
-      f.x[2 * j + 1] = e[j].imag();
+      e.set_x(2 * j, f[j].re);
+      e.set_x(2 * j + 1, f[j].im);
     }
   }
 
   Spec s_;
-  double r_in_, r_end_, tin_, log_rr_, n_, k0_, omega_, side_;
+  double log_rr_;
   double a_[3];
-  C demod_;
 };
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {

@@ -141,6 +141,9 @@ E2E_NUMBER_FUNCTION(Exp, std::exp, std::exp(a.v))
 E2E_NUMBER_FUNCTION(Log, std::log, 1 / a.v)
 E2E_NUMBER_FUNCTION(Floor, std::floor, 0.0)
 E2E_NUMBER_FUNCTION(Ceil, std::ceil, 0.0)
+// A phase reduced to [−π, π] (std::remainder by 2π, exact).
+inline double RemainderTwoPi(double a) { return std::remainder(a, 2 * M_PI); }
+E2E_NUMBER_FUNCTION(WrapPhase, RemainderTwoPi, 1.0)
 #undef E2E_NUMBER_FUNCTION
 
 // Bits: a double's 64 bits as a word and back (scalar or lanes).

@@ -308,28 +308,43 @@ TEST(Declarations, BodiesGiveTheJacobiansOfTheirStep) {
     const Block& b = s.block();
     if (!b.body() || b.signature().noise) continue;
     SCOPED_TRACE(s.label);
-    const Values start = Start(b, rng);
+    Values start = Start(b, rng);
+    // An input with a declared difference step starts a thousand steps from
+    // 0 (a cavity's mirrors picometres, not millimetres, from resonance:
+    // there a phase of 10⁴ rad would leave differences only 4 digits).
+    for (size_t i = 0; i < start.in.size(); ++i)
+      if (const double step = b.signature().inputs[i].difference_step; step > 0)
+        start.in[i] *= 1e6 * step;
     const Jacobians j =
         b.body()->jacobians(b, start.x.data(), start.in.data(), start.words.data(), tick);
     const size_t nx = b.state_names().size(), nu = b.inputs().size(), ny = b.outputs().size();
-    // Central differences of the scalar step, column by column.
+    // Differences of the scalar step, column by column, of fourth order
+    // (8·(f(h) − f(−h)) − (f(2h) − f(−2h)))/12h, h ten thousand of the steps
+    // a block declares for them (a cavity's length: a femtometre; nearer,
+    // the differences are rounding), else 1e-6.
     for (size_t k = 0; k < nx + nu; ++k) {
-      const double h = 1e-6;
-      Values p = start, m = start;
-      (k < nx ? p.x[k] : p.in[k - nx]) += h;
-      (k < nx ? m.x[k] : m.in[k - nx]) -= h;
-      for (Values* v : {&p, &m}) {
-        Frame f = v->Bind();
+      const double declared =
+          k < nx ? b.signature().state_steps[k] : b.signature().inputs[k - nx].difference_step;
+      const double h = declared > 0 ? 1e4 * declared : 1e-6;
+      std::vector<Values> at;
+      for (const double by : {h, -h, 2 * h, -2 * h}) {
+        Values v = start;
+        (k < nx ? v.x[k] : v.in[k - nx]) += by;
+        Frame f = v.Bind();
         b.Output(f, tick);
         b.Update(f, tick);
+        at.push_back(std::move(v));
       }
+      auto difference = [&](auto value) {
+        return (8 * (value(at[0]) - value(at[1])) - (value(at[2]) - value(at[3]))) / (12 * h);
+      };
       for (size_t r = 0; r < ny; ++r) {
-        const double d = (p.out[r] - m.out[r]) / (2 * h);
+        const double d = difference([&](const Values& v) { return v.out[r]; });
         const double got = k < nx ? j.c[r * nx + k] : j.d[r * nu + k - nx];
         EXPECT_NEAR(got, d, 1e-6 * (std::abs(d) + 1)) << b.outputs()[r].name << " / " << k;
       }
       for (size_t r = 0; r < nx; ++r) {
-        const double d = (p.x[r] - m.x[r]) / (2 * h);
+        const double d = difference([&](const Values& v) { return v.x[r]; });
         const double got = k < nx ? j.a[r * nx + k] : j.b[r * nu + k - nx];
         EXPECT_NEAR(got, d, 1e-6 * (std::abs(d) + 1)) << b.state_names()[r] << " / " << k;
       }
