@@ -91,7 +91,7 @@ Signature MirrorSignature() {
 }  // namespace
 
 RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& initial)
-    : Bodied(MirrorSignature()), p_(p), initial_(initial) {  // ad_ and bd_ are set below
+    : Bodied(MirrorSignature()), p_(p), initial_(initial) {
   // Zero-order hold: exp of the augmented matrix over one step, for the
   // five inputs of the seed model; F_load acts as F_x plus d_load·tau_pitch,
   // tau_yaw_load as tau_yaw, pitch_sp as k_pitch·tau_pitch and
@@ -101,12 +101,13 @@ RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& 
   aug.topLeftCorner<6, 6>() = p.A();
   aug.topRightCorner<6, 5>() = b.leftCols<5>();
   const Eigen::Matrix<double, 11, 11> e = (aug / rate).exp();
-  ad_ = e.topLeftCorner<6, 6>();
-  bd_.leftCols<5>() = e.topRightCorner<6, 5>();
-  bd_.col(5) = bd_.col(2) + p.d_load * bd_.col(3);
-  bd_.col(6) = bd_.col(4);
-  bd_.col(7) = p.k_pitch * bd_.col(3);
-  bd_.col(8) = bd_.col(3);
+  const Eigen::Matrix<double, 6, 6> ad = e.topLeftCorner<6, 6>();
+  Eigen::Matrix<double, 6, 9> bd;
+  bd.leftCols<5>() = e.topRightCorner<6, 5>();
+  bd.col(5) = bd.col(2) + p.d_load * bd.col(3);
+  bd.col(6) = bd.col(4);
+  bd.col(7) = p.k_pitch * bd.col(3);
+  bd.col(8) = bd.col(3);
   auto form = std::make_shared<ContinuousForm>();
   form->a = p.A();
   form->b = b;
@@ -115,9 +116,9 @@ RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& 
   continuous_ = std::move(form);
   std::vector<double> k;
   for (int j = 0; j < 6; ++j)
-    for (int i = 0; i < 6; ++i) k.push_back(ad_(i, j));
+    for (int i = 0; i < 6; ++i) k.push_back(ad(i, j));
   for (int j = 0; j < kInputs; ++j)
-    for (int i = 0; i < 6; ++i) k.push_back(bd_(i, j));
+    for (int i = 0; i < 6; ++i) k.push_back(bd(i, j));
   k.insert(k.end(), {p.tension() / p.l, p.b, p.tension() * p.R1 * p.R2 / p.l, p.d_load, p.k_pitch});
   SetConstants(k);
 }

@@ -115,8 +115,13 @@ class RigidBody final : public Bodied<RigidBody> {
   const ContinuousForm* Continuous() const override { return continuous_.get(); }
 
   const MirrorParameters& parameters() const { return p_; }
-  const Eigen::Matrix<double, 6, 6>& Ad() const { return ad_; }
-  const Eigen::Matrix<double, 6, 9>& Bd() const { return bd_; }
+  // The exact hold x⁺ = Ad·x + Bd·u over one step: the body's constants.
+  Eigen::Map<const Eigen::Matrix<double, 6, 6>> Ad() const {
+    return Eigen::Map<const Eigen::Matrix<double, 6, 6>>(constants().data());
+  }
+  Eigen::Map<const Eigen::Matrix<double, 6, 9>> Bd() const {
+    return Eigen::Map<const Eigen::Matrix<double, 6, 9>>(constants().data() + kBd);
+  }
 
   // The outputs F_sp, tau_yaw_sp, x_low and tau_pitch_sp from the state and
   // the suspension point (x_sp, yaw_sp, pitch_sp), for doubles and for lanes
@@ -131,8 +136,6 @@ class RigidBody final : public Bodied<RigidBody> {
   }
 
  private:
-  Eigen::Matrix<double, 6, 6> ad_;
-  Eigen::Matrix<double, 6, 9> bd_;
   MirrorParameters p_;
   StateVector initial_;
   std::shared_ptr<const ContinuousForm> continuous_;

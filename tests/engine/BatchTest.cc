@@ -88,6 +88,23 @@ std::vector<std::vector<double>> Record(const Model& m, int threads, long steps 
   return out;
 }
 
+// Every probe of an exact batch (b) equal to the scalar engine's (a), of a
+// fast one (c) within 1e-12 of its largest value, and each moved.
+void ExpectExactAndFast(const Model& scalar, const std::vector<std::vector<double>>& a,
+                        const std::vector<std::vector<double>>& b,
+                        const std::vector<std::vector<double>>& c) {
+  for (size_t p = 0; p < a.size(); ++p) {
+    EXPECT_EQ(a[p], b[p]) << scalar.probes[p].name;
+    double scale = 0, worst = 0;
+    for (size_t k = 0; k < a[p].size(); ++k) {
+      scale = std::max(scale, std::fabs(a[p][k]));
+      worst = std::max(worst, std::fabs(a[p][k] - c[p][k]));
+    }
+    EXPECT_GT(scale, 0) << scalar.probes[p].name;
+    EXPECT_LT(worst, 1e-12 * scale) << scalar.probes[p].name;
+  }
+}
+
 TEST(Batch, IdenticalInstancesRunAsOneBlockWithTheScalarNumbers) {
   // 13 lanes: not a whole number of vector groups (padding lanes).
   const std::string xml = Suspensions(13, kProbes);
@@ -333,16 +350,7 @@ TEST(Batch, ControllersOfEveryShapeGiveTheScalarNumbers) {
     EXPECT_GE(report.batched[0].blocks, shape.channels);
     EXPECT_LE(report.batched[0].blocks, shape.channels + 2);
     const auto a = Record(scalar, 1), b = Record(exact, 1), c = Record(fast, 1);
-    for (size_t p = 0; p < a.size(); ++p) {
-      EXPECT_EQ(a[p], b[p]) << scalar.probes[p].name;
-      double scale = 0, worst = 0;
-      for (size_t k = 0; k < a[p].size(); ++k) {
-        scale = std::max(scale, std::fabs(a[p][k]));
-        worst = std::max(worst, std::fabs(a[p][k] - c[p][k]));
-      }
-      EXPECT_GT(scale, 0) << scalar.probes[p].name;
-      EXPECT_LT(worst, 1e-12 * scale) << scalar.probes[p].name;
-    }
+    ExpectExactAndFast(scalar, a, b, c);
   }
 }
 
@@ -456,16 +464,7 @@ TEST(Batch, MultistageSuspensionsBatchAsLanes) {
   EXPECT_TRUE(report.scalar.empty());
   const auto a = Record(scalar, 1), b = Record(batched, 1), c = Record(fast, 1);
   ASSERT_EQ(a.size(), 5u);
-  for (size_t p = 0; p < a.size(); ++p) {
-    EXPECT_EQ(a[p], b[p]) << scalar.probes[p].name;
-    double scale = 0, worst = 0;
-    for (size_t k = 0; k < a[p].size(); ++k) {
-      scale = std::max(scale, std::fabs(a[p][k]));
-      worst = std::max(worst, std::fabs(a[p][k] - c[p][k]));
-    }
-    EXPECT_GT(scale, 0) << scalar.probes[p].name;  // something moved
-    EXPECT_LT(worst, 1e-12 * scale) << scalar.probes[p].name;
-  }
+  ExpectExactAndFast(scalar, a, b, c);
   // Other test masses are other numbers: the lanes are not copies.
   EXPECT_NE(a[0], a[1]);
 }
