@@ -373,6 +373,19 @@ const Case kCases[] = {
        "value=\"zpk([],[1],1)\"/></block>\n"
        "<event time=\"0.05\" set=\"f.design=zpk([],[1;2;3],1)\"/>"),
      RUN, 2, "$D/d.xml:3: error: ", "changes the structure of 'f'"},
+    {"EventOnTheRunsRate",
+     "<diagram name=\"d\" rate=\"fs\" duration=\"0.1\">\n<param name=\"fs\" value=\"1024\"/>\n"
+     "<block name=\"c\" type=\"Constant\"/><block name=\"i\" type=\"Integrator\"/>"
+     "<connect from=\"c.out\" to=\"i.in\"/>\n<event time=\"0.05\" set=\"fs=2048\"/>\n</diagram>\n",
+     RUN, 2, "$D/d.xml:4: error: ", "event fs=2048 changes the run's rate or duration"},
+    {"EventOnABlocksRate",
+     D("<param name=\"r\" value=\"512\"/>\n<block name=\"s\" type=\"Sine\" rate=\"r\">"
+       "<param name=\"frequency\" value=\"1\"/></block>\n<event time=\"0.05\" set=\"r=256\"/>"),
+     RUN, 2, "$D/d.xml:4: error: ", "event r=256 changes the rate of 's'"},
+    {"EventAfterTheLastStep",
+     D("<block name=\"g\" type=\"Gain\"><param name=\"k\" value=\"1\"/></block>\n"
+       "<event time=\"0.0999\" set=\"g.k=2\"/>"),
+     RUN, 2, "$D/d.xml:3: error: ", "after the run's last step (t = 0.0986328 s)"},
     {"EventCommandLineMalformed",
      D("<block name=\"g\" type=\"Gain\"><param name=\"k\" value=\"1\"/></block>"),
      RUN " --event 0.05", 2, CMD, "--event takes T:NAME=VALUE"},

@@ -796,6 +796,11 @@ void AddEvents(Model& model, const Diagram& diagram, const std::string& file,
     if (e.name == "rate" || e.name == "duration")
       throw DiagramError(where, "an event cannot change the " + e.name + " of the run");
     e.step = static_cast<long>(std::ceil(e.time * model.rate - 1e-9));
+    if (e.step >= model.steps)
+      throw DiagramError(
+          where, fmt::format("the event's time {:g} s is after the run's last step (t = {:g} s): "
+                             "it would never take effect",
+                             e.time, static_cast<double>(model.steps - 1) / model.rate));
     events.push_back(std::move(e));
   };
   for (const EventDef& d : diagram.events) add(d.time, d.set, d.where);
@@ -824,6 +829,18 @@ void AddEvents(Model& model, const Diagram& diagram, const std::string& file,
               (err.where().line ? fmt::format(" (at {}:{})", err.where().file, err.where().line)
                                 : std::string()));
     }
+    const std::string said = "event " + e.name + "=" + e.value;
+    if (m->rate != model.rate || m->steps != model.steps)
+      throw DiagramError(e.where, said +
+                                      " changes the run's rate or duration (a parameter they "
+                                      "use); an event may change values only");
+    if (m->probes.size() != model.probes.size())
+      throw DiagramError(e.where,
+                         said + " changes what is probed; an event may change values only");
+    for (size_t p = 0; p < m->probes.size(); ++p)
+      if (m->probes[p].every != model.probes[p].every)
+        throw DiagramError(e.where, said + " changes how often '" + model.probes[p].name +
+                                        "' is recorded; an event may change values only");
     if (m->blocks.size() != model.blocks.size())
       throw DiagramError(e.where,
                          "event " + e.name + "=" + e.value +
@@ -841,6 +858,9 @@ void AddEvents(Model& model, const Diagram& diagram, const std::string& file,
         throw DiagramError(e.where, "event " + e.name + "=" + e.value +
                                         " changes the structure of '" + model.blocks[b].path +
                                         "' (its states or ports); an event may change values only");
+      if (m->blocks[b].period != model.blocks[b].period)
+        throw DiagramError(e.where, said + " changes the rate of '" + model.blocks[b].path +
+                                        "'; an event may change values only");
     }
     e.model = std::move(m);
   }
