@@ -162,6 +162,32 @@ def test_a_python_loop_around_a_diagram_is_the_diagrams_own_loop(tmp_path):
         sim.step()
 
 
+def test_the_simulator_applies_the_diagrams_events_as_run_does(tmp_path):
+    d = tmp_path / "events.xml"
+    d.write_text("""<diagram name="e" rate="1000" duration="0.03">
+  <param name="gain" value="1"/>
+  <block name="c" type="Constant"><param name="value" value="1"/></block>
+  <block name="g" type="Gain"><param name="k" value="gain"/></block>
+  <block name="i" type="Integrator"/>
+  <connect from="c.out" to="g.in"/><connect from="g.out" to="i.in"/>
+  <event time="0.0105" set="gain=3"/>
+  <event time="0.02" set="c.value=-1"/>
+  <probe name="y" signal="g.out"/><probe name="x" signal="i.out"/>
+</diagram>""")
+    want = e2esim.load(str(d)).run()
+    assert want["y"][10] == 1 and want["y"][11] == 3 and want["y"][20] == -3
+    sim = e2esim.load(str(d)).simulator()
+    for _ in range(2):  # and again after reset(): the diagram's own values
+        y, x = [], []
+        for k in range(len(want["y"])):
+            sim.step()
+            y.append(sim.output("g.out"))
+            x.append(sim.output("i.out"))
+        assert np.array_equal(np.array(y), want["y"])
+        assert np.array_equal(np.array(x), want["x"])
+        sim.reset()
+
+
 def test_errors_carry_file_line_and_message(tmp_path):
     bad = tmp_path / "bad.xml"
     bad.write_text('<diagram name="b" rate="100" duration="1">\n'

@@ -145,6 +145,9 @@ class PySimulator {
                           sim_->step(), s.values.size()));
         values_[slot] = s.values[s.next++];
       }
+      // The diagram's events, at their steps, as `run` applies them.
+      while (next_event_ < model_.events.size() && model_.events[next_event_].step <= sim_->step())
+        sim_->Apply(*model_.events[next_event_++].model);
       sim_->Step();
     }
     if (!sim_->AllFinite()) sim_->CheckFinite();
@@ -178,6 +181,7 @@ class PySimulator {
   }
   void Reset() {
     sim_->Reset();
+    next_event_ = 0;
     for (auto& [slot, s] : series_) s.next = 0;
   }
   long StepIndex() const { return sim_->step(); }
@@ -201,6 +205,7 @@ class PySimulator {
   std::vector<double> values_;
   std::map<std::pair<int, int>, size_t> free_input_;
   std::map<size_t, Series> series_;
+  size_t next_event_ = 0;  // the first of model_.events not applied yet
   std::unique_ptr<Simulator> sim_;
   std::vector<std::string> state_names_;
   std::vector<int> state_index_;
