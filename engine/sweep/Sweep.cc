@@ -165,6 +165,63 @@ SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& pri
     throw DiagramError({definition_.diagram, 0},
                        "the diagram has no probes: a sweep would record nothing (add <probe> or "
                        "--probe SIGNAL)");
+  CheckShapes();
+}
+
+namespace {
+
+// How `m` differs from `first` in what a sweep's file holds one of for all
+// members: the rate, the number of steps, the probes, their names and
+// intervals. Empty when it does not.
+std::string ShapeDifference(const Model& first, const Model& m) {
+  if (m.rate != first.rate)
+    return fmt::format("the rate ({:g} Hz, not the first member's {:g} Hz)", m.rate, first.rate);
+  if (m.steps != first.steps)
+    return fmt::format("the number of steps ({}, not the first member's {})", m.steps, first.steps);
+  if (m.probes.size() != first.probes.size())
+    return fmt::format("the probes ({} signals, not the first member's {})", m.probes.size(),
+                       first.probes.size());
+  for (size_t i = 0; i < m.probes.size(); ++i) {
+    const Probe& a = first.probes[i];
+    const Probe& b = m.probes[i];
+    if (a.name != b.name || first.ProbeTarget(a) != m.ProbeTarget(b))
+      return fmt::format("the probes ('{}' where the first member has '{}')", b.name, a.name);
+    if (a.every != b.every)
+      return fmt::format("how often '{}' is recorded (every {} steps, not {})", a.name, b.every,
+                         a.every);
+  }
+  return {};
+}
+
+}  // namespace
+
+// Every setting against the first, before any member runs: a setting that
+// changes the shape of the results (a parameter used as the rate or the
+// duration, a probe's interval, a Matrix's rows that a wildcard probe
+// counts) is refused, naming it; a setting that cannot be built is left to
+// fail as its members (a failed member, as before).
+void SweepRunner::CheckShapes() {
+  const Model& first = *models_[0].model;
+  for (long setting = 1; setting < definition_.settings(); ++setting) {
+    std::shared_ptr<const Model> m;
+    try {
+      m = Build(setting);
+    } catch (const DiagramError&) {
+      continue;
+    }
+    const std::string difference = ShapeDifference(first, *m);
+    if (!difference.empty()) {
+      const auto values = definition_.Setting(setting);
+      std::string set;
+      for (size_t i = 0; i < definition_.axes.size(); ++i)
+        set += (set.empty() ? "" : " ") + definition_.axes[i].name + "=" + values[i];
+      throw DiagramError({"--set " + set, 0},
+                         "this setting changes " + difference +
+                             "; the members of a sweep share the first's rate, duration and "
+                             "probes (docs/sweeps.md)");
+    }
+    if (models_.size() < 16) models_[setting].model = std::move(m);
+  }
 }
 
 std::shared_ptr<const Model> SweepRunner::Build(long setting) const {
@@ -249,7 +306,7 @@ MemberResult SweepRunner::Run(long member, Worker& worker) {
         for (size_t i = 0; i < n; ++i) {
           Spectrum s = WelchAsd(series[i], m.rate / every[i], definition_.welch);
           r.data.push_back(std::move(s.asd));
-          if (i == 0) r.frequencies = std::move(s.f);
+          r.frequencies.push_back(std::move(s.f));
         }
         break;
       case Reduce::kRms:

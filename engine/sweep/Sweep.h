@@ -79,7 +79,9 @@ struct MemberResult {
   // Per probe: the recorded series (kNone), the ASD (kAsd), {rms} (kRms),
   // {min, max} (kMinMax).
   std::vector<std::vector<double>> data;
-  std::vector<double> frequencies;  // kAsd: of data[i] (per probe, all alike)
+  // kAsd: the frequencies of data[i], per probe (probes recorded at other
+  // intervals have other grids)
+  std::vector<std::vector<double>> frequencies;
 };
 
 // The probes of the sweep's members: names, what they record, units and
@@ -117,6 +119,7 @@ class SweepRunner {
 
  private:
   std::shared_ptr<const Model> Build(long setting) const;  // throws DiagramError
+  void CheckShapes();                                      // throws DiagramError
   std::shared_ptr<const Model> ModelOf(long setting, std::string* failure);
   SweepDefinition definition_;
   const Catalogue& primitives_;

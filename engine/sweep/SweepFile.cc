@@ -289,7 +289,7 @@ void SweepFile::WriteSpectra(const MemberResult& r) {
       const Handle f{CreateDataset(file_, base + "/f", H5T_IEEE_F64LE, {nf}, nullptr), H5Dclose};
       Check(rows.id >= 0 && f.id >= 0 &&
                 H5Dwrite(f.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                         r.frequencies.data()) >= 0,
+                         r.frequencies[i].data()) >= 0,
             base);
     }
     const Handle rows{Dataset(base + "/members"), H5Dclose};

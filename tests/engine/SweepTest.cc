@@ -126,9 +126,18 @@ TEST(Sweep, ReducedStatisticsAreThoseOfTheMembersSeries) {
         WelchOptions w;
         w.segment = 256;
         asds.push_back(WelchAsd(y, 256, w).asd);
+        // g is recorded every 2 steps: its spectrum on its own grid (128 Hz).
+        const Spectrum g = WelchAsd(run["g"], 128, w);
+        EXPECT_EQ(Dataset(out, "/asd/g/f"), g.f);
+        const auto members = Dataset(out, "/asd/g/members");
+        ASSERT_EQ(members.size(), 6 * g.f.size());
+        EXPECT_EQ(std::vector<double>(members.begin() + m * g.f.size(),
+                                      members.begin() + (m + 1) * g.f.size()),
+                  g.asd);
       }
     }
     if (std::string(reduce) != "asd") continue;
+    EXPECT_EQ(Dataset(out, "/asd/g/f").back(), 64.0);
     const auto median = Dataset(out, "/asd/y/median"), p95 = Dataset(out, "/asd/y/p95");
     const auto f = Dataset(out, "/asd/y/f");
     ASSERT_EQ(f.size(), 129u);
@@ -265,6 +274,34 @@ TEST(Sweep, BadInputIsRefusedWithExitTwo) {
     EXPECT_NE(r.err.find(says), std::string::npos) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
+}
+
+// A setting that changes what the file holds one of for all members — the
+// rate, the duration, a probe's interval — is refused before anything
+// runs, naming the setting.
+TEST(Sweep, ASettingThatChangesTheResultsShapeIsRefused) {
+  const std::string dir = TempDir();
+  const std::string xml = WriteTemp("shape.xml", R"(<diagram name="s" rate="fs" duration="len">
+  <param name="fs" value="256"/><param name="len" value="1"/><param name="n" value="1"/>
+  <block name="g" type="WhiteNoise"/>
+  <probe name="y" signal="g.out" every="n"/>
+</diagram>)");
+  for (const auto& [set, says] : std::vector<std::pair<std::string, std::string>>{
+           {"fs=256,512", "e2esim: error: --set fs=512: this setting changes the rate (512 Hz"},
+           {"len=1,2", "e2esim: error: --set len=2: this setting changes the number of steps (512"},
+           {"n=1,1,4", "e2esim: error: --set n=4: this setting changes how often 'y' is recorded"},
+       }) {
+    const std::string out = dir + "/shape.h5";
+    const CliResult r = RunCli("sweep " + xml + " --quiet --set " + set + " -o " + out);
+    EXPECT_EQ(r.status, 2) << set << ": " << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << set << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << set;
+  }
+  // Values that keep the shape run.
+  const CliResult ok =
+      RunCli("sweep " + xml + " --quiet --set len=1,1 --set n=1,1 -o " + dir + "/same.h5");
+  EXPECT_EQ(ok.status, 0) << ok.err;
 }
 
 // The CSV folder: members.csv and one file per member, the run's columns.

@@ -265,9 +265,23 @@ def test_sweep_is_the_command_lines_sweep_bit_for_bit(tmp_path, reduce):
                 assert np.array_equal(r.rms[p], f[f"rms/{p}"][:])
             else:
                 assert np.array_equal(r.f, f[f"asd/{p}/f"][:])
+                assert np.array_equal(r.f_of[p], f[f"asd/{p}/f"][:])
                 for name in ["median", "p05", "p95"]:
                     assert np.array_equal(getattr(r, name)[p], f[f"asd/{p}/{name}"][:])
                 assert np.array_equal(r.asd[p], f[f"asd/{p}/members"][:])
+
+
+def test_probes_at_other_intervals_have_their_own_frequencies(tmp_path):
+    d = tmp_path / "two.xml"
+    d.write_text("""<diagram name="t" rate="256" duration="8">
+  <block name="g" type="WhiteNoise"/>
+  <probe name="a" signal="g.out"/><probe name="b" signal="g.out" every="4"/>
+</diagram>""")
+    r = e2esim.sweep(str(d), seeds=2, reduce="asd", segment=64)
+    assert r.f is None  # no one grid is right for both
+    assert r.f_of["a"][-1] == 128.0 and r.f_of["b"][-1] == 32.0
+    assert len(r.f_of["a"]) == len(r.f_of["b"]) == 33
+    assert r.asd["b"].shape == (2, 33)
 
 
 def test_sweep_member_is_the_run_with_its_seed_and_setting():

@@ -101,10 +101,10 @@ class CsvFolder {
       Save(rms ? "rms.csv" : "minmax.csv", s);
     }
     if (d_.reduce == Reduce::kAsd) {
-      std::vector<double> f;
-      for (const auto& r : results_)
-        if (r && r->ok) f = r->frequencies;
       for (size_t i = 0; i < probes_.size(); ++i) {
+        std::vector<double> f;  // this probe's grid
+        for (const auto& r : results_)
+          if (r && r->ok) f = r->frequencies[i];
         std::string s = "f";
         for (long k = 0; k < d_.settings(); ++k)
           s += fmt::format(",s{0}_median,s{0}_p05,s{0}_p95", k);

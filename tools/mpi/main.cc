@@ -54,7 +54,8 @@ std::vector<char> Serialize(const MemberResult& r) {
   Put(b, r.message.data(), r.message.size());
   PutValue<std::uint64_t>(b, r.data.size());
   for (const auto& v : r.data) PutDoubles(b, v);
-  PutDoubles(b, r.frequencies);
+  PutValue<std::uint64_t>(b, r.frequencies.size());
+  for (const auto& f : r.frequencies) PutDoubles(b, f);
   return b;
 }
 
@@ -97,7 +98,8 @@ MemberResult Deserialize(const std::vector<char>& b) {
   r.message = in.Text();
   r.data.resize(in.Value<std::uint64_t>());
   for (auto& v : r.data) v = in.Doubles();
-  r.frequencies = in.Doubles();
+  r.frequencies.resize(in.Value<std::uint64_t>());
+  for (auto& f : r.frequencies) f = in.Doubles();
   return r;
 }
 

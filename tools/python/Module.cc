@@ -434,12 +434,16 @@ void AsdResults(const SweepDefinition& d, const SweepRunner& runner,
   const long members = d.members();
   const size_t n = runner.probes().size();
   const double nan = NAN;
-  std::vector<double> f;
-  for (const auto& r : results)
-    if (r.ok) f = r.frequencies;
-  const size_t nf = f.size();
-  py::dict asd, median, p05, p95;
+  py::dict asd, median, p05, p95, f_of;
+  std::vector<double> first;  // the first probe's grid
+  bool one_grid = true;
   for (size_t i = 0; i < n; ++i) {
+    std::vector<double> f;  // this probe's grid
+    for (const auto& r : results)
+      if (r.ok) f = r.frequencies[i];
+    const size_t nf = f.size();
+    if (i == 0) first = f;
+    one_grid = one_grid && f == first;
     std::vector<double> rows(members * nf, nan), q50(d.settings() * nf), q05(q50.size()),
         q95(q50.size());
     for (long m = 0; m < members; ++m)
@@ -463,8 +467,12 @@ void AsdResults(const SweepDefinition& d, const SweepRunner& runner,
     median[name] = matrix(q50, d.settings());
     p05[name] = matrix(q05, d.settings());
     p95[name] = matrix(q95, d.settings());
+    f_of[name] = Array(f);
   }
-  out["f"] = Array(f);
+  // "f": the grid all probes share; probes at other intervals have their
+  // own, in "f_of" only (one "f" would be wrong for some of them).
+  if (one_grid) out["f"] = Array(first);
+  out["f_of"] = f_of;
   out["asd"] = asd;
   out["median"] = median;
   out["p05"] = p05;

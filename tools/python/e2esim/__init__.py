@@ -182,12 +182,16 @@ class SweepResult:
     `members["setting" | "seed" | "status" | "seconds" | "message"]`, one
     entry per member (status 1 ok, 2 failed); `settings[name]` the values of
     each setting; `probes`, `dx`, `units`; and by `reduce`: `runs[m][probe]`
-    (none), `rms[probe]` (rms), `min[probe]`, `max[probe]` (minmax), or `f`,
-    `asd[probe]` (members × f), `median[probe]`, `p05[probe]`, `p95[probe]`
-    (settings × f) (asd)."""
+    (none), `rms[probe]` (rms), `min[probe]`, `max[probe]` (minmax), or
+    `f_of[probe]`, `asd[probe]` (members × f), `median[probe]`, `p05[probe]`,
+    `p95[probe]` (settings × f) (asd). `f` is the frequencies all probes
+    share; probes recorded at other intervals have their own grids, and then
+    `f` is None (use `f_of`)."""
 
     def __init__(self, raw):
         self.__dict__.update(raw)
+        if "f_of" in raw and "f" not in raw:
+            self.f = None
         self.failed = [m for m, s in enumerate(self.members["status"]) if s != 1]
 
     def __repr__(self):
