@@ -386,6 +386,10 @@ const Case kCases[] = {
      D("<block name=\"g\" type=\"Gain\"><param name=\"k\" value=\"1\"/></block>\n"
        "<event time=\"0.0999\" set=\"g.k=2\"/>"),
      RUN, 2, "$D/d.xml:3: error: ", "after the run's last step (t = 0.0986328 s)"},
+    {"SeedPastTwoToThe64",
+     D("<block name=\"w\" type=\"WhiteNoise\"/><probe name=\"w\" signal=\"w.out\"/>"),
+     RUN " --seed 18446744073709551616", 2, CMD,
+     "--seed: must be a whole number from 0 to 18446744073709551615"},
     {"EventCommandLineMalformed",
      D("<block name=\"g\" type=\"Gain\"><param name=\"k\" value=\"1\"/></block>"),
      RUN " --event 0.05", 2, CMD, "--event takes T:NAME=VALUE"},

@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <cstdlib>
 #include <deque>
+#include <limits>
 #include <thread>
 
 #include "engine/compile/Compile.h"
@@ -106,6 +107,26 @@ const char* ReduceName(Reduce r) {
   }
 }
 
+void SweepDefinition::Check() const {
+  if (seeds < 1) throw DiagramError({"--seeds", 0}, "give 1 or more seeds");
+  if (seeds > kMaxMembers)
+    throw DiagramError({"--seeds", 0},
+                       fmt::format("{} seeds: a sweep has at most {} members", seeds, kMaxMembers));
+  long n = seeds;
+  for (const SweepAxis& a : axes) {
+    const long k = static_cast<long>(a.values.size());
+    if (k > kMaxMembers / n)
+      throw DiagramError({"--set " + a.name, 0},
+                         fmt::format("with it the sweep would have more than {} members "
+                                     "(settings × seeds)",
+                                     kMaxMembers));
+    n *= k;
+  }
+  if (base_seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(seeds - 1))
+    throw DiagramError({"--seed", 0}, fmt::format("the run seeds {} … {} + {} pass 2^64 − 1",
+                                                  base_seed, base_seed, seeds - 1));
+}
+
 long SweepDefinition::settings() const {
   long n = 1;
   for (const SweepAxis& a : axes) n *= static_cast<long>(a.values.size());
@@ -149,7 +170,7 @@ SweepRunner::~SweepRunner() = default;
 
 SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& primitives)
     : definition_(definition), primitives_(primitives), diagram_(LoadDiagram(definition.diagram)) {
-  if (definition_.seeds < 1) throw DiagramError({"--seeds", 0}, "give 1 or more seeds");
+  definition_.Check();
   for (size_t i = 0; i < definition_.axes.size(); ++i)
     for (size_t j = 0; j < i; ++j)
       if (definition_.axes[i].name == definition_.axes[j].name)

@@ -57,6 +57,12 @@ struct SweepDefinition {
   Reduce reduce = Reduce::kNone;
   WelchOptions welch;  // --reduce asd
 
+  // At most this many members (the results keep a row per member).
+  static constexpr long kMaxMembers = 10'000'000;
+  // Throws DiagramError, naming the argument, for no seeds, more members
+  // than kMaxMembers (settings × seeds, checked without overflow), or run
+  // seeds past 2^64 − 1. Every sweep (command line, Python, MPI) checks it.
+  void Check() const;
   long settings() const;
   long members() const { return settings() * seeds; }
   long SettingOf(long member) const { return member / seeds; }

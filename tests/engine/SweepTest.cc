@@ -267,6 +267,13 @@ TEST(Sweep, BadInputIsRefusedWithExitTwo) {
            {"--set k=1,2 --set k=3,4", "given twice"},
            {"--probe nothing.out", "--probe"},
            {"--resume -o " + dir + "/folder", "--resume needs"},
+           {"--seeds 1000000000000", "--seeds: 1000000000000 seeds: a sweep has at most 10000000"},
+           {"--set k=1:2:100000 --set g.sigma=1:2:1000",
+            "--set g.sigma: with it the sweep would have more than 10000000 members"},
+           {"--seed 18446744073709551616",
+            "--seed: must be a whole number from 0 to "
+            "18446744073709551615"},
+           {"--seed 18446744073709551615 --seeds 2", "pass 2^64"},
        }) {
     const std::string out = args.find(" -o ") == std::string::npos ? " -o " + dir + "/x.h5" : "";
     const CliResult r = RunCli("sweep " + xml + " --quiet " + args + out);

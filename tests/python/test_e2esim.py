@@ -284,6 +284,13 @@ def test_probes_at_other_intervals_have_their_own_frequencies(tmp_path):
     assert r.asd["b"].shape == (2, 33)
 
 
+def test_sweep_sizes_past_the_limits_are_errors_naming_the_argument():
+    with pytest.raises(e2esim.Error, match="seeds: .*at most 10000000 members"):
+        e2esim.sweep(SEISMIC, seeds=10**12)
+    with pytest.raises(e2esim.Error, match="seed: .*pass 2\\^64"):
+        e2esim.sweep(SEISMIC, seeds=2, seed=2**64 - 1)
+
+
 def test_sweep_member_is_the_run_with_its_seed_and_setting():
     r = e2esim.sweep(SEISMIC, set={"sus.g_x": [0.5, 2.0]}, seeds=2, seed=3, duration=2)
     run = e2esim.load(SEISMIC, set={"sus.g_x": "2.0"}, duration=2, seed=4).run()

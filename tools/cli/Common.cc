@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -26,6 +27,15 @@ std::map<std::string, std::string> ParseSets(const std::vector<std::string>& set
     out[s.substr(0, eq)] = s.substr(eq + 1);
   }
   return out;
+}
+
+std::string SeedProblem(const std::string& text) {
+  const std::string range = "must be a whole number from 0 to 18446744073709551615 (2^64 - 1)";
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return range;
+  const std::string digits = text.substr(std::min(text.find_first_not_of('0'), text.size() - 1));
+  const std::string max = "18446744073709551615";
+  if (digits.size() > max.size() || (digits.size() == max.size() && digits > max)) return range;
+  return {};
 }
 
 void PrintWarnings(const Model& m) {

@@ -27,6 +27,10 @@ void WriteOut(const std::string& path, const std::string& text);
 
 void PrintWarnings(const Model& m);
 
+// Why `text` is not a run seed (a whole number from 0 to 2^64 − 1, in
+// decimal digits), or "" when it is one.
+std::string SeedProblem(const std::string& text);
+
 // `--probe` arguments added to the model's probes (AddProbes); throws
 // DiagramError ("--probe X: …") for one that names nothing or repeats a
 // probe's name.

@@ -153,7 +153,6 @@ SweepDefinition DefinitionOf(const SweepArgs& args) {
   SweepDefinition d;
   d.diagram = args.diagram;
   for (const auto& s : args.sets) d.axes.push_back(ParseSweepAxis(s));
-  if (args.seeds < 1) throw DiagramError({"--seeds", 0}, "give 1 or more seeds");
   d.seeds = args.seeds;
   d.base_seed = args.seed;
   d.duration = args.duration;
@@ -162,6 +161,7 @@ SweepDefinition DefinitionOf(const SweepArgs& args) {
   d.reduce = ParseReduce(args.reduce);
   if (args.segment < 0) throw DiagramError({"--segment", 0}, "give a positive number of samples");
   d.welch.segment = static_cast<size_t>(args.segment);
+  d.Check();
   return d;
 }
 
@@ -263,7 +263,7 @@ void AddSweepOptions(CLI::App* cmd, SweepArgs& sweep) {
                   "cartesian product)");
   cmd->add_option("--seeds", sweep.seeds, "noise realizations per setting (default 1)");
   cmd->add_option("--seed", sweep.seed, "run seed of the first realization (default 0)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator([](std::string& v) { return SeedProblem(v); }, "0 ≤ N < 2^64"));
   cmd->add_option("-j,--threads", sweep.threads, "threads (default: every core)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("-o,--output", sweep.output, "RESULTS.h5, or a folder for CSV files")->required();

@@ -10,6 +10,7 @@
 #include "engine/core/Catalogue.h"
 #include "engine/core/Error.h"
 #include "tools/cli/Commands.h"
+#include "tools/cli/Common.h"
 #include "tools/cli/SweepCommon.h"
 
 namespace {
@@ -50,12 +51,7 @@ void AddRun(CLI::App& app, Commands& c) {
   c.run_cmd
       ->add_option("--seed", c.run.seed,
                    "the run's seed: every random source's stream derives from it")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            return v.empty() || v[0] == '-' ? std::string("must be a whole number from 0 up")
-                                            : std::string();
-          },
-          "N ≥ 0"));
+      ->check(CLI::Validator([](std::string& v) { return SeedProblem(v); }, "0 ≤ N < 2^64"));
   c.run_cmd->add_option("--event", c.run.events,
                         "T:NAME=VALUE: set a parameter from the first step with t >= T");
   c.run_cmd->add_flag("--quiet", c.run.quiet, "no progress, no warnings");

@@ -495,6 +495,14 @@ py::dict Sweep(const std::string& file, const std::vector<std::string>& axes, lo
   d.probes = probes;
   d.reduce = ParseReduce(reduce);
   d.welch.segment = static_cast<size_t>(segment);
+  try {
+    d.Check();
+  } catch (const DiagramError& e) {  // named as Python names the arguments
+    std::string name = e.where().file;
+    if (name.rfind("--set ", 0) == 0) name = "set['" + name.substr(6) + "']";
+    if (name.rfind("--", 0) == 0) name = name.substr(2);
+    throw DiagramError({name, 0}, e.message());
+  }
   SweepRunner runner(d, StandardPrimitives());
   const long members = d.members();
   std::vector<long> all(members);
