@@ -155,7 +155,9 @@ SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const long members = d.members(), settings = d.settings();
   status_.assign(members, 0);
-  if (resume && std::filesystem::exists(path)) {
+  const bool resuming = resume && std::filesystem::exists(path);
+  lock_ = std::make_unique<WriteLock>(path, WriteLock::Create::kYes);
+  if (resuming) {
     if (H5Fis_hdf5(path.c_str()) <= 0)
       throw DiagramError({path, 0}, "--resume: not an HDF5 file a sweep wrote");
     file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -466,22 +468,24 @@ bool RefreshSpectra(hid_t file, long settings, long seeds, const std::vector<std
 
 }  // namespace
 
-long MergeSweepFiles(const std::vector<std::string>& parts, const std::string& out) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  if (parts.empty()) throw DiagramError({}, "merge: give the parts' files");
-  CommonDefinition(parts);
+namespace {
+
+// The parts merged into `out`, a copy of the first part, messages naming
+// `named` (the file the user asked for); returns the members none ran.
+long MergeInto(const std::vector<std::string>& parts, const std::string& out,
+               const std::string& named) {
   std::error_code ec;
   std::filesystem::copy_file(parts[0], out, std::filesystem::copy_options::overwrite_existing, ec);
-  if (ec) throw RunError("cannot write '" + out + "': " + ec.message());
+  if (ec) throw RunError("cannot write '" + named + "': " + ec.message());
   const Handle file{H5Fopen(out.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose};
-  if (file.id < 0) throw RunError("cannot open '" + out + "'");
+  if (file.id < 0) throw RunError("cannot open '" + named + "' to merge into it");
   const long members = ReadLongAttribute(file.id, "members");
   const long settings = ReadLongAttribute(file.id, "settings");
   const long seeds = ReadLongAttribute(file.id, "seeds");
   const std::string reduce = ReadTextAttribute(file.id, "reduce");
   std::vector<std::int8_t> status;
   if (members < 0 || !ReadAll(file.id, "/members/status", H5T_NATIVE_INT8, &status))
-    throw RunError("cannot read the members of '" + out + "'");
+    throw RunError("cannot read the members of '" + parts[0] + "'");
   const Handle text{TextType(), H5Tclose};
   for (size_t k = 1; k < parts.size(); ++k) {
     const Handle part{H5Fopen(parts[k].c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
@@ -504,19 +508,53 @@ long MergeSweepFiles(const std::vector<std::string>& parts, const std::string& o
       if (status[m] != 0)
         throw DiagramError({parts[k], 0}, fmt::format("member {} was run by two parts", m));
       if (!MergeMember(file.id, part.id, m, reduce, tables, theirs, seconds, messages, text.id))
-        throw RunError(fmt::format("cannot merge member {} into '{}'", m, out));
+        throw RunError(fmt::format("cannot merge member {} of '{}' into '{}'", m, parts[k], named));
       status[m] = theirs[m];
     }
   }
   long missing = 0, failed = 0;
   for (const auto s : status) missing += s == 0, failed += s == 2;
   if (reduce == "asd" && !RefreshSpectra(file.id, settings, seeds, status))
-    throw RunError("cannot write the ASDs' percentiles to '" + out + "'");
+    throw RunError("cannot write the ASDs' percentiles to '" + named + "'");
   const std::string s = missing
                             ? fmt::format("incomplete: {} of {} members not run", missing, members)
                         : failed ? fmt::format("complete; {} of {} members failed", failed, members)
                                  : std::string("complete");
-  if (!WriteTextAttribute(file.id, "status", s)) throw RunError("cannot write '" + out + "'");
+  if (!WriteTextAttribute(file.id, "status", s)) throw RunError("cannot write '" + named + "'");
+  return missing;
+}
+
+}  // namespace
+
+long MergeSweepFiles(const std::vector<std::string>& parts, const std::string& out) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (parts.empty()) throw DiagramError({}, "merge: give the parts' files");
+  for (const std::string& p : parts) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(p, out, ec))
+      throw DiagramError({"-o", 0}, "'" + out + "' is one of the parts; merge into another file");
+  }
+  CommonDefinition(parts);
+  const WriteLock lock(out, WriteLock::Create::kNo);  // not while a sweep writes it
+  // Merged beside the output and renamed onto it at the end: a merge that
+  // fails leaves no file that looks like a result (and an old one as it was).
+  const std::filesystem::path target(out);
+  const std::filesystem::path temp =
+      target.parent_path() / ("." + target.filename().string() + ".merging");
+  long missing = 0;
+  try {
+    missing = MergeInto(parts, temp.string(), out);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(temp, ec);
+    throw;
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, target, ec);
+  if (ec) {
+    std::filesystem::remove(temp, ec);
+    throw RunError("cannot write '" + out + "': " + ec.message());
+  }
   return missing;
 }
 

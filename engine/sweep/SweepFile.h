@@ -24,9 +24,11 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "engine/io/WriteLock.h"
 #include "engine/sweep/Sweep.h"
 
 namespace e2e {
@@ -56,6 +58,7 @@ class SweepFile {
   void WriteRun(const MemberResult& r);
   void WriteSpectra(const MemberResult& r);
   std::string path_;
+  std::unique_ptr<WriteLock> lock_;  // held while the sweep writes the file
   SweepDefinition definition_;
   std::vector<SweepProbe> probes_;
   std::int64_t file_ = -1;

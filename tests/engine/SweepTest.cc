@@ -204,11 +204,28 @@ TEST(Sweep, ResumedAndMergedSweepsEqualTheWholeSweep) {
   const CliResult twice = RunCli("merge " + dir + "/a.h5 " + dir + "/whole.h5 -o " + dir + "/x.h5");
   EXPECT_EQ(twice.status, 2);
   EXPECT_NE(twice.err.find("run by two parts"), std::string::npos) << twice.err;
+  // A merge that fails leaves no file, nor a temporary one; an earlier
+  // result under that name is as it was.
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.h5"));
+  const auto before = Dataset(dir + "/m.h5", "/asd/y/members");
+  const CliResult onto_old =
+      RunCli("merge " + dir + "/a.h5 " + dir + "/whole.h5 -o " + dir + "/m.h5");
+  EXPECT_EQ(onto_old.status, 2);
+  EXPECT_EQ(Dataset(dir + "/m.h5", "/asd/y/members"), before);
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".merging"), std::string::npos) << e.path();
+  // Merging onto one of its parts would destroy it: refused, the part kept.
+  const auto a = Dataset(dir + "/a.h5", "/members/status");
+  const CliResult onto_part = RunCli("merge " + dir + "/a.h5 " + dir + "/b.h5 -o " + dir + "/a.h5");
+  EXPECT_EQ(onto_part.status, 2);
+  EXPECT_NE(onto_part.err.find("is one of the parts"), std::string::npos) << onto_part.err;
+  EXPECT_EQ(Dataset(dir + "/a.h5", "/members/status"), a);
 }
 
 // A sweep stopped by SIGINT finishes and writes the members running, exits
 // with 128 + SIGINT and says so in the file; one killed outright leaves the
 // members written so far. Either, resumed, gives the whole sweep's results.
+// While one runs, another sweep or a merge onto its file is refused.
 TEST(Sweep, AnInterruptedOrKilledSweepResumesToTheWholeSweep) {
   const std::string dir = TempDir(), xml = WriteTemp("s.xml", kNoisy);
   const std::string args =
@@ -234,6 +251,18 @@ TEST(Sweep, AnInterruptedOrKilledSweepResumesToTheWholeSweep) {
         if (std::count(st.begin(), st.end(), 1.0) >= 5) break;
       } catch (const std::exception&) {  // being written
       }
+    }
+    if (signo == SIGINT) {
+      // While it runs, a second sweep or a merge onto its file is refused
+      // (it would truncate or replace the first one's results).
+      const CliResult second = RunCli("sweep " + xml + args + out);
+      EXPECT_EQ(second.status, 2) << second.err;
+      EXPECT_NE(second.err.find("another e2esim is writing this file"), std::string::npos)
+          << second.err;
+      const CliResult merge = RunCli("merge " + dir + "/whole.h5 -o " + out);
+      EXPECT_EQ(merge.status, 2) << merge.err;
+      EXPECT_NE(merge.err.find("another e2esim is writing this file"), std::string::npos)
+          << merge.err;
     }
     kill(pid, signo);
     int status = 0;
