@@ -2,6 +2,7 @@
 // written. The loader fills it; Model flattens it into primitives.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -74,6 +75,9 @@ struct Diagram {
   std::string substeps;    // an expression; "1" when empty
   std::map<std::string, std::shared_ptr<BoxDef>> boxes;
   std::vector<EventDef> events;
+  // FNV-1a over the text of every file read (the diagram, then its
+  // libraries, in reading order): another value means an edited diagram.
+  std::uint64_t digest = 0xcbf29ce484222325ull;
 };
 
 // Reads a diagram file and every library it includes (relative to the

@@ -68,6 +68,10 @@ class FileReader {
   void ReadText(const std::string& path, bool top, const SourceLocation& from,
                 const std::string* given_text) {
     const std::string text = given_text ? *given_text : ReadInputFile(path, from, kMaxXmlBytes);
+    for (const char c : text + '\0') {  // each file's text, then a separator
+      diagram_.digest ^= static_cast<unsigned char>(c);
+      diagram_.digest *= 0x100000001b3ull;
+    }
     File f;
     f.path = path == "-" ? "<stdin>" : path;
     f.dir = path == "-" ? "." : fs::path(path).parent_path().string();

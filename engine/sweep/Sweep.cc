@@ -158,6 +158,7 @@ std::string SweepDefinition::Describe() const {
   out += ", \"probes\": [";
   for (size_t i = 0; i < probes.size(); ++i) out += (i ? ", " : "") + JsonString(probes[i]);
   out += "], \"reduce\": " + JsonString(ReduceName(reduce));
+  if (!sources.empty()) out += ", \"sources\": " + JsonString(sources);
   if (reduce == Reduce::kAsd)
     out += fmt::format(", \"segment\": {}, \"overlap\": {}, \"window\": {}", welch.segment,
                        Text(welch.overlap), JsonString(welch.window));
@@ -171,6 +172,7 @@ SweepRunner::~SweepRunner() = default;
 SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& primitives)
     : definition_(definition), primitives_(primitives), diagram_(LoadDiagram(definition.diagram)) {
   definition_.Check();
+  definition_.sources = fmt::format("{:016x}", diagram_.digest);
   for (size_t i = 0; i < definition_.axes.size(); ++i)
     for (size_t j = 0; j < i; ++j)
       if (definition_.axes[i].name == definition_.axes[j].name)

@@ -54,6 +54,9 @@ struct SweepDefinition {
   std::uint64_t base_seed = 0;
   std::optional<double> duration, rate;
   std::vector<std::string> probes;  // --probe patterns, after the diagram's own
+  // The digest of the diagram's files (Diagram::digest, in hex), set by
+  // SweepRunner: --resume and merge refuse results of an edited diagram.
+  std::string sources;
   Reduce reduce = Reduce::kNone;
   WelchOptions welch;  // --reduce asd
 

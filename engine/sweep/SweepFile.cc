@@ -165,10 +165,10 @@ SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
     const std::string was = ReadTextAttribute(file_, "sweep");
     if (was.empty()) throw DiagramError({path, 0}, "--resume: the file is not a sweep's results");
     if (was != d.Describe())
-      throw DiagramError({path, 0},
-                         "--resume: the file holds another sweep (" + was +
-                             "); give the same diagram, --set, --seeds, --seed, --duration, "
-                             "--rate, --probe and --reduce, or a new file");
+      throw DiagramError({path, 0}, "--resume: the file holds another sweep (" + was +
+                                        "); give the same diagram, unedited (its files' digest is "
+                                        "\"sources\"), --set, --seeds, --seed, --duration, --rate, "
+                                        "--probe and --reduce, or a new file");
     if (!ReadAll(file_, "/members/status", H5T_NATIVE_INT8, &status_) ||
         status_.size() != static_cast<size_t>(members))
       throw RunError("cannot read the members' status from '" + path + "'");

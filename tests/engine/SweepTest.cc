@@ -201,6 +201,18 @@ TEST(Sweep, ResumedAndMergedSweepsEqualTheWholeSweep) {
              dir + "/part.h5 --resume");
   EXPECT_EQ(other.status, 2);
   EXPECT_NE(other.err.find("holds another sweep"), std::string::npos) << other.err;
+  // The same command after the diagram was edited (a value, a comment):
+  // its files' digest differs, so its members would be another diagram's.
+  ASSERT_EQ(RunCli("sweep " + xml + args + dir + "/edited.h5 --members 0:2").status, 0);
+  std::ofstream(xml, std::ios::app) << "<!-- edited -->\n";
+  const CliResult edited = RunCli("sweep " + xml + args + dir + "/edited.h5 --resume");
+  EXPECT_EQ(edited.status, 2);
+  EXPECT_NE(edited.err.find("unedited"), std::string::npos) << edited.err;
+  ASSERT_EQ(RunCli("sweep " + xml + args + dir + "/after.h5 --members 2:").status, 0);
+  const CliResult mixed =
+      RunCli("merge " + dir + "/edited.h5 " + dir + "/after.h5 -o " + dir + "/mixed.h5");
+  EXPECT_EQ(mixed.status, 2) << mixed.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/mixed.h5"));
   const CliResult twice = RunCli("merge " + dir + "/a.h5 " + dir + "/whole.h5 -o " + dir + "/x.h5");
   EXPECT_EQ(twice.status, 2);
   EXPECT_NE(twice.err.find("run by two parts"), std::string::npos) << twice.err;
@@ -350,6 +362,15 @@ TEST(Sweep, AFolderOfCsvFilesHoldsTheSameMembers) {
   std::ifstream in(dir + "/out/members.csv");
   const std::string members((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(members.find("member,setting,seed,k,status,seconds,message"), std::string::npos);
+  // A smaller sweep into the same folder leaves none of the larger one's
+  // members; other files stay.
+  std::ofstream(dir + "/out/notes.txt") << "mine";
+  std::filesystem::copy_file(dir + "/out/member_000001.csv", dir + "/out/asd_old.csv");
+  ASSERT_EQ(RunCli("sweep " + xml + " --set k=2 --seeds 1 --quiet -o " + dir + "/out").status, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/member_000000.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/member_000001.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/asd_old.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/notes.txt"));
 }
 
 }  // namespace

@@ -37,6 +37,15 @@ class CsvFolder {
     std::filesystem::create_directories(dir, ec);
     if (ec || !std::filesystem::is_directory(dir))
       throw RunError("cannot create the folder '" + dir + "': " + ec.message());
+    // The files of an earlier sweep into this folder go: a member_*.csv of a
+    // larger one, or an asd_*.csv of another probe, would read as this one's.
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+      const std::string name = e.path().filename().string();
+      const bool csv = name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0;
+      if (csv && (name == "members.csv" || name == "rms.csv" || name == "minmax.csv" ||
+                  name.rfind("member_", 0) == 0 || name.rfind("asd_", 0) == 0))
+        std::filesystem::remove(e.path(), ec);
+    }
   }
   void Write(MemberResult&& r) {
     if (d_.reduce == Reduce::kNone && r.ok) {
@@ -192,9 +201,9 @@ int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
   std::optional<SweepFile> file;
   std::optional<CsvFolder> folder;
   if (hdf5)
-    file.emplace(args.output, d, runner.probes(), args.resume);
+    file.emplace(args.output, runner.definition(), runner.probes(), args.resume);
   else
-    folder.emplace(args.output, d, runner.probes());
+    folder.emplace(args.output, runner.definition(), runner.probes());
   std::vector<long> todo;
   for (long m = from; m < to; ++m)
     if (!file || file->status()[m] == 0) todo.push_back(m);
