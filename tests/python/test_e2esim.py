@@ -6,6 +6,7 @@ import csv
 import io
 import json
 import os
+import re
 import subprocess
 
 import numpy as np
@@ -208,6 +209,46 @@ def test_errors_carry_file_line_and_message(tmp_path):
         e2esim.load(MIRROR, set={"nothing": 1})
 
 
+@pytest.mark.parametrize("call, says", [
+    (lambda: e2esim.load(MIRROR, seed=-1), "seed: must be a whole number from 0 to 2^64 - 1"),
+    (lambda: e2esim.load(MIRROR, seed=2**64), "seed: must be a whole number"),
+    (lambda: e2esim.load(MIRROR, duration="long"), "duration: give a positive number of seconds"),
+    (lambda: e2esim.load(MIRROR, rate=-5), "rate: must be a positive rate in Hz"),
+    (lambda: e2esim.load(MIRROR, set=["a=1"]), "set: give a dict"),
+    (lambda: e2esim.load(MIRROR, duration=0.01).run(probes="nothing.out"), "nothing.out"),
+    (lambda: e2esim.load(MIRROR).run(probes=5), "probes: give a name or a list of names"),
+    (lambda: e2esim.load(MIRROR).run(threads="2"), "threads: give a whole number"),
+    (lambda: e2esim.load(MIRROR).linearize(inputs="nothing.in"), "nothing.in"),
+    (lambda: e2esim.load(MIRROR).tf("mirror.x_sp", "mirror.x", np.ones((2, 2))),
+     "f: give a number or a 1-D array of frequencies, not an array of shape (2, 2)"),
+    (lambda: e2esim.load(MIRROR).tf(3, "mirror.x", 1.0), "input: give a name"),
+    (lambda: e2esim.sweep(MIRROR, seeds=1e12), "seeds: must be a whole number from 1 to 10000000"),
+    (lambda: e2esim.sweep(MIRROR, seeds="3"), "seeds: give a whole number"),
+])
+def test_argument_mistakes_are_errors_naming_the_argument(call, says):
+    with pytest.raises(e2esim.Error, match=re.escape(says)):
+        call()
+
+
+def test_simulator_argument_mistakes_are_errors_naming_the_argument():
+    sim = e2esim.load(MIRROR).simulator()
+    n = len(sim.state_names)
+    name = sim.free_inputs[0]
+    for value in ["x", None, [[1.0, 2.0]], ["a", "b"]]:
+        with pytest.raises(e2esim.Error, match="set_input: .*give a number or a 1-D array"):
+            sim.set_input(name, value)
+    for steps in [2**63, -1, 1.5, True, "3"]:
+        with pytest.raises(e2esim.Error, match="step: n must be a whole number"):
+            sim.step(steps)
+    with pytest.raises(e2esim.Error, match=r"set_state: .*not an array of shape \(%d, 1\)" % n):
+        sim.set_state(np.zeros((n, 1)))
+    with pytest.raises(e2esim.Error, match="set_state: give a 1-D array"):
+        sim.set_state(["a"] * n)
+    sim.step(np.int64(2))  # numpy integers are whole numbers
+    sim.set_input(name, np.float32(1e-9))
+    assert sim.step_index == 2
+
+
 def test_timeseries_needs_gwpy():
     r = e2esim.load(MIRROR, duration=0.01).run()
     try:
@@ -285,7 +326,7 @@ def test_probes_at_other_intervals_have_their_own_frequencies(tmp_path):
 
 
 def test_sweep_sizes_past_the_limits_are_errors_naming_the_argument():
-    with pytest.raises(e2esim.Error, match="seeds: .*at most 10000000 members"):
+    with pytest.raises(e2esim.Error, match="seeds: must be a whole number from 1 to 10000000"):
         e2esim.sweep(SEISMIC, seeds=10**12)
     with pytest.raises(e2esim.Error, match="seed: .*pass 2\\^64"):
         e2esim.sweep(SEISMIC, seeds=2, seed=2**64 - 1)

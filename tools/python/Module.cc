@@ -117,8 +117,10 @@ class PySimulator {
     for (size_t s : slots) series_.erase(s);
     if (py::isinstance<py::array>(value) || py::isinstance<py::list>(value)) {
       auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+      if (!a) PyErr_Clear();
       if (!a || a.ndim() != 1)
-        throw DiagramError({}, "set_input: '" + name + "': give a number or a 1-D array");
+        throw DiagramError({},
+                           "set_input: '" + name + "': give a number or a 1-D array of numbers");
       std::vector<double> v(a.data(), a.data() + a.size());
       for (double x : v)
         if (!std::isfinite(x))
@@ -127,6 +129,10 @@ class PySimulator {
                                      "not finite");
       for (size_t s : slots) series_[s] = {v, 0};
     } else {
+      if (value.is_none() || py::isinstance<py::str>(value) || py::isinstance<py::bytes>(value) ||
+          !py::hasattr(value, "__float__"))
+        throw DiagramError({}, "set_input: '" + name + "': give a number or a 1-D array, not " +
+                                   std::string(py::str(value.get_type().attr("__name__"))));
       const double x = value.cast<double>();
       if (!std::isfinite(x))
         throw DiagramError({}, "set_input: '" + name + "': the value is not finite");
@@ -134,8 +140,20 @@ class PySimulator {
     }
   }
 
-  void Step(long n) {
-    if (n < 0) throw DiagramError({}, "step: n must be 0 or more");
+  void Step(py::object count) {
+    // A whole number: an int, a numpy integer (anything with __index__).
+    if (py::isinstance<py::bool_>(count) || !PyIndex_Check(count.ptr()))
+      throw DiagramError({}, "step: n must be a whole number of steps, not " +
+                                 std::string(py::str(count.get_type().attr("__name__"))));
+    const py::int_ whole = py::reinterpret_steal<py::int_>(PyNumber_Index(count.ptr()));
+    long n = -2;
+    try {
+      n = whole.cast<long>();
+    } catch (const py::cast_error&) {
+    }
+    if (n < 0 || n > (1L << 53))
+      throw DiagramError(
+          {}, "step: n must be a whole number from 0 to 2^53, not " + std::string(py::str(count)));
     for (long j = 0; j < n; ++j) {
       for (auto& [slot, s] : series_) {
         if (s.next >= s.values.size())
@@ -169,9 +187,23 @@ class PySimulator {
     for (int i : state_index_) v.push_back(x[i]);
     return py::array_t<double>(v.size(), v.data());
   }
-  void SetState(py::array_t<double, py::array::c_style | py::array::forcecast> x) {
+  void SetState(py::object value) {
     auto& states = sim_->states();
-    if (x.ndim() != 1 || static_cast<size_t>(x.size()) != state_index_.size())
+    auto x = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+    if (!x) {
+      PyErr_Clear();
+      throw DiagramError({}, fmt::format("set_state: give a 1-D array of {} numbers (state_names)",
+                                         state_index_.size()));
+    }
+    if (x.ndim() != 1) {
+      std::string shape;
+      for (py::ssize_t d = 0; d < x.ndim(); ++d)
+        shape += (d ? ", " : "") + std::to_string(x.shape(d));
+      throw DiagramError({}, fmt::format("set_state: give a 1-D array of {} numbers "
+                                         "(state_names), not an array of shape ({})",
+                                         state_index_.size(), shape));
+    }
+    if (static_cast<size_t>(x.size()) != state_index_.size())
       throw DiagramError({}, fmt::format("set_state: give {} values (state_names), not {}",
                                          state_index_.size(), x.size()));
     for (py::ssize_t i = 0; i < x.size(); ++i)

@@ -32,6 +32,87 @@ class RunError(Error):
 
 from . import _e2esim  # noqa: E402  (after the exceptions it raises)
 
+
+# The arguments, checked here so that a mistake is an Error naming the
+# argument (not a TypeError of the binding, nor a string split into letters).
+
+def _names(arg, value):
+    """A list of names: one string is one name."""
+    if value is None:
+        return []
+    if isinstance(value, str):
+        return [value]
+    try:
+        items = list(value)
+    except TypeError:
+        raise Error(f"{arg}: give a name or a list of names, not {type(value).__name__}") from None
+    for v in items:
+        if not isinstance(v, str):
+            raise Error(f"{arg}: the names must be strings, not {type(v).__name__} ({v!r})")
+    return items
+
+
+def _name(arg, value):
+    if not isinstance(value, str):
+        raise Error(f"{arg}: give a name (a string), not {type(value).__name__}")
+    return value
+
+
+def _whole(arg, value, low, high, what):
+    """A whole number (an int, or a float with no fraction: 1e3)."""
+    integral = isinstance(value, (float, _np.floating)) and float(value).is_integer()
+    if isinstance(value, bool) or not (isinstance(value, (int, _np.integer)) or integral):
+        raise Error(f"{arg}: give {what}, not {value!r}")
+    v = int(value)
+    if not low <= v <= high:
+        raise Error(f"{arg}: must be {what}, not {v}")
+    return v
+
+
+def _seed(arg, value):
+    return _whole(arg, value, 0, 2**64 - 1, "a whole number from 0 to 2^64 - 1")
+
+
+def _seconds(arg, value, what="a positive number of seconds"):
+    """None, or a positive finite number."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float, _np.integer, _np.floating)):
+        raise Error(f"{arg}: give {what}, not {value!r}")
+    v = float(value)
+    if not (v > 0 and _np.isfinite(v)):
+        raise Error(f"{arg}: must be {what}, not {v}")
+    return v
+
+
+def _text(arg, value):
+    if not isinstance(value, str):
+        raise Error(f"{arg}: give a string, not {type(value).__name__}")
+    return value
+
+
+def _frequencies(arg, value):
+    """A number or a 1-D array of finite frequencies [Hz]."""
+    try:
+        f = _np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise Error(f"{arg}: give a number or a 1-D array of frequencies [Hz]") from None
+    if f.ndim > 1:
+        raise Error(f"{arg}: give a number or a 1-D array of frequencies, not an array of "
+                    f"shape {f.shape}")
+    f = _np.atleast_1d(f)
+    if not _np.all(_np.isfinite(f)):
+        raise Error(f"{arg}: the frequencies must be finite")
+    return f
+
+
+def _sets(value):
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise Error(f"set: give a dict {{name: value}}, not {type(value).__name__}")
+    return value
+
 Simulator = _e2esim.Simulator
 
 
@@ -113,8 +194,9 @@ class Model:
     """A loaded diagram (see load())."""
 
     def __init__(self, path, set=None, rate=None, duration=None, seed=0):
-        sets = {str(k): str(v) for k, v in (set or {}).items()}
-        self._m = _e2esim.Model(str(path), sets, rate, duration, int(seed))
+        sets = {str(k): str(v) for k, v in _sets(set).items()}
+        self._m = _e2esim.Model(str(path), sets, _seconds("rate", rate, "a positive rate in Hz"),
+                                _seconds("duration", duration), _seed("seed", seed))
 
     name = property(lambda self: self._m.name)
     file = property(lambda self: self._m.file)
@@ -130,7 +212,9 @@ class Model:
         `only=True` records those and not the diagram's own probes.
         `batch`, `threads`: as `run --batch` ("exact", "fast" or "off") and
         `run --threads`."""
-        return Result(self._m._run(duration, list(probes or []), bool(only), str(batch), int(threads)))
+        return Result(self._m._run(_seconds("duration", duration), _names("probes", probes),
+                                   bool(only), _text("batch", batch),
+                                   _whole("threads", threads, -2**31, 2**31 - 1, "a whole number")))
 
     def simulator(self):
         """A Simulator to step by step: set_input(name, value or array),
@@ -139,7 +223,7 @@ class Model:
 
     def linearize(self, inputs=(), outputs=()):
         """The linearized diagram as a StateSpace (as `e2esim linearize`)."""
-        return StateSpace(self._m._linearize(list(inputs), list(outputs)))
+        return StateSpace(self._m._linearize(_names("inputs", inputs), _names("outputs", outputs)))
 
     def modes(self):
         """The oscillating modes (list of dicts: f_hz, q, gamma, stability,
@@ -149,7 +233,7 @@ class Model:
     def tf(self, input, output, f):
         """The linearized transfer function from `input` to `output` at the
         frequencies f [Hz] (complex array), as `e2esim tf`."""
-        return self._m._tf(input, output, _np.atleast_1d(_np.asarray(f, dtype=float)))
+        return self._m._tf(_name("input", input), _name("output", output), _frequencies("f", f))
 
     def __repr__(self):
         return f"Model('{self.file}': {len(self.blocks)} blocks at {self.rate:g} Hz)"
@@ -206,6 +290,10 @@ def sweep(path, set=None, seeds=1, seed=0, threads=0, reduce="none", duration=No
     "a:b:n" / "a:b:n:log" (their cartesian product, the first slowest);
     member m is setting m // seeds with run seed `seed + m % seeds`.
     A failing member is recorded (`members["message"]`), not raised."""
-    axes = [_axis_text(k, v) for k, v in (set or {}).items()]
-    return SweepResult(_e2esim._sweep(str(path), axes, int(seeds), int(seed), int(threads),
-                                      str(reduce), duration, rate, list(probes), int(segment)))
+    axes = [_axis_text(k, v) for k, v in _sets(set).items()]
+    return SweepResult(_e2esim._sweep(
+        str(path), axes, _whole("seeds", seeds, 1, 10_000_000, "a whole number from 1 to 10000000"),
+        _seed("seed", seed), _whole("threads", threads, 0, 256, "a whole number from 0 (every core) to 256"),
+        _text("reduce", reduce), _seconds("duration", duration),
+        _seconds("rate", rate, "a positive rate in Hz"), _names("probes", probes),
+        _whole("segment", segment, 0, 2**31 - 1, "a whole number of samples (0: the default)")))
