@@ -182,7 +182,8 @@ SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& pri
   for (const Probe& p : first->probes) {
     const std::string unit =
         p.is_state() ? "" : first->blocks[p.signal.block].block->outputs()[p.signal.port].unit;
-    probes_.push_back({p.name, first->ProbeTarget(p), unit, p.every / first->rate});
+    probes_.push_back(
+        {p.name, first->ProbeTarget(p), unit, p.every / first->rate, p.every, first->rate});
   }
   if (probes_.empty())
     throw DiagramError({definition_.diagram, 0},

@@ -97,7 +97,9 @@ struct MemberResult {
 // seconds between samples. Taken from the first setting's model.
 struct SweepProbe {
   std::string name, channel, unit;
-  double dx = 0;
+  double dx = 0;    // s between samples
+  long every = 1;   // steps between samples
+  double rate = 0;  // steps per second
 };
 
 class SweepRunner {

@@ -371,6 +371,21 @@ TEST(Sweep, AFolderOfCsvFilesHoldsTheSameMembers) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/out/member_000001.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir + "/out/asd_old.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/out/notes.txt"));
+  // Probes every 2 and every 3 steps: each sample at its own time, the
+  // member's file the run's CSV to the character.
+  const std::string two = WriteTemp("two.xml", R"(<diagram name="s" rate="1000" duration="0.05">
+  <block name="g" type="Ramp"/>
+  <probe name="a" signal="g.out" every="2"/><probe name="b" signal="g.out" every="3"/>
+</diagram>)");
+  ASSERT_EQ(RunCli("sweep " + two + " --quiet -o " + dir + "/two").status, 0);
+  ASSERT_EQ(RunCli("run " + two + " --quiet -o " + dir + "/two.csv").status, 0);
+  auto text = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(text(dir + "/two/member_000000.csv"), text(dir + "/two.csv"));
+  EXPECT_NE(text(dir + "/two.csv").find("\n0.0030000000000000001,,0.0030000000000000001\n"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <numeric>
 #include <thread>
 
 #include "engine/core/Error.h"
@@ -49,26 +50,28 @@ class CsvFolder {
   }
   void Write(MemberResult&& r) {
     if (d_.reduce == Reduce::kNone && r.ok) {
-      const double dt = probes_[0].dx;
+      // Rows on the steps where some probe has a sample: multiples of the
+      // greatest common divisor of the probes' intervals.
+      long grid = 0;
+      for (const auto& p : probes_) grid = std::gcd(grid, p.every);
       std::string text = "t";
       for (const auto& p : probes_) text += "," + p.name;
       text += "\n";
-      size_t rows = 0;
-      for (const auto& x : r.data) rows = std::max(rows, x.size());
-      std::vector<long> every;
-      double finest = dt;
-      for (const auto& p : probes_) finest = std::min(finest, p.dx);
-      for (const auto& p : probes_) every.push_back(std::lround(p.dx / finest));
-      for (size_t k = 0; k < rows * static_cast<size_t>(every[0]); ++k) {
+      long steps = 0;
+      for (size_t i = 0; i < probes_.size(); ++i)
+        steps = std::max(steps, static_cast<long>(r.data[i].size()) * probes_[i].every);
+      auto sample = [&](size_t i, long step) {
+        const long every = probes_[i].every;
+        return step % every == 0 && step / every < static_cast<long>(r.data[i].size());
+      };
+      for (long step = 0; step < steps; step += grid) {
         bool any = false;
-        for (size_t i = 0; i < probes_.size(); ++i)
-          any |= k % every[i] == 0 && k / every[i] < r.data[i].size();
+        for (size_t i = 0; i < probes_.size(); ++i) any |= sample(i, step);
         if (!any) continue;
-        AppendNumber(text, static_cast<double>(k) * finest);
+        AppendNumber(text, static_cast<double>(step) / probes_[0].rate);  // as `run` writes t
         for (size_t i = 0; i < probes_.size(); ++i) {
           text += ',';
-          if (k % every[i] == 0 && k / every[i] < r.data[i].size())
-            AppendNumber(text, r.data[i][k / every[i]]);
+          if (sample(i, step)) AppendNumber(text, r.data[i][step / probes_[i].every]);
         }
         text += '\n';
       }
