@@ -8,8 +8,10 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <system_error>
 
 #include "engine/compile/Capabilities.h"
+#include "engine/core/Error.h"
 #include "engine/core/Streams.h"
 #include "engine/model/Scheduler.h"
 
@@ -237,7 +239,21 @@ inline void Pause() {
 }  // namespace
 
 LaneTeam::LaneTeam(int threads) {
-  for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { Work(t); });
+  try {
+    for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { Work(t); });
+  } catch (const std::system_error& e) {
+    // Those started are stopped and joined (a vector of running threads
+    // must not be destroyed): the run fails saying why, not deadlocked.
+    const int started = static_cast<int>(workers_.size()) + 1;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stop_.store(true, std::memory_order_release);
+    }
+    wake_.notify_all();
+    for (std::thread& w : workers_) w.join();
+    throw RunError(fmt::format("cannot start {} threads (the machine gave {}): {}", threads,
+                               started, e.what()));
+  }
 }
 
 LaneTeam::~LaneTeam() {

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <deque>
 #include <limits>
+#include <system_error>
 #include <thread>
 
 #include "engine/compile/Compile.h"
@@ -401,7 +402,18 @@ long RunMembers(SweepRunner& runner, const std::vector<long>& members, int threa
     ready.notify_one();
   };
   std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+  try {
+    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+  } catch (const std::system_error& e) {
+    // The machine gives no more threads: the sweep goes on with those it
+    // has, or, with none, fails saying why.
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      running -= threads - static_cast<int>(pool.size());
+    }
+    if (pool.empty())
+      throw RunError(std::string("cannot start a thread for the sweep: ") + e.what());
+  }
   long count = 0;
   try {
     for (;;) {

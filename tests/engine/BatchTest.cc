@@ -3,8 +3,10 @@
 // engine's numbers bit for bit (exact), on any number of threads, fast mode
 // within its stated rounding, and the cases that must stay scalar.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
 
@@ -467,6 +469,28 @@ TEST(Batch, MultistageSuspensionsBatchAsLanes) {
   ExpectExactAndFast(scalar, a, b, c);
   // Other test masses are other numbers: the lanes are not copies.
   EXPECT_NE(a[0], a[1]);
+}
+
+// When the machine gives fewer threads than asked (here a limit on address
+// space: each thread's stack), the run fails saying so, exit status 1 —
+// it deadlocked, ignoring SIGTERM, when the team was half started.
+TEST(Batch, ThreadsTheMachineCannotGiveAreAnErrorNotAHang) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit allows";
+#endif
+  const std::string xml = WriteTemp("many.xml", Suspensions(600, "<probe signal=\"d0.x\"/>"));
+  const std::string err = TempDir() + "/threads.err";
+  const std::string cmd = "ulimit -v 700000; exec timeout -s KILL 120 " + std::string(E2ESIM_EXE) +
+                          " run " + xml +
+                          " --threads 150 --duration 0.01 --quiet -o /dev/null 2> " + err;
+  const int status = std::system(("sh -c '" + cmd + "'").c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << "killed: it hung";
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  std::ifstream in(err);
+  const std::string said((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(said.find("error: cannot start 150 threads (the machine gave"), std::string::npos)
+      << said;
+  EXPECT_EQ(std::count(said.begin(), said.end(), '\n'), 1) << said;
 }
 
 TEST(Batch, CommandLine) {
