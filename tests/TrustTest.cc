@@ -972,6 +972,22 @@ TEST(Trust, FailedWritesLeaveNothingAndExit1) {
             1);
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string(), "d.xml") << "left behind: " << e.path();
+  // Past a file-size limit an HDF5 run and an HDF5 sweep say so, naming the
+  // file asked for and the system's reason, and exit 1 (the sweep crashed
+  // at exit inside HDF5; the run named its hidden temporary file).
+  for (const std::string& args :
+       {" run " + dir + "/d.xml -o " + dir + "/o.h5",
+        " sweep " + dir + "/d.xml --seeds 8 --quiet -o " + dir + "/s.h5"}) {
+    const std::string err = dir + "/err.txt";
+    const int status = std::system(("ulimit -f 64; " + exe + args + " 2> " + err).c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << args;
+    EXPECT_EQ(WEXITSTATUS(status), 1) << args;
+    std::ifstream in(err);
+    const std::string said((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(said.find("File too large"), std::string::npos) << said;
+    EXPECT_EQ(said.find("/."), std::string::npos) << "a hidden file named: " << said;
+    EXPECT_EQ(std::count(said.begin(), said.end(), '\n'), 1) << said;
+  }
 }
 
 // -o writes devices and pipes directly, follows links to regular files, and

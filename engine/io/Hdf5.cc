@@ -18,8 +18,9 @@ using hdf5::TextType;
 using hdf5::WriteNumberAttribute;
 using hdf5::WriteTextAttribute;
 
-Hdf5Writer::Hdf5Writer(const std::string& path, const std::vector<Series>& series, bool single)
-    : path_(path), single_(single) {
+Hdf5Writer::Hdf5Writer(const std::string& path, const std::vector<Series>& series, bool single,
+                       const std::string& shown)
+    : path_(shown.empty() ? path : shown), single_(single) {
   for (const Series& s : series) names_.push_back(s.name);
   Quiet();
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -92,6 +93,9 @@ void Hdf5Writer::RootInteger(const std::string& name, std::int64_t value) {
 // The only thread that calls HDF5 while the run goes; the others call it
 // only with the queue drained and this one idle.
 void Hdf5Writer::Writer() {
+  // A thread-safe HDF5 keeps an error stack per thread: this one's, too, is
+  // not printed (the failure is reported as one message).
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
     changed_.wait(lock, [&] { return stop_ || !queue_.empty(); });
@@ -144,7 +148,7 @@ void Hdf5Writer::WriteChunk(size_t series, const std::vector<double>& values) {
         H5Dwrite(b.dataset, H5T_NATIVE_DOUBLE, memory.id, file_space.id, H5P_DEFAULT,
                  values.data()) >= 0;
   }
-  if (!ok) throw RunError("cannot write to '" + path_ + "' (is the disk full?)");
+  if (!ok) throw RunError("cannot write to '" + path_ + "'" + hdf5::SystemReason());
   b.written = size;
 }
 
@@ -153,7 +157,7 @@ void Hdf5Writer::Flush() {
     if (!buffers_[i].values.empty()) Submit(i);
   Drain();
   if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0)
-    throw RunError("cannot write to '" + path_ + "' (is the disk full?)");
+    throw RunError("cannot write to '" + path_ + "'" + hdf5::SystemReason());
 }
 
 void Hdf5Writer::Close() {
@@ -165,7 +169,7 @@ void Hdf5Writer::Close() {
   }
   ok &= H5Fclose(file_) >= 0;
   file_ = -1;
-  if (!ok) throw RunError("cannot close '" + path_ + "' (is the disk full?)");
+  if (!ok) throw RunError("cannot close '" + path_ + "'" + hdf5::SystemReason());
 }
 
 void WriteHdf5Arrays(const std::string& path, const std::vector<Hdf5Matrix>& matrices,
@@ -201,7 +205,7 @@ void WriteHdf5Arrays(const std::string& path, const std::vector<Hdf5Matrix>& mat
   for (const auto& [name, v] : numbers)
     ok = ok && WriteNumberAttribute(file.id, name.c_str(), H5T_NATIVE_DOUBLE, &v);
   ok = ok && H5Fflush(file.id, H5F_SCOPE_GLOBAL) >= 0;
-  if (!ok) throw RunError("cannot write '" + path + "' (is the disk full?)");
+  if (!ok) throw RunError("cannot write '" + path + "'" + hdf5::SystemReason());
 }
 
 bool HasHdf5Extension(const std::string& path) {

@@ -41,7 +41,10 @@ class Hdf5Writer {
   // Creates (truncates) `path` with one empty dataset per series, of
   // float64 values, or of float32 with `single` (a finite value beyond
   // float32's range is then an error, not an infinity).
-  Hdf5Writer(const std::string& path, const std::vector<Series>& series, bool single = false);
+  // `shown`: the name messages give the file (the output the user named,
+  // when `path` is a temporary file renamed onto it at the end).
+  Hdf5Writer(const std::string& path, const std::vector<Series>& series, bool single = false,
+             const std::string& shown = "");
   ~Hdf5Writer();  // closes without checking (use Close() for the result)
   Hdf5Writer(const Hdf5Writer&) = delete;
   Hdf5Writer& operator=(const Hdf5Writer&) = delete;
@@ -84,7 +87,7 @@ class Hdf5Writer {
   void Drain();  // waits until every submitted chunk is written; rethrows a failure
   void WriteChunk(size_t series, const std::vector<double>& values);
   void Writer();
-  std::string path_;
+  std::string path_;  // as messages name it (see the constructor)
   bool single_ = false;
   std::vector<std::string> names_;
   std::int64_t file_ = -1;

@@ -1,6 +1,8 @@
 #include "engine/io/Hdf5Support.h"
 
+#include <cerrno>
 #include <cstdint>
+#include <cstring>
 
 namespace e2e::hdf5 {
 
@@ -13,6 +15,22 @@ void Quiet() {
   }();
   (void)once;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+std::string SystemReason() {
+  const int e = errno;
+  switch (e) {
+    case ENOSPC:
+    case EFBIG:
+    case EDQUOT:
+    case EROFS:
+    case EIO:
+    case EACCES:
+    case EPERM:
+      return std::string(": ") + std::strerror(e);
+    default:
+      return {};
+  }
 }
 
 hid_t TextType() {

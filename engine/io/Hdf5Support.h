@@ -28,6 +28,11 @@ struct Handle {
 // the library's first use).
 void Quiet();
 
+// ": <the system's reason>" for a write that just failed — a full disk, a
+// file-size limit, a quota, a read-only file system, an I/O error, as errno
+// says — or "" when errno names none of them.
+std::string SystemReason();
+
 // A variable-length UTF-8 string type (the caller closes it).
 hid_t TextType();
 

@@ -152,7 +152,7 @@ bool WriteAsdSummaries(hid_t file, long settings, long seeds,
 SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
                      const std::vector<SweepProbe>& probes, bool resume)
     : path_(path), definition_(d), probes_(probes) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hdf5::Quiet();  // before any other HDF5 call
   const long members = d.members(), settings = d.settings();
   status_.assign(members, 0);
   const bool resuming = resume && std::filesystem::exists(path);
@@ -235,7 +235,7 @@ SweepFile::~SweepFile() {
 }
 
 void SweepFile::Check(bool ok, const std::string& what) const {
-  if (!ok) throw RunError("cannot write " + what + " to '" + path_ + "'");
+  if (!ok) throw RunError("cannot write " + what + " to '" + path_ + "'" + hdf5::SystemReason());
 }
 
 std::int64_t SweepFile::Dataset(const std::string& name) {
@@ -527,7 +527,7 @@ long MergeInto(const std::vector<std::string>& parts, const std::string& out,
 }  // namespace
 
 long MergeSweepFiles(const std::vector<std::string>& parts, const std::string& out) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hdf5::Quiet();  // before any other HDF5 call
   if (parts.empty()) throw DiagramError({}, "merge: give the parts' files");
   for (const std::string& p : parts) {
     std::error_code ec;

@@ -72,8 +72,9 @@ class CsvRecorder {
 // a file that reads back to there.
 class Hdf5Recorder {
  public:
-  Hdf5Recorder(const Model& m, const ProbeValues& values, const std::string& path, bool single)
-      : values_(values), writer_(path, SeriesOf(m), single) {
+  Hdf5Recorder(const Model& m, const ProbeValues& values, const std::string& path, bool single,
+               const std::string& shown)
+      : values_(values), writer_(path, SeriesOf(m), single, shown) {
     for (const Probe& p : m.probes) every_.push_back(p.every);
     writer_.RootText("e2esim", E2ESIM_VERSION);
     writer_.RootText("diagram", m.file);
@@ -181,7 +182,7 @@ int RunCommand(const RunArgs& args) {
   std::optional<CsvRecorder> csv;
   std::optional<Hdf5Recorder> h5;
   if (hdf5)
-    h5.emplace(model, values, out.temp_path(), args.float32);
+    h5.emplace(model, values, out.temp_path(), args.float32, out.shown());
   else
     csv.emplace(model, values, out);
   try {
