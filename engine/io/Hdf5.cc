@@ -232,6 +232,13 @@ std::vector<double> ReadHdf5Values(const std::string& path, const std::string& d
   return ReadHdf5Numbers(path, dataset, nullptr, true);
 }
 
+std::string ReadHdf5RootText(const std::string& path, const std::string& attribute) {
+  Quiet();
+  const Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (file.id < 0) throw std::runtime_error("'" + path + "' is not a readable HDF5 file");
+  return hdf5::ReadTextAttribute(file.id, attribute.c_str());
+}
+
 std::vector<double> ReadHdf5Numbers(const std::string& path, const std::string& dataset, double* dx,
                                     bool any_rank) {
   Quiet();

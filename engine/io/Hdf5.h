@@ -128,5 +128,8 @@ std::vector<double> ReadHdf5Dataset(const std::string& path, const std::string& 
 std::vector<double> ReadHdf5Values(const std::string& path, const std::string& dataset);
 std::vector<double> ReadHdf5Numbers(const std::string& path, const std::string& dataset, double* dx,
                                     bool any_rank);
+// A text attribute of the file's root group (a sweep's "status"), or ""
+// where there is none. Throws std::runtime_error for a file it cannot read.
+std::string ReadHdf5RootText(const std::string& path, const std::string& attribute);
 
 }  // namespace e2e

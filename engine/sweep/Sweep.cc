@@ -310,8 +310,15 @@ MemberResult SweepRunner::Run(long member, Worker& worker) {
   const Model& m = *worker.model;
   Simulator& sim = *worker.sim;
   const size_t n = m.probes.size();
+  // Series are kept for kNone and kAsd; rms and min/max are accumulated as
+  // the run goes (in the same order, so to the same bits), in constant memory.
+  const bool keep = definition_.reduce == Reduce::kNone || definition_.reduce == Reduce::kAsd;
   std::vector<std::vector<double>> series(n);
-  for (size_t i = 0; i < n; ++i) series[i].reserve(m.steps / m.probes[i].every + 1);
+  std::vector<double> squares(n, 0.0), lo(n, INFINITY), hi(n, -INFINITY);
+  std::vector<long> count(n, 0);
+  if (keep)
+    for (size_t i = 0; i < n; ++i) series[i].reserve(m.steps / m.probes[i].every + 1);
+  struct Interruption {};
   try {
     ProbeValues values(m, sim);
     std::vector<long> every;
@@ -319,8 +326,19 @@ MemberResult SweepRunner::Run(long member, Worker& worker) {
     RunModel(
         m, sim,
         [&](long k) {
-          for (size_t i = 0; i < n; ++i)
-            if (k % every[i] == 0) series[i].push_back(values[i]);
+          for (size_t i = 0; i < n; ++i) {
+            if (k % every[i] != 0) continue;
+            const double v = values[i];
+            if (keep) {
+              series[i].push_back(v);
+            } else {
+              squares[i] += v * v;
+              if (v < lo[i] || count[i] == 0) lo[i] = v;     // the first least,
+              if (!(v < hi[i]) || count[i] == 0) hi[i] = v;  // the last greatest
+              ++count[i];
+            }
+          }
+          if ((k & 4095) == 4095 && worker.stop && worker.stop()) throw Interruption{};
         },
         nullptr, &values, definition_.SeedOf(member));
     switch (definition_.reduce) {
@@ -335,17 +353,11 @@ MemberResult SweepRunner::Run(long member, Worker& worker) {
         }
         break;
       case Reduce::kRms:
-        for (const auto& x : series) {
-          double sum = 0;
-          for (double v : x) sum += v * v;
-          r.data.push_back({std::sqrt(sum / static_cast<double>(x.size()))});
-        }
+        for (size_t i = 0; i < n; ++i)
+          r.data.push_back({std::sqrt(squares[i] / static_cast<double>(count[i]))});
         break;
       case Reduce::kMinMax:
-        for (const auto& x : series) {
-          const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
-          r.data.push_back({*lo, *hi});
-        }
+        for (size_t i = 0; i < n; ++i) r.data.push_back({lo[i], hi[i]});
         break;
     }
     r.ok = true;
@@ -353,6 +365,9 @@ MemberResult SweepRunner::Run(long member, Worker& worker) {
     r.message = e.what();
   } catch (const std::exception& e) {  // an ASD of too few samples, …
     r.message = e.what();
+  } catch (const Interruption&) {
+    r.interrupted = true;
+    r.message = "interrupted";
   }
   if (!r.ok) r.data.clear();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -379,23 +394,34 @@ long RunMembers(SweepRunner& runner, const std::vector<long>& members, int threa
   std::atomic<size_t> next{0};
   std::atomic<bool> halt{false};
   std::mutex mutex;
-  std::condition_variable ready;
+  std::condition_variable ready, room;
   std::deque<MemberResult> finished;
+  // Finished members wait to be written in a queue of at most two per
+  // thread: a sweep whose writes are slower than its runs holds bounded
+  // memory, and a stop request is answered after at most that many writes.
+  const size_t queue_limit = 2 * static_cast<size_t>(threads);
   int running = threads;
   std::exception_ptr failure;
   auto work = [&] {
     SweepRunner::Worker worker;
+    worker.stop = [&] { return halt.load(); };
     try {
       for (size_t i; !halt && (i = next++) < members.size();) {
         MemberResult r = runner.Run(members[i], worker);
-        std::lock_guard<std::mutex> lock(mutex);
-        finished.push_back(std::move(r));
-        ready.notify_one();
+        if (r.interrupted) break;
+        std::unique_lock<std::mutex> lock(mutex);
+        room.wait(lock, [&] { return halt || finished.size() < queue_limit; });
+        if (finished.size() < queue_limit) {
+          finished.push_back(std::move(r));
+          ready.notify_one();
+        }
+        if (halt) break;
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex);
       if (!failure) failure = std::current_exception();
       halt = true;
+      room.notify_all();
     }
     std::lock_guard<std::mutex> lock(mutex);
     --running;
@@ -421,18 +447,30 @@ long RunMembers(SweepRunner& runner, const std::vector<long>& members, int threa
       ready.wait_for(lock, std::chrono::milliseconds(200),
                      [&] { return !finished.empty() || running == 0; });
       if (finished.empty() && running == 0) break;
-      if (stop && stop()) halt = true;
       while (!finished.empty()) {
+        if (stop && stop() && !halt) {
+          halt = true;
+          room.notify_all();
+        }
         MemberResult r = std::move(finished.front());
         finished.pop_front();
+        room.notify_one();
         lock.unlock();
         done(std::move(r));
         ++count;
         lock.lock();
       }
+      if (stop && stop() && !halt) {
+        halt = true;
+        room.notify_all();
+      }
     }
   } catch (...) {
-    halt = true;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      halt = true;
+    }
+    room.notify_all();
     for (auto& t : pool) t.join();
     throw;
   }

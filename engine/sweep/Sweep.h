@@ -91,6 +91,9 @@ struct MemberResult {
   // kAsd: the frequencies of data[i], per probe (probes recorded at other
   // intervals have other grids)
   std::vector<std::vector<double>> frequencies;
+  // The run was stopped part way (the worker's `stop` said so): nothing of
+  // it is a result, and the member is still to be run.
+  bool interrupted = false;
 };
 
 // The probes of the sweep's members: names, what they record, units and
@@ -116,6 +119,9 @@ class SweepRunner {
    public:
     Worker();
     ~Worker();
+    // Polled every 4096 steps of a member's run: when it says true the run
+    // stops and its result is `interrupted`.
+    std::function<bool()> stop;
 
    private:
     friend class SweepRunner;
@@ -154,9 +160,12 @@ namespace e2e {
 
 // Runs the given members on `threads` threads (each with its own Worker);
 // `done` is called on the calling thread with each result as it finishes
-// (in no fixed order), and `stop` is polled there between results: when it
-// says true no further member starts, those running finish, and the call
-// returns. Returns the number of members run.
+// (in no fixed order), and `stop` is polled there between results and at
+// least every 200 ms: when it says true no further member starts, those
+// running stop part way (their results are dropped: they are still to be
+// run), the results already finished are passed on, and the call returns.
+// At most two finished results per thread wait for `done`: runs faster than
+// their writes wait for them. Returns the number of members passed on.
 long RunMembers(SweepRunner& runner, const std::vector<long>& members, int threads,
                 const std::function<void(MemberResult&&)>& done,
                 const std::function<bool()>& stop = nullptr);

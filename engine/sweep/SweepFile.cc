@@ -342,6 +342,13 @@ void SweepFile::Write(const MemberResult& r) {
   status_[r.member] = status;
 }
 
+void SweepFile::Abandon(const std::string& status) noexcept {
+  if (file_ < 0) return;
+  WriteTextAttribute(file_, "status", status);
+  H5Fclose(file_);
+  file_ = -1;
+}
+
 void SweepFile::Finish(const std::string& status) {
   if (definition_.reduce == Reduce::kAsd)
     Check(WriteAsdSummaries(file_, definition_.settings(), definition_.seeds, status_, probes_),

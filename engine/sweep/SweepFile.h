@@ -49,6 +49,9 @@ class SweepFile {
   void Write(const MemberResult& r);
   // The summaries over seeds (asd), the root's status; closes the file.
   void Finish(const std::string& status);
+  // After a failure: writes the root's status as far as the file can still
+  // be written, and closes it; never throws.
+  void Abandon(const std::string& status) noexcept;
 
  private:
   std::int64_t Dataset(const std::string& name);

@@ -296,6 +296,55 @@ TEST(Sweep, AnInterruptedOrKilledSweepResumesToTheWholeSweep) {
   }
 }
 
+// A stop is answered promptly however the sweep spends its time: when its
+// writes are slower than its runs (finished members no longer pile up
+// unwritten), and when one member runs long (it stops part way and is left
+// to --resume, which then gives the uninterrupted sweep's results).
+TEST(Sweep, SigintIsAnsweredWithinSecondsWhenWritesLagOrAMemberRunsLong) {
+  const std::string dir = TempDir();
+  const std::string xml = WriteTemp("w.xml", R"x(<diagram name="w" rate="16384" duration="20">
+  <block name="n" type="WhiteNoise"/><block name="g" type="Gain"><param name="k" value="2"/></block>
+  <connect from="n.out" to="g.in"/><probe name="a" signal="n.out"/><probe name="b" signal="g.out"/>
+</diagram>)x");
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
+  struct Case {
+    std::string name, args;
+  };
+  for (const Case& c : {Case{"writes lag", " --seeds 400 -j 2"},
+                        Case{"a long member", " --seeds 2 --duration 3000 --reduce rms -j 2"}}) {
+    const std::string out = dir + "/stop.h5";
+    std::filesystem::remove(out);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const std::string cmd =
+          std::string(E2ESIM_EXE) + " sweep --quiet " + xml + c.args + " -o " + out;
+      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
+      _exit(99);
+    }
+    for (int i = 0; i < 300 && !std::filesystem::exists(out); ++i) usleep(10000);
+    usleep(1500000);  // well into the sweep
+    kill(pid, SIGINT);
+    int status = 0;
+    pid_t ended = 0;
+    for (int i = 0; i < 1000 && (ended = waitpid(pid, &status, WNOHANG)) == 0; ++i) usleep(10000);
+    if (ended == 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      ADD_FAILURE() << c.name << ": still running 10 s after SIGINT";
+      continue;
+    }
+    ASSERT_TRUE(WIFEXITED(status)) << c.name;
+    EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT) << c.name;
+    EXPECT_NE(ReadHdf5RootText(out, "status").find("interrupted by SIGINT"), std::string::npos)
+        << c.name;
+  }
+  // The long members, resumed, are those of a sweep never interrupted.
+  const std::string args = " --seeds 2 --duration 3000 --reduce rms --quiet -o ";
+  ASSERT_EQ(RunCli("sweep " + xml + args + dir + "/stop.h5 --resume").status, 0);
+  ASSERT_EQ(RunCli("sweep " + xml + args + dir + "/whole.h5").status, 0);
+  EXPECT_EQ(Dataset(dir + "/stop.h5", "/rms/a"), Dataset(dir + "/whole.h5", "/rms/a"));
+}
+
 TEST(Sweep, BadInputIsRefusedWithExitTwo) {
   const std::string dir = TempDir(), xml = WriteTemp("s.xml", kNoisy);
   for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{

@@ -56,3 +56,92 @@ def test_bad_input_is_one_message_and_exit_two(tmp_path):
         r = mpirun("sweep", SEISMIC, "--quiet", *args, "-o", str(tmp_path / "x.h5"))
         assert r.returncode == 2, (args, r.stderr)
         assert r.stderr.count(says) == 1, r.stderr
+
+
+LONG = """<diagram name="w" rate="16384" duration="500">
+  <block name="n" type="WhiteNoise"/>
+  <block name="g" type="Gain"><param name="k" value="2"/></block>
+  <connect from="n.out" to="g.in"/>
+  <probe name="a" signal="n.out"/><probe name="b" signal="g.out"/>
+</diagram>"""
+
+
+WHOLE = {}
+
+
+def whole_sweep(factory, xml, args):
+    # The sweep never interrupted, run once for all the cases.
+    if "path" not in WHOLE:
+        WHOLE["path"] = factory.mktemp("whole") / "whole.h5"
+        r = subprocess.run([EXE, *args, "-j", "2", "-o", str(WHOLE["path"])],
+                           capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+    return WHOLE["path"]
+
+
+def rank_pid(job, rank):
+    # The process of MPI rank `rank` under mpirun `job` (its environment says).
+    import time
+    for _ in range(500):
+        for entry in os.listdir("/proc"):
+            if not entry.isdigit():
+                continue
+            try:
+                with open(f"/proc/{entry}/environ", "rb") as f:
+                    env = f.read().split(b"\0")
+                with open(f"/proc/{entry}/stat") as f:
+                    parent = int(f.read().rsplit(")", 1)[1].split()[1])
+            except OSError:
+                continue
+            if parent == job.pid and f"OMPI_COMM_WORLD_RANK={rank}".encode() in env:
+                return int(entry)
+        time.sleep(0.01)
+    raise AssertionError(f"no rank {rank} under mpirun")
+
+
+@pytest.mark.parametrize("target,signo", [("mpirun", "SIGINT"), ("mpirun", "SIGTERM"),
+                                          (1, "SIGTERM"), (0, "SIGINT"), (1, "SIGKILL")])
+def test_a_signal_or_a_killed_rank_stops_the_sweep_saying_so(tmp_path, tmp_path_factory, target,
+                                                            signo):
+    # However the job is stopped — Ctrl-C or SIGTERM to mpirun (which passes
+    # SIGTERM to every rank), a signal to one rank, a rank killed outright —
+    # the job ends within seconds, with a nonzero status and one error line,
+    # the file's status says "interrupted by" the signal, and --resume
+    # completes it to the members of a sweep never interrupted.
+    import signal
+    import time
+    xml = tmp_path / "long.xml"
+    xml.write_text(LONG)
+    out = tmp_path / "stopped.h5"
+    args = ["sweep", str(xml), "--seeds", "12", "--reduce", "rms", "--quiet"]
+    job = subprocess.Popen(["mpirun", *ROOT, "-n", "3", MPI_EXE, *args, "-o", str(out)],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    pid = job.pid if target == "mpirun" else rank_pid(job, target)
+    for _ in range(1000):
+        if out.exists():
+            break
+        time.sleep(0.01)
+    time.sleep(1.0)
+    os.kill(pid, getattr(signal, signo))
+    try:
+        _, err = job.communicate(timeout=20)
+    except subprocess.TimeoutExpired:
+        job.kill()
+        job.communicate()
+        pytest.fail("the job was still running 20 s after the signal")
+    assert job.returncode != 0, err
+    assert "e2esim-mpi: error:" in err or "e2esim: error: stopped by" in err, err
+    with h5py.File(out, "r", locking=False) as f:
+        status = f.attrs["status"]
+        done = int((f["members/status"][()] == 1).sum())
+    # mpirun passes SIGTERM to the ranks, and ends them so when one is killed
+    passed = "SIGTERM" if target == "mpirun" or signo == "SIGKILL" else signo
+    assert status.startswith("interrupted by " + passed), status
+    assert done < 12, status  # stopped before the end
+    r = subprocess.run([EXE, *args, "-j", "2", "--resume", "-o", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    a, b = datasets(out), datasets(whole_sweep(tmp_path_factory, xml, args))
+    assert (a["members/status"] == 1).all()
+    for name in ("rms/a", "rms/b"):
+        assert np.array_equal(a[name], b[name]), name

@@ -375,3 +375,48 @@ def test_batches_and_threads_give_the_scalar_runs_numbers(tmp_path):
         m.run(batch="quick")
     with pytest.raises(ValueError, match="threads"):
         m.run(threads=0)
+
+
+LONG = """<diagram name="w" rate="16384" duration="3000">
+  <block name="n" type="WhiteNoise"/>
+  <probe name="a" signal="n.out"/>
+</diagram>"""
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        "e2esim.sweep(PATH, seeds=4, threads=2, reduce='rms')",
+        "e2esim.load(PATH).run()",
+        "e2esim.load(PATH).simulator().step(10**10)",
+    ],
+)
+def test_ctrl_c_raises_keyboard_interrupt_within_seconds(tmp_path, call):
+    # Ctrl-C during a long run, step() or sweep is Python's KeyboardInterrupt,
+    # at once: the engine runs Python's signal handlers as it goes.
+    path = tmp_path / "long.xml"
+    path.write_text(LONG)
+    script = (
+        "import sys, e2esim\n"
+        f"PATH = {str(path)!r}\n"
+        "print('started', flush=True)\n"
+        "try:\n"
+        f"    {call}\n"
+        "    print('finished')\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted')\n"
+    )
+    p = subprocess.Popen(["python3", "-c", script], stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "started"
+    import signal
+    import time
+
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    try:
+        out, _ = p.communicate(timeout=10)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.communicate()
+        pytest.fail("still running 10 s after SIGINT")
+    assert out.strip() == "interrupted"

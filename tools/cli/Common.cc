@@ -92,6 +92,10 @@ StopOnSignals::~StopOnSignals() {
 
 int StopSignal() { return stop_signal; }
 
+void RequestStop(int signo) {
+  if (!stop_signal) stop_signal = signo;
+}
+
 const char* SignalName(int signo) {
   return signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : "SIGHUP";
 }

@@ -49,6 +49,9 @@ class StopOnSignals {
   struct sigaction saved_[3];
 };
 int StopSignal();
+// As if `signo` had come (e2esim-mpi: another rank was sent it); the first
+// one asked for is kept.
+void RequestStop(int signo);
 const char* SignalName(int signo);
 
 }  // namespace e2e

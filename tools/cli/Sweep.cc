@@ -213,17 +213,36 @@ int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
   SweepProgress progress(static_cast<long>(todo.size()), !args.quiet && isatty(STDERR_FILENO));
   long failed = 0;
   std::string first_failure;
-  execute(
-      runner, todo,
-      [&](MemberResult&& r) {
-        if (!r.ok && failed++ == 0) first_failure = MemberFailure(r);
-        progress.Done(r.ok);
-        if (file)
-          file->Write(r);
-        else
-          folder->Write(std::move(r));
-      },
-      [&] { return StopSignal() != 0; });
+  auto not_run = [&] {
+    long missing = 0;
+    if (file)
+      for (long m = 0; m < d.members(); ++m) missing += file->status()[m] == 0;
+    return missing;
+  };
+  try {
+    execute(
+        runner, todo,
+        [&](MemberResult&& r) {
+          if (!r.ok && failed++ == 0) first_failure = MemberFailure(r);
+          progress.Done(r.ok);
+          if (file)
+            file->Write(r);
+          else
+            folder->Write(std::move(r));
+        },
+        [&] { return StopSignal() != 0; });
+  } catch (const std::exception& e) {
+    // A write that failed, ranks that did not answer: the file says so
+    // (as far as it still can be written) rather than "running".
+    progress.End();
+    if (file)
+      file->Abandon(fmt::format("{}: {}; {} members not run (--resume goes on)",
+                                StopSignal()
+                                    ? std::string("interrupted by ") + SignalName(StopSignal())
+                                    : std::string("failed"),
+                                e.what(), not_run()));
+    throw;
+  }
   progress.End();
   long missing = 0, all_failed = 0;
   if (file)

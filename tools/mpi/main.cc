@@ -9,6 +9,7 @@
 // member's result depends only on the member (engine/sweep/Sweep.h), so the
 // file equals the threaded run's bit for bit. One rank per core: a rank
 // runs one member at a time (-j is not used).
+#include <fmt/format.h>
 #include <mpi.h>
 
 #include <CLI/CLI.hpp>
@@ -19,11 +20,13 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "engine/core/Error.h"
 #include "primitives/Registry.h"
 #include "tools/cli/Commands.h"
+#include "tools/cli/Common.h"
 #include "tools/cli/SweepCommon.h"
 
 namespace e2e {
@@ -56,6 +59,8 @@ std::vector<char> Serialize(const MemberResult& r) {
   for (const auto& v : r.data) PutDoubles(b, v);
   PutValue<std::uint64_t>(b, r.frequencies.size());
   for (const auto& f : r.frequencies) PutDoubles(b, f);
+  PutValue<char>(b, r.interrupted);
+  PutValue<std::int32_t>(b, StopSignal());  // the signal this rank was sent, or 0
   return b;
 }
 
@@ -89,7 +94,7 @@ class Reader {
   size_t at_ = 0;
 };
 
-MemberResult Deserialize(const std::vector<char>& b) {
+MemberResult Deserialize(const std::vector<char>& b, int* signo) {
   Reader in(b);
   MemberResult r;
   r.member = in.Value<std::int64_t>();
@@ -100,12 +105,17 @@ MemberResult Deserialize(const std::vector<char>& b) {
   for (auto& v : r.data) v = in.Doubles();
   r.frequencies.resize(in.Value<std::uint64_t>());
   for (auto& f : r.frequencies) f = in.Doubles();
+  r.interrupted = in.Value<char>();
+  *signo = in.Value<std::int32_t>();
   return r;
 }
 
-// Ranks 1 …: ask, run, answer, until told there is no more.
+// Ranks 1 …: ask, run, answer, until told there is no more. A signal to
+// this rank (mpirun passes SIGINT and SIGTERM on as SIGTERM) stops its
+// member part way; the answer then says so, and rank 0 stops the sweep.
 void Work(SweepRunner& runner) {
   SweepRunner::Worker worker;
+  worker.stop = [] { return StopSignal() != 0; };
   std::vector<char> message;  // the first request carries no result
   for (;;) {
     MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, kResult,
@@ -113,9 +123,19 @@ void Work(SweepRunner& runner) {
     std::int64_t member = -1;
     MPI_Recv(&member, 1, MPI_INT64_T, 0, kMember, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (member < 0) return;
-    message = Serialize(runner.Run(member, worker));
+    MemberResult r = runner.Run(member, worker);
+    if (StopSignal()) r.interrupted = true;  // rank 0 is told, whether or not it finished
+    message = Serialize(r);
   }
 }
+
+// How long rank 0 waits, once the sweep is stopping, for ranks to answer:
+// a rank that does not (killed, or stuck) is given up on, the file finished
+// with what came back, and the job aborted. Live ranks answer within
+// milliseconds (a member's run looks for the stop every 4096 steps); mpirun
+// sends SIGKILL 1 s after its SIGTERM (odls_base_sigkill_timeout), and the
+// file must say what happened before that.
+constexpr auto kStopGrace = std::chrono::milliseconds(500);
 
 // After rank 0 has read the diagram and opened its output, it says whether
 // the sweep goes on (1) or not (0: a mistake it has reported); the others
@@ -130,7 +150,7 @@ void Coordinate(SweepRunner& runner, const std::vector<long>& todo, int ranks,
   Go(1);
   std::mutex mutex;
   size_t next = 0;
-  bool halt = false;
+  std::atomic<bool> halt{false};
   auto take = [&]() -> long {
     std::lock_guard<std::mutex> lock(mutex);
     if (halt || next >= todo.size()) return -1;
@@ -141,9 +161,11 @@ void Coordinate(SweepRunner& runner, const std::vector<long>& todo, int ranks,
   std::exception_ptr failure;
   std::thread own([&] {
     SweepRunner::Worker worker;
+    worker.stop = [&] { return halt.load(); };
     try {
       for (long m; (m = take()) >= 0;) {
         MemberResult r = runner.Run(m, worker);
+        if (r.interrupted) break;
         std::lock_guard<std::mutex> lock(mutex);
         local.push_back(std::move(r));
       }
@@ -154,7 +176,22 @@ void Coordinate(SweepRunner& runner, const std::vector<long>& todo, int ranks,
   });
   int workers = ranks - 1;
   std::vector<char> buffer;
+  std::optional<std::chrono::steady_clock::time_point> stopping;
+  auto check_stop = [&] {
+    if (stop && stop() && !halt) {
+      std::lock_guard<std::mutex> lock(mutex);
+      halt = true;
+    }
+    if (halt && !stopping) stopping = std::chrono::steady_clock::now();
+  };
   while (workers > 0 || local_running) {
+    if (stopping && std::chrono::steady_clock::now() - *stopping > kStopGrace) {
+      // Ranks that have not answered: the file keeps what came back.
+      own.join();
+      for (auto& r : local) done(std::move(r));
+      throw RunError(fmt::format("{} of {} ranks did not answer within {} s of the stop", workers,
+                                 ranks - 1, kStopGrace.count() / 1000.0));
+    }
     bool idle = true;
     int flag = 0;
     MPI_Status status;
@@ -166,11 +203,13 @@ void Coordinate(SweepRunner& runner, const std::vector<long>& todo, int ranks,
       buffer.resize(size);
       MPI_Recv(buffer.data(), size, MPI_CHAR, status.MPI_SOURCE, kResult, MPI_COMM_WORLD,
                MPI_STATUS_IGNORE);
-      if (size > 0) done(Deserialize(buffer));
-      if (stop && stop()) {
-        std::lock_guard<std::mutex> lock(mutex);
-        halt = true;
+      if (size > 0) {
+        int signo = 0;
+        MemberResult r = Deserialize(buffer, &signo);
+        if (signo) RequestStop(signo);  // a rank was signalled: the sweep stops
+        if (!r.interrupted) done(std::move(r));
       }
+      check_stop();
       const std::int64_t member = take();
       MPI_Send(&member, 1, MPI_INT64_T, status.MPI_SOURCE, kMember, MPI_COMM_WORLD);
       if (member < 0) --workers;
@@ -184,10 +223,7 @@ void Coordinate(SweepRunner& runner, const std::vector<long>& todo, int ranks,
       idle = false;
       done(std::move(r));
     }
-    if (stop && stop()) {
-      std::lock_guard<std::mutex> lock(mutex);
-      halt = true;
-    }
+    check_stop();
     if (idle) std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   own.join();
@@ -221,6 +257,7 @@ int main(int argc, char** argv) {
   }
   args.quiet = args.quiet || rank != 0;
   if (rank != 0) {
+    const StopOnSignals stop;
     std::unique_ptr<SweepRunner> runner;
     try {
       runner = std::make_unique<SweepRunner>(DefinitionOf(args), StandardPrimitives());
@@ -239,7 +276,7 @@ int main(int argc, char** argv) {
       MPI_Abort(MPI_COMM_WORLD, 1);
     }
     MPI_Finalize();
-    return 0;
+    return StopSignal() ? 128 + StopSignal() : 0;
   }
   bool started = false, finished = false;
   try {
@@ -254,11 +291,17 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << "\n";
     status = 2;
   } catch (const std::exception& e) {
-    std::cerr << "e2esim-mpi: error: " << e.what() << "\n";
-    status = 1;
+    if (StopSignal()) {
+      std::cerr << "e2esim-mpi: error: stopped by " << SignalName(StopSignal()) << ": " << e.what()
+                << "; the members run so far are in " << args.output << " (--resume goes on)\n";
+      status = 128 + StopSignal();
+    } else {
+      std::cerr << "e2esim-mpi: error: " << e.what() << "\n";
+      status = 1;
+    }
   }
-  if (!started) Go(0);                                     // refused before any member ran
-  if (started && !finished) MPI_Abort(MPI_COMM_WORLD, 1);  // the ranks may be waiting
+  if (!started) Go(0);                                          // refused before any member ran
+  if (started && !finished) MPI_Abort(MPI_COMM_WORLD, status);  // the ranks may be waiting
   MPI_Finalize();
   return status;
 }

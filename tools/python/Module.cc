@@ -28,6 +28,15 @@ namespace e2e {
 
 namespace {
 
+// Called without the GIL on the thread that released it: runs Python's
+// signal handlers there and says whether one raised (Ctrl-C's
+// KeyboardInterrupt), leaving the exception set for error_already_set.
+bool PythonSignalled() {
+  py::gil_scoped_acquire gil;
+  return PyErr_CheckSignals() != 0;
+}
+struct Signalled {};
+
 // How a diagram is loaded: kept so that a run with another duration or
 // other probes loads it again, exactly as the command line would.
 struct Options {
@@ -167,6 +176,8 @@ class PySimulator {
       while (next_event_ < model_.events.size() && model_.events[next_event_].step <= sim_->step())
         sim_->Apply(*model_.events[next_event_++].model);
       sim_->Step();
+      // Ctrl-C (or any Python signal handler that raises) stops a long step().
+      if ((j & 0xFFFF) == 0xFFFF && PyErr_CheckSignals() != 0) throw py::error_already_set();
     }
     if (!sim_->AllFinite()) sim_->CheckFinite();
   }
@@ -272,15 +283,18 @@ class PyModel {
     std::vector<std::vector<double>> data(m.probes.size());
     for (size_t i = 0; i < m.probes.size(); ++i)
       data[i].reserve(static_cast<size_t>(m.steps / m.probes[i].every + 1));
-    {
+    try {
       py::gil_scoped_release free;
       RunModel(
           m, sim,
           [&](long k) {
             for (size_t i = 0; i < data.size(); ++i)
               if (k % m.probes[i].every == 0) data[i].push_back(values[i]);
+            if ((k & 0xFFFF) == 0xFFFF && PythonSignalled()) throw Signalled{};
           },
           nullptr, &values);
+    } catch (const Signalled&) {
+      throw py::error_already_set();  // KeyboardInterrupt, as Python raised it
     }
     py::dict out, series, units, channels, every;
     for (size_t i = 0; i < m.probes.size(); ++i) {
@@ -540,12 +554,15 @@ py::dict Sweep(const std::string& file, const std::vector<std::string>& axes, lo
   std::vector<long> all(members);
   for (long m = 0; m < members; ++m) all[m] = m;
   std::vector<MemberResult> results(members);
+  bool signalled = false;
   {
     py::gil_scoped_release release;
-    RunMembers(runner, all,
-               threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()),
-               [&](MemberResult&& r) { results[r.member] = std::move(r); });
+    RunMembers(
+        runner, all, threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()),
+        [&](MemberResult&& r) { results[r.member] = std::move(r); },
+        [&] { return signalled = signalled || PythonSignalled(); });
   }
+  if (signalled) throw py::error_already_set();  // KeyboardInterrupt, as Python raised it
   py::dict out = MembersAndProbes(d, runner, results);
   const size_t n = runner.probes().size();
   const double nan = NAN;
