@@ -1,5 +1,8 @@
 #include "engine/io/Hdf5Support.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -54,6 +57,18 @@ bool WriteNumberAttribute(hid_t on, const char* name, hid_t type, const void* va
   const Handle space{H5Screate(H5S_SCALAR), H5Sclose};
   const Handle attr{H5Acreate2(on, name, type, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
   return attr.id >= 0 && H5Awrite(attr.id, type, value) >= 0;
+}
+
+void CloseWithoutWriting(hid_t file) {
+  void* handle = nullptr;
+  if (H5Fget_vfd_handle(file, H5P_DEFAULT, &handle) >= 0 && handle) {
+    const int sink = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (sink >= 0) {
+      ::dup2(sink, *static_cast<int*>(handle));  // the file's descriptor now writes nowhere
+      ::close(sink);
+    }
+  }
+  H5Fclose(file);
 }
 
 std::string ReadTextAttribute(hid_t on, const char* name) {

@@ -33,6 +33,13 @@ void Quiet();
 // says — or "" when errno names none of them.
 std::string SystemReason();
 
+// Closes a file after a write to it failed, without writing anything more
+// to it. What HDF5 holds in memory then describes space the file does not
+// have (a full disk): closing it normally would write that, and leave a
+// file no reader opens ("truncated file"). Its last writes go to /dev/null
+// instead, so the file stays as its last flush left it. Never fails.
+void CloseWithoutWriting(hid_t file);
+
 // A variable-length UTF-8 string type (the caller closes it).
 hid_t TextType();
 

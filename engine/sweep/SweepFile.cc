@@ -11,6 +11,7 @@
 
 namespace e2e {
 
+using hdf5::CloseWithoutWriting;
 using hdf5::Handle;
 using hdf5::ReadLongAttribute;
 using hdf5::ReadTextAttribute;
@@ -157,10 +158,16 @@ SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
   status_.assign(members, 0);
   const bool resuming = resume && std::filesystem::exists(path);
   lock_ = std::make_unique<WriteLock>(path, WriteLock::Create::kYes);
+  // No raw-data chunk cache: each member's samples reach the file in its
+  // H5Dwrite, so a write that fails (a full disk) fails there, before the
+  // flush that would record the space it wanted in the superblock
+  // (CloseWithoutWriting then leaves the file as the last member left it).
+  const Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
+  H5Pset_cache(fapl.id, 0, 0, 0, 1.0);
   if (resuming) {
     if (H5Fis_hdf5(path.c_str()) <= 0)
       throw DiagramError({path, 0}, "--resume: not an HDF5 file a sweep wrote");
-    file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.id);
     if (file_ < 0) throw RunError("cannot open '" + path + "' to resume the sweep");
     const std::string was = ReadTextAttribute(file_, "sweep");
     if (was.empty()) throw DiagramError({path, 0}, "--resume: the file is not a sweep's results");
@@ -174,7 +181,7 @@ SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
       throw RunError("cannot read the members' status from '" + path + "'");
     return;
   }
-  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
   if (file_ < 0) throw RunError("cannot create the HDF5 file '" + path + "'");
   const std::int64_t m64 = members, s64 = settings, seeds = d.seeds;
   const std::uint64_t base = d.base_seed;
@@ -231,7 +238,9 @@ SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
 }
 
 SweepFile::~SweepFile() {
-  if (file_ >= 0) H5Fclose(file_);
+  // Not finished: a failure is on its way out; the file stays as its last
+  // flush left it.
+  if (file_ >= 0) CloseWithoutWriting(file_);
 }
 
 void SweepFile::Check(bool ok, const std::string& what) const {
@@ -344,9 +353,16 @@ void SweepFile::Write(const MemberResult& r) {
 
 void SweepFile::Abandon(const std::string& status) noexcept {
   if (file_ < 0) return;
-  WriteTextAttribute(file_, "status", status);
-  H5Fclose(file_);
+  // As the last flush left it (every member's write ends with one), then
+  // opened again to be told the status, if that can still be written.
+  CloseWithoutWriting(file_);
   file_ = -1;
+  const hid_t f = H5Fopen(path_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (f < 0) return;
+  if (WriteTextAttribute(f, "status", status) && H5Fflush(f, H5F_SCOPE_GLOBAL) >= 0)
+    H5Fclose(f);
+  else
+    CloseWithoutWriting(f);
 }
 
 void SweepFile::Finish(const std::string& status) {

@@ -345,6 +345,49 @@ TEST(Sweep, SigintIsAnsweredWithinSecondsWhenWritesLagOrAMemberRunsLong) {
   EXPECT_EQ(Dataset(dir + "/stop.h5", "/rms/a"), Dataset(dir + "/whole.h5", "/rms/a"));
 }
 
+// A write that fails part way (here a file-size limit; a full disk alike)
+// leaves a file every reader opens, holding the members written before it,
+// its status saying why it stopped; --resume then completes it to the
+// sweep's results. (Closed normally, HDF5 recorded the space the failed
+// write wanted, and the file was "truncated" to every reader.)
+TEST(Sweep, AFailedWriteLeavesAReadableFileThatResumes) {
+  const std::string dir = TempDir(), xml = WriteTemp("s.xml", kNoisy);
+  const std::string args = " --rate 16384 --duration 4 --seeds 12 -j 2 --quiet -o ";
+  ASSERT_EQ(RunCli("sweep " + xml + args + dir + "/whole.h5").status, 0);
+  for (const int kib : {600, 1500, 3000, 5000}) {
+    const std::string out = dir + fmt::format("/limited{}.h5", kib);
+    const std::string cmd = fmt::format("ulimit -f {}; {} sweep {}{}{} 2> {}/err.txt", kib,
+                                        E2ESIM_EXE, xml, args, out, dir);
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 1) << kib;
+    std::ifstream in(dir + "/err.txt");
+    const std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(err.find("File too large"), std::string::npos) << err;
+    const std::string said = ReadHdf5RootText(out, "status");
+    EXPECT_EQ(said.rfind("failed: cannot write member", 0), 0u) << said;
+    const auto st = Dataset(out, "/members/status");
+    const long written = std::count(st.begin(), st.end(), 1.0);
+    EXPECT_LT(written, 12) << kib;
+    if (kib >= 3000) {
+      EXPECT_GT(written, 0) << kib;
+    }
+    for (long m = 0; m < 12; ++m) {
+      if (st[m] != 1.0) continue;
+      EXPECT_EQ(Dataset(out, fmt::format("/runs/{:06d}/y", m)),
+                Dataset(dir + "/whole.h5", fmt::format("/runs/{:06d}/y", m)))
+          << kib << " member " << m;
+    }
+    const CliResult resumed = RunCli("sweep " + xml + args + out + " --resume");
+    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    EXPECT_EQ(ReadHdf5RootText(out, "status"), "complete");
+    for (long m = 0; m < 12; ++m)
+      EXPECT_EQ(Dataset(out, fmt::format("/runs/{:06d}/g", m)),
+                Dataset(dir + "/whole.h5", fmt::format("/runs/{:06d}/g", m)))
+          << kib << " member " << m;
+  }
+}
+
 TEST(Sweep, BadInputIsRefusedWithExitTwo) {
   const std::string dir = TempDir(), xml = WriteTemp("s.xml", kNoisy);
   for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{

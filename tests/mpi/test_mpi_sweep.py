@@ -145,3 +145,23 @@ def test_a_signal_or_a_killed_rank_stops_the_sweep_saying_so(tmp_path, tmp_path_
     assert (a["members/status"] == 1).all()
     for name in ("rms/a", "rms/b"):
         assert np.array_equal(a[name], b[name]), name
+
+
+def test_a_failed_write_ends_the_job_with_a_readable_file(tmp_path):
+    # Past a file-size limit (a full disk alike) rank 0 says so once and ends
+    # the job; the file opens, holds the members written and says "failed"
+    # (the job aborted, and the file was left "running" or unreadable).
+    xml = tmp_path / "w.xml"
+    xml.write_text(LONG.replace('duration="500"', 'duration="10"'))
+    out = tmp_path / "limited.h5"
+    cmd = " ".join(["ulimit -f 20000;", "mpirun", *ROOT, "-n", "2", MPI_EXE, "sweep", str(xml),
+                    "--seeds", "20", "--quiet", "-o", str(out)])
+    r = subprocess.run(["bash", "-c", cmd], capture_output=True, text=True, timeout=300)
+    assert r.returncode != 0
+    assert r.stderr.count("e2esim-mpi: error: cannot write member") == 1, r.stderr
+    assert "File too large" in r.stderr, r.stderr
+    with h5py.File(out, "r") as f:
+        assert f.attrs["status"].startswith("failed: cannot write member"), f.attrs["status"]
+        done = f["members/status"][()] == 1
+        assert 0 < done.sum() < 20
+        assert sorted(int(k) for k in f["runs"]) == [int(m) for m in np.flatnonzero(done)]

@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstring>
 #include <deque>
 #include <iostream>
@@ -184,47 +185,55 @@ void Coordinate(SweepRunner& runner, const std::vector<long>& todo, int ranks,
     }
     if (halt && !stopping) stopping = std::chrono::steady_clock::now();
   };
-  while (workers > 0 || local_running) {
-    if (stopping && std::chrono::steady_clock::now() - *stopping > kStopGrace) {
-      // Ranks that have not answered: the file keeps what came back.
-      own.join();
-      for (auto& r : local) done(std::move(r));
-      throw RunError(fmt::format("{} of {} ranks did not answer within {} s of the stop", workers,
-                                 ranks - 1, kStopGrace.count() / 1000.0));
-    }
-    bool idle = true;
-    int flag = 0;
-    MPI_Status status;
-    if (workers > 0) MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &status);
-    if (flag) {
-      idle = false;
-      int size = 0;
-      MPI_Get_count(&status, MPI_CHAR, &size);
-      buffer.resize(size);
-      MPI_Recv(buffer.data(), size, MPI_CHAR, status.MPI_SOURCE, kResult, MPI_COMM_WORLD,
-               MPI_STATUS_IGNORE);
-      if (size > 0) {
-        int signo = 0;
-        MemberResult r = Deserialize(buffer, &signo);
-        if (signo) RequestStop(signo);  // a rank was signalled: the sweep stops
-        if (!r.interrupted) done(std::move(r));
+  // A result that cannot be written (a full disk) ends the sweep: this
+  // rank's own thread is stopped and joined before the failure goes on.
+  try {
+    while (workers > 0 || local_running) {
+      if (stopping && std::chrono::steady_clock::now() - *stopping > kStopGrace) {
+        // Ranks that have not answered: the file keeps what came back.
+        if (own.joinable()) own.join();
+        for (auto& r : local) done(std::move(r));
+        throw RunError(fmt::format("{} of {} ranks did not answer within {} s of the stop", workers,
+                                   ranks - 1, kStopGrace.count() / 1000.0));
+      }
+      bool idle = true;
+      int flag = 0;
+      MPI_Status status;
+      if (workers > 0) MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &status);
+      if (flag) {
+        idle = false;
+        int size = 0;
+        MPI_Get_count(&status, MPI_CHAR, &size);
+        buffer.resize(size);
+        MPI_Recv(buffer.data(), size, MPI_CHAR, status.MPI_SOURCE, kResult, MPI_COMM_WORLD,
+                 MPI_STATUS_IGNORE);
+        if (size > 0) {
+          int signo = 0;
+          MemberResult r = Deserialize(buffer, &signo);
+          if (signo) RequestStop(signo);  // a rank was signalled: the sweep stops
+          if (!r.interrupted) done(std::move(r));
+        }
+        check_stop();
+        const std::int64_t member = take();
+        MPI_Send(&member, 1, MPI_INT64_T, status.MPI_SOURCE, kMember, MPI_COMM_WORLD);
+        if (member < 0) --workers;
+      }
+      std::deque<MemberResult> ready;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        ready.swap(local);
+      }
+      for (auto& r : ready) {
+        idle = false;
+        done(std::move(r));
       }
       check_stop();
-      const std::int64_t member = take();
-      MPI_Send(&member, 1, MPI_INT64_T, status.MPI_SOURCE, kMember, MPI_COMM_WORLD);
-      if (member < 0) --workers;
+      if (idle) std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
-    std::deque<MemberResult> ready;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      ready.swap(local);
-    }
-    for (auto& r : ready) {
-      idle = false;
-      done(std::move(r));
-    }
-    check_stop();
-    if (idle) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  } catch (...) {
+    halt = true;
+    if (own.joinable()) own.join();
+    throw;
   }
   own.join();
   for (auto& r : local) done(std::move(r));
@@ -238,6 +247,9 @@ int main(int argc, char** argv) {
   using namespace e2e;
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  // A write beyond `ulimit -f` fails with EFBIG and is reported, rather than
+  // ending the process (as e2esim does).
+  std::signal(SIGXFSZ, SIG_IGN);
   int rank = 0, ranks = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
