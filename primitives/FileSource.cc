@@ -9,6 +9,7 @@
 // column or a file shorter than the run is reported before anything runs.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -41,8 +42,12 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   if (IsHdf5File(path.string())) {
     double dx = 0;
     std::vector<double> v;
+    size_t declared = 0;
     try {
-      v = ReadHdf5Dataset(path.string(), p.Text("column"), &dx);
+      // The samples the run takes (at least one, for an analysis without a
+      // duration): a file may declare far more than it stores.
+      v = ReadHdf5Dataset(path.string(), p.Text("column"), &dx,
+                          static_cast<size_t>(std::max<long>(c.steps, 1)), &declared);
     } catch (const std::runtime_error& e) {
       throw ParamError("column", e.what());
     }
@@ -55,10 +60,10 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
         throw ParamError("column", fmt::format("sample {} of the dataset '{}' of '{}' is not "
                                                "finite",
                                                k, p.Text("column"), path.string()));
-    if (static_cast<long>(v.size()) < c.steps)
+    if (static_cast<long>(declared) < c.steps)
       throw ParamError("file", fmt::format("the dataset '{}' of '{}' has {} samples; the run "
                                            "needs {}",
-                                           p.Text("column"), path.string(), v.size(), c.steps));
+                                           p.Text("column"), path.string(), declared, c.steps));
     return std::make_unique<FileSource>(std::move(v));
   }
   // A mistake in the file is reported at the file's own line.

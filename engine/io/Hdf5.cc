@@ -1,7 +1,9 @@
 #include "engine/io/Hdf5.h"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
 #include <fstream>
@@ -223,9 +225,9 @@ bool IsHdf5File(const std::string& path) {
   return in.gcount() == 8 && std::memcmp(head, "\x89HDF\r\n\x1a\n", 8) == 0;
 }
 
-std::vector<double> ReadHdf5Dataset(const std::string& path, const std::string& dataset,
-                                    double* dx) {
-  return ReadHdf5Numbers(path, dataset, dx, false);
+std::vector<double> ReadHdf5Dataset(const std::string& path, const std::string& dataset, double* dx,
+                                    size_t first, size_t* declared) {
+  return ReadHdf5Numbers(path, dataset, dx, false, first, declared);
 }
 
 std::vector<double> ReadHdf5Values(const std::string& path, const std::string& dataset) {
@@ -240,7 +242,7 @@ std::string ReadHdf5RootText(const std::string& path, const std::string& attribu
 }
 
 std::vector<double> ReadHdf5Numbers(const std::string& path, const std::string& dataset, double* dx,
-                                    bool any_rank) {
+                                    bool any_rank, size_t first, size_t* declared) {
   Quiet();
   const Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0) throw std::runtime_error("'" + path + "' is not a readable HDF5 file");
@@ -267,9 +269,28 @@ std::vector<double> ReadHdf5Numbers(const std::string& path, const std::string& 
   if ((rank != 1 && !(any_rank && rank >= 0)) || (cls != H5T_FLOAT && cls != H5T_INTEGER))
     throw std::runtime_error("the dataset '" + dataset + "' in '" + path +
                              "' is not a one-dimensional series of numbers");
-  const hsize_t n = static_cast<hsize_t>(H5Sget_simple_extent_npoints(space.id));
+  const hsize_t all = static_cast<hsize_t>(H5Sget_simple_extent_npoints(space.id));
+  if (declared) *declared = static_cast<size_t>(all);
+  const hsize_t n = first > 0 && rank == 1 ? std::min<hsize_t>(all, first) : all;
+  const double memory =
+      static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  if (static_cast<double>(n) * sizeof(double) > memory)
+    throw std::runtime_error(fmt::format(
+        "the dataset '{}' of '{}' has {} samples ({:.3g} GB as doubles), more than this "
+        "machine's memory ({:.3g} GB)",
+        dataset, path, n, static_cast<double>(n) * 8e-9, memory * 1e-9));
   std::vector<double> values(n);
-  if (n > 0 && H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
+  bool read = true;
+  if (n > 0 && n == all) {
+    read = H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >= 0;
+  } else if (n > 0) {  // the first n samples
+    const hsize_t start = 0;
+    const Handle memory_space{H5Screate_simple(1, &n, nullptr), H5Sclose};
+    read = H5Sselect_hyperslab(space.id, H5S_SELECT_SET, &start, nullptr, &n, nullptr) >= 0 &&
+           H5Dread(d.id, H5T_NATIVE_DOUBLE, memory_space.id, space.id, H5P_DEFAULT,
+                   values.data()) >= 0;
+  }
+  if (!read)
     throw std::runtime_error("cannot read the dataset '" + dataset + "' of '" + path + "'");
   if (dx) {
     *dx = 0;

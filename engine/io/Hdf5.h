@@ -122,12 +122,17 @@ bool IsHdf5File(const std::string& path);
 // its "dx" attribute (seconds between samples) or 0 if it has none. Throws
 // std::runtime_error with a message that names the file and dataset, and
 // the datasets there are when the one asked for is missing.
+// `first` > 0 reads only the first `first` samples (all of them when the
+// dataset has fewer); `declared` gets how many the dataset has. A dataset
+// larger than this machine's memory (a small file may declare 2^32 samples
+// and store none) is refused rather than allocated.
 std::vector<double> ReadHdf5Dataset(const std::string& path, const std::string& dataset,
-                                    double* dx = nullptr);
+                                    double* dx = nullptr, size_t first = 0,
+                                    size_t* declared = nullptr);
 // A numeric dataset of any rank, its values in row-major order.
 std::vector<double> ReadHdf5Values(const std::string& path, const std::string& dataset);
 std::vector<double> ReadHdf5Numbers(const std::string& path, const std::string& dataset, double* dx,
-                                    bool any_rank);
+                                    bool any_rank, size_t first = 0, size_t* declared = nullptr);
 // A text attribute of the file's root group (a sweep's "status"), or ""
 // where there is none. Throws std::runtime_error for a file it cannot read.
 std::string ReadHdf5RootText(const std::string& path, const std::string& attribute);

@@ -149,3 +149,42 @@ TEST(Hdf5, FailuresLeaveNothingOrAMarkedPartialFile) {
 }
 
 }  // namespace e2e::test
+
+namespace e2e::test {
+
+// A small file may declare far more samples than it stores (here 2^32, 34
+// GB, in 4.8 KiB): a FileSource reads only the samples its run takes, and a
+// run that would take more than the machine's memory is refused naming the
+// dataset (it was "out of memory", or a 34 GB allocation).
+TEST(Hdf5, AFileDeclaringBillionsOfSamplesIsReadOnlyAsFarAsTheRunTakes) {
+  const std::string dir = TempDir();
+  const std::string data =
+      std::string(E2ESIM_SOURCE_DIR) + "/tests/data/hdf5/declares_2e32_samples.h5";
+  const std::string xml = WriteTemp("huge.xml", R"(<diagram name="f" rate="256" duration="5">
+  <block name="s" type="FileSource"><param name="file" value=")" +
+                                                    data +
+                                                    R"("/><param name="column" value="x"/></block>
+  <probe name="s" signal="s.out"/>
+</diagram>)");
+  const CliResult r = RunCli("run " + xml + " -o -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const CsvTable t = ParseCsv(r.out, "run");
+  ASSERT_EQ(t.rows(), 1280u);
+  for (size_t k = 0; k < t.rows(); ++k)
+    ASSERT_EQ(t.columns[1][k], k < 1024 ? static_cast<double>(k) : 0.0) << k;
+  EXPECT_EQ(RunCli("check " + xml).status, 0);
+  // 2^32 steps take every sample the file declares.
+  if (static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE)) >
+      34.4e9)
+    GTEST_SKIP() << "this machine holds 34.4 GB: the refusal is not tried";
+  const CliResult huge = RunCli("run " + xml + " --duration 16777216 -o " + dir + "/o.csv");
+  EXPECT_EQ(huge.status, 2);
+  EXPECT_NE(huge.err.find("has 4294967296 samples (34.4 GB as doubles), more than this machine's "
+                          "memory"),
+            std::string::npos)
+      << huge.err;
+  EXPECT_EQ(std::count(huge.err.begin(), huge.err.end(), '\n'), 1) << huge.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/o.csv"));
+}
+
+}  // namespace e2e::test
