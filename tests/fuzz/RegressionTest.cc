@@ -17,11 +17,9 @@ namespace fs = std::filesystem;
 
 TEST(Fuzz, KeptInputsRunThroughTheirTargets) {
   const std::map<std::string, std::function<void(const std::string&)>> targets = {
-      {"diagram", fuzz::Diagram},
-      {"expression", fuzz::Expression},
-      {"foton", fuzz::Foton},
-      {"design", fuzz::Design},
-      {"csv", fuzz::Csv}};
+      {"diagram", fuzz::Diagram}, {"expression", fuzz::Expression},
+      {"foton", fuzz::Foton},     {"design", fuzz::Design},
+      {"csv", fuzz::Csv},         {"sweep", fuzz::Sweep}};
   int inputs = 0;
   auto run = [&](const fs::path& file, const std::function<void(const std::string&)>& target) {
     std::ifstream in(file, std::ios::binary);

@@ -1,12 +1,18 @@
 #include "tests/fuzz/Targets.h"
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "engine/compile/Fuse.h"
 #include "engine/core/ParamScope.h"
 #include "engine/diagram/Diagram.h"
 #include "engine/io/Csv.h"
 #include "engine/run/Simulator.h"
+#include "engine/sweep/Sweep.h"
+#include "engine/sweep/SweepFile.h"
 #include "primitives/Registry.h"
 #include "primitives/support/FilterDesign.h"
 #include "primitives/support/Foton.h"
@@ -82,6 +88,71 @@ void Foton(const std::string& data) {
 
 void Design(const std::string& data) {
   Refusals([&] { Bilinear(ParseDesign(data), 16384); });
+}
+
+void Sweep(const std::string& data) {
+  // The diagram, written once where the sweep reads it.
+  static const std::string diagram = [] {
+    const std::string dir = "/tmp/e2esim-fuzz";
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/sweep.xml";
+    std::ofstream(path) << R"x(<diagram name="s" rate="fs" duration="T">
+  <param name="fs" value="256"/><param name="T" value="1"/><param name="k" value="1"/>
+  <param name="M" value="1;1"/><param name="every" value="2"/><param name="slow" value="4"/>
+  <block name="g" type="WhiteNoise"><param name="sigma" value="k"/></block>
+  <block name="f" type="Filter"><param name="design" value="zpk([],[2;2],k,&quot;n&quot;)"/></block>
+  <block name="m" type="Matrix"><param name="rows" value="M"/></block>
+  <block name="d" type="Decimate"><param name="factor" value="slow"/>
+    <param name="filter" value="none"/></block>
+  <block name="s" type="Sine"><param name="frequency" value="k"/></block>
+  <connect from="g.out" to="f.in"/><connect from="f.out" to="m.in1"/>
+  <connect from="s.out" to="d.in"/>
+  <probe signal="m.out*" every="every"/><probe name="z" signal="d.out"/>
+</diagram>)x";
+    return path;
+  }();
+  Refusals([&] {
+    SweepDefinition d;
+    d.diagram = diagram;
+    std::string members;
+    std::istringstream lines(data);
+    for (std::string line; std::getline(lines, line);) {
+      const size_t space = line.find(' ');
+      const std::string key = line.substr(0, space);
+      const std::string value = space == std::string::npos ? "" : line.substr(space + 1);
+      auto whole = [&] { return std::stol(value); };  // invalid_argument, out_of_range
+      if (key == "set") {
+        d.axes.push_back(ParseSweepAxis(value));
+      } else if (key == "seeds") {
+        d.seeds = whole();
+      } else if (key == "seed") {
+        d.base_seed = std::stoull(value);
+      } else if (key == "duration") {
+        d.duration = std::stod(value);
+      } else if (key == "rate") {
+        d.rate = std::stod(value);
+      } else if (key == "probe") {
+        d.probes.push_back(value);
+      } else if (key == "reduce") {
+        d.reduce = ParseReduce(value);
+      } else if (key == "segment") {
+        const long n = whole();
+        if (n < 0) return;
+        d.welch.segment = static_cast<size_t>(n);
+      } else if (key == "members") {
+        members = value;
+      }
+    }
+    d.Check();
+    if (d.settings() > 16) return;  // each setting is built: keep an input fast
+    SweepRunner runner(d, FuzzPrimitives());
+    long from = 0, to = runner.definition().members();
+    if (!members.empty()) std::tie(from, to) = ParseMemberRange(members, to);
+    SweepRunner::Worker worker;
+    int polls = 0;
+    worker.stop = [&] { return ++polls > 2; };
+    for (long m = from; m < to && m < from + 3; ++m, polls = 0) runner.Run(m, worker);
+  });
 }
 
 void Csv(const std::string& data) {

@@ -22,5 +22,12 @@ void Foton(const std::string& data);
 void Design(const std::string& data);
 // A CSV file, read both ways (with and without empty fields).
 void Csv(const std::string& data);
+// A sweep's settings, one per line, as the command line's options take
+// them: "set NAME=…", "seeds N", "seed N", "duration S", "rate HZ", "probe
+// P", "reduce R", "segment N", "members I:J". Over a fixed diagram whose
+// parameters shape its run (a block's rate, a probe's interval, a matrix's
+// size, the run's rate): checked, every setting built and compared with
+// the first, and the first members run (each for at most 8192 steps).
+void Sweep(const std::string& data);
 
 }  // namespace e2e::fuzz
