@@ -13,12 +13,17 @@ namespace {
 std::mutex planner_mutex;  // FFTW's planner is not thread-safe
 }
 
-Spectrum WelchAsd(const std::vector<double>& x, double rate, const WelchOptions& o) {
+size_t WelchSegment(size_t samples, const WelchOptions& o) {
   size_t n = o.segment;
   if (n == 0) {
     n = 16;
-    while (n * 2 * 4.5 <= x.size()) n *= 2;  // about 8 segments at 50 % overlap
+    while (n * 2 * 4.5 <= samples) n *= 2;  // about 8 segments at 50 % overlap
   }
+  return n;
+}
+
+Spectrum WelchAsd(const std::vector<double>& x, double rate, const WelchOptions& o) {
+  const size_t n = WelchSegment(x.size(), o);
   if (n < 4) throw std::invalid_argument("a segment needs at least 4 samples");
   if (n > x.size())
     throw std::invalid_argument("the segment (" + std::to_string(n) +

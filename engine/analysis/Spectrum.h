@@ -15,6 +15,10 @@ struct WelchOptions {
   std::string window = "hann";  // hann, hamming, blackman, rect
 };
 
+// The segment length WelchAsd uses for `samples` samples: o.segment, or
+// when 0 the longest power of two (from 16) giving about 8 segments.
+size_t WelchSegment(size_t samples, const WelchOptions& o);
+
 struct Spectrum {
   std::vector<double> f;
   std::vector<double> asd;

@@ -22,6 +22,12 @@ CompileReport CompileForRun(Model& model, const CompileOptions& options) {
       throw DiagramError({}, options.probe_label + " " + e.what());
     }
   }
+  // Named as drawn, before fusion moves them.
+  for (Probe& p : model.probes) {
+    if (!p.channel.empty()) continue;
+    p.unit = model.ProbeUnit(p);
+    p.channel = model.ProbeTarget(p);
+  }
   CompileReport report;
   report.fused = FuseLinearBlocks(model);
   if (options.batching != CompileOptions::Batching::kOff) {

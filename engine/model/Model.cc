@@ -637,7 +637,13 @@ std::string Model::SignalName(SignalRef s) const {
   return (path.empty() ? "" : path + ".") + blocks[s.block].block->outputs()[s.port].name;
 }
 
+std::string Model::ProbeUnit(const Probe& p) const {
+  if (!p.channel.empty()) return p.unit;
+  return p.is_state() ? "" : blocks[p.signal.block].block->outputs()[p.signal.port].unit;
+}
+
 std::string Model::ProbeTarget(const Probe& p) const {
+  if (!p.channel.empty()) return p.channel;
   if (!p.is_state()) return SignalName(p.signal);
   const std::string& path = blocks[p.signal.block].path;
   return (path.empty() ? "" : path + ".") + blocks[p.signal.block].block->state_names()[p.state];
@@ -674,17 +680,18 @@ std::vector<Probe> Model::MatchProbes(const std::string& pattern, const std::str
   for (size_t b = 0; b < blocks.size(); ++b) {
     const Block& blk = *blocks[b].block;
     for (size_t o = 0; o < blk.outputs().size(); ++o)
-      all.push_back(
-          {blocks[b].path + "." + blk.outputs()[o].name, Probe{"", {int(b), int(o)}, -1, 1, {}}});
+      all.push_back({blocks[b].path + "." + blk.outputs()[o].name,
+                     Probe{"", {int(b), int(o)}, -1, 1, {}, {}, {}}});
     for (size_t x = 0; x < blk.state_names().size(); ++x)
-      all.push_back(
-          {blocks[b].path + "." + blk.state_names()[x], Probe{"", {int(b), -1}, int(x), 1, {}}});
+      all.push_back({blocks[b].path + "." + blk.state_names()[x],
+                     Probe{"", {int(b), -1}, int(x), 1, {}, {}, {}}});
   }
   for (const auto& [port, s] : box_outputs)
-    if (s.connected()) all.push_back({port, Probe{"", s, -1, 1, {}}});
+    if (s.connected()) all.push_back({port, Probe{"", s, -1, 1, {}, {}, {}}});
   for (const auto& [port, fed] : box_inputs)
     if (!fed.empty() && blocks[fed[0].first].drivers[fed[0].second].connected())
-      all.push_back({port, Probe{"", blocks[fed[0].first].drivers[fed[0].second], -1, 1, {}}});
+      all.push_back(
+          {port, Probe{"", blocks[fed[0].first].drivers[fed[0].second], -1, 1, {}, {}, {}}});
   const std::string full = prefix + pattern;
   std::vector<Probe> found;
   if (IsWildcard(pattern)) {

@@ -44,6 +44,10 @@ struct Probe {
   int state = -1;
   long every = 1;
   SourceLocation where;
+  // What it records as the diagram names it ("m.out1"), kept when fusion
+  // moves `signal` to another block's output (a unit gain becomes a wire);
+  // empty until the compile pipeline sets it (Model::ProbeTarget).
+  std::string channel, unit;
   bool is_state() const { return state >= 0; }
 };
 
@@ -121,6 +125,8 @@ class Model {
   // The diagram's name of what `p` records: "sus.mirror.x" (an output) or
   // "sus.mirror.x_dot" (a state).
   std::string ProbeTarget(const Probe& p) const;
+  // The unit of what it records ("" for a state), as drawn.
+  std::string ProbeUnit(const Probe& p) const;
 
   // The probes that `pattern` names, `prefix` (a box instance's path and
   // ".", or "") before it: a primitive's output ("sus.mirror.x"), a box

@@ -178,18 +178,46 @@ SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& pri
     for (size_t j = 0; j < i; ++j)
       if (definition_.axes[i].name == definition_.axes[j].name)
         throw DiagramError({"--set " + definition_.axes[i].name, 0}, "given twice");
-  const std::shared_ptr<const Model> first = Build(0);  // its DiagramError is the sweep's
-  models_[0].model = first;
+  // The results' shape is the first setting's that builds; a setting that
+  // does not is left to fail as its members. When none builds, the first
+  // one's error is the sweep's.
+  std::shared_ptr<const Model> first;
+  std::optional<DiagramError> first_error;
+  for (first_ = 0; first_ < definition_.settings(); ++first_) {
+    try {
+      first = Build(first_);
+      break;
+    } catch (const DiagramError& e) {
+      if (!first_error) first_error = e;
+      if (models_.size() < 16) models_[first_].failure = e.what();
+    }
+  }
+  if (!first) throw *first_error;
+  models_[first_].model = first;
   for (const Probe& p : first->probes) {
-    const std::string unit =
-        p.is_state() ? "" : first->blocks[p.signal.block].block->outputs()[p.signal.port].unit;
-    probes_.push_back(
-        {p.name, first->ProbeTarget(p), unit, p.every / first->rate, p.every, first->rate});
+    probes_.push_back({p.name, first->ProbeTarget(p), first->ProbeUnit(p), p.every / first->rate,
+                       p.every, first->rate});
   }
   if (probes_.empty())
     throw DiagramError({definition_.diagram, 0},
                        "the diagram has no probes: a sweep would record nothing (add <probe> or "
                        "--probe SIGNAL)");
+  // Every member's spectra would fail alike: refused before any runs.
+  if (definition_.reduce == Reduce::kAsd)
+    for (const Probe& p : first->probes) {
+      const size_t samples = static_cast<size_t>((first->steps + p.every - 1) / p.every);
+      const size_t n = WelchSegment(samples, definition_.welch);
+      if (n < 4)
+        throw DiagramError({"--segment", 0}, fmt::format("a segment needs at least 4 samples, "
+                                                         "not {}",
+                                                         n));
+      if (n > samples)
+        throw DiagramError(
+            {definition_.welch.segment ? "--segment" : "--reduce asd", 0},
+            fmt::format("probe '{}' records {} samples, fewer than a segment of {}{}", p.name,
+                        samples, n,
+                        definition_.welch.segment ? "" : " (give --segment, or a longer run)"));
+    }
   CheckShapes();
 }
 
@@ -226,8 +254,8 @@ std::string ShapeDifference(const Model& first, const Model& m) {
 // counts) is refused, naming it; a setting that cannot be built is left to
 // fail as its members (a failed member, as before).
 void SweepRunner::CheckShapes() {
-  const Model& first = *models_[0].model;
-  for (long setting = 1; setting < definition_.settings(); ++setting) {
+  const Model& first = *models_[first_].model;
+  for (long setting = first_ + 1; setting < definition_.settings(); ++setting) {
     std::shared_ptr<const Model> m;
     try {
       m = Build(setting);
@@ -451,6 +479,13 @@ long RunMembers(SweepRunner& runner, const std::vector<long>& members, int threa
         if (stop && stop() && !halt) {
           halt = true;
           room.notify_all();
+        }
+        // Stopping: the results not yet passed on are dropped (they are
+        // still to be run, as the members stopped part way), so that the
+        // stop waits for one write at most.
+        if (halt && stop && stop()) {
+          finished.clear();
+          break;
         }
         MemberResult r = std::move(finished.front());
         finished.pop_front();

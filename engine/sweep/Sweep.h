@@ -139,6 +139,7 @@ class SweepRunner {
   void CheckShapes();                                      // throws DiagramError
   std::shared_ptr<const Model> ModelOf(long setting, std::string* failure);
   SweepDefinition definition_;
+  long first_ = 0;  // the first setting that builds: the results' shape is its
   const Catalogue& primitives_;
   Diagram diagram_;
   std::vector<SweepProbe> probes_;
@@ -162,10 +163,11 @@ namespace e2e {
 // `done` is called on the calling thread with each result as it finishes
 // (in no fixed order), and `stop` is polled there between results and at
 // least every 200 ms: when it says true no further member starts, those
-// running stop part way (their results are dropped: they are still to be
-// run), the results already finished are passed on, and the call returns.
-// At most two finished results per thread wait for `done`: runs faster than
-// their writes wait for them. Returns the number of members passed on.
+// running stop part way, finished results not yet passed on are dropped
+// (all of these are still to be run), and the call returns once the
+// threads have: a stop waits for the `done` in progress at most. At most
+// two finished results per thread wait for `done`: runs faster than their
+// writes wait for them. Returns the number of members passed on.
 long RunMembers(SweepRunner& runner, const std::vector<long>& members, int threads,
                 const std::function<void(MemberResult&&)>& done,
                 const std::function<bool()>& stop = nullptr);

@@ -382,16 +382,19 @@ std::pair<long, long> ParseMemberRange(const std::string& text, long members) {
   auto read = [&](const std::string& s, long fallback) {
     if (s.empty()) return fallback;
     char* end = nullptr;
+    errno = 0;
     const long v = std::strtol(s.c_str(), &end, 10);
-    if (end != s.c_str() + s.size() || v < 0)
+    if (end != s.c_str() + s.size() || v < 0 || errno == ERANGE)
       throw DiagramError({"--members", 0}, "'" + s + "' is not a member number (0 up)");
     return v;
   };
   const long from = read(text.substr(0, colon), 0);
-  const long to = std::min(read(text.substr(colon + 1), members), members);
-  if (from >= to)
+  const long to = read(text.substr(colon + 1), members);
+  if (from >= to || to > members)
     throw DiagramError({"--members", 0},
-                       fmt::format("{} holds no member of this sweep (0:{})", text, members));
+                       fmt::format("{} {} of this sweep (0:{}, {} members)", text,
+                                   from >= to ? "holds no member" : "goes past the last member",
+                                   members, members));
   return {from, to};
 }
 

@@ -388,6 +388,29 @@ TEST(Sweep, AFailedWriteLeavesAReadableFileThatResumes) {
   }
 }
 
+// A setting the diagram refuses is a failed member wherever it falls, the
+// first setting too (it refused the whole sweep); a sweep none of whose
+// settings builds is refused with the first one's error.
+TEST(Sweep, AFirstSettingTheDiagramRefusesIsAFailedMember) {
+  const std::string dir = TempDir(), xml = WriteTemp("s.xml", kNoisy);
+  const CliResult r =
+      RunCli("sweep " + xml + " --quiet --set g.sigma=-1,1 --reduce rms -o " + dir + "/f.h5");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("member 0 failed: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sigma must not be negative"), std::string::npos) << r.err;
+  EXPECT_EQ(Dataset(dir + "/f.h5", "/members/status"), (std::vector<double>{2, 1}));
+  ASSERT_EQ(
+      RunCli("sweep " + xml + " --quiet --set g.sigma=1 --reduce rms -o " + dir + "/o.h5").status,
+      0);
+  EXPECT_EQ(Dataset(dir + "/f.h5", "/rms/y")[1], Dataset(dir + "/o.h5", "/rms/y")[0]);
+  const CliResult none =
+      RunCli("sweep " + xml + " --quiet --set g.sigma=-1,-2 -o " + dir + "/n.h5");
+  EXPECT_EQ(none.status, 2) << none.err;
+  EXPECT_NE(none.err.find("sigma must not be negative"), std::string::npos) << none.err;
+  EXPECT_EQ(std::count(none.err.begin(), none.err.end(), '\n'), 1) << none.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/n.h5"));
+}
+
 TEST(Sweep, BadInputIsRefusedWithExitTwo) {
   const std::string dir = TempDir(), xml = WriteTemp("s.xml", kNoisy);
   for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
@@ -407,6 +430,18 @@ TEST(Sweep, BadInputIsRefusedWithExitTwo) {
             "--seed: must be a whole number from 0 to "
             "18446744073709551615"},
            {"--seed 18446744073709551615 --seeds 2", "pass 2^64"},
+           // A range past the sweep (it was cut to the sweep silently), and
+           // spectra every member would fail to take.
+           {"--members 0:99999999999", "goes past the last member of this sweep (0:1, 1 members)"},
+           {"--members 0:99999999999999999999", "is not a member number"},
+           {"--reduce asd --segment 2", "--segment: a segment needs at least 4 samples, not 2"},
+           {"--reduce asd --segment 4096",
+            "--segment: probe 'y' records 2048 samples, fewer than "
+            "a segment of 4096"},
+           {"--reduce asd --duration 0.05",
+            "--reduce asd: probe 'y' records 13 samples, fewer "
+            "than a segment of 16 (give --segment, or a longer "
+            "run)"},
        }) {
     const std::string out = args.find(" -o ") == std::string::npos ? " -o " + dir + "/x.h5" : "";
     const CliResult r = RunCli("sweep " + xml + " --quiet " + args + out);

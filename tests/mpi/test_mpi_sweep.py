@@ -52,7 +52,7 @@ def test_two_ranks_give_the_threaded_sweep_bit_for_bit(tmp_path, reduce):
 def test_bad_input_is_one_message_and_exit_two(tmp_path):
     for args, says in [(["--set", "k=1:2"], "a range is a:b:n"),
                        (["--set", "sus.g_q=1,2"], "no parameter 'g_q'"),
-                       (["--set", "sus.g_x=1,2", "--members", "7:9"], "holds no member")]:
+                       (["--set", "sus.g_x=1,2", "--members", "7:9"], "goes past the last member")]:
         r = mpirun("sweep", SEISMIC, "--quiet", *args, "-o", str(tmp_path / "x.h5"))
         assert r.returncode == 2, (args, r.stderr)
         assert r.stderr.count(says) == 1, r.stderr

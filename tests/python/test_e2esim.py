@@ -420,3 +420,34 @@ def test_ctrl_c_raises_keyboard_interrupt_within_seconds(tmp_path, call):
         p.communicate()
         pytest.fail("still running 10 s after SIGINT")
     assert out.strip() == "interrupted"
+
+
+def test_a_probe_is_named_as_drawn_when_fusion_removes_its_block(tmp_path):
+    # A unit matrix after a filter becomes a wire when linear chains are
+    # fused: its probe still records, and is named and unit-labelled as,
+    # the matrix's output (it was named the filter's, in `run`'s HDF5 file
+    # too, and sweeps refused a setting for "changing the probes").
+    path = tmp_path / "unit.xml"
+    path.write_text("""<diagram name="u" rate="64" duration="1">
+  <block name="g" type="WhiteNoise"/>
+  <block name="f" type="Filter"><param name="design" value="zpk([],[3],1,&quot;n&quot;)"/></block>
+  <block name="m" type="Matrix"><param name="rows" value="1;1"/></block>
+  <connect from="g.out" to="f.in"/><connect from="f.out" to="m.in1"/>
+  <probe signal="m.out*"/>
+</diagram>""")
+    r = e2esim.load(path).run()
+    assert r.channels == {"m.out1": "m.out1", "m.out2": "m.out2"}
+    out = tmp_path / "u.h5"
+    cli("run", str(path), "-o", str(out))
+    import h5py
+    with h5py.File(out) as f:
+        assert f["m.out1"].attrs["channel"] == "m.out1"
+    s = e2esim.sweep(str(path), set={"m.rows": ["1;1", "2;2"]}, reduce="rms")
+    assert list(s.members["status"]) == ["ok", "ok"] or list(s.members["status"]) == [1, 1]
+
+
+def test_a_set_value_of_the_wrong_kind_is_an_error_naming_it(tmp_path):
+    with pytest.raises(e2esim.Error, match=r"set\['k'\]"):
+        e2esim.sweep(DRIVEN, set={"k": object()})
+    with pytest.raises(e2esim.Error, match="set: the names must be strings"):
+        e2esim.sweep(DRIVEN, set={3: [1, 2]})

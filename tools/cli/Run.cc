@@ -115,9 +115,7 @@ class Hdf5Recorder {
   static std::vector<Hdf5Writer::Series> SeriesOf(const Model& m) {
     std::vector<Hdf5Writer::Series> out;
     for (const Probe& p : m.probes) {
-      const std::string unit =
-          p.is_state() ? "" : m.blocks[p.signal.block].block->outputs()[p.signal.port].unit;
-      out.push_back({p.name, m.ProbeTarget(p), unit, p.every / m.rate});
+      out.push_back({p.name, m.ProbeTarget(p), m.ProbeUnit(p), p.every / m.rate});
     }
     return out;
   }

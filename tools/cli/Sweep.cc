@@ -65,6 +65,9 @@ class CsvFolder {
         return step % every == 0 && step / every < static_cast<long>(r.data[i].size());
       };
       for (long step = 0; step < steps; step += grid) {
+        // A long member's file takes seconds to format: a stop leaves it
+        // unwritten (the member is then "not run").
+        if (((step / grid) & 0xFFFF) == 0xFFFF && StopSignal()) return;
         bool any = false;
         for (size_t i = 0; i < probes_.size(); ++i) any |= sample(i, step);
         if (!any) continue;

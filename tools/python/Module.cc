@@ -55,9 +55,7 @@ struct Options {
   }
 };
 
-std::string UnitOf(const Model& m, const Probe& p) {
-  return p.is_state() ? "" : m.blocks[p.signal.block].block->outputs()[p.signal.port].unit;
-}
+std::string UnitOf(const Model& m, const Probe& p) { return m.ProbeUnit(p); }
 
 // A source whose output Python sets: it drives an input nothing else drives.
 class External final : public Primitive<External> {

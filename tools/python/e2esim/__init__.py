@@ -247,8 +247,17 @@ def load(path, set=None, rate=None, duration=None, seed=0):
 
 def _axis_text(name, values):
     """An axis as `--set` gives it: NAME=a:b:n[:log] as a string, or a list."""
+    if not isinstance(name, str):
+        raise Error(f"set: the names must be strings, not {type(name).__name__} ({name!r})")
     if isinstance(values, str):
         return f"{name}={values}"
+    if isinstance(values, (int, float, _np.integer, _np.floating)) and not isinstance(values, bool):
+        values = [values]  # one value
+    try:
+        values = list(values)
+    except TypeError:
+        raise Error(f"set['{name}']: give a value, a list of values or a range 'a:b:n', not "
+                    f"{type(values).__name__}") from None
     texts = []
     for v in values:
         if isinstance(v, (float, _np.floating)):
