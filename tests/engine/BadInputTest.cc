@@ -229,6 +229,39 @@ const BadCase kCases[] = {
      HEAD "<block name=\"n\" type=\"SeismicNoise\"><param name=\"asd\" value=\"1:1\"/>\n"
           "<param name=\"asd_file\" value=\"asd_bad.csv\"/></block>\n</diagram>",
      3, "only one of asd, asd_file and model"},
+    // Events, rates and probe intervals (wave 2).
+    {"EventOutsideTheRun",
+     HEAD "<param name=\"c\" value=\"1\"/><block name=\"a\" type=\"Constant\"><param "
+          "name=\"value\" value=\"c\"/></block>\n<event time=\"3\" set=\"c=2\"/>\n</diagram>",
+     3, "the event's time 3 s is outside the run (0 to 1 s)"},
+    {"EventOnAnUnknownParameter",
+     HEAD "<block name=\"a\" type=\"Constant\"/>\n<event time=\"0.5\" set=\"nosuch=2\"/>\n"
+          "</diagram>",
+     3, "no parameter 'nosuch'"},
+    {"EventAtATimeThatIsNotANumber",
+     HEAD "<block name=\"a\" type=\"Constant\"/>\n<event time=\"soon\" set=\"c=2\"/>\n"
+          "</diagram>",
+     3, "undefined name 'soon'"},
+    {"EventChangingABlocksRate",
+     HEAD "<param name=\"r\" value=\"10\"/><block name=\"a\" type=\"Constant\" rate=\"r\"/>\n"
+          "<event time=\"0.5\" set=\"r=5\"/>\n</diagram>",
+     3, "changes the rate of 'a'"},
+    {"BlockRateNotDividingTheDiagrams",
+     HEAD "<block name=\"a\" type=\"Constant\" rate=\"3\"/>\n</diagram>", 2,
+     "does not divide the diagram's rate 10 Hz"},
+    {"ProbeEveryZero",
+     HEAD "<block name=\"a\" type=\"Constant\"/>\n<probe signal=\"a.out\" every=\"0\"/>\n"
+          "</diagram>",
+     3, "every must be a whole number of steps from 1"},
+    {"ProbeEveryFraction",
+     HEAD "<block name=\"a\" type=\"Constant\"/>\n<probe signal=\"a.out\" every=\"1.5\"/>\n"
+          "</diagram>",
+     3, "every must be a whole number of steps from 1"},
+    {"DecimateFactorZero",
+     HEAD "<block name=\"a\" type=\"Constant\"/><block name=\"d\" type=\"Decimate\"><param "
+          "name=\"factor\" value=\"0\"/><param name=\"filter\" value=\"none\"/></block>\n"
+          "<connect from=\"a.out\" to=\"d.in\"/>\n</diagram>",
+     2, "factor must be from 1 to 2^20"},
 };
 #undef HEAD
 
