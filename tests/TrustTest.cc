@@ -724,7 +724,7 @@ const Case kCases[] = {
     {"DesignComb",
      D("<block name=\"f\" type=\"Filter\"><param name=\"design\" "
        "value=\"comb(60,30,40,3)\"/></block>"),
-     "check $D/d.xml", 2, AT2, "comb(...) is not read"},
+     "check $D/d.xml", 2, AT2, "comb is read with amp < 0 only"},
     {"DesignExtraArgument",
      D("<block name=\"f\" type=\"Filter\"><param name=\"design\" "
        "value=\"notch(60,30,40,2)\"/></block>"),

@@ -856,11 +856,38 @@ class DesignParser {
         z.gain = g * (f == "pole2" ? w2 : 1 / w2);  // g at DC
         return z;
       }
-      if (f == "comb")
-        throw DesignError(at,
-                          "comb(...) is not read: its definition in foton could not be checked "
-                          "against foton's own coefficients; write its teeth as "
-                          "notch(f,Q,d)notch(2f,Q,d)…");
+      if (f == "comb") {
+        // comb(f0, Q, amp, N) with amp < 0 (teeth of depth −amp dB) is foton's
+        // product notch(f0, Q, −amp) notch(2·f0, Q, −amp) … notch(N·f0, Q, −amp):
+        // one tooth per harmonic, the same Q for every one. Read from foton's
+        // stored coefficients (381 sections of 15 real designs, alone and in
+        // products, at 2048 and 16384 Hz, to 1e-9; ../shared/foton.md).
+        // Nothing shows what amp ≥ 0 or a missing N means: refused, saying so.
+        AtMost(a, 4, f, "(f0, Q, amp, N)");
+        if (a.size() < 4)
+          throw DesignError(at,
+                            "comb is read as comb(f0, Q, amp, N), all four given (what foton "
+                            "does with fewer has not been established)");
+        const double f0 = Want(a, 0, f, at), q = Want(a, 1, f, at), amp = Want(a, 2, f, at);
+        const double n = Want(a, 3, f, at);
+        if (!(f0 > 0)) throw DesignError(a[0].at, "the fundamental frequency must be positive");
+        if (!(amp < 0))
+          throw DesignError(a[2].at,
+                            "comb is read with amp < 0 only (teeth of depth −amp dB); "
+                            "what foton does with amp ≥ 0 has not been established");
+        if (!(n >= 1 && n <= 1000 && n == std::floor(n)))
+          throw DesignError(a[3].at,
+                            "the number of harmonics N must be a whole number from 1 "
+                            "to 1000");
+        if (rate_ > 0 && !(n * f0 < rate_ / 2))
+          throw DesignError(a[3].at,
+                            "the comb's last tooth, N·f0, must be below the Nyquist "
+                            "frequency (what foton does there has not been "
+                            "established)");
+        AnalogZpk z;
+        for (int k = 1; k <= static_cast<int>(n); ++k) z.Append(Notch(k * f0, q, -amp, a));
+        return z;
+      }
       if (f == "resgain" || f == "notch") {
         AtMost(a, 3, f, f == "notch" ? "(f, Q, depth)" : "(f, Q, height)");
         const double fr = Want(a, 0, f, at), q = Want(a, 1, f, at), db = Want(a, 2, f, at);
@@ -872,8 +899,8 @@ class DesignParser {
     }
     throw DesignError(
         at, "unknown design function '" + f +
-                "' (known: zpk, rpoly, gain, pole, zero, pole2, zero2, resgain, notch, butter, "
-                "cheby1, cheby2, ellip)");
+                "' (known: zpk, rpoly, gain, pole, zero, pole2, zero2, resgain, notch, comb, "
+                "butter, cheby1, cheby2, ellip)");
   }
 
   const std::string& s_;

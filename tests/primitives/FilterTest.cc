@@ -372,6 +372,27 @@ TEST(Filter, ClassicDesignsHaveTheirEdgesAndRipples) {
   EXPECT_THROW(ParseDesign("butter(\"LowPass\",2,9000)", rate), DesignError);
 }
 
+// comb(f0, Q, amp, N), amp < 0: the product of N notches at the harmonics,
+// each of depth −amp and the same Q (foton's stored coefficients say so:
+// ../shared/foton.md; the corpus test checks real files' combs against
+// them). Where no stored example shows foton's rule, it is refused.
+TEST(Filter, CombIsTheProductOfNotchesAtTheHarmonics) {
+  const double rate = 2048;
+  const Cascade comb = Bilinear(ParseDesign("comb(60,50,-80,4)", rate), rate);
+  const Cascade teeth = Bilinear(
+      ParseDesign("notch(60,50,80)notch(120,50,80)notch(180,50,80)notch(240,50,80)", rate), rate);
+  ASSERT_EQ(comb.sections.size(), 4u);
+  for (double f = 0.01; f < 0.45 * rate; f *= 1.01)
+    EXPECT_EQ(comb.Response(f, rate), teeth.Response(f, rate)) << f;
+  for (int k = 1; k <= 4; ++k)
+    EXPECT_LT(std::abs(comb.Response(60.0 * k, rate)), 1.1e-4) << k;  // −80 dB teeth
+  EXPECT_NEAR(std::abs(comb.Response(0.01, rate)), 1.0, 1e-9);
+  for (const char* refused : {"comb(60,50,80,4)", "comb(60,50,0,4)", "comb(60,50,-80)",
+                              "comb(60,50,-80,2.5)", "comb(60,50,-80,0)", "comb(300,50,-80,4)",
+                              "comb(-60,50,-80,4)", "comb(60,0.4,-80,4)", "comb(60,50,-80,4,1)"})
+    EXPECT_THROW(ParseDesign(refused, rate), DesignError) << refused;
+}
+
 // foton's notch and resgain, against the Q foton's own coefficients give
 // (real filter files; tests/data/foton): poles (Q/2)·√(1 − 2·10^(−d/10))·
 // (8Q² − 2)/(8Q² − 1), zeros deeper by 10^(d/20); resgain the inverse.

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "engine/analysis/Linearize.h"
 #include "primitives/support/FilterDesign.h"
@@ -139,6 +140,46 @@ TEST(FotonCorpus, EveryModuleLoadsAndItsTransferFunctionIsTheProductOfItsSection
   EXPECT_GE(modules, 15);
   std::printf("foton corpus: %d modules load; tf against their stored sections: worst %.2g\n",
               modules, worst);
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+
+// `e2esim foton` reports the corpus as the tests above find it, file by
+// file; -v lists what differs at its line; a file it cannot read is one
+// error at that file's line (exit 2).
+TEST(FotonCorpus, TheFotonCommandComparesEveryDesignWithItsStoredSections) {
+  std::string args;
+  for (const fs::path& p : CorpusFiles()) args += " " + p.string();
+  const CliResult r = RunCli("foton" + args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find(fmt::format("all {} files: 144 designs: 144 as foton stored them (100.0%), "
+                                   "0 differ, 0 refused",
+                                   CorpusFiles().size())),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("K1VISPRM_excerpt.txt: 2 designs: 2 as foton stored them"),
+            std::string::npos)
+      << r.out;
+  // One design changed: it differs, and -v says where.
+  const fs::path one = CorpusFiles().front();
+  std::ifstream in(one);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("# DESIGN");
+  const size_t end = text.find('\n', at);
+  const std::string line = text.substr(at, end - at);
+  const std::string changed =
+      WriteTemp("changed.txt", text.substr(0, at) + line + "gain(1.01)" + text.substr(end));
+  const CliResult v = RunCli("foton -v " + changed);
+  ASSERT_EQ(v.status, 0) << v.err;
+  EXPECT_NE(v.out.find("differs by 0.01"), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find(" differ, 0 refused"), std::string::npos) << v.out;
+  const std::string bad =
+      WriteTemp("bad.txt", "# MODULES M\n# SAMPLING RATE 2048\nM 0 21 1 0 0 a 1 x\n");
+  const CliResult b = RunCli("foton " + bad);
+  EXPECT_EQ(b.status, 2);
+  EXPECT_EQ(b.err.rfind(bad + ":3: error: ", 0), 0u) << b.err;
 }
 
 }  // namespace e2e::test

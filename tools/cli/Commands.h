@@ -88,6 +88,13 @@ struct SweepArgs {
 int SweepCommand(const SweepArgs& args);
 int MergeCommand(const std::vector<std::string>& parts, const std::string& output);
 
+struct FotonArgs {
+  std::vector<std::string> files;
+  double tolerance = 1e-6;  // the largest relative difference that counts as the same
+  bool verbose = false;
+};
+int FotonCommand(const FotonArgs& args);
+
 // "--set a.b=3" arguments into a map; throws DiagramError on a malformed one.
 std::map<std::string, std::string> ParseSets(const std::vector<std::string>& sets);
 

@@ -33,10 +33,11 @@ struct Commands {
   AsdArgs asd;
   PlotArgs plot;
   SweepArgs sweep;
+  FotonArgs foton;
   std::vector<std::string> merge_parts;
   std::string merge_out;
   CLI::App *run_cmd, *check_cmd, *list_cmd, *modes_cmd, *tf_cmd, *lin_cmd, *draw_cmd, *asd_cmd,
-      *plot_cmd, *sweep_cmd, *merge_cmd;
+      *plot_cmd, *sweep_cmd, *merge_cmd, *foton_cmd;
 };
 
 void AddRun(CLI::App& app, Commands& c) {
@@ -150,6 +151,21 @@ void AddSweeps(CLI::App& app, Commands& c) {
   c.merge_cmd->add_option("-o,--output", c.merge_out, "the merged HDF5 file")->required();
 }
 
+void AddFoton(CLI::App& app, Commands& c) {
+  c.foton_cmd = app.add_subcommand(
+      "foton",
+      "read CDS filter files as a Filter does; compare every design with foton's "
+      "stored coefficients");
+  c.foton_cmd->add_option("files", c.foton.files, "foton filter files")->required();
+  c.foton_cmd
+      ->add_option("--tolerance", c.foton.tolerance,
+                   "largest relative difference of the responses that counts as the same "
+                   "(default 1e-6)")
+      ->check(CLI::PositiveNumber);
+  c.foton_cmd->add_flag("-v,--verbose", c.foton.verbose,
+                        "list every design that differs or is refused");
+}
+
 // An unknown command is named, with the ones there are; true if it was.
 bool UnknownCommand(CLI::App& app, int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-') {
@@ -191,6 +207,7 @@ int Dispatch(const Commands& c) {
   if (*c.plot_cmd) return Finish(PlotCommand(c.plot));
   if (*c.sweep_cmd) return Finish(SweepCommand(c.sweep));
   if (*c.merge_cmd) return Finish(MergeCommand(c.merge_parts, c.merge_out));
+  if (*c.foton_cmd) return Finish(FotonCommand(c.foton));
   return 2;
 }
 
@@ -209,6 +226,7 @@ int main(int argc, char** argv) {
   AddAnalyses(app, c);
   AddPictures(app, c);
   AddSweeps(app, c);
+  AddFoton(app, c);
   if (UnknownCommand(app, argc, argv)) return 2;
   try {
     app.parse(argc, argv);
