@@ -120,17 +120,37 @@ void Sweep(const std::string& data) {
       const size_t space = line.find(' ');
       const std::string key = line.substr(0, space);
       const std::string value = space == std::string::npos ? "" : line.substr(space + 1);
-      auto whole = [&] { return std::stol(value); };  // invalid_argument, out_of_range
+      // The target's own reading of numbers: a value out of range is not an
+      // input the sweep ever sees (the command line refuses it first).
+      auto whole = [&] {
+        try {
+          return std::stol(value);
+        } catch (const std::out_of_range&) {
+          throw std::invalid_argument(value);
+        }
+      };
       if (key == "set") {
         d.axes.push_back(ParseSweepAxis(value));
       } else if (key == "seeds") {
         d.seeds = whole();
       } else if (key == "seed") {
-        d.base_seed = std::stoull(value);
+        try {
+          d.base_seed = std::stoull(value);
+        } catch (const std::out_of_range&) {
+          return;
+        }
       } else if (key == "duration") {
-        d.duration = std::stod(value);
+        try {
+          d.duration = std::stod(value);
+        } catch (const std::out_of_range&) {
+          return;
+        }
       } else if (key == "rate") {
-        d.rate = std::stod(value);
+        try {
+          d.rate = std::stod(value);
+        } catch (const std::out_of_range&) {
+          return;
+        }
       } else if (key == "probe") {
         d.probes.push_back(value);
       } else if (key == "reduce") {
