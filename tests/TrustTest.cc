@@ -326,7 +326,7 @@ const Case kCases[] = {
      RUN, 2, AT2, "at most 1000000"},
     {"RateDoesNotDivide",
      D("<block name=\"g\" type=\"Gain\" rate=\"300\"><param name=\"k\" value=\"1\"/></block>"), RUN,
-     2, AT2, "does not divide the diagram's rate 1024 Hz (the nearest that does: 341.333 Hz)"},
+     2, AT2, "does not divide the diagram's rate 1024 Hz (the nearest that does: 341.333333 Hz)"},
     {"RateFasterThanTheDiagram",
      D("<block name=\"g\" type=\"Gain\" rate=\"2048\"><param name=\"k\" value=\"1\"/></block>"),
      RUN, 2, AT2, "(it is faster)"},

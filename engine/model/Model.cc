@@ -202,7 +202,7 @@ class Flattener {
                          fmt::format("the rate of '{}', {:g} Hz, does not divide the diagram's "
                                      "rate {:g} Hz{}",
                                      path, rate, model_.rate,
-                                     ratio >= 1 ? fmt::format(" (the nearest that does: {:g} Hz)",
+                                     ratio >= 1 ? fmt::format(" (the nearest that does: {:.9g} Hz)",
                                                               model_.rate / whole)
                                                 : std::string(" (it is faster)")));
     const long period = static_cast<long>(whole);

@@ -1,6 +1,7 @@
 #include "engine/sweep/Sweep.h"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -202,6 +203,23 @@ SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& pri
     throw DiagramError({definition_.diagram, 0},
                        "the diagram has no probes: a sweep would record nothing (add <probe> or "
                        "--probe SIGNAL)");
+  // A member's series are held in memory (--reduce none and asd): one that
+  // would not fit in half of this machine's memory is refused before any
+  // member runs (it was a 10 GB allocation, or the kernel's OOM killer).
+  if (definition_.reduce == Reduce::kNone || definition_.reduce == Reduce::kAsd) {
+    double bytes = 0;
+    for (const Probe& p : first->probes)
+      bytes += static_cast<double>((first->steps + p.every - 1) / p.every) * sizeof(double);
+    const double memory =
+        static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+    if (bytes > memory / 2)
+      throw DiagramError(
+          {"--reduce " + std::string(ReduceName(definition_.reduce)), 0},
+          fmt::format("a member's probes hold {:.3g} GB ({} steps), more than half this "
+                      "machine's memory ({:.3g} GB): give --reduce rms or minmax (kept as the "
+                      "run goes), a shorter --duration, or probes with every=\"N\"",
+                      bytes * 1e-9, first->steps, memory * 1e-9));
+  }
   // Every member's spectra would fail alike: refused before any runs.
   if (definition_.reduce == Reduce::kAsd)
     for (const Probe& p : first->probes) {

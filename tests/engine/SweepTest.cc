@@ -434,6 +434,8 @@ TEST(Sweep, BadInputIsRefusedWithExitTwo) {
            // spectra every member would fail to take.
            {"--members 0:99999999999", "goes past the last member of this sweep (0:1, 1 members)"},
            {"--members 0:99999999999999999999", "is not a member number"},
+           // Series a member could not hold (it was a 10 GB allocation).
+           {"--rate 1e9 --duration 1e4", "--reduce none: a member's probes hold"},
            {"--reduce asd --segment 2", "--segment: a segment needs at least 4 samples, not 2"},
            {"--reduce asd --segment 4096",
             "--segment: probe 'y' records 2048 samples, fewer than "
