@@ -58,7 +58,7 @@ def test_bad_input_is_one_message_and_exit_two(tmp_path):
         assert r.stderr.count(says) == 1, r.stderr
 
 
-LONG = """<diagram name="w" rate="16384" duration="500">
+LONG = """<diagram name="w" rate="16384" duration="1000">
   <block name="n" type="WhiteNoise"/>
   <block name="g" type="Gain"><param name="k" value="2"/></block>
   <connect from="n.out" to="g.in"/>
@@ -152,7 +152,7 @@ def test_a_failed_write_ends_the_job_with_a_readable_file(tmp_path):
     # the job; the file opens, holds the members written and says "failed"
     # (the job aborted, and the file was left "running" or unreadable).
     xml = tmp_path / "w.xml"
-    xml.write_text(LONG.replace('duration="500"', 'duration="10"'))
+    xml.write_text(LONG.replace('duration="1000"', 'duration="10"'))
     out = tmp_path / "limited.h5"
     cmd = " ".join(["ulimit -f 20000;", "mpirun", *ROOT, "-n", "2", MPI_EXE, "sweep", str(xml),
                     "--seeds", "20", "--quiet", "-o", str(out)])

@@ -136,7 +136,7 @@ void Work(SweepRunner& runner) {
 // milliseconds (a member's run looks for the stop every 4096 steps); mpirun
 // sends SIGKILL 1 s after its SIGTERM (odls_base_sigkill_timeout), and the
 // file must say what happened before that.
-constexpr auto kStopGrace = std::chrono::milliseconds(500);
+constexpr auto kStopGrace = std::chrono::milliseconds(300);
 
 // After rank 0 has read the diagram and opened its output, it says whether
 // the sweep goes on (1) or not (0: a mistake it has reported); the others
