@@ -406,8 +406,14 @@ def test_ctrl_c_raises_keyboard_interrupt_within_seconds(tmp_path, call):
         "except KeyboardInterrupt:\n"
         "    print('interrupted')\n"
     )
-    p = subprocess.Popen(["python3", "-c", script], stdout=subprocess.PIPE, text=True)
-    assert p.stdout.readline().strip() == "started"
+    import sys
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    first = p.stdout.readline().strip()
+    if first != "started":
+        p.kill()
+        _, err = p.communicate()
+        pytest.fail(f"the script did not start: {err}")
     import signal
     import time
 
