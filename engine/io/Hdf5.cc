@@ -1,7 +1,6 @@
 #include "engine/io/Hdf5.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -10,6 +9,7 @@
 #include <stdexcept>
 
 #include "engine/core/Error.h"
+#include "engine/core/Machine.h"
 #include "engine/io/Hdf5Support.h"
 
 namespace e2e {
@@ -272,8 +272,7 @@ std::vector<double> ReadHdf5Numbers(const std::string& path, const std::string& 
   const hsize_t all = static_cast<hsize_t>(H5Sget_simple_extent_npoints(space.id));
   if (declared) *declared = static_cast<size_t>(all);
   const hsize_t n = first > 0 && rank == 1 ? std::min<hsize_t>(all, first) : all;
-  const double memory =
-      static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  const double memory = MachineMemoryBytes();
   if (static_cast<double>(n) * sizeof(double) > memory)
     throw std::runtime_error(fmt::format(
         "the dataset '{}' of '{}' has {} samples ({:.3g} GB as doubles), more than this "

@@ -1,7 +1,6 @@
 #include "engine/sweep/Sweep.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -16,6 +15,7 @@
 
 #include "engine/compile/Compile.h"
 #include "engine/core/Error.h"
+#include "engine/core/Machine.h"
 #include "engine/io/Csv.h"
 #include "engine/io/Json.h"
 #include "engine/run/Probes.h"
@@ -210,8 +210,7 @@ SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& pri
     double bytes = 0;
     for (const Probe& p : first->probes)
       bytes += static_cast<double>((first->steps + p.every - 1) / p.every) * sizeof(double);
-    const double memory =
-        static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+    const double memory = MachineMemoryBytes();
     if (bytes > memory / 2)
       throw DiagramError(
           {"--reduce " + std::string(ReduceName(definition_.reduce)), 0},

@@ -122,35 +122,25 @@ void Sweep(const std::string& data) {
       const std::string value = space == std::string::npos ? "" : line.substr(space + 1);
       // The target's own reading of numbers: a value out of range is not an
       // input the sweep ever sees (the command line refuses it first).
-      auto whole = [&] {
+      auto number = [&](auto read) {
         try {
-          return std::stol(value);
+          return read(value);
         } catch (const std::out_of_range&) {
           throw std::invalid_argument(value);
         }
       };
+      auto whole = [&] { return number([](const std::string& v) { return std::stol(v); }); };
+      auto real = [&] { return number([](const std::string& v) { return std::stod(v); }); };
       if (key == "set") {
         d.axes.push_back(ParseSweepAxis(value));
       } else if (key == "seeds") {
         d.seeds = whole();
       } else if (key == "seed") {
-        try {
-          d.base_seed = std::stoull(value);
-        } catch (const std::out_of_range&) {
-          return;
-        }
+        d.base_seed = number([](const std::string& v) { return std::stoull(v); });
       } else if (key == "duration") {
-        try {
-          d.duration = std::stod(value);
-        } catch (const std::out_of_range&) {
-          return;
-        }
+        d.duration = real();
       } else if (key == "rate") {
-        try {
-          d.rate = std::stod(value);
-        } catch (const std::out_of_range&) {
-          return;
-        }
+        d.rate = real();
       } else if (key == "probe") {
         d.probes.push_back(value);
       } else if (key == "reduce") {
