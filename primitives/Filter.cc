@@ -155,7 +155,10 @@ Cascade DesignCascade(const Params& p, const BuildContext& c, double prewarp) {
   const std::string& text = p.Text("design");
   try {
     const DesignNames names = [&](const std::string& e) { return p.Evaluate(e, "design"); };
-    return Bilinear(ParseDesign(text, c.rate, names), c.rate, prewarp);
+    std::vector<std::string> notes;
+    Cascade out = Bilinear(ParseDesign(text, c.rate, names, &notes), c.rate, prewarp);
+    for (const std::string& n : notes) c.Warn(p.Where("design"), "in design '" + text + "': " + n);
+    return out;
   } catch (const DesignError& e) {
     throw ParamError("design", "in design '" + text + "' at character " +
                                    std::to_string(e.position() + 1) + ": " + e.what());

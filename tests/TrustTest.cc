@@ -731,7 +731,7 @@ const Case kCases[] = {
      "check $D/d.xml", 2, AT2, "too many arguments: notch(f, Q, depth) takes at most 3"},
     {"DesignGainFormat",
      D("<block name=\"f\" type=\"Filter\"><param name=\"design\" "
-       "value=\"gain(6,&quot;db&quot;)\"/></block>"),
+       "value=\"gain(6,&quot;decibel&quot;)\"/></block>"),
      "check $D/d.xml", 2, AT2, "the gain's format is \"dB\" or \"scalar\""},
     {"DesignNotchShallow",
      D("<block name=\"f\" type=\"Filter\"><param name=\"design\" "

@@ -114,7 +114,9 @@ namespace {
 // Foton's rule: each root keeps its angle and moves to the magnitude whose
 // image under s = 2·rate·(z − 1)/(z + 1) is its own frequency,
 // |s| → 2·rate·tan(|s|/(2·rate)); the gain moves with the roots so that the
-// value at DC stays. Roots at or beyond Nyquist cannot be warped.
+// value at DC stays. A root at Nyquist goes to s = ∞ (z = −1); one between
+// Nyquist and the sampling rate crosses to the other side of the origin
+// (tan < 0), as foton keeps them; at or beyond the rate it is refused.
 AnalogZpk WarpEachRoot(const AnalogZpk& zpk, double rate) {
   const double c = 2 * rate;
   AnalogZpk warped;
@@ -124,9 +126,11 @@ AnalogZpk WarpEachRoot(const AnalogZpk& zpk, double rate) {
     for (Complex& r : roots) {
       const double m = std::abs(r);
       if (m == 0) continue;
-      if (m / c >= M_PI / 2)
-        throw std::invalid_argument(fmt::format("a {} at {:g} Hz is at or above Nyquist ({:g} Hz)",
-                                                zero ? "zero" : "pole", m / kTwoPi, rate / 2));
+      if (m / c >= M_PI)
+        throw std::invalid_argument(
+            fmt::format("a {} at {:g} Hz is at or above the sampling rate ({:g} Hz), where "
+                        "foton's prewarp is not established",
+                        zero ? "zero" : "pole", m / kTwoPi, rate));
       const double f = c * std::tan(m / c) / m;
       r *= f;
       scale = zero ? scale / f : scale * f;
@@ -254,10 +258,12 @@ bool ParseComplex(const std::string& raw, Complex* value) {
     *value = re;
     return true;
   }
-  // Split at the last sign that is not an exponent's.
+  // Split at the last sign that is not an exponent's nor the imaginary
+  // part's own (foton writes -0.0025+i*-0.0125).
   size_t split = std::string::npos;
   for (size_t i = 1; i < t.size(); ++i)
-    if ((t[i] == '+' || t[i] == '-') && t[i - 1] != 'e' && t[i - 1] != 'E') split = i;
+    if ((t[i] == '+' || t[i] == '-') && std::string("eE*+-").find(t[i - 1]) == std::string::npos)
+      split = i;
   std::string re_text = split == std::string::npos ? "0" : t.substr(0, split);
   std::string im_text = split == std::string::npos ? t : t.substr(split);
   // im_text: "+bi", "-bi", "+i*b", "bi", "i"
@@ -276,8 +282,8 @@ bool ParseComplex(const std::string& raw, Complex* value) {
     return false;
   if (im_text.empty()) im_text = "1";
   double re, im;
-  if (!number(re_text, &re) || !number(sign + im_text, &im)) return false;
-  *value = Complex(re, im);
+  if (!number(re_text, &re) || !number(im_text, &im)) return false;
+  *value = Complex(re, sign == "-" ? -im : im);
   return true;
 }
 
@@ -286,40 +292,62 @@ namespace {
 // A recursive-descent reader of foton design strings.
 class DesignParser {
  public:
-  DesignParser(const std::string& s, double rate, const DesignNames& names)
-      : s_(s), rate_(rate), names_(names) {}
+  DesignParser(const std::string& s, double rate, const DesignNames& names,
+               std::vector<std::string>* notes)
+      : s_(s), rate_(rate), names_(names), notes_(notes) {}
 
   AnalogZpk Parse() {
-    AnalogZpk out = Term();
+    AnalogZpk out = Proper(Term());
     Space();
     // Factors multiply, with or without '*': zpk(...)gain(2) as foton writes it.
     while (i_ < s_.size() &&
            (s_[i_] == '*' || std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '.')) {
       if (s_[i_] == '*') ++i_;
-      out.Append(Term());
+      out.Append(Proper(Term()));
       Space();
     }
     if (i_ != s_.size()) throw DesignError(i_, "expected '*' or the end of the design");
-    if (rate_ > 0 && out.zeros.size() > out.poles.size()) {
-      // Foton makes an improper design proper with poles at |s| = 2·rate
-      // rad/s (before its prewarp), in pairs of Q 1/√2 and one real pole for
-      // an odd count, each factor unity at DC; read from its coefficients.
-      const double w = 2 * rate_;
-      size_t missing = out.zeros.size() - out.poles.size();
-      for (; missing >= 2; missing -= 2) {
-        out.poles.push_back(std::polar(w, 0.75 * M_PI));
-        out.poles.push_back(std::polar(w, -0.75 * M_PI));
-        out.gain *= w * w;
-      }
-      if (missing) {
-        out.poles.push_back(-w);
-        out.gain *= w;
-      }
+    if (rate_ > 0) {
+      auto note = [&](const std::vector<Complex>& roots, const char* what) {
+        for (const Complex& r : roots)
+          if (std::abs(r) >= M_PI * rate_ && std::abs(r) < kTwoPi * rate_)
+            Note(
+                fmt::format("a {} at {:g} Hz is at or above the Nyquist frequency ({:g} Hz): "
+                            "foton's prewarp moves it {}",
+                            what, std::abs(r) / kTwoPi, rate_ / 2,
+                            std::abs(r) <= M_PI * rate_ * (1 + 1e-12)
+                                ? "to z = −1"
+                                : "across the origin, to the far side of z = −1"));
+      };
+      note(out.zeros, "zero");
+      note(out.poles, "pole");
     }
     return out;
   }
 
  private:
+  // Foton makes each improper factor proper on its own (inside a product
+  // too), with poles at |s| = 2·rate rad/s before its prewarp: pairs of
+  // Q 1/√2, each unity at DC, and for an odd excess one real pole whose
+  // factor is −2·rate/(s + 2·rate), negative at DC. Read from its stored
+  // coefficients (tests/data/foton: SR2_IP_TEST_L, PR3_SF_FF_Z,
+  // PRM_BF_DAMP_GAS, SRM_IM_DAMP_P).
+  AnalogZpk Proper(AnalogZpk f) const {
+    if (rate_ <= 0 || f.zeros.size() <= f.poles.size()) return f;
+    const double w = 2 * rate_;
+    size_t missing = f.zeros.size() - f.poles.size();
+    for (; missing >= 2; missing -= 2) {
+      f.poles.push_back(std::polar(w, 0.75 * M_PI));
+      f.poles.push_back(std::polar(w, -0.75 * M_PI));
+      f.gain *= w * w;
+    }
+    if (missing) {
+      f.poles.push_back(-w);
+      f.gain *= -w;
+    }
+    return f;
+  }
+
   struct Arg {
     enum Kind { kNumber, kList, kString } kind;
     double number = 0;
@@ -353,7 +381,17 @@ class DesignParser {
       ++i_;
     } else {
       while (true) {
-        args.push_back(Argument());
+        Space();
+        if (i_ < s_.size() && (s_[i_] == ',' || s_[i_] == ')') && !args.empty()) {
+          // An empty argument, as in zpk(z,p,k,,"n"): foton skips it (the
+          // stored coefficients of such designs are those without it).
+          Note(
+              fmt::format("an empty argument of {}(...) at character {} is skipped, as foton "
+                          "does",
+                          name, i_ + 1));
+        } else {
+          args.push_back(Argument());
+        }
         Space();
         if (i_ < s_.size() && s_[i_] == ',') {
           ++i_;
@@ -792,6 +830,101 @@ class DesignParser {
     return z;
   }
 
+  static std::string Lower(const std::string& t) {
+    std::string out;
+    for (char ch : t) out += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return out;
+  }
+
+  // sos(g, [c…], format): foton's own section form, digital at the filter's
+  // rate. After the overall gain g come groups of four per section,
+  //   "s" (standard, the default): b1, b2, a1, a2;
+  //   "o" (online, the order of a filter file's lines): a1, a2, b1, b2;
+  // each section (1 + b1/z + b2/z²)/(1 + a1/z + a2/z²) (foton's Python
+  // binding, iir2z, documents both orders). The sections enter a product
+  // as roots: each z-plane root goes back through the bilinear transform
+  // and foton's prewarp, so that discretizing the product gives these
+  // sections again; a zero at z = −1 is a zero at s = ∞.
+  AnalogZpk Sos(const std::vector<Arg>& a, size_t at) const {
+    AtMost(a, 3, "sos", "(gain, [coefficients][, \"s\" or \"o\"])");
+    if (rate_ <= 0)
+      throw DesignError(at, "sos(...) is digital: it is read at a filter's sampling rate");
+    const double g = Want(a, 0, "sos", at);
+    if (a.size() < 2 || a[1].kind != Arg::kList)
+      throw DesignError(at, "sos needs (gain, [coefficients][, format])");
+    const std::string format = Lower(Text(a, 2, "s", "the format, quoted: \"s\" or \"o\""));
+    if (format != "s" && format != "o")
+      throw DesignError(a[2].at,
+                        "the format of sos is \"s\" (b1, b2, a1, a2) or \"o\" (a1, "
+                        "a2, b1, b2)");
+    const std::vector<Complex>& c = a[1].list;
+    if (c.empty() || c.size() % 4)
+      throw DesignError(a[1].at,
+                        fmt::format("sos needs four coefficients per section; {} given", c.size()));
+    struct Quad {
+      double b1, b2, a1, a2;
+    };
+    std::vector<Quad> sections;
+    for (size_t i = 0; i < c.size(); i += 4) {
+      for (size_t j = i; j < i + 4; ++j)
+        if (c[j].imag() != 0) throw DesignError(a[1].at, "sos coefficients must be real");
+      const double v0 = c[i].real(), v1 = c[i + 1].real(), v2 = c[i + 2].real(),
+                   v3 = c[i + 3].real();
+      sections.push_back(format == "s" ? Quad{v0, v1, v2, v3} : Quad{v2, v3, v0, v1});
+    }
+    const double k = 2 * rate_;
+    AnalogZpk z;
+    auto roots = [&](double p1, double p0, bool zero) {
+      // z² + p1·z + p0 = 0
+      const double disc = p1 * p1 - 4 * p0;
+      Complex r[2];
+      if (disc >= 0) {
+        const double q = -0.5 * (p1 + std::copysign(std::sqrt(disc), p1));
+        r[0] = q;
+        r[1] = q != 0 ? p0 / q : 0.0;
+      } else {
+        r[0] = Complex(-p1 / 2, std::sqrt(-disc) / 2);
+        r[1] = std::conj(r[0]);
+      }
+      for (Complex root : r) {
+        if (std::abs(root + 1.0) <= 1e-13) {
+          if (zero) continue;  // a zero at s = ∞
+          throw DesignError(a[1].at, "an sos section has a pole at z = −1");
+        }
+        if (!zero && std::abs(root) >= 1)
+          throw DesignError(a[1].at, fmt::format("an sos section has a pole at |z| = {:.9g}, on "
+                                                 "or outside the unit circle",
+                                                 std::abs(root)));
+        Complex s = k * (root - 1.0) / (root + 1.0);
+        const double m = std::abs(s);
+        if (m > 0) s *= k * std::atan(m / k) / m;  // undo foton's prewarp
+        (zero ? z.zeros : z.poles).push_back(s);
+      }
+    };
+    for (const Quad& q : sections) {
+      roots(q.b1, q.b2, true);
+      roots(q.a1, q.a2, false);
+    }
+    // The gain: where the sections are largest among a few frequencies, the
+    // roots discretized as foton does must give the sections' value.
+    auto digital = [&](double hz) {
+      const Complex zi = std::polar(1.0, -kTwoPi * hz / rate_);
+      Complex h = 1;
+      for (const Quad& q : sections)
+        h *= (1.0 + q.b1 * zi + q.b2 * zi * zi) / (1.0 + q.a1 * zi + q.a2 * zi * zi);
+      return h;
+    };
+    double best = 0, at_hz = 0;
+    for (double frac : {0.001, 0.013, 0.07, 0.19, 0.31, 0.43}) {
+      const double m = std::abs(digital(frac * rate_));
+      if (std::isfinite(m) && m > best) best = m, at_hz = frac * rate_;
+    }
+    if (!(best > 0)) throw DesignError(a[1].at, "the sos sections are zero everywhere");
+    const Complex ratio = digital(at_hz) / Bilinear(z, rate_).Response(at_hz, rate_);
+    z.gain = g * ratio.real();
+    return z;
+  }
+
   static AnalogZpk Invert(AnalogZpk z) {
     std::swap(z.poles, z.zeros);
     z.gain = 1 / z.gain;
@@ -814,6 +947,7 @@ class DesignParser {
         z.gain = lead;
         return z;
       }
+      if (f == "sos") return Sos(a, at);
       if (f == "zpk") {
         if (a.size() < 3 || a[0].kind != Arg::kList || a[1].kind != Arg::kList)
           throw DesignError(at, "zpk needs ([zeros], [poles], gain[, \"plane\"])");
@@ -825,11 +959,15 @@ class DesignParser {
         AtMost(a, 2, f, "(g[, \"dB\" or \"scalar\"])");
         double g = Want(a, 0, f, at);
         const std::string format = Text(a, 1, "scalar", "the format, quoted: \"dB\" or \"scalar\"");
-        if (format == "dB")
+        const std::string lower = Lower(format);
+        if (lower == "db")
           g = std::pow(10.0, g / 20);
-        else if (format != "scalar")
+        else if (lower != "scalar")
           throw DesignError(a[1].at,
                             "the gain's format is \"dB\" or \"scalar\", not \"" + format + "\"");
+        if (format != "dB" && format != "scalar")  // foton reads the unit in either case
+          Note(fmt::format("gain's format \"{}\" is read as \"{}\"", format,
+                           lower == "db" ? "dB" : "scalar"));
         AnalogZpk z;
         z.gain = g;
         return z;
@@ -899,20 +1037,26 @@ class DesignParser {
     }
     throw DesignError(
         at, "unknown design function '" + f +
-                "' (known: zpk, rpoly, gain, pole, zero, pole2, zero2, resgain, notch, comb, "
+                "' (known: zpk, sos, rpoly, gain, pole, zero, pole2, zero2, resgain, notch, comb, "
                 "butter, cheby1, cheby2, ellip)");
+  }
+
+  void Note(const std::string& text) const {
+    if (notes_) notes_->push_back(text);
   }
 
   const std::string& s_;
   double rate_;  // 0: not known (the design stays analog)
   const DesignNames& names_;
+  std::vector<std::string>* notes_;
   size_t i_ = 0;
 };
 
 }  // namespace
 
-AnalogZpk ParseDesign(const std::string& text, double rate, const DesignNames& names) {
-  return DesignParser(text, rate, names).Parse();
+AnalogZpk ParseDesign(const std::string& text, double rate, const DesignNames& names,
+                      std::vector<std::string>* notes) {
+  return DesignParser(text, rate, names, notes).Parse();
 }
 
 }  // namespace e2e

@@ -82,8 +82,11 @@ Cascade FromSos(const std::vector<std::array<double, 6>>& sos);
 // `names`, when given, evaluates an argument that is not a plain number
 // (a parameter's name, an expression such as 2*f0) — a diagram's Filter
 // passes its scope; without it such an argument is refused.
+// `notes`, when given, receives a sentence for each lenient form read as
+// foton reads it (an empty argument skipped, …): what a Filter warns of.
 using DesignNames = std::function<double(const std::string& expression)>;
-AnalogZpk ParseDesign(const std::string& text, double rate = 0, const DesignNames& names = {});
+AnalogZpk ParseDesign(const std::string& text, double rate = 0, const DesignNames& names = {},
+                      std::vector<std::string>* notes = nullptr);
 
 // Parses a complex number "a", "a+bi", "a-bi", "a+i*b", "bi".
 bool ParseComplex(const std::string& text, Complex* value);

@@ -85,8 +85,9 @@ TEST(FrequencyResponse, ALongCascadeIsAsAccurateAsItsSections) {
   std::string design;
   for (int j = 0; j < 20; ++j) {
     const double f = 0.5 + 0.01 * j;
-    design += (j ? "*" : "") + std::string("pole2(") + std::to_string(f) + ",30)*zero2(" +
-              std::to_string(f * 1.03) + ",25)";
+    // One section each: a 30 dB resonance of Q 30 (a zero2 alone would be
+    // an improper factor, completed by foton with poles of its own).
+    design += (j ? "*" : "") + std::string("resgain(") + std::to_string(f) + ",30,30)";
   }
   const std::string xml = R"(<diagram name="c" rate="16384">
       <block name="f" type="FilterBank"><param name="design" value=")" +

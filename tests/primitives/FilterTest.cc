@@ -440,7 +440,7 @@ TEST(Filter, EveryArgumentIsReadOrRefused) {
   EXPECT_EQ(Bilinear(ParseDesign("butter(\"LowPass\",4,100,0)", rate), rate).Response(80, rate),
             Bilinear(ParseDesign("butter(\"LowPass\",4,100)", rate), rate).Response(80, rate));
   for (const std::string bad :
-       {"gain(2,\"db\")", "gain(2,3)", "gain(2,\"dB\",1)", "pole(3,2,\"n\",1)", "pole(3,2,4)",
+       {"gain(2,\"decibel\")", "gain(2,3)", "gain(2,\"dB\",1)", "pole(3,2,\"n\",1)", "pole(3,2,4)",
         "pole2(10,5,2,\"s\")", "pole2(10,5,2,\"n\",1)", "zero2(10,5,1,2,3)", "notch(60,10,40,7)",
         "resgain(60,10,40,1)", "zpk([1],[10],1,\"n\",5)", "zpk([1],[10],1,5)",
         "rpoly([1],[1;1],1,2)", "butter(\"LowPass\",4,100,200)", "ellip(\"HighPass\",4,1,40,5,7)",
@@ -454,6 +454,83 @@ TEST(Filter, EveryArgumentIsReadOrRefused) {
       EXPECT_GT(e.position(), bad.find('(')) << e.what();
     }
   }
+}
+
+// What foton accepts beyond the plain forms, each read as foton's stored
+// coefficients show (tests/data/foton), with a note for the lenient ones.
+TEST(Filter, FotonsLenientAndDigitalFormsAreReadAsFotonDoes) {
+  auto cascade = [](const std::string& d, double rate, std::vector<std::string>* notes = nullptr) {
+    return Bilinear(ParseDesign(d, rate, {}, notes), rate);
+  };
+  // sos(g, [...], format): "s" is b1 b2 a1 a2, "o" a1 a2 b1 b2; each section
+  // (1 + b1/z + b2/z²)/(1 + a1/z + a2/z²). Against the formula itself:
+  const double rate = 16384;
+  const double q[2][4] = {{-1.6, 0.68, -1.9, 0.905}, {1, 0, -0.5, 0}};  // b1 b2 a1 a2
+  auto direct = [&](double hz) {
+    const C zi = std::polar(1.0, -2 * M_PI * hz / rate);
+    C h = 0.25;
+    for (const auto& s : q)
+      h *= (1.0 + s[0] * zi + s[1] * zi * zi) / (1.0 + s[2] * zi + s[3] * zi * zi);
+    return h;
+  };
+  const Cascade standard = cascade("sos(0.25,[-1.6;0.68;-1.9;0.905;1;0;-0.5;0],\"s\")", rate);
+  const Cascade online = cascade("sos(0.25,[-1.9;0.905;-1.6;0.68;-0.5;0;1;0],\"o\")", rate);
+  const Cascade twice = cascade("sos(0.25,[-1.6;0.68;-1.9;0.905;1;0;-0.5;0])gain(2)", rate);
+  for (double f = 0.1; f < 0.49 * rate; f *= 1.1) {
+    const C h = direct(f);
+    EXPECT_LT(std::abs(standard.Response(f, rate) - h), 1e-12 * std::abs(h)) << f;
+    EXPECT_LT(std::abs(online.Response(f, rate) - h), 1e-12 * std::abs(h)) << f;
+    EXPECT_LT(std::abs(twice.Response(f, rate) - 2.0 * h), 2e-12 * std::abs(h)) << f;
+  }
+  // A filter file's own line, as sos(..., "o"), is the design foton stored
+  // it for: SR2_IP_TEST_L FM1 of K1VISSR2T (2048 Hz), zpk([0],[],1,"n").
+  const Cascade line =
+      cascade("sos(-3.969926181864479985961225e+02,[0.2179580984608620;0;-1;0],\"o\")", 2048);
+  const Cascade derivative = cascade("zpk([0],[],1,\"n\")", 2048);
+  for (double f = 0.01; f < 0.49 * 2048; f *= 1.2)
+    EXPECT_LT(std::abs(line.Response(f, 2048) - derivative.Response(f, 2048)),
+              1e-9 * std::abs(line.Response(f, 2048)))
+        << f;
+  // An odd excess of zeros is completed by −2·rate/(s + 2·rate): negative at
+  // DC, as foton stores it; each factor of a product is completed alone.
+  EXPECT_NEAR(cascade("zpk([1],[],1,\"n\")", 2048).Response(1e-3, 2048).real(), -1.0, 1e-6);
+  const std::string zeros2 = "zpk([0.03+i*0.11619;0.03-i*0.11619],[],1,\"n\")";
+  const Cascade product = cascade(zeros2 + "butter(\"LowPass\",4,1)", 2048);
+  const Cascade a = cascade(zeros2, 2048), b = cascade("butter(\"LowPass\",4,1)", 2048);
+  for (double f = 0.01; f < 900; f *= 1.3)
+    EXPECT_LT(std::abs(product.Response(f, 2048) - a.Response(f, 2048) * b.Response(f, 2048)),
+              1e-8 * std::abs(product.Response(f, 2048)))
+        << f;
+  // Imaginary parts with their own sign: -0.0025+i*-0.0125.
+  C v;
+  ASSERT_TRUE(ParseComplex("-0.0025+i*-0.0125", &v));
+  EXPECT_EQ(v, C(-0.0025, -0.0125));
+  ASSERT_TRUE(ParseComplex("1-i*-2", &v));
+  EXPECT_EQ(v, C(1, 2));
+  ASSERT_TRUE(ParseComplex("1+-2i", &v));
+  EXPECT_EQ(v, C(1, -2));
+  ASSERT_TRUE(ParseComplex("3e-3-4e-2i", &v));
+  EXPECT_EQ(v, C(3e-3, -4e-2));
+  // gain's unit in either case, and an empty argument skipped: each noted.
+  std::vector<std::string> notes;
+  EXPECT_NEAR(std::abs(cascade("gain(20,\"db\")", rate, &notes).Response(1, rate)), 10, 1e-12);
+  EXPECT_NEAR(std::abs(cascade("gain(20,\"DB\")", rate, &notes).Response(1, rate)), 10, 1e-12);
+  const Cascade empty = cascade("zpk([1],[10],1,,\"n\")", rate, &notes);
+  const Cascade plain = cascade("zpk([1],[10],1,\"n\")", rate);
+  EXPECT_EQ(empty.Response(3, rate), plain.Response(3, rate));
+  ASSERT_EQ(notes.size(), 3u);
+  EXPECT_NE(notes[0].find("\"db\" is read as \"dB\""), std::string::npos) << notes[0];
+  EXPECT_NE(notes[2].find("empty argument"), std::string::npos) << notes[2];
+  // Roots at Nyquist become zeros at z = −1 (foton prewarps and keeps them).
+  notes.clear();
+  const Cascade nyq = cascade("zpk([8192;-8192],[100;100],1,\"n\")", rate, &notes);
+  EXPECT_EQ(notes.size(), 2u);
+  EXPECT_NEAR(nyq.Response(1e-3, rate).real(), -1.0, 1e-9);  // (s − 2π·8192) is −1 at DC
+  EXPECT_LT(std::abs(nyq.Response(8191, rate)), 1e-6 * std::abs(nyq.Response(4000, rate)));
+  for (const char* refused : {"sos(1,[1;2;3])", "sos(1,[0;0;-2.5;1.2])", "sos(1,[0;0;0;0],\"x\")",
+                              "sos([1],[0;0;0;0])", "zpk([16384],[1],1,\"n\")", "zpk(,[1],1)"})
+    EXPECT_THROW(cascade(refused, rate), std::exception) << refused;
+  EXPECT_THROW(ParseDesign("sos(1,[0;0;0;0])"), DesignError);  // no rate: not digital
 }
 
 }  // namespace e2e::test

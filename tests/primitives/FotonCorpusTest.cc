@@ -154,12 +154,16 @@ TEST(FotonCorpus, TheFotonCommandComparesEveryDesignWithItsStoredSections) {
   for (const fs::path& p : CorpusFiles()) args += " " + p.string();
   const CliResult r = RunCli("foton" + args);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find(fmt::format("all {} files: 144 designs: 144 as foton stored them (100.0%), "
+  EXPECT_NE(r.out.find(fmt::format("all {} files: 201 designs: 201 as foton stored them (100.0%), "
                                    "0 differ, 0 refused",
                                    CorpusFiles().size())),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("K1VISPRM_excerpt.txt: 2 designs: 2 as foton stored them"),
+            std::string::npos)
+      << r.out;
+  // ETMX_IP_ACCINF_H3's empty argument is read as foton reads it, and said.
+  EXPECT_NE(r.out.find("read as foton does, warned 1×: an empty argument of zpk"),
             std::string::npos)
       << r.out;
   // One design changed: it differs, and -v says where.

@@ -51,7 +51,7 @@ std::string ClassOf(const std::string& message) {
 
 int FotonCommand(const FotonArgs& args) {
   long designs = 0, same = 0, differ = 0, refused = 0;
-  std::map<std::string, long> reasons;
+  std::map<std::string, long> reasons, lenient;
   for (const std::string& path : args.files) {
     const FotonFile file = ReadFoton(path);  // DiagramError at the file's line
     long d = 0, s = 0, x = 0, r = 0;
@@ -71,7 +71,12 @@ int FotonCommand(const FotonArgs& args) {
           continue;
         }
         try {
-          const Cascade mine = Bilinear(ParseDesign(section.design, rate), rate);
+          std::vector<std::string> notes;
+          const Cascade mine = Bilinear(ParseDesign(section.design, rate, {}, &notes), rate);
+          for (const std::string& n : notes) {
+            ++lenient[ClassOf(n)];
+            if (args.verbose) fmt::print("  warning {}: {}\n", where, n);
+          }
           const double diff = Difference(mine, section.ToCascade(), rate);
           if (diff < args.tolerance) {
             ++s;
@@ -98,6 +103,8 @@ int FotonCommand(const FotonArgs& args) {
         designs ? 100.0 * static_cast<double>(same) / static_cast<double>(designs) : 0.0, differ,
         refused);
   for (const auto& [reason, n] : reasons) fmt::print("  refused {}×: {}\n", n, reason);
+  for (const auto& [note, n] : lenient)
+    fmt::print("  read as foton does, warned {}×: {}\n", n, note);
   return 0;
 }
 
