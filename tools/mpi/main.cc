@@ -35,6 +35,7 @@ namespace {
 
 constexpr int kResult = 1;  // worker → 0: a result (or nothing yet); asks for the next member
 constexpr int kMember = 2;  // 0 → worker: the member to run, −1: no more
+constexpr int kStop = 3;    // 0 → worker: the sweep is stopping; stop the member part way
 
 void Put(std::vector<char>& b, const void* p, size_t n) {
   const char* c = static_cast<const char*>(p);
@@ -116,14 +117,28 @@ MemberResult Deserialize(const std::vector<char>& b, int* signo) {
 // member part way; the answer then says so, and rank 0 stops the sweep.
 void Work(SweepRunner& runner) {
   SweepRunner::Worker worker;
-  worker.stop = [] { return StopSignal() != 0; };
+  bool told = false;  // rank 0 said stop (another rank was signalled)
+  auto hear = [&] {
+    int flag = 0;
+    MPI_Iprobe(0, kStop, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE);
+    if (flag) {
+      MPI_Recv(nullptr, 0, MPI_CHAR, 0, kStop, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      told = true;
+    }
+    return told;
+  };
+  // Looked at every 4096 steps of a member, on this thread.
+  worker.stop = [&] { return StopSignal() != 0 || told || hear(); };
   std::vector<char> message;  // the first request carries no result
   for (;;) {
     MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, kResult,
              MPI_COMM_WORLD);
     std::int64_t member = -1;
     MPI_Recv(&member, 1, MPI_INT64_T, 0, kMember, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    if (member < 0) return;
+    if (member < 0) {
+      hear();  // a stop sent as this rank finished: taken, not left unread
+      return;
+    }
     MemberResult r = runner.Run(member, worker);
     if (StopSignal()) r.interrupted = true;  // rank 0 is told, whether or not it finished
     message = Serialize(r);
@@ -183,7 +198,16 @@ void Coordinate(SweepRunner& runner, const std::vector<long>& todo, int ranks,
       std::lock_guard<std::mutex> lock(mutex);
       halt = true;
     }
-    if (halt && !stopping) stopping = std::chrono::steady_clock::now();
+    if (halt && !stopping) {
+      stopping = std::chrono::steady_clock::now();
+      // Every rank stops its member part way and answers within
+      // milliseconds; a rank that cannot (killed) is given up on below.
+      for (int r = 1; r < ranks; ++r) {
+        MPI_Request request;
+        MPI_Isend(nullptr, 0, MPI_CHAR, r, kStop, MPI_COMM_WORLD, &request);
+        MPI_Request_free(&request);
+      }
+    }
   };
   // A result that cannot be written (a full disk) ends the sweep: this
   // rank's own thread is stopped and joined before the failure goes on.
