@@ -80,6 +80,25 @@ def test_tf_is_the_command_lines_bit_for_bit():
     assert np.allclose(ss.response(f)[:, 0, 0], h, rtol=1e-6)
 
 
+def test_loop_is_the_command_lines_bit_for_bit():
+    damped = os.path.join(SRC, "examples", "damped_los.xml")
+    want = json.loads(cli("loop", damped, "--open", "sus.sus.control.G3.in", "--fmax", "100",
+                          "--json"))
+    m = e2esim.load(damped)
+    got = m.loop("sus.sus.control.G3.in", [0.5, 1.0], fmax=100)
+    assert got["driver"] == want["driver"] == "sus.sus.input.U4.out3"
+    assert len(got["unity_gain"]) == len(want["unity_gain"]) == 2
+    for g, w in zip(got["unity_gain"] + got["phase_crossover"],
+                    want["unity_gain"] + want["phase_crossover"]):
+        assert g == w
+    # With the loop closed, an excitation added at the cut reaches what drove
+    # it as h = -T = -L/(1 + L): so L = -h/(1 + h).
+    h = m.tf("sus.sus.control.G3.in", "sus.sus.input.U4.out3", [0.5, 1.0])
+    assert np.allclose(got["L"], -h / (1 + h), rtol=1e-9, atol=0)
+    with pytest.raises(e2esim.Error, match="nothing drives"):
+        m.loop("sus.sus.mirror.x_sp", [1.0])
+
+
 def test_linearize_is_the_command_lines_bit_for_bit(tmp_path):
     want = json.loads(cli("linearize", MIRROR, "--in", "mirror.F_x", "--in", "mirror.tau_pitch",
                           "--out", "mirror.x", "--out", "mirror.pitch"))

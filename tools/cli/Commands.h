@@ -31,11 +31,12 @@ int ListCommand(const std::string& type);
 
 // Eigenvectors are scaled so that their largest component is 1, or the
 // component `normalize` (a state name) when given.
-int ModesCommand(const std::string& diagram, const std::vector<std::string>& sets, bool json,
-                 const std::string& normalize);
+int ModesCommand(const std::string& diagram, const std::vector<std::string>& sets,
+                 std::optional<double> rate, bool json, const std::string& normalize);
 
 struct TfArgs {
   std::string diagram, in, out, output;
+  std::optional<double> rate;  // --rate: overrides the diagram's
   double fmin = 0.1, fmax = 100;
   int points = 200;
   bool measure = false;
@@ -45,8 +46,18 @@ struct TfArgs {
 };
 int TfCommand(const TfArgs& args);
 
+struct LoopArgs {
+  std::string diagram, open, output;  // output: the L, S, T table as CSV (none: not written)
+  std::optional<double> rate, fmin, fmax;
+  int points = 2000;
+  bool json = false;
+  std::vector<std::string> sets;
+};
+int LoopCommand(const LoopArgs& args);
+
 struct LinearizeArgs {
   std::string diagram, output;  // output: JSON (default, stdout) or .h5
+  std::optional<double> rate;   // --rate: overrides the diagram's
   std::vector<std::string> in, out, sets;
 };
 int LinearizeCommand(const LinearizeArgs& args);

@@ -51,9 +51,10 @@ std::string Number(double v) {
 
 std::string JsonNumber(double v) { return std::isfinite(v) ? Number(v) : "null"; }
 
-ModelOptions AnalysisOptions(const std::vector<std::string>& sets) {
+ModelOptions AnalysisOptions(const std::vector<std::string>& sets, std::optional<double> rate) {
   ModelOptions o;
   o.sets = ParseSets(sets);
+  o.rate = rate;
   o.need_duration = false;
   return o;
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <csignal>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,9 @@ namespace e2e {
 Model LoadWithStandardPrimitives(const std::string& file, const ModelOptions& options);
 
 // Options of the analysis commands: --set values, no duration needed.
-ModelOptions AnalysisOptions(const std::vector<std::string>& sets);
+// `rate`, when given (--rate), overrides the diagram's.
+ModelOptions AnalysisOptions(const std::vector<std::string>& sets,
+                             std::optional<double> rate = std::nullopt);
 
 // A number as CSV writes it (shortest round trip), "nan" and "inf" spelled out.
 std::string Number(double v);

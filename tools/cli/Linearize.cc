@@ -46,7 +46,7 @@ Hdf5Matrix ToHdf5(const std::string& name, const Eigen::MatrixXd& m) {
 }  // namespace
 
 int LinearizeCommand(const LinearizeArgs& a) {
-  Model m = LoadWithStandardPrimitives(a.diagram, AnalysisOptions(a.sets));
+  Model m = LoadWithStandardPrimitives(a.diagram, AnalysisOptions(a.sets, a.rate));
   std::vector<std::vector<std::pair<int, int>>> inputs;
   std::vector<SignalRef> outputs;
   for (const std::string& in : a.in) {

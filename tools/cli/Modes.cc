@@ -104,9 +104,9 @@ void PrintText(const Model& m, const LinearModel& lin, const std::vector<Mode>& 
 
 }  // namespace
 
-int ModesCommand(const std::string& diagram, const std::vector<std::string>& sets, bool json,
-                 const std::string& normalize) {
-  Model m = LoadWithStandardPrimitives(diagram, AnalysisOptions(sets));
+int ModesCommand(const std::string& diagram, const std::vector<std::string>& sets,
+                 std::optional<double> rate, bool json, const std::string& normalize) {
+  Model m = LoadWithStandardPrimitives(diagram, AnalysisOptions(sets, rate));
   const LinearModel lin = Linearize(m, {}, {});
   int other = 0;
   std::vector<Mode> modes = OscillatingModes(lin, &other);

@@ -33,7 +33,7 @@ int TfCommand(const TfArgs& a) {
     throw DiagramError({}, "--settle must be from 0 to 1e6 s");
   if (a.measure && !(a.cycles >= 1 && a.cycles < 1e6))
     throw DiagramError({}, "--cycles must be from 1 to 1e6");
-  Model m = LoadWithStandardPrimitives(a.diagram, AnalysisOptions(a.sets));
+  Model m = LoadWithStandardPrimitives(a.diagram, AnalysisOptions(a.sets, a.rate));
   if (a.fmax > m.rate / 2)
     throw DiagramError({}, fmt::format("--fmax {:g} Hz is above Nyquist ({:g} Hz at the diagram's "
                                        "rate)",

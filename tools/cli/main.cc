@@ -27,7 +27,9 @@ struct Commands {
   std::vector<std::string> modes_sets;
   bool modes_json = false;
   std::string modes_normalize;
+  std::optional<double> modes_rate;
   TfArgs tf;
+  LoopArgs loop;
   LinearizeArgs lin;
   DrawArgs draw;
   AsdArgs asd;
@@ -37,11 +39,11 @@ struct Commands {
   std::vector<std::string> merge_parts;
   std::string merge_out;
   CLI::App *run_cmd, *check_cmd, *list_cmd, *modes_cmd, *tf_cmd, *lin_cmd, *draw_cmd, *asd_cmd,
-      *plot_cmd, *sweep_cmd, *merge_cmd, *foton_cmd;
+      *plot_cmd, *sweep_cmd, *merge_cmd, *foton_cmd, *loop_cmd;
 };
 
 void AddRun(CLI::App& app, Commands& c) {
-  c.run_cmd = app.add_subcommand("run", "c.run a diagram in the time domain, probes to CSV");
+  c.run_cmd = app.add_subcommand("run", "run a diagram in the time domain, probes to CSV");
   c.run_cmd->add_option("diagram", c.run.diagram, "diagram file")->required();
   c.run_cmd->add_option("-o,--output", c.run.output, "CSV file; - or none: standard output");
   c.run_cmd->add_option("--duration", c.run.duration, "seconds (overrides the diagram's)");
@@ -82,6 +84,7 @@ void AddAnalyses(CLI::App& app, Commands& c) {
   c.modes_cmd->add_option("diagram", c.modes_file, "diagram file")->required();
   c.modes_cmd->add_flag("--json", c.modes_json, "one JSON object");
   c.modes_cmd->add_option("--set", c.modes_sets, "NAME=VALUE");
+  c.modes_cmd->add_option("--rate", c.modes_rate, "Hz (overrides the diagram's)");
   c.modes_cmd->add_option("--normalize", c.modes_normalize,
                           "STATE: scale eigenvectors so this state's component is 1");
 
@@ -102,6 +105,20 @@ void AddAnalyses(CLI::App& app, Commands& c) {
                        "--measure: seconds before demodulating (default 10)");
   c.tf_cmd->add_option("--cycles", c.tf.cycles, "--measure: periods demodulated (default 20)");
   c.tf_cmd->add_option("--set", c.tf.sets, "NAME=VALUE");
+  c.tf_cmd->add_option("--rate", c.tf.rate, "Hz (overrides the diagram's)");
+
+  c.loop_cmd = app.add_subcommand(
+      "loop", "open a loop at a connection: open-loop gain, unity-gain frequencies, margins");
+  c.loop_cmd->add_option("diagram", c.loop.diagram, "diagram file")->required();
+  c.loop_cmd->add_option("--open", c.loop.open, "BLOCK.INPUT: the connection into it is cut");
+  c.loop_cmd->add_option("--fmin", c.loop.fmin, "Hz (default 0.01)");
+  c.loop_cmd->add_option("--fmax", c.loop.fmax, "Hz (default: Nyquist)");
+  c.loop_cmd->add_option("--points", c.loop.points,
+                         "log-spaced points searched and tabulated (default 2000)");
+  c.loop_cmd->add_option("-o,--output", c.loop.output, "CSV of L, S = 1/(1+L), T = L/(1+L)");
+  c.loop_cmd->add_flag("--json", c.loop.json, "the margins as one JSON object");
+  c.loop_cmd->add_option("--rate", c.loop.rate, "Hz (overrides the diagram's)");
+  c.loop_cmd->add_option("--set", c.loop.sets, "NAME=VALUE");
 
   c.lin_cmd = app.add_subcommand(
       "linearize", "the linearized diagram's state space (A, B, C, D, dt) as JSON or HDF5");
@@ -110,6 +127,7 @@ void AddAnalyses(CLI::App& app, Commands& c) {
   c.lin_cmd->add_option("--out", c.lin.out, "BLOCK.OUTPUT: an output row of C and D (repeatable)");
   c.lin_cmd->add_option("-o,--output", c.lin.output, "ss.json (default: stdout) or ss.h5");
   c.lin_cmd->add_option("--set", c.lin.sets, "NAME=VALUE");
+  c.lin_cmd->add_option("--rate", c.lin.rate, "Hz (overrides the diagram's)");
 }
 
 void AddPictures(CLI::App& app, Commands& c) {
@@ -199,9 +217,11 @@ int Dispatch(const Commands& c) {
   if (*c.check_cmd) return Finish(CheckCommand(c.check_file, c.check_sets));
   if (*c.list_cmd) return Finish(ListCommand(c.list_type));
   if (*c.modes_cmd)
-    return Finish(ModesCommand(c.modes_file, c.modes_sets, c.modes_json, c.modes_normalize));
+    return Finish(
+        ModesCommand(c.modes_file, c.modes_sets, c.modes_rate, c.modes_json, c.modes_normalize));
   if (*c.tf_cmd) return Finish(TfCommand(c.tf));
   if (*c.lin_cmd) return Finish(LinearizeCommand(c.lin));
+  if (*c.loop_cmd) return Finish(LoopCommand(c.loop));
   if (*c.draw_cmd) return Finish(DrawCommand(c.draw));
   if (*c.asd_cmd) return Finish(AsdCommand(c.asd));
   if (*c.plot_cmd) return Finish(PlotCommand(c.plot));

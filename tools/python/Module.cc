@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "engine/analysis/Linearize.h"
+#include "engine/analysis/Loop.h"
 #include "engine/compile/Compile.h"
 #include "engine/core/Error.h"
 #include "engine/model/Scheduler.h"
@@ -399,6 +400,50 @@ class PyModel {
     return py::array_t<std::complex<double>>(h.size(), h.data());
   }
 
+  // As `e2esim loop`: the loop opened at `open`, L at f, and the margins
+  // found on `points` log-spaced frequencies from fmin to fmax.
+  py::dict Loop(const std::string& open,
+                py::array_t<double, py::array::c_style | py::array::forcecast> f, double fmin,
+                std::optional<double> fmax, int points) const {
+    Model m = LoadModel(o_.file, StandardPrimitives(), o_.For(false));
+    LoopPoint p;
+    try {
+      p = OpenLoopAt(m, open);
+    } catch (const std::invalid_argument& e) {
+      throw DiagramError({}, std::string("loop: ") + e.what());
+    }
+    const double top = fmax.value_or(m.rate / 2);
+    if (!(fmin > 0) || !(top > fmin) || top > m.rate / 2)
+      throw DiagramError(
+          {}, fmt::format("loop: need 0 < fmin < fmax <= {:g} Hz (Nyquist)", m.rate / 2));
+    if (points < 2) throw DiagramError({}, "loop: points must be at least 2");
+    std::vector<double> freqs(f.data(), f.data() + f.size());
+    for (double x : freqs)
+      if (!(x > 0) || x > m.rate / 2)
+        throw DiagramError({}, fmt::format("loop: every frequency must be in (0, {:g}] Hz "
+                                           "(Nyquist)",
+                                           m.rate / 2));
+    const auto l = LoopGain(m, p, freqs);
+    const LoopMargins margins = Margins(m, p, fmin, top, points);
+    auto rows = [](const std::vector<LoopCrossing>& v, const char* what) {
+      py::list out;
+      for (const LoopCrossing& c : v) {
+        py::dict d;
+        d["f_hz"] = c.f_hz;
+        d[what] = c.margin;
+        if (std::string(what) == "phase_margin_deg") d["phase_deg"] = c.phase_deg;
+        out.append(d);
+      }
+      return out;
+    };
+    py::dict out;
+    out["driver"] = m.SignalName(p.driver);
+    out["L"] = py::array_t<std::complex<double>>(l.size(), l.data());
+    out["unity_gain"] = rows(margins.unity_gain, "phase_margin_deg");
+    out["phase_crossover"] = rows(margins.phase_crossover, "gain_margin_db");
+    return out;
+  }
+
   PySimulator* MakeSimulator() const { return new PySimulator(o_); }
 
   double rate() const { return model_.rate; }
@@ -658,6 +703,8 @@ PYBIND11_MODULE(_e2esim, m) {
       .def("_linearize", &PyModel::Linearized, py::arg("inputs"), py::arg("outputs"))
       .def("_modes", &PyModel::Modes)
       .def("_tf", &PyModel::Tf, py::arg("input"), py::arg("output"), py::arg("f"))
+      .def("_loop", &PyModel::Loop, py::arg("open"), py::arg("f"), py::arg("fmin"), py::arg("fmax"),
+           py::arg("points"))
       .def("simulator", &PyModel::MakeSimulator, py::return_value_policy::take_ownership)
       .def_property_readonly("rate", &PyModel::rate)
       .def_property_readonly("duration", &PyModel::duration)

@@ -235,6 +235,16 @@ class Model:
         frequencies f [Hz] (complex array), as `e2esim tf`."""
         return self._m._tf(_name("input", input), _name("output", output), _frequencies("f", f))
 
+    def loop(self, open, f, fmin=0.01, fmax=None, points=2000):
+        """The loop opened at the input `open` (as `e2esim loop`): a dict with
+        the open-loop gain L = -y/d at the frequencies f [Hz] ("L", complex),
+        the signal y that fed `open` ("driver"), and the margins found from
+        fmin to fmax (default Nyquist): "unity_gain" (f_hz, phase_margin_deg,
+        phase_deg) and "phase_crossover" (f_hz, gain_margin_db). The
+        sensitivity is 1/(1 + L), the complementary sensitivity L/(1 + L)."""
+        return self._m._loop(_name("open", open), _frequencies("f", f), float(fmin),
+                             None if fmax is None else float(fmax), int(points))
+
     def __repr__(self):
         return f"Model('{self.file}': {len(self.blocks)} blocks at {self.rate:g} Hz)"
 
