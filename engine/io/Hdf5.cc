@@ -234,6 +234,24 @@ std::vector<double> ReadHdf5Values(const std::string& path, const std::string& d
   return ReadHdf5Numbers(path, dataset, nullptr, true);
 }
 
+std::vector<std::string> ListHdf5Datasets(const std::string& path) {
+  Quiet();
+  const Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (file.id < 0) throw std::runtime_error("'" + path + "' is not a readable HDF5 file");
+  std::vector<std::string> names;
+  H5Literate(
+      file.id, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t group, const char* name, const H5L_info_t*, void* out) -> herr_t {
+        H5O_info_t info;
+        if (H5Oget_info_by_name(group, name, &info, H5P_DEFAULT) >= 0 &&
+            info.type == H5O_TYPE_DATASET)
+          static_cast<std::vector<std::string>*>(out)->push_back(name);
+        return 0;
+      },
+      &names);
+  return names;
+}
+
 std::string ReadHdf5RootText(const std::string& path, const std::string& attribute) {
   Quiet();
   const Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};

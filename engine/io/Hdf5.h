@@ -133,6 +133,9 @@ std::vector<double> ReadHdf5Dataset(const std::string& path, const std::string& 
 std::vector<double> ReadHdf5Values(const std::string& path, const std::string& dataset);
 std::vector<double> ReadHdf5Numbers(const std::string& path, const std::string& dataset, double* dx,
                                     bool any_rank, size_t first = 0, size_t* declared = nullptr);
+// The names of the datasets in the file's root group, in name order.
+// Throws std::runtime_error for a file it cannot read.
+std::vector<std::string> ListHdf5Datasets(const std::string& path);
 // A text attribute of the file's root group (a sweep's "status"), or ""
 // where there is none. Throws std::runtime_error for a file it cannot read.
 std::string ReadHdf5RootText(const std::string& path, const std::string& attribute);

@@ -1,81 +1,272 @@
-// e2esim asd: Welch amplitude spectral densities of a run's columns.
+// e2esim asd, csd, coherence, tfestimate: Welch estimates of a run's
+// signals, read from its CSV or its HDF5 file.
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
+#include <complex>
 #include <sstream>
 
-#include "engine/analysis/Linearize.h"
-#include "engine/analysis/Measure.h"
 #include "engine/analysis/Spectrum.h"
 #include "engine/core/Catalogue.h"
 #include "engine/io/Csv.h"
+#include "engine/io/Hdf5.h"
 #include "tools/cli/Common.h"
 
 namespace e2e {
 
-int AsdCommand(const AsdArgs& a) {
-  // The options first: their mistakes are the command line's, not the file's.
+namespace {
+
+// A run's signals, evenly sampled at dt.
+struct Series {
+  double dt = 0;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+};
+
+std::vector<std::string> Split(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// `want` empty: every signal.
+Series ReadCsvSeries(const std::string& path, const std::vector<std::string>& want) {
+  const CsvTable t = ReadCsv(path, true);
+  const SourceLocation at{path, 1};
+  if (t.names.empty() || t.names[0] != "t")
+    throw DiagramError(at, "a run's CSV starts with the column t (this one: '" +
+                               (t.names.empty() ? "" : t.names[0]) + "')");
+  if (t.names.size() < 2) throw DiagramError(at, "no signal columns besides t");
+  std::vector<size_t> cols;
+  for (const std::string& w : want) {
+    const auto it = std::find(t.names.begin() + 1, t.names.end(), w);
+    if (it == t.names.end()) {
+      const std::vector<std::string> have(t.names.begin() + 1, t.names.end());
+      const std::string near = NearestName(w, have);
+      throw DiagramError(
+          at, "no column '" + w + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
+    }
+    cols.push_back(static_cast<size_t>(it - t.names.begin()));
+  }
+  if (want.empty())
+    for (size_t c = 1; c < t.names.size(); ++c) cols.push_back(c);
+  // The rows where every column asked for has a value (probes with `every`
+  // leave gaps).
+  std::vector<size_t> rows;
+  for (size_t r = 0; r < t.rows(); ++r) {
+    bool all = !std::isnan(t.columns[0][r]);
+    for (size_t c : cols) all &= !std::isnan(t.columns[c][r]);
+    if (all) rows.push_back(r);
+  }
+  if (rows.size() < 8) throw DiagramError(at, "fewer than 8 rows with every column recorded");
+  Series s;
+  s.dt = t.columns[0][rows[1]] - t.columns[0][rows[0]];
+  if (!(s.dt > 0)) throw DiagramError(at, "t must increase");
+  for (size_t i = 1; i < rows.size(); ++i)
+    if (std::fabs(t.columns[0][rows[i]] - t.columns[0][rows[i - 1]] - s.dt) > 1e-6 * s.dt)
+      throw DiagramError({path, static_cast<int>(rows[i]) + 2},
+                         "the rows are not evenly spaced in t (columns recorded with different "
+                         "every?)");
+  for (size_t c : cols) {
+    s.names.push_back(t.names[c]);
+    std::vector<double> x;
+    for (size_t r : rows) x.push_back(t.columns[c][r]);
+    s.columns.push_back(std::move(x));
+  }
+  return s;
+}
+
+// An HDF5 file as `e2esim run` writes it: one dataset per probe, its
+// sample spacing in the attribute dx.
+Series ReadHdf5Series(const std::string& path, const std::vector<std::string>& want) {
+  const SourceLocation at{path, 0};
+  std::vector<std::string> names = want;
+  try {
+    if (names.empty()) names = ListHdf5Datasets(path);
+    Series s;
+    for (const std::string& n : names) {
+      double dx = 0;
+      std::vector<double> x = ReadHdf5Dataset(path, n, &dx);
+      if (!(dx > 0)) {
+        if (!want.empty())
+          throw DiagramError(at, "the dataset '" + n +
+                                     "' has no sample spacing (its attribute dx): not a run's "
+                                     "series");
+        continue;  // not a probe's series
+      }
+      if (s.names.empty()) s.dt = dx;
+      if (std::fabs(dx - s.dt) > 1e-9 * s.dt ||
+          x.size() != (s.columns.empty() ? x.size() : s.columns[0].size()))
+        throw DiagramError(at, fmt::format("the datasets '{}' and '{}' are sampled differently "
+                                           "(dx {:g} and {:g} s, {} and {} samples): choose the "
+                                           "ones to take together with --channels",
+                                           s.names[0], n, s.dt, dx, s.columns[0].size(), x.size()));
+      s.names.push_back(n);
+      s.columns.push_back(std::move(x));
+    }
+    if (s.names.empty()) throw DiagramError(at, "no dataset with a sample spacing (dx)");
+    if (s.columns[0].size() < 8) throw DiagramError(at, "fewer than 8 samples");
+    return s;
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const DiagramError*>(&e)) throw;
+    throw DiagramError(at, e.what());
+  }
+}
+
+Series ReadSeries(const std::string& path, const std::vector<std::string>& want) {
+  return IsHdf5File(path) ? ReadHdf5Series(path, want) : ReadCsvSeries(path, want);
+}
+
+WelchOptions Options(const SpectrumArgs& a) {
   if (a.segment < 0) throw DiagramError({"--segment", 0}, "must be a positive number of samples");
   if (a.segment > 0 && a.segment < 4)
     throw DiagramError({"--segment", 0}, "a segment needs at least 4 samples");
   if (!(a.overlap >= 0 && a.overlap < 1))
     throw DiagramError({"--overlap", 0}, "must be at least 0 and below 1");
-  const std::vector<std::string> windows = {"hann", "hamming", "blackman", "rect"};
-  if (std::find(windows.begin(), windows.end(), a.window) == windows.end())
-    throw DiagramError({"--window", 0},
-                       "unknown window '" + a.window + "' (hann, hamming, blackman, rect)" +
-                           (NearestName(a.window, windows).empty()
-                                ? ""
-                                : "; did you mean '" + NearestName(a.window, windows) + "'?"));
-  const CsvTable t = ReadCsv(a.run, true);
-  const SourceLocation at{a.run, 1};
-  if (t.names.empty() || t.names[0] != "t")
-    throw DiagramError(at, "a run's CSV starts with the column t (this one: '" +
-                               (t.names.empty() ? "" : t.names[0]) + "')");
-  if (t.names.size() < 2) throw DiagramError(at, "no signal columns besides t");
-  // The rows where every column has a value (probes with `every` leave gaps).
-  std::vector<size_t> rows;
-  for (size_t r = 0; r < t.rows(); ++r) {
-    bool all = true;
-    for (size_t c = 0; c < t.names.size(); ++c) all &= !std::isnan(t.columns[c][r]);
-    if (all) rows.push_back(r);
-  }
-  if (rows.size() < 8) throw DiagramError(at, "fewer than 8 rows with every column recorded");
-  const double dt = t.columns[0][rows[1]] - t.columns[0][rows[0]];
-  for (size_t i = 1; i < rows.size(); ++i)
-    if (std::fabs(t.columns[0][rows[i]] - t.columns[0][rows[i - 1]] - dt) > 1e-6 * dt)
-      throw DiagramError({a.run, static_cast<int>(rows[i]) + 2},
-                         "the rows are not evenly spaced in t (columns recorded with different "
-                         "every?)");
-  if (!(dt > 0)) throw DiagramError(at, "t must increase");
+  if (!(a.settle >= 0) || !std::isfinite(a.settle))
+    throw DiagramError({"--settle", 0}, "must be 0 or more seconds");
+  if (a.prewhiten < 0 || a.prewhiten > 8)
+    throw DiagramError({"--prewhiten", 0}, "the order of differences must be from 0 to 8");
   WelchOptions o;
   o.segment = static_cast<size_t>(std::max(0L, a.segment));
   o.overlap = a.overlap;
   o.window = a.window;
-  std::vector<Spectrum> spectra;
-  for (size_t c = 1; c < t.names.size(); ++c) {
-    std::vector<double> x;
-    for (size_t r : rows) x.push_back(t.columns[c][r]);
-    try {
-      spectra.push_back(WelchAsd(x, 1 / dt, o));
-    } catch (const std::invalid_argument& e) {
-      throw DiagramError({"--segment", 0}, e.what());
+  o.average = a.average;
+  o.detrend = a.detrend;
+  for (const auto& [what, value, known] :
+       {std::tuple<const char*, std::string, std::vector<std::string>>{
+            "--window", a.window, {"hann", "hamming", "blackman", "rect"}},
+        {"--average", a.average, {"mean", "median"}},
+        {"--detrend", a.detrend, {"constant", "linear", "none"}}}) {
+    if (std::find(known.begin(), known.end(), value) != known.end()) continue;
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    const std::string near = NearestName(value, known);
+    throw DiagramError({what, 0}, "unknown " + std::string(what + 2) + " '" + value + "' (" + list +
+                                      ")" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
+  }
+  return o;
+}
+
+// The series after --settle and --prewhiten (N-th differences).
+std::vector<double> Conditioned(const std::vector<double>& x, double dt, const SpectrumArgs& a,
+                                const std::string& name) {
+  const size_t drop = static_cast<size_t>(std::llround(a.settle / dt));
+  if (drop + 8 > x.size())
+    throw DiagramError({"--settle", 0},
+                       fmt::format("{:g} s leaves fewer than 8 samples of '{}' ({} samples of "
+                                   "{:g} s)",
+                                   a.settle, name, x.size(), dt));
+  std::vector<double> y(x.begin() + static_cast<long>(drop), x.end());
+  for (int k = 0; k < a.prewhiten; ++k) {
+    for (size_t i = 0; i + 1 < y.size(); ++i) y[i] = y[i + 1] - y[i];
+    y.pop_back();
+  }
+  return y;
+}
+
+// |1 − e^{−i2πf·dt}|^(2N): what N differences multiply a density by.
+double Whitening(double f, double dt, int n) {
+  return std::pow(2 * std::sin(M_PI * f * dt), 2 * n);
+}
+
+CrossSpectrum Cross(const Series& s, size_t i, size_t j, const SpectrumArgs& a,
+                    const WelchOptions& o) {
+  const std::vector<double> x = Conditioned(s.columns[i], s.dt, a, s.names[i]);
+  try {
+    if (i == j) return WelchCsd(x, x, 1 / s.dt, o);
+    const std::vector<double> y = Conditioned(s.columns[j], s.dt, a, s.names[j]);
+    return WelchCsd(x, y, 1 / s.dt, o);
+  } catch (const std::invalid_argument& e) {
+    throw DiagramError({"--segment", 0}, e.what());
+  }
+}
+
+// The bins reported: all, or from the first above DC when prewhitened (the
+// density divided by |1 − e^{−iω}|^(2N) is undefined at f = 0).
+size_t FirstBin(const SpectrumArgs& a) { return a.prewhiten > 0 ? 1 : 0; }
+
+size_t Index(const Series& s, const std::string& name, const char* option) {
+  const auto it = std::find(s.names.begin(), s.names.end(), name);
+  if (it == s.names.end()) throw DiagramError({option, 0}, "no signal '" + name + "'");
+  return static_cast<size_t>(it - s.names.begin());
+}
+
+}  // namespace
+
+int AsdCommand(const SpectrumArgs& a) {
+  const WelchOptions o = Options(a);
+  const Series s = ReadSeries(a.file, Split(a.channels));
+  std::vector<CrossSpectrum> spectra;
+  for (size_t c = 0; c < s.names.size(); ++c) spectra.push_back(Cross(s, c, c, a, o));
+  std::string out = "f";
+  for (const std::string& n : s.names) out += "," + n + (a.rms ? "," + n + "_rms" : "");
+  out += "\n";
+  const size_t bins = spectra[0].f.size();
+  // The density of each bin, and (--rms) the RMS of the band from that bin
+  // to the top, integrated from high frequency down: Σ density·df.
+  std::vector<std::vector<double>> psd(spectra.size(), std::vector<double>(bins)),
+      rms(spectra.size(), std::vector<double>(bins));
+  const double df = spectra[0].f.size() > 1 ? spectra[0].f[1] - spectra[0].f[0] : 0;
+  for (size_t c = 0; c < spectra.size(); ++c) {
+    for (size_t j = FirstBin(a); j < bins; ++j)
+      psd[c][j] = spectra[c].p[j].real() /
+                  (a.prewhiten ? Whitening(spectra[c].f[j], s.dt, a.prewhiten) : 1.0);
+    double total = 0;
+    for (size_t j = bins; j-- > FirstBin(a);) {
+      total += psd[c][j] * df;
+      rms[c][j] = std::sqrt(total);
     }
   }
-  std::string out = "f";
-  for (size_t c = 1; c < t.names.size(); ++c) out += "," + t.names[c];
-  out += "\n";
-  for (size_t j = 0; j < spectra[0].f.size(); ++j) {
+  for (size_t j = FirstBin(a); j < bins; ++j) {
     out += Number(spectra[0].f[j]);
-    for (const Spectrum& s : spectra) out += "," + Number(s.asd[j]);
+    for (size_t c = 0; c < spectra.size(); ++c) {
+      out += "," + Number(std::sqrt(psd[c][j]));
+      if (a.rms) out += "," + Number(rms[c][j]);
+    }
     out += "\n";
+  }
+  WriteOut(a.output, out);
+  return 0;
+}
+
+int CrossCommand(const SpectrumArgs& a, const std::string& kind) {
+  if (a.x.empty() || a.y.empty())
+    throw DiagramError({}, kind + " needs --x SIGNAL and --y SIGNAL (from x to y)");
+  const WelchOptions o = Options(a);
+  const Series s = ReadSeries(a.file, {a.x, a.y});
+  const size_t i = Index(s, a.x, "--x"), j = Index(s, a.y, "--y");
+  const CrossSpectrum pxy = Cross(s, i, j, a, o);
+  std::string out = kind == "csd"         ? "f,re,im,mag,phase_deg\n"
+                    : kind == "coherence" ? "f,coherence\n"
+                                          : "f,mag,phase_deg,re,im,coherence\n";
+  CrossSpectrum pxx, pyy;
+  if (kind != "csd") {
+    pxx = Cross(s, i, i, a, o);
+    pyy = Cross(s, j, j, a, o);
+  }
+  for (size_t k = FirstBin(a); k < pxy.f.size(); ++k) {
+    const double f = pxy.f[k];
+    const double white = a.prewhiten ? Whitening(f, s.dt, a.prewhiten) : 1.0;
+    const std::complex<double> p = pxy.p[k] / white;
+    if (kind == "csd") {
+      out += fmt::format("{},{},{},{},{}\n", Number(f), Number(p.real()), Number(p.imag()),
+                         Number(std::abs(p)), Number(std::arg(p) * 180 / M_PI));
+      continue;
+    }
+    const double xx = pxx.p[k].real(), yy = pyy.p[k].real();
+    const double coherence = std::norm(pxy.p[k]) / (xx * yy);
+    if (kind == "coherence") {
+      out += fmt::format("{},{}\n", Number(f), Number(coherence));
+    } else {
+      const std::complex<double> h = pxy.p[k] / xx;  // x → y: Pxy/Pxx
+      out += fmt::format("{},{},{},{},{},{}\n", Number(f), Number(std::abs(h)),
+                         Number(std::arg(h) * 180 / M_PI), Number(h.real()), Number(h.imag()),
+                         Number(coherence));
+    }
   }
   WriteOut(a.output, out);
   return 0;

@@ -69,13 +69,21 @@ struct DrawArgs {
 };
 int DrawCommand(const DrawArgs& args);
 
-struct AsdArgs {
-  std::string run, output;
+// asd, csd, coherence, tfestimate: a run's CSV or HDF5 file.
+struct SpectrumArgs {
+  std::string file, output;
+  std::string channels;  // asd: comma-separated signals (empty: all)
+  std::string x, y;      // the others: from x to y
   long segment = 0;
   double overlap = 0.5;
-  std::string window = "hann";
+  std::string window = "hann", average = "mean", detrend = "constant";
+  double settle = 0;  // seconds dropped from the start
+  int prewhiten = 0;  // N-th differences before, divided out after
+  bool rms = false;   // asd: the cumulative RMS beside each ASD
 };
-int AsdCommand(const AsdArgs& args);
+int AsdCommand(const SpectrumArgs& args);
+// kind: "csd", "coherence" or "tfestimate".
+int CrossCommand(const SpectrumArgs& args, const std::string& kind);
 
 struct PlotArgs {
   std::vector<std::string> files;

@@ -32,14 +32,15 @@ struct Commands {
   LoopArgs loop;
   LinearizeArgs lin;
   DrawArgs draw;
-  AsdArgs asd;
+  SpectrumArgs asd, csd, coherence, tfestimate;
   PlotArgs plot;
   SweepArgs sweep;
   FotonArgs foton;
   std::vector<std::string> merge_parts;
   std::string merge_out;
   CLI::App *run_cmd, *check_cmd, *list_cmd, *modes_cmd, *tf_cmd, *lin_cmd, *draw_cmd, *asd_cmd,
-      *plot_cmd, *sweep_cmd, *merge_cmd, *foton_cmd, *loop_cmd;
+      *plot_cmd, *sweep_cmd, *merge_cmd, *foton_cmd, *loop_cmd, *csd_cmd, *coherence_cmd,
+      *tfestimate_cmd;
 };
 
 void AddRun(CLI::App& app, Commands& c) {
@@ -139,13 +140,40 @@ void AddPictures(CLI::App& app, Commands& c) {
                          "c.draw box instances N levels down as single nodes");
   c.draw_cmd->add_option("--set", c.draw.sets, "NAME=VALUE");
 
-  c.asd_cmd = app.add_subcommand("asd", "Welch amplitude spectral densities of a run's columns");
-  c.asd_cmd->add_option("run", c.asd.run, "CSV written by e2esim run")->required();
-  c.asd_cmd->add_option("-o,--output", c.asd.output, "CSV file (default: stdout)");
-  c.asd_cmd->add_option("--segment", c.asd.segment,
-                        "samples per segment (default: about 8 segments)");
-  c.asd_cmd->add_option("--overlap", c.asd.overlap, "fraction (default 0.5)");
-  c.asd_cmd->add_option("--window", c.asd.window, "hann (default), hamming, blackman, rect");
+  auto spectrum = [](CLI::App* cmd, SpectrumArgs& s) {
+    cmd->add_option("file", s.file, "CSV or HDF5 written by e2esim run")->required();
+    cmd->add_option("-o,--output", s.output, "CSV file (default: stdout)");
+    cmd->add_option("--segment", s.segment, "samples per segment (default: about 8 segments)");
+    cmd->add_option("--overlap", s.overlap, "fraction (default 0.5)");
+    cmd->add_option("--window", s.window, "hann (default), hamming, blackman, rect");
+    cmd->add_option("--average", s.average, "mean (default) or median of the segments");
+    cmd->add_option("--detrend", s.detrend, "constant (default), linear or none, per segment");
+    cmd->add_option("--settle", s.settle, "seconds dropped from the start (default 0)");
+    cmd->add_option("--prewhiten", s.prewhiten,
+                    "N: take N-th differences first, divide them out after (steep spectra)");
+  };
+  c.asd_cmd = app.add_subcommand("asd", "Welch amplitude spectral densities of a run's signals");
+  spectrum(c.asd_cmd, c.asd);
+  c.asd_cmd->add_option("--channels", c.asd.channels, "a,b,...: the signals (default: all)");
+  c.asd_cmd->add_flag("--rms", c.asd.rms,
+                      "the cumulative RMS beside each ASD, integrated from high frequency down");
+  struct Cross {
+    const char* name;
+    const char* help;
+    CLI::App** cmd;
+    SpectrumArgs* args;
+  };
+  for (const Cross& x :
+       {Cross{"csd", "Welch cross spectral density of two signals", &c.csd_cmd, &c.csd},
+        Cross{"coherence", "magnitude-squared coherence of two signals", &c.coherence_cmd,
+              &c.coherence},
+        Cross{"tfestimate", "transfer function from --x to --y estimated as Pxy/Pxx",
+              &c.tfestimate_cmd, &c.tfestimate}}) {
+    *x.cmd = app.add_subcommand(x.name, x.help);
+    spectrum(*x.cmd, *x.args);
+    (*x.cmd)->add_option("--x", x.args->x, "SIGNAL: the input")->required();
+    (*x.cmd)->add_option("--y", x.args->y, "SIGNAL: the output")->required();
+  }
 
   c.plot_cmd = app.add_subcommand("plot", "PNG of time series, ASDs or Bode plots");
   c.plot_cmd->add_option("files", c.plot.files, "CSV files of one kind")->required();
@@ -224,6 +252,9 @@ int Dispatch(const Commands& c) {
   if (*c.loop_cmd) return Finish(LoopCommand(c.loop));
   if (*c.draw_cmd) return Finish(DrawCommand(c.draw));
   if (*c.asd_cmd) return Finish(AsdCommand(c.asd));
+  if (*c.csd_cmd) return Finish(CrossCommand(c.csd, "csd"));
+  if (*c.coherence_cmd) return Finish(CrossCommand(c.coherence, "coherence"));
+  if (*c.tfestimate_cmd) return Finish(CrossCommand(c.tfestimate, "tfestimate"));
   if (*c.plot_cmd) return Finish(PlotCommand(c.plot));
   if (*c.sweep_cmd) return Finish(SweepCommand(c.sweep));
   if (*c.merge_cmd) return Finish(MergeCommand(c.merge_parts, c.merge_out));
