@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <optional>
 
 #include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
@@ -22,6 +23,7 @@
 #include "engine/io/Csv.h"
 #include "engine/io/ReadFile.h"
 #include "primitives/support/AsdTarget.h"
+#include "primitives/support/DesignCache.h"
 #include "primitives/support/NoiseShaping.h"
 #include "primitives/support/Random.h"
 
@@ -135,19 +137,24 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   // Designs take up to a second; a diagram often uses one target many times.
   static std::mutex mutex;
   static std::map<std::string, ShapingFilter> cache;
-  std::string key =
-      fmt::format("{}|{}|{}|{}|{:.17g}|{:.17g}|{:.17g}", p.Text("model"), p.Text("asd"),
-                  p.Text("asd_file"), c.dir, c.rate, fmin, target.scale);
+  // The key: what the design follows from — the target, the rate and fmin —
+  // and the design's version (kShapingDesignVersion, raised whenever the
+  // fit changes): kept in memory for this run and, between runs, in the
+  // user's cache folder (primitives/support/DesignCache.h).
+  const std::string key = fmt::format("shaping design {} | {} | rate {:.17g} | fmin {:.17g}",
+                                      kShapingDesignVersion, target.Key(), c.rate, fmin);
   ShapingFilter filter;
   {
     std::lock_guard<std::mutex> lock(mutex);
     auto it = cache.find(key);
     if (it == cache.end()) {
       try {
-        it = cache
-                 .emplace(key,
-                          DesignShapingFilter([&](double f) { return target(f); }, c.rate, fmin))
-                 .first;
+        std::optional<ShapingFilter> kept = CachedShapingFilter(key);
+        if (!kept) {
+          kept = DesignShapingFilter([&](double f) { return target(f); }, c.rate, fmin);
+          CacheShapingFilter(key, *kept);
+        }
+        it = cache.emplace(key, *kept).first;
       } catch (const std::invalid_argument& e) {
         throw ParamError(p.Given("model") ? "model"
                          : p.Given("asd") ? "asd"

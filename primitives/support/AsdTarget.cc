@@ -1,5 +1,7 @@
 #include "primitives/support/AsdTarget.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -65,6 +67,12 @@ AsdTarget AsdTarget::Peterson(const std::string& model) {
   AsdTarget t;
   t.model_ = model;
   return t;
+}
+
+std::string AsdTarget::Key() const {
+  std::string k = fmt::format("model={} scale={:.17g} points=", model_, scale);
+  for (const auto& [f, a] : points_) k += fmt::format("{:.17g}:{:.17g} ", f, a);
+  return k;
 }
 
 double AsdTarget::operator()(double f) const {

@@ -19,6 +19,9 @@ class AsdTarget {
 
   double operator()(double f) const;  // units/√Hz
   double scale = 1;
+  // Everything the target's values follow from, as text (the model's name
+  // or every point to the bit, and the scale): equal keys, equal targets.
+  std::string Key() const;
 
  private:
   std::vector<std::pair<double, double>> points_;  // log10 f, log10 asd

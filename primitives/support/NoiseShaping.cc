@@ -174,14 +174,22 @@ struct ShapingFit {
   void Evaluate(int np, Eigen::VectorXd& r, Eigen::MatrixXd* jac) const {
     r.resize(m);
     if (jac) jac->setZero(m, np);
+    // Each pair's corner and Q once, not at every point of the grid.
+    std::vector<double> f0s, qs;
+    for (const auto* list : {&fit.zeros, &fit.poles})
+      for (const Pair& p : *list) {
+        f0s.push_back(std::pow(10.0, p.lf));
+        qs.push_back(std::pow(10.0, p.lq));
+      }
     for (size_t i = 0; i < m; ++i) {
       double v = fit.log_gain;
       int col = 1;
+      size_t k = 0;
       for (int side = 0; side < 2; ++side) {
         const auto& list = side == 0 ? fit.zeros : fit.poles;
         const double sign = side == 0 ? 1.0 : -1.0;
-        for (const Pair& p : list) {
-          const double x = fa[i] / std::pow(10.0, p.lf), q = std::pow(10.0, p.lq);
+        for (size_t n = 0; n < list.size(); ++n, ++k) {
+          const double x = fa[i] / f0s[k], q = qs[k];
           const double re = 1 - x * x, xq = x / q;
           const double d = re * re + xq * xq;
           v += sign * 0.5 * std::log10(d);

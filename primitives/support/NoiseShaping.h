@@ -28,6 +28,10 @@
 
 namespace e2e {
 
+// Raised whenever DesignShapingFilter's result can change: designs kept
+// between runs (DesignCache.h) carry it in their key.
+constexpr int kShapingDesignVersion = 1;
+
 struct ShapingFilter {
   Cascade cascade;
   double max_error_db = 0;  // over [3·fmin, rate/4], where the design is accurate

@@ -2,6 +2,8 @@
 #include <sys/resource.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numeric>
 
 #include "engine/analysis/Spectrum.h"
@@ -156,6 +158,53 @@ TEST(SeismicNoise, AnImpossibleTargetIsRefusedOrFollowedNeverEmpty) {
   <probe name="g" signal="g.out"/></diagram>)");
   const CliResult r = RunCli("run " + path + " -o " + TempDir() + "/o.csv");
   EXPECT_TRUE(r.status == 0 || r.status == 2) << r.status << r.err;
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+
+// A shaping filter's design is kept between runs (E2ESIM_CACHE): the second
+// run reads it back to the bit; a damaged file is designed again and
+// rewritten; "off" keeps nothing.
+TEST(SeismicNoise, ADesignKeptBetweenRunsIsTheDesignToTheBit) {
+  namespace fs = std::filesystem;
+  const std::string d = WriteTemp("ground.xml", R"(<diagram name="g" rate="512" duration="0.5">
+    <block name="ground" type="SeismicNoise"><param name="model" value="NHNM"/>
+      <param name="fmin" value="0.05"/></block>
+    <probe name="x" signal="ground.out"/></diagram>)");
+  const fs::path cache = fs::path(d).parent_path() / "design-cache";
+  fs::remove_all(cache);
+  // RunCli's environment is this process's. Designed with no cache at all:
+  ASSERT_EQ(setenv("E2ESIM_CACHE", "off", 1), 0);
+  const CliResult first = RunCli("run " + d + " --quiet -o -");
+  ASSERT_EQ(first.status, 0) << first.err;
+  ASSERT_EQ(setenv("E2ESIM_CACHE", cache.string().c_str(), 1), 0);
+  const CliResult designed = RunCli("run " + d + " --quiet -o -");
+  ASSERT_EQ(designed.status, 0) << designed.err;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(cache)) files.push_back(e.path());
+  ASSERT_EQ(files.size(), 1u);
+  std::ifstream in(files[0]);
+  std::string whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(whole.rfind("e2esim shaping filter v1\nkey shaping design", 0), 0u) << whole;
+  EXPECT_NE(whole.find("model=NHNM"), std::string::npos) << whole;
+  const CliResult read = RunCli("run " + d + " --quiet -o -");
+  EXPECT_EQ(read.out, designed.out);
+  EXPECT_EQ(read.out, first.out);  // as designed without the cache
+  // Damaged (cut short): designed again, the same, and the file whole again.
+  std::ofstream(files[0]) << whole.substr(0, whole.size() / 2);
+  const CliResult again = RunCli("run " + d + " --quiet -o -");
+  EXPECT_EQ(again.out, first.out);
+  std::ifstream back(files[0]);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(back)), std::istreambuf_iterator<char>()),
+            whole);
+  // off: nothing is kept.
+  fs::remove_all(cache);
+  ASSERT_EQ(setenv("E2ESIM_CACHE", "off", 1), 0);
+  EXPECT_EQ(RunCli("run " + d + " --quiet -o -").out, first.out);
+  EXPECT_FALSE(fs::exists(cache));
+  unsetenv("E2ESIM_CACHE");
 }
 
 }  // namespace e2e::test

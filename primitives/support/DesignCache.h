@@ -1,0 +1,24 @@
+// Designs that take long to compute (a SeismicNoise's shaping filter: up to
+// a second of fitting) kept between runs, in the user's cache folder.
+//
+// Where: $E2ESIM_CACHE if set ("off": no cache), else
+// $XDG_CACHE_HOME/e2esim, else $HOME/.cache/e2esim. Each design is one text
+// file named by a hash of its key; the file holds the whole key and the
+// numbers in %.17g, so what is read back is the design to the bit, and a
+// file of another key, a partial or a damaged one is ignored (and the
+// design computed again). Writes go to a temporary file renamed into place,
+// so runs in parallel never read half a file. A folder that cannot be
+// written is no error: the design is computed each time, as without a cache.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "primitives/support/NoiseShaping.h"
+
+namespace e2e {
+
+std::optional<ShapingFilter> CachedShapingFilter(const std::string& key);
+void CacheShapingFilter(const std::string& key, const ShapingFilter& filter);
+
+}  // namespace e2e
