@@ -4,8 +4,10 @@
 
      Both test masses hang from their suspensions, their suspension points
      moved by independent ground motion (Peterson's low-noise model). The
-     cavity starts a quarter wavelength from resonance, dark, and the
-     mirrors' swinging sweeps it through the resonances. The PDH error
+     cavity starts a quarter wavelength from the carrier's resonance: the
+     carrier is dark there, but the sidebands resonate (5.26 W circulating,
+     2.6e-5 W transmitted at t = 0, against 6.3e-4 W transmitted at lock),
+     and the mirrors' swinging sweeps it through the resonances. The PDH error
      signal pdh_I (about 9e8 W/m) is read by a servo filter whose force
      drives the ETM's coils, limited to ±1 mN; the servo is switched in when
      the transmitted power rises above 2e-4 W (a third of its peak) and out

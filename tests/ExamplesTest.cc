@@ -71,7 +71,9 @@ TEST(Examples, ArmLockAcquiresAndHolds) {
   ASSERT_GT(last, 0u);
   EXPECT_EQ(locked[last], 1);
   EXPECT_LT(time[last], 90);  // acquired with half a minute to spare
-  EXPECT_GT(time[last], 1);   // not at once: the cavity starts dark
+  EXPECT_GT(time[last], 1);   // not at once: the cavity starts dark for the carrier
+  // ... where the sidebands resonate, as the example's comment says.
+  EXPECT_NEAR(power[0], 2.63e-5, 0.005e-5);
   // The carrier's steady transmitted power at resonance (T_in = 0.03,
   // T_end = 5e-6, 1 W, Γ = 0.3).
   const double r = std::sqrt((1 - 0.03) * (1 - 5e-6));
@@ -193,6 +195,31 @@ TEST(Examples, MultirateLoopIsTheSampledLoop) {
                    TempDir() + "/m.csv")
                 .status,
             0);
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+
+// docs/multirate.md quotes the phase the 2048 Hz loop's real-time filters
+// add at 42 and 100 Hz against the single-rate loop (the x loop, as
+// `e2esim tf examples/multirate_sos.xml --set close=0 --in ctrl.output.C1
+// --out ctrl.control.C1` gives it): these numbers.
+TEST(Examples, TheMultirateLoopsPhaseIsTheOneTheDocsQuote) {
+  auto phase = [](std::map<std::string, std::string> sets, double f) {
+    ModelOptions o;
+    o.need_duration = false;
+    o.sets = {{"close", "0"}};
+    for (auto& [k, v] : sets) o.sets[k] = v;
+    Model model = LoadModel(E2ESIM_EXAMPLES "/multirate_sos.xml", StandardPrimitives(), o);
+    const auto h = FrequencyResponse(model, model.FindInputs("ctrl.output.C1"),
+                                     *model.FindAnyOutput("ctrl.control.C1"), {f});
+    return std::arg(h[0]) * 180 / M_PI;
+  };
+  const std::map<std::string, std::string> one_rate = {{"ctrl_rate", "65536"},
+                                                       {"rate_filter", "none"}};
+  EXPECT_NEAR(phase({}, 42) - phase(one_rate, 42), -9.67, 0.005);
+  EXPECT_NEAR(phase({}, 100) - phase(one_rate, 100), -23.30, 0.005);
 }
 
 }  // namespace e2e::test
