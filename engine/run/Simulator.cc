@@ -152,12 +152,13 @@ FlushSubnormals::~FlushSubnormals() = default;
 
 void RunModel(const Model& model, Simulator& sim, const std::function<void(long)>& record,
               const std::function<void(long)>& progress, ProbeValues* values,
-              std::optional<std::uint64_t> seed) {
+              std::optional<std::uint64_t> seed, const RunState* start) {
   const FlushSubnormals flush;
   if (seed)
     sim.Reset(*seed);
   else
     sim.Reset();
+  if (start) sim.Restore(*start);
   // The probed values are checked every step, before they are recorded;
   // everything else every 256 steps, from a saved state. When a check fails,
   // the run goes back to that state and steps one at a time to name the

@@ -116,10 +116,11 @@ class FlushSubnormals {
 // with a RunError that names the first signal that had one and its step;
 // `record` never sees a probed value that is not finite.
 // With `values`, they are brought to each step before `record` (Probes.h).
-// The run starts from Reset(), or Reset(*seed) when given.
+// The run starts from Reset(), or Reset(*seed) when given; then from
+// `start` when given (a state Save() gave: the diagram at rest, Rest.h).
 class ProbeValues;
 void RunModel(const Model& model, Simulator& sim, const std::function<void(long)>& record,
               const std::function<void(long)>& progress = nullptr, ProbeValues* values = nullptr,
-              std::optional<std::uint64_t> seed = {});
+              std::optional<std::uint64_t> seed = {}, const RunState* start = nullptr);
 
 }  // namespace e2e

@@ -23,6 +23,7 @@ struct RunArgs {
   bool float32 = false;         // HDF5: store the probes as float32 (lossy)
   std::string batch = "exact";  // engine/compile/Batch.h: exact, fast or off
   int threads = 1;
+  std::string start = "initial";  // initial (the diagram's own state) or rest (Rest.h)
 };
 
 int RunCommand(const RunArgs& args);

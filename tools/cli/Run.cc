@@ -9,6 +9,7 @@
 #include <iostream>
 #include <optional>
 
+#include "engine/analysis/Rest.h"
 #include "engine/compile/Compile.h"
 #include "engine/io/Csv.h"
 #include "engine/io/Hdf5.h"
@@ -158,8 +159,18 @@ int RunCommand(const RunArgs& args) {
   // From the start: a signal during loading stops the run at its first step,
   // and none can fall between the temporary file and the handlers.
   const StopOnSignals stop;
+  if (args.start != "initial" && args.start != "rest")
+    throw DiagramError({"--start", 0}, "must be initial or rest, not '" + args.start + "'");
   Model model = LoadForRun(args);
   Simulator sim(model, args.threads);
+  std::optional<RunState> rest;
+  if (args.start == "rest") {
+    try {
+      rest = RestState(model);
+    } catch (const RunError& e) {
+      throw DiagramError({"--start", 0}, e.what());
+    }
+  }
 
   const bool hdf5 = HasHdf5Extension(args.output);
   if (args.float32 && !hdf5)
@@ -185,7 +196,8 @@ int RunCommand(const RunArgs& args) {
     csv.emplace(model, values, out);
   try {
     RunModel(
-        model, sim, [&](long k) { hdf5 ? h5->Record(k) : csv->Record(k); }, progress, &values);
+        model, sim, [&](long k) { hdf5 ? h5->Record(k) : csv->Record(k); }, progress, &values,
+        std::nullopt, rest ? &*rest : nullptr);
     if (hdf5) {
       h5->Finish("complete");
     } else {

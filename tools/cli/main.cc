@@ -49,6 +49,9 @@ void AddRun(CLI::App& app, Commands& c) {
   c.run_cmd->add_option("-o,--output", c.run.output, "CSV file; - or none: standard output");
   c.run_cmd->add_option("--duration", c.run.duration, "seconds (overrides the diagram's)");
   c.run_cmd->add_option("--rate", c.run.rate, "Hz (overrides the diagram's)");
+  c.run_cmd->add_option("--start", c.run.start,
+                        "initial (default: the diagram's own state) or rest (the state a step "
+                        "leaves unchanged, the sources held at their first values)");
   c.run_cmd->add_option("--set", c.run.sets, "NAME=VALUE: a diagram or block parameter");
   c.run_cmd->add_option("--probe", c.run.probes,
                         "SIGNAL: also record an output, box port or state (wildcards * ** ?)");

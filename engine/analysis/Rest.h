@@ -1,0 +1,28 @@
+// The diagram at rest (`e2esim run --start rest`): the state that a step
+// leaves as it is, with every source (a SeismicNoise, a Sine, a Constant, a
+// file) held at its value of step 0 — the suspended mirrors where the
+// ground is at t = 0, the filters and loops settled to the initial inputs.
+//
+// Solved exactly for the linear parts: with A the linearized step's state
+// matrix (over the states of every block that has inputs), x* solves
+// (I − A)·(x* − x) = F(x) − x, F one step from x; a nonlinear diagram is
+// iterated so (the chord method, A kept) until a step changes no state by
+// more than 1e-12 of the largest. The sources' own states stay as the run
+// starts them.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "engine/core/Context.h"
+#include "engine/model/Model.h"
+
+namespace e2e {
+
+// The run's starting state at rest, for RunModel's `start`. Throws RunError
+// when there is none: a mode at z = 1 that the initial inputs drive (an
+// integrator, a free mass: it never comes to rest), no convergence, or a
+// diagram of several rates (not yet solved).
+RunState RestState(const Model& model, std::optional<std::uint64_t> seed = {});
+
+}  // namespace e2e

@@ -1,0 +1,102 @@
+// --start rest: a suspension on moving ground starts where the ground is,
+// with no start transient.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/analysis/Rest.h"
+#include "engine/run/Simulator.h"
+#include "tests/Harness.h"
+
+namespace e2e::test {
+
+namespace {
+
+std::string Suspension(const std::string& more = "") {
+  return fmt::format(R"(<diagram name="rest" rate="1024" duration="200">
+    <include file="{}/boxes/suspension.xml"/>
+    <block name="ground" type="SeismicNoise"><param name="model" value="NLNM"/>
+      <param name="seed" value="3"/></block>
+    <block name="sus" type="SuspensionSOS"><param name="g_x" value="2"/></block>
+    <connect from="ground.out" to="sus.x_sp"/>{}
+    <probe name="ground" signal="ground.out"/><probe name="x" signal="sus.x"/></diagram>)",
+                     E2ESIM_SOURCE_DIR, more);
+}
+
+// The RMS of the mirror's motion relative to the ground over each 10 s.
+std::vector<double> WindowRms(Model& m, bool rest) {
+  Simulator sim(m);
+  std::optional<RunState> start;
+  if (rest) start = RestState(m);
+  std::vector<double> sum(20, 0.0);
+  const double* x = sim.Signal(m.probes[1].signal);
+  const double* g = sim.Signal(m.probes[0].signal);
+  RunModel(
+      m, sim, [&](long k) { sum[k / 10240] += std::pow(*x - *g, 2); }, nullptr, nullptr,
+      std::nullopt, start ? &*start : nullptr);
+  for (double& s : sum) s = std::sqrt(s / 10240);
+  return sum;
+}
+
+}  // namespace
+
+TEST(Rest, ASuspensionStartedAtRestHasNoStartTransient) {
+  Model m = BuildXml(Suspension());
+  const std::vector<double> rest = WindowRms(m, true), initial = WindowRms(m, false);
+  // The later windows' spread, from 50 s on (the start forgotten either way).
+  const auto [lo, hi] = std::minmax_element(rest.begin() + 5, rest.end());
+  EXPECT_GE(rest[0], 0.7 * *lo);
+  EXPECT_LE(rest[0], 1.4 * *hi);
+  // Started from the diagram's own state (the mirror at 0, the ground at
+  // 0.6 µm), the first 10 s ring far above it.
+  EXPECT_GT(initial[0], 10 * *hi);
+  // Later, both runs are the same motion.
+  EXPECT_NEAR(initial[19], rest[19], 1e-6 * rest[19]);
+}
+
+TEST(Rest, AStateAtRestIsOneAStepLeavesAsItIs) {
+  Model m = BuildXml(Suspension());
+  const RunState rest = RestState(m);
+  Simulator sim(m);
+  sim.Reset();
+  sim.Restore(rest);
+  const double* x = sim.Signal(m.probes[1].signal);
+  const double* g = sim.Signal(m.probes[0].signal);
+  sim.ComputeOutputs();
+  EXPECT_NEAR(*x, *g, 1e-12 * std::fabs(*g));  // the mirror where the ground is
+  // A step from it moves none of the states of the blocks with inputs (the
+  // ground's own filter goes on: it is not held).
+  sim.Step();
+  double worst = 0, largest = 0;
+  for (size_t b = 0; b < m.blocks.size(); ++b) {
+    if (m.blocks[b].block->inputs().empty()) continue;
+    for (size_t i = 0; i < m.blocks[b].block->state_names().size(); ++i) {
+      const int at = sim.state_offset(static_cast<int>(b)) + static_cast<int>(i);
+      worst = std::max(worst, std::fabs(sim.states()[at] - rest.x[at]));
+      largest = std::max(largest, std::fabs(rest.x[at]));
+    }
+  }
+  EXPECT_GT(largest, 0);
+  EXPECT_LT(worst, 1e-3 * largest);  // the ground moves on by a step's worth only
+  // An integrator driven by a constant never rests: refused, saying why.
+  Model open = BuildXml(R"(<diagram name="i" rate="64" duration="1">
+    <block name="c" type="Constant"><param name="value" value="1"/></block>
+    <block name="i" type="Integrator"/>
+    <connect from="c.out" to="i.in"/><probe name="y" signal="i.out"/></diagram>)");
+  try {
+    RestState(open);
+    ADD_FAILURE() << "an integrator of a constant came to rest";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("never comes to rest"), std::string::npos) << e.what();
+  }
+  const std::string d = WriteTemp("rest.xml", Suspension());
+  const CliResult r = RunCli("run " + d + " --start rest --duration 1 --quiet -o -");
+  EXPECT_EQ(r.status, 0) << r.err;
+  const CliResult bad = RunCli("run " + d + " --start still --duration 1 --quiet -o -");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("must be initial or rest"), std::string::npos) << bad.err;
+}
+
+}  // namespace e2e::test
