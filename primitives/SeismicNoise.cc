@@ -11,6 +11,7 @@
 // source, it is not part of a linearization.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -50,6 +51,7 @@ class SeismicNoise final : public Bodied<SeismicNoise> {
  public:
   SeismicNoise(const ShapingFilter& filter, std::uint64_t seed)
       : Bodied(NoiseSignature(filter.cascade.sections.size()), SectionConstants(filter.cascade)),
+        cascade_(filter.cascade),
         count_(static_cast<int>(filter.cascade.sections.size())),
         seed_(seed),
         root_(std::make_shared<const std::vector<double>>(StationaryStateRoot(filter.cascade))) {}
@@ -77,8 +79,14 @@ class SeismicNoise final : public Bodied<SeismicNoise> {
     CascadeOf<kCommit>(e, 0, 0, 0, count_, typename E::T{});
   }
   std::vector<long> Structure() const { return {count_}; }
+  // The shaping filter driven by unit white samples: |H(f)|·√(2/rate).
+  bool NoiseAsd(int, double f, double rate, double* asd) const override {
+    *asd = std::abs(cascade_.Response(f, rate)) * std::sqrt(2 / rate);
+    return true;
+  }
 
  private:
+  Cascade cascade_;
   int count_;
   std::uint64_t seed_;
   std::shared_ptr<const std::vector<double>> root_;

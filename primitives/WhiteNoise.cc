@@ -2,6 +2,8 @@
 // (support/Random.h). No inputs; the generator is the block's discrete state,
 // seeded from the run's stream for the block (engine/core/Streams.h). As
 // lanes, each lane draws from its own generator: the same samples.
+#include <cmath>
+
 #include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
 #include "engine/core/Streams.h"
@@ -16,6 +18,11 @@ class WhiteNoise final : public Bodied<WhiteNoise> {
   WhiteNoise(double sigma, std::uint64_t seed)
       : Bodied(Signature().Out("out", "", Through::None).Words(kGaussianWords).Noise(), {sigma}),
         seed_(seed) {}
+  // Independent samples of σ: a flat one-sided density σ·√(2/rate).
+  bool NoiseAsd(int, double, double rate, double* asd) const override {
+    *asd = constants()[0] * std::sqrt(2 / rate);
+    return true;
+  }
   void Initialize(const Frame& f) const override {
     SeedGaussian(f.words, GeneratorSeed(f.stream, seed_));
   }

@@ -181,6 +181,13 @@ class Block {
     return false;
   }
 
+  // A noise source's one-sided amplitude spectral density at output `port`,
+  // at frequency f (Hz) for a diagram at `rate`, in units/√Hz, into *asd;
+  // false for a block that is not one (engine/analysis/Budget.h).
+  virtual bool NoiseAsd(int /*port*/, double /*f*/, double /*rate*/, double* /*asd*/) const {
+    return false;
+  }
+
   // A linear block with this one's ports that stands for it in the
   // linearization (a quantizer's mean gain: rounding is a noise, not a
   // gain of 0 between steps of one count), or nullptr: the block itself.

@@ -99,6 +99,15 @@ def test_loop_is_the_command_lines_bit_for_bit():
         m.loop("sus.sus.mirror.x_sp", [1.0])
 
 
+def test_budget_is_the_command_lines_bit_for_bit():
+    seismic = os.path.join(SRC, "examples", "seismic_sos.xml")
+    table = read_csv(cli("budget", seismic, "--out", "sus.x", "--points", "20"))
+    got = e2esim.load(seismic).budget("sus.x", column(table["f"]))
+    assert list(got["terms"]) == ["ground.out"]
+    assert np.array_equal(got["terms"]["ground.out"], column(table["ground.out"]))
+    assert np.array_equal(got["total"], column(table["total"]))
+
+
 def test_linearize_is_the_command_lines_bit_for_bit(tmp_path):
     want = json.loads(cli("linearize", MIRROR, "--in", "mirror.F_x", "--in", "mirror.tau_pitch",
                           "--out", "mirror.x", "--out", "mirror.pitch"))

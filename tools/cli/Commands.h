@@ -47,6 +47,17 @@ struct TfArgs {
 };
 int TfCommand(const TfArgs& args);
 
+struct BudgetArgs {
+  std::string diagram, out, output;
+  std::optional<double> rate, fmin, fmax, duration;
+  int points = 200;
+  bool simulate = false;          // a run's ASD of --out beside, at its Welch frequencies
+  std::string start = "initial";  // --simulate: initial or rest, as run's
+  long segment = 0;
+  std::vector<std::string> sets;
+};
+int BudgetCommand(const BudgetArgs& args);
+
 struct LoopArgs {
   std::string diagram, open, output;  // output: the L, S, T table as CSV (none: not written)
   std::optional<double> rate, fmin, fmax;

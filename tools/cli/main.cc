@@ -30,6 +30,7 @@ struct Commands {
   std::optional<double> modes_rate;
   TfArgs tf;
   LoopArgs loop;
+  BudgetArgs budget;
   LinearizeArgs lin;
   DrawArgs draw;
   SpectrumArgs asd, csd, coherence, tfestimate;
@@ -39,8 +40,8 @@ struct Commands {
   std::vector<std::string> merge_parts;
   std::string merge_out;
   CLI::App *run_cmd, *check_cmd, *list_cmd, *modes_cmd, *tf_cmd, *lin_cmd, *draw_cmd, *asd_cmd,
-      *plot_cmd, *sweep_cmd, *merge_cmd, *foton_cmd, *loop_cmd, *csd_cmd, *coherence_cmd,
-      *tfestimate_cmd;
+      *plot_cmd, *sweep_cmd, *merge_cmd, *foton_cmd, *loop_cmd, *budget_cmd, *csd_cmd,
+      *coherence_cmd, *tfestimate_cmd;
 };
 
 void AddRun(CLI::App& app, Commands& c) {
@@ -123,6 +124,24 @@ void AddAnalyses(CLI::App& app, Commands& c) {
   c.loop_cmd->add_flag("--json", c.loop.json, "the margins as one JSON object");
   c.loop_cmd->add_option("--rate", c.loop.rate, "Hz (overrides the diagram's)");
   c.loop_cmd->add_option("--set", c.loop.sets, "NAME=VALUE");
+
+  c.budget_cmd = app.add_subcommand(
+      "budget", "noise budget: every noise source's ASD at a signal, and their sum");
+  c.budget_cmd->add_option("diagram", c.budget.diagram, "diagram file")->required();
+  c.budget_cmd->add_option("--out", c.budget.out, "SIGNAL: the signal budgeted");
+  c.budget_cmd->add_option("--fmin", c.budget.fmin, "Hz (default 0.1)");
+  c.budget_cmd->add_option("--fmax", c.budget.fmax, "Hz (default 100, or Nyquist below it)");
+  c.budget_cmd->add_option("--points", c.budget.points, "log-spaced points (default 200)");
+  c.budget_cmd->add_option("-o,--output", c.budget.output, "CSV file (default: stdout)");
+  c.budget_cmd->add_flag("--simulate", c.budget.simulate,
+                         "also run the diagram and give the signal's ASD beside, at the run's "
+                         "Welch frequencies");
+  c.budget_cmd->add_option("--duration", c.budget.duration, "--simulate: seconds");
+  c.budget_cmd->add_option("--start", c.budget.start, "--simulate: initial (default) or rest");
+  c.budget_cmd->add_option("--segment", c.budget.segment,
+                           "--simulate: samples per Welch segment (default: about 8 segments)");
+  c.budget_cmd->add_option("--rate", c.budget.rate, "Hz (overrides the diagram's)");
+  c.budget_cmd->add_option("--set", c.budget.sets, "NAME=VALUE");
 
   c.lin_cmd = app.add_subcommand(
       "linearize", "the linearized diagram's state space (A, B, C, D, dt) as JSON or HDF5");
@@ -253,6 +272,7 @@ int Dispatch(const Commands& c) {
   if (*c.tf_cmd) return Finish(TfCommand(c.tf));
   if (*c.lin_cmd) return Finish(LinearizeCommand(c.lin));
   if (*c.loop_cmd) return Finish(LoopCommand(c.loop));
+  if (*c.budget_cmd) return Finish(BudgetCommand(c.budget));
   if (*c.draw_cmd) return Finish(DrawCommand(c.draw));
   if (*c.asd_cmd) return Finish(AsdCommand(c.asd));
   if (*c.csd_cmd) return Finish(CrossCommand(c.csd, "csd"));

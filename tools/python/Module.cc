@@ -13,6 +13,7 @@
 #include <optional>
 #include <thread>
 
+#include "engine/analysis/Budget.h"
 #include "engine/analysis/Linearize.h"
 #include "engine/analysis/Loop.h"
 #include "engine/compile/Compile.h"
@@ -444,6 +445,36 @@ class PyModel {
     return out;
   }
 
+  // As `e2esim budget`: each noise source's ASD at `output`, and the total.
+  py::dict Budget(const std::string& output,
+                  py::array_t<double, py::array::c_style | py::array::forcecast> f) const {
+    SignalRef out;
+    try {
+      out = RequireOutput(model_, output);
+    } catch (const std::invalid_argument& e) {
+      throw DiagramError({}, std::string("budget: ") + e.what());
+    }
+    std::vector<double> freqs(f.data(), f.data() + f.size());
+    for (double x : freqs)
+      if (!(x > 0) || x > model_.rate / 2)
+        throw DiagramError({}, fmt::format("budget: every frequency must be in (0, {:g}] Hz "
+                                           "(Nyquist)",
+                                           model_.rate / 2));
+    NoiseBudgetResult b;
+    try {
+      b = NoiseBudget(model_, out, freqs);
+    } catch (const std::invalid_argument& e) {
+      throw DiagramError({}, std::string("budget: ") + e.what());
+    }
+    py::dict terms;
+    for (const BudgetTerm& t : b.terms)
+      terms[py::str(t.name)] = py::array_t<double>(t.asd.size(), t.asd.data());
+    py::dict d;
+    d["terms"] = terms;
+    d["total"] = py::array_t<double>(b.total.size(), b.total.data());
+    return d;
+  }
+
   PySimulator* MakeSimulator() const { return new PySimulator(o_); }
 
   double rate() const { return model_.rate; }
@@ -703,6 +734,7 @@ PYBIND11_MODULE(_e2esim, m) {
       .def("_linearize", &PyModel::Linearized, py::arg("inputs"), py::arg("outputs"))
       .def("_modes", &PyModel::Modes)
       .def("_tf", &PyModel::Tf, py::arg("input"), py::arg("output"), py::arg("f"))
+      .def("_budget", &PyModel::Budget, py::arg("output"), py::arg("f"))
       .def("_loop", &PyModel::Loop, py::arg("open"), py::arg("f"), py::arg("fmin"), py::arg("fmax"),
            py::arg("points"))
       .def("simulator", &PyModel::MakeSimulator, py::return_value_policy::take_ownership)

@@ -235,6 +235,13 @@ class Model:
         frequencies f [Hz] (complex array), as `e2esim tf`."""
         return self._m._tf(_name("input", input), _name("output", output), _frequencies("f", f))
 
+    def budget(self, output, f):
+        """The noise budget at the signal `output` (as `e2esim budget`): a dict
+        with "terms", each noise source's ASD there at the frequencies f [Hz]
+        (by the source's output name, in the diagram's order), and "total",
+        their quadrature sum."""
+        return self._m._budget(_name("output", output), _frequencies("f", f))
+
     def loop(self, open, f, fmin=0.01, fmax=None, points=2000):
         """The loop opened at the input `open` (as `e2esim loop`): a dict with
         the open-loop gain L = -y/d at the frequencies f [Hz] ("L", complex),

@@ -1,0 +1,104 @@
+// e2esim budget: every noise source of a diagram propagated to one signal.
+#include "engine/analysis/Budget.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "engine/analysis/Measure.h"
+#include "engine/analysis/Rest.h"
+#include "engine/analysis/Spectrum.h"
+#include "engine/run/Simulator.h"
+#include "tools/cli/Common.h"
+
+namespace e2e {
+
+int BudgetCommand(const BudgetArgs& a) {
+  if (a.out.empty()) throw DiagramError({}, "budget needs --out SIGNAL: the signal budgeted");
+  if (a.points < 1 || a.points > 1000000)
+    throw DiagramError({}, "--points must be from 1 to 1000000");
+  if (a.segment < 0) throw DiagramError({"--segment", 0}, "must be a positive number of samples");
+  if (a.start != "initial" && a.start != "rest")
+    throw DiagramError({"--start", 0}, "must be initial or rest, not '" + a.start + "'");
+  ModelOptions o = AnalysisOptions(a.sets, a.rate);
+  if (a.simulate) {
+    o.need_duration = true;
+    o.duration = a.duration;
+  }
+  Model m = LoadWithStandardPrimitives(a.diagram, o);
+  const double fmin = a.fmin.value_or(0.1), fmax = a.fmax.value_or(std::min(100.0, m.rate / 2));
+  if (!(fmin > 0) || !(fmax > fmin) || !std::isfinite(fmax))
+    throw DiagramError({}, "--fmin and --fmax must be positive frequencies, --fmin below --fmax");
+  if (fmax > m.rate / 2)
+    throw DiagramError({}, fmt::format("--fmax {:g} Hz is above Nyquist ({:g} Hz at the diagram's "
+                                       "rate)",
+                                       fmax, m.rate / 2));
+  SignalRef out;
+  try {
+    out = RequireOutput(m, a.out);
+  } catch (const std::invalid_argument& e) {
+    throw DiagramError({}, std::string("--out: ") + e.what());
+  }
+  std::vector<double> f, simulated;
+  if (a.simulate) {
+    // The run, its signal at every step, and Welch's estimate of it.
+    std::vector<double> y;
+    y.reserve(static_cast<size_t>(m.steps));
+    Simulator sim(m);
+    const double* v = sim.Signal(out);
+    std::optional<RunState> rest;
+    if (a.start == "rest") {
+      try {
+        rest = RestState(m);
+      } catch (const RunError& e) {
+        throw DiagramError({"--start", 0}, e.what());
+      }
+    }
+    RunModel(
+        m, sim, [&](long) { y.push_back(*v); }, nullptr, nullptr, std::nullopt,
+        rest ? &*rest : nullptr);
+    WelchOptions w;
+    w.segment = static_cast<size_t>(a.segment);
+    Spectrum s;
+    try {
+      s = WelchAsd(y, m.rate, w);
+    } catch (const std::invalid_argument& e) {
+      throw DiagramError({"--segment", 0}, e.what());
+    }
+    for (size_t j = 1; j < s.f.size(); ++j)
+      if (s.f[j] >= fmin && s.f[j] <= fmax) {
+        f.push_back(s.f[j]);
+        simulated.push_back(s.asd[j]);
+      }
+    if (f.empty())
+      throw DiagramError({"--segment", 0},
+                         fmt::format("no frequency of the run's spectrum ({:g} Hz apart) lies "
+                                     "between {:g} and {:g} Hz",
+                                     s.f.size() > 1 ? s.f[1] : 0.0, fmin, fmax));
+  } else {
+    f = LogSpaced(fmin, fmax, a.points);
+  }
+  NoiseBudgetResult b;
+  try {
+    b = NoiseBudget(m, out, f);
+  } catch (const std::invalid_argument& e) {
+    throw DiagramError({a.diagram, 0}, e.what());
+  }
+  std::string text = "f";
+  for (const BudgetTerm& t : b.terms) text += "," + t.name;
+  text += ",total";
+  if (a.simulate) text += ",simulated";
+  text += "\n";
+  for (size_t j = 0; j < f.size(); ++j) {
+    text += Number(f[j]);
+    for (const BudgetTerm& t : b.terms) text += "," + Number(t.asd[j]);
+    text += "," + Number(b.total[j]);
+    if (a.simulate) text += "," + Number(simulated[j]);
+    text += "\n";
+  }
+  WriteOut(a.output, text);
+  return 0;
+}
+
+}  // namespace e2e
