@@ -5,7 +5,9 @@
      The input test mass (ITM) and the end test mass (ETM) are each a
      SuspensionLOS — the Large Optics Suspension of the seed document, its
      pitch and yaw damped by the local controller, and here its position too
-     (g_x, velocity damping through the same OSEM chain). Both mirrors' x and
+     (g_x, velocity damping through the same OSEM chain) — or whichever
+     suspension box of the same ports the parameter `suspension` names
+     (SuspensionSOS: the small optics). Both mirrors' x and
      the ground inputs are measured along the beam, from the ITM towards the
      ETM, so the cavity lengthens by x_etm − x_itm. The light's radiation
      pressure pushes them apart: F_in drives the ITM, F_end the ETM.
@@ -23,6 +25,7 @@
 
   <box name="ArmCavity">
     <!-- A LIGO-like 4 km arm of finesse about 200 (2π/(T_in + T_end)). -->
+    <param name="suspension" value="SuspensionLOS"/>
     <param name="length" value="3994.5"/>
     <param name="power" value="1"/>
     <param name="T_in" value="0.03"/>
@@ -45,10 +48,10 @@
     <output name="pdh_I"/> <output name="pdh_Q"/>
     <output name="x_itm"/> <output name="x_etm"/> <output name="length"/>
 
-    <block name="itm" type="SuspensionLOS">
+    <block name="itm" type="{suspension}">
       <param name="g_x" value="g_x"/> <param name="x0" value="x0_itm"/>
     </block>
-    <block name="etm" type="SuspensionLOS">
+    <block name="etm" type="{suspension}">
       <param name="g_x" value="g_x"/> <param name="x0" value="x0_etm"/>
     </block>
     <block name="cavity" type="FabryPerot">

@@ -214,10 +214,31 @@ class Flattener {
     return period;
   }
 
+  const BlockDef& SelectedType(const BlockDef& b, const ParamScope& scope) {
+    if (b.type.size() < 2 || b.type.front() != '{' || b.type.back() != '}') return b;
+    const std::string name = b.type.substr(1, b.type.size() - 2);
+    if (!scope.Has(name))
+      throw DiagramError(b.where, "block '" + b.name + "' takes its type from the parameter '" +
+                                      name + "', and there is none of that name here");
+    BlockDef& chosen = selected_.emplace_back(b);
+    chosen.type = scope.Resolve(name, b.where).text;
+    if (!primitives_.Find(chosen.type) && !diagram_.boxes.count(chosen.type)) {
+      std::vector<std::string> all = primitives_.Names();
+      for (const auto& [n, def] : diagram_.boxes) all.push_back(n);
+      throw DiagramError(b.where, "block '" + b.name + "': the parameter '" + name +
+                                      "' names '" + chosen.type + "', which is no block type" +
+                                      Suggest(chosen.type, all));
+    }
+    return chosen;
+  }
+
   void Expand(const BoxDef& box, const std::string& prefix, const ParamScope& scope,
               std::vector<std::string> stack, long period = 1) {
     std::map<std::string, SourceLocation> names;
-    for (const BlockDef& b : box.blocks) {
+    for (const BlockDef& written : box.blocks) {
+      // type="{name}": the type is the text of the parameter `name` where
+      // the block is written — a box's parameter that selects its parts.
+      const BlockDef& b = SelectedType(written, scope);
       if (names.count(b.name))
         throw DiagramError(b.where, "duplicate block name '" + b.name + "' (first at line " +
                                         std::to_string(names[b.name].line) + ")");
@@ -563,6 +584,7 @@ class Flattener {
   Model& model_;
   ParamScope globals_;
   std::deque<ParamScope> scopes_;
+  std::deque<BlockDef> selected_;  // blocks whose type a parameter chose (type="{name}")
   BuildContext context_;
   std::map<std::string, Node> nodes_;
   std::map<std::string, Driver> drivers_;

@@ -107,3 +107,46 @@ TEST(Hierarchy, IncludeIsFoundThroughTheBoxPath) {
 }
 
 }  // namespace e2e::test
+
+namespace e2e::test {
+
+// type="{name}": a box's parameter selects its parts — the arm's two test
+// masses are whichever suspension box its `suspension` names.
+TEST(Hierarchy, ABoxsParameterSelectsTheTypeOfItsParts) {
+  ModelOptions o;
+  o.need_duration = false;
+  const Model los = LoadModel(E2ESIM_EXAMPLES "/arm_lock.xml", StandardPrimitives(), o);
+  EXPECT_EQ(los.box_types.at("arm.itm"), "SuspensionLOS");
+  o.sets = {{"arm.suspension", "SuspensionSOS"}};
+  const Model sos = LoadModel(E2ESIM_EXAMPLES "/arm_lock.xml", StandardPrimitives(), o);
+  EXPECT_EQ(sos.box_types.at("arm.itm"), "SuspensionSOS");
+  EXPECT_EQ(sos.box_types.at("arm.etm"), "SuspensionSOS");
+  // The mirrors are the SOS's, not the LOS's: their characteristic numbers differ.
+  EXPECT_NE(los.blocks[los.FindBlock("arm.itm.sus.mirror")].block->Describe(),
+            sos.blocks[sos.FindBlock("arm.itm.sus.mirror")].block->Describe());
+  for (const auto& [value, says] : std::vector<std::pair<std::string, std::string>>{
+           {"SuspensionSOSS",
+            "names 'SuspensionSOSS', which is no block type (did you mean "
+            "'SuspensionSOS'?)"}}) {
+    o.sets = {{"arm.suspension", value}};
+    try {
+      LoadModel(E2ESIM_EXAMPLES "/arm_lock.xml", StandardPrimitives(), o);
+      ADD_FAILURE() << value;
+    } catch (const DiagramError& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  }
+  // A type from a parameter that is not there.
+  try {
+    BuildXml(R"(<diagram name="t" rate="64" duration="1">
+      <block name="g" type="{kind}"/></diagram>)",
+             o);
+    ADD_FAILURE();
+  } catch (const DiagramError& e) {
+    EXPECT_NE(std::string(e.what()).find("takes its type from the parameter 'kind'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace e2e::test
