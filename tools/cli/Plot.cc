@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "engine/analysis/Linearize.h"
@@ -151,17 +152,27 @@ void LinesScript(std::ostream& gp, const PlotArgs& a, Kind kind,
       found |= std::find(t.names.begin(), t.names.end(), w) != t.names.end();
     if (!found) throw DiagramError({}, "--columns: no column '" + w + "' in the files");
   }
-  for (size_t i = 0; i < tables.size(); ++i)
+  int color = 0;
+  for (size_t i = 0; i < tables.size(); ++i) {
+    std::map<std::string, int> colors;  // an ASD's colour, for its _rms beside it
     for (size_t c = 1; c < tables[i].names.size(); ++c) {
-      if (!wanted.empty() &&
-          std::find(wanted.begin(), wanted.end(), tables[i].names[c]) == wanted.end())
+      const std::string& name = tables[i].names[c];
+      if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), name) == wanted.end())
         continue;
+      // A cumulative RMS (asd --rms) is drawn dashed in its ASD's colour.
+      const bool rms = kind == kAsd && name.size() > 4 &&
+                       name.compare(name.size() - 4, 4, "_rms") == 0 &&
+                       colors.count(name.substr(0, name.size() - 4));
+      const int lc = rms ? colors[name.substr(0, name.size() - 4)] : ++color;
+      colors[name] = lc;
       // Skip bins at f = 0 on log axes, and empty fields of sparse probes.
       const std::string x = kind == kAsd ? "($1 > 0 ? $1 : NaN)" : "1";
       plots += (plots.empty() ? "plot " : ", ") + Quote(a.files[i]) + " every ::1 using " + x +
                ":(valid(" + std::to_string(c + 1) + ") ? $" + std::to_string(c + 1) +
-               " : NaN) with lines lw 1.5 title " + title(i, tables[i].names[c]);
+               " : NaN) with lines lw 1.5 lc " + std::to_string(lc) + (rms ? " dt 2" : "") +
+               " title " + title(i, rms ? name + " (cumulative RMS)" : name);
     }
+  }
   gp << plots << "\n";
 }
 
