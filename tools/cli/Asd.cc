@@ -101,8 +101,8 @@ Series ReadHdf5Series(const std::string& path, const std::vector<std::string>& w
       if (std::fabs(dx - s.dt) > 1e-9 * s.dt ||
           x.size() != (s.columns.empty() ? x.size() : s.columns[0].size()))
         throw DiagramError(at, fmt::format("the datasets '{}' and '{}' are sampled differently "
-                                           "(dx {:g} and {:g} s, {} and {} samples): choose the "
-                                           "ones to take together with --channels",
+                                           "(dx {:g} and {:g} s, {} and {} samples): take together "
+                                           "only series sampled alike (asd --channels; --x, --y)",
                                            s.names[0], n, s.dt, dx, s.columns[0].size(), x.size()));
       s.names.push_back(n);
       s.columns.push_back(std::move(x));
