@@ -127,3 +127,16 @@ def test_bad_requests_are_one_message(run):
         assert r.returncode == 2, (args, r.stderr)
         assert says in r.stderr, (args, r.stderr)
         assert r.stdout == ""
+
+
+def test_band_rms_is_the_sum_of_the_density_over_the_band(run):
+    path, _, x, y = run
+    f, pxx = signal.welch(x, fs=RATE, nperseg=512)
+    sel = (f >= 10) & (f <= 30)
+    want = np.sqrt(np.sum(pxx[sel]) * (f[1] - f[0]))
+    out = cli("asd", path, "--segment", 512, "--band", "10:30", "--channels", "x").stdout
+    assert out.startswith("x: RMS from 10 to 30 Hz: ")
+    got = float(out.split(": ")[-1])
+    assert abs(got - want) <= 1e-12 * want
+    r = cli("asd", path, "--band", "30:10", ok=False)
+    assert r.returncode == 2 and "is not a band" in r.stderr

@@ -199,6 +199,21 @@ size_t Index(const Series& s, const std::string& name, const char* option) {
 
 int AsdCommand(const SpectrumArgs& a) {
   const WelchOptions o = Options(a);
+  double band_lo = 0, band_hi = 0;
+  if (!a.band.empty()) {
+    const size_t colon = a.band.find(':');
+    char* end = nullptr;
+    bool ok = colon != std::string::npos;
+    if (ok) {
+      const std::string lo = a.band.substr(0, colon), hi = a.band.substr(colon + 1);
+      band_lo = std::strtod(lo.c_str(), &end);
+      ok = !lo.empty() && *end == '\0';
+      band_hi = std::strtod(hi.c_str(), &end);
+      ok = ok && !hi.empty() && *end == '\0';
+    }
+    if (!ok || !(band_lo >= 0) || !(band_hi > band_lo) || !std::isfinite(band_hi))
+      throw DiagramError({"--band", 0}, "'" + a.band + "' is not a band A:B with 0 <= A < B (Hz)");
+  }
   const Series s = ReadSeries(a.file, Split(a.channels));
   std::vector<CrossSpectrum> spectra;
   for (size_t c = 0; c < s.names.size(); ++c) spectra.push_back(Cross(s, c, c, a, o));
@@ -220,6 +235,27 @@ int AsdCommand(const SpectrumArgs& a) {
       total += psd[c][j] * df;
       rms[c][j] = std::sqrt(total);
     }
+  }
+  if (!a.band.empty()) {
+    // Σ density·df over the bins from A to B.
+    std::string lines;
+    size_t count = 0;
+    for (size_t c = 0; c < spectra.size(); ++c) {
+      double sum = 0;
+      count = 0;
+      for (size_t j = FirstBin(a); j < bins; ++j)
+        if (spectra[c].f[j] >= band_lo && spectra[c].f[j] <= band_hi)
+          sum += psd[c][j] * df, ++count;
+      lines += fmt::format("{}: RMS from {:g} to {:g} Hz: {}\n", s.names[c], band_lo, band_hi,
+                           Number(std::sqrt(sum)));
+    }
+    if (count == 0)
+      throw DiagramError({"--band", 0},
+                         fmt::format("no bin of the spectrum ({:g} Hz apart) lies from {:g} to "
+                                     "{:g} Hz",
+                                     df, band_lo, band_hi));
+    WriteOut(a.output, lines);
+    return 0;
   }
   for (size_t j = FirstBin(a); j < bins; ++j) {
     out += Number(spectra[0].f[j]);

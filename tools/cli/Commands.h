@@ -92,6 +92,7 @@ struct SpectrumArgs {
   double settle = 0;  // seconds dropped from the start
   int prewhiten = 0;  // N-th differences before, divided out after
   bool rms = false;   // asd: the cumulative RMS beside each ASD
+  std::string band;   // asd: "A:B" Hz — print each signal's RMS in that band instead
 };
 int AsdCommand(const SpectrumArgs& args);
 // kind: "csd", "coherence" or "tfestimate".

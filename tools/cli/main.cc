@@ -177,6 +177,9 @@ void AddPictures(CLI::App& app, Commands& c) {
   c.asd_cmd = app.add_subcommand("asd", "Welch amplitude spectral densities of a run's signals");
   spectrum(c.asd_cmd, c.asd);
   c.asd_cmd->add_option("--channels", c.asd.channels, "a,b,...: the signals (default: all)");
+  c.asd_cmd->add_option("--band", c.asd.band,
+                        "A:B: each signal's RMS from A to B Hz (Σ density·df over the bins "
+                        "there), one line each, instead of the table");
   c.asd_cmd->add_flag("--rms", c.asd.rms,
                       "the cumulative RMS beside each ASD, integrated from high frequency down");
   struct Cross {
