@@ -7,7 +7,6 @@
 #include <iostream>
 
 #include "engine/analysis/Measure.h"
-#include "engine/analysis/Rest.h"
 #include "engine/analysis/Spectrum.h"
 #include "engine/run/Simulator.h"
 #include "tools/cli/Common.h"
@@ -19,21 +18,14 @@ int BudgetCommand(const BudgetArgs& a) {
   if (a.points < 1 || a.points > 1000000)
     throw DiagramError({}, "--points must be from 1 to 1000000");
   if (a.segment < 0) throw DiagramError({"--segment", 0}, "must be a positive number of samples");
-  if (a.start != "initial" && a.start != "rest")
-    throw DiagramError({"--start", 0}, "must be initial or rest, not '" + a.start + "'");
+  CheckStart(a.start);
   ModelOptions o = AnalysisOptions(a.sets, a.rate);
   if (a.simulate) {
     o.need_duration = true;
     o.duration = a.duration;
   }
   Model m = LoadWithStandardPrimitives(a.diagram, o);
-  const double fmin = a.fmin.value_or(0.1), fmax = a.fmax.value_or(std::min(100.0, m.rate / 2));
-  if (!(fmin > 0) || !(fmax > fmin) || !std::isfinite(fmax))
-    throw DiagramError({}, "--fmin and --fmax must be positive frequencies, --fmin below --fmax");
-  if (fmax > m.rate / 2)
-    throw DiagramError({}, fmt::format("--fmax {:g} Hz is above Nyquist ({:g} Hz at the diagram's "
-                                       "rate)",
-                                       fmax, m.rate / 2));
+  const auto [fmin, fmax] = FrequencyBand(a.fmin, a.fmax, 0.1, std::min(100.0, m.rate / 2), m.rate);
   SignalRef out;
   try {
     out = RequireOutput(m, a.out);
@@ -47,14 +39,7 @@ int BudgetCommand(const BudgetArgs& a) {
     y.reserve(static_cast<size_t>(m.steps));
     Simulator sim(m);
     const double* v = sim.Signal(out);
-    std::optional<RunState> rest;
-    if (a.start == "rest") {
-      try {
-        rest = RestState(m);
-      } catch (const RunError& e) {
-        throw DiagramError({"--start", 0}, e.what());
-      }
-    }
+    const std::optional<RunState> rest = StartState(a.start, m);
     RunModel(
         m, sim, [&](long) { y.push_back(*v); }, nullptr, nullptr, std::nullopt,
         rest ? &*rest : nullptr);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "engine/analysis/Rest.h"
 #include "engine/io/Csv.h"
 #include "primitives/Registry.h"
 #include "tools/cli/Output.h"
@@ -50,6 +51,33 @@ std::string Number(double v) {
 }
 
 std::string JsonNumber(double v) { return std::isfinite(v) ? Number(v) : "null"; }
+
+std::pair<double, double> FrequencyBand(std::optional<double> fmin, std::optional<double> fmax,
+                                        double default_min, double default_max, double rate) {
+  const double lo = fmin.value_or(default_min), hi = fmax.value_or(default_max);
+  if (!(lo > 0) || !std::isfinite(hi) || !(hi > lo))
+    throw DiagramError({}, "--fmin and --fmax must be positive frequencies, --fmin below --fmax");
+  if (hi > rate / 2)
+    throw DiagramError({}, fmt::format("--fmax {:g} Hz is above Nyquist ({:g} Hz at the diagram's "
+                                       "rate)",
+                                       hi, rate / 2));
+  return {lo, hi};
+}
+
+void CheckStart(const std::string& start) {
+  if (start != "initial" && start != "rest")
+    throw DiagramError({"--start", 0}, "must be initial or rest, not '" + start + "'");
+}
+
+std::optional<RunState> StartState(const std::string& start, const Model& model) {
+  CheckStart(start);
+  if (start == "initial") return std::nullopt;
+  try {
+    return RestState(model);
+  } catch (const RunError& e) {
+    throw DiagramError({"--start", 0}, e.what());
+  }
+}
 
 ModelOptions AnalysisOptions(const std::vector<std::string>& sets, std::optional<double> rate) {
   ModelOptions o;

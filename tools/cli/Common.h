@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/Context.h"
 #include "engine/io/Json.h"
 #include "engine/model/Model.h"
 #include "tools/cli/Commands.h"
@@ -16,6 +17,14 @@ namespace e2e {
 Model LoadWithStandardPrimitives(const std::string& file, const ModelOptions& options);
 
 // Options of the analysis commands: --set values, no duration needed.
+// --fmin and --fmax (their defaults when not given), checked: positive,
+// fmin below fmax, fmax at most Nyquist at `rate`.
+std::pair<double, double> FrequencyBand(std::optional<double> fmin, std::optional<double> fmax,
+                                        double default_min, double default_max, double rate);
+// --start: "initial" (nothing: the diagram's own state) or "rest" (Rest.h).
+// CheckStart refuses another word before anything is loaded.
+void CheckStart(const std::string& start);
+std::optional<RunState> StartState(const std::string& start, const Model& model);
 // `rate`, when given (--rate), overrides the diagram's.
 ModelOptions AnalysisOptions(const std::vector<std::string>& sets,
                              std::optional<double> rate = std::nullopt);

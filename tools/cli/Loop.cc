@@ -20,13 +20,7 @@ int LoopCommand(const LoopArgs& a) {
   Model m = LoadWithStandardPrimitives(a.diagram, AnalysisOptions(a.sets, a.rate));
   // The closed loop's stability, from the diagram as written.
   const Eigenvalue::Stability closed = Stability(Eigenvalues(Linearize(m, {}, {})));
-  const double fmin = a.fmin.value_or(0.01), fmax = a.fmax.value_or(m.rate / 2);
-  if (!(fmin > 0) || !std::isfinite(fmax) || !(fmax > fmin))
-    throw DiagramError({}, "--fmin and --fmax must be positive frequencies, --fmin below --fmax");
-  if (fmax > m.rate / 2)
-    throw DiagramError({}, fmt::format("--fmax {:g} Hz is above Nyquist ({:g} Hz at the diagram's "
-                                       "rate)",
-                                       fmax, m.rate / 2));
+  const auto [fmin, fmax] = FrequencyBand(a.fmin, a.fmax, 0.01, m.rate / 2, m.rate);
   LoopPoint p;
   try {
     p = OpenLoopAt(m, a.open);

@@ -9,7 +9,6 @@
 #include <iostream>
 #include <optional>
 
-#include "engine/analysis/Rest.h"
 #include "engine/compile/Compile.h"
 #include "engine/io/Csv.h"
 #include "engine/io/Hdf5.h"
@@ -159,18 +158,10 @@ int RunCommand(const RunArgs& args) {
   // From the start: a signal during loading stops the run at its first step,
   // and none can fall between the temporary file and the handlers.
   const StopOnSignals stop;
-  if (args.start != "initial" && args.start != "rest")
-    throw DiagramError({"--start", 0}, "must be initial or rest, not '" + args.start + "'");
+  CheckStart(args.start);
   Model model = LoadForRun(args);
   Simulator sim(model, args.threads);
-  std::optional<RunState> rest;
-  if (args.start == "rest") {
-    try {
-      rest = RestState(model);
-    } catch (const RunError& e) {
-      throw DiagramError({"--start", 0}, e.what());
-    }
-  }
+  const std::optional<RunState> rest = StartState(args.start, model);
 
   const bool hdf5 = HasHdf5Extension(args.output);
   if (args.float32 && !hdf5)
