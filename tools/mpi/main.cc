@@ -11,11 +11,13 @@
 // runs one member at a time (-j is not used).
 #include <fmt/format.h>
 #include <mpi.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <iostream>
@@ -152,6 +154,20 @@ void Work(SweepRunner& runner) {
 // sends SIGKILL 1 s after its SIGTERM (odls_base_sigkill_timeout), and the
 // file must say what happened before that.
 constexpr auto kStopGrace = std::chrono::milliseconds(300);
+
+// One message, written whole in one write: mpirun forwards a rank's
+// output as it reads it, and its own MPI_ABORT banner must not land inside
+// the line.
+void Say(const std::string& line) {
+  const std::string text = line + "\n";
+  std::fflush(stderr);
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(STDERR_FILENO, text.data() + done, text.size() - done);
+    if (n <= 0) break;
+    done += static_cast<size_t>(n);
+  }
+}
 
 // After rank 0 has read the diagram and opened its output, it says whether
 // the sweep goes on (1) or not (0: a mistake it has reported); the others
@@ -302,13 +318,13 @@ int main(int argc, char** argv) {
     int go = 0;
     MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD);
     if (go && !runner) {
-      std::cerr << "e2esim-mpi: error: rank " << rank << " cannot load the diagram rank 0 loaded\n";
+      Say(fmt::format("e2esim-mpi: error: rank {} cannot load the diagram rank 0 loaded", rank));
       MPI_Abort(MPI_COMM_WORLD, 1);
     }
     try {
       if (go) Work(*runner);
     } catch (const std::exception& e) {
-      std::cerr << "e2esim-mpi: error: rank " << rank << ": " << e.what() << "\n";
+      Say(fmt::format("e2esim-mpi: error: rank {}: {}", rank, e.what()));
       MPI_Abort(MPI_COMM_WORLD, 1);
     }
     MPI_Finalize();
@@ -324,15 +340,17 @@ int main(int argc, char** argv) {
       finished = true;
     });
   } catch (const DiagramError& e) {
-    std::cerr << e.what() << "\n";
+    Say(e.what());
     status = 2;
   } catch (const std::exception& e) {
     if (StopSignal()) {
-      std::cerr << "e2esim-mpi: error: stopped by " << SignalName(StopSignal()) << ": " << e.what()
-                << "; the members run so far are in " << args.output << " (--resume goes on)\n";
+      Say(
+          fmt::format("e2esim-mpi: error: stopped by {}: {}; the members run so far are in {} "
+                      "(--resume goes on)",
+                      SignalName(StopSignal()), e.what(), args.output));
       status = 128 + StopSignal();
     } else {
-      std::cerr << "e2esim-mpi: error: " << e.what() << "\n";
+      Say(std::string("e2esim-mpi: error: ") + e.what());
       status = 1;
     }
   }
