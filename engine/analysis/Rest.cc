@@ -36,8 +36,7 @@ RunState RestState(const Model& model, std::optional<std::uint64_t> seed) {
   const int n = static_cast<int>(at.size());
   if (n == 0) return start;
   const LinearModel lin = Linearize(model, {}, {});
-  if (lin.A.rows() != n)
-    throw RunError("the linearization does not match the diagram's states");
+  if (lin.A.rows() != n) throw RunError("the linearization does not match the diagram's states");
   const Eigen::MatrixXd m = Eigen::MatrixXd::Identity(n, n) - lin.A;
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(m);
   const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(m);

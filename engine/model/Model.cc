@@ -225,8 +225,8 @@ class Flattener {
     if (!primitives_.Find(chosen.type) && !diagram_.boxes.count(chosen.type)) {
       std::vector<std::string> all = primitives_.Names();
       for (const auto& [n, def] : diagram_.boxes) all.push_back(n);
-      throw DiagramError(b.where, "block '" + b.name + "': the parameter '" + name +
-                                      "' names '" + chosen.type + "', which is no block type" +
+      throw DiagramError(b.where, "block '" + b.name + "': the parameter '" + name + "' names '" +
+                                      chosen.type + "', which is no block type" +
                                       Suggest(chosen.type, all));
     }
     return chosen;
