@@ -1,35 +1,44 @@
 // FabryPerot: a cavity of length L between an input mirror and an end
 // mirror, lit by a phase-modulated laser; the fields follow the round-trip
-// recursion, sub-stepped inside the block (docs/optics.md).
+// recursion with the mirrors moving continuously and every delay exact
+// (docs/optics.md).
 //
 //   inputs   x_in, x_end [m]   the mirrors' positions along the beam (input
 //                              → end), so the cavity lengthens by x_end − x_in
 //            dnu [Hz]          the laser's frequency deviation
-//   outputs  P_circ, P_trans, P_refl [W]
+//   outputs  P_circ [W]        the power leaving the input mirror inwards
+//            P_trans [W]       the power through the end mirror
+//            P_refl [W]        the power reflected by the cavity
 //            pdh_I, pdh_Q [W]  the reflected power's components at f_mod,
 //                              in phase and in quadrature with
 //                              cos(2π·f_mod·t + demod_phase)
 //            F_in, F_end [N]   radiation pressure on each mirror, along +x
 //
-// For each frequency component j (carrier 0, sidebands ±1, at ω_j = ω0 +
-// 2π·dnu + j·Ω) the field E_j just inside the input mirror, heading to the
-// end mirror, obeys per round trip (τ = 2L/c)
+// For each frequency component j (carrier 0, sidebands ±1) the field E_j(t)
+// just inside the input mirror, heading to the end mirror, obeys
 //
-//   E_j ← t_in·a_j + M_j·E_j,   M_j = r_in·r_end·e^{−iφ_j},
-//   φ_j = 2·(L + offset + x_end − x_in)·ω_j/c   (L resonant for the carrier:
-//          2L·ω0/c ≡ 0 mod 2π),
+//   E_j(t) = t_in·a_j + r_in·r_end·e^{−iφ_j(t)}·E_j(t − τ),   τ = 2L/c,
+//   φ_j(t) = 2·(offset + x_end(t − τ/2) − x_in(t))·k_j + θ(t) − θ(t − τ) + jΩτ,
 //
-// with a_0 = J0(Γ)·√P, a_±1 = ±J1(Γ)·√P the incident components. Over a
-// diagram step of n = 1/(rate·τ) round trips, with the mirrors and the
-// laser held (their values of the step), the recursion sums exactly:
+// the end mirror met half a round trip before the light returns, θ the
+// laser's phase (2π∫dnu) and the inputs continuous: linear between their
+// samples. The block computes E_j at P sub-steps of each step:
 //
-//   E_j ← M_j^n·E_j + t_in·a_j·(1 − M_j^n)/(1 − M_j)
+//   τ ≥ dt/16 ("delay"): on a grid h = dt/P with τ ≥ 6h, the recursion
+//     itself, E_j(t − τ) read from the grid's history by a six-point
+//     Lagrange interpolation (exact for fields polynomial to fifth order
+//     over 6h); the grid holds the last round trip;
+//   τ < dt/16 ("continuum"): P ≥ 8 sub-steps (short against the storage
+//     time) of m = n/P round trips (n = dt/τ), each summed exactly with its
+//     inputs at the sub-step's middle, E ← M^m·E + t_in·a·(1 − M^m)/(1 − M),
+//     the principal power.
 //
-// — for a whole n the n round trips themselves; for a fractional n the
-// same map with the principal power M^n = e^{n·ln M}, which keeps the
-// cavity's pole exactly at ln(r_in·r_end)/τ.
+// tf, loop and budget take the exact small-signal response about the steady
+// cavity instead (SteadyTransferAt): a sampled run approaches it as
+// (f/rate)², its inputs being linear between samples.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 
@@ -45,6 +54,43 @@ namespace {
 constexpr double kC = 299792458.0;
 using C = std::complex<double>;
 
+constexpr int kTaps = 6;            // the grid's interpolation: Lagrange, six points
+constexpr int kMaxSubsteps = 96;    // the delay regime's P at τ = dt/16
+constexpr int kContinuumSteps = 8;  // at least
+
+// Samples of a signal linear between its samples, as weights over them:
+// w[m] multiplies the sample m steps back (0: this step's).
+void AddPoint(double back, double rate, double scale, std::vector<double>* w) {
+  const double q = back * rate;
+  const long i = static_cast<long>(std::floor(q));
+  const double fr = q - i;
+  if (w->size() < static_cast<size_t>(i + 2)) w->resize(i + 2, 0.0);
+  (*w)[i] += scale * (1 - fr);
+  (*w)[i + 1] += scale * fr;
+}
+// ∫ of the same signal over [t − back1, t − back0], as weights.
+void AddIntegral(double back0, double back1, double rate, double scale, std::vector<double>* w) {
+  const double a = back0 * rate, b = back1 * rate;
+  for (long i = static_cast<long>(std::floor(a)); i < b; ++i) {
+    const double p = std::max(a, static_cast<double>(i)), q = std::min(b, i + 1.0);
+    if (!(q > p)) continue;
+    if (w->size() < static_cast<size_t>(i + 2)) w->resize(i + 2, 0.0);
+    const double up = p - i, uq = q - i, wu = (uq * uq - up * up) / 2;
+    (*w)[i] += scale * ((q - p) - wu) / rate;
+    (*w)[i + 1] += scale * wu / rate;
+  }
+}
+// Lagrange weights on the nodes −2 … 3 at u (in (0, 1] where centred).
+void LagrangeWeights(double u, double* w) {
+  for (int q = 0; q < kTaps; ++q) {
+    const double pq = q - kTaps / 2 + 1;
+    double v = 1;
+    for (int r = 0; r < kTaps; ++r)
+      if (r != q) v *= (u - (r - kTaps / 2 + 1)) / (pq - (r - kTaps / 2 + 1));
+    w[q] = v;
+  }
+}
+
 class FabryPerot final : public Bodied<FabryPerot> {
  public:
   struct Spec {
@@ -52,25 +98,100 @@ class FabryPerot final : public Bodied<FabryPerot> {
         demod_deg, rate;
     bool steady;  // start with the fields of the static cavity (else: empty)
   };
-  explicit FabryPerot(const Spec& s)
-      : Bodied(Signature()
-                   .In("x_in", "m", s.wavelength * 1e-9)
-                   .In("x_end", "m", s.wavelength * 1e-9)
-                   .In("dnu", "Hz", 1e-9 * kC / (2 * s.length))
-                   .Out("P_circ", "W", Through::All)
-                   .Out("P_trans", "W", Through::All)
-                   .Out("P_refl", "W", Through::All)
-                   .Out("pdh_I", "W", Through::All)
-                   .Out("pdh_Q", "W", Through::All)
-                   .Out("F_in", "N", Through::All)
-                   .Out("F_end", "N", Through::All)
-                   .State("Ec_re")
-                   .State("Ec_im")
-                   .State("Eu_re")
-                   .State("Eu_im")
-                   .State("El_re")
-                   .State("El_im")),
-        s_(s) {
+
+  // The sub-steps and their weights, from the spec alone.
+  struct Plan {
+    bool delay = false;
+    int p = 1;                   // sub-steps per step
+    long f = 0;                  // floor(τ/h) (delay)
+    long half = 0;               // the newest grid point less the base of E(t − τ/2)'s stencil
+    long l = 1;                  // grid points held
+    int hx = 1, hd = 1;          // past samples of x_end and dnu held
+    double mu = 0, mu_half = 0;  // the fractional parts
+    std::vector<std::vector<double>> w_in, w_end, w_theta;  // per sub-step
+    std::vector<int> reads;
+  };
+  static Plan MakePlan(const Spec& s) {
+    Plan p;
+    const double tau = 2 * s.length / kC, dt = 1 / s.rate;
+    p.delay = tau * s.rate >= 1.0 / 16;
+    double h = dt;
+    std::vector<double> back;
+    if (p.delay) {
+      // A round trip of at least six grid points (the six-point stencil for
+      // E(t − τ), centred on it, ends before the point computed from it;
+      // with three the sweep of the arm at 32 µm/s was 17× further from the
+      // exact recursion, 1.5e-3).
+      p.p = std::max(4, static_cast<int>(std::ceil(6 / (tau * s.rate))));
+      while (tau * s.rate * p.p < 6) ++p.p;
+      h = dt / p.p;
+      const double d = tau / h;
+      p.f = static_cast<long>(std::floor(d));
+      p.mu = d - p.f;
+      // E(t − τ/2) at the step's time: the stencil centred on it, or, when
+      // that would reach past the newest point, ending there.
+      p.half = std::max(static_cast<long>(std::floor(d / 2)) + 1, static_cast<long>(kTaps / 2));
+      p.mu_half = p.half - d / 2;  // its place from the stencil's base
+      p.l = p.f + kTaps / 2;
+      for (int i = 0; i < p.p; ++i) back.push_back((p.p - 1 - i) * h);
+    } else {
+      // Sub-steps short against the storage time, which the inputs' change
+      // within each is weighed against.
+      const double storage =
+          -tau / std::log(std::sqrt((1 - s.t_in - s.loss_in) * (1 - s.t_end - s.loss_end)));
+      p.p =
+          std::clamp(static_cast<int>(std::ceil(16 * dt / storage)), kContinuumSteps, kMaxSubsteps);
+      for (int i = 0; i < p.p; ++i) back.push_back((p.p - i - 0.5) * dt / p.p);
+    }
+    size_t nx = 2, nd = 2;
+    for (int i = 0; i < p.p; ++i) {
+      std::vector<double> wi, we, wt;
+      AddPoint(back[i], s.rate, 1, &wi);
+      wi.resize(2, 0.0);
+      AddPoint(back[i] + tau / 2, s.rate, 1, &we);
+      AddIntegral(back[i], back[i] + tau, s.rate, 2 * M_PI, &wt);
+      nx = std::max(nx, we.size());
+      nd = std::max(nd, wt.size());
+      p.w_in.push_back(wi), p.w_end.push_back(we), p.w_theta.push_back(wt);
+    }
+    for (int i = 0; i < p.p; ++i) p.w_end[i].resize(nx, 0.0), p.w_theta[i].resize(nd, 0.0);
+    p.hx = static_cast<int>(nx) - 1;
+    p.hd = static_cast<int>(nd) - 1;
+    p.reads = {0, 2};
+    for (int i = 0; i < p.p; ++i)
+      if (p.w_end[i][0] != 0) {
+        p.reads = {0, 1, 2};
+        break;
+      }
+    return p;
+  }
+
+  // The carrier, and the sidebands if there are any.
+  static int Components(const Spec& s) { return s.depth > 0 ? 3 : 1; }
+
+  static Signature MakeSignature(const Spec& s, const Plan& p) {
+    Signature g;
+    g.In("x_in", "m", s.wavelength * 1e-9)
+        .In("x_end", "m", s.wavelength * 1e-9)
+        .In("dnu", "Hz", 1e-9 * kC / (2 * s.length));
+    for (const char* name : {"P_circ", "P_trans", "P_refl", "pdh_I", "pdh_Q"})
+      g.Out(name, "W", p.reads);
+    g.Out("F_in", "N", p.reads).Out("F_end", "N", p.reads);
+    static const char* kPart[6] = {"Ec_re", "Ec_im", "Eu_re", "Eu_im", "El_re", "El_im"};
+    for (long i = 0; i < p.l; ++i)
+      for (int c = 0; c < 2 * Components(s); ++c)
+        g.State(p.l == 1 ? kPart[c] : fmt::format("{}[{}]", kPart[c], i - p.l + 1));
+    // The inputs' past, with their inputs' difference steps.
+    g.Scratch(2 * Components(s) * (p.delay ? p.p : 1));
+    g.State("x_in_1", s.wavelength * 1e-9);
+    for (int m = 1; m <= p.hx; ++m) g.State(fmt::format("x_end_{}", m), s.wavelength * 1e-9);
+    for (int m = 1; m <= p.hd; ++m) g.State(fmt::format("dnu_{}", m), 1e-9 * kC / (2 * s.length));
+    return g;
+  }
+
+  FabryPerot(const Spec& s, Plan plan)
+      : Bodied(MakeSignature(s, plan)), s_(s), plan_(std::move(plan)) {
+    const Plan& p = plan_;
     const double r_in = std::sqrt(1 - s.t_in - s.loss_in);
     const double r_end = std::sqrt(1 - s.t_end - s.loss_end);
     const double tau = 2 * s.length / kC;
@@ -79,67 +200,168 @@ class FabryPerot final : public Bodied<FabryPerot> {
     const double omega = 2 * M_PI * s.f_mod;
     const double a0 = std::cyl_bessel_j(0.0, s.depth) * std::sqrt(s.power);
     const double a1 = std::cyl_bessel_j(1.0, s.depth) * std::sqrt(s.power);
-    std::vector<double> k(kConstants);
+    stride_ = 2 + (p.hx + 1) + (p.hd + 1);
+    std::vector<double> k(kFixed + stride_ * p.p, 0.0);
     k[kRR] = std::exp(log_rr);
-    k[kRRn] = std::exp(n * log_rr);
-    k[kN] = n;
+    k[kRRm] = std::exp(n / p.p * log_rr);
+    k[kM] = n / p.p;
     k[kK0] = 2 * M_PI / s.wavelength;
     k[kOmegaC] = omega / kC;
-    k[kDnuL] = 2 * s.length * 2 * M_PI / kC;
     k[kDnuC] = 2 * M_PI / kC;
     // The sidebands' static round-trip phase 2L·Ω/c, reduced mod 2π.
     k[kSide] = std::remainder(2 * s.length * omega / kC, 2 * M_PI);
     k[kOffset] = s.offset;
     k[kTin] = std::sqrt(s.t_in);
     k[kRin] = r_in;
-    k[kRend2] = r_end * r_end;
+    k[kEndPush] = 2 - 2 * s.t_end - s.loss_end;
     k[kTend] = s.t_end;
     k[kA0] = a0;
     k[kA1] = a1;
     k[kIncident] = a0 * a0 + 2 * a1 * a1;
     k[kDemodRe] = std::cos(s.demod_deg * M_PI / 180);
     k[kDemodIm] = -std::sin(s.demod_deg * M_PI / 180);
+    double w[kTaps];
+    LagrangeWeights(1 - p.mu, w);
+    for (int q = 0; q < kTaps; ++q) k[kTap + q] = w[q];
+    LagrangeWeights(p.mu_half, w);
+    for (int q = 0; q < kTaps; ++q) k[kHalfTap + q] = w[q];
+    for (int i = 0; i < p.p; ++i) {
+      double* row = &k[kFixed + stride_ * i];
+      row[0] = p.w_in[i][0], row[1] = p.w_in[i][1];
+      for (int m = 0; m <= p.hx; ++m) row[2 + m] = p.w_end[i][m];
+      for (int m = 0; m <= p.hd; ++m) row[3 + p.hx + m] = p.w_theta[i][m];
+    }
     SetConstants(k);
     log_rr_ = log_rr;
     a_[0] = a0, a_[1] = a1, a_[2] = -a1;
+    components_ = Components(s);
+    x_in1_ = 2 * components_ * static_cast<int>(p.l);
+    x_end1_ = x_in1_ + 1;
+    dnu1_ = x_end1_ + p.hx;
   }
 
   // The fields at t = 0: those of the cavity lit for long with the mirrors at
   // x_in = x_end = 0 and dnu = 0 (the infinite round-trip sum t·a/(1 − M)),
-  // or none.
+  // or none; the inputs' past at 0.
   void Initialize(const Frame& f) const override {
     const double tin = constants()[kTin];
-    for (int j = 0; j < 3; ++j) {
-      const double sign = j == 0 ? 0 : (j == 1 ? 1 : -1);
-      const double phi =
-          std::remainder(2 * s_.offset * (constants()[kK0] + sign * constants()[kOmegaC]) +
-                             sign * constants()[kSide],
-                         2 * M_PI);
-      const C m = std::exp(C(log_rr_, -phi));
-      const C e = s_.steady ? tin * a_[j] / (1.0 - m) : C(0);
-      f.x[2 * j] = e.real();
-      f.x[2 * j + 1] = e.imag();
-    }
+    for (long i = 0; i < plan_.l; ++i)
+      for (int j = 0; j < components_; ++j) {
+        const double sign = j == 0 ? 0 : (j == 1 ? 1 : -1);
+        const double phi =
+            std::remainder(2 * s_.offset * (constants()[kK0] + sign * constants()[kOmegaC]) +
+                               sign * constants()[kSide],
+                           2 * M_PI);
+        const C m = std::exp(C(log_rr_, -phi));
+        const C e = s_.steady ? tin * a_[j] / (1.0 - m) : C(0);
+        f.x[2 * components_ * i + 2 * j] = e.real();
+        f.x[2 * components_ * i + 2 * j + 1] = e.imag();
+      }
+    for (int i = x_in1_; i < dnu1_ + plan_.hd; ++i) f.x[i] = 0;
   }
 
+  // Out keeps this step's fresh grid points (or the continuum's field) in
+  // scratch for Next; OutNext needs none.
   template <class E>
   E2E_INLINE void Out(E& e) const {
-    Phasor<typename E::T> f[3];
-    Evolve(e, f);
-    Emit(e, f);
+    Phasor<typename E::T> fresh[kMaxSubsteps][3];
+    Evolve(e, fresh);
+    Emit(e, fresh);
+    const int n = plan_.delay ? plan_.p : 1;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < components_; ++j) {
+        e.set_scratch(2 * components_ * i + 2 * j, fresh[i][j].re);
+        e.set_scratch(2 * components_ * i + 2 * j + 1, fresh[i][j].im);
+      }
   }
   template <class E>
   E2E_INLINE void Next(E& e) const {
-    Phasor<typename E::T> f[3];
-    Evolve(e, f);
-    Store(e, f);
+    Phasor<typename E::T> fresh[kMaxSubsteps][3];
+    const int n = plan_.delay ? plan_.p : 1;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < components_; ++j)
+        fresh[i][j] = {e.scratch(2 * components_ * i + 2 * j),
+                       e.scratch(2 * components_ * i + 2 * j + 1)};
+    Store(e, fresh);
   }
   template <class E>
   E2E_INLINE void OutNext(E& e) const {
-    Phasor<typename E::T> f[3];
-    Evolve(e, f);
-    Emit(e, f);
-    Store(e, f);
+    Phasor<typename E::T> fresh[kMaxSubsteps][3];
+    Evolve(e, fresh);
+    Emit(e, fresh);
+    Store(e, fresh);
+  }
+
+  // The exact response of every output to every input about the steady
+  // cavity for the constant inputs u0, from the recursion's physics (not
+  // from the step): per component j, with M_j = r_in·r_end·e^{−iφ_j} and E_j
+  // its steady field, δE_j = −i·(E_j − t_in·a_j)·δφ_j/(1 − M_j·e^{−sτ}),
+  //   δφ_j = −2k_j·δx_in + 2k_j·e^{−sτ/2}·δx_end
+  //          + (2π·(1 − e^{−sτ})/s + 2·dl·2π/c)·δν;
+  // the end mirror's light (P_trans, F_end) τ/2 later.
+  bool SteadyTransferAt(double f, const double* u0, std::vector<Complex>* g) const override {
+    if (!s_.steady) return false;  // an empty cavity: the step's own response
+    const double tau = 2 * s_.length / kC, tin = constants()[kTin], rin = constants()[kRin];
+    const double dl = s_.offset + u0[1] - u0[0], dnu = u0[2];
+    C e[3], r[3], ret[3], m[3];
+    double kj[3];
+    for (int j = 0; j < 3; ++j) {
+      const double sign = j == 0 ? 0 : (j == 1 ? 1 : -1);
+      kj[j] = constants()[kK0] + constants()[kDnuC] * dnu + sign * constants()[kOmegaC];
+      const double phi = std::remainder(2 * dl * kj[j], 2 * M_PI) +
+                         std::remainder(2 * M_PI * dnu * tau, 2 * M_PI) + sign * constants()[kSide];
+      m[j] = std::exp(C(log_rr_, -phi));
+      e[j] = tin * a_[j] / (1.0 - m[j]);
+      ret[j] = (e[j] - tin * a_[j]) / rin;
+      r[j] = -rin * a_[j] + tin * ret[j];
+    }
+    // δE_j per unit of input i at s.
+    auto field = [&](int j, int i, C s) {
+      C dphi;
+      if (i == 0) dphi = -2 * kj[j];
+      if (i == 1) dphi = 2 * kj[j] * std::exp(-s * tau / 2.0);
+      if (i == 2) {
+        const C st = s * tau;
+        const C window = std::abs(st) < 1e-6 ? tau * (1.0 - st / 2.0) : (1.0 - std::exp(-st)) / s;
+        dphi = 2 * M_PI * window + 2 * dl * constants()[kDnuC];
+      }
+      return C(0, -1) * (e[j] - tin * a_[j]) * dphi / (1.0 - m[j] * std::exp(-s * tau));
+    };
+    const C s(0, 2 * M_PI * f), sc = std::conj(s);
+    const C half = std::exp(-s * tau / 2.0);
+    const C demod(constants()[kDemodRe], constants()[kDemodIm]);
+    g->assign(7 * 3, C(0));
+    for (int i = 0; i < 3; ++i) {
+      // |z|² moves by z̄·δz + z·δz̄, the latter's transfer conj(δz(s̄)).
+      C circ = 0, refl = 0, back = 0;
+      for (int j = 0; j < 3; ++j) {
+        const C d = field(j, i, s), dc = std::conj(field(j, i, sc));
+        circ += std::conj(e[j]) * d + e[j] * dc;
+        refl += tin * (std::conj(r[j]) * d + r[j] * dc) / rin;
+        back += (std::conj(ret[j]) * d + ret[j] * dc) / rin;
+      }
+      // pdh: B = r_{+1}·r̄_0 + r_0·r̄_{−1}, δr_j = t_in/r_in·δE_j.
+      const double k = tin / rin;
+      auto dr = [&](int j, C at) { return k * field(j, i, at); };
+      const C w = demod * (dr(1, s) * std::conj(r[0]) + r[1] * std::conj(dr(0, sc)) +
+                           dr(0, s) * std::conj(r[2]) + r[0] * std::conj(dr(2, sc)));
+      const C wc = std::conj(demod * (dr(1, sc) * std::conj(r[0]) + r[1] * std::conj(dr(0, s)) +
+                                      dr(0, sc) * std::conj(r[2]) + r[0] * std::conj(dr(2, s))));
+      const C beat = w + wc;                // 2·Re(B·e^{−iθ})
+      const C beat_q = (w - wc) / C(0, 1);  // 2·Im(B·e^{−iθ})
+      (*g)[0 * 3 + i] = circ;
+      (*g)[1 * 3 + i] = constants()[kTend] * half * circ;
+      (*g)[2 * 3 + i] = refl;
+      (*g)[3 * 3 + i] = beat;
+      (*g)[4 * 3 + i] = beat_q;
+      (*g)[5 * 3 + i] = (refl - circ - back) / kC;
+      (*g)[6 * 3 + i] = constants()[kEndPush] * half * circ / kC;
+    }
+    return true;
+  }
+
+  std::vector<long> Structure() const {
+    return {plan_.delay, plan_.p, plan_.f, plan_.half, plan_.l, plan_.hx, plan_.hd, components_};
   }
 
   std::string Describe() const override {
@@ -149,97 +371,184 @@ class FabryPerot final : public Bodied<FabryPerot> {
     const double finesse = M_PI * std::sqrt(rr) / (1 - rr);
     return fmt::format(
         "cavity pole {:.6g} Hz, finesse {:.6g}, FSR {:.6g} Hz, {:.6g} round trips "
-        "per step",
-        pole, finesse, 1 / tau, constants()[kN]);
+        "per step, {} sub-steps ({})",
+        pole, finesse, 1 / tau, 1 / (tau * s_.rate), plan_.p,
+        plan_.delay ? "the round trip on a grid" : "round trips summed");
   }
 
  private:
   // The constants of an instance.
   enum : int {
     kRR,        // r_in·r_end
-    kRRn,       // (r_in·r_end)^n
-    kN,         // round trips per step
+    kRRm,       // (r_in·r_end)^m, m the round trips of a continuum sub-step
+    kM,         // m
     kK0,        // 2π/λ
     kOmegaC,    // Ω/c
-    kDnuL,      // 2L·2π/c: the round-trip phase per Hz of dnu
     kDnuC,      // 2π/c
     kSide,      // the sidebands' static round-trip phase, mod 2π
     kOffset,    // m
     kTin,       // t_in (amplitude)
     kRin,       // r_in
-    kRend2,     // r_end²
+    kEndPush,   // 2 − 2·T_end − loss_end
     kTend,      // T_end (power)
     kA0,        // carrier amplitude J0(Γ)·√P
     kA1,        // upper sideband J1(Γ)·√P (the lower: −)
     kIncident,  // incident power
     kDemodRe,   // e^{−i·demod_phase}
     kDemodIm,
-    kConstants
+    kTap,                      // the grid's weights for E(t − τ)
+    kHalfTap = kTap + kTaps,   // and for E(t − τ/2)
+    kFixed = kHalfTap + kTaps  // then per sub-step: x_in's 2 weights, x_end's, θ's
   };
 
-  // The fields at the end of this step, from those at its start: for each
-  // component j, M_j = r_in·r_end·e^{−iφ_j}, G_j = M_j^n, with
-  // φ = 2·dl·ω_j/c + 2L·(2π·dnu + jΩ)/c, the second part reduced mod 2π.
+  // The carrier's round-trip phase at sub-step i, φ0 (not reduced mod 2π),
+  // and the sidebands' difference from it, φ_{±1} = φ0 ± δ.
   template <class E>
-  E2E_INLINE void Evolve(E& e, Phasor<typename E::T>* f) const {
+  E2E_INLINE void Phases(E& e, int i, typename E::T* phi0, typename E::T* delta) const {
     using T = typename E::T;
-    const T dl = e.k(kOffset) + e.in(1) - e.in(0);
-    const T dnu = e.in(2);
-    const T base = WrapPhase(e.k(kDnuL) * dnu);
-    for (int j = 0; j < 3; ++j) {
-      const double sign = j == 0 ? 0 : (j == 1 ? 1 : -1);
-      // The length's part is reduced before it is added to (a multiply-add
-      // there would round a phase of thousands of radians, which the
-      // cavity's finesse amplifies: fast mode would drift from exact).
-      const T length = WrapPhase(2 * dl * (e.k(kK0) + (e.k(kDnuC) * dnu + sign * e.k(kOmegaC))));
-      const T phi = WrapPhase(length + base + sign * e.k(kSide));
-      const Phasor<T> m = Polar(e.k(kRR), -phi);
-      const Phasor<T> g = Polar(e.k(kRRn), -(e.k(kN) * phi));
-      const Phasor<T> x{e.x(2 * j), e.x(2 * j + 1)};
-      const Phasor<T> one{T{} + 1.0, T{}};
-      const T a = j == 2 ? -e.k(kA1) : e.k(j == 0 ? kA0 : kA1);
-      f[j] = g * x + Scale(e.k(kTin) * a, (one - g) / (one - m));
+    const int row = kFixed + stride_ * i;
+    const T xi = e.k(row) * e.in(0) + e.k(row + 1) * e.x(x_in1_);
+    const T dnu = e.k(row) * e.in(2) + e.k(row + 1) * e.x(dnu1_);
+    T xe = e.k(row + 2) * e.in(1);
+    for (int m = 1; m <= plan_.hx; ++m) xe = xe + e.k(row + 2 + m) * e.x(x_end1_ + m - 1);
+    T theta = e.k(row + 3 + plan_.hx) * e.in(2);
+    for (int m = 1; m <= plan_.hd; ++m)
+      theta = theta + e.k(row + 3 + plan_.hx + m) * e.x(dnu1_ + m - 1);
+    const T dl = e.k(kOffset) + xe - xi;
+    // Unreduced: sin and cos reduce exactly, and only the principal power of
+    // the continuum needs the phase in (−π, π] (Evolve reduces it there).
+    *phi0 = 2 * dl * (e.k(kK0) + e.k(kDnuC) * dnu) + theta;
+    *delta = 2 * dl * e.k(kOmegaC) + e.k(kSide);
+  }
+
+  // Grid point c of this step's sequence: the held ones (c < l), then the
+  // fresh ones.
+  template <class E>
+  E2E_INLINE Phasor<typename E::T> Point(E& e, const Phasor<typename E::T> (*fresh)[3], long c,
+                                         int j) const {
+    if (c < plan_.l)
+      return {e.x(static_cast<int>(2 * components_ * c + 2 * j)),
+              e.x(static_cast<int>(2 * components_ * c + 2 * j + 1))};
+    return fresh[c - plan_.l][j];
+  }
+
+  // The fields at this step's sub-steps (the last at its time stamp).
+  template <class E>
+  E2E_INLINE void Evolve(E& e, Phasor<typename E::T> (*fresh)[3]) const {
+    using T = typename E::T;
+    const Phasor<T> one{T{} + 1.0, T{}};
+    T phi0, delta;
+    if (plan_.delay) {
+      for (int i = 0; i < plan_.p; ++i) {
+        Phases(e, i, &phi0, &delta);
+        const Phasor<T> m0 = Polar(e.k(kRR), -phi0);
+        Phasor<T> turn{T{} + 1.0, T{}};
+        if (components_ > 1) turn = Polar(1.0, -delta);
+        const long base = plan_.l + i - plan_.f - 1;
+        for (int j = 0; j < components_; ++j) {
+          Phasor<T> back{T{}, T{}};
+          for (int q = 0; q < kTaps; ++q)
+            back = back + Scale(e.k(kTap + q), Point(e, fresh, base + q - kTaps / 2 + 1, j));
+          const Phasor<T> m = j == 0 ? m0 : (j == 1 ? m0 * turn : m0 * Conj(turn));
+          fresh[i][j] = Phasor<T>{e.k(kTin) * Amplitude(e, j), T{}} + m * back;
+        }
+      }
+      return;
     }
+    Phasor<T> f[3];
+    for (int j = 0; j < components_; ++j) f[j] = {e.x(2 * j), e.x(2 * j + 1)};
+    for (int i = 0; i < plan_.p; ++i) {
+      Phases(e, i, &phi0, &delta);
+      for (int j = 0; j < components_; ++j) {
+        // the principal power: each component's phase in (−π, π]
+        const T phi = WrapPhase(j == 0 ? phi0 : phi0 + (j == 1 ? delta : -delta));
+        const Phasor<T> m = Polar(e.k(kRR), -phi);
+        const Phasor<T> g = Polar(e.k(kRRm), -(e.k(kM) * phi));
+        f[j] = g * f[j] + Scale(e.k(kTin) * Amplitude(e, j), (one - g) / (one - m));
+      }
+    }
+    for (int j = 0; j < components_; ++j) fresh[0][j] = f[j];
+  }
+
+  // The incident amplitude of component j (carrier, upper, lower).
+  template <class E>
+  E2E_INLINE static typename E::T Amplitude(E& e, int j) {
+    return typename E::T{} + (j == 2 ? -e.k(kA1) : e.k(j == 0 ? kA0 : kA1));
   }
 
   template <class E>
-  E2E_INLINE void Emit(E& e, const Phasor<typename E::T>* f) const {
+  E2E_INLINE void Emit(E& e, const Phasor<typename E::T> (*fresh)[3]) const {
     using T = typename E::T;
-    T circ{}, refl{};
+    const int last = plan_.delay ? plan_.p - 1 : 0;
+    T circ{}, refl{}, back{}, circ_end{};
     Phasor<T> r[3];
-    for (int j = 0; j < 3; ++j) {
-      circ = circ + Norm(f[j]);
+    for (int j = 0; j < components_; ++j) {
+      const Phasor<T> now = fresh[last][j];
+      circ = circ + Norm(now);
       // The reflected field: −r_in·a + t_in·(the field returning from the end
       // mirror), that returning field being (E − t_in·a)/r_in.
-      const T a = T{} + (j == 2 ? -e.k(kA1) : e.k(j == 0 ? kA0 : kA1));
-      const Phasor<T> incident{a, T{}};
-      r[j] = Scale(-e.k(kRin), incident) +
-             Scale(e.k(kTin) / e.k(kRin), f[j] - Scale(e.k(kTin), incident));
+      const Phasor<T> incident{Amplitude(e, j), T{}};
+      const Phasor<T> ret = Scale(1 / e.k(kRin), now - Scale(e.k(kTin), incident));
+      back = back + Norm(ret);
+      r[j] = Scale(-e.k(kRin), incident) + Scale(e.k(kTin), ret);
       refl = refl + Norm(r[j]);
+      if (plan_.delay) {
+        // The light at the end mirror now left the input mirror τ/2 ago.
+        const long base = plan_.l + plan_.p - 1 - plan_.half;
+        Phasor<T> half{T{}, T{}};
+        for (int q = 0; q < kTaps; ++q)
+          half = half + Scale(e.k(kHalfTap + q), Point(e, fresh, base + q - kTaps / 2 + 1, j));
+        circ_end = circ_end + Norm(half);
+      }
     }
-    const Phasor<T> demod{T{} + e.k(kDemodRe), T{} + e.k(kDemodIm)};
-    const Phasor<T> beat = (r[1] * Conj(r[0]) + r[0] * Conj(r[2])) * demod;
+    if (!plan_.delay) circ_end = circ;
+    Phasor<T> beat{T{}, T{}};
+    if (components_ > 1) {
+      const Phasor<T> demod{T{} + e.k(kDemodRe), T{} + e.k(kDemodIm)};
+      beat = (r[1] * Conj(r[0]) + r[0] * Conj(r[2])) * demod;
+    }
     e.out(0, circ);
-    e.out(1, e.k(kTend) * circ);
+    e.out(1, e.k(kTend) * circ_end);
     e.out(2, refl);
     e.out(3, 2 * beat.re);
     e.out(4, 2 * beat.im);
-    // The outer face takes the incident and reflected light's momentum (+x);
-    // the inner face that of the light leaving it (P_circ) and of the light
-    // coming back from the end mirror (r_end²·P_circ), both towards −x.
-    e.out(5, (e.k(kIncident) + refl - (1 + e.k(kRend2)) * circ) / kC);
-    e.out(6, (2 - e.k(kTend)) * circ / kC);
+    // The input mirror takes the momentum of the light arriving (the laser's
+    // and the light returning from inside) less that of the light leaving
+    // (reflected outwards, circulating inwards); the end mirror that of the
+    // light arriving (P at it), reflected ((1 − T_end − loss_end)·P) and
+    // transmitted (T_end·P, going on): (2 − 2·T_end − loss_end)·P/c.
+    e.out(5, (e.k(kIncident) + refl - circ - back) / kC);
+    e.out(6, e.k(kEndPush) * circ_end / kC);
   }
 
   template <class E>
-  E2E_INLINE static void Store(E& e, const Phasor<typename E::T>* f) {
-    for (int j = 0; j < 3; ++j) {
-      e.set_x(2 * j, f[j].re);
-      e.set_x(2 * j + 1, f[j].im);
+  E2E_INLINE void Store(E& e, const Phasor<typename E::T> (*fresh)[3]) const {
+    if (plan_.delay) {
+      for (long c = 0; c < plan_.l; ++c) {
+        const long src = c + plan_.p;
+        for (int j = 0; j < components_; ++j) {
+          const auto v = Point(e, fresh, src, j);
+          e.set_x(static_cast<int>(2 * components_ * c + 2 * j), v.re);
+          e.set_x(static_cast<int>(2 * components_ * c + 2 * j + 1), v.im);
+        }
+      }
+    } else {
+      for (int j = 0; j < components_; ++j) {
+        e.set_x(2 * j, fresh[0][j].re);
+        e.set_x(2 * j + 1, fresh[0][j].im);
+      }
     }
+    e.set_x(x_in1_, e.in(0));
+    for (int m = plan_.hx; m >= 2; --m) e.set_x(x_end1_ + m - 1, e.x(x_end1_ + m - 2));
+    e.set_x(x_end1_, e.in(1));
+    for (int m = plan_.hd; m >= 2; --m) e.set_x(dnu1_ + m - 1, e.x(dnu1_ + m - 2));
+    e.set_x(dnu1_, e.in(2));
   }
 
   Spec s_;
+  Plan plan_;
+  int stride_ = 0, x_in1_ = 0, x_end1_ = 0, dnu1_ = 0;
+  int components_ = 3;  // the carrier, and the sidebands if there are any
   double log_rr_;
   double a_[3];
 };
@@ -288,7 +597,11 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   }
   if (!std::isfinite(s.offset)) throw ParamError("offset", "the offset must be finite");
   if (!std::isfinite(s.demod_deg)) throw ParamError("demod_phase", "must be finite");
-  return std::make_unique<FabryPerot>(s);
+  if (2 * s.length / kC * s.rate > 2500)
+    throw ParamError(
+        "length", fmt::format("the round trip ({:.6g} s) spans more than 2500 steps of the diagram",
+                              2 * s.length / kC));
+  return std::make_unique<FabryPerot>(s, FabryPerot::MakePlan(s));
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ namespace {
 //   y = Cb·x + Db·u,   x⁺ = Ab·x + Bb·u   (about the operating point)
 struct BlockJacobian {
   Eigen::MatrixXd A, B, C, D;
+  std::vector<double> u0;  // the inputs about which
 };
 
 BlockJacobian Differentiate(const Block& block, const std::vector<double>& x0,
@@ -32,10 +33,10 @@ BlockJacobian Differentiate(const Block& block, const std::vector<double>& x0,
     return {Eigen::Map<const RowMajor>(d.a.data(), nx, nx),
             Eigen::Map<const RowMajor>(d.b.data(), nx, nu),
             Eigen::Map<const RowMajor>(d.c.data(), ny, nx),
-            Eigen::Map<const RowMajor>(d.d.data(), ny, nu)};
+            Eigen::Map<const RowMajor>(d.d.data(), ny, nu), u0};
   }
   BlockJacobian j{Eigen::MatrixXd::Zero(nx, nx), Eigen::MatrixXd::Zero(nx, nu),
-                  Eigen::MatrixXd::Zero(ny, nx), Eigen::MatrixXd::Zero(ny, nu)};
+                  Eigen::MatrixXd::Zero(ny, nx), Eigen::MatrixXd::Zero(ny, nu), u0};
   std::vector<double> x, u, y(ny), xn, scratch(block.signature().scratch + 1);
   std::vector<std::uint64_t> words;
   std::vector<const double*> in(nu);
@@ -439,9 +440,11 @@ std::vector<std::complex<double>> FrequencyResponse(const Model& model,
       const int ny = static_cast<int>(fb.block->outputs().size());
       if (nu == 0) continue;  // a source: its outputs do not move
       // The block's own transfer matrix at z: exact where the block gives it
-      // (a filter's sections), else from its Jacobians.
+      // (a filter's sections; a cavity's light, its delays exact, about its
+      // steady state), else from its Jacobians.
       Eigen::MatrixXcd g(ny, nu);
-      if (fb.block->linear() && fb.block->TransferAt(f, model.rate, &exact)) {
+      if ((fb.block->linear() && fb.block->TransferAt(f, model.rate, &exact)) ||
+          (!fb.block->linear() && fb.block->SteadyTransferAt(f, jac[b].u0.data(), &exact))) {
         for (int r = 0; r < ny; ++r)
           for (int c = 0; c < nu; ++c) g(r, c) = exact[r * nu + c];
       } else {

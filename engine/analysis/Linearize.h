@@ -41,7 +41,9 @@ LinearModel Linearize(const Model& model,
 // as Linearize. Not through (zI − A)⁻¹ of the whole diagram, whose dense
 // solve loses digits for long cascades of sections near z = 1: each block's
 // own transfer matrix is evaluated at z — exactly for blocks that give it (a
-// filter's product of sections), from the block's small Jacobians otherwise —
+// filter's product of sections; a cavity's light about its steady state,
+// its delays exact: Block::SteadyTransferAt), from the block's small
+// Jacobians otherwise —
 // and the interconnection y = G(z)·(W·y + e) is solved for the signals y.
 std::vector<std::complex<double>> FrequencyResponse(const Model& model,
                                                     const std::vector<std::pair<int, int>>& input,

@@ -181,6 +181,17 @@ class Block {
     return false;
   }
 
+  // A nonlinear block's exact small-signal transfer matrix at frequency f
+  // (Hz), about its steady state for the constant inputs u0, as outputs ×
+  // inputs row-major into *g: for a block whose physics its sampled step
+  // can only approach (a cavity's delays, fractions of a step). The
+  // frequency responses (tf, loop, budget) take it where a block gives it;
+  // modes and linearize, which are the step's, take the step's Jacobians.
+  virtual bool SteadyTransferAt(double /*f*/, const double* /*u0*/,
+                                std::vector<Complex>* /*g*/) const {
+    return false;
+  }
+
   // A noise source's one-sided amplitude spectral density at output `port`,
   // at frequency f (Hz) for a diagram at `rate`, in units/√Hz, into *asd;
   // false for a block that is not one (engine/analysis/Budget.h).

@@ -100,6 +100,20 @@ Values Start(const Block& b, std::mt19937_64& rng) {
   return v;
 }
 
+// An input or state with a declared difference step (a cavity's mirror
+// positions, now and past) a thousand of those steps from 0: picometres,
+// not millimetres, from resonance, where a phase of 10⁴ rad would leave
+// the fields only the digits rounding leaves them.
+void ScaleDeclared(const Block& b, Values* v) {
+  for (size_t i = 0; i < b.signature().state_steps.size(); ++i)
+    if (const double step = b.signature().state_steps[i]; step > 0) v->x[i] *= 1e6 * step;
+}
+void ScaleDeclaredInputs(const Block& b, Values* v) {
+  for (size_t i = 0; i < v->in.size(); ++i)
+    if (const double step = b.signature().inputs[i].difference_step; step > 0)
+      v->in[i] *= 1e6 * step;
+}
+
 }  // namespace
 
 TEST(Declarations, HoldForTheWholeCatalogue) {
@@ -261,6 +275,8 @@ TEST(Declarations, BodiesAsLanesAreTheScalarBody) {
       b.Initialize(f);
       std::uniform_real_distribution<double> u(-1, 1);
       for (size_t i = 0; i + 1 < v.x.size(); ++i) v.x[i] += 1e-3 * u(rng);
+      ScaleDeclared(b, &v);
+      ScaleDeclaredInputs(b, &v);
       // Every third lane a step ahead in its words (a Gaussian spare held
       // in some lanes and not in others).
       if (b.signature().words > 0 && l % 3 == 0) {
@@ -312,9 +328,8 @@ TEST(Declarations, BodiesGiveTheJacobiansOfTheirStep) {
     // An input with a declared difference step starts a thousand steps from
     // 0 (a cavity's mirrors picometres, not millimetres, from resonance:
     // there a phase of 10⁴ rad would leave differences only 4 digits).
-    for (size_t i = 0; i < start.in.size(); ++i)
-      if (const double step = b.signature().inputs[i].difference_step; step > 0)
-        start.in[i] *= 1e6 * step;
+    ScaleDeclaredInputs(b, &start);
+    ScaleDeclared(b, &start);
     const Jacobians j =
         b.body()->jacobians(b, start.x.data(), start.in.data(), start.words.data(), tick);
     const size_t nx = b.state_names().size(), nu = b.inputs().size(), ny = b.outputs().size();

@@ -2,8 +2,10 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <complex>
+#include <functional>
 
 #include "engine/analysis/Linearize.h"
 #include "tests/Harness.h"
@@ -58,11 +60,23 @@ TEST(FabryPerot, StaticPowersAreTheAiryFormula) {
     EXPECT_NEAR(y[2], std::norm(c.Reflected(phi, 1)), 1e-9) << offset;
     // lossless: what is not reflected is transmitted
     EXPECT_NEAR(y[1] + y[2], c.P, 1e-9) << offset;
-    // the light's momentum where it is incident or reflected (the transmitted
-    // beams counted as passing, as F_end = (2 − T_end)·P_circ/c does): the
-    // cavity as a whole takes (P_in + P_refl)/c
-    EXPECT_NEAR((y[5] + y[6]) * kC, c.P + y[2], 1e-9 * y[0]) << offset;
-    EXPECT_NEAR(y[6], (2 - c.T2) * y[0] / kC, 1e-15) << offset;
+    // the light's momentum: the cavity as a whole takes that of the light
+    // arriving less that of the light leaving it, reflected and transmitted,
+    // (P_in + P_refl − P_trans)/c; the end mirror (2 − 2·T_end)·P_circ/c
+    EXPECT_NEAR((y[5] + y[6]) * kC, c.P + y[2] - y[1], 1e-9 * y[0]) << offset;
+    EXPECT_NEAR(y[6], (2 - 2 * c.T2) * y[0] / kC, 1e-9 * y[6]) << offset;
+  }
+  // With sidebands the light incident is Σ|a_j|² = P·(J0² + 2·J1²), and a
+  // lossless cavity reflects or transmits all of it.
+  for (double offset : {0.0, 3e-11}) {
+    auto p = c.Params(offset);
+    p["f_mod"] = "9e6";
+    p["mod_depth"] = "0.3";
+    const auto y = Steady(p);
+    const double incident = c.P * (std::pow(std::cyl_bessel_j(0.0, 0.3), 2) +
+                                   2 * std::pow(std::cyl_bessel_j(1.0, 0.3), 2));
+    EXPECT_NEAR(y[1] + y[2], incident, 1e-9) << offset;
+    EXPECT_GT(c.P - incident, 1e-4);  // the orders left out
   }
   // At resonance: the build-up 4/T1 of a high-finesse cavity, nearly.
   const auto y = Steady(c.Params());
@@ -92,9 +106,21 @@ TEST(FabryPerot, CavityPoleIsLnR1R2OverTau) {
         <param name="T_in" value="0.014"/><param name="T_end" value="5e-6"/>
         <param name="offset" value="2e-11"/></block></diagram>)",
                            o);
+  // The grid holds the last round trip: its modes are the delay
+  // equation's, e^{sτ} = r_in·r_end·e^{−iφ}, s = (ln(r_in·r_end) − iφ +
+  // 2πim)/τ. The resonance itself (m = 0: the carrier's
+  // conjugate pair) decays at the pole to 1e-6; the others,
+  // one free spectral range and more away (here above the Nyquist frequency,
+  // aliased), are damped more by the grid's interpolation, never less. The
+  // inputs' past adds eigenvalues at z = 0.
   const auto eig = Eigenvalues(Linearize(m, {}, {}));
-  ASSERT_EQ(eig.size(), 6u);
-  for (const Eigenvalue& e : eig) EXPECT_NEAR(e.s.real(), -pole, 1e-6 * pole);
+  int at_pole = 0;
+  for (const Eigenvalue& e : eig) {
+    if (std::abs(e.z) < 1e-9) continue;
+    at_pole += std::fabs(e.s.real() + pole) < 1e-6 * pole;
+    EXPECT_LT(e.s.real(), -pole * (1 - 1e-6)) << e.s;
+  }
+  EXPECT_EQ(at_pole, 2);  // the carrier's pair (no sidebands here)
   // |H(f)| of x_end → P_trans for a detuning well inside the line width: the
   // field responds through the pole, the power through its square,
   // 1/(1 + (f/f_p)²): one half at the pole.
@@ -149,61 +175,130 @@ TEST(FabryPerot, PdhSlopeAtResonanceIsTheClosedForm) {
   EXPECT_NEAR(hq[0].real(), slope.imag(), 1e-5 * std::abs(slope));
 }
 
-// A sweep of the end mirror through resonance at constant velocity against
-// an independent round-trip recursion with the positions held over each
-// step (here L gives exactly 2 round trips per step), and against the
-// recursion with the mirror moving every round trip (the held positions
-// are the only approximation).
-TEST(FabryPerot, ASweepThroughResonanceIsTheRoundTripRecursion) {
-  const double rate = 16384, L = kC / (2 * 2 * rate);  // τ·rate = 1/2
+// The exact recursion, written from the physics: for each component j the
+// field inside the input mirror is E_j(t) = t_in·a_j + ρ·e^{−iφ_j(t)}·E_j(t − τ)
+// with φ_j(t) = 2·(offset + x_end(t − τ/2))·k_j + j·(Ω·τ mod 2π): the end
+// mirror met half a round trip before the light returns. The chain of round
+// trips is followed back from t to the steady field of the cavity before
+// the run (t ≤ −1/rate, the mirror at 0). x_end is a function of time.
+struct Exact {
   Cavity c;
-  c.L = L;
-  c.T1 = 0.005;
-  const double lambda = 1.064e-6, k = 2 * M_PI / lambda, v = 2e-6;  // m/s
-  const long steps = 4000;
-  std::vector<double> x_end(steps);
-  for (long s = 0; s < steps; ++s) x_end[s] = v * (s - steps / 2) / rate;
-  auto p = c.Params();
-  p["length"] = fmt::format("{:.17g}", L);
-  const auto out =
-      RunPrimitive("FabryPerot", p, {std::vector<double>(steps, 0.0), x_end, {}}, steps, rate);
-  C held = 0, moving = 0;
-  double worst_held = 0, peak = 0, worst_moving = 0;
-  const double m = c.r1() * c.r2(), t = std::sqrt(c.T1);
-  for (long s = 0; s < steps; ++s) {
-    for (int j = 0; j < 2; ++j) {
-      held = t + m * std::polar(1.0, -2 * k * x_end[s]) * held;
-      const double x = v * (s - steps / 2 + (j + 1) / 2.0 - 1) / rate + v * 0.5 / rate;
-      moving = t + m * std::polar(1.0, -2 * k * x) * moving;
-    }
-    peak = std::max(peak, std::norm(held));
-    worst_held = std::max(worst_held, std::fabs(out[0][s] - std::norm(held)));
-    worst_moving = std::max(worst_moving, std::fabs(out[0][s] - std::norm(moving)));
+  double rate = 16384, f_mod = 0, depth = 0, offset = 0;
+  std::function<double(double)> x_end;
+  std::function<double(double)> theta = [](double) { return 0.0; };  // the laser's phase
+
+  double tau() const { return 2 * c.L / kC; }
+  double a(int j) const {
+    const double a0 = std::cyl_bessel_j(0.0, depth) * std::sqrt(c.P);
+    const double a1 = std::cyl_bessel_j(1.0, depth) * std::sqrt(c.P);
+    return j == 0 ? a0 : (j == 1 ? a1 : -a1);
   }
-  EXPECT_LT(worst_held, 1e-9 * peak);
-  EXPECT_LT(worst_moving, 0.05 * peak);
-  // fast for this cavity (the line crossed in 0.2 ms, stored for 12 ms): the
-  // peak is far below the static 4/T1 = 800
-  EXPECT_GT(peak, 10);
-  EXPECT_LT(peak, 0.2 * 4 / c.T1);
+  double Phase(int j, double x) const {
+    const double sign = j == 0 ? 0 : (j == 1 ? 1 : -1);
+    const double kj = 2 * M_PI / 1.064e-6 + sign * 2 * M_PI * f_mod / kC;
+    return 2 * (offset + x) * kj + sign * std::remainder(tau() * 2 * M_PI * f_mod, 2 * M_PI);
+  }
+  C Field(int j, double t) const {
+    const double rho = c.r1() * c.r2(), t1 = std::sqrt(c.T1);
+    std::vector<double> times;
+    double weight = 1;
+    for (double u = t; u > -1 / rate && weight > 1e-18; u -= tau()) {
+      times.push_back(u);
+      weight *= rho;
+    }
+    C e = t1 * a(j) / (1.0 - rho * std::polar(1.0, -Phase(j, 0)));
+    for (auto u = times.rbegin(); u != times.rend(); ++u)
+      e = t1 * a(j) +
+          rho * std::polar(1.0, -Phase(j, x_end(*u - tau() / 2)) - theta(*u) + theta(*u - tau())) *
+              e;
+    return e;
+  }
+  // P_circ, P_trans, P_refl, pdh_I at time t.
+  std::array<double, 4> Outputs(double t) const {
+    std::array<double, 4> y{};
+    C r[3];
+    for (int j = 0; j < 3; ++j) {
+      const C e = Field(j, t);
+      y[0] += std::norm(e);
+      y[1] += c.T2 * std::norm(Field(j, t - tau() / 2));
+      r[j] = -c.r1() * a(j) + std::sqrt(c.T1) / c.r1() * (e - std::sqrt(c.T1) * a(j));
+      y[2] += std::norm(r[j]);
+    }
+    y[3] = 2 * (r[1] * std::conj(r[0]) + r[0] * std::conj(r[2])).real();
+    return y;
+  }
+};
+
+// A sweep of the end mirror through resonance at constant velocity, with
+// sidebands, against the exact recursion at the outputs' time stamps
+// (sample k at k/rate): the 4 km arm at 16384 Hz (2.29 round trips per
+// step, the round trip on a grid), at 65536 Hz (a round trip longer than a
+// step), a 915 m cavity (a tenth of a round trip per step) and a 10 m one
+// (915 round trips per step, summed). Each output within 1e-3 of its
+// largest value at every step, at up to 32 µm/s: the line (1.2 nm wide)
+// crossed in 37 µs, two thirds of a step, and the field left ringing. The
+// 10 m cavity, which stores its light for a sixth of a step, follows the
+// line's passage within its summed sub-steps to 1.2e-3 (P_circ) and 3e-3
+// (pdh_I).
+TEST(FabryPerot, ASweepThroughResonanceIsTheExactRecursion) {
+  struct Case {
+    double length, rate, v, tolerance = 1e-3;
+  };
+  for (const Case& k : {Case{4000, 16384, 0.5e-6}, Case{4000, 16384, 2e-6}, Case{4000, 16384, 8e-6},
+                        Case{4000, 16384, 32e-6}, Case{4000, 65536, 32e-6}, Case{915, 16384, 32e-6},
+                        Case{10, 16384, 32e-6, 4e-3}}) {
+    Exact x;
+    x.c.L = k.length;
+    x.rate = k.rate;
+    x.f_mod = 9e6;
+    x.depth = 0.3;
+    const double t0 = 6e-9 / k.v;  // the crossing, five line widths from the start
+    x.offset = -k.v * t0;
+    x.x_end = [&](double t) { return k.v * std::max(t, 0.0); };
+    const double ts = -x.tau() / std::log(x.c.r1() * x.c.r2());
+    const long steps = static_cast<long>((t0 + 2 * ts + 0.002) * k.rate);
+    std::vector<double> x_end(steps);
+    for (long s = 0; s < steps; ++s) x_end[s] = x.x_end(s / k.rate);
+    auto p = x.c.Params(x.offset);
+    p["f_mod"] = "9e6";
+    p["mod_depth"] = "0.3";
+    p["start"] = "steady";
+    const auto out =
+        RunPrimitive("FabryPerot", p, {std::vector<double>(steps, 0.0), x_end, {}}, steps, k.rate);
+    std::array<double, 4> worst{}, peak{};
+    const int port[4] = {0, 1, 2, 3};
+    for (long s = 0; s < steps; ++s) {
+      const auto y = x.Outputs(s / k.rate);
+      for (int i = 0; i < 4; ++i) {
+        peak[i] = std::max(peak[i], std::fabs(y[i]));
+        worst[i] = std::max(worst[i], std::fabs(out[port[i]][s] - y[i]));
+      }
+    }
+    for (int i = 0; i < 4; ++i)
+      EXPECT_LT(worst[i], k.tolerance * peak[i])
+          << "output " << port[i] << ", L = " << k.length << " m at " << k.rate
+          << " Hz, v = " << k.v << ": " << worst[i] / peak[i];
+  }
 }
 
-// Radiation pressure, statically: F_end = (2 − T_end)·P_circ/c, and the two
-// forces sum to the momentum flux outside, (P_inc + P_refl)/c, and the
-// light the end mirror's loss absorbs, l_end·P_circ/c (in the convention
-// of (2 − T_end), where the transmitted light's momentum stays with the
-// mirror: a part in 10⁶ of the force for T_end = 5e-6).
+// Radiation pressure, statically: the momentum balance of each mirror,
+// F_end = (2 − 2·T_end − loss_end)·P_circ/c (incident P_circ, reflected
+// (1 − T_end − loss_end)·P_circ, transmitted T_end·P_circ going on), and the
+// two forces sum to the momentum the light brings and takes away outside the
+// cavity, (P_inc + P_refl − P_trans)/c. With T_end = 0.05 and 1% loss the
+// earlier (2 − T_end)·P_circ/c was 3.2% too large.
 TEST(FabryPerot, StaticRadiationPressure) {
-  Cavity c;
-  for (double loss : {0.0, 1e-4}) {
+  for (auto [t_end, loss] : {std::pair{5e-6, 0.0}, {5e-6, 1e-4}, {0.05, 0.01}}) {
+    Cavity c;
+    c.T2 = t_end;
     c.l1 = c.l2 = loss;
     for (double offset : {0.0, 2e-10}) {
       const auto y = Steady(c.Params(offset));
       const double phi = 2 * 2 * M_PI / 1.064e-6 * offset;
       const double circ = std::norm(c.Inside(phi, 1.0));
       EXPECT_NEAR(y[0], circ, 1e-9 * circ);
-      EXPECT_NEAR(y[6], (2 - c.T2) * circ / kC, 1e-9 * circ / kC);
-      EXPECT_NEAR(y[5] + y[6], (1 + y[2] + c.l2 * circ) / kC, 1e-9 * circ / kC);
+      EXPECT_NEAR(y[6], (2 - 2 * c.T2 - c.l2) * circ / kC, 1e-9 * circ / kC);
+      EXPECT_NEAR(y[5] + y[6], (1 + y[2] - y[1]) / kC, 1e-9 * circ / kC);
     }
   }
 }
@@ -211,11 +306,11 @@ TEST(FabryPerot, StaticRadiationPressure) {
 // The optical spring: an end mirror on a pendulum (the LOS, its pitch
 // decoupled with b → 0) in a cavity detuned by half a line width, held in
 // place by the light's pressure. Statically the spring constant is
-// K0 = −dF_end/dx = −(2 − T_end)/c · 2k · dP_circ/dφ; the mode then sits at
+// K0 = −dF_end/dx = −(2 − 2·T_end)/c · 2k · dP_circ/dφ; the mode then sits at
 // ω² = ωp² + K0/m. With the cavity's response to motion, the same
 // characteristic equation reads
 //
-//   m(s² + ωp²) − (2 − T_end)/c · 2k · H(s) = 0,
+//   m(s² + ωp²) − (2 − 2·T_end)/c · 2k · H(s) = 0,
 //   H(s) = i·ρ·P0·[e^{iφ0}/(e^{sτ} − ρe^{iφ0}) − e^{−iφ0}/(e^{sτ} − ρe^{−iφ0})]
 //
 // (ρ = r_in·r_end, P0 the circulating power; H(0) = dP_circ/dφ), whose
@@ -232,7 +327,7 @@ TEST(FabryPerot, OpticalSpringOfADetunedCavity) {
     const C e = std::exp(s * tau), u = std::polar(1.0, phi0);
     return C(0, 1) * rho * P0 * (u / (e - rho * u) - std::conj(u) / (e - rho * std::conj(u)));
   };
-  const double force = (2 - c.T2) / kC * 2 * k;
+  const double force = (2 - 2 * c.T2) / kC * 2 * k;
   const double K0 = -force * H(0).real();
   ASSERT_GT(K0, 5 * m * wp2);  // a spring stronger than the pendulum's
   auto D = [&](C s) { return m * (s * s + wp2) - force * H(s); };
@@ -304,19 +399,18 @@ TEST(FabryPerot, ASweepRingsAsTheDopplerTransient) {
     const auto out = RunPrimitive("FabryPerot", c.Params(),
                                   {std::vector<double>(steps, 0.0), x_end, {}}, steps, rate);
     // The continuum model, sampled at the block's steps (the block's
-    // output of step s is the field at the end of that step, (s + 1)/rate).
+    // output of step s is the field at s/rate), the mirror moving
+    // continuously.
     std::vector<double> model(steps);
     C e = 0;
     const int sub = 20;
     const double h = tau / sub;
     double t = 0;
     for (long s = 0; s < steps; ++s) {
-      const double end = (s + 1) / rate;
+      const double end = s / rate;
       while (t < end - 1e-15) {
         const double dt = std::min(h, end - t);
-        // the block holds the position of its step
-        const double held = std::floor((t + dt / 2) * rate) / rate - t0;
-        const C a = 1 / ts + C(0, 2 * k * v * held / tau);
+        const C a = 1 / ts + C(0, 2 * k * v * (t + dt / 2 - t0) / tau);
         const C g = std::exp(-a * dt);
         e = g * e + std::sqrt(c.T1) / tau * (1.0 - g) / a;
         t += dt;
@@ -327,13 +421,16 @@ TEST(FabryPerot, ASweepRingsAsTheDopplerTransient) {
     const double block_peak = *peak;
     const double model_peak = *std::max_element(model.begin(), model.end());
     const double reduction = block_peak / static_peak;
-    EXPECT_NEAR(reduction, model_peak / continuum_static, 0.005 * reduction) << "v = " << v;
+    // (the continuum is the limit of many round trips per storage time; the
+    // arm stores for 143, and the block is the round trips themselves,
+    // ASweepThroughResonanceIsTheExactRecursion: they differ by 1.3% here)
+    EXPECT_NEAR(reduction, model_peak / continuum_static, 0.015 * reduction) << "v = " << v;
     // The whole passage and ringdown, normalized to each one's static peak:
     // the decay of the ringing is the storage time's.
     double worst = 0;
     for (long s = 0; s < steps; ++s)
       worst = std::max(worst, std::fabs(out[0][s] / static_peak - model[s] / continuum_static));
-    EXPECT_LT(worst, 0.005) << "v = " << v;
+    EXPECT_LT(worst, 0.01) << "v = " << v;
     EXPECT_LT(reduction, last_reduction) << "v = " << v;  // falls as v grows
     last_reduction = reduction;
     // The minima after the peak: (t_n − t0)² in steps of λτ/v.
@@ -343,7 +440,7 @@ TEST(FabryPerot, ASweepRingsAsTheDopplerTransient) {
         // the vertex of the parabola through three samples
         const double y0 = out[0][s - 1], y1 = out[0][s], y2 = out[0][s + 1];
         const double d = 0.5 * (y0 - y2) / (y0 - 2 * y1 + y2);
-        minima.push_back((s + 1 + d) / rate - t0);
+        minima.push_back((s + d) / rate - t0);
       }
     ASSERT_GE(minima.size(), 4u) << "v = " << v;
     for (size_t n = 1; n + 1 < 4; ++n) {
@@ -351,6 +448,128 @@ TEST(FabryPerot, ASweepRingsAsTheDopplerTransient) {
       EXPECT_NEAR(step, lambda * tau / v, 0.01 * lambda * tau / v) << "v = " << v << " n = " << n;
     }
   }
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+namespace {
+
+// The exact small-signal response of pdh_I to x_end (input 1) or dnu
+// (input 2) about the steady cavity, from the physics: per component j,
+// δE_j = −i·M_j·E_j·δφ_j/(1 − M_j·e^{−sτ}) with δφ_j = 2k_j·e^{−sτ/2}·δx_end
+// (the end mirror met τ/2 before the light returns) or
+// 2π·(1 − e^{−sτ})/s·δν (the laser's phase over the round trip); the
+// reflected field moves by t_in/r_in·δE_j; pdh_I = 2·Re(r_{+1}·r̄_0 + r_0·r̄_{−1}).
+C ExactPdh(const Exact& x, int input, double f) {
+  const double t1 = std::sqrt(x.c.T1), r1 = x.c.r1(), rho = r1 * x.c.r2(), tau = x.tau();
+  C e0[3], r[3];
+  for (int j = 0; j < 3; ++j) {
+    e0[j] = t1 * x.a(j) / (1.0 - rho * std::polar(1.0, -x.Phase(j, 0)));
+    r[j] = -r1 * x.a(j) + t1 / r1 * (e0[j] - t1 * x.a(j));
+  }
+  auto g = [&](int j, C s) {
+    const double sign = j == 0 ? 0 : (j == 1 ? 1 : -1);
+    const double kj = 2 * M_PI / 1.064e-6 + sign * 2 * M_PI * x.f_mod / kC;
+    const C dphi =
+        input == 1 ? 2 * kj * std::exp(-s * tau / 2.0) : 2 * M_PI * (1.0 - std::exp(-s * tau)) / s;
+    const C m = rho * std::polar(1.0, -x.Phase(j, 0));
+    return t1 / r1 * C(0, -1) * m * e0[j] * dphi / (1.0 - m * std::exp(-s * tau));
+  };
+  auto w = [&](C s) {
+    const C sc = std::conj(s);
+    return g(1, s) * std::conj(r[0]) + r[1] * std::conj(g(0, sc)) + g(0, s) * std::conj(r[2]) +
+           r[0] * std::conj(g(2, sc));
+  };
+  const C s(0, 2 * M_PI * f);
+  return 2.0 * 0.5 * (w(s) + std::conj(w(std::conj(s))));
+}
+
+}  // namespace
+
+// tf: x_end → pdh_I and dnu → pdh_I about the locked arm (sidebands at
+// 9 MHz, Γ = 0.3) and a 10 m cavity, against the closed form above to 1e-9
+// at every frequency up to Nyquist; against the exact recursion driven by a
+// true sinusoid (lock-in over whole periods, a round-trip phase of 10⁻⁶
+// rad, 60 ms settled) to 1e-6; and the run's own sampled response (linearize) against
+// both at low frequency, where its inputs' interpolation between samples is
+// exact to (f/rate)²: 1e-8 at 1 Hz, 1.3% at 1 kHz (docs/optics.md).
+TEST(FabryPerot, TfIsTheExactResponse) {
+  for (double length : {4000.0, 10.0}) {
+    Exact x;
+    x.c.L = length;
+    x.f_mod = 9e6;
+    x.depth = 0.3;
+    x.x_end = [](double) { return 0.0; };
+    ModelOptions o;
+    o.need_duration = false;
+    const Model m = BuildXml(fmt::format(R"(<diagram name="fp" rate="16384">
+      <block name="fp" type="FabryPerot"><param name="length" value="{}"/>
+        <param name="T_in" value="0.014"/><param name="T_end" value="5e-6"/>
+        <param name="f_mod" value="9e6"/><param name="mod_depth" value="0.3"/></block></diagram>)",
+                                         length),
+                             o);
+    const std::vector<double> f = {0.1, 1, 10, 100, 1000, 2000, 4000, 6000, 8000, 8191.9};
+    for (const int input : {1, 2}) {
+      const char* name = input == 1 ? "fp.x_end" : "fp.dnu";
+      SCOPED_TRACE(fmt::format("{} m, {}", length, name));
+      const auto h = FrequencyResponse(m, m.FindInputs(name), *m.FindOutput("fp.pdh_I"), f);
+      for (size_t i = 0; i < f.size(); ++i)
+        EXPECT_LT(std::abs(h[i] / ExactPdh(x, input, f[i]) - 1.0), 1e-9) << f[i] << " Hz";
+      const LinearModel lin = Linearize(m, {m.FindInputs(name)}, {*m.FindOutput("fp.pdh_I")});
+      EXPECT_LT(std::abs(lin.Response(1) / h[1] - 1.0), 1e-6);
+      EXPECT_LT(std::abs(lin.Response(1000) / h[4] - 1.0), 0.02);
+      // The exact recursion, driven continuously.
+      for (const double fd : {1000.0, 6000.0}) {
+        if (length < 100 && fd > 1000) continue;
+        // a round-trip phase of 10⁻⁶ rad: linear, above the rounding
+        const double w = 2 * M_PI * fd,
+                     amplitude = input == 1 ? 1e-13 : 1e-6 / (2 * M_PI * x.tau());
+        Exact d = x;
+        if (input == 1)
+          d.x_end = [&](double t) { return t < 0 ? 0 : amplitude * std::sin(w * t); };
+        else
+          d.theta = [&](double t) {
+            return t < 0 ? 0 : 2 * M_PI * amplitude * (1 - std::cos(w * t)) / w;
+          };
+        const double still = x.Outputs(1)[3];
+        const int per = 40, periods = static_cast<int>(std::ceil(0.002 * fd));
+        C lock = 0;
+        for (int n = 0; n < per * periods; ++n) {
+          const double t = 0.06 + n / (per * fd);
+          lock += (d.Outputs(t)[3] - still) * std::polar(1.0, -w * t);
+        }
+        const C measured = 2.0 * lock / static_cast<double>(per * periods) / amplitude;
+        // sin(ωt) = Im e^{iωt}: the response's phasor is i·measured.
+        const C expected = ExactPdh(x, input, fd);
+        EXPECT_LT(std::abs(C(0, 1) * measured / expected - 1.0), 1e-6) << fd << " Hz";
+      }
+    }
+  }
+}
+
+// The free spectral range, where the round trip's delay puts the next
+// resonance: with a round trip shorter than two steps (the 4 km arm at
+// 131072 Hz, FSR 37.47 kHz) tf finds x_end → P_trans's response there at the
+// height the closed form gives and, where the light's delay cancels a
+// frequency's phase (f = FSR exactly), dnu → P_trans vanishes.
+TEST(FabryPerot, TheFreeSpectralRangeResonanceIsThere) {
+  const double rate = 131072, fsr = kC / (2 * 4000.0);
+  ModelOptions o;
+  o.need_duration = false;
+  const Model m = BuildXml(fmt::format(R"(<diagram name="fp" rate="{}">
+      <block name="fp" type="FabryPerot"><param name="length" value="4000"/>
+        <param name="T_in" value="0.014"/><param name="T_end" value="5e-6"/>
+        <param name="offset" value="2e-11"/></block></diagram>)",
+                                       rate),
+                           o);
+  const auto x = FrequencyResponse(m, m.FindInputs("fp.x_end"), *m.FindOutput("fp.P_trans"),
+                                   {10, fsr / 2, fsr + 10});
+  EXPECT_GT(std::abs(x[2]) / std::abs(x[1]), 100);
+  EXPECT_NEAR(std::abs(x[2]) / std::abs(x[0]), 1, 1e-6);  // each FSR a copy of DC's line
+  const auto d =
+      FrequencyResponse(m, m.FindInputs("fp.dnu"), *m.FindOutput("fp.P_trans"), {10, fsr});
+  EXPECT_LT(std::abs(d[1]), 1e-9 * std::abs(d[0]));
 }
 
 }  // namespace e2e::test
