@@ -20,11 +20,53 @@ using hdf5::TextType;
 using hdf5::WriteNumberAttribute;
 using hdf5::WriteTextAttribute;
 
+bool ParseCompression(const std::string& name, Compression* out) {
+  for (Compression c :
+       {Compression::kGzip, Compression::kLz4, Compression::kBlosc, Compression::kNone})
+    if (name == CompressionName(c)) {
+      *out = c;
+      return true;
+    }
+  return false;
+}
+
+const char* CompressionName(Compression c) {
+  switch (c) {
+    case Compression::kGzip:
+      return "gzip";
+    case Compression::kLz4:
+      return "lz4";
+    case Compression::kBlosc:
+      return "blosc";
+    case Compression::kNone:
+      return "none";
+  }
+  return "?";
+}
+
+void RequireCompression(Compression c) {
+  Quiet();
+  const char* package = c == Compression::kLz4     ? "hdf5-filter-plugin"
+                        : c == Compression::kBlosc ? "hdf5-filter-plugin-blosc-serial"
+                                                   : nullptr;
+  if (!package) return;
+  const H5Z_filter_t id = c == Compression::kLz4 ? 32004 : 32001;
+  unsigned config = 0;
+  if (H5Zfilter_avail(id) <= 0 || H5Zget_filter_info(id, &config) < 0 ||
+      !(config & H5Z_FILTER_CONFIG_ENCODE_ENABLED))
+    throw RunError(fmt::format(
+        "--compression {}: this HDF5 has no {} filter (filter {}); install Debian's {} (HDF5 "
+        "finds its plugins in /usr/lib/<arch>/hdf5/serial/plugins, or where HDF5_PLUGIN_PATH "
+        "says)",
+        CompressionName(c), c == Compression::kLz4 ? "LZ4" : "Blosc", id, package));
+}
+
 Hdf5Writer::Hdf5Writer(const std::string& path, const std::vector<Series>& series, bool single,
-                       const std::string& shown)
+                       const std::string& shown, Compression compression)
     : path_(shown.empty() ? path : shown), single_(single) {
   for (const Series& s : series) names_.push_back(s.name);
   Quiet();
+  RequireCompression(compression);
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file_ < 0) throw RunError("cannot create the HDF5 file '" + path + "'");
   buffers_.resize(series.size());
@@ -34,9 +76,9 @@ Hdf5Writer::Hdf5Writer(const std::string& path, const std::vector<Series>& serie
     const Handle space{H5Screate_simple(1, &zero, &unlimited), H5Sclose};
     const Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
     // Shuffle groups the bytes of the doubles (sign and exponent apart from
-    // the low mantissa), which is what lets deflate compress them.
+    // the low mantissa), which is what lets the codec compress them.
     bool ok = space.id >= 0 && dcpl.id >= 0 && H5Pset_chunk(dcpl.id, 1, &chunk) >= 0 &&
-              H5Pset_shuffle(dcpl.id) >= 0 && H5Pset_deflate(dcpl.id, 1) >= 0;
+              hdf5::SetCompression(dcpl.id, compression);
     const Handle lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
     ok = ok && H5Pset_char_encoding(lcpl.id, H5T_CSET_UTF8) >= 0;
     if (ok)

@@ -7,8 +7,9 @@
 //
 //   /<probe name>   float64 (or float32 when asked: 7 significant digits,
 //                   lossy, about a third of the size), one value per
-//                   recorded step, chunked, shuffled and deflated, extended
-//                   as the run goes
+//                   recorded step, chunked, shuffled and compressed (gzip
+//                   unless asked otherwise: Compression), extended as the
+//                   run goes
 //     name          the probe's name                    (string)
 //     channel       what it records, "sus.mirror.x"     (string)
 //     unit          the port's unit, "" if none         (string)
@@ -32,6 +33,22 @@
 
 namespace e2e {
 
+// How the probes' datasets are compressed (--compression): each after a
+// byte shuffle of the doubles (sign and exponent apart from the mantissa).
+//   gzip   deflate, level 1: HDF5's own, every reader has it (the default)
+//   lz4    LZ4 (filter 32004, Debian's hdf5-filter-plugin): several times
+//          faster, a little larger
+//   blosc  Blosc with LZ4 (filter 32001, hdf5-filter-plugin-blosc-serial)
+//   none   stored as they are
+// A reader of lz4 or blosc files needs the plugin too: HDF5's tools and
+// e2esim find Debian's on their own; h5py after `import hdf5plugin`.
+enum class Compression { kGzip, kLz4, kBlosc, kNone };
+// "gzip", "lz4", "blosc", "none"; false for another name.
+bool ParseCompression(const std::string& name, Compression* out);
+const char* CompressionName(Compression c);
+// Throws RunError naming the package when this HDF5 cannot write `c`.
+void RequireCompression(Compression c);
+
 class Hdf5Writer {
  public:
   struct Series {
@@ -44,7 +61,7 @@ class Hdf5Writer {
   // `shown`: the name messages give the file (the output the user named,
   // when `path` is a temporary file renamed onto it at the end).
   Hdf5Writer(const std::string& path, const std::vector<Series>& series, bool single = false,
-             const std::string& shown = "");
+             const std::string& shown = "", Compression compression = Compression::kGzip);
   ~Hdf5Writer();  // closes without checking (use Close() for the result)
   Hdf5Writer(const Hdf5Writer&) = delete;
   Hdf5Writer& operator=(const Hdf5Writer&) = delete;

@@ -90,4 +90,32 @@ long ReadLongAttribute(hid_t on, const char* name) {
   return static_cast<long>(v);
 }
 
+namespace {
+constexpr H5Z_filter_t kLz4Filter = 32004;    // registered with The HDF Group
+constexpr H5Z_filter_t kBloscFilter = 32001;  // likewise
+}  // namespace
+
+bool SetCompression(hid_t dcpl, Compression c) {
+  if (c == Compression::kNone) return true;
+  if (H5Pset_shuffle(dcpl) < 0) return false;
+  switch (c) {
+    case Compression::kGzip:
+      return H5Pset_deflate(dcpl, 1) >= 0;
+    case Compression::kLz4: {
+      const unsigned block = 0;  // the plugin's default block (1 GiB: the chunk whole)
+      return H5Pset_filter(dcpl, kLz4Filter, H5Z_FLAG_MANDATORY, 1, &block) >= 0;
+    }
+    case Compression::kBlosc: {
+      // The first four are the plugin's own (version, type size, chunk
+      // size), then level 5, the plugin's shuffle off (HDF5's is on),
+      // compressor 1: LZ4.
+      const unsigned values[7] = {0, 0, 0, 0, 5, 0, 1};
+      return H5Pset_filter(dcpl, kBloscFilter, H5Z_FLAG_MANDATORY, 7, values) >= 0;
+    }
+    case Compression::kNone:
+      break;
+  }
+  return true;
+}
+
 }  // namespace e2e::hdf5

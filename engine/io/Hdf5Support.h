@@ -7,6 +7,8 @@
 
 #include <string>
 
+#include "engine/io/Hdf5.h"
+
 namespace e2e::hdf5 {
 
 // Closes an HDF5 handle on scope exit.
@@ -39,6 +41,10 @@ std::string SystemReason();
 // file no reader opens ("truncated file"). Its last writes go to /dev/null
 // instead, so the file stays as its last flush left it. Never fails.
 void CloseWithoutWriting(hid_t file);
+
+// Shuffle and the codec on a dataset's creation properties (chunked
+// already); false on failure.
+bool SetCompression(hid_t dcpl, Compression c);
 
 // A variable-length UTF-8 string type (the caller closes it).
 hid_t TextType();

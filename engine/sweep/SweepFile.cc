@@ -15,6 +15,7 @@ using hdf5::CloseWithoutWriting;
 using hdf5::Handle;
 using hdf5::ReadLongAttribute;
 using hdf5::ReadTextAttribute;
+using hdf5::SetCompression;
 using hdf5::TextType;
 using hdf5::WriteNumberAttribute;
 using hdf5::WriteTextAttribute;
@@ -151,9 +152,10 @@ bool WriteAsdSummaries(hid_t file, long settings, long seeds,
 }  // namespace
 
 SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
-                     const std::vector<SweepProbe>& probes, bool resume)
-    : path_(path), definition_(d), probes_(probes) {
+                     const std::vector<SweepProbe>& probes, bool resume, Compression compression)
+    : path_(path), definition_(d), probes_(probes), compression_(compression) {
   hdf5::Quiet();  // before any other HDF5 call
+  RequireCompression(compression);
   const long members = d.members(), settings = d.settings();
   status_.assign(members, 0);
   const bool resuming = resume && std::filesystem::exists(path);
@@ -265,8 +267,7 @@ void SweepFile::WriteRun(const MemberResult& r) {
     const hsize_t n = x.size(), chunk = std::min<hsize_t>(std::max<hsize_t>(n, 1), 16384);
     const Handle space{H5Screate_simple(1, &n, nullptr), H5Sclose};
     const Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
-    bool ok = H5Pset_chunk(dcpl.id, 1, &chunk) >= 0 && H5Pset_shuffle(dcpl.id) >= 0 &&
-              H5Pset_deflate(dcpl.id, 1) >= 0;
+    bool ok = H5Pset_chunk(dcpl.id, 1, &chunk) >= 0 && SetCompression(dcpl.id, compression_);
     const Handle lcpl{Intermediate(), H5Pclose};
     const Handle d{H5Dcreate2(file_, (group + "/" + p.name).c_str(), H5T_IEEE_F64LE, space.id,
                               lcpl.id, dcpl.id, H5P_DEFAULT),

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/Hdf5.h"
 #include "engine/io/WriteLock.h"
 #include "engine/sweep/Sweep.h"
 
@@ -38,8 +39,10 @@ class SweepFile {
   // Creates `path` (truncated), or with `resume` opens the file a sweep of
   // the same definition left; throws DiagramError if it holds another one
   // (or is not a sweep's file), RunError if it cannot be written.
+  // `compression`: the members' series (--reduce none).
   SweepFile(const std::string& path, const SweepDefinition& definition,
-            const std::vector<SweepProbe>& probes, bool resume);
+            const std::vector<SweepProbe>& probes, bool resume,
+            Compression compression = Compression::kGzip);
   ~SweepFile();
   SweepFile(const SweepFile&) = delete;
   SweepFile& operator=(const SweepFile&) = delete;
@@ -66,6 +69,7 @@ class SweepFile {
   std::vector<SweepProbe> probes_;
   std::int64_t file_ = -1;
   std::vector<std::int8_t> status_;
+  Compression compression_;
 };
 
 // Members in "i:j" (i ≤ m < j, either end may be left out) of a sweep of

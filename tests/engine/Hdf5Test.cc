@@ -107,6 +107,47 @@ TEST(Hdf5, Float32IsTheRoundedColumnAndRefusesOverflow) {
   EXPECT_FALSE(fs::exists(dir + "/c.csv"));
 }
 
+// --compression: each codec's file reads back (through HDF5's filter
+// plugins, as any reader's does) equal to the CSV bit for bit, for a run
+// and for a sweep's members; none stores the doubles as they are (8 bytes
+// each and a little); an unknown codec, or a codec with CSV output, is
+// refused before the run (exit 2, the option named).
+TEST(Hdf5, EveryCodecReadsBackAsTheCsv) {
+  const std::string dir = TempDir();
+  const std::string d = WriteTemp("h.xml", kSeismicDiagram);
+  ASSERT_EQ(RunCli("run " + d + " -o " + dir + "/o.csv").status, 0);
+  const CsvTable csv = ReadCsv(dir + "/o.csv", true);
+  const auto& column = csv.columns[csv.Find("ground")];
+  for (const char* codec : {"gzip", "lz4", "blosc", "none"}) {
+    SCOPED_TRACE(codec);
+    const std::string out = dir + "/" + codec + ".h5";
+    const CliResult r = RunCli("run " + d + " --compression " + codec + " -o " + out);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(ReadHdf5Dataset(out, "ground"), column);
+    if (std::string(codec) == "none") {
+      EXPECT_GT(fs::file_size(out), 8 * column.size());
+    }
+    const std::string sweep = dir + "/sweep_" + codec + ".h5";
+    const CliResult s =
+        RunCli("sweep " + d + " --seeds 2 -j 1 --quiet --compression " + codec + " -o " + sweep);
+    ASSERT_EQ(s.status, 0) << s.err;
+    const CliResult one = RunCli("run " + d + " --seed 1 -o " + dir + "/one.csv");
+    ASSERT_EQ(one.status, 0);
+    const CsvTable seeded = ReadCsv(dir + "/one.csv", true);
+    EXPECT_EQ(ReadHdf5Dataset(sweep, "runs/000001/ground"), seeded.columns[seeded.Find("ground")]);
+  }
+  const CliResult bad = RunCli("run " + d + " --compression zstd -o " + dir + "/x.h5");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--compression: must be gzip, lz4, blosc or none, not 'zstd'"),
+            std::string::npos)
+      << bad.err;
+  const CliResult csv_out = RunCli("run " + d + " --compression lz4 -o " + dir + "/x.csv");
+  EXPECT_EQ(csv_out.status, 2);
+  EXPECT_NE(csv_out.err.find("applies to HDF5 output"), std::string::npos) << csv_out.err;
+  EXPECT_FALSE(fs::exists(dir + "/x.h5"));
+  EXPECT_FALSE(fs::exists(dir + "/x.csv"));
+}
+
 // HDF5 goes only to a regular file; a file-size limit is exit 1 and leaves
 // nothing; a run stopped with --keep-partial leaves a readable file of the
 // steps done, marked partial.

@@ -21,6 +21,7 @@ struct RunArgs {
   bool quiet = false;
   bool keep_partial = false;    // on SIGINT/SIGTERM/SIGHUP, keep the rows so far as OUTPUT.partial
   bool float32 = false;         // HDF5: store the probes as float32 (lossy)
+  std::string compression;      // HDF5: gzip (default), lz4, blosc, none
   std::string batch = "exact";  // engine/compile/Batch.h: exact, fast or off
   int threads = 1;
   std::string start = "initial";  // initial (the diagram's own state) or rest (Rest.h)
@@ -116,6 +117,7 @@ struct SweepArgs {
   std::optional<double> duration, rate;
   long segment = 0;  // --reduce asd: samples per Welch segment
   bool resume = false, quiet = false;
+  std::string compression;  // HDF5: gzip (default), lz4, blosc, none
 };
 int SweepCommand(const SweepArgs& args);
 int MergeCommand(const std::vector<std::string>& parts, const std::string& output);

@@ -69,6 +69,23 @@ void CheckStart(const std::string& start) {
     throw DiagramError({"--start", 0}, "must be initial or rest, not '" + start + "'");
 }
 
+Compression CompressionArg(const std::string& text, bool hdf5) {
+  if (text.empty()) return Compression::kGzip;
+  Compression c;
+  if (!ParseCompression(text, &c))
+    throw DiagramError({"--compression", 0},
+                       "must be gzip, lz4, blosc or none, not '" + text + "'");
+  if (!hdf5)
+    throw DiagramError({"--compression", 0},
+                       "applies to HDF5 output (-o NAME.h5); CSV is not compressed");
+  try {
+    RequireCompression(c);
+  } catch (const RunError& e) {
+    throw DiagramError({"--compression", 0}, e.what());
+  }
+  return c;
+}
+
 std::optional<RunState> StartState(const std::string& start, const Model& model) {
   CheckStart(start);
   if (start == "initial") return std::nullopt;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/core/Context.h"
+#include "engine/io/Hdf5.h"
 #include "engine/io/Json.h"
 #include "engine/model/Model.h"
 #include "tools/cli/Commands.h"
@@ -25,6 +26,10 @@ std::pair<double, double> FrequencyBand(std::optional<double> fmin, std::optiona
 // CheckStart refuses another word before anything is loaded.
 void CheckStart(const std::string& start);
 std::optional<RunState> StartState(const std::string& start, const Model& model);
+// --compression (run, sweep): "" is gzip; another word than gzip, lz4,
+// blosc or none, or the option without HDF5 output, is refused; a codec
+// whose filter plugin this HDF5 lacks too, before anything runs.
+Compression CompressionArg(const std::string& text, bool hdf5);
 // `rate`, when given (--rate), overrides the diagram's.
 ModelOptions AnalysisOptions(const std::vector<std::string>& sets,
                              std::optional<double> rate = std::nullopt);

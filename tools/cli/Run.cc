@@ -73,8 +73,8 @@ class CsvRecorder {
 class Hdf5Recorder {
  public:
   Hdf5Recorder(const Model& m, const ProbeValues& values, const std::string& path, bool single,
-               const std::string& shown)
-      : values_(values), writer_(path, SeriesOf(m), single, shown) {
+               const std::string& shown, Compression compression)
+      : values_(values), writer_(path, SeriesOf(m), single, shown, compression) {
     for (const Probe& p : m.probes) every_.push_back(p.every);
     writer_.RootText("e2esim", E2ESIM_VERSION);
     writer_.RootText("diagram", m.file);
@@ -167,6 +167,7 @@ int RunCommand(const RunArgs& args) {
   if (args.float32 && !hdf5)
     throw DiagramError({"--float32", 0},
                        "--float32 applies to HDF5 output (-o NAME.h5); CSV is written in full");
+  const Compression compression = CompressionArg(args.compression, hdf5);
   OutputTarget out(args.output, hdf5 ? OutputTarget::Kind::kFile : OutputTarget::Kind::kStream);
   const bool show_progress = !args.quiet && isatty(STDERR_FILENO) && model.steps > 100000;
   auto last = std::chrono::steady_clock::now();
@@ -182,7 +183,7 @@ int RunCommand(const RunArgs& args) {
   std::optional<CsvRecorder> csv;
   std::optional<Hdf5Recorder> h5;
   if (hdf5)
-    h5.emplace(model, values, out.temp_path(), args.float32, out.shown());
+    h5.emplace(model, values, out.temp_path(), args.float32, out.shown(), compression);
   else
     csv.emplace(model, values, out);
   try {

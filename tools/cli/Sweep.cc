@@ -201,13 +201,14 @@ int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
     throw DiagramError({"-o", 0}, "give -o RESULTS.h5 (or a folder for CSV files)");
   const bool hdf5 = HasHdf5Extension(args.output);
   if (args.resume && !hdf5) throw DiagramError({"--resume", 0}, "--resume needs -o NAME.h5");
+  const Compression compression = CompressionArg(args.compression, hdf5);
   auto [from, to] = args.members.empty() ? std::pair<long, long>{0, d.members()}
                                          : ParseMemberRange(args.members, d.members());
   SweepRunner runner(d, StandardPrimitives());
   std::optional<SweepFile> file;
   std::optional<CsvFolder> folder;
   if (hdf5)
-    file.emplace(args.output, runner.definition(), runner.probes(), args.resume);
+    file.emplace(args.output, runner.definition(), runner.probes(), args.resume, compression);
   else
     folder.emplace(args.output, runner.definition(), runner.probes());
   std::vector<long> todo;
@@ -310,6 +311,9 @@ void AddSweepOptions(CLI::App* cmd, SweepArgs& sweep) {
   cmd->add_option("--rate", sweep.rate, "Hz (overrides the diagram's)");
   cmd->add_option("--probe", sweep.probes, "SIGNAL: also record it (wildcards * ** ?)");
   cmd->add_flag("--quiet", sweep.quiet, "no progress");
+  cmd->add_option("--compression", sweep.compression,
+                  "HDF5 members' series: gzip (the default), lz4, blosc (their readers need "
+                  "HDF5's filter plugin) or none");
 }
 
 void SweepProgress::Done(bool ok) {

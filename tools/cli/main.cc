@@ -75,6 +75,9 @@ void AddRun(CLI::App& app, Commands& c) {
   c.run_cmd->add_flag(
       "--float32", c.run.float32,
       "HDF5 output: store the probes as float32 (7 digits, lossy; a third of the size)");
+  c.run_cmd->add_option("--compression", c.run.compression,
+                        "HDF5 output: gzip (the default), lz4, blosc (their readers need "
+                        "HDF5's filter plugin) or none");
 }
 
 void AddAnalyses(CLI::App& app, Commands& c) {
