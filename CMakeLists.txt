@@ -50,6 +50,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+find_package(ZLIB REQUIRED)  # deflating HDF5 chunks on several threads (engine/io/Hdf5.cc)
 
 add_subdirectory(engine)
 add_subdirectory(primitives)

@@ -1,6 +1,7 @@
 #include "engine/io/Hdf5.h"
 
 #include <fmt/format.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cctype>
@@ -96,7 +97,11 @@ Hdf5Writer::Hdf5Writer(const std::string& path, const std::vector<Series>& serie
     if (!ok) throw RunError("cannot create the dataset '" + s.name + "' in '" + path + "'");
     buffers_[i].values.reserve(kChunk);
   }
-  writer_ = std::thread([this] { Writer(); });
+  // gzip: as many threads as the machine has cores deflate whole chunks.
+  parallel_ = compression == Compression::kGzip && !single;
+  const unsigned threads =
+      parallel_ ? std::max(1u, std::min(8u, std::thread::hardware_concurrency())) : 1;
+  for (unsigned t = 0; t < threads; ++t) writers_.emplace_back([this] { Writer(); });
 }
 
 void Hdf5Writer::TooLarge(size_t series, double value) const {
@@ -112,7 +117,8 @@ Hdf5Writer::~Hdf5Writer() {
     stop_ = true;
   }
   changed_.notify_all();
-  if (writer_.joinable()) writer_.join();
+  for (std::thread& w : writers_)
+    if (w.joinable()) w.join();
   for (Buffer& b : buffers_)
     if (b.dataset >= 0) H5Dclose(b.dataset);
   if (file_ >= 0) H5Fclose(file_);
@@ -134,8 +140,31 @@ void Hdf5Writer::RootInteger(const std::string& name, std::int64_t value) {
     throw RunError("cannot write the attribute '" + name + "' to '" + path_ + "'");
 }
 
-// The only thread that calls HDF5 while the run goes; the others call it
-// only with the queue drained and this one idle.
+namespace {
+
+// A whole chunk of doubles as HDF5's shuffle and deflate (level 1) filters
+// would store it: the bytes transposed (every value's first byte, then every
+// second, …), then a zlib stream of them.
+std::vector<unsigned char> ShuffleAndDeflate(const std::vector<double>& values) {
+  const size_t n = values.size(), bytes = n * sizeof(double);
+  std::vector<unsigned char> shuffled(bytes);
+  const auto* in = reinterpret_cast<const unsigned char*>(values.data());
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < sizeof(double); ++j) shuffled[j * n + i] = in[i * sizeof(double) + j];
+  uLongf size = compressBound(static_cast<uLong>(bytes));
+  std::vector<unsigned char> out(size);
+  if (compress2(out.data(), &size, shuffled.data(), static_cast<uLong>(bytes), 1) != Z_OK)
+    throw RunError("cannot deflate a chunk (out of memory)");
+  out.resize(size);
+  return out;
+}
+
+}  // namespace
+
+// The writing threads: each takes the oldest chunk waiting, deflates it if
+// it is a whole one (gzip), and writes it when every chunk before it is
+// written — so HDF5 is called by one thread at a time, in the order of the
+// chunks; the others call it only with the queue drained and these idle.
 void Hdf5Writer::Writer() {
   // A thread-safe HDF5 keeps an error stack per thread: this one's, too, is
   // not printed (the failure is reported as one message).
@@ -146,44 +175,69 @@ void Hdf5Writer::Writer() {
     if (queue_.empty()) return;  // stopping, nothing left
     Job job = std::move(queue_.front());
     queue_.pop_front();
-    busy_ = true;
+    ++in_flight_;
+    changed_.notify_all();  // room in the queue
     lock.unlock();
     std::exception_ptr failed;
     try {
-      WriteChunk(job.series, job.values);
+      if (job.whole) job.packed = ShuffleAndDeflate(job.values);
     } catch (...) {
       failed = std::current_exception();
     }
     lock.lock();
-    busy_ = false;
+    changed_.wait(lock, [&] { return next_write_ == job.order; });
+    const bool skip = failure_ || failed;
+    lock.unlock();
+    if (!skip) {
+      try {
+        WriteChunk(job);
+      } catch (...) {
+        failed = std::current_exception();
+      }
+    }
+    lock.lock();
+    ++next_write_;
+    --in_flight_;
     if (failed && !failure_) failure_ = failed;
     changed_.notify_all();
   }
 }
 
 void Hdf5Writer::Submit(size_t series) {
-  std::vector<double> full;
-  full.reserve(kChunk);
-  full.swap(buffers_[series].values);
+  Buffer& b = buffers_[series];
+  Job job;
+  job.series = series;
+  job.values.reserve(kChunk);
+  job.values.swap(b.values);
+  job.start = b.submitted;
+  job.whole = parallel_ && job.start % kChunk == 0 && job.values.size() == kChunk;
+  b.submitted += job.values.size();
+  b.until_boundary = kChunk - b.submitted % kChunk;
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [&] { return queue_.size() < kQueue || failure_; });
   if (failure_) std::rethrow_exception(failure_);
-  queue_.push_back({series, std::move(full)});
+  job.order = next_order_++;
+  queue_.push_back(std::move(job));
   changed_.notify_all();
 }
 
 void Hdf5Writer::Drain() {
   std::unique_lock<std::mutex> lock(mutex_);
-  changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || failure_; });
+  changed_.wait(lock, [&] { return (queue_.empty() && in_flight_ == 0) || failure_; });
   if (failure_) std::rethrow_exception(failure_);
 }
 
-void Hdf5Writer::WriteChunk(size_t series, const std::vector<double>& values) {
-  Buffer& b = buffers_[series];
+void Hdf5Writer::WriteChunk(Job& job) {
+  Buffer& b = buffers_[job.series];
+  const std::vector<double>& values = job.values;
   if (values.empty()) return;
   const hsize_t start = b.written, count = values.size(), size = start + count;
-  bool ok = H5Dset_extent(b.dataset, &size) >= 0;
-  if (ok) {
+  bool ok = start == job.start && H5Dset_extent(b.dataset, &size) >= 0;
+  if (ok && job.whole) {
+    // Stored as HDF5 would have filtered it (filter mask 0: both applied).
+    ok = H5Dwrite_chunk(b.dataset, H5P_DEFAULT, 0, &start, job.packed.size(), job.packed.data()) >=
+         0;
+  } else if (ok) {
     const Handle file_space{H5Dget_space(b.dataset), H5Sclose};
     const Handle memory{H5Screate_simple(1, &count, nullptr), H5Sclose};
     ok =

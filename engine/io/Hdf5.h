@@ -70,15 +70,18 @@ class Hdf5Writer {
   void RootNumber(const std::string& name, double value);
   void RootInteger(const std::string& name, std::int64_t value);
 
-  // Buffered; a full chunk goes to a writer thread, which compresses and
-  // writes it while the run goes on (at most kQueue chunks wait: memory
-  // stays bounded whatever the length of the run). A write that failed is
-  // thrown here, or by Flush or Close.
+  // Buffered; a full chunk goes to the writer threads, which compress and
+  // write it while the run goes on (at most kQueue chunks wait: memory
+  // stays bounded whatever the length of the run). With gzip, whole chunks
+  // are shuffled and deflated by several threads at once (as HDF5's own
+  // filters would: readers see no difference) and written in order; the
+  // rest goes through HDF5's filters on one thread at a time. A write that
+  // failed is thrown here, or by Flush or Close.
   void Append(size_t series, double value) {
     if (single_ && std::fabs(value) > kFloatMax && std::isfinite(value)) TooLarge(series, value);
     Buffer& b = buffers_[series];
     b.values.push_back(value);
-    if (b.values.size() == kChunk) Submit(series);
+    if (b.values.size() == b.until_boundary) Submit(series);
   }
   // Everything appended so far to the file, and the file to disk: a run
   // killed after this leaves a file that reads back to here.
@@ -93,28 +96,36 @@ class Hdf5Writer {
   struct Buffer {
     std::int64_t dataset = -1;
     std::vector<double> values;
-    std::uint64_t written = 0;  // by the writer thread only, or with it idle
+    std::uint64_t submitted = 0;     // by the thread that appends
+    size_t until_boundary = kChunk;  // values to the next chunk's boundary
+    std::uint64_t written = 0;       // by the writing thread only, or with them idle
   };
   struct Job {
     size_t series;
     std::vector<double> values;
+    std::uint64_t start = 0, order = 0;
+    bool whole = false;                 // a whole chunk on its boundary, for gzip
+    std::vector<unsigned char> packed;  // that chunk shuffled and deflated
   };
   void Submit(size_t series);
   [[noreturn]] void TooLarge(size_t series, double value) const;
   void Drain();  // waits until every submitted chunk is written; rethrows a failure
-  void WriteChunk(size_t series, const std::vector<double>& values);
+  void WriteChunk(Job& job);
   void Writer();
   std::string path_;  // as messages name it (see the constructor)
   bool single_ = false;
+  bool parallel_ = false;  // gzip: whole chunks deflated on several threads
   std::vector<std::string> names_;
   std::int64_t file_ = -1;
   std::vector<Buffer> buffers_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<Job> queue_;
-  bool busy_ = false, stop_ = false;
+  std::uint64_t next_order_ = 0, next_write_ = 0;
+  int in_flight_ = 0;
+  bool stop_ = false;
   std::exception_ptr failure_;
-  std::thread writer_;
+  std::vector<std::thread> writers_;
 };
 
 // A small file of named arrays: matrices (row-major, written as 2-D

@@ -148,6 +148,37 @@ TEST(Hdf5, EveryCodecReadsBackAsTheCsv) {
   EXPECT_FALSE(fs::exists(dir + "/x.csv"));
 }
 
+// The writer with every codec: three series of 100000 values (six chunks
+// each and part of a seventh; gzip deflates whole chunks on several
+// threads), flushed mid-chunk twice on the way (the chunks after a flush
+// wait for the boundary again), read back as appended, bit for bit; the
+// gzip file's chunks are HDF5's own (h5py and the tests above read them).
+TEST(Hdf5, TheWriterKeepsEveryValueThroughFlushesWithEveryCodec) {
+  const std::string dir = TempDir();
+  std::vector<std::vector<double>> data(3);
+  for (size_t i = 0; i < 100000; ++i) {
+    data[0].push_back(std::sin(0.001 * i) + 1e-9 * i);
+    data[1].push_back(i % 7 == 0 ? 0.0 : std::exp(-1e-5 * i) * std::cos(0.37 * i));
+    data[2].push_back(static_cast<double>(i));
+  }
+  for (const Compression c :
+       {Compression::kGzip, Compression::kLz4, Compression::kBlosc, Compression::kNone}) {
+    SCOPED_TRACE(CompressionName(c));
+    const std::string path = dir + "/w_" + CompressionName(c) + ".h5";
+    {
+      Hdf5Writer w(path, {{"a", "a", "", 1}, {"b", "b", "", 1}, {"c", "c", "", 1}}, false, "", c);
+      for (size_t i = 0; i < 100000; ++i) {
+        for (size_t s = 0; s < 3; ++s) w.Append(s, data[s][i]);
+        if (i == 20000 || i == 50001) w.Flush();
+      }
+      w.Close();
+    }
+    EXPECT_EQ(ReadHdf5Dataset(path, "a"), data[0]);
+    EXPECT_EQ(ReadHdf5Dataset(path, "b"), data[1]);
+    EXPECT_EQ(ReadHdf5Dataset(path, "c"), data[2]);
+  }
+}
+
 // HDF5 goes only to a regular file; a file-size limit is exit 1 and leaves
 // nothing; a run stopped with --keep-partial leaves a readable file of the
 // steps done, marked partial.
