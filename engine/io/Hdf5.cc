@@ -140,27 +140,6 @@ void Hdf5Writer::RootInteger(const std::string& name, std::int64_t value) {
     throw RunError("cannot write the attribute '" + name + "' to '" + path_ + "'");
 }
 
-namespace {
-
-// A whole chunk of doubles as HDF5's shuffle and deflate (level 1) filters
-// would store it: the bytes transposed (every value's first byte, then every
-// second, …), then a zlib stream of them.
-std::vector<unsigned char> ShuffleAndDeflate(const std::vector<double>& values) {
-  const size_t n = values.size(), bytes = n * sizeof(double);
-  std::vector<unsigned char> shuffled(bytes);
-  const auto* in = reinterpret_cast<const unsigned char*>(values.data());
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = 0; j < sizeof(double); ++j) shuffled[j * n + i] = in[i * sizeof(double) + j];
-  uLongf size = compressBound(static_cast<uLong>(bytes));
-  std::vector<unsigned char> out(size);
-  if (compress2(out.data(), &size, shuffled.data(), static_cast<uLong>(bytes), 1) != Z_OK)
-    throw RunError("cannot deflate a chunk (out of memory)");
-  out.resize(size);
-  return out;
-}
-
-}  // namespace
-
 // The writing threads: each takes the oldest chunk waiting, deflates it if
 // it is a whole one (gzip), and writes it when every chunk before it is
 // written — so HDF5 is called by one thread at a time, in the order of the
@@ -180,7 +159,7 @@ void Hdf5Writer::Writer() {
     lock.unlock();
     std::exception_ptr failed;
     try {
-      if (job.whole) job.packed = ShuffleAndDeflate(job.values);
+      if (job.whole) job.packed = hdf5::ShuffleAndDeflate(job.values.data(), kChunk, kChunk);
     } catch (...) {
       failed = std::current_exception();
     }

@@ -2,10 +2,13 @@
 
 #include <fcntl.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
+
+#include "engine/core/Error.h"
 
 namespace e2e::hdf5 {
 
@@ -116,6 +119,21 @@ bool SetCompression(hid_t dcpl, Compression c) {
       break;
   }
   return true;
+}
+
+std::vector<unsigned char> ShuffleAndDeflate(const double* values, size_t n, size_t chunk) {
+  const size_t bytes = chunk * sizeof(double);
+  std::vector<unsigned char> shuffled(bytes, 0);
+  const auto* in = reinterpret_cast<const unsigned char*>(values);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < sizeof(double); ++j)
+      shuffled[j * chunk + i] = in[i * sizeof(double) + j];
+  uLongf size = compressBound(static_cast<uLong>(bytes));
+  std::vector<unsigned char> out(size);
+  if (compress2(out.data(), &size, shuffled.data(), static_cast<uLong>(bytes), 1) != Z_OK)
+    throw RunError("cannot deflate a chunk of HDF5 output (out of memory)");
+  out.resize(size);
+  return out;
 }
 
 }  // namespace e2e::hdf5

@@ -6,6 +6,7 @@
 #include <hdf5.h>
 
 #include <string>
+#include <vector>
 
 #include "engine/io/Hdf5.h"
 
@@ -45,6 +46,12 @@ void CloseWithoutWriting(hid_t file);
 // Shuffle and the codec on a dataset's creation properties (chunked
 // already); false on failure.
 bool SetCompression(hid_t dcpl, Compression c);
+
+// `chunk` doubles from `values` (`n` of them; the rest of the chunk zeros)
+// as HDF5's shuffle and deflate (level 1) filters store a chunk: the bytes
+// transposed, then a zlib stream of them — for H5Dwrite_chunk on a dataset
+// of SetCompression(gzip), from any thread. Throws RunError.
+std::vector<unsigned char> ShuffleAndDeflate(const double* values, size_t n, size_t chunk);
 
 // A variable-length UTF-8 string type (the caller closes it).
 hid_t TextType();

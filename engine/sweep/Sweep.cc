@@ -415,6 +415,7 @@ MemberResult SweepRunner::Run(long member, Worker& worker) {
     r.message = "interrupted";
   }
   if (!r.ok) r.data.clear();
+  if (r.ok && prepare_) prepare_(r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -94,6 +94,10 @@ struct MemberResult {
   // The run was stopped part way (the worker's `stop` said so): nothing of
   // it is a result, and the member is still to be run.
   bool interrupted = false;
+  // kNone, when the results file asked for it (SweepRunner::Prepare): each
+  // probe's series as the file's chunks, already compressed (empty: the
+  // file compresses data itself).
+  std::vector<std::vector<std::vector<unsigned char>>> packed;
 };
 
 // The probes of the sweep's members: names, what they record, units and
@@ -133,6 +137,10 @@ class SweepRunner {
   // Worker. A failure (a setting the diagram refuses, a value that became
   // non-finite) is the result's message; it throws only for a bad index.
   MemberResult Run(long member, Worker& worker);
+  // Called on every result that is one by Run, in the thread that ran it,
+  // before it is passed on: a results file compresses the series there, on
+  // as many threads as the members run (set before any member runs).
+  void Prepare(std::function<void(MemberResult&)> prepare) { prepare_ = std::move(prepare); }
 
  private:
   std::shared_ptr<const Model> Build(long setting) const;  // throws DiagramError
@@ -149,6 +157,7 @@ class SweepRunner {
     std::string failure;
   };
   std::map<long, Built> models_;
+  std::function<void(MemberResult&)> prepare_;
 };
 
 // The q-quantile (0 ≤ q ≤ 1) of `values` by linear interpolation between

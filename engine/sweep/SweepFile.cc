@@ -255,6 +255,21 @@ std::int64_t SweepFile::Dataset(const std::string& name) {
   return d;
 }
 
+// The chunk of a member's series of n values: n when shorter than 16384.
+static hsize_t ChunkOf(hsize_t n) { return std::min<hsize_t>(std::max<hsize_t>(n, 1), 16384); }
+
+void SweepFile::Pack(MemberResult& r) const {
+  if (compression_ != Compression::kGzip || definition_.reduce != Reduce::kNone || !r.ok) return;
+  r.packed.assign(r.data.size(), {});
+  for (size_t i = 0; i < r.data.size(); ++i) {
+    const std::vector<double>& x = r.data[i];
+    const size_t chunk = ChunkOf(x.size());
+    for (size_t at = 0; at < x.size(); at += chunk)
+      r.packed[i].push_back(
+          hdf5::ShuffleAndDeflate(x.data() + at, std::min(chunk, x.size() - at), chunk));
+  }
+}
+
 void SweepFile::WriteRun(const MemberResult& r) {
   const std::string what = fmt::format("member {}", r.member);
   const std::string group = RunName(r.member);
@@ -264,7 +279,7 @@ void SweepFile::WriteRun(const MemberResult& r) {
   for (size_t i = 0; i < probes_.size(); ++i) {
     const SweepProbe& p = probes_[i];
     const std::vector<double>& x = r.data[i];
-    const hsize_t n = x.size(), chunk = std::min<hsize_t>(std::max<hsize_t>(n, 1), 16384);
+    const hsize_t n = x.size(), chunk = ChunkOf(n);
     const Handle space{H5Screate_simple(1, &n, nullptr), H5Sclose};
     const Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
     bool ok = H5Pset_chunk(dcpl.id, 1, &chunk) >= 0 && SetCompression(dcpl.id, compression_);
@@ -273,10 +288,21 @@ void SweepFile::WriteRun(const MemberResult& r) {
                               lcpl.id, dcpl.id, H5P_DEFAULT),
                    H5Dclose};
     const double x0 = 0;
-    ok = ok && d.id >= 0 &&
-         (n == 0 ||
-          H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()) >= 0) &&
-         WriteTextAttribute(d.id, "name", p.name) &&
+    // Compressed already, on the thread that ran the member (Pack): its
+    // chunks as HDF5's filters would have stored them.
+    const bool packed = r.packed.size() == probes_.size();
+    bool written = d.id >= 0 && n == 0;
+    if (d.id >= 0 && n > 0 && packed) {
+      written = true;
+      for (size_t c = 0; c < r.packed[i].size() && written; ++c) {
+        const hsize_t offset = c * chunk;
+        written = H5Dwrite_chunk(d.id, H5P_DEFAULT, 0, &offset, r.packed[i][c].size(),
+                                 r.packed[i][c].data()) >= 0;
+      }
+    } else if (d.id >= 0 && n > 0) {
+      written = H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()) >= 0;
+    }
+    ok = ok && written && WriteTextAttribute(d.id, "name", p.name) &&
          WriteTextAttribute(d.id, "channel", p.channel) &&
          WriteTextAttribute(d.id, "unit", p.unit) &&
          WriteNumberAttribute(d.id, "x0", H5T_NATIVE_DOUBLE, &x0) &&

@@ -1,5 +1,6 @@
 // HDF5 output (run -o out.h5) and input (FileSource).
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -136,6 +137,21 @@ TEST(Hdf5, EveryCodecReadsBackAsTheCsv) {
     const CsvTable seeded = ReadCsv(dir + "/one.csv", true);
     EXPECT_EQ(ReadHdf5Dataset(sweep, "runs/000001/ground"), seeded.columns[seeded.Find("ground")]);
   }
+  // A sweep's members of three chunks, the last partial: with gzip each
+  // member's chunks are deflated on the thread that ran it.
+  const CliResult s =
+      RunCli("sweep " + d + " --seeds 3 -j 2 --quiet --duration 70 -o " + dir + "/long.h5");
+  ASSERT_EQ(s.status, 0) << s.err;
+  for (int seed : {0, 2}) {
+    ASSERT_EQ(
+        RunCli(fmt::format("run {} --seed {} --duration 70 -o {}/long.csv", d, seed, dir)).status,
+        0);
+    const CsvTable t = ReadCsv(dir + "/long.csv", true);
+    const auto& g = t.columns[t.Find("ground")];
+    ASSERT_EQ(g.size(), 35840u);
+    EXPECT_EQ(ReadHdf5Dataset(dir + "/long.h5", fmt::format("runs/{:06d}/ground", seed)), g);
+  }
+
   const CliResult bad = RunCli("run " + d + " --compression zstd -o " + dir + "/x.h5");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--compression: must be gzip, lz4, blosc or none, not 'zstd'"),

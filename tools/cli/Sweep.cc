@@ -209,6 +209,8 @@ int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
   std::optional<CsvFolder> folder;
   if (hdf5)
     file.emplace(args.output, runner.definition(), runner.probes(), args.resume, compression);
+  if (file)
+    runner.Prepare([&f = *file](MemberResult& r) { f.Pack(r); });
   else
     folder.emplace(args.output, runner.definition(), runner.probes());
   std::vector<long> todo;
