@@ -151,7 +151,10 @@ void Hdf5Writer::Writer() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
     changed_.wait(lock, [&] { return stop_ || !queue_.empty(); });
-    if (queue_.empty()) return;  // stopping, nothing left
+    if (queue_.empty()) {  // stopping, nothing left
+      H5Eclear2(H5E_DEFAULT);
+      return;
+    }
     Job job = std::move(queue_.front());
     queue_.pop_front();
     ++in_flight_;
@@ -172,6 +175,9 @@ void Hdf5Writer::Writer() {
         WriteChunk(job);
       } catch (...) {
         failed = std::current_exception();
+        // A thread-safe HDF5 keeps this thread's error stack until this
+        // thread's next call: cleared now, the thread may write no more.
+        H5Eclear2(H5E_DEFAULT);
       }
     }
     lock.lock();
