@@ -50,7 +50,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
-find_package(ZLIB REQUIRED)  # deflating HDF5 chunks on several threads (engine/io/Hdf5.cc)
+# Deflating HDF5 chunks on several threads (engine/io/Hdf5.cc): libdeflate
+# writes the zlib streams HDF5's deflate filter reads, twice as fast as zlib.
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)  # likewise, the LZ4 plugin's chunks
 
 add_subdirectory(engine)
 add_subdirectory(primitives)

@@ -7,4 +7,4 @@ target_compile_definitions(e2e_engine PRIVATE E2ESIM_BOX_DIR="${PROJECT_SOURCE_D
   E2ESIM_VERSION="${PROJECT_VERSION}")
 find_package(Threads REQUIRED)
 target_link_libraries(e2e_engine PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json
-  muparser::muparser Boost::graph PkgConfig::FFTW3 PkgConfig::HDF5 ZLIB::ZLIB)
+  muparser::muparser Boost::graph PkgConfig::FFTW3 PkgConfig::HDF5 PkgConfig::LIBDEFLATE PkgConfig::LZ4)

@@ -1,7 +1,6 @@
 #include "engine/io/Hdf5.h"
 
 #include <fmt/format.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <cctype>
@@ -97,10 +96,14 @@ Hdf5Writer::Hdf5Writer(const std::string& path, const std::vector<Series>& serie
     if (!ok) throw RunError("cannot create the dataset '" + s.name + "' in '" + path + "'");
     buffers_[i].values.reserve(kChunk);
   }
-  // gzip: as many threads as the machine has cores deflate whole chunks.
-  parallel_ = compression == Compression::kGzip && !single;
-  const unsigned threads =
-      parallel_ ? std::max(1u, std::min(8u, std::thread::hardware_concurrency())) : 1;
+  // Whole chunks of gzip and lz4 are packed by the writer threads
+  // themselves (hdf5::ShuffleAndPack): deflate on as many threads as the
+  // machine has cores; LZ4 keeps up with a run on one (measured: more
+  // threads only take the run's core from it).
+  parallel_ = hdf5::PacksChunks(compression);
+  compression_ = compression;
+  const unsigned cores = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  const unsigned threads = compression == Compression::kGzip ? cores : 1;
   for (unsigned t = 0; t < threads; ++t) writers_.emplace_back([this] { Writer(); });
 }
 
@@ -141,7 +144,7 @@ void Hdf5Writer::RootInteger(const std::string& name, std::int64_t value) {
 }
 
 // The writing threads: each takes the oldest chunk waiting, deflates it if
-// it is a whole one (gzip), and writes it when every chunk before it is
+// it is a whole one (gzip, lz4), and writes it when every chunk before it is
 // written — so HDF5 is called by one thread at a time, in the order of the
 // chunks; the others call it only with the queue drained and these idle.
 void Hdf5Writer::Writer() {
@@ -162,7 +165,8 @@ void Hdf5Writer::Writer() {
     lock.unlock();
     std::exception_ptr failed;
     try {
-      if (job.whole) job.packed = hdf5::ShuffleAndDeflate(job.values.data(), kChunk, kChunk);
+      if (job.whole)
+        job.packed = hdf5::ShuffleAndPack(job.values.data(), kChunk, kChunk, single_, compression_);
     } catch (...) {
       failed = std::current_exception();
     }

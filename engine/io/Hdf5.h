@@ -72,8 +72,8 @@ class Hdf5Writer {
 
   // Buffered; a full chunk goes to the writer threads, which compress and
   // write it while the run goes on (at most kQueue chunks wait: memory
-  // stays bounded whatever the length of the run). With gzip, whole chunks
-  // are shuffled and deflated by several threads at once (as HDF5's own
+  // stays bounded whatever the length of the run). With gzip or lz4, whole chunks
+  // are shuffled and compressed by several threads at once (as HDF5's own
   // filters would: readers see no difference) and written in order; the
   // rest goes through HDF5's filters on one thread at a time. A write that
   // failed is thrown here, or by Flush or Close.
@@ -104,7 +104,7 @@ class Hdf5Writer {
     size_t series;
     std::vector<double> values;
     std::uint64_t start = 0, order = 0;
-    bool whole = false;                 // a whole chunk on its boundary, for gzip
+    bool whole = false;                 // a whole chunk on its boundary, for gzip or lz4
     std::vector<unsigned char> packed;  // that chunk shuffled and deflated
   };
   void Submit(size_t series);
@@ -114,7 +114,8 @@ class Hdf5Writer {
   void Writer();
   std::string path_;  // as messages name it (see the constructor)
   bool single_ = false;
-  bool parallel_ = false;  // gzip: whole chunks deflated on several threads
+  bool parallel_ = false;  // gzip, lz4: whole chunks compressed on several threads
+  Compression compression_ = Compression::kGzip;
   std::vector<std::string> names_;
   std::int64_t file_ = -1;
   std::vector<Buffer> buffers_;

@@ -1,12 +1,16 @@
 #include "engine/io/Hdf5Support.h"
 
 #include <fcntl.h>
+#include <libdeflate.h>
+#include <lz4.h>
 #include <unistd.h>
-#include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <stdexcept>
 
 #include "engine/core/Error.h"
 
@@ -121,19 +125,116 @@ bool SetCompression(hid_t dcpl, Compression c) {
   return true;
 }
 
-std::vector<unsigned char> ShuffleAndDeflate(const double* values, size_t n, size_t chunk) {
-  const size_t bytes = chunk * sizeof(double);
-  std::vector<unsigned char> shuffled(bytes, 0);
-  const auto* in = reinterpret_cast<const unsigned char*>(values);
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = 0; j < sizeof(double); ++j)
-      shuffled[j * chunk + i] = in[i * sizeof(double) + j];
-  uLongf size = compressBound(static_cast<uLong>(bytes));
-  std::vector<unsigned char> out(size);
-  if (compress2(out.data(), &size, shuffled.data(), static_cast<uLong>(bytes), 1) != Z_OK)
-    throw RunError("cannot deflate a chunk of HDF5 output (out of memory)");
-  out.resize(size);
-  return out;
+namespace {
+// HDF5's shuffle of a little-endian dataset: byte j of value i (j counted
+// from the least significant) at j·chunk + i, on a machine of either order.
+template <typename T, typename Bits>
+void ShuffleOneByOne(const double* values, size_t from, size_t n, size_t chunk,
+                     unsigned char* shuffled) {
+  static_assert(sizeof(T) == sizeof(Bits));
+  for (size_t i = from; i < n; ++i) {
+    const T v = static_cast<T>(values[i]);
+    Bits bits;
+    std::memcpy(&bits, &v, sizeof(T));
+    for (size_t j = 0; j < sizeof(T); ++j)
+      shuffled[j * chunk + i] = static_cast<unsigned char>(bits >> (8 * j));
+  }
+}
+
+// The same, a group of as many values as a value has bytes at a time: the
+// group is a square of bytes (value i's byte j at row i, column j),
+// transposed in place in words by swapping ever larger blocks across the
+// diagonal, so that word j holds byte j of every value of the group — the
+// run of plane j — and is stored whole.
+template <typename T, typename Bits>
+void Shuffle(const double* values, size_t n, size_t chunk, unsigned char* shuffled) {
+  constexpr size_t kSize = sizeof(T);
+  size_t i = 0;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  for (; i + kSize <= n; i += kSize) {
+    Bits w[kSize];
+    for (size_t r = 0; r < kSize; ++r) {
+      const T v = static_cast<T>(values[i + r]);
+      std::memcpy(&w[r], &v, kSize);
+    }
+    // Blocks of `width` bytes: rows r and r + rows swap their blocks above
+    // and below the diagonal.
+    for (size_t width = 1, rows = 1; width < kSize; width *= 2, rows *= 2) {
+      Bits mask = 0;  // the lower block of each pair of blocks in a word
+      for (size_t b = 0; b < kSize; b += 2 * width)
+        mask |= ((Bits{1} << (8 * width)) - 1) << (8 * b);
+      for (size_t r = 0; r < kSize; ++r) {
+        if (r & rows) continue;
+        const Bits t = ((w[r] >> (8 * width)) ^ w[r + rows]) & mask;
+        w[r + rows] ^= t;
+        w[r] ^= t << (8 * width);
+      }
+    }
+    for (size_t j = 0; j < kSize; ++j) std::memcpy(shuffled + j * chunk + i, &w[j], kSize);
+  }
+#endif
+  ShuffleOneByOne<T, Bits>(values, i, n, chunk, shuffled);
+}
+}  // namespace
+
+// The LZ4 plugin's chunk (filter 32004): the chunk's size in bytes (8,
+// big-endian), the block size (4, big-endian; one block: the chunk), then
+// each block's compressed size (4, big-endian) and its LZ4 block, or the
+// block as it is when LZ4 would not make it smaller (its size then the
+// block's).
+static std::vector<unsigned char> Lz4Chunk(const unsigned char* in, size_t bytes) {
+  if (bytes > static_cast<size_t>(LZ4_MAX_INPUT_SIZE))
+    throw RunError("cannot compress a chunk of HDF5 output with LZ4 (too large)");
+  const int size = static_cast<int>(bytes);
+  thread_local std::vector<unsigned char> out;  // kept, as ShuffleAndPack's buffers
+  out.resize(std::max(out.size(), 16 + static_cast<size_t>(LZ4_compressBound(size))));
+  auto big_endian = [&](size_t at, std::uint64_t v, int width) {
+    for (int b = 0; b < width; ++b)
+      out[at + b] = static_cast<unsigned char>(v >> (8 * (width - 1 - b)));
+  };
+  big_endian(0, bytes, 8);
+  big_endian(8, bytes, 4);
+  int packed = LZ4_compress_default(reinterpret_cast<const char*>(in),
+                                    reinterpret_cast<char*>(out.data() + 16), size,
+                                    static_cast<int>(out.size() - 16));
+  if (packed <= 0) throw RunError("cannot compress a chunk of HDF5 output with LZ4");
+  if (packed >= size) {
+    std::memcpy(out.data() + 16, in, bytes);
+    packed = size;
+  }
+  big_endian(12, static_cast<std::uint64_t>(packed), 4);
+  return std::vector<unsigned char>(out.begin(), out.begin() + 16 + packed);
+}
+
+std::vector<unsigned char> ShuffleAndPack(const double* values, size_t n, size_t chunk, bool single,
+                                          Compression c) {
+  if (!PacksChunks(c)) throw std::logic_error("ShuffleAndPack: not a codec it packs");
+  const size_t size = single ? sizeof(float) : sizeof(double), bytes = chunk * size;
+  // This thread's buffers, kept between chunks (a chunk's worth each: new
+  // ones would be zeroed and paged in every time).
+  thread_local std::vector<unsigned char> shuffled, packed;
+  if (shuffled.size() < bytes) shuffled.resize(bytes);
+  if (n < chunk)  // the chunk's rest: zeros, byte plane by byte plane
+    for (size_t j = 0; j < size; ++j) std::memset(shuffled.data() + j * chunk + n, 0, chunk - n);
+  if (single)
+    Shuffle<float, std::uint32_t>(values, n, chunk, shuffled.data());
+  else
+    Shuffle<double, std::uint64_t>(values, n, chunk, shuffled.data());
+  if (c == Compression::kLz4) return Lz4Chunk(shuffled.data(), bytes);
+  // One compressor per thread (libdeflate's is not shared between threads);
+  // level 1, as HDF5's own deflate filter is set (H5Pset_deflate above).
+  struct Free {
+    void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
+  };
+  thread_local const std::unique_ptr<libdeflate_compressor, Free> compressor(
+      libdeflate_alloc_compressor(1));
+  if (!compressor) throw RunError("cannot deflate a chunk of HDF5 output (out of memory)");
+  const size_t bound = libdeflate_zlib_compress_bound(compressor.get(), bytes);
+  if (packed.size() < bound) packed.resize(bound);
+  const size_t length =
+      libdeflate_zlib_compress(compressor.get(), shuffled.data(), bytes, packed.data(), bound);
+  if (length == 0) throw RunError("cannot deflate a chunk of HDF5 output");
+  return std::vector<unsigned char>(packed.begin(), packed.begin() + length);
 }
 
 }  // namespace e2e::hdf5

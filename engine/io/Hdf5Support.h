@@ -47,11 +47,16 @@ void CloseWithoutWriting(hid_t file);
 // already); false on failure.
 bool SetCompression(hid_t dcpl, Compression c);
 
-// `chunk` doubles from `values` (`n` of them; the rest of the chunk zeros)
-// as HDF5's shuffle and deflate (level 1) filters store a chunk: the bytes
-// transposed, then a zlib stream of them — for H5Dwrite_chunk on a dataset
-// of SetCompression(gzip), from any thread. Throws RunError.
-std::vector<unsigned char> ShuffleAndDeflate(const double* values, size_t n, size_t chunk);
+// `chunk` values from `values` (`n` of them; the rest of the chunk zeros)
+// as HDF5's shuffle and then the codec store a chunk of a dataset of
+// SetCompression(c), for H5Dwrite_chunk, from any thread: gzip (deflate,
+// level 1: a zlib stream) or lz4 (the LZ4 plugin's format, the chunk one
+// block; the only two this packs — PacksChunks). `single`: the dataset is
+// float32, each value rounded to nearest as HDF5's conversion does (the
+// caller has refused finite values beyond float32's range). Throws RunError.
+std::vector<unsigned char> ShuffleAndPack(const double* values, size_t n, size_t chunk, bool single,
+                                          Compression c);
+inline bool PacksChunks(Compression c) { return c == Compression::kGzip || c == Compression::kLz4; }
 
 // A variable-length UTF-8 string type (the caller closes it).
 hid_t TextType();

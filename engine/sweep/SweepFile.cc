@@ -259,14 +259,14 @@ std::int64_t SweepFile::Dataset(const std::string& name) {
 static hsize_t ChunkOf(hsize_t n) { return std::min<hsize_t>(std::max<hsize_t>(n, 1), 16384); }
 
 void SweepFile::Pack(MemberResult& r) const {
-  if (compression_ != Compression::kGzip || definition_.reduce != Reduce::kNone || !r.ok) return;
+  if (!hdf5::PacksChunks(compression_) || definition_.reduce != Reduce::kNone || !r.ok) return;
   r.packed.assign(r.data.size(), {});
   for (size_t i = 0; i < r.data.size(); ++i) {
     const std::vector<double>& x = r.data[i];
     const size_t chunk = ChunkOf(x.size());
     for (size_t at = 0; at < x.size(); at += chunk)
-      r.packed[i].push_back(
-          hdf5::ShuffleAndDeflate(x.data() + at, std::min(chunk, x.size() - at), chunk));
+      r.packed[i].push_back(hdf5::ShuffleAndPack(x.data() + at, std::min(chunk, x.size() - at),
+                                                 chunk, false, compression_));
   }
 }
 

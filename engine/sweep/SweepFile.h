@@ -50,7 +50,7 @@ class SweepFile {
   // Per member: 0 not run, 1 ok, 2 failed (from the file when resumed).
   const std::vector<std::int8_t>& status() const { return status_; }
   void Write(const MemberResult& r);
-  // A member's series compressed as this file stores them (gzip, every
+  // A member's series compressed as this file stores them (gzip or lz4, every
   // probe's series: --reduce none), into r.packed; from any thread, for
   // SweepRunner::Prepare. Does nothing for other files.
   void Pack(MemberResult& r) const;

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -192,6 +193,32 @@ TEST(Hdf5, TheWriterKeepsEveryValueThroughFlushesWithEveryCodec) {
     EXPECT_EQ(ReadHdf5Dataset(path, "a"), data[0]);
     EXPECT_EQ(ReadHdf5Dataset(path, "b"), data[1]);
     EXPECT_EQ(ReadHdf5Dataset(path, "c"), data[2]);
+  }
+  // float32 with gzip (whole chunks converted, shuffled and deflated on the
+  // writer threads, the rest by HDF5): each value rounded to nearest, ties
+  // to even, the way HDF5 converts; values that become float32 subnormals
+  // or zero, and ties, among them.
+  std::vector<double> fine(100000);
+  for (size_t i = 0; i < fine.size(); ++i)
+    fine[i] = i % 3 == 0   ? std::ldexp(1.0 + std::ldexp(static_cast<double>(i % 5), -24), -1)
+              : i % 3 == 1 ? std::ldexp(std::sin(0.01 * i), -140 - static_cast<int>(i % 20))
+                           : data[1][i] * 1e7;
+  const std::string path = dir + "/w_single.h5";
+  {
+    Hdf5Writer w(path, {{"a", "a", "", 1}, {"f", "f", "", 1}}, true, "", Compression::kGzip);
+    for (size_t i = 0; i < 100000; ++i) {
+      w.Append(0, data[0][i]);
+      w.Append(1, fine[i]);
+      if (i == 40000) w.Flush();
+    }
+    w.Close();
+  }
+  const std::vector<double> a = ReadHdf5Dataset(path, "a"), f = ReadHdf5Dataset(path, "f");
+  ASSERT_EQ(a.size(), data[0].size());
+  ASSERT_EQ(f.size(), fine.size());
+  for (size_t i = 0; i < fine.size(); ++i) {
+    ASSERT_EQ(a[i], static_cast<double>(static_cast<float>(data[0][i]))) << i;
+    ASSERT_EQ(f[i], static_cast<double>(static_cast<float>(fine[i]))) << i;
   }
 }
 
