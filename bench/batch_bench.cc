@@ -3,6 +3,7 @@
 // tightly by hand. One command prints the whole table:
 //
 //   build/bench/batch_bench [N ...]        (default 1 10 100 1000 10000)
+//   build/bench/batch_bench --scale [N] [RUNS]   (default 10000 5: see Scale)
 //
 // Each suspension is a box of a WhiteNoise (its suspension point) and the
 // SuspendedMirror of boxes/suspension.xml (RigidBody, OSEM sensors, input
@@ -450,7 +451,60 @@ void PrintRow(int n) {
   std::fflush(stdout);
 }
 
+// `--scale N RUNS`: the acceptance of ten thousand suspensions (#34): RUNS
+// runs, one after another, each timing N suspensions with --batch fast on
+// one and on two threads and the tight hand-written loop beside them
+// (each figure the median of 5 repetitions), then the median of the runs.
+int Scale(int n, int runs) {
+  Engine fast = MakeEngine(n, "fast", 1), two_fast = MakeEngine(n, "fast", 2);
+  e2e::Model drawn = Build(n);
+  const Folded k = FoldedFromModel(drawn, "s0.");
+  std::vector<HandState> hand(n);
+  for (int i = 0; i < n; ++i) {
+    hand[i] = HandState{};
+    e2e::SeedGaussian(hand[i].words, GroundSeed(i));
+    hand[i].x[1] = hand[i].x[2] = 1e-6;
+  }
+  double sink = 0;
+  auto run = [](Engine& e) {
+    return [&e](long c) {
+      for (long s = 0; s < c; ++s) e.sim->Step();
+    };
+  };
+  auto rtf = [n](double ns) { return 1e9 / (ns * n * kRate); };
+  std::printf(
+      "%d suspensions at 16384 Hz, --batch fast: ns per suspension-step, real-time factor\n", n);
+  std::printf("%4s %8s %8s %8s | %8s %8s\n", "run", "1 thread", "2 thr", "hand", "RTF 2thr",
+              "2thr/hand");
+  std::vector<double> one, two, by_hand;
+  for (int r = 0; r < runs; ++r) {
+    one.push_back(Time(run(fast), n));
+    two.push_back(Time(run(two_fast), n));
+    by_hand.push_back(Time(
+        [&](long c) {
+          for (long s = 0; s < c; ++s)
+            for (int i = 0; i < n; ++i) sink += TightStep(k, hand[i]);
+        },
+        n));
+    std::printf("%4d %8.2f %8.2f %8.2f | %8.2f %8.2f\n", r + 1, one.back(), two.back(),
+                by_hand.back(), rtf(two.back()), two.back() / by_hand.back());
+    std::fflush(stdout);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  std::printf("median %6.2f %8.2f %8.2f | %8.2f %8.2f%s\n", median(one), median(two),
+              median(by_hand), rtf(median(two)), median(two) / median(by_hand),
+              sink == 12345.678 ? " " : "");
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--scale") {
+    const e2e::FlushSubnormals flush;
+    return Scale(argc > 2 ? std::atoi(argv[2]) : 10000, argc > 3 ? std::atoi(argv[3]) : 5);
+  }
   std::vector<int> sizes;
   for (int i = 1; i < argc; ++i) sizes.push_back(std::atoi(argv[i]));
   if (sizes.empty()) sizes = {1, 10, 100, 1000, 10000};

@@ -149,13 +149,30 @@ class BatchBlock final : public Primitive<BatchBlock> {
     const int c0 = chunk * kChunk;
     const int n = std::min(kChunk, b.stride - c0);
     const int real = std::max(0, std::min(n, b.lanes - c0));
-    double* const signals = f.scratch;
-    double* const gathered = f.scratch + static_cast<size_t>(b.internal_rows) * b.stride;
+    // The signals between positions, the gathered inputs and the kernels'
+    // scratch: when one call does the whole step (both phases), they live
+    // only while this chunk runs, in a buffer of this thread's of kChunk
+    // lanes a row that stays in the cache, not in rows over every lane
+    // (which for many instances do not fit it: 10000 suspensions then
+    // stream 23 rows less through the caches each step); otherwise in the
+    // batch's scratch, from the Output phase to the Update phase.
+    const bool local = job.phase == 2;
+    const size_t stride = local ? kChunk : b.stride;
+    const size_t at = local ? 0 : c0;
+    double* signals = f.scratch;
+    if (local) {
+      thread_local std::vector<double> buffer;
+      const size_t rows = static_cast<size_t>(b.scratch_rows);
+      if (buffer.size() < rows * kChunk + 8) buffer.resize(rows * kChunk + 8);
+      const auto address = reinterpret_cast<std::uintptr_t>(buffer.data());
+      signals = buffer.data() + ((64 - address % 64) % 64) / sizeof(double);  // a cache line
+    }
+    double* const gathered = signals + static_cast<size_t>(b.internal_rows) * stride;
     // The inputs from outside, gathered into rows (those the phase may read:
     // the Output phase only those its outputs read directly).
     for (int e = 0; e < b.externals; ++e) {
       if (job.phase == 0 && !b.external_feedthrough[e]) continue;
-      double* row = gathered + static_cast<size_t>(e) * b.stride + c0;
+      double* row = gathered + static_cast<size_t>(e) * stride + at;
       const double* const* in = f.in + static_cast<size_t>(e) * b.lanes + c0;
       for (int l = 0; l < real; ++l) row[l] = *in[l];
       for (int l = real; l < n; ++l) row[l] = 0;
@@ -165,20 +182,20 @@ class BatchBlock final : public Primitive<BatchBlock> {
       const Position& p = b.positions[op.position];
       for (size_t i = 0; i < p.sources.size(); ++i) {
         const int s = p.sources[i];
-        ins[i] = s == kZeroSource
-                     ? nullptr
-                     : (s >= 0 ? signals + static_cast<size_t>(s) * b.stride + c0
-                               : gathered + static_cast<size_t>(-1 - s) * b.stride + c0);
+        ins[i] = s == kZeroSource ? nullptr
+                                  : (s >= 0 ? signals + static_cast<size_t>(s) * stride + at
+                                            : gathered + static_cast<size_t>(-1 - s) * stride + at);
       }
       const LaneFrame lf{
           ins,
-          signals + static_cast<size_t>(p.out_row) * b.stride + c0,
-          b.stride,
+          signals + static_cast<size_t>(p.out_row) * stride + at,
+          static_cast<int>(stride),
           f.x + static_cast<size_t>(p.x_row) * b.stride + c0,
-          f.scratch + static_cast<size_t>(p.scratch_row) * b.stride + c0,
+          signals + static_cast<size_t>(p.scratch_row) * stride + at,
           b.stride,
           f.words + p.word_base + static_cast<long>(c0) * (p.kernel->WordsByRow() ? 1 : p.words),
-          c0};
+          c0,
+          static_cast<int>(stride)};
       const int count = p.kernel->Random() ? real : n;
       if (count == 0) continue;
       switch (op.kind) {
@@ -203,14 +220,14 @@ class BatchBlock final : public Primitive<BatchBlock> {
           std::fill(row + real, row + n, 0.0);
         }
         for (int o = 0; o < p.outputs; ++o) {
-          double* row = signals + static_cast<size_t>(p.out_row + o) * b.stride + c0;
+          double* row = signals + static_cast<size_t>(p.out_row + o) * stride + at;
           std::fill(row + real, row + n, 0.0);
         }
       }
     }
     if (job.phase == 1) return;
     for (size_t o = 0; o < b.exported_rows.size(); ++o) {
-      const double* row = signals + static_cast<size_t>(b.exported_rows[o]) * b.stride + c0;
+      const double* row = signals + static_cast<size_t>(b.exported_rows[o]) * stride + at;
       double* out = f.out + o * b.lanes + c0;
       for (int l = 0; l < real; ++l) out[l] = row[l];
     }

@@ -127,9 +127,11 @@ struct LaneEval {
   E2E_LANE_INLINE void out(int j, T v) const { lanes::Store(f.out + j * f.stride + g, v); }
   E2E_LANE_INLINE T x(int s) const { return lanes::Load<T>(f.x + s * f.stride_x + g); }
   E2E_LANE_INLINE void set_x(int s, T v) const { lanes::Store(f.x + s * f.stride_x + g, v); }
-  E2E_LANE_INLINE T scratch(int s) const { return lanes::Load<T>(f.scratch + s * f.stride_x + g); }
+  E2E_LANE_INLINE T scratch(int s) const {
+    return lanes::Load<T>(f.scratch + s * f.stride_scratch + g);
+  }
   E2E_LANE_INLINE void set_scratch(int s, T v) const {
-    lanes::Store(f.scratch + s * f.stride_x + g, v);
+    lanes::Store(f.scratch + s * f.stride_scratch + g, v);
   }
   E2E_LANE_INLINE U word(int i) const {
     U w;

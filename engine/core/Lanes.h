@@ -14,7 +14,7 @@
 //             (nothing drives it), and the kernel may skip its terms
 //   out       output j of lane l at out[j·stride + l]
 //   x         state s of lane l at x[s·stride_x + l]
-//   scratch   scratch s of lane l at scratch[s·stride_x + l]
+//   scratch   scratch s of lane l at scratch[s·stride_scratch + l]
 //   words     lane l's words, one lane after another (words + l·count):
 //             random generators stay scalar per lane; or, for a kernel
 //             whose WordsByRow(), as rows: word i of lane l at
@@ -57,9 +57,10 @@ struct LaneFrame {
   int stride;  // of out
   double* x;
   double* scratch;
-  int stride_x;  // of x and scratch
+  int stride_x;  // of x (and of words kept as rows)
   std::uint64_t* words;
-  int first_lane;  // the batch's lane at index 0 of the pointers above
+  int first_lane;      // the batch's lane at index 0 of the pointers above
+  int stride_scratch;  // of scratch
 };
 
 class LaneKernel {

@@ -232,8 +232,8 @@ LaneRun ByLanes(const Block& b, const std::vector<Values>& starts, bool fma, boo
   const auto kernel = b.body()->lanes(lanes, options);
   EXPECT_TRUE(kernel);
   if (!kernel) return {};
-  const LaneFrame f{ins.data(),     out.data(), kLanes,       x.data(),
-                    scratch.data(), kLanes,     words.data(), 0};
+  const LaneFrame f{ins.data(), out.data(),   kLanes, x.data(), scratch.data(),
+                    kLanes,     words.data(), 0,      kLanes};
   if (both) {
     kernel->OutputAndUpdate(f, kLanes, tick);
   } else {
