@@ -2,12 +2,19 @@
 // (a suspension's damping and alignment banks, roughly) driven by a 16384 Hz
 // signal, run at 16384 Hz and at rate="2048" (the same diagram, the box
 // instance at an eighth of the rate). Time per 16384 Hz step; the goal of
-// the multi-rate issue: about 1/8 at 2048 Hz. A third case is the signal
-// alone (what both pay regardless).
+// the multi-rate issue: about 1/8 at 2048 Hz (#34: at most 1/7). A third
+// case is the signal alone (what both pay regardless). Medians of 9, the
+// repetitions of the three shuffled together (a drift of the machine's
+// speed would otherwise go into the ratio); then the controller's cost at
+// 2048 Hz as a fraction of its cost at 16384 Hz, the signal taken off.
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <map>
 #include <string>
+#include <vector>
 
+#include "bench/Interleaved.h"
 #include "engine/compile/Fuse.h"
 #include "engine/diagram/Diagram.h"
 #include "engine/model/Model.h"
@@ -52,10 +59,54 @@ void Run(benchmark::State& state, const std::string& xml) {
 void BM_ControllerAt16384(benchmark::State& s) { Run(s, Diagram("", 16)); }
 void BM_ControllerAt2048(benchmark::State& s) { Run(s, Diagram(" rate=\"2048\"", 16)); }
 void BM_SignalAlone(benchmark::State& s) { Run(s, Diagram("", 0)); }
+// A small controller (three modules of 8 sections and their sum), whose
+// own cost is nearer the multi-rate step's per-step dispatch.
+void BM_SmallAt16384(benchmark::State& s) { Run(s, Diagram("", 3)); }
+void BM_SmallAt2048(benchmark::State& s) { Run(s, Diagram(" rate=\"2048\"", 3)); }
 BENCHMARK(BM_ControllerAt16384)->MinTime(2);
 BENCHMARK(BM_ControllerAt2048)->MinTime(2);
 BENCHMARK(BM_SignalAlone)->MinTime(1);
+BENCHMARK(BM_SmallAt16384)->MinTime(1);
+BENCHMARK(BM_SmallAt2048)->MinTime(1);
+
+class Ratio : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs)
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
+        const std::string name = r.benchmark_name();
+        median_[name.substr(0, name.find('/'))] = r.GetAdjustedRealTime();
+      }
+  }
+  void Print() const {
+    const auto at = [&](const char* n) {
+      const auto i = median_.find(n);
+      return i == median_.end() ? 0.0 : i->second;
+    };
+    const double signal = at("BM_SignalAlone");
+    const auto print = [&](const char* what, double fast, double slow) {
+      if (fast > 0 && slow > 0 && signal > 0)
+        std::printf(
+            "%s at 2048 Hz costs 1/%.2f of its cost at 16384 Hz "
+            "((%.1f - %.1f) / (%.1f - %.1f) ns per 16384 Hz step, medians)\n",
+            what, (fast - signal) / (slow - signal), fast, signal, slow, signal);
+    };
+    std::printf("\n");
+    print("the controller (16 modules)", at("BM_ControllerAt16384"), at("BM_ControllerAt2048"));
+    print("the small controller (3 modules)", at("BM_SmallAt16384"), at("BM_SmallAt2048"));
+  }
+
+ private:
+  std::map<std::string, double> median_;
+};
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  e2e::bench::InitializeInterleaved(argc, argv, 9);
+  Ratio ratio;
+  benchmark::RunSpecifiedBenchmarks(&ratio);
+  ratio.Print();
+  return 0;
+}

@@ -25,6 +25,7 @@
 
 #include "bench/AllocationCounter.h"
 #include "bench/DampedSuspension.h"
+#include "bench/Interleaved.h"
 #include "engine/compile/Capabilities.h"
 #include "engine/compile/Fuse.h"
 #include "engine/core/Streams.h"
@@ -270,19 +271,7 @@ class Summary : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Medians of 5, with the repetitions of all the benchmarks shuffled
-  // together: on a shared machine the speed drifts over a run, and timing
-  // the engine first and the hand-written code afterwards would put the
-  // drift into the ratio. Flags given on the command line come after these
-  // and win.
-  std::vector<char*> args = {argv[0]};
-  std::string defaults[] = {"--benchmark_repetitions=5",
-                            "--benchmark_enable_random_interleaving=true",
-                            "--benchmark_report_aggregates_only=true"};
-  for (std::string& d : defaults) args.push_back(d.data());
-  for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
-  int count = static_cast<int>(args.size());
-  benchmark::Initialize(&count, args.data());
+  e2e::bench::InitializeInterleaved(argc, argv, 5);  // medians of 5, shuffled
   const double agreement = CheckSameNumbers(false), fused = CheckSameNumbers(true);
   if (!(agreement < 1e-12) || !(fused < 1e-12)) {
     std::fprintf(stderr, "the engine and the hand-written model disagree: %g (fused %g)\n",
