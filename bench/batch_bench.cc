@@ -409,6 +409,37 @@ void SimdTimes(const Folded& k, int n, double* t_simd, double* t_arith, double* 
 #endif
 }
 
+// Steps of an engine, for Time.
+std::function<void(long)> Stepping(Engine& e) {
+  return [&e](long c) {
+    for (long s = 0; s < c; ++s) e.sim->Step();
+  };
+}
+
+// The tight hand-written loop over N suspensions, from the constants of
+// the drawn model's first one.
+struct HandLoop {
+  explicit HandLoop(int n) : drawn(Build(n)), k(FoldedFromModel(drawn, "s0.")), hand(n) {
+    for (int i = 0; i < n; ++i) {
+      e2e::SeedGaussian(hand[i].words, GroundSeed(i));
+      hand[i].x[1] = hand[i].x[2] = 1e-6;
+    }
+  }
+  double Ns() {
+    const int n = static_cast<int>(hand.size());
+    return Time(
+        [&](long c) {
+          for (long s = 0; s < c; ++s)
+            for (int i = 0; i < n; ++i) sink += TightStep(k, hand[i]);
+        },
+        n);
+  }
+  e2e::Model drawn;
+  Folded k;
+  std::vector<HandState> hand;
+  double sink = 0;
+};
+
 // One row of the table: N suspensions in every mode and by hand.
 void PrintRow(int n) {
   Engine scalar = MakeEngine(n, "off", 1);
@@ -416,29 +447,12 @@ void PrintRow(int n) {
   Engine fast = MakeEngine(n, "fast", 1);
   Engine two = MakeEngine(n, "exact", 2);
   Engine two_fast = MakeEngine(n, "fast", 2);
-  e2e::Model drawn = Build(n);
-  const Folded k = FoldedFromModel(drawn, "s0.");
-  std::vector<HandState> hand(n);
-  for (int i = 0; i < n; ++i) {
-    hand[i] = HandState{};
-    e2e::SeedGaussian(hand[i].words, GroundSeed(i));
-    hand[i].x[1] = hand[i].x[2] = 1e-6;
-  }
-  double sink = 0;
-  auto run = [](Engine& e) {
-    return [&e](long c) {
-      for (long s = 0; s < c; ++s) e.sim->Step();
-    };
-  };
-  const double t_scalar = Time(run(scalar), n), t_batched = Time(run(batched), n),
-               t_fast = Time(run(fast), n), t_two = Time(run(two), n),
-               t_two_fast = Time(run(two_fast), n);
-  const double t_hand = Time(
-      [&](long c) {
-        for (long s = 0; s < c; ++s)
-          for (int i = 0; i < n; ++i) sink += TightStep(k, hand[i]);
-      },
-      n);
+  HandLoop by_hand(n);
+  const Folded& k = by_hand.k;
+  const double t_scalar = Time(Stepping(scalar), n), t_batched = Time(Stepping(batched), n),
+               t_fast = Time(Stepping(fast), n), t_two = Time(Stepping(two), n),
+               t_two_fast = Time(Stepping(two_fast), n);
+  const double t_hand = by_hand.Ns();
   double t_simd = NAN, t_arith = NAN, t_simd8 = NAN, t_arith8 = NAN;
   SimdTimes(k, n, &t_simd, &t_arith, &t_simd8, &t_arith8);
   auto rtf = [n](double ns) { return 1e9 / (ns * n * kRate); };
@@ -457,20 +471,7 @@ void PrintRow(int n) {
 // (each figure the median of 5 repetitions), then the median of the runs.
 int Scale(int n, int runs) {
   Engine fast = MakeEngine(n, "fast", 1), two_fast = MakeEngine(n, "fast", 2);
-  e2e::Model drawn = Build(n);
-  const Folded k = FoldedFromModel(drawn, "s0.");
-  std::vector<HandState> hand(n);
-  for (int i = 0; i < n; ++i) {
-    hand[i] = HandState{};
-    e2e::SeedGaussian(hand[i].words, GroundSeed(i));
-    hand[i].x[1] = hand[i].x[2] = 1e-6;
-  }
-  double sink = 0;
-  auto run = [](Engine& e) {
-    return [&e](long c) {
-      for (long s = 0; s < c; ++s) e.sim->Step();
-    };
-  };
+  HandLoop loop(n);
   auto rtf = [n](double ns) { return 1e9 / (ns * n * kRate); };
   std::printf(
       "%d suspensions at 16384 Hz, --batch fast: ns per suspension-step, real-time factor\n", n);
@@ -478,14 +479,9 @@ int Scale(int n, int runs) {
               "2thr/hand");
   std::vector<double> one, two, by_hand;
   for (int r = 0; r < runs; ++r) {
-    one.push_back(Time(run(fast), n));
-    two.push_back(Time(run(two_fast), n));
-    by_hand.push_back(Time(
-        [&](long c) {
-          for (long s = 0; s < c; ++s)
-            for (int i = 0; i < n; ++i) sink += TightStep(k, hand[i]);
-        },
-        n));
+    one.push_back(Time(Stepping(fast), n));
+    two.push_back(Time(Stepping(two_fast), n));
+    by_hand.push_back(loop.Ns());
     std::printf("%4d %8.2f %8.2f %8.2f | %8.2f %8.2f\n", r + 1, one.back(), two.back(),
                 by_hand.back(), rtf(two.back()), two.back() / by_hand.back());
     std::fflush(stdout);
@@ -496,7 +492,7 @@ int Scale(int n, int runs) {
   };
   std::printf("median %6.2f %8.2f %8.2f | %8.2f %8.2f%s\n", median(one), median(two),
               median(by_hand), rtf(median(two)), median(two) / median(by_hand),
-              sink == 12345.678 ? " " : "");
+              loop.sink == 12345.678 ? " " : "");
   return 0;
 }
 

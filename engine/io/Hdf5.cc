@@ -100,7 +100,6 @@ Hdf5Writer::Hdf5Writer(const std::string& path, const std::vector<Series>& serie
   // themselves (hdf5::ShuffleAndPack): deflate on as many threads as the
   // machine has cores; LZ4 keeps up with a run on one (measured: more
   // threads only take the run's core from it).
-  parallel_ = hdf5::PacksChunks(compression);
   compression_ = compression;
   const unsigned cores = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
   const unsigned threads = compression == Compression::kGzip ? cores : 1;
@@ -199,7 +198,8 @@ void Hdf5Writer::Submit(size_t series) {
   job.values.reserve(kChunk);
   job.values.swap(b.values);
   job.start = b.submitted;
-  job.whole = parallel_ && job.start % kChunk == 0 && job.values.size() == kChunk;
+  job.whole =
+      hdf5::PacksChunks(compression_) && job.start % kChunk == 0 && job.values.size() == kChunk;
   b.submitted += job.values.size();
   b.until_boundary = kChunk - b.submitted % kChunk;
   std::unique_lock<std::mutex> lock(mutex_);

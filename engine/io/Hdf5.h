@@ -114,8 +114,7 @@ class Hdf5Writer {
   void Writer();
   std::string path_;  // as messages name it (see the constructor)
   bool single_ = false;
-  bool parallel_ = false;  // gzip, lz4: whole chunks compressed on several threads
-  Compression compression_ = Compression::kGzip;
+  Compression compression_ = Compression::kGzip;  // gzip, lz4: whole chunks packed by e2esim
   std::vector<std::string> names_;
   std::int64_t file_ = -1;
   std::vector<Buffer> buffers_;
