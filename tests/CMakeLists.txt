@@ -1,7 +1,7 @@
 file(GLOB_RECURSE E2E_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cc)
 add_executable(e2esim_tests Harness.cc ${E2E_TEST_SOURCES})
 find_package(Threads REQUIRED)
-target_link_libraries(e2esim_tests PRIVATE e2e_primitives GTest::gtest_main Threads::Threads)
+target_link_libraries(e2esim_tests PRIVATE e2e_primitives e2e_serve GTest::gtest_main Threads::Threads)
 target_compile_definitions(e2esim_tests PRIVATE
   E2ESIM_EXE="$<TARGET_FILE:e2esim>"
   E2ESIM_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
@@ -26,3 +26,14 @@ if(E2ESIM_MPI_BUILT AND E2ESIM_PYTHON_BUILT)
   set_tests_properties(Mpi.sweep PROPERTIES TIMEOUT 600 ENVIRONMENT
     "E2ESIM_EXE=$<TARGET_FILE:e2esim>;E2ESIM_MPI_EXE=$<TARGET_FILE:e2esim-mpi>;E2ESIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# e2esim serve (docs/web.md): what it refuses (pytest), and the page in a real
+# browser (Debian's chromium, driven by puppeteer-core from tools/web).
+add_test(NAME Web.security
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/web)
+set_tests_properties(Web.security PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "E2ESIM_EXE=$<TARGET_FILE:e2esim>;E2ESIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+find_program(E2ESIM_NODE node REQUIRED)
+add_test(NAME Web.browser COMMAND ${E2ESIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/editor.mjs)
+set_tests_properties(Web.browser PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "E2ESIM_EXE=$<TARGET_FILE:e2esim>;E2ESIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};E2ESIM_WEB_MODULES=${E2ESIM_WEB_MODULES};E2ESIM_SHOTS=${PROJECT_BINARY_DIR}/web-shots")

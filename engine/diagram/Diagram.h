@@ -84,6 +84,9 @@ struct Diagram {
 // including file, then the box path: the project's boxes/ and the folders of
 // E2ESIM_BOX_PATH). Throws DiagramError.
 Diagram LoadDiagram(const std::string& path);
+// The same, with the files whose canonical paths `unsaved` holds read from
+// its texts instead (an editor's changes not yet saved: e2esim serve).
+Diagram LoadDiagram(const std::string& path, const std::map<std::string, std::string>& unsaved);
 // The same for the text of a diagram file at `path` (which need not exist;
 // its folder is where includes are looked for first).
 Diagram LoadDiagramText(const std::string& text, const std::string& path);

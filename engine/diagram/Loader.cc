@@ -35,7 +35,8 @@ namespace {
 
 class FileReader {
  public:
-  FileReader(Diagram& diagram) : diagram_(diagram) {}
+  FileReader(Diagram& diagram, const std::map<std::string, std::string>* unsaved = nullptr)
+      : diagram_(diagram), unsaved_(unsaved) {}
 
   void Read(const std::string& path, bool top, const SourceLocation& from,
             const std::string* given_text = nullptr) {
@@ -56,6 +57,10 @@ class FileReader {
       throw DiagramError(from, "more than " + std::to_string(kMaxFiles) + " files included");
     reading_.push_back(canonical);
     shown_.push_back(path);
+    if (!given_text && unsaved_) {
+      const auto it = unsaved_->find(canonical);
+      if (it != unsaved_->end()) given_text = &it->second;
+    }
     ReadText(path, top, from, given_text);
     reading_.pop_back();
     shown_.pop_back();
@@ -280,6 +285,7 @@ class FileReader {
   }
 
   Diagram& diagram_;
+  const std::map<std::string, std::string>* unsaved_;
   std::set<std::string> loaded_;
   std::vector<std::string> reading_, shown_;  // the files being read, outermost first
   int files_ = 0;
@@ -290,6 +296,13 @@ class FileReader {
 Diagram LoadDiagram(const std::string& path) {
   Diagram d;
   FileReader reader(d);
+  reader.Read(path, true, {});
+  return d;
+}
+
+Diagram LoadDiagram(const std::string& path, const std::map<std::string, std::string>& unsaved) {
+  Diagram d;
+  FileReader reader(d, &unsaved);
   reader.Read(path, true, {});
   return d;
 }

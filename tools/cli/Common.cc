@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "engine/analysis/Rest.h"
+#include "engine/diagram/Diagram.h"
 #include "engine/io/Csv.h"
 #include "primitives/Registry.h"
 #include "tools/cli/Output.h"
@@ -37,6 +38,24 @@ std::string SeedProblem(const std::string& text) {
   const std::string max = "18446744073709551615";
   if (digits.size() > max.size() || (digits.size() == max.size() && digits > max)) return range;
   return {};
+}
+
+std::optional<Model> SampleInstance(const PrimitiveType& info) {
+  Diagram d;
+  d.top.name = "sample";
+  BlockDef b;
+  b.name = "sample";
+  b.type = info.type;
+  b.dir = ".";
+  for (const auto& [name, value] : info.sample) b.params.push_back({name, value, {}});
+  d.top.blocks.push_back(b);
+  ModelOptions options;
+  options.need_duration = false;
+  try {
+    return BuildModel(d, "sample", StandardPrimitives(), options);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
 }
 
 void PrintWarnings(const Model& m) {

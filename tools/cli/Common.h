@@ -17,6 +17,10 @@ namespace e2e {
 // A diagram loaded with the standard primitives.
 Model LoadWithStandardPrimitives(const std::string& file, const ModelOptions& options);
 
+// One block, an instance of `info` with its sample parameters: the ports
+// `e2esim list` prints (nullopt when it cannot be built).
+std::optional<Model> SampleInstance(const PrimitiveType& info);
+
 // Options of the analysis commands: --set values, no duration needed.
 // --fmin and --fmax (their defaults when not given), checked: positive,
 // fmin below fmax, fmax at most Nyquist at `rate`.

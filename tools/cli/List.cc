@@ -11,15 +11,6 @@ namespace {
 
 void PrintPrimitive(const PrimitiveType& info) {
   fmt::print("{}\n  {}\n", info.type, info.summary);
-  // Build a sample instance to read its ports from the same declarations
-  // the engine uses.
-  Diagram d;
-  d.top.name = "list";
-  BlockDef b{"sample", info.type, {}, {}, ".", ""};
-  for (const auto& [name, value] : info.sample) b.params.push_back({name, value, {}});
-  d.top.blocks.push_back(b);
-  ModelOptions options;
-  options.need_duration = false;
   auto show = [&](const PortSpec& p, bool output, const Block& block) {
     std::string s = p.name;
     if (!p.unit.empty()) s += " [" + p.unit + "]";
@@ -31,14 +22,13 @@ void PrintPrimitive(const PrimitiveType& info) {
     }
     return s;
   };
-  try {
-    Model m = BuildModel(d, "list", StandardPrimitives(), options);
-    const Block& block = *m.blocks[0].block;
+  if (std::optional<Model> m = SampleInstance(info)) {
+    const Block& block = *m->blocks[0].block;
     std::string ins, outs;
     for (const auto& p : block.inputs()) ins += (ins.empty() ? "" : ", ") + show(p, false, block);
     for (const auto& p : block.outputs()) outs += (outs.empty() ? "" : ", ") + show(p, true, block);
     fmt::print("  inputs:  {}\n  outputs: {}\n", ins.empty() ? "—" : ins, outs);
-  } catch (const std::exception&) {
+  } else {
     fmt::print("  outputs: out\n");
   }
   if (!info.ports_note.empty()) fmt::print("  ports:   {}\n", info.ports_note);

@@ -12,6 +12,7 @@
 #include "tools/cli/Commands.h"
 #include "tools/cli/Common.h"
 #include "tools/cli/SweepCommon.h"
+#include "tools/serve/Serve.h"
 
 namespace {
 
@@ -39,6 +40,8 @@ struct Commands {
   FotonArgs foton;
   std::vector<std::string> merge_parts;
   std::string merge_out;
+  ServeArgs serve;
+  CLI::App* serve_cmd = nullptr;
   CLI::App *run_cmd, *check_cmd, *list_cmd, *modes_cmd, *tf_cmd, *lin_cmd, *draw_cmd, *asd_cmd,
       *plot_cmd, *sweep_cmd, *merge_cmd, *foton_cmd, *loop_cmd, *budget_cmd, *csd_cmd,
       *coherence_cmd, *tfestimate_cmd;
@@ -240,6 +243,14 @@ void AddFoton(CLI::App& app, Commands& c) {
                         "list every design that differs or is refused");
 }
 
+void AddServe(CLI::App& app, Commands& c) {
+  c.serve_cmd = app.add_subcommand(
+      "serve", "edit and run diagrams in a browser: a local page for the current folder");
+  c.serve_cmd->add_option("diagram", c.serve.diagram, "the diagram the page opens first");
+  c.serve_cmd->add_option("--port", c.serve.port, "port on 127.0.0.1 (default: a free one)")
+      ->check(CLI::Range(0, 65535));
+}
+
 // An unknown command is named, with the ones there are; true if it was.
 bool UnknownCommand(CLI::App& app, int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-') {
@@ -288,6 +299,7 @@ int Dispatch(const Commands& c) {
   if (*c.sweep_cmd) return Finish(SweepCommand(c.sweep));
   if (*c.merge_cmd) return Finish(MergeCommand(c.merge_parts, c.merge_out));
   if (*c.foton_cmd) return Finish(FotonCommand(c.foton));
+  if (*c.serve_cmd) return Finish(ServeCommand(c.serve));
   return 2;
 }
 
@@ -307,6 +319,7 @@ int main(int argc, char** argv) {
   AddPictures(app, c);
   AddSweeps(app, c);
   AddFoton(app, c);
+  AddServe(app, c);
   if (UnknownCommand(app, argc, argv)) return 2;
   try {
     app.parse(argc, argv);

@@ -1,0 +1,27 @@
+// Edits of a diagram file's text that keep everything else as written:
+// comments, order, spacing and quoting. The editor of e2esim serve changes a
+// file only through these.
+#pragma once
+
+#include <string>
+
+namespace e2e {
+
+// A parameter as the file writes it: a <param> of the <diagram> (box
+// empty) or of a <box name="…">; of that container itself (block empty) or
+// of one of its <block>s.
+struct ParamTarget {
+  std::string box;
+  std::string block;
+  std::string param;
+};
+
+// `text` (the file `file`) with the parameter's value attribute set to
+// `value`, and nothing else changed. A block parameter that the file does
+// not give yet is added as the block's first <param>, on its line. Throws
+// DiagramError at the file (and line, where there is one) when the target is
+// not in the text, or the value holds a control character.
+std::string SetParamValue(const std::string& text, const std::string& file,
+                          const ParamTarget& target, const std::string& value);
+
+}  // namespace e2e

@@ -1,0 +1,501 @@
+// The HTTP side of e2esim serve (cpp-httplib): who may ask (loopback, the
+// Host it was started as, the token), which files it reads and writes (under
+// the folder it was started in), and the one program it runs (itself).
+#include "tools/serve/Serve.h"
+
+#include <fcntl.h>
+#include <httplib.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "engine/core/Error.h"
+#include "engine/io/ReadFile.h"
+#include "tools/serve/Assets.h"
+#include "tools/serve/Edit.h"
+#include "tools/serve/View.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace e2e {
+
+namespace {
+
+std::string RandomToken() {
+  std::random_device device;
+  std::string token;
+  static const char* hex = "0123456789abcdef";
+  for (int i = 0; i < 24; ++i) {
+    const unsigned v = device() & 0xff;
+    token += hex[v >> 4];
+    token += hex[v & 15];
+  }
+  return token;
+}
+
+bool SameToken(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+std::string CookieToken(const std::string& cookies) {
+  std::stringstream in(cookies);
+  for (std::string c; std::getline(in, c, ';');) {
+    const auto start = c.find_first_not_of(' ');
+    if (start == std::string::npos) continue;
+    c = c.substr(start);
+    if (c.rfind("e2esim_token=", 0) == 0) return c.substr(13);
+  }
+  return "";
+}
+
+// A refusal the page shows as it is.
+struct Refused : std::runtime_error {
+  Refused(int status, const std::string& message) : std::runtime_error(message), status(status) {}
+  int status;
+};
+
+// One run of the diagram: `e2esim run FILE` as a child, its CSV read as it
+// comes, thinned to about kPoints rows for the plots.
+class Run {
+ public:
+  static constexpr int kPoints = 4000;
+
+  Run(const std::string& exe, const std::string& file, double duration) : duration_(duration) {
+    int out[2], err[2];
+    if (pipe(out) != 0 || pipe(err) != 0) throw Refused(500, "cannot start a run (pipe)");
+    const std::string seconds = fmt_double(duration);
+    pid_ = fork();
+    if (pid_ < 0) throw Refused(500, "cannot start a run (fork)");
+    if (pid_ == 0) {
+      sigset_t none;
+      sigemptyset(&none);
+      sigprocmask(SIG_SETMASK, &none, nullptr);
+      dup2(out[1], 1);
+      dup2(err[1], 2);
+      close(out[0]);
+      close(err[0]);
+      close(out[1]);
+      close(err[1]);
+      const char* argv[] = {exe.c_str(),     "run",     file.c_str(), "--duration",
+                            seconds.c_str(), "--quiet", nullptr};
+      execv(exe.c_str(), const_cast<char* const*>(argv));
+      _exit(127);
+    }
+    close(out[1]);
+    close(err[1]);
+    reader_ = std::thread([this, o = out[0], e = err[0]] { Read(o, e); });
+  }
+  ~Run() {
+    Stop();
+    if (reader_.joinable()) reader_.join();
+  }
+
+  void Stop() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!finished_) kill(pid_, SIGTERM);
+  }
+
+  json Status(std::size_t since) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    json s;
+    s["state"] = !finished_ ? "running" : status_ == 0 ? "done" : "failed";
+    s["status"] = status_;
+    s["stderr"] = stderr_;
+    s["progress"] = duration_ > 0 ? std::min(1.0, last_t_ / duration_) : 0.0;
+    s["columns"] = columns_;
+    s["rows"] = rows_.size();
+    json rows = json::array();
+    for (std::size_t i = since; i < rows_.size(); ++i) rows.push_back(rows_[i]);
+    s["data"] = rows;
+    s["since"] = since;
+    return s;
+  }
+
+ private:
+  static std::string fmt_double(double v) {
+    std::ostringstream s;
+    s.precision(17);
+    s << v;
+    return s.str();
+  }
+
+  void Line(const std::string& line) {
+    std::vector<double> values;
+    std::vector<std::string> names;
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) names.push_back(cell);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (columns_.empty()) {
+      columns_ = names;
+      return;
+    }
+    for (const std::string& n : names) {
+      char* end = nullptr;
+      const double v = std::strtod(n.c_str(), &end);
+      values.push_back(end && *end == '\0' ? v : NAN);
+    }
+    if (values.empty()) return;
+    last_t_ = values[0];
+    if (values[0] + 1e-12 < next_t_) return;
+    next_t_ = values[0] + duration_ / kPoints;
+    rows_.push_back(std::move(values));
+  }
+
+  void Read(int out, int err) {
+    std::string pending, errors;
+    pollfd fds[2] = {{out, POLLIN, 0}, {err, POLLIN, 0}};
+    char buffer[1 << 16];
+    int open = 2;
+    while (open > 0) {
+      if (poll(fds, 2, -1) < 0) {
+        if (errno == EINTR) continue;
+        break;
+      }
+      for (int i = 0; i < 2; ++i) {
+        if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+        const ssize_t n = read(fds[i].fd, buffer, sizeof buffer);
+        if (n <= 0) {
+          close(fds[i].fd);
+          fds[i].fd = -1;
+          --open;
+          continue;
+        }
+        if (i == 1) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (stderr_.size() < 65536) stderr_.append(buffer, static_cast<std::size_t>(n));
+          continue;
+        }
+        pending.append(buffer, static_cast<std::size_t>(n));
+        std::size_t start = 0;
+        for (std::size_t nl; (nl = pending.find('\n', start)) != std::string::npos; start = nl + 1)
+          Line(pending.substr(start, nl - start));
+        pending.erase(0, start);
+      }
+    }
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    finished_ = true;
+  }
+
+  double duration_;
+  pid_t pid_ = -1;
+  std::thread reader_;
+  std::mutex mutex_;
+  bool finished_ = false;
+  int status_ = 0;
+  std::string stderr_;
+  std::vector<std::string> columns_;
+  std::vector<std::vector<double>> rows_;
+  double last_t_ = 0, next_t_ = 0;
+};
+
+class Editor {
+ public:
+  Editor(std::string root, std::string exe) : root_(std::move(root)), exe_(std::move(exe)) {}
+
+  // `name` as the page gives it (relative to the folder), checked to stay
+  // inside it: its canonical path.
+  std::string Inside(const std::string& name) const {
+    if (name.empty()) throw Refused(400, "no file named");
+    if (name.find('\0') != std::string::npos) throw Refused(400, "a bad file name");
+    std::error_code ec;
+    const fs::path path = fs::path(name).is_absolute() ? fs::path(name) : fs::path(root_) / name;
+    const std::string canonical = fs::weakly_canonical(path, ec).string();
+    if (ec || canonical.size() <= root_.size() || canonical.compare(0, root_.size(), root_) != 0 ||
+        canonical[root_.size()] != '/')
+      throw Refused(403, name + ": outside the folder e2esim serve was started in (" + root_ + ")");
+    return canonical;
+  }
+
+  std::string Diagram(const std::string& name) const {
+    const std::string path = Inside(name);
+    if (fs::path(path).extension() != ".xml") throw Refused(403, name + ": not a diagram (.xml)");
+    if (!IsRegularFile(path)) throw Refused(404, name + ": no such file");
+    return path;
+  }
+
+  json Level(const std::string& name, const std::string& at) {
+    const std::string file = Diagram(name);
+    std::lock_guard<std::mutex> lock(mutex_);
+    json view;
+    try {
+      view = LevelView(file, at, unsaved_, root_);
+    } catch (const DiagramError& e) {
+      throw Refused(400, e.message());
+    }
+    json dirty = json::array();
+    for (const auto& [path, text] : unsaved_) dirty.push_back(ShownPath(path, root_));
+    view["unsaved"] = dirty;
+    return view;
+  }
+
+  json SetParam(const json& body) {
+    const std::string diagram = body.at("diagram").get<std::string>();
+    Diagram(diagram);
+    const json& t = body.at("target");
+    const std::string shown = t.at("file").get<std::string>();
+    std::string file;
+    try {
+      file = Inside(shown);
+    } catch (const Refused&) {
+      throw Refused(403, shown +
+                             ": outside the folder e2esim serve was started in, so not edited; "
+                             "set the box's parameters on its instance instead");
+    }
+    const ParamTarget target{t.value("box", ""), t.value("block", ""),
+                             t.at("param").get<std::string>()};
+    const std::string value = body.at("value").get<std::string>();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto it = unsaved_.find(file);
+      const std::string text = it != unsaved_.end() ? it->second : ReadInputFile(file, {});
+      std::string edited;
+      try {
+        edited = SetParamValue(text, shown, target, value);
+      } catch (const DiagramError& e) {
+        throw Refused(400, e.what());
+      }
+      if (edited == ReadInputFile(file, {}))
+        unsaved_.erase(file);
+      else
+        unsaved_[file] = edited;
+    }
+    return Level(diagram, body.value("at", ""));
+  }
+
+  json Save() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    json saved = json::array();
+    for (const auto& [path, text] : unsaved_) {
+      const std::string temp = path + ".e2esim-save";
+      {
+        std::ofstream out(temp, std::ios::binary);
+        out << text;
+        if (!out.flush()) throw Refused(500, ShownPath(path, root_) + ": cannot write");
+      }
+      if (std::rename(temp.c_str(), path.c_str()) != 0)
+        throw Refused(500, ShownPath(path, root_) + ": cannot replace");
+      saved.push_back(ShownPath(path, root_));
+    }
+    unsaved_.clear();
+    return {{"saved", saved}};
+  }
+
+  json Revert() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    unsaved_.clear();
+    return {{"reverted", true}};
+  }
+
+  json StartRun(const json& body) {
+    const std::string file = Diagram(body.at("diagram").get<std::string>());
+    const double duration = body.at("duration").get<double>();
+    if (!(duration > 0) || !std::isfinite(duration))
+      throw Refused(400, "the duration must be a positive number of seconds");
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!unsaved_.empty())
+      throw Refused(409, "save the changes first: a run reads the saved files");
+    run_.reset();
+    run_ = std::make_unique<Run>(exe_, file, duration);
+    return {{"started", true}};
+  }
+
+  json RunStatus(std::size_t since) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!run_) return {{"state", "none"}};
+    return run_->Status(since);
+  }
+
+  void StopRun() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (run_) run_->Stop();
+  }
+
+  json Files() const {
+    json files = json::array();
+    std::error_code ec;
+    fs::recursive_directory_iterator it(root_, fs::directory_options::skip_permission_denied, ec);
+    for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      if (it->is_directory() &&
+          (name.empty() || name[0] == '.' || name == "node_modules" || it.depth() >= 3)) {
+        it.disable_recursion_pending();
+        continue;
+      }
+      if (it->is_regular_file() && it->path().extension() == ".xml") {
+        const std::string shown = ShownPath(it->path().string(), root_);
+        if (shown.empty() || shown[0] == '/') continue;  // a link out of the folder
+        files.push_back(shown);
+        if (files.size() >= 1000) break;
+      }
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+  }
+
+ private:
+  const std::string root_, exe_;
+  std::mutex mutex_;
+  std::map<std::string, std::string> unsaved_;  // canonical path → edited text
+  std::unique_ptr<Run> run_;
+};
+
+}  // namespace
+
+int ServeCommand(const ServeArgs& args) {
+  std::error_code ec;
+  const std::string root = fs::canonical(fs::current_path(), ec).string();
+  if (ec) throw DiagramError({}, "cannot read the current folder");
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) throw RunError("cannot find the e2esim executable (/proc/self/exe)");
+  exe[n] = '\0';
+  Editor editor(root, exe);
+  std::string first;
+  if (!args.diagram.empty()) {
+    try {
+      first = ShownPath(editor.Diagram(args.diagram), root);
+    } catch (const Refused& r) {
+      throw DiagramError({}, r.what());
+    }
+  }
+  if (args.port < 0 || args.port > 65535)
+    throw DiagramError({"--port"}, "a port is a number from 0 to 65535");
+
+  const std::string token = RandomToken();
+  httplib::Server server;
+  server.set_payload_max_length(std::size_t{1} << 20);
+  // A connection left open by its client holds a worker no longer than a
+  // second, also when the server is asked to end.
+  server.set_keep_alive_timeout(1);
+  server.set_read_timeout(5, 0);
+  int port = 0;
+  server.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
+    auto refuse = [&](int status, const std::string& why) {
+      res.status = status;
+      res.set_content(why + "\n", "text/plain; charset=utf-8");
+      return httplib::Server::HandlerResponse::Handled;
+    };
+    if (req.remote_addr != "127.0.0.1") return refuse(403, "only this machine may connect");
+    const std::string host = req.get_header_value("Host");
+    if (host != "127.0.0.1:" + std::to_string(port) && host != "localhost:" + std::to_string(port))
+      return refuse(403, "a request for another host than 127.0.0.1:" + std::to_string(port));
+    const std::string given = req.has_param("token") ? req.get_param_value("token")
+                              : req.has_header("X-E2esim-Token")
+                                  ? req.get_header_value("X-E2esim-Token")
+                                  : CookieToken(req.get_header_value("Cookie"));
+    if (!SameToken(given, token))
+      return refuse(403, "e2esim serve: open the address it printed (with its token)");
+    // The page keeps the token as a cookie for its own requests.
+    res.set_header("Set-Cookie", "e2esim_token=" + token + "; Path=/; HttpOnly; SameSite=Strict");
+    res.set_header("Cache-Control", "no-store");
+    res.set_header("X-Content-Type-Options", "nosniff");
+    res.set_header("Content-Security-Policy",
+                   "default-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'");
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  auto asset = [&](const std::string& name) {
+    return [name](const httplib::Request&, httplib::Response& res) {
+      const Asset* a = FindAsset(name);
+      res.set_content(a->content.data(), a->content.size(), a->mime);
+    };
+  };
+  server.Get("/", asset("index.html"));
+  server.Get("/app.js", asset("app.js"));
+  server.Get("/app.css", asset("app.css"));
+  auto api = [](auto handler) {
+    return [handler](const httplib::Request& req, httplib::Response& res) {
+      try {
+        res.set_content(handler(req).dump(), "application/json");
+      } catch (const Refused& r) {
+        res.status = r.status;
+        res.set_content(json{{"error", r.what()}}.dump(), "application/json");
+      } catch (const DiagramError& e) {
+        res.status = 400;
+        res.set_content(json{{"error", e.what()}}.dump(), "application/json");
+      } catch (const json::exception& e) {
+        res.status = 400;
+        res.set_content(json{{"error", std::string("a malformed request: ") + e.what()}}.dump(),
+                        "application/json");
+      } catch (const std::exception& e) {
+        res.status = 500;
+        res.set_content(json{{"error", e.what()}}.dump(), "application/json");
+      }
+    };
+  };
+  server.Get("/api/start", api([&](const httplib::Request&) {
+               return json{{"diagram", first}, {"root", root}};
+             }));
+  server.Get("/api/catalogue", api([](const httplib::Request&) { return CatalogueView(); }));
+  server.Get("/api/files", api([&](const httplib::Request&) { return editor.Files(); }));
+  server.Get("/api/level", api([&](const httplib::Request& req) {
+               return editor.Level(req.get_param_value("file"), req.get_param_value("at"));
+             }));
+  server.Post("/api/param", api([&](const httplib::Request& req) {
+                return editor.SetParam(json::parse(req.body));
+              }));
+  server.Post("/api/save", api([&](const httplib::Request&) { return editor.Save(); }));
+  server.Post("/api/revert", api([&](const httplib::Request&) { return editor.Revert(); }));
+  server.Post("/api/run", api([&](const httplib::Request& req) {
+                return editor.StartRun(json::parse(req.body));
+              }));
+  server.Post("/api/stop", api([&](const httplib::Request&) {
+                editor.StopRun();
+                return json{{"stopped", true}};
+              }));
+  server.Get("/api/run", api([&](const httplib::Request& req) {
+               const std::string since = req.get_param_value("since");
+               char* end = nullptr;
+               const unsigned long from = std::strtoul(since.c_str(), &end, 10);
+               if (!since.empty() && (!end || *end != '\0'))
+                 throw Refused(400, "since: a row number");
+               return editor.RunStatus(from);
+             }));
+
+  port = args.port == 0 ? server.bind_to_any_port("127.0.0.1")
+                        : (server.bind_to_port("127.0.0.1", args.port) ? args.port : -1);
+  if (port <= 0)
+    throw RunError("cannot listen on 127.0.0.1:" + std::to_string(args.port) +
+                   " (is another server there?)");
+  // SIGINT and SIGTERM end the server: taken by a thread of its own (the
+  // server's threads, started after this, inherit the blocked mask).
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+  std::thread stopper([&] {
+    int signo = 0;
+    sigwait(&stop_signals, &signo);
+    server.stop();
+  });
+  std::printf("e2esim serve: %s\n  http://127.0.0.1:%d/?token=%s%s%s\n", root.c_str(), port,
+              token.c_str(), first.empty() ? "" : "&file=", first.c_str());
+  std::fflush(stdout);
+  server.listen_after_bind();
+  // Ended otherwise than by a signal: wake the thread waiting for one.
+  pthread_kill(stopper.native_handle(), SIGTERM);
+  stopper.join();
+  return 0;
+}
+
+}  // namespace e2e

@@ -1,0 +1,246 @@
+#include "tools/serve/View.h"
+
+#include <filesystem>
+#include <regex>
+
+#include "engine/diagram/Diagram.h"
+#include "engine/model/Model.h"
+#include "primitives/Registry.h"
+#include "tools/cli/Common.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace e2e {
+
+namespace {
+
+json Where(const SourceLocation& where, const std::string& root) {
+  return {{"file", ShownPath(where.file, root)}, {"line", where.line}};
+}
+
+json ParamsOf(const std::vector<ParamDef>& params, const std::string& root) {
+  json out = json::array();
+  for (const ParamDef& p : params)
+    out.push_back({{"name", p.name},
+                   {"value", p.value},
+                   {"line", p.where.line},
+                   {"file", ShownPath(p.where.file, root)}});
+  return out;
+}
+
+json PortNames(const std::vector<PortSpec>& ports) {
+  json out = json::array();
+  for (const PortSpec& p : ports) out.push_back({{"name", p.name}, {"unit", p.unit}});
+  return out;
+}
+
+// The ports of a sample instance of `type` (those `e2esim list` prints).
+std::pair<json, json> SamplePorts(const PrimitiveType& info) {
+  if (std::optional<Model> m = SampleInstance(info)) {
+    const Block& block = *m->blocks[0].block;
+    return {PortNames(block.inputs()), PortNames(block.outputs())};
+  }
+  return {json::array(), json::array({{{"name", "out"}, {"unit", ""}}})};
+}
+
+const ParamDef* Given(const std::vector<ParamDef>& params, const std::string& name) {
+  for (const ParamDef& p : params)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+// A block's type as the enclosing instance selects it: "{p}" is the value
+// of parameter p given on the instance, else the box's default.
+std::string Resolved(const std::string& type, const BoxDef* box, const BlockDef* instance) {
+  if (type.size() < 3 || type.front() != '{' || type.back() != '}') return type;
+  const std::string name = type.substr(1, type.size() - 2);
+  if (instance)
+    if (const ParamDef* p = Given(instance->params, name)) return p->value;
+  if (box)
+    if (const ParamDef* p = Given(box->params, name)) return p->value;
+  return type;
+}
+
+json ErrorJson(const DiagramError& e, const std::string& root) {
+  return {{"file", ShownPath(e.where().file, root)},
+          {"line", e.where().line},
+          {"message", e.message()},
+          {"text", ShownPath(e.where().file, root) +
+                       (e.where().line > 0 ? ":" + std::to_string(e.where().line) : "") +
+                       ": error: " + e.message()}};
+}
+
+}  // namespace
+
+std::string ShownPath(const std::string& path, const std::string& root) {
+  if (path.empty() || path == "<stdin>") return path;
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(path, ec);
+  if (ec) return path;
+  const std::string c = canonical.string();
+  if (c.size() > root.size() && c.compare(0, root.size(), root) == 0 && c[root.size()] == '/')
+    return c.substr(root.size() + 1);
+  return c;
+}
+
+json LevelView(const std::string& file, const std::string& at,
+               const std::map<std::string, std::string>& unsaved, const std::string& root) {
+  json view;
+  view["file"] = ShownPath(file, root);
+  view["at"] = at;
+  view["errors"] = json::array();
+  view["warnings"] = json::array();
+  Diagram d;
+  try {
+    d = LoadDiagram(file, unsaved);
+  } catch (const DiagramError& e) {
+    view["errors"].push_back(ErrorJson(e, root));
+    return view;
+  }
+  view["rate"] = d.dt.empty() ? d.rate : "1/(" + d.dt + ")";
+  view["duration"] = d.duration;
+
+  // The flattened model: the ports each primitive really has, and check's
+  // first error.
+  std::map<std::string, const FlatBlock*> flat;
+  std::optional<Model> model;
+  ModelOptions options;
+  options.need_duration = false;
+  try {
+    model.emplace(BuildModel(d, file, StandardPrimitives(), options));
+    for (const FlatBlock& fb : model->blocks) flat[fb.path] = &fb;
+    static const std::regex located(R"(^(.*?):(\d+): warning: (.*)$)");
+    for (const std::string& w : model->warnings) {
+      std::smatch m;
+      if (std::regex_match(w, m, located))
+        view["warnings"].push_back({{"file", ShownPath(m[1], root)},
+                                    {"line", std::stoi(m[2])},
+                                    {"message", m[3].str()},
+                                    {"text", w}});
+      else
+        view["warnings"].push_back({{"file", ""}, {"line", 0}, {"message", w}, {"text", w}});
+    }
+  } catch (const DiagramError& e) {
+    view["errors"].push_back(ErrorJson(e, root));
+  }
+
+  // Walk down the instance path.
+  const BoxDef* level = &d.top;
+  const BoxDef* box = nullptr;         // the box `level` is, below the top
+  const BlockDef* instance = nullptr;  // the instance of it
+  json crumbs = json::array({{{"name", d.top.name}, {"at", ""}, {"type", "diagram"}}});
+  std::string prefix;
+  if (!at.empty()) {
+    std::stringstream in(at);
+    for (std::string name; std::getline(in, name, '.');) {
+      const BlockDef* next = nullptr;
+      for (const BlockDef& b : level->blocks)
+        if (b.name == name) next = &b;
+      if (!next)
+        throw DiagramError(
+            {}, "no block '" + name + "' in " + crumbs.back()["name"].get<std::string>());
+      const std::string type = Resolved(next->type, box, instance);
+      const auto it = d.boxes.find(type);
+      if (it == d.boxes.end()) throw DiagramError({}, "'" + name + "' is not a box instance");
+      prefix += name + ".";
+      crumbs.push_back(
+          {{"name", name}, {"at", prefix.substr(0, prefix.size() - 1)}, {"type", type}});
+      instance = next;
+      box = it->second.get();
+      level = box;
+    }
+  }
+  view["breadcrumb"] = crumbs;
+  json lv;
+  lv["box"] = box ? box->name : "";
+  lv["where"] = Where(level->where, root);
+  lv["params"] = ParamsOf(level->params, root);
+  lv["inputs"] = json::array();
+  for (const PortDef& p : level->inputs) lv["inputs"].push_back(p.name);
+  lv["outputs"] = json::array();
+  for (const PortDef& p : level->outputs) lv["outputs"].push_back(p.name);
+  lv["blocks"] = json::array();
+  for (const BlockDef& b : level->blocks) {
+    json jb;
+    jb["name"] = b.name;
+    jb["type"] = b.type;
+    const std::string type = Resolved(b.type, box, instance);
+    jb["resolved"] = type;
+    jb["where"] = Where(b.where, root);
+    jb["params"] = ParamsOf(b.params, root);
+    jb["rate"] = b.rate;
+    const auto boxed = d.boxes.find(type);
+    if (boxed != d.boxes.end()) {
+      const BoxDef& inner = *boxed->second;
+      jb["kind"] = "box";
+      jb["box_where"] = Where(inner.where, root);
+      jb["box_params"] = ParamsOf(inner.params, root);
+      jb["inputs"] = json::array();
+      for (const PortDef& p : inner.inputs)
+        jb["inputs"].push_back({{"name", p.name}, {"unit", ""}});
+      jb["outputs"] = json::array();
+      for (const PortDef& p : inner.outputs)
+        jb["outputs"].push_back({{"name", p.name}, {"unit", ""}});
+    } else if (const PrimitiveType* info = StandardPrimitives().Find(type)) {
+      jb["kind"] = "primitive";
+      const auto it = flat.find(prefix + b.name);
+      if (it != flat.end()) {
+        jb["inputs"] = PortNames(it->second->block->inputs());
+        jb["outputs"] = PortNames(it->second->block->outputs());
+      } else {
+        auto [ins, outs] = SamplePorts(*info);
+        jb["inputs"] = ins;
+        jb["outputs"] = outs;
+      }
+    } else {
+      jb["kind"] = "unknown";
+      jb["inputs"] = json::array();
+      jb["outputs"] = json::array();
+    }
+    lv["blocks"].push_back(jb);
+  }
+  lv["connects"] = json::array();
+  for (const ConnectDef& c : level->connects)
+    lv["connects"].push_back({{"from", c.from}, {"to", c.to}, {"line", c.where.line}});
+  lv["probes"] = json::array();
+  for (const ProbeDef& p : level->probes)
+    lv["probes"].push_back(
+        {{"name", p.name}, {"signal", p.signal}, {"every", p.every}, {"line", p.where.line}});
+  view["level"] = lv;
+  // Where each box is written, to place an error inside a box at the
+  // instances that hold it.
+  json boxes = json::object();
+  for (const auto& [name, def] : d.boxes) {
+    json inner = json::array();
+    for (const BlockDef& b : def->blocks) inner.push_back(Resolved(b.type, def.get(), nullptr));
+    boxes[name] = {{"where", Where(def->where, root)}, {"types", inner}};
+  }
+  view["boxes"] = boxes;
+  return view;
+}
+
+json CatalogueView() {
+  static const json catalogue = [] {
+    json out = json::object();
+    for (const PrimitiveType* p : StandardPrimitives().types()) {
+      json params = json::array();
+      for (const ParamSpec& s : p->params)
+        params.push_back({{"name", s.name},
+                          {"default", s.default_value},
+                          {"unit", s.unit},
+                          {"doc", s.doc},
+                          {"required", s.required}});
+      auto [ins, outs] = SamplePorts(*p);
+      out[p->type] = {{"summary", p->summary},
+                      {"params", params},
+                      {"inputs", ins},
+                      {"outputs", outs},
+                      {"ports_note", p->ports_note}};
+    }
+    return out;
+  }();
+  return catalogue;
+}
+
+}  // namespace e2e

@@ -1,0 +1,435 @@
+// The page of e2esim serve (docs/web.md): one level of a diagram drawn by
+// ELK's layered layout, the inspector of the selected block, the messages
+// of `check`, and the probes of a run plotted as they arrive.
+import ELK from 'elkjs/lib/elk.bundled.js';
+import uPlot from 'uplot';
+import 'uplot/dist/uPlot.min.css';
+import './style.css';
+
+const query = new URLSearchParams(location.search);
+const token = query.get('token') || '';
+const state = {
+  file: query.get('file') || '',
+  at: '',
+  view: null,
+  catalogue: {},
+  selected: null,
+  run: { rows: [], columns: [], state: 'none', plots: [] },
+  rendering: Promise.resolve(),
+};
+window.e2esim = state; // for the browser tests and the curious
+
+const $ = (id) => document.getElementById(id);
+const elk = new ELK();
+const SVG = 'http://www.w3.org/2000/svg';
+
+async function api(path, body) {
+  const res = await fetch(path, {
+    method: body === undefined ? 'GET' : 'POST',
+    headers: { 'X-E2esim-Token': token, 'Content-Type': 'application/json' },
+    body: body === undefined ? undefined : JSON.stringify(body),
+  });
+  const data = await res.json();
+  if (!res.ok) throw new Error(data.error || res.statusText);
+  return data;
+}
+
+function el(tag, attrs = {}, parent = null, ns = null) {
+  const e = ns ? document.createElementNS(ns, tag) : document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === 'text') e.textContent = v;
+    else if (k === 'class') e.setAttribute('class', v);
+    else e.setAttribute(k, v);
+  }
+  if (parent) parent.appendChild(e);
+  return e;
+}
+const svg = (tag, attrs, parent) => el(tag, attrs, parent, SVG);
+
+function message(text, kind = 'error') {
+  const box = $('messages');
+  box.replaceChildren();
+  el('div', { class: kind, text }, box);
+}
+
+// ---- where the errors are -------------------------------------------------
+
+// The block of this level an error is written at, or one whose box holds it.
+function errorPlaces(view) {
+  const at = new Map(); // block name -> { direct: bool, text }
+  const level = view.level;
+  if (!level) return at;
+  const boxesHolding = (file, line) => {
+    // The box written around (file, line), and every box whose blocks are of
+    // a box that holds it.
+    let best = null;
+    for (const [name, b] of Object.entries(view.boxes || {}))
+      if (b.where.file === file && b.where.line <= line && (!best || b.where.line > best.line))
+        best = { name, line: b.where.line };
+    const holding = new Set();
+    if (!best) return holding;
+    holding.add(best.name);
+    for (let grown = true; grown; ) {
+      grown = false;
+      for (const [name, b] of Object.entries(view.boxes))
+        if (!holding.has(name) && b.types.some((t) => holding.has(t))) {
+          holding.add(name);
+          grown = true;
+        }
+    }
+    return holding;
+  };
+  for (const e of view.errors) {
+    let placed = false;
+    for (const b of level.blocks) {
+      const lines = [b.where.line, ...b.params.map((p) => p.line)];
+      if (b.where.file === e.file && lines.includes(e.line)) {
+        at.set(b.name, { direct: true, text: e.text, message: e.message });
+        placed = true;
+      }
+    }
+    if (placed) continue;
+    const holding = boxesHolding(e.file, e.line);
+    for (const b of level.blocks)
+      if (b.kind === 'box' && holding.has(b.resolved))
+        at.set(b.name, { direct: false, text: e.text, message: e.message });
+  }
+  return at;
+}
+
+// ---- the diagram ----------------------------------------------------------
+
+function endpoint(text, level, output) {
+  const dot = text.indexOf('.');
+  if (dot < 0) return output ? `in:${text}` : `out:${text}`; // the level's own ports
+  const block = text.slice(0, dot);
+  const port = text.slice(dot + 1);
+  return `b:${block}:${output ? 'o' : 'i'}:${port}`;
+}
+
+async function draw() {
+  const view = state.view;
+  const level = view.level;
+  const root = $('diagram');
+  root.replaceChildren();
+  if (!level) return;
+  const probed = new Map();
+  for (const p of level.probes) probed.set(p.signal, p.name);
+  const errors = errorPlaces(view);
+  const known = new Set();
+  const children = [];
+  const charW = 7;
+  for (const b of level.blocks) {
+    // Ports at fixed places below the block's name and type.
+    const longestIn = Math.max(0, ...b.inputs.map((p) => p.name.length));
+    const longestOut = Math.max(0, ...b.outputs.map((p) => p.name.length));
+    const width = Math.max(110, (Math.max(b.name.length, b.resolved.length) + 4) * charW,
+      (longestIn + longestOut + 4) * 6);
+    const height = Math.max(44, 40 + 15 * Math.max(b.inputs.length, b.outputs.length));
+    const ports = [];
+    b.inputs.forEach((p, i) => {
+      const id = `b:${b.name}:i:${p.name}`;
+      known.add(id);
+      ports.push({ id, width: 6, height: 6, x: -3, y: 37 + 15 * i, layoutOptions: { 'elk.port.side': 'WEST' } });
+    });
+    b.outputs.forEach((p, i) => {
+      const id = `b:${b.name}:o:${p.name}`;
+      known.add(id);
+      ports.push({ id, width: 6, height: 6, x: width - 3, y: 37 + 15 * i, layoutOptions: { 'elk.port.side': 'EAST' } });
+    });
+    children.push({ id: `b:${b.name}`, width, height, ports, block: b,
+      layoutOptions: { 'elk.portConstraints': 'FIXED_POS' } });
+  }
+  for (const name of level.inputs) {
+    known.add(`in:${name}`);
+    children.push({ id: `t:in:${name}`, width: 90, height: 22, terminal: { name, input: true },
+      ports: [{ id: `in:${name}`, width: 1, height: 1, layoutOptions: { 'elk.port.side': 'EAST' } }],
+      layoutOptions: { 'elk.layered.layering.layerConstraint': 'FIRST' } });
+  }
+  for (const name of level.outputs) {
+    known.add(`out:${name}`);
+    children.push({ id: `t:out:${name}`, width: 90, height: 22, terminal: { name, input: false },
+      ports: [{ id: `out:${name}`, width: 1, height: 1, layoutOptions: { 'elk.port.side': 'WEST' } }],
+      layoutOptions: { 'elk.layered.layering.layerConstraint': 'LAST' } });
+  }
+  const edges = [];
+  level.connects.forEach((c, i) => {
+    const source = endpoint(c.from, level, true);
+    const target = endpoint(c.to, level, false);
+    if (known.has(source) && known.has(target)) edges.push({ id: `e${i}`, sources: [source], targets: [target] });
+  });
+  const graph = await elk.layout({
+    id: 'root',
+    layoutOptions: {
+      'elk.algorithm': 'layered',
+      'elk.direction': 'RIGHT',
+      'elk.edgeRouting': 'ORTHOGONAL',
+      'elk.layered.spacing.nodeNodeBetweenLayers': '60',
+      'elk.spacing.nodeNode': '28',
+      'elk.padding': '[top=20,left=20,bottom=20,right=20]',
+    },
+    children,
+    edges,
+  });
+  root.setAttribute('width', graph.width + 40);
+  root.setAttribute('height', graph.height + 40);
+  for (const e of graph.edges || [])
+    for (const s of e.sections || []) {
+      const pts = [s.startPoint, ...(s.bendPoints || []), s.endPoint];
+      svg('polyline', { class: 'edge', points: pts.map((p) => `${p.x},${p.y}`).join(' ') }, root);
+    }
+  for (const n of graph.children) {
+    const g = svg('g', { transform: `translate(${n.x},${n.y})` }, root);
+    if (n.terminal) {
+      g.setAttribute('class', 'terminal');
+      g.setAttribute('data-port', n.terminal.name);
+      svg('rect', { width: n.width, height: n.height, rx: 10 }, g);
+      svg('text', { x: 10, y: 15, text: `${n.terminal.input ? '▶ ' : ''}${n.terminal.name}${n.terminal.input ? '' : ' ▶'}` }, g);
+      continue;
+    }
+    const b = n.block;
+    const err = errors.get(b.name);
+    let cls = `block ${b.kind}`;
+    if (state.selected === b.name) cls += ' selected';
+    if (err) cls += err.direct ? ' error' : ' inner-error';
+    g.setAttribute('class', cls);
+    g.setAttribute('data-block', b.name);
+    svg('rect', { width: n.width, height: n.height }, g);
+    svg('text', { class: 'name', x: n.width / 2, y: 15, 'text-anchor': 'middle', text: b.name }, g);
+    svg('text', { class: 'type', x: n.width / 2, y: 28, 'text-anchor': 'middle',
+      text: b.kind === 'box' ? `▣ ${b.resolved}` : b.resolved }, g);
+    if (err)
+      svg('text', { class: 'error-label', x: 0, y: n.height + 12, text: err.direct ? err.message : 'error inside' }, g);
+    for (const p of n.ports) {
+      const [, , io, name] = p.id.split(':');
+      const pg = svg('g', { class: 'port', transform: `translate(${p.x},${p.y})` }, g);
+      const signal = `${b.name}.${name}`;
+      if (io === 'o' && probed.has(signal)) {
+        pg.setAttribute('class', 'port probed');
+        svg('text', { class: 'probe-label', x: 10, y: -3, text: `◉ ${probed.get(signal)}` }, pg);
+      }
+      svg('rect', { width: p.width, height: p.height }, pg);
+      svg('text', io === 'i' ? { x: 9, y: 6, text: name } : { x: -3, y: 6, 'text-anchor': 'end', text: name }, pg);
+    }
+    g.addEventListener('click', (ev) => { ev.stopPropagation(); select(b.name); });
+    if (b.kind === 'box') g.addEventListener('dblclick', (ev) => { ev.stopPropagation(); enter(b.name); });
+  }
+}
+
+// ---- the inspector --------------------------------------------------------
+
+function paramRows(table, rows, edit) {
+  for (const r of rows) {
+    const tr = el('tr', { 'data-param': r.name }, table);
+    el('td', { class: 'name', text: r.name }, tr);
+    const td = el('td', {}, tr);
+    const input = el('input', { value: r.value ?? '', placeholder: r.default ?? '', 'aria-label': r.name,
+      class: r.value !== undefined ? 'given' : '' }, td);
+    input.addEventListener('change', () => edit(r.name, input.value));
+    if (r.line) el('div', { class: 'where', text: `line ${r.line}` }, td);
+    el('td', { class: 'unit', text: r.unit ? `[${r.unit}]` : '' }, tr);
+    el('td', { class: 'doc', text: r.doc || (r.default !== undefined && r.default !== '' ? `default ${r.default}` : '') }, tr);
+  }
+}
+
+function inspect() {
+  const box = $('inspector');
+  box.replaceChildren();
+  const view = state.view;
+  const level = view && view.level;
+  if (!level) return;
+  const errors = errorPlaces(view);
+  const b = level.blocks.find((x) => x.name === state.selected);
+  const edit = (target) => (param, value) => setParam({ ...target, param }, value);
+  if (!b) {
+    const title = level.box ? `box ${level.box}` : `diagram ${view.breadcrumb[0].name}`;
+    el('h2', { text: title }, box);
+    el('div', { class: 'where', text: `${level.where.file}:${level.where.line}` }, box);
+    if (!level.box) el('div', { class: 'summary', text: `rate ${view.rate} Hz, duration ${view.duration || '—'} s` }, box);
+    const table = el('table', {}, box);
+    paramRows(table, level.params.map((p) => ({ name: p.name, value: p.value, line: p.line })),
+      edit({ file: level.where.file, box: level.box, block: '' }));
+    return;
+  }
+  el('h2', { text: b.name }, box);
+  el('div', { class: 'where', text: `${b.where.file}:${b.where.line}` }, box);
+  const err = errors.get(b.name);
+  if (err) el('div', { class: 'error', text: err.text }, box);
+  const given = new Map(b.params.map((p) => [p.name, p]));
+  const target = { file: b.where.file, box: level.box, block: b.name };
+  const table = el('table', {}, box);
+  if (b.kind === 'primitive') {
+    const info = state.catalogue[b.resolved] || { summary: '', params: [] };
+    el('div', { class: 'summary', text: `${b.resolved}: ${info.summary}` }, box).after(table);
+    const rows = info.params.map((s) => ({ name: s.name, value: given.get(s.name)?.value, line: given.get(s.name)?.line,
+      default: s.required ? 'required' : s.default, unit: s.unit, doc: s.doc }));
+    for (const p of b.params) if (!info.params.some((s) => s.name === p.name))
+      rows.push({ name: p.name, value: p.value, line: p.line, doc: 'not a parameter of this type' });
+    paramRows(table, rows, edit(target));
+  } else if (b.kind === 'box') {
+    const open = el('button', { text: `Open ${b.resolved}` }, null);
+    open.addEventListener('click', () => enter(b.name));
+    el('div', { class: 'summary', text: `box ${b.resolved} (${b.box_where.file}:${b.box_where.line})` }, box).after(open);
+    open.after(table);
+    const rows = b.box_params.map((s) => ({ name: s.name, value: given.get(s.name)?.value, line: given.get(s.name)?.line,
+      default: s.value, doc: `the box's default: ${s.value}` }));
+    paramRows(table, rows, edit(target));
+  } else {
+    el('div', { class: 'error', text: `unknown type ${b.type}` }, box).after(table);
+  }
+  el('div', { class: 'where', text: `inputs: ${b.inputs.map((p) => p.name).join(', ') || '—'}` }, box);
+  el('div', { class: 'where', text: `outputs: ${b.outputs.map((p) => p.name).join(', ') || '—'}` }, box);
+}
+
+function showMessages() {
+  const box = $('messages');
+  box.replaceChildren();
+  for (const e of state.view.errors) el('div', { class: 'error', text: e.text }, box);
+  for (const w of state.view.warnings) el('div', { class: 'warning', text: w.text }, box);
+  const unsaved = state.view.unsaved || [];
+  $('unsaved').textContent = unsaved.length ? `unsaved: ${unsaved.join(', ')}` : '';
+  $('save').disabled = unsaved.length === 0;
+  $('revert').disabled = unsaved.length === 0;
+  $('run').disabled = unsaved.length !== 0;
+  $('run').title = unsaved.length ? 'save first: a run reads the saved files' : '';
+}
+
+function crumbs() {
+  const nav = $('crumbs');
+  nav.replaceChildren();
+  state.view.breadcrumb.forEach((c, i, all) => {
+    if (i) el('span', { class: 'sep', text: '›' }, nav);
+    const a = el('a', { text: i ? `${c.name} (${c.type})` : c.name, class: i === all.length - 1 ? 'current' : '' }, nav);
+    if (i !== all.length - 1) a.addEventListener('click', () => go(c.at));
+  });
+}
+
+async function show(view) {
+  state.view = view;
+  if (state.selected && !view.level?.blocks.some((b) => b.name === state.selected)) state.selected = null;
+  crumbs();
+  showMessages();
+  inspect();
+  state.rendering = draw();
+  await state.rendering;
+  document.body.dataset.ready = `${view.at}|${Date.now()}`;
+}
+
+async function load() {
+  try {
+    await show(await api(`/api/level?file=${encodeURIComponent(state.file)}&at=${encodeURIComponent(state.at)}`));
+    if (!$('duration').value) $('duration').value = state.view.duration || '10';
+  } catch (e) {
+    message(e.message);
+  }
+}
+
+function select(name) {
+  state.selected = name;
+  inspect();
+  for (const g of document.querySelectorAll('.block'))
+    g.classList.toggle('selected', g.dataset.block === name);
+}
+function enter(name) { go(state.at ? `${state.at}.${name}` : name); }
+function go(at) { state.at = at; state.selected = null; load(); }
+
+async function setParam(target, value) {
+  try {
+    await show(await api('/api/param', { diagram: state.file, at: state.at, target, value }));
+  } catch (e) {
+    message(e.message);
+  }
+}
+
+// ---- runs -----------------------------------------------------------------
+
+// A tick or a value: short, exponent notation for the small and the large.
+function number(v) {
+  if (v === 0) return '0';
+  const a = Math.abs(v);
+  return a < 1e-3 || a >= 1e5 ? v.toExponential(2).replace(/\.?0+e/, 'e') : String(Number(v.toPrecision(4)));
+}
+
+function plotRun() {
+  const run = state.run;
+  const box = $('plots');
+  if (run.columns.length < 2) return;
+  if (run.plots.length === 0) {
+    box.replaceChildren();
+    for (let c = 1; c < run.columns.length; ++c) {
+      const div = el('div', { class: 'plot', 'data-probe': run.columns[c] }, box);
+      run.plots.push(new uPlot({ title: run.columns[c], width: 420, height: 200,
+        scales: { x: { time: false } },
+        axes: [{}, { size: 64, values: (u, ticks) => ticks.map(number) }],
+        series: [{ label: 't [s]' }, { label: run.columns[c], stroke: '#1f5fbf', value: (u, v) => (v == null ? '--' : number(v)) }] },
+        [[], []], div));
+    }
+  }
+  const t = run.rows.map((r) => r[0]);
+  run.plots.forEach((p, i) => {
+    p.setData([t, run.rows.map((r) => r[i + 1])]);
+    p.root.parentElement.dataset.points = String(run.rows.length);
+  });
+}
+
+async function poll() {
+  const run = state.run;
+  try {
+    const s = await api(`/api/run?since=${run.rows.length}`);
+    run.state = s.state;
+    if (s.columns) run.columns = s.columns;
+    if (s.data) run.rows.push(...s.data);
+    $('progress').value = s.progress || 0;
+    plotRun();
+    if (s.state === 'running') { setTimeout(poll, 250); return; }
+    $('stop').disabled = true;
+    $('run').disabled = false;
+    if (s.state === 'failed') message(s.stderr || `the run failed (status ${s.status})`);
+    else if (s.stderr) message(s.stderr, 'warning');
+    document.body.dataset.run = s.state;
+  } catch (e) {
+    message(e.message);
+  }
+}
+
+async function startRun() {
+  const duration = Number($('duration').value);
+  try {
+    await api('/api/run', { diagram: state.file, duration });
+  } catch (e) {
+    message(e.message);
+    return;
+  }
+  state.run = { rows: [], columns: [], state: 'running', plots: [] };
+  $('plots').replaceChildren();
+  document.body.dataset.run = 'running';
+  $('stop').disabled = false;
+  $('run').disabled = true;
+  poll();
+}
+
+// ---- start ----------------------------------------------------------------
+
+async function main() {
+  $('save').addEventListener('click', async () => {
+    try { await api('/api/save', {}); } catch (e) { message(e.message); }
+    load();
+  });
+  $('revert').addEventListener('click', async () => { await api('/api/revert', {}); load(); });
+  $('run').addEventListener('click', startRun);
+  $('stop').addEventListener('click', () => api('/api/stop', {}));
+  $('diagram').addEventListener('click', () => select(null));
+  $('files').addEventListener('change', () => { state.file = $('files').value; state.at = ''; state.selected = null; $('duration').value = ''; load(); });
+  try {
+    state.catalogue = await api('/api/catalogue');
+    const files = await api('/api/files');
+    if (!state.file) state.file = (await api('/api/start')).diagram || files[0] || '';
+    for (const f of files) el('option', { value: f, text: f }, $('files'));
+    $('files').value = state.file;
+  } catch (e) {
+    message(e.message);
+    return;
+  }
+  await load();
+}
+main();
