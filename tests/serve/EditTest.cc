@@ -109,6 +109,58 @@ TEST(Edit, WhatIsNotThereIsAnErrorAtItsLine) {
   EXPECT_THROW(SetParamValue("<diagram", "d.xml", {"", "g", "gain"}, "1"), DiagramError);
 }
 
+const char* kLibrary = R"(<library name="l">
+  <box name="B">
+    <input name="u"/>
+    <output name="y"/>
+    <block name="g" type="Gain"/>
+    <connect from="u" to="g.in"/> <connect from="g.out" to="y"/>
+  </box>
+</library>
+)";
+
+TEST(Edit, AProbeIsAddedOnALineOfItsOwnAndRemovedWithIt) {
+  const std::string probe = R"(<probe name="p" signal="g.out"/>)";
+  const std::string added = SetParamValue(kDiagram, "d.xml", {"", "c", "value"}, "1");
+  const std::string with = AddElement(added, "d.xml", "", probe);
+  // After the last element (no probe yet), indented as it, its own line.
+  std::string expected = added;
+  const std::string last = R"(<connect from="s.out" to="g.in"/>)";
+  expected.insert(expected.find(last) + last.size(), std::string("\n  ") + probe);
+  EXPECT_EQ(with, expected);
+  const Diagram d = LoadDiagramText(with, "d.xml");
+  ASSERT_EQ(d.top.probes.size(), 1u);
+  EXPECT_EQ(d.top.probes[0].signal, "g.out");
+  EXPECT_EQ(d.top.probes[0].where.line, 11);
+  // A second goes after the first; removing both gives the text back.
+  const std::string two = AddElement(with, "d.xml", "", R"(<probe name="q" signal="s.out"/>)");
+  EXPECT_NE(two.find(probe + R"(
+  <probe name="q")"),
+            std::string::npos);
+  EXPECT_EQ(RemoveElement(RemoveElement(two, "d.xml", "", "probe", "name", "q"), "d.xml", "",
+                          "probe", "name", "p"),
+            added);
+}
+
+TEST(Edit, AConnectionSharingItsLineLeavesTheRestOfIt) {
+  const std::string removed = RemoveElement(kLibrary, "l.xml", "B", "connect", "to", "y");
+  std::string expected = kLibrary;
+  expected.erase(expected.find(R"( <connect from="g.out" to="y"/>)"), 31);
+  EXPECT_EQ(removed, expected);
+  const std::string again = AddElement(removed, "l.xml", "B", R"(<connect from="g.out" to="y"/>)");
+  EXPECT_NE(again.find(R"(to="g.in"/>
+    <connect from="g.out" to="y"/>
+  </box>)"),
+            std::string::npos);
+}
+
+TEST(Edit, WhatIsNotThereToRemoveOrAddToIsAnError) {
+  EXPECT_THROW(RemoveElement(kDiagram, "d.xml", "", "probe", "name", "none"), DiagramError);
+  EXPECT_THROW(RemoveElement(kLibrary, "l.xml", "C", "connect", "to", "y"), DiagramError);
+  EXPECT_THROW(AddElement(kLibrary, "l.xml", "C", "<probe/>"), DiagramError);
+  EXPECT_THROW(AddElement(kDiagram, "d.xml", "", "<probe"), DiagramError);
+}
+
 // Every parameter of every block and box of the project's examples and
 // boxes: set to its own value, the file is the same to the byte; set to
 // another, it differs in that value only and reads back with it.

@@ -76,6 +76,12 @@ try {
   await page.screenshot({ path: path.join(shots, 'web-box.png') });
 
   // Change it and save: the box's file differs in that value only.
+  // An action that redraws the page, and the redrawing done.
+  const act = async (action) => {
+    const before = await page.evaluate(() => document.body.dataset.ready);
+    await action();
+    await page.waitForFunction((b) => document.body.dataset.ready !== b, {}, before);
+  };
   const set = async (param, text) => {
     const input = await page.$(`#inspector tr[data-param="${param}"] input`);
     await input.click({ clickCount: 3 });
@@ -112,6 +118,111 @@ try {
   const byTime = new Map(csv.trim().split('\n').slice(1).map((l) => { const v = l.split(',').map(Number); return [v[0], v]; }));
   for (const r of run.rows.filter((_, i) => i % 97 === 0)) assert.deepEqual(r, byTime.get(r[0]));
   await page.screenshot({ path: path.join(shots, 'web-run.png') });
+  const parseCsv = (text) => {
+    const [head, ...rows] = text.trim().split('\n');
+    return { columns: head.split(','), data: rows.map((l) => l.split(',').map(Number)) };
+  };
+
+  // The ASD of the run: e2esim asd of the same rows.
+  fs.writeFileSync(path.join(folder, 'run3.csv'), csv);
+  await page.click('#asd');
+  await page.waitForFunction(() => document.body.dataset.analysis === 'asd');
+  const asd = await page.evaluate(() => window.e2esim.analysis.result);
+  const asdCli = parseCsv(execFileSync(exe, ['asd', 'run3.csv', '-o', '-'], { cwd: folder, encoding: 'utf8' }));
+  assert.deepEqual(asd.columns, asdCli.columns);
+  assert.deepEqual(asd.data, asdCli.data);
+  assert.equal(await page.$$eval('#analysis-out .plot', (els) => els.length), 5);
+
+  // A Bode plot of the force on the ETM to the arm's length: tf's numbers,
+  // and above the pendulum a free mass, |x/F| = 1/(m ω²) (m = 10.5 kg).
+  await page.$eval('#tf-in', (e) => { e.value = 'arm.force_etm'; });
+  await page.$eval('#tf-out', (e) => { e.value = 'arm.length'; });
+  await page.click('#bode');
+  await page.waitForFunction(() => document.body.dataset.analysis === 'tf', { timeout: 120000 });
+  const tf = await page.evaluate(() => window.e2esim.analysis.result);
+  const tfCli = parseCsv(execFileSync(exe, ['tf', 'arm_lock.xml', '--in', 'arm.force_etm', '--out', 'arm.length', '-o', '-'], { cwd: folder, encoding: 'utf8' }));
+  assert.deepEqual(tf, tfCli);
+  const top = tf.data[tf.data.length - 1];
+  const free = 1 / (10.5 * (2 * Math.PI * top[0]) ** 2);
+  assert.ok(Math.abs(top[1] / free - 1) < 0.03, `${top[1]} against ${free}`);
+  assert.equal(await page.$$eval('#analysis-out .plot', (els) => els.length), 2);
+  await page.screenshot({ path: path.join(shots, 'web-bode.png') });
+
+  // The modes table: a row per mode of e2esim modes.
+  await page.click('#modes');
+  await page.waitForFunction(() => document.body.dataset.analysis === 'modes', { timeout: 120000 });
+  const modes = JSON.parse(execFileSync(exe, ['modes', 'arm_lock.xml', '--json'], { cwd: folder, encoding: 'utf8' }));
+  assert.equal(await page.$$eval('table.modes tr', (els) => els.length), modes.modes.length + 1);
+  assert.ok(modes.modes.length > 10);
+
+  // A result file of the folder (HDF5): the rows e2esim run writes.
+  execFileSync(exe, ['run', 'arm_lock.xml', '--duration', '1', '-o', 'r.h5', '--quiet'], { cwd: folder });
+  const oneSecond = parseCsv(execFileSync(exe, ['run', 'arm_lock.xml', '--duration', '1', '--quiet'], { cwd: folder, encoding: 'utf8' }));
+  await page.reload();
+  await page.waitForSelector(block('servo'));
+  await page.select('#results', 'r.h5');
+  await page.click('#open-result');
+  await page.waitForFunction(() => document.body.dataset.result === 'r.h5');
+  const opened = await page.evaluate(() => window.e2esim.run);
+  // (HDF5 keeps the datasets in name order.)
+  assert.deepEqual([...opened.columns].sort(), [...oneSecond.columns].sort());
+  assert.equal(opened.rows.length, oneSecond.data.length);
+  const order = opened.columns.map((c) => oneSecond.columns.indexOf(c));
+  opened.rows.forEach((r, i) => {
+    assert.ok(Math.abs(r[0] - oneSecond.data[i][0]) < 1e-9);
+    for (let c = 1; c < r.length; ++c) assert.equal(r[c], oneSecond.data[i][order[c]]);
+  });
+  await page.screenshot({ path: path.join(shots, 'web-result.png') });
+
+  // A probe added at an output (a check box) and removed: one line of the
+  // file, after the last probe, then the file as it was.
+  await page.click(`${block('servo')} > rect`);
+  await page.waitForSelector('#inspector label.probe-toggle[data-signal="servo.out"]');
+  await act(() => page.click('#inspector label.probe-toggle[data-signal="servo.out"] input'));
+  await act(() => page.click('#save'));
+  const lastProbe = '<probe name="force" signal="drive.out" every="16"/>';
+  assert.equal(fs.readFileSync(path.join(folder, 'arm_lock.xml'), 'utf8'),
+    diagramBefore.replace(lastProbe, `${lastProbe}\n  <probe name="servo_out" signal="servo.out"/>`));
+  assert.ok((await page.$$eval('.probe-label', (els) => els.map((e) => e.textContent))).includes('◉ servo_out'));
+  await page.click(`${block('servo')} > rect`);
+  await act(() => page.click('#inspector label.probe-toggle[data-signal="servo.out"] input'));
+  await act(() => page.click('#save'));
+  assert.equal(fs.readFileSync(path.join(folder, 'arm_lock.xml'), 'utf8'), diagramBefore);
+
+  // A connection removed (click it, then Remove) and made again (an output
+  // port, then an input port): check's verdict in between, the same as the
+  // command's on that text.
+  // (A real click on the middle of the line's last segment.)
+  await page.waitForSelector('.edge-hit[data-to="engage.control"]');
+  const at = await page.$eval('.edge-hit[data-to="engage.control"]', (e) => {
+    const pts = e.getAttribute('points').split(' ').map((p) => p.split(',').map(Number));
+    const [a, b] = pts.slice(-2);
+    const r = e.ownerSVGElement.getBoundingClientRect();
+    return { x: r.left + (a[0] + b[0]) / 2, y: r.top + (a[1] + b[1]) / 2 };
+  });
+  await page.mouse.click(at.x, at.y);
+  await page.waitForSelector('#remove-connection');
+  await act(() => page.click('#remove-connection'));
+  const unconnected = await page.evaluate(() => window.e2esim.view);
+  assert.ok(!unconnected.level.connects.some((c) => c.to === 'engage.control'));
+  fs.mkdirSync(path.join(folder, 'cut'));
+  fs.writeFileSync(path.join(folder, 'cut', 'arm_lock.xml'), diagramBefore.replace('  <connect from="trigger.out" to="engage.control"/>\n', ''));
+  fs.copyFileSync(path.join(folder, 'arm_cavity.xml'), path.join(folder, 'cut', 'arm_cavity.xml'));
+  let cut;
+  try {
+    execFileSync(exe, ['check', 'arm_lock.xml'], { cwd: path.join(folder, 'cut'), stdio: 'pipe', encoding: 'utf8' });
+    cut = '';
+  } catch (e) {
+    cut = e.stderr.trim();
+  }
+  const pageSays = unconnected.errors.map((e) => e.text).join('\n');
+  assert.equal(pageSays.replace(/^[^:]*:/, ''), cut.replace(/^[^:]*:/, ''));
+  await page.click(`${block('trigger')} rect[data-port="trigger.out"]`);
+  await act(() => page.click(`${block('engage')} rect[data-port="engage.control"]`));
+  const rejoined = await page.evaluate(() => window.e2esim.view);
+  assert.ok(rejoined.level.connects.some((c) => c.from === 'trigger.out' && c.to === 'engage.control'));
+  assert.deepEqual(rejoined.errors, []);
+  await act(() => page.click('#revert'));
 
   // A bad value: check's error, at the block it is written at, and at the
   // box instance that holds it one level up.

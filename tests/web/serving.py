@@ -12,19 +12,21 @@ SOURCE = os.environ.get("E2ESIM_SOURCE_DIR", ".")
 
 
 class Server:
-    """e2esim serve in `folder`, with arm_lock.xml and its box beside it."""
+    """e2esim serve in `folder`: by default with arm_lock.xml and its box
+    copied there, opening arm_lock.xml; `diagram=None` copies nothing."""
 
-    def __init__(self, folder):
+    def __init__(self, folder, diagram="arm_lock.xml"):
         self.folder = str(folder)
-        shutil.copy(os.path.join(SOURCE, "examples", "arm_lock.xml"), self.folder)
-        shutil.copy(os.path.join(SOURCE, "boxes", "arm_cavity.xml"), self.folder)
+        if diagram == "arm_lock.xml":
+            shutil.copy(os.path.join(SOURCE, "examples", "arm_lock.xml"), self.folder)
+            shutil.copy(os.path.join(SOURCE, "boxes", "arm_cavity.xml"), self.folder)
         self.process = subprocess.Popen(
-            [EXE, "serve", "arm_lock.xml"], cwd=self.folder, stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE, text=True)
+            [EXE, "serve"] + ([diagram] if diagram else []), cwd=self.folder,
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         self.process.stdout.readline()  # e2esim serve: FOLDER
         line = self.process.stdout.readline().strip()
-        match = re.fullmatch(r"http://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{48})&file=arm_lock\.xml",
-                             line)
+        opened = "&file=" + re.escape(diagram) if diagram else ""
+        match = re.fullmatch(r"http://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{48})" + opened, line)
         assert match, line
         self.address = line
         self.port = int(match.group(1))

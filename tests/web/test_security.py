@@ -43,7 +43,17 @@ def test_another_host_is_refused(server):
     assert server.get("/api/catalogue", {"Host": f"localhost:{server.port}"})[0] == 200
 
 
-def _listening_addresses(port):
+def _listening_addresses(pid):
+    """The addresses the process `pid` listens on (its sockets' inodes
+    looked up in /proc/net/tcp and tcp6)."""
+    inodes = set()
+    for fd in os.listdir(f"/proc/{pid}/fd"):
+        try:
+            target = os.readlink(f"/proc/{pid}/fd/{fd}")
+        except OSError:
+            continue
+        if target.startswith("socket:["):
+            inodes.add(target[8:-1])
     found = []
     for table in ("/proc/net/tcp", "/proc/net/tcp6"):
         if not os.path.exists(table):
@@ -52,9 +62,8 @@ def _listening_addresses(port):
             next(f)
             for row in f:
                 cells = row.split()
-                address, hexport = cells[1].split(":")
-                if int(hexport, 16) == port and cells[3] == "0A":  # LISTEN
-                    found.append(address)
+                if cells[3] == "0A" and cells[9] in inodes:  # LISTEN, its own
+                    found.append(cells[1])
     return found
 
 
@@ -70,7 +79,8 @@ def _outside_address():
 
 
 def test_it_listens_on_loopback_only(server):
-    assert _listening_addresses(server.port) == ["0100007F"]  # 127.0.0.1, nothing else
+    # 127.0.0.1 at its port, and nothing else.
+    assert _listening_addresses(server.process.pid) == [f"0100007F:{server.port:04X}"]
     outside = _outside_address()
     if outside:
         with pytest.raises(ConnectionRefusedError):
@@ -110,6 +120,9 @@ def test_only_files_under_the_folder(server, tmp_path):
     assert status == 403
     status, body = server.post("/api/run", {"diagram": "/bin/sh", "duration": 1})
     assert status == 403
+    for name in ["../" + secret.name, "/etc/passwd", "notes.txt", "arm_lock.xml"]:
+        status, body = server.get("/api/result?file=" + urllib.parse.quote(name, safe="/"))
+        assert status == 403, (name, body)
     assert open(secret).read() == open(tmp_path / "arm_lock.xml").read()
 
 

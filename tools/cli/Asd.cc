@@ -17,13 +17,6 @@ namespace e2e {
 
 namespace {
 
-// A run's signals, evenly sampled at dt.
-struct Series {
-  double dt = 0;
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> columns;
-};
-
 std::vector<std::string> Split(const std::string& list) {
   std::vector<std::string> out;
   std::stringstream in(list);
@@ -116,10 +109,6 @@ Series ReadHdf5Series(const std::string& path, const std::vector<std::string>& w
   }
 }
 
-Series ReadSeries(const std::string& path, const std::vector<std::string>& want) {
-  return IsHdf5File(path) ? ReadHdf5Series(path, want) : ReadCsvSeries(path, want);
-}
-
 WelchOptions Options(const SpectrumArgs& a) {
   if (a.segment < 0) throw DiagramError({"--segment", 0}, "must be a positive number of samples");
   if (a.segment > 0 && a.segment < 4)
@@ -196,6 +185,10 @@ size_t Index(const Series& s, const std::string& name, const char* option) {
 }
 
 }  // namespace
+
+Series ReadSeries(const std::string& path, const std::vector<std::string>& want) {
+  return IsHdf5File(path) ? ReadHdf5Series(path, want) : ReadCsvSeries(path, want);
+}
 
 int AsdCommand(const SpectrumArgs& a) {
   const WelchOptions o = Options(a);

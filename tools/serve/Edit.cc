@@ -99,7 +99,116 @@ std::size_t TagStart(const std::string& text, const pugi::xml_node& n) {
   return at;
 }
 
+void Load(pugi::xml_document& doc, const std::string& text, const std::string& file) {
+  if (!doc.load_buffer(text.data(), text.size()))
+    throw DiagramError({file, 0}, "malformed XML: the file is not edited");
+}
+
+pugi::xml_node Container(const pugi::xml_document& doc, const std::string& file,
+                         const std::string& box) {
+  pugi::xml_node container = doc.document_element();
+  if (!box.empty()) {
+    container = Named(container, "box", box);
+    if (!container) throw DiagramError({file, 0}, "no box '" + box + "' in this file");
+  }
+  return container;
+}
+
+// The end of element `n` in the text: past its "/>" or its end tag.
+std::size_t TagEnd(const std::string& text, const pugi::xml_node& n) {
+  const std::size_t lt = TagStart(text, n);
+  const StartTag tag = ScanStartTag(text, lt, "");
+  if (tag.close == std::string::npos) return std::string::npos;
+  if (tag.empty) return tag.close + 1;
+  const std::string end = std::string("</") + n.name();
+  // Nested elements of the same name do not occur in the diagram format's
+  // <probe>, <connect>, <param> or <block>.
+  const std::size_t at = text.find(end, tag.close);
+  if (at == std::string::npos) return std::string::npos;
+  const std::size_t gt = text.find('>', at);
+  return gt == std::string::npos ? gt : gt + 1;
+}
+
 }  // namespace
+
+std::string XmlAttribute(const std::string& value) { return Escape(value, '"'); }
+
+std::string AddElement(const std::string& text, const std::string& file, const std::string& box,
+                       const std::string& element) {
+  pugi::xml_document doc;
+  Load(doc, text, file);
+  const pugi::xml_node container = Container(doc, file, box);
+  pugi::xml_document piece;
+  if (!piece.load_string(element.c_str()) || !piece.document_element())
+    throw DiagramError({file, 0}, "not an element: " + element);
+  const std::string tag = piece.document_element().name();
+  pugi::xml_node after;
+  for (pugi::xml_node n : container.children())
+    if (n.type() == pugi::node_element && (tag == n.name() || !after || after.name() != tag))
+      after = n;
+  std::size_t at;
+  std::string indent = "  ";
+  if (after) {
+    at = TagEnd(text, after);
+    const std::size_t lt = TagStart(text, after);
+    const std::size_t line = text.rfind('\n', lt);
+    const std::size_t begin = line == std::string::npos ? 0 : line + 1;
+    indent = text.substr(begin, lt - begin);
+    if (indent.find_first_not_of(" \t") != std::string::npos) indent = "  ";
+    // After the rest of that line (a comment beside it, say).
+    const std::size_t eol = text.find('\n', at);
+    at = eol == std::string::npos ? text.size() : eol;
+  } else {
+    const std::size_t lt = TagStart(text, container);
+    const StartTag open = ScanStartTag(text, lt, "");
+    if (open.close == std::string::npos) throw DiagramError({file, 0}, "malformed container");
+    if (open.empty)
+      throw DiagramError({file, LineAt(text, lt)},
+                         "an empty <" + std::string(container.name()) + "/> cannot take elements");
+    at = open.close + 1;
+    const std::size_t line = text.rfind('\n', lt);
+    const std::size_t begin = line == std::string::npos ? 0 : line + 1;
+    indent = text.substr(begin, lt - begin) + "  ";
+    if (indent.find_first_not_of(" \t") != std::string::npos) indent = "  ";
+  }
+  return text.substr(0, at) + "\n" + indent + element + text.substr(at);
+}
+
+std::string RemoveElement(const std::string& text, const std::string& file, const std::string& box,
+                          const std::string& tag, const std::string& attribute,
+                          const std::string& value) {
+  pugi::xml_document doc;
+  Load(doc, text, file);
+  const pugi::xml_node container = Container(doc, file, box);
+  pugi::xml_node found;
+  for (pugi::xml_node n : container.children(tag.c_str()))
+    if (value == n.attribute(attribute.c_str()).value()) found = n;
+  if (!found)
+    throw DiagramError({file, LineAt(text, TagStart(text, container))},
+                       "no <" + tag + "> with " + attribute + "=\"" + value + "\" here");
+  std::size_t begin = TagStart(text, found);
+  std::size_t end = TagEnd(text, found);
+  if (end == std::string::npos)
+    throw DiagramError({file, LineAt(text, begin)}, "malformed <" + tag + ">");
+  // The whole line when nothing else is on it.
+  const std::size_t line = text.rfind('\n', begin == 0 ? 0 : begin - 1);
+  const std::size_t line_begin = line == std::string::npos || begin == 0 ? 0 : line + 1;
+  std::size_t line_end = text.find('\n', end);
+  if (line_end == std::string::npos) line_end = text.size();
+  const auto blank = [&](std::size_t a, std::size_t b) {
+    return text.substr(a, b - a).find_first_not_of(" \t\r") == std::string::npos;
+  };
+  const bool first = blank(line_begin, begin), last = blank(end, line_end);
+  if (first && last && line_begin > 0) {
+    begin = line_begin - 1;  // with the line break before it
+    end = line_end;
+  } else if (last) {  // and the spaces that separated it from the one before
+    while (begin > line_begin && (text[begin - 1] == ' ' || text[begin - 1] == '\t')) --begin;
+  } else if (first) {  // and the spaces before the next
+    while (end < line_end && (text[end] == ' ' || text[end] == '\t')) ++end;
+  }
+  return text.substr(0, begin) + text.substr(end);
+}
 
 std::string SetParamValue(const std::string& text, const std::string& file,
                           const ParamTarget& target, const std::string& value) {
@@ -109,13 +218,8 @@ std::string SetParamValue(const std::string& text, const std::string& file,
                          "parameter " + target.param +
                              ": a value cannot hold a control character or a line break");
   pugi::xml_document doc;
-  if (!doc.load_buffer(text.data(), text.size()))
-    throw DiagramError({file, 0}, "malformed XML: the file is not edited");
-  pugi::xml_node container = doc.document_element();
-  if (!target.box.empty()) {
-    container = Named(container, "box", target.box);
-    if (!container) throw DiagramError({file, 0}, "no box '" + target.box + "' in this file");
-  }
+  Load(doc, text, file);
+  const pugi::xml_node container = Container(doc, file, target.box);
   pugi::xml_node owner = container;
   if (!target.block.empty()) {
     owner = Named(container, "block", target.block);

@@ -24,4 +24,22 @@ struct ParamTarget {
 std::string SetParamValue(const std::string& text, const std::string& file,
                           const ParamTarget& target, const std::string& value);
 
+// `text` with `element` (the XML of one element, e.g. <probe name="a"
+// signal="b.out"/>) added to the container `box` (empty: the <diagram>) on a
+// line of its own: after the container's last element of the same tag, or
+// else after its last element, indented as that one is. Throws DiagramError
+// when the container is not in the text.
+std::string AddElement(const std::string& text, const std::string& file, const std::string& box,
+                       const std::string& element);
+
+// `text` without the <tag> of container `box` whose attribute `attribute`
+// is `value`; the line it stood on goes too when it held nothing else.
+// Throws DiagramError when there is no such element.
+std::string RemoveElement(const std::string& text, const std::string& file, const std::string& box,
+                          const std::string& tag, const std::string& attribute,
+                          const std::string& value);
+
+// An attribute value written for XML between double quotes.
+std::string XmlAttribute(const std::string& value);
+
 }  // namespace e2e

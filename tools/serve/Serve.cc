@@ -23,6 +23,7 @@
 
 #include "engine/core/Error.h"
 #include "engine/io/ReadFile.h"
+#include "tools/cli/Common.h"
 #include "tools/serve/Assets.h"
 #include "tools/serve/Edit.h"
 #include "tools/serve/View.h"
@@ -70,36 +71,136 @@ struct Refused : std::runtime_error {
   int status;
 };
 
+// `exe` with `args` as a child, its standard output and error to the pipes
+// returned in *out and *err (no shell; the signals the server blocks are
+// unblocked for it).
+pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, int* out, int* err) {
+  int o[2], e[2];
+  if (pipe(o) != 0) throw Refused(500, "cannot start e2esim (pipe)");
+  if (pipe(e) != 0) {
+    close(o[0]);
+    close(o[1]);
+    throw Refused(500, "cannot start e2esim (pipe)");
+  }
+  std::vector<const char*> argv{exe.c_str()};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw Refused(500, "cannot start e2esim (fork)");
+  if (pid == 0) {
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    dup2(o[1], 1);
+    dup2(e[1], 2);
+    close(o[0]);
+    close(e[0]);
+    close(o[1]);
+    close(e[1]);
+    execv(exe.c_str(), const_cast<char* const*>(argv.data()));
+    _exit(127);
+  }
+  close(o[1]);
+  close(e[1]);
+  *out = o[0];
+  *err = e[0];
+  return pid;
+}
+
+// Reads both pipes to their ends, each piece to its callback.
+template <class Out, class Err>
+void Drain(int out, int err, Out on_out, Err on_err) {
+  pollfd fds[2] = {{out, POLLIN, 0}, {err, POLLIN, 0}};
+  char buffer[1 << 16];
+  int open = 2;
+  while (open > 0) {
+    if (poll(fds, 2, -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    for (int i = 0; i < 2; ++i) {
+      if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      const ssize_t n = read(fds[i].fd, buffer, sizeof buffer);
+      if (n <= 0) {
+        close(fds[i].fd);
+        fds[i].fd = -1;
+        --open;
+        continue;
+      }
+      if (i == 0)
+        on_out(buffer, static_cast<std::size_t>(n));
+      else
+        on_err(buffer, static_cast<std::size_t>(n));
+    }
+  }
+}
+
+int ExitStatus(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// e2esim with `args` to its end: its standard output, or a Refused with
+// what it wrote to standard error (its own `file:line: error: …`).
+std::string Capture(const std::string& exe, const std::vector<std::string>& args) {
+  int out = -1, err = -1;
+  const pid_t pid = Spawn(exe, args, &out, &err);
+  std::string text, errors;
+  Drain(
+      out, err, [&](const char* p, std::size_t n) { text.append(p, n); },
+      [&](const char* p, std::size_t n) {
+        if (errors.size() < 65536) errors.append(p, n);
+      });
+  const int status = ExitStatus(pid);
+  if (status != 0) {
+    while (!errors.empty() && errors.back() == '\n') errors.pop_back();
+    throw Refused(status == 2 ? 400 : 500,
+                  errors.empty() ? "e2esim " + args[0] + " failed" : errors);
+  }
+  return text;
+}
+
+// A CSV as e2esim writes it: the header's names and the rows.
+json CsvJson(const std::string& text) {
+  json columns = json::array(), rows = json::array();
+  std::stringstream in(text);
+  std::string line;
+  if (std::getline(in, line)) {
+    std::stringstream header(line);
+    for (std::string cell; std::getline(header, cell, ',');) columns.push_back(cell);
+  }
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    json row = json::array();
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) {
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      row.push_back(end && *end == '\0' && std::isfinite(v) ? json(v) : json(nullptr));
+    }
+    rows.push_back(row);
+  }
+  return {{"columns", columns}, {"data", rows}};
+}
+
 // One run of the diagram: `e2esim run FILE` as a child, its CSV read as it
 // comes, thinned to about kPoints rows for the plots.
 class Run {
  public:
   static constexpr int kPoints = 4000;
 
-  Run(const std::string& exe, const std::string& file, double duration) : duration_(duration) {
-    int out[2], err[2];
-    if (pipe(out) != 0 || pipe(err) != 0) throw Refused(500, "cannot start a run (pipe)");
-    const std::string seconds = fmt_double(duration);
-    pid_ = fork();
-    if (pid_ < 0) throw Refused(500, "cannot start a run (fork)");
-    if (pid_ == 0) {
-      sigset_t none;
-      sigemptyset(&none);
-      sigprocmask(SIG_SETMASK, &none, nullptr);
-      dup2(out[1], 1);
-      dup2(err[1], 2);
-      close(out[0]);
-      close(err[0]);
-      close(out[1]);
-      close(err[1]);
-      const char* argv[] = {exe.c_str(),     "run",     file.c_str(), "--duration",
-                            seconds.c_str(), "--quiet", nullptr};
-      execv(exe.c_str(), const_cast<char* const*>(argv));
-      _exit(127);
-    }
-    close(out[1]);
-    close(err[1]);
-    reader_ = std::thread([this, o = out[0], e = err[0]] { Read(o, e); });
+  // The rows are also written whole to `csv` (for the ASD of the run).
+  Run(const std::string& exe, const std::string& file, double duration, const std::string& csv)
+      : duration_(duration), csv_(csv) {
+    int out = -1, err = -1;
+    pid_ = Spawn(exe, {"run", file, "--duration", Seconds(duration), "--quiet"}, &out, &err);
+    reader_ = std::thread([this, out, err] { Read(out, err); });
+  }
+  const std::string& csv() const { return csv_; }
+  bool finished() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return finished_ && status_ == 0;
   }
   ~Run() {
     Stop();
@@ -128,7 +229,7 @@ class Run {
   }
 
  private:
-  static std::string fmt_double(double v) {
+  static std::string Seconds(double v) {
     std::ostringstream s;
     s.precision(17);
     s << v;
@@ -158,44 +259,32 @@ class Run {
   }
 
   void Read(int out, int err) {
-    std::string pending, errors;
-    pollfd fds[2] = {{out, POLLIN, 0}, {err, POLLIN, 0}};
-    char buffer[1 << 16];
-    int open = 2;
-    while (open > 0) {
-      if (poll(fds, 2, -1) < 0) {
-        if (errno == EINTR) continue;
-        break;
-      }
-      for (int i = 0; i < 2; ++i) {
-        if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-        const ssize_t n = read(fds[i].fd, buffer, sizeof buffer);
-        if (n <= 0) {
-          close(fds[i].fd);
-          fds[i].fd = -1;
-          --open;
-          continue;
-        }
-        if (i == 1) {
+    std::ofstream copy(csv_, std::ios::binary);
+    std::string pending;
+    Drain(
+        out, err,
+        [&](const char* p, std::size_t n) {
+          copy.write(p, static_cast<std::streamsize>(n));
+          pending.append(p, n);
+          std::size_t start = 0;
+          for (std::size_t nl; (nl = pending.find('\n', start)) != std::string::npos;
+               start = nl + 1)
+            Line(pending.substr(start, nl - start));
+          pending.erase(0, start);
+        },
+        [&](const char* p, std::size_t n) {
           std::lock_guard<std::mutex> lock(mutex_);
-          if (stderr_.size() < 65536) stderr_.append(buffer, static_cast<std::size_t>(n));
-          continue;
-        }
-        pending.append(buffer, static_cast<std::size_t>(n));
-        std::size_t start = 0;
-        for (std::size_t nl; (nl = pending.find('\n', start)) != std::string::npos; start = nl + 1)
-          Line(pending.substr(start, nl - start));
-        pending.erase(0, start);
-      }
-    }
-    int status = 0;
-    waitpid(pid_, &status, 0);
+          if (stderr_.size() < 65536) stderr_.append(p, n);
+        });
+    copy.close();
+    const int status = ExitStatus(pid_);
     std::lock_guard<std::mutex> lock(mutex_);
-    status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    status_ = status;
     finished_ = true;
   }
 
   double duration_;
+  std::string csv_;
   pid_t pid_ = -1;
   std::thread reader_;
   std::mutex mutex_;
@@ -209,7 +298,16 @@ class Run {
 
 class Editor {
  public:
-  Editor(std::string root, std::string exe) : root_(std::move(root)), exe_(std::move(exe)) {}
+  Editor(std::string root, std::string exe) : root_(std::move(root)), exe_(std::move(exe)) {
+    std::string pattern = (fs::temp_directory_path() / "e2esim-serve-XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw RunError("cannot make a temporary folder");
+    temp_ = pattern;
+  }
+  ~Editor() {
+    run_.reset();
+    std::error_code ec;
+    fs::remove_all(temp_, ec);
+  }
 
   // `name` as the page gives it (relative to the folder), checked to stay
   // inside it: its canonical path.
@@ -247,11 +345,12 @@ class Editor {
     return view;
   }
 
-  json SetParam(const json& body) {
+  // An edit of the file `target_file` (as the page names it) by `change`
+  // of its current text; then the level the page shows, checked again.
+  template <class Change>
+  json Apply(const json& body, const std::string& shown, Change change) {
     const std::string diagram = body.at("diagram").get<std::string>();
     Diagram(diagram);
-    const json& t = body.at("target");
-    const std::string shown = t.at("file").get<std::string>();
     std::string file;
     try {
       file = Inside(shown);
@@ -260,25 +359,117 @@ class Editor {
                              ": outside the folder e2esim serve was started in, so not edited; "
                              "set the box's parameters on its instance instead");
     }
-    const ParamTarget target{t.value("box", ""), t.value("block", ""),
-                             t.at("param").get<std::string>()};
-    const std::string value = body.at("value").get<std::string>();
     {
       std::lock_guard<std::mutex> lock(mutex_);
       const auto it = unsaved_.find(file);
-      const std::string text = it != unsaved_.end() ? it->second : ReadInputFile(file, {});
+      const std::string saved = ReadInputFile(file, {});
+      const std::string text = it != unsaved_.end() ? it->second : saved;
       std::string edited;
       try {
-        edited = SetParamValue(text, shown, target, value);
+        edited = change(text);
       } catch (const DiagramError& e) {
         throw Refused(400, e.what());
       }
-      if (edited == ReadInputFile(file, {}))
+      if (edited == saved)
         unsaved_.erase(file);
       else
         unsaved_[file] = edited;
     }
     return Level(diagram, body.value("at", ""));
+  }
+
+  json SetParam(const json& body) {
+    const json& t = body.at("target");
+    const std::string shown = t.at("file").get<std::string>();
+    const ParamTarget target{t.value("box", ""), t.value("block", ""),
+                             t.at("param").get<std::string>()};
+    const std::string value = body.at("value").get<std::string>();
+    return Apply(body, shown, [&](const std::string& text) {
+      return SetParamValue(text, shown, target, value);
+    });
+  }
+
+  // An element of the level added or removed: {file, box, action:
+  // add|remove, and the attributes}; the one removed is named by `key`
+  // (a probe by its name, a connection by the input it drives).
+  json Element(const json& body, const std::string& tag, const std::vector<std::string>& attributes,
+               const std::string& key) {
+    const std::string shown = body.at("file").get<std::string>();
+    const std::string box = body.value("box", "");
+    const std::string action = body.at("action").get<std::string>();
+    if (action == "add") {
+      std::string xml = "<" + tag;
+      for (const std::string& a : attributes)
+        xml += " " + a + "=\"" + XmlAttribute(body.at(a).get<std::string>()) + "\"";
+      xml += "/>";
+      return Apply(body, shown,
+                   [&](const std::string& text) { return AddElement(text, shown, box, xml); });
+    }
+    if (action != "remove") throw Refused(400, "action: add or remove");
+    const std::string value = body.at(key).get<std::string>();
+    return Apply(body, shown, [&](const std::string& text) {
+      return RemoveElement(text, shown, box, tag, key, value);
+    });
+  }
+
+  // tf (a Bode plot), modes, or the ASD of the last run: e2esim's own
+  // commands, their output as JSON.
+  json Analysis(const json& body) {
+    const std::string kind = body.at("kind").get<std::string>();
+    if (kind == "asd") {
+      std::string csv;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!run_ || !run_->finished()) throw Refused(409, "no finished run to take the ASD of");
+        csv = run_->csv();
+      }
+      return CsvJson(Capture(exe_, {"asd", csv, "-o", "-"}));
+    }
+    const std::string file = Diagram(body.at("diagram").get<std::string>());
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!unsaved_.empty())
+        throw Refused(409, "save the changes first: the analyses read the saved files");
+    }
+    if (kind == "modes") return json::parse(Capture(exe_, {"modes", file, "--json"}));
+    if (kind != "tf") throw Refused(400, "kind: tf, modes or asd");
+    std::vector<std::string> args{"tf",    file,
+                                  "--in",  body.at("in").get<std::string>(),
+                                  "--out", body.at("out").get<std::string>(),
+                                  "-o",    "-"};
+    for (const char* option : {"fmin", "fmax"})
+      if (body.contains(option))
+        args.insert(args.end(),
+                    {std::string("--") + option, std::to_string(body.at(option).get<double>())});
+    return CsvJson(Capture(exe_, args));
+  }
+
+  // A result file under the folder (a run's CSV or HDF5 file), thinned to
+  // about Run::kPoints rows.
+  json Result(const std::string& name) const {
+    const std::string path = Inside(name);
+    const std::string ext = fs::path(path).extension().string();
+    if (ext != ".csv" && ext != ".h5" && ext != ".hdf5")
+      throw Refused(403, name + ": not a result (.csv, .h5)");
+    if (!IsRegularFile(path)) throw Refused(404, name + ": no such file");
+    Series s;
+    try {
+      s = ReadSeries(path, {});
+    } catch (const DiagramError& e) {
+      throw Refused(400, e.what());
+    }
+    json columns = json::array({"t"});
+    for (const std::string& n : s.names) columns.push_back(n);
+    const std::size_t n = s.columns.empty() ? 0 : s.columns[0].size();
+    const std::size_t every = std::max<std::size_t>(1, (n + Run::kPoints - 1) / Run::kPoints);
+    json rows = json::array();
+    for (std::size_t i = 0; i < n; i += every) {
+      json row = json::array({static_cast<double>(i) * s.dt});
+      for (const auto& c : s.columns)
+        row.push_back(std::isfinite(c[i]) ? json(c[i]) : json(nullptr));
+      rows.push_back(row);
+    }
+    return {{"columns", columns}, {"data", rows}, {"samples", n}, {"dt", s.dt}};
   }
 
   json Save() {
@@ -314,7 +505,7 @@ class Editor {
     if (!unsaved_.empty())
       throw Refused(409, "save the changes first: a run reads the saved files");
     run_.reset();
-    run_ = std::make_unique<Run>(exe_, file, duration);
+    run_ = std::make_unique<Run>(exe_, file, duration, temp_ + "/run.csv");
     return {{"started", true}};
   }
 
@@ -329,7 +520,8 @@ class Editor {
     if (run_) run_->Stop();
   }
 
-  json Files() const {
+  // The files under the folder whose names end in one of `extensions`.
+  json Files(const std::vector<std::string>& extensions = {".xml"}) const {
     json files = json::array();
     std::error_code ec;
     fs::recursive_directory_iterator it(root_, fs::directory_options::skip_permission_denied, ec);
@@ -340,7 +532,9 @@ class Editor {
         it.disable_recursion_pending();
         continue;
       }
-      if (it->is_regular_file() && it->path().extension() == ".xml") {
+      const std::string ext = it->path().extension().string();
+      if (it->is_regular_file() &&
+          std::find(extensions.begin(), extensions.end(), ext) != extensions.end()) {
         const std::string shown = ShownPath(it->path().string(), root_);
         if (shown.empty() || shown[0] == '/') continue;  // a link out of the folder
         files.push_back(shown);
@@ -353,6 +547,7 @@ class Editor {
 
  private:
   const std::string root_, exe_;
+  std::string temp_;  // the run's CSV, for its ASD
   std::mutex mutex_;
   std::map<std::string, std::string> unsaved_;  // canonical path → edited text
   std::unique_ptr<Run> run_;
@@ -451,6 +646,21 @@ int ServeCommand(const ServeArgs& args) {
              }));
   server.Post("/api/param", api([&](const httplib::Request& req) {
                 return editor.SetParam(json::parse(req.body));
+              }));
+  server.Get("/api/results", api([&](const httplib::Request&) {
+               return editor.Files({".csv", ".h5", ".hdf5"});
+             }));
+  server.Get("/api/result", api([&](const httplib::Request& req) {
+               return editor.Result(req.get_param_value("file"));
+             }));
+  server.Post("/api/probe", api([&](const httplib::Request& req) {
+                return editor.Element(json::parse(req.body), "probe", {"name", "signal"}, "name");
+              }));
+  server.Post("/api/connect", api([&](const httplib::Request& req) {
+                return editor.Element(json::parse(req.body), "connect", {"from", "to"}, "to");
+              }));
+  server.Post("/api/analysis", api([&](const httplib::Request& req) {
+                return editor.Analysis(json::parse(req.body));
               }));
   server.Post("/api/save", api([&](const httplib::Request&) { return editor.Save(); }));
   server.Post("/api/revert", api([&](const httplib::Request&) { return editor.Revert(); }));

@@ -1,7 +1,7 @@
 #include "tools/serve/View.h"
 
 #include <filesystem>
-#include <regex>
+#include <sstream>
 
 #include "engine/diagram/Diagram.h"
 #include "engine/model/Model.h"
@@ -110,14 +110,19 @@ json LevelView(const std::string& file, const std::string& at,
   try {
     model.emplace(BuildModel(d, file, StandardPrimitives(), options));
     for (const FlatBlock& fb : model->blocks) flat[fb.path] = &fb;
-    static const std::regex located(R"(^(.*?):(\d+): warning: (.*)$)");
     for (const std::string& w : model->warnings) {
-      std::smatch m;
-      if (std::regex_match(w, m, located))
-        view["warnings"].push_back({{"file", ShownPath(m[1], root)},
-                                    {"line", std::stoi(m[2])},
-                                    {"message", m[3].str()},
-                                    {"text", w}});
+      // "FILE:LINE: warning: MESSAGE", or a warning of no place.
+      const std::size_t mark = w.find(": warning: ");
+      const std::size_t colon = mark == std::string::npos ? mark : w.rfind(':', mark - 1);
+      const std::string digits =
+          colon == std::string::npos ? "" : w.substr(colon + 1, mark - colon - 1);
+      if (!digits.empty() && digits.size() < 9 &&
+          digits.find_first_not_of("0123456789") == std::string::npos)
+        view["warnings"].push_back(
+            {{"file", ShownPath(w.substr(0, colon), root)},
+             {"line", std::stoi(digits)},
+             {"message", w.substr(mark + 11)},
+             {"text", ShownPath(w.substr(0, colon), root) + w.substr(colon)}});
       else
         view["warnings"].push_back({{"file", ""}, {"line", 0}, {"message", w}, {"text", w}});
     }

@@ -176,7 +176,19 @@ async function draw() {
   for (const e of graph.edges || [])
     for (const s of e.sections || []) {
       const pts = [s.startPoint, ...(s.bendPoints || []), s.endPoint];
-      svg('polyline', { class: 'edge', points: pts.map((p) => `${p.x},${p.y}`).join(' ') }, root);
+      const c = level.connects[Number(e.id.slice(1))];
+      const points = pts.map((p) => `${p.x},${p.y}`).join(' ');
+      const line = svg('polyline', { class: `edge${state.selectedEdge === c.to ? ' selected' : ''}`, points,
+        'data-from': c.from, 'data-to': c.to }, root);
+      // A wider invisible line to click.
+      const hit = svg('polyline', { class: 'edge-hit', points, 'data-to': c.to }, root);
+      hit.addEventListener('click', (ev) => {
+        ev.stopPropagation();
+        state.selected = null;
+        state.selectedEdge = c.to;
+        for (const l of root.querySelectorAll('.edge')) l.classList.toggle('selected', l === line);
+        connectionRows(c);
+      });
     }
   for (const n of graph.children) {
     const g = svg('g', { transform: `translate(${n.x},${n.y})` }, root);
@@ -185,6 +197,8 @@ async function draw() {
       g.setAttribute('data-port', n.terminal.name);
       svg('rect', { width: n.width, height: n.height, rx: 10 }, g);
       svg('text', { x: 10, y: 15, text: `${n.terminal.input ? '▶ ' : ''}${n.terminal.name}${n.terminal.input ? '' : ' ▶'}` }, g);
+      // A level's input is a source of its blocks' inputs; its output, a target.
+      g.addEventListener('click', (ev) => { ev.stopPropagation(); portClicked(n.terminal.name, n.terminal.input); });
       continue;
     }
     const b = n.block;
@@ -208,8 +222,10 @@ async function draw() {
         pg.setAttribute('class', 'port probed');
         svg('text', { class: 'probe-label', x: 10, y: -3, text: `◉ ${probed.get(signal)}` }, pg);
       }
-      svg('rect', { width: p.width, height: p.height }, pg);
+      const handle = svg('rect', { width: p.width, height: p.height, 'data-port': signal, 'data-io': io }, pg);
+      if (state.pending === signal) pg.classList.add('pending');
       svg('text', io === 'i' ? { x: 9, y: 6, text: name } : { x: -3, y: 6, 'text-anchor': 'end', text: name }, pg);
+      handle.addEventListener('click', (ev) => { ev.stopPropagation(); portClicked(signal, io === 'o'); });
     }
     g.addEventListener('click', (ev) => { ev.stopPropagation(); select(b.name); });
     if (b.kind === 'box') g.addEventListener('dblclick', (ev) => { ev.stopPropagation(); enter(b.name); });
@@ -278,7 +294,55 @@ function inspect() {
     el('div', { class: 'error', text: `unknown type ${b.type}` }, box).after(table);
   }
   el('div', { class: 'where', text: `inputs: ${b.inputs.map((p) => p.name).join(', ') || '—'}` }, box);
-  el('div', { class: 'where', text: `outputs: ${b.outputs.map((p) => p.name).join(', ') || '—'}` }, box);
+  // The outputs, each with its probe (a check box adds or removes it).
+  const outs = el('div', { class: 'outputs' }, box);
+  el('div', { class: 'where', text: 'outputs (probe):' }, outs);
+  for (const p of b.outputs) {
+    const signal = `${b.name}.${p.name}`;
+    const probe = level.probes.find((q) => q.signal === signal);
+    const label = el('label', { class: 'probe-toggle', 'data-signal': signal }, outs);
+    const check = el('input', { type: 'checkbox' }, label);
+    check.checked = Boolean(probe);
+    label.append(` ${p.name}${p.unit ? ` [${p.unit}]` : ''}${probe ? ` ◉ ${probe.name}` : ''}`);
+    check.addEventListener('change', () => toggleProbe(signal, probe));
+  }
+}
+
+function probeName(level, signal) {
+  const taken = new Set(level.probes.map((p) => p.name));
+  const base = signal.replace(/[^A-Za-z0-9_]/g, '_');
+  let name = base;
+  for (let i = 2; taken.has(name); ++i) name = `${base}_${i}`;
+  return name;
+}
+
+async function edit(path, body) {
+  try {
+    await show(await api(path, { diagram: state.file, at: state.at, ...body }));
+  } catch (e) {
+    message(e.message);
+  }
+}
+
+function toggleProbe(signal, probe) {
+  const level = state.view.level;
+  const where = { file: level.where.file, box: level.box };
+  if (probe) return edit('/api/probe', { ...where, action: 'remove', name: probe.name });
+  return edit('/api/probe', { ...where, action: 'add', name: probeName(level, signal), signal });
+}
+
+function connectionRows(c) {
+  const box = $('inspector');
+  box.replaceChildren();
+  el('h2', { text: 'connection' }, box);
+  el('div', { class: 'summary', text: `${c.from} → ${c.to}` }, box);
+  el('div', { class: 'where', text: `${state.view.level.where.file}:${c.line}` }, box);
+  const remove = el('button', { id: 'remove-connection', text: 'Remove the connection' }, box);
+  remove.addEventListener('click', () => {
+    const level = state.view.level;
+    state.selectedEdge = null;
+    edit('/api/connect', { file: level.where.file, box: level.box, action: 'remove', to: c.to });
+  });
 }
 
 function showMessages() {
@@ -309,10 +373,20 @@ async function show(view) {
   if (state.selected && !view.level?.blocks.some((b) => b.name === state.selected)) state.selected = null;
   crumbs();
   showMessages();
-  inspect();
+  if (state.selectedEdge && view.level) {
+    const c = view.level.connects.find((x) => x.to === state.selectedEdge);
+    if (c) connectionRows(c); else { state.selectedEdge = null; inspect(); }
+  } else inspect();
+  // The signals of this level, named from the top as tf names them.
+  const list = $('signals');
+  list.replaceChildren();
+  const prefix = view.at ? `${view.at}.` : '';
+  for (const b of view.level?.blocks || [])
+    for (const p of [...b.inputs, ...b.outputs]) el('option', { value: `${prefix}${b.name}.${p.name}` }, list);
   state.rendering = draw();
   await state.rendering;
-  document.body.dataset.ready = `${view.at}|${Date.now()}`;
+  state.draws = (state.draws || 0) + 1;
+  document.body.dataset.ready = `${view.at}|${state.draws}`;
 }
 
 async function load() {
@@ -324,7 +398,26 @@ async function load() {
   }
 }
 
+// Connecting: an output (or the level's input) first, then an input (or
+// the level's output).
+function portClicked(signal, source) {
+  if (source) {
+    state.pending = state.pending === signal ? null : signal;
+    for (const g of document.querySelectorAll('.port'))
+      g.classList.toggle('pending', g.querySelector('rect')?.dataset.port === state.pending);
+    $('connecting').textContent = state.pending ? `connect ${state.pending} → (click an input)` : '';
+    return;
+  }
+  if (!state.pending) return;
+  const level = state.view.level;
+  const from = state.pending;
+  state.pending = null;
+  $('connecting').textContent = '';
+  edit('/api/connect', { file: level.where.file, box: level.box, action: 'add', from, to: signal });
+}
+
 function select(name) {
+  state.selectedEdge = null;
   state.selected = name;
   inspect();
   for (const g of document.querySelectorAll('.block'))
@@ -345,6 +438,7 @@ async function setParam(target, value) {
 
 // A tick or a value: short, exponent notation for the small and the large.
 function number(v) {
+  if (v == null || !Number.isFinite(v)) return '';
   if (v === 0) return '0';
   const a = Math.abs(v);
   return a < 1e-3 || a >= 1e5 ? v.toExponential(2).replace(/\.?0+e/, 'e') : String(Number(v.toPrecision(4)));
@@ -384,6 +478,7 @@ async function poll() {
     if (s.state === 'running') { setTimeout(poll, 250); return; }
     $('stop').disabled = true;
     $('run').disabled = false;
+    $('asd').disabled = s.state !== 'done';
     if (s.state === 'failed') message(s.stderr || `the run failed (status ${s.status})`);
     else if (s.stderr) message(s.stderr, 'warning');
     document.body.dataset.run = s.state;
@@ -408,6 +503,75 @@ async function startRun() {
   poll();
 }
 
+// ---- analyses --------------------------------------------------------------
+
+function logPlot(parent, title, x, ys, labels, logY = true) {
+  const div = el('div', { class: 'plot', 'data-plot': title }, parent);
+  const series = [{ label: 'f [Hz]', value: (u, v) => (v == null ? '--' : number(v)) }];
+  labels.forEach((l, i) => series.push({ label: l, stroke: ['#1f5fbf', '#b3261e', '#2e7d32', '#e07b00', '#6a1b9a'][i % 5],
+    value: (u, v) => (v == null ? '--' : number(v)) }));
+  const plot = new uPlot({ title, width: 420, height: 220,
+    scales: { x: { time: false, distr: 3 }, y: { distr: logY ? 3 : 1 } },
+    axes: [{ values: (u, t) => t.map(number) }, { size: 64, values: (u, t) => t.map(number) }],
+    series }, [x, ...ys], div);
+  div.dataset.points = String(x.length);
+  return plot;
+}
+
+async function analysis(kind) {
+  const box = $('analysis-out');
+  box.replaceChildren();
+  document.body.dataset.analysis = 'busy';
+  try {
+    const body = { kind, diagram: state.file };
+    if (kind === 'tf') {
+      body.in = $('tf-in').value;
+      body.out = $('tf-out').value;
+      if ($('tf-fmin').value) body.fmin = Number($('tf-fmin').value);
+      if ($('tf-fmax').value) body.fmax = Number($('tf-fmax').value);
+    }
+    const r = await api('/api/analysis', body);
+    state.analysis = { kind, result: r };
+    if (kind === 'tf') {
+      const col = (name) => r.data.map((row) => row[r.columns.indexOf(name)]);
+      const f = col('f');
+      logPlot(box, `|${body.out} / ${body.in}|`, f, [col('mag')], ['magnitude']);
+      logPlot(box, 'phase [deg]', f, [col('phase_deg')], ['phase'], false);
+    } else if (kind === 'asd') {
+      const f = r.data.map((row) => row[0]);
+      for (let c = 1; c < r.columns.length; ++c)
+        logPlot(box, `ASD ${r.columns[c]}`, f, [r.data.map((row) => (row[c] > 0 ? row[c] : null))], [r.columns[c]]);
+    } else {
+      const table = el('table', { class: 'modes' }, box);
+      const head = el('tr', {}, table);
+      for (const h of ['#', 'f [Hz]', 'Q', 'γ [1/s]', 'stability']) el('th', { text: h }, head);
+      r.modes.forEach((m, i) => {
+        const tr = el('tr', {}, table);
+        for (const v of [i + 1, number(m.f_hz), m.q == null ? '—' : number(m.q), number(m.gamma), m.stability])
+          el('td', { text: String(v) }, tr);
+      });
+    }
+    document.body.dataset.analysis = kind;
+  } catch (e) {
+    el('div', { class: 'error', text: e.message }, box);
+    document.body.dataset.analysis = 'error';
+  }
+}
+
+async function openResult() {
+  const name = $('results').value;
+  if (!name) return;
+  try {
+    const r = await api(`/api/result?file=${encodeURIComponent(name)}`);
+    state.run = { rows: r.data, columns: r.columns, state: 'done', plots: [], file: name };
+    $('plots').replaceChildren();
+    plotRun();
+    document.body.dataset.result = name;
+  } catch (e) {
+    message(e.message);
+  }
+}
+
 // ---- start ----------------------------------------------------------------
 
 async function main() {
@@ -418,13 +582,18 @@ async function main() {
   $('revert').addEventListener('click', async () => { await api('/api/revert', {}); load(); });
   $('run').addEventListener('click', startRun);
   $('stop').addEventListener('click', () => api('/api/stop', {}));
-  $('diagram').addEventListener('click', () => select(null));
+  $('diagram').addEventListener('click', () => { select(null); state.pending = null; $('connecting').textContent = ''; });
+  $('bode').addEventListener('click', () => analysis('tf'));
+  $('modes').addEventListener('click', () => analysis('modes'));
+  $('asd').addEventListener('click', () => analysis('asd'));
+  $('open-result').addEventListener('click', openResult);
   $('files').addEventListener('change', () => { state.file = $('files').value; state.at = ''; state.selected = null; $('duration').value = ''; load(); });
   try {
     state.catalogue = await api('/api/catalogue');
     const files = await api('/api/files');
     if (!state.file) state.file = (await api('/api/start')).diagram || files[0] || '';
     for (const f of files) el('option', { value: f, text: f }, $('files'));
+    for (const f of await api('/api/results')) el('option', { value: f, text: f }, $('results'));
     $('files').value = state.file;
   } catch (e) {
     message(e.message);
