@@ -3,7 +3,7 @@
 // parameter's value and documentation, change it, save (the file differs
 // only there), run, see the plots fill, and see a bad value's error at its
 // block. The screenshots of docs/web.md are taken here.
-import { spawn, execFileSync } from 'node:child_process';
+import { spawn, spawnSync, execFileSync } from 'node:child_process';
 import { createRequire } from 'node:module';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -53,6 +53,9 @@ try {
   // The probes are marked at the ports they read.
   const probes = await page.$$eval('.probe-label', (els) => els.map((e) => e.textContent));
   assert.deepEqual(probes.sort(), ['◉ P_trans', '◉ force', '◉ length', '◉ locked', '◉ pdh_I']);
+  // The diagram's own parameters, documented by the comments beside them.
+  assert.equal(await page.$eval('#inspector tr[data-param="offset"] td.doc', (e) => e.textContent),
+    'm: start at anti-resonance');
   await page.screenshot({ path: path.join(shots, 'web-diagram.png') });
 
   // Into the box: the breadcrumb, and the blocks of ArmCavity.
@@ -208,15 +211,16 @@ try {
   fs.mkdirSync(path.join(folder, 'cut'));
   fs.writeFileSync(path.join(folder, 'cut', 'arm_lock.xml'), diagramBefore.replace('  <connect from="trigger.out" to="engage.control"/>\n', ''));
   fs.copyFileSync(path.join(folder, 'arm_cavity.xml'), path.join(folder, 'cut', 'arm_cavity.xml'));
-  let cut;
-  try {
-    execFileSync(exe, ['check', 'arm_lock.xml'], { cwd: path.join(folder, 'cut'), stdio: 'pipe', encoding: 'utf8' });
-    cut = '';
-  } catch (e) {
-    cut = e.stderr.trim();
-  }
-  const pageSays = unconnected.errors.map((e) => e.text).join('\n');
-  assert.equal(pageSays.replace(/^[^:]*:/, ''), cut.replace(/^[^:]*:/, ''));
+  // An input left open is check's warning (it reads 0), at the block.
+  const cut = spawnSync(exe, ['check', 'arm_lock.xml'], { cwd: path.join(folder, 'cut'), encoding: 'utf8' });
+  assert.equal(cut.status, 0);
+  const cutWarnings = cut.stderr.trim().split('\n').filter((l) => l.includes(': warning: '));
+  assert.equal(cutWarnings.length, 1);
+  assert.match(cutWarnings[0], /engage\.control/);
+  assert.deepEqual(unconnected.errors, []);
+  assert.deepEqual(unconnected.warnings.map((w) => w.text), cutWarnings);
+  await page.waitForSelector(`${block('engage')}.warning`);
+  assert.ok(cutWarnings[0].endsWith(await page.$eval(`${block('engage')} text.warning-label`, (e) => e.textContent)));
   await page.click(`${block('trigger')} rect[data-port="trigger.out"]`);
   await act(() => page.click(`${block('engage')} rect[data-port="engage.control"]`));
   const rejoined = await page.evaluate(() => window.e2esim.view);

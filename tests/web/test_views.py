@@ -72,3 +72,14 @@ def test_ports_are_the_engines(examples):
     (u,) = [b for b in view["level"]["blocks"] if b["name"] == "U"]
     assert [p["name"] for p in u["inputs"]] == ["in1", "in2", "in3"]
     assert [p["name"] for p in u["outputs"]] == ["out1", "out2", "out3", "out4"]
+
+
+def test_parameters_are_documented_by_their_comments(examples):
+    # <param name="m" value="10.5"/>          <!-- kg --> in CoilDrivers
+    view = level(examples, "damped_los.xml", "sus.sus")
+    (coils,) = [b for b in view["level"]["blocks"] if b["name"] == "coils"]
+    docs = {p["name"]: p["doc"] for p in coils["box_params"]}
+    assert docs == {"m": "kg", "I_pitch": "kg·m²", "I_yaw": "kg·m²", "Rm": "m"}
+    # Parameters without a comment on their line have none.
+    (mirror,) = [b for b in view["level"]["blocks"] if b["name"] == "mirror"]
+    assert all(p["doc"] == "" for p in mirror["params"])

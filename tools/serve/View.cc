@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "engine/diagram/Diagram.h"
+#include "engine/io/ReadFile.h"
 #include "engine/model/Model.h"
 #include "primitives/Registry.h"
 #include "tools/cli/Common.h"
@@ -19,13 +20,56 @@ json Where(const SourceLocation& where, const std::string& root) {
   return {{"file", ShownPath(where.file, root)}, {"line", where.line}};
 }
 
-json ParamsOf(const std::vector<ParamDef>& params, const std::string& root) {
+// The comment written on a line after an element, as the files of the box
+// library and the examples document a parameter: <param …/> <!-- m: … -->.
+class LineComments {
+ public:
+  explicit LineComments(const std::map<std::string, std::string>& unsaved) : unsaved_(unsaved) {}
+
+  std::string At(const SourceLocation& where) {
+    auto it = lines_.find(where.file);
+    if (it == lines_.end()) {
+      std::error_code ec;
+      const std::string canonical = fs::weakly_canonical(where.file, ec).string();
+      const auto edited = unsaved_.find(canonical);
+      std::string text;
+      if (edited != unsaved_.end()) {
+        text = edited->second;
+      } else {
+        try {
+          text = ReadInputFile(where.file, {});
+        } catch (const DiagramError&) {
+        }
+      }
+      std::vector<std::string> lines;
+      std::stringstream in(text);
+      for (std::string line; std::getline(in, line);) lines.push_back(line);
+      it = lines_.emplace(where.file, std::move(lines)).first;
+    }
+    if (where.line < 1 || where.line > static_cast<int>(it->second.size())) return "";
+    const std::string& line = it->second[where.line - 1];
+    const std::size_t open = line.rfind("<!--");
+    const std::size_t close = open == std::string::npos ? open : line.find("-->", open);
+    if (close == std::string::npos || line.find("/>") > open) return "";
+    const std::string inner = line.substr(open + 4, close - open - 4);
+    const std::size_t a = inner.find_first_not_of(' '), b = inner.find_last_not_of(' ');
+    return a == std::string::npos ? "" : inner.substr(a, b - a + 1);
+  }
+
+ private:
+  const std::map<std::string, std::string>& unsaved_;
+  std::map<std::string, std::vector<std::string>> lines_;
+};
+
+json ParamsOf(const std::vector<ParamDef>& params, const std::string& root,
+              LineComments& comments) {
   json out = json::array();
   for (const ParamDef& p : params)
     out.push_back({{"name", p.name},
                    {"value", p.value},
                    {"line", p.where.line},
-                   {"file", ShownPath(p.where.file, root)}});
+                   {"file", ShownPath(p.where.file, root)},
+                   {"doc", comments.At(p.where)}});
   return out;
 }
 
@@ -160,7 +204,8 @@ json LevelView(const std::string& file, const std::string& at,
   json lv;
   lv["box"] = box ? box->name : "";
   lv["where"] = Where(level->where, root);
-  lv["params"] = ParamsOf(level->params, root);
+  LineComments comments(unsaved);
+  lv["params"] = ParamsOf(level->params, root, comments);
   lv["inputs"] = json::array();
   for (const PortDef& p : level->inputs) lv["inputs"].push_back(p.name);
   lv["outputs"] = json::array();
@@ -173,14 +218,14 @@ json LevelView(const std::string& file, const std::string& at,
     const std::string type = Resolved(b.type, box, instance);
     jb["resolved"] = type;
     jb["where"] = Where(b.where, root);
-    jb["params"] = ParamsOf(b.params, root);
+    jb["params"] = ParamsOf(b.params, root, comments);
     jb["rate"] = b.rate;
     const auto boxed = d.boxes.find(type);
     if (boxed != d.boxes.end()) {
       const BoxDef& inner = *boxed->second;
       jb["kind"] = "box";
       jb["box_where"] = Where(inner.where, root);
-      jb["box_params"] = ParamsOf(inner.params, root);
+      jb["box_params"] = ParamsOf(inner.params, root, comments);
       jb["inputs"] = json::array();
       for (const PortDef& p : inner.inputs)
         jb["inputs"].push_back({{"name", p.name}, {"unit", ""}});

@@ -54,9 +54,10 @@ function message(text, kind = 'error') {
 
 // ---- where the errors are -------------------------------------------------
 
-// The block of this level an error is written at, or one whose box holds it.
-function errorPlaces(view) {
-  const at = new Map(); // block name -> { direct: bool, text }
+// The blocks of this level each message is written at, or whose box holds
+// it: name -> { direct, text, message }.
+function placeMessages(view, messages) {
+  const at = new Map();
   const level = view.level;
   if (!level) return at;
   const boxesHolding = (file, line) => {
@@ -79,7 +80,7 @@ function errorPlaces(view) {
     }
     return holding;
   };
-  for (const e of view.errors) {
+  for (const e of messages) {
     let placed = false;
     for (const b of level.blocks) {
       const lines = [b.where.line, ...b.params.map((p) => p.line)];
@@ -91,11 +92,13 @@ function errorPlaces(view) {
     if (placed) continue;
     const holding = boxesHolding(e.file, e.line);
     for (const b of level.blocks)
-      if (b.kind === 'box' && holding.has(b.resolved))
+      if (b.kind === 'box' && holding.has(b.resolved) && !at.has(b.name))
         at.set(b.name, { direct: false, text: e.text, message: e.message });
   }
   return at;
 }
+const errorPlaces = (view) => placeMessages(view, view.errors);
+const warningPlaces = (view) => placeMessages(view, view.warnings);
 
 // ---- the diagram ----------------------------------------------------------
 
@@ -116,6 +119,7 @@ async function draw() {
   const probed = new Map();
   for (const p of level.probes) probed.set(p.signal, p.name);
   const errors = errorPlaces(view);
+  const warnings = warningPlaces(view);
   const known = new Set();
   const children = [];
   const charW = 7;
@@ -203,9 +207,11 @@ async function draw() {
     }
     const b = n.block;
     const err = errors.get(b.name);
+    const warn = err ? null : warnings.get(b.name);
     let cls = `block ${b.kind}`;
     if (state.selected === b.name) cls += ' selected';
     if (err) cls += err.direct ? ' error' : ' inner-error';
+    if (warn) cls += warn.direct ? ' warning' : ' inner-warning';
     g.setAttribute('class', cls);
     g.setAttribute('data-block', b.name);
     svg('rect', { width: n.width, height: n.height }, g);
@@ -214,6 +220,8 @@ async function draw() {
       text: b.kind === 'box' ? `▣ ${b.resolved}` : b.resolved }, g);
     if (err)
       svg('text', { class: 'error-label', x: 0, y: n.height + 12, text: err.direct ? err.message : 'error inside' }, g);
+    else if (warn)
+      svg('text', { class: 'warning-label', x: 0, y: n.height + 12, text: warn.direct ? warn.message : 'warning inside' }, g);
     for (const p of n.ports) {
       const [, , io, name] = p.id.split(':');
       const pg = svg('g', { class: 'port', transform: `translate(${p.x},${p.y})` }, g);
@@ -263,7 +271,7 @@ function inspect() {
     el('div', { class: 'where', text: `${level.where.file}:${level.where.line}` }, box);
     if (!level.box) el('div', { class: 'summary', text: `rate ${view.rate} Hz, duration ${view.duration || '—'} s` }, box);
     const table = el('table', {}, box);
-    paramRows(table, level.params.map((p) => ({ name: p.name, value: p.value, line: p.line })),
+    paramRows(table, level.params.map((p) => ({ name: p.name, value: p.value, line: p.line, doc: p.doc })),
       edit({ file: level.where.file, box: level.box, block: '' }));
     return;
   }
@@ -271,6 +279,8 @@ function inspect() {
   el('div', { class: 'where', text: `${b.where.file}:${b.where.line}` }, box);
   const err = errors.get(b.name);
   if (err) el('div', { class: 'error', text: err.text }, box);
+  const warn = warningPlaces(view).get(b.name);
+  if (warn) el('div', { class: 'warning', text: warn.text }, box);
   const given = new Map(b.params.map((p) => [p.name, p]));
   const target = { file: b.where.file, box: level.box, block: b.name };
   const table = el('table', {}, box);
@@ -288,7 +298,7 @@ function inspect() {
     el('div', { class: 'summary', text: `box ${b.resolved} (${b.box_where.file}:${b.box_where.line})` }, box).after(open);
     open.after(table);
     const rows = b.box_params.map((s) => ({ name: s.name, value: given.get(s.name)?.value, line: given.get(s.name)?.line,
-      default: s.value, doc: `the box's default: ${s.value}` }));
+      default: s.value, doc: `${s.doc ? `${s.doc}; ` : ''}the box's default: ${s.value}` }));
     paramRows(table, rows, edit(target));
   } else {
     el('div', { class: 'error', text: `unknown type ${b.type}` }, box).after(table);
