@@ -154,6 +154,26 @@ TEST(Edit, AConnectionSharingItsLineLeavesTheRestOfIt) {
             std::string::npos);
 }
 
+TEST(Edit, ABlockGoesWithItsConnectionsAndProbes) {
+  // s feeds g; a probe reads s.out; c stands alone.
+  const std::string probed =
+      AddElement(kDiagram, "d.xml", "", R"(<probe name="p" signal="s.out"/>)");
+  const std::string without = RemoveBlock(probed, "d.xml", "", "s");
+  std::string expected = kDiagram;
+  const std::size_t from = expected.find("  <block name=\"s\"");
+  expected.erase(from, expected.find("</block>\n", from) + 9 - from);
+  const std::string connect = "  <connect from=\"s.out\" to=\"g.in\"/>\n";
+  expected.erase(expected.find(connect), connect.size());
+  EXPECT_EQ(without, expected);
+  EXPECT_EQ(LoadDiagramText(without, "d.xml").top.blocks.size(), 2u);
+  // A block added, then removed: the text as it was.
+  const std::string added = AddElement(kDiagram, "d.xml", "", R"(<block name="x" type="Gain"/>)");
+  EXPECT_NE(added.find("<block name=\"c\" type=\"Constant\" />\n  <block name=\"x\""),
+            std::string::npos);
+  EXPECT_EQ(RemoveBlock(added, "d.xml", "", "x"), kDiagram);
+  EXPECT_THROW(RemoveBlock(kDiagram, "d.xml", "", "none"), DiagramError);
+}
+
 TEST(Edit, WhatIsNotThereToRemoveOrAddToIsAnError) {
   EXPECT_THROW(RemoveElement(kDiagram, "d.xml", "", "probe", "name", "none"), DiagramError);
   EXPECT_THROW(RemoveElement(kLibrary, "l.xml", "C", "connect", "to", "y"), DiagramError);

@@ -228,6 +228,40 @@ try {
   assert.deepEqual(rejoined.errors, []);
   await act(() => page.click('#revert'));
 
+  // A block added from the catalogue (its input open: check's warning at
+  // it), then deleted: the file as it was.
+  const canvas = await (await page.$('#canvas')).boundingBox();
+  await page.mouse.click(canvas.x + canvas.width - 12, canvas.y + canvas.height - 12);
+  await page.waitForSelector('#new-type');
+  await page.select('#new-type', 'Gain');
+  await page.type('#new-name', 'extra');
+  await act(() => page.click('#add-block'));
+  // Its gain is required: check's error at it, until it is given; then
+  // its open input's warning.
+  await page.waitForSelector(`${block('extra')}.error`);
+  assert.match(await page.$eval('#messages .error', (e) => e.textContent),
+    /^arm_lock\.xml:58: error: block 'extra' \(Gain\) needs parameter 'k'/);
+  await set('k', '2');
+  await page.waitForSelector(`${block('extra')}.warning`);
+  assert.match(await page.$eval(`${block('extra')} text.warning-label`, (e) => e.textContent), /extra\.in/);
+  const extra = await page.evaluate(() => window.e2esim.view.level.blocks.find((b) => b.name === 'extra'));
+  assert.equal(extra.type, 'Gain');
+  await act(() => page.click('#save'));
+  assert.equal(fs.readFileSync(path.join(folder, 'arm_lock.xml'), 'utf8'),
+    diagramBefore.replace('<block name="drive" type="Saturation"><param name="limit" value="force_limit"/></block>',
+      '<block name="drive" type="Saturation"><param name="limit" value="force_limit"/></block>\n  <block name="extra" type="Gain"><param name="k" value="2"/></block>'));
+  await page.click(`${block('extra')} > rect`);
+  await act(() => page.click('#delete-block'));
+  await act(() => page.click('#save'));
+  assert.equal(fs.readFileSync(path.join(folder, 'arm_lock.xml'), 'utf8'), diagramBefore);
+  // The servo deleted takes its two connections along; reverted.
+  await page.click(`${block('servo')} > rect`);
+  await act(() => page.click('#delete-block'));
+  const noServo = await page.evaluate(() => window.e2esim.view.level);
+  assert.ok(!noServo.blocks.some((b) => b.name === 'servo'));
+  assert.ok(!noServo.connects.some((c) => c.from.startsWith('servo.') || c.to.startsWith('servo.')));
+  await act(() => page.click('#revert'));
+
   // A bad value: check's error, at the block it is written at, and at the
   // box instance that holds it one level up.
   await page.click(`${block('arm')} rect`);

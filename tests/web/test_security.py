@@ -5,6 +5,7 @@ import http.client
 import json
 import os
 import socket
+import time
 import urllib.parse
 
 import pytest
@@ -139,3 +140,14 @@ def test_bad_requests_are_answered_not_crashed(server):
     assert server.get("/api/run?since=x")[0] == 400
     assert server.post("/api/run", {"diagram": "arm_lock.xml", "duration": -1})[0] == 400
     assert server.get("/nothere")[0] == 404
+
+
+def test_it_ends_on_sigterm_at_once_however_soon(tmp_path):
+    # Even a signal that comes as the server starts to listen ends it.
+    for i in range(10):
+        folder = tmp_path / str(i)
+        folder.mkdir()
+        s = Server(folder)
+        start = time.monotonic()
+        assert s.close() == 0
+        assert time.monotonic() - start < 5

@@ -83,3 +83,46 @@ def test_parameters_are_documented_by_their_comments(examples):
     # Parameters without a comment on their line have none.
     (mirror,) = [b for b in view["level"]["blocks"] if b["name"] == "mirror"]
     assert all(p["doc"] == "" for p in mirror["params"])
+
+
+BROKEN = {
+    "malformed.xml": '<?xml version="1.0"?>\n<diagram name="m" duration="1">\n  <block name="a"\n</diagram>\n',
+    "unknown_type.xml": ('<diagram name="u" duration="1">\n  <block name="a" type="Gian"/>\n'
+                         '</diagram>\n'),
+    "missing_include.xml": ('<diagram name="i" duration="1">\n  <include file="nothere.xml"/>\n'
+                            '</diagram>\n'),
+    "bad_value.xml": ('<diagram name="b" duration="1">\n  <block name="s" type="Sine">\n'
+                      '    <param name="frequency" value="1/0"/>\n  </block>\n</diagram>\n'),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BROKEN))
+def test_a_bad_diagram_is_check_s_error_not_a_failure(examples, name):
+    with open(os.path.join(examples.folder, name), "w") as f:
+        f.write(BROKEN[name])
+    view = level(examples, name)
+    checked = subprocess.run([EXE, "check", name], cwd=examples.folder, capture_output=True,
+                             text=True)
+    assert checked.returncode == 2
+    assert [e["text"] for e in view["errors"]] == [checked.stderr.strip()]
+    assert view["errors"][0]["line"] > 0
+    if "level" in view:  # what could be read is shown; an unknown type as such
+        kinds = [b["kind"] for b in view["level"]["blocks"]]
+        assert name != "unknown_type.xml" or kinds == ["unknown"]
+    # The server goes on answering.
+    assert examples.get("/api/catalogue")[0] == 200
+
+
+def test_the_command_line_refuses_what_it_cannot_serve(tmp_path):
+    def serve(*args):
+        return subprocess.run([EXE, "serve", *args], cwd=tmp_path, capture_output=True, text=True,
+                              timeout=30)
+    (tmp_path / "notes.txt").write_text("x")
+    for args, words in [(["nothere.xml"], "nothere.xml: no such file"),
+                        (["../x.xml"], "outside the folder"),
+                        (["notes.txt"], "not a diagram"),
+                        (["--port", "70000"], "--port")]:
+        r = serve(*args)
+        assert r.returncode == 2, (args, r.stderr)
+        assert words in r.stderr and r.stderr.count("\n") == 1, (args, r.stderr)
+        assert r.stdout == ""

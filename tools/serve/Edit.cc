@@ -210,6 +210,35 @@ std::string RemoveElement(const std::string& text, const std::string& file, cons
   return text.substr(0, begin) + text.substr(end);
 }
 
+std::string RemoveBlock(const std::string& text, const std::string& file, const std::string& box,
+                        const std::string& name) {
+  std::string out = RemoveElement(text, file, box, "block", "name", name);
+  const std::string port = name + ".";
+  const auto of_block = [&](const char* signal) { return std::string(signal).rfind(port, 0) == 0; };
+  // What names it goes with it, one element at a time (each removal
+  // moves the offsets of the rest).
+  for (bool again = true; again;) {
+    again = false;
+    pugi::xml_document doc;
+    Load(doc, out, file);
+    const pugi::xml_node container = Container(doc, file, box);
+    for (pugi::xml_node c : container.children("connect"))
+      if (of_block(c.attribute("from").value()) || of_block(c.attribute("to").value())) {
+        out = RemoveElement(out, file, box, "connect", "to", c.attribute("to").value());
+        again = true;
+        break;
+      }
+    if (again) continue;
+    for (pugi::xml_node p : container.children("probe"))
+      if (of_block(p.attribute("signal").value())) {
+        out = RemoveElement(out, file, box, "probe", "name", p.attribute("name").value());
+        again = true;
+        break;
+      }
+  }
+  return out;
+}
+
 std::string SetParamValue(const std::string& text, const std::string& file,
                           const ParamTarget& target, const std::string& value) {
   for (unsigned char c : value)

@@ -39,6 +39,11 @@ std::string RemoveElement(const std::string& text, const std::string& file, cons
                           const std::string& tag, const std::string& attribute,
                           const std::string& value);
 
+// `text` without the <block name="…"> of container `box`, and without
+// the connections to and from its ports and the probes of its signals.
+std::string RemoveBlock(const std::string& text, const std::string& file, const std::string& box,
+                        const std::string& name);
+
 // An attribute value written for XML between double quotes.
 std::string XmlAttribute(const std::string& value);
 

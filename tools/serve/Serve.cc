@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -335,7 +336,9 @@ class Editor {
     std::lock_guard<std::mutex> lock(mutex_);
     json view;
     try {
-      view = LevelView(file, at, unsaved_, root_);
+      // Named as check run in the folder names it (the server's folder is
+      // its working directory), so that the messages read the same.
+      view = LevelView(ShownPath(file, root_), at, unsaved_, root_);
     } catch (const DiagramError& e) {
       throw Refused(400, e.message());
     }
@@ -410,6 +413,15 @@ class Editor {
     return Apply(body, shown, [&](const std::string& text) {
       return RemoveElement(text, shown, box, tag, key, value);
     });
+  }
+
+  // {file, box, name}: the block, its connections and its probes.
+  json RemoveBlock(const json& body) {
+    const std::string shown = body.at("file").get<std::string>();
+    const std::string box = body.value("box", "");
+    const std::string name = body.at("name").get<std::string>();
+    return Apply(body, shown,
+                 [&](const std::string& text) { return e2e::RemoveBlock(text, shown, box, name); });
   }
 
   // tf (a Bode plot), modes, or the ASD of the last run: e2esim's own
@@ -659,6 +671,12 @@ int ServeCommand(const ServeArgs& args) {
   server.Post("/api/connect", api([&](const httplib::Request& req) {
                 return editor.Element(json::parse(req.body), "connect", {"from", "to"}, "to");
               }));
+  server.Post("/api/block", api([&](const httplib::Request& req) {
+                const json body = json::parse(req.body);
+                if (body.at("action").get<std::string>() != "remove")
+                  return editor.Element(body, "block", {"name", "type"}, "name");
+                return editor.RemoveBlock(body);
+              }));
   server.Post("/api/analysis", api([&](const httplib::Request& req) {
                 return editor.Analysis(json::parse(req.body));
               }));
@@ -693,15 +711,21 @@ int ServeCommand(const ServeArgs& args) {
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
+  std::atomic<bool> ended{false};
   std::thread stopper([&] {
     int signo = 0;
     sigwait(&stop_signals, &signo);
+    // A signal that comes before the server listens would be lost by
+    // stop(): wait until it listens (or has ended).
+    while (!server.is_running() && !ended)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     server.stop();
   });
   std::printf("e2esim serve: %s\n  http://127.0.0.1:%d/?token=%s%s%s\n", root.c_str(), port,
               token.c_str(), first.empty() ? "" : "&file=", first.c_str());
   std::fflush(stdout);
   server.listen_after_bind();
+  ended = true;
   // Ended otherwise than by a signal: wake the thread waiting for one.
   pthread_kill(stopper.native_handle(), SIGTERM);
   stopper.join();

@@ -264,7 +264,7 @@ function inspect() {
   if (!level) return;
   const errors = errorPlaces(view);
   const b = level.blocks.find((x) => x.name === state.selected);
-  const edit = (target) => (param, value) => setParam({ ...target, param }, value);
+  const editParam = (target) => (param, value) => setParam({ ...target, param }, value);
   if (!b) {
     const title = level.box ? `box ${level.box}` : `diagram ${view.breadcrumb[0].name}`;
     el('h2', { text: title }, box);
@@ -272,11 +272,29 @@ function inspect() {
     if (!level.box) el('div', { class: 'summary', text: `rate ${view.rate} Hz, duration ${view.duration || '—'} s` }, box);
     const table = el('table', {}, box);
     paramRows(table, level.params.map((p) => ({ name: p.name, value: p.value, line: p.line, doc: p.doc })),
-      edit({ file: level.where.file, box: level.box, block: '' }));
+      editParam({ file: level.where.file, box: level.box, block: '' }));
+    // A new block: a primitive of the catalogue or a box of the diagram's.
+    const add = el('div', { class: 'add-block' }, box);
+    el('h3', { text: 'Add a block' }, add);
+    const type = el('select', { id: 'new-type' }, add);
+    for (const t of [...Object.keys(state.catalogue), ...Object.keys(view.boxes || {})].sort())
+      el('option', { value: t, text: t }, type);
+    const name = el('input', { id: 'new-name', placeholder: 'name', size: 12 }, add);
+    const button = el('button', { id: 'add-block', text: 'Add' }, add);
+    button.addEventListener('click', () => {
+      state.selected = name.value;
+      edit('/api/block', { file: level.where.file, box: level.box, action: 'add', name: name.value, type: type.value });
+    });
     return;
   }
   el('h2', { text: b.name }, box);
   el('div', { class: 'where', text: `${b.where.file}:${b.where.line}` }, box);
+  const remove = el('button', { id: 'delete-block', text: 'Delete the block',
+    title: 'the block, its connections and its probes' }, box);
+  remove.addEventListener('click', () => {
+    state.selected = null;
+    edit('/api/block', { file: b.where.file, box: level.box, action: 'remove', name: b.name });
+  });
   const err = errors.get(b.name);
   if (err) el('div', { class: 'error', text: err.text }, box);
   const warn = warningPlaces(view).get(b.name);
@@ -291,7 +309,7 @@ function inspect() {
       default: s.required ? 'required' : s.default, unit: s.unit, doc: s.doc }));
     for (const p of b.params) if (!info.params.some((s) => s.name === p.name))
       rows.push({ name: p.name, value: p.value, line: p.line, doc: 'not a parameter of this type' });
-    paramRows(table, rows, edit(target));
+    paramRows(table, rows, editParam(target));
   } else if (b.kind === 'box') {
     const open = el('button', { text: `Open ${b.resolved}` }, null);
     open.addEventListener('click', () => enter(b.name));
@@ -299,7 +317,7 @@ function inspect() {
     open.after(table);
     const rows = b.box_params.map((s) => ({ name: s.name, value: given.get(s.name)?.value, line: given.get(s.name)?.line,
       default: s.value, doc: `${s.doc ? `${s.doc}; ` : ''}the box's default: ${s.value}` }));
-    paramRows(table, rows, edit(target));
+    paramRows(table, rows, editParam(target));
   } else {
     el('div', { class: 'error', text: `unknown type ${b.type}` }, box).after(table);
   }
@@ -592,7 +610,7 @@ async function main() {
   $('revert').addEventListener('click', async () => { await api('/api/revert', {}); load(); });
   $('run').addEventListener('click', startRun);
   $('stop').addEventListener('click', () => api('/api/stop', {}));
-  $('diagram').addEventListener('click', () => { select(null); state.pending = null; $('connecting').textContent = ''; });
+  $('canvas').addEventListener('click', () => { select(null); state.pending = null; $('connecting').textContent = ''; });
   $('bode').addEventListener('click', () => analysis('tf'));
   $('modes').addEventListener('click', () => analysis('modes'));
   $('asd').addEventListener('click', () => analysis('asd'));
