@@ -278,9 +278,14 @@ class Run {
           if (stderr_.size() < 65536) stderr_.append(p, n);
         });
     copy.close();
-    const int status = ExitStatus(pid_);
+    // Wait for its end without reaping it (its pid is not given to another
+    // process while Stop may still signal it), then reap it under the lock.
+    siginfo_t info;
+    while (waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOWAIT) != 0 &&
+           errno == EINTR) {
+    }
     std::lock_guard<std::mutex> lock(mutex_);
-    status_ = status;
+    status_ = ExitStatus(pid_);
     finished_ = true;
   }
 
