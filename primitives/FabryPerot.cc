@@ -44,6 +44,7 @@
 
 #include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
+#include "engine/core/Delays.h"
 #include "engine/core/Params.h"
 #include "primitives/support/Phasor.h"
 
@@ -54,42 +55,9 @@ namespace {
 constexpr double kC = 299792458.0;
 using C = std::complex<double>;
 
-constexpr int kTaps = 6;            // the grid's interpolation: Lagrange, six points
-constexpr int kMaxSubsteps = 96;    // the delay regime's P at τ = dt/16
-constexpr int kContinuumSteps = 8;  // at least
-
-// Samples of a signal linear between its samples, as weights over them:
-// w[m] multiplies the sample m steps back (0: this step's).
-void AddPoint(double back, double rate, double scale, std::vector<double>* w) {
-  const double q = back * rate;
-  const long i = static_cast<long>(std::floor(q));
-  const double fr = q - i;
-  if (w->size() < static_cast<size_t>(i + 2)) w->resize(i + 2, 0.0);
-  (*w)[i] += scale * (1 - fr);
-  (*w)[i + 1] += scale * fr;
-}
-// ∫ of the same signal over [t − back1, t − back0], as weights.
-void AddIntegral(double back0, double back1, double rate, double scale, std::vector<double>* w) {
-  const double a = back0 * rate, b = back1 * rate;
-  for (long i = static_cast<long>(std::floor(a)); i < b; ++i) {
-    const double p = std::max(a, static_cast<double>(i)), q = std::min(b, i + 1.0);
-    if (!(q > p)) continue;
-    if (w->size() < static_cast<size_t>(i + 2)) w->resize(i + 2, 0.0);
-    const double up = p - i, uq = q - i, wu = (uq * uq - up * up) / 2;
-    (*w)[i] += scale * ((q - p) - wu) / rate;
-    (*w)[i + 1] += scale * wu / rate;
-  }
-}
-// Lagrange weights on the nodes −2 … 3 at u (in (0, 1] where centred).
-void LagrangeWeights(double u, double* w) {
-  for (int q = 0; q < kTaps; ++q) {
-    const double pq = q - kTaps / 2 + 1;
-    double v = 1;
-    for (int r = 0; r < kTaps; ++r)
-      if (r != q) v *= (u - (r - kTaps / 2 + 1)) / (pq - (r - kTaps / 2 + 1));
-    w[q] = v;
-  }
-}
+constexpr int kTaps = kLagrangeTaps;  // the grid's interpolation (engine/core/Delays.h)
+constexpr int kMaxSubsteps = 96;      // the delay regime's P at τ = dt/16
+constexpr int kContinuumSteps = 8;    // at least
 
 class FabryPerot final : public Bodied<FabryPerot> {
  public:

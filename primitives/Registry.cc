@@ -5,6 +5,7 @@
 
 #define E2E_PRIMITIVES(X) \
   X(ADC)                  \
+  X(BeamSplitter)         \
   X(Constant)             \
   X(DAC)                  \
   X(Decimate)             \
@@ -16,7 +17,11 @@
   X(Gain)                 \
   X(HighPass)             \
   X(Integrator)           \
+  X(Laser)                \
   X(Matrix)               \
+  X(Mirror)               \
+  X(Modulator)            \
+  X(Photodiode)           \
   X(Product)              \
   X(Ramp)                 \
   X(RigidBody)            \
@@ -24,6 +29,7 @@
   X(Saturation)           \
   X(SeismicNoise)         \
   X(Sine)                 \
+  X(Space)                \
   X(StateSpace)           \
   X(Step)                 \
   X(Sum)                  \

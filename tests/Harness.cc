@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "engine/diagram/Diagram.h"
 #include "engine/run/Probes.h"
 #include "engine/run/Simulator.h"
 #include "primitives/Registry.h"
@@ -37,6 +38,46 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 
 Model BuildXml(const std::string& xml, ModelOptions options) {
   return LoadModel(WriteTemp("diagram.xml", xml), StandardPrimitives(), options);
+}
+
+Surroundings LightAround(const PrimitiveType& type, const std::string& name) {
+  Diagram d;
+  d.top.name = "sample";
+  BlockDef b;
+  b.name = name;
+  b.type = type.type;
+  b.dir = ".";
+  for (const auto& [param, value] : type.sample) b.params.push_back({param, value, {}});
+  d.top.blocks.push_back(b);
+  ModelOptions options;
+  options.need_duration = false;
+  options.optics = false;
+  std::vector<std::string> ports;
+  try {
+    ports =
+        BuildModel(d, "sample", StandardPrimitives(), options).blocks[0].block->signature().optical;
+  } catch (const std::exception&) {
+    return {};
+  }
+  if (ports.empty()) return {};
+  Surroundings s;
+  auto add = [&](const std::string& n, const std::string& t) {
+    BlockDef e;
+    e.name = n;
+    e.type = t;
+    e.dir = ".";
+    s.blocks.push_back(e);
+  };
+  const bool laser = type.type == "Laser";
+  if (!laser) {
+    add("light", "Laser");
+    s.connects.push_back({"light.out", name + "." + ports[0], {}});
+  }
+  if (laser || ports.size() > 1) {
+    add("seen", "Photodiode");
+    s.connects.push_back({name + "." + ports[laser ? 0 : 1], "seen.in", {}});
+  }
+  return s;
 }
 
 std::map<std::string, std::vector<double>> RunProbes(Model& model) {

@@ -28,6 +28,17 @@ std::vector<std::vector<double>> RunPrimitive(const std::string& type,
                                               const std::vector<std::vector<double>>& inputs,
                                               long steps, double rate = 1000);
 
+// What lights a sample of an optical component named `name` (a block with
+// optical ports, which runs only inside its network): a Laser at its first
+// optical port and a Photodiode at its second (the Laser itself: a
+// Photodiode at its output), as blocks and connections to add to the
+// diagram. Empty for a type without optical ports.
+struct Surroundings {
+  std::vector<BlockDef> blocks;
+  std::vector<ConnectDef> connects;
+};
+Surroundings LightAround(const PrimitiveType& type, const std::string& name);
+
 struct CliResult {
   int status;
   std::string out;

@@ -61,6 +61,11 @@ Signature& Signature::Samples() {
   return *this;
 }
 
+Signature& Signature::Optical(std::string name) {
+  optical.push_back(std::move(name));
+  return *this;
+}
+
 Signature& Signature::Noise() {
   noise = true;
   return *this;

@@ -93,8 +93,12 @@ class Signature {
   // discrete state, it bounds continuous groups (engine/model/Continuous.h):
   // what it reads is sampled at the step, what it drives is held.
   Signature& Samples();
+  // An optical port (engine/core/Optics.h): light both ways, joined to
+  // another component's optical port by a connection.
+  Signature& Optical(std::string name);
 
   std::vector<PortSpec> inputs, outputs;
+  std::vector<std::string> optical;
   std::vector<std::string> states;
   std::vector<double> state_steps;  // as PortSpec::difference_step, per state (0: default)
   int words = 0, scratch = 0;
@@ -134,6 +138,7 @@ struct Tick {
 };
 
 struct ContinuousForm;
+struct OpticalPart;
 struct BodyTable;
 
 class Block {
@@ -169,6 +174,11 @@ class Block {
   // continuous blocks through blocks without state, the model steps the
   // whole coupled system instead (engine/model/Continuous.h).
   virtual const ContinuousForm* Continuous() const { return nullptr; }
+
+  // An optical component (engine/core/Optics.h): what its light does. Such
+  // a block is never run itself; the optical network it belongs to
+  // (engine/model/Optics.h) is.
+  virtual const OpticalPart* Optics() const { return nullptr; }
 
   // The primitive's body (engine/core/Body.h): its step as lanes and its
   // exact Jacobians; nullptr for a block written only as Output and Update.

@@ -11,6 +11,7 @@
 #include "engine/core/Body.h"
 #include "engine/core/Continuous.h"
 #include "engine/core/Error.h"
+#include "engine/model/Replace.h"
 
 namespace e2e {
 
@@ -25,15 +26,6 @@ Kind KindOf(const Block& b) {
       s.decimates == 0 && s.upsamples == 0 && !s.inputs.empty())
     return Kind::kAlgebraic;
   return Kind::kDiscrete;
-}
-
-// The innermost box instance that holds both dotted paths ("" for the top level).
-std::string CommonBox(const std::string& a, const std::string& b) {
-  size_t end = 0;
-  for (size_t i = 0; i < a.size() && i < b.size() && a[i] == b[i]; ++i)
-    if (a[i] == '.') end = i;
-  if (a == b) end = a.rfind('.') == std::string::npos ? 0 : a.rfind('.');
-  return a.substr(0, end);
 }
 
 // One member of a group as the group steps it.
@@ -521,21 +513,15 @@ class Grouper {
     bool linear;
   };
 
-  // Where each member's outputs, inputs and states went: its group (an
-  // index into the groups made) and its first row there.
-  struct Place {
-    int group = -1, y = 0, u = 0, x = 0;
-  };
-
   void Replace(const std::vector<Group>& groups) {
-    place_.assign(n_, Place{});
+    place_.assign(n_, Placement{});
     std::vector<FlatBlock> made;
     std::vector<ContinuousGroupInfo> infos;
     for (const Group& group : groups) {
       infos.emplace_back();
       made.push_back(Make(group, static_cast<int>(made.size()), &infos.back()));
     }
-    Rebuild(place_, std::move(made));
+    ReplaceBlocks(m_, place_, std::move(made));
     m_.groups = std::move(infos);
   }
 
@@ -659,60 +645,12 @@ class Grouper {
     return s;
   }
 
-  // The model's blocks with the members replaced by their groups (each
-  // group where its first member was), every reference remapped.
-  void Rebuild(const std::vector<Place>& place, std::vector<FlatBlock> made) {
-    std::vector<int> index(n_, -1);
-    std::vector<int> group_index(made.size(), -1);
-    std::vector<FlatBlock> blocks;
-    for (int b = 0; b < n_; ++b) {
-      if (place[b].group < 0) {
-        index[b] = static_cast<int>(blocks.size());
-        blocks.push_back(std::move(m_.blocks[b]));
-      } else if (group_index[place[b].group] < 0) {
-        group_index[place[b].group] = static_cast<int>(blocks.size());
-        blocks.push_back(std::move(made[place[b].group]));
-      }
-    }
-    auto output = [&](SignalRef s) {
-      if (!s.connected()) return s;
-      const Place& p = place[s.block];
-      if (p.group < 0) return SignalRef{index[s.block], s.port};
-      return SignalRef{group_index[p.group], p.y + s.port};
-    };
-    for (FlatBlock& fb : blocks)
-      for (SignalRef& d : fb.drivers) d = output(d);
-    for (Probe& p : m_.probes) {
-      if (p.is_state()) {
-        const Place& pl = place[p.signal.block];
-        if (pl.group >= 0) {
-          p.state += pl.x;
-          p.signal.block = group_index[pl.group];
-        } else {
-          p.signal.block = index[p.signal.block];
-        }
-      } else {
-        p.signal = output(p.signal);
-      }
-    }
-    for (auto& [name, fed] : m_.box_inputs)
-      for (auto& [b, i] : fed) {
-        const Place& pl = place[b];
-        if (pl.group >= 0)
-          b = group_index[pl.group], i += pl.u;
-        else
-          b = index[b];
-      }
-    for (auto& [name, s] : m_.box_outputs) s = output(s);
-    m_.blocks = std::move(blocks);
-  }
-
   Model& m_;
   const int n_;
   std::vector<Kind> kind_;
   std::vector<std::vector<int>> readers_;
   std::vector<char> member_;
-  std::vector<Place> place_;
+  std::vector<Placement> place_;
 };
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "engine/core/ParamScope.h"
 #include "engine/diagram/Diagram.h"
 #include "engine/model/Continuous.h"
+#include "engine/model/Optics.h"
 #include "engine/model/Scheduler.h"
 
 namespace e2e {
@@ -92,7 +93,8 @@ class Flattener {
                            "--set " + name + ": there is no block parameter of that path");
     Wire();
     ReadIntegrator();
-    FormContinuousGroups(model_);  // engine/model/Continuous.h
+    if (options_.optics) FormOpticalNetworks(model_, links_);  // engine/model/Optics.h
+    FormContinuousGroups(model_);                              // engine/model/Continuous.h
     model_.order = ScheduleOrder(model_);
   }
 
@@ -423,7 +425,45 @@ class Flattener {
     return prefix + text;
   }
 
+  // The optical port "block.port" of a primitive instance in this box names,
+  // as (block, optical port), if it names one.
+  std::optional<std::pair<int, int>> OpticalEnd(const BoxDef& box, const std::string& prefix,
+                                                const std::string& text) const {
+    const auto dot = text.find('.');
+    if (dot == std::string::npos) return std::nullopt;
+    const std::string block = text.substr(0, dot), port = text.substr(dot + 1);
+    bool direct_child = false;
+    for (const BlockDef& b : box.blocks) direct_child |= b.name == block;
+    auto inst = instance_ports_.find(prefix + block);
+    if (!direct_child || inst == instance_ports_.end() || !inst->second.block) return std::nullopt;
+    const auto& ports = inst->second.block->signature().optical;
+    const auto at = std::find(ports.begin(), ports.end(), port);
+    if (at == ports.end()) return std::nullopt;
+    return std::make_pair(model_.FindBlock(prefix + block), static_cast<int>(at - ports.begin()));
+  }
+
+  // A connection between two optical ports carries light both ways.
+  bool ConnectLight(const BoxDef& box, const std::string& prefix, const ConnectDef& c) {
+    const auto a = OpticalEnd(box, prefix, c.from), b = OpticalEnd(box, prefix, c.to);
+    if (!a && !b) return false;
+    if (!a || !b)
+      throw DiagramError(c.where, "'" + (a ? c.from : c.to) + "' is an optical port and '" +
+                                      (a ? c.to : c.from) +
+                                      "' is not: light connects only to another optical port");
+    if (*a == *b) throw DiagramError(c.where, "'" + c.from + "' is connected to itself");
+    for (const auto& [end, text] : {std::make_pair(*a, c.from), std::make_pair(*b, c.to)})
+      for (const OpticalLink& l : links_)
+        if ((l.block_a == end.first && l.port_a == end.second) ||
+            (l.block_b == end.first && l.port_b == end.second))
+          throw DiagramError(c.where, "optical port '" + text +
+                                          "' is connected twice (first at line " +
+                                          std::to_string(l.where.line) + ")");
+    links_.push_back({a->first, a->second, b->first, b->second, c.where});
+    return true;
+  }
+
   void Connect(const BoxDef& box, const std::string& prefix, const ConnectDef& c) {
+    if (ConnectLight(box, prefix, c)) return;
     const std::string from = Endpoint(box, prefix, c.from, true, c.where);
     const std::string to = Endpoint(box, prefix, c.to, false, c.where);
     auto it = drivers_.find(to);
@@ -590,6 +630,7 @@ class Flattener {
   std::map<std::string, Driver> drivers_;
   std::map<std::string, InstancePorts> instance_ports_;
   std::vector<ProbeRequest> probe_requests_;
+  std::vector<OpticalLink> links_;
   std::map<std::string, std::string> pending_sets_;
   std::set<std::string> used_sets_;
 };

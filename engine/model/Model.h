@@ -58,6 +58,9 @@ struct ModelOptions {
   std::optional<double> duration;           // --duration
   std::uint64_t seed = 0;                   // --seed
   bool need_duration = true;                // `run` needs one; `check`, `modes`, `tf` do not
+  // Optical components joined into networks (engine/model/Optics.h); off
+  // only to look at one component's own ports (`e2esim list`).
+  bool optics = true;
 };
 
 // A parameter changed during the run: from step `step` on (the first with

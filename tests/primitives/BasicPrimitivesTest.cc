@@ -136,8 +136,15 @@ TEST(Registry, TableIsSortedAndEveryTypeBuildsWithItsSample) {
     for (const auto& [name, value] : type->sample)
       params += "<param name=\"" + name + "\" value='" +
                 (type->type == "FileSource" && name == "file" ? csv : value) + "'/>";
+    // An optical component runs in a network: lit by a Laser, seen by a Photodiode.
+    std::string light;
+    const Surroundings around = LightAround(*type, "b");
+    for (const BlockDef& e : around.blocks)
+      light += "<block name='" + e.name + "' type='" + e.type + "'/>";
+    for (const ConnectDef& c : around.connects)
+      light += "<connect from='" + c.from + "' to='" + c.to + "'/>";
     Model m = BuildXml("<diagram name='s' rate='16' duration='0.125'><block name='b' type='" +
-                       type->type + "'>" + params + "</block></diagram>");
+                       type->type + "'>" + params + "</block>" + light + "</diagram>");
     const Block& b = *m.blocks[0].block;
     EXPECT_FALSE(b.outputs().empty());
     // Every output's direct inputs are among the declared inputs.

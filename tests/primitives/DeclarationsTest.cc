@@ -41,6 +41,18 @@ Sample Build(const std::string& type,
   b.dir = ".";
   for (const auto& [name, value] : params) b.params.push_back({name, value, {}});
   d.top.blocks.push_back(b);
+  // An optical component is sampled in its network, which is the block.
+  if (const PrimitiveType* t = StandardPrimitives().Find(type)) {
+    Surroundings light = LightAround(*t, "b");
+    for (BlockDef& e : light.blocks) {
+      e.where = b.where;
+      d.top.blocks.push_back(e);
+    }
+    for (ConnectDef& c : light.connects) {
+      c.where = b.where;
+      d.top.connects.push_back(c);
+    }
+  }
   ModelOptions options;
   options.need_duration = false;
   options.rate = 1024;

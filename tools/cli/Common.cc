@@ -51,6 +51,7 @@ std::optional<Model> SampleInstance(const PrimitiveType& info) {
   d.top.blocks.push_back(b);
   ModelOptions options;
   options.need_duration = false;
+  options.optics = false;
   try {
     return BuildModel(d, "sample", StandardPrimitives(), options);
   } catch (const std::exception&) {

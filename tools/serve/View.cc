@@ -88,6 +88,14 @@ std::pair<json, json> SamplePorts(const PrimitiveType& info) {
   return {json::array(), json::array({{{"name", "out"}, {"unit", ""}}})};
 }
 
+// The optical ports of `type` (light both ways; engine/core/Optics.h).
+json LightPorts(const PrimitiveType& info) {
+  json out = json::array();
+  if (std::optional<Model> m = SampleInstance(info))
+    for (const std::string& p : m->blocks[0].block->signature().optical) out.push_back(p);
+  return out;
+}
+
 const ParamDef* Given(const std::vector<ParamDef>& params, const std::string& name) {
   for (const ParamDef& p : params)
     if (p.name == name) return &p;
@@ -234,6 +242,7 @@ json LevelView(const std::string& file, const std::string& at,
         jb["outputs"].push_back({{"name", p.name}, {"unit", ""}});
     } else if (const PrimitiveType* info = StandardPrimitives().Find(type)) {
       jb["kind"] = "primitive";
+      jb["light"] = LightPorts(*info);
       const auto it = flat.find(prefix + b.name);
       if (it != flat.end()) {
         jb["inputs"] = PortNames(it->second->block->inputs());

@@ -107,6 +107,9 @@ function endpoint(text, level, output) {
   if (dot < 0) return output ? `in:${text}` : `out:${text}`; // the level's own ports
   const block = text.slice(0, dot);
   const port = text.slice(dot + 1);
+  // An optical port carries light both ways: one port on the block's foot.
+  const b = level.blocks.find((x) => x.name === block);
+  if (b && (b.light || []).includes(port)) return `b:${block}:l:${port}`;
   return `b:${block}:${output ? 'o' : 'i'}:${port}`;
 }
 
@@ -140,6 +143,11 @@ async function draw() {
       const id = `b:${b.name}:o:${p.name}`;
       known.add(id);
       ports.push({ id, width: 6, height: 6, x: width - 3, y: 37 + 15 * i, layoutOptions: { 'elk.port.side': 'EAST' } });
+    });
+    (b.light || []).forEach((name, i) => {
+      const id = `b:${b.name}:l:${name}`;
+      known.add(id);
+      ports.push({ id, width: 6, height: 6, x: 12 + 24 * i, y: height - 3, layoutOptions: { 'elk.port.side': 'SOUTH' } });
     });
     children.push({ id: `b:${b.name}`, width, height, ports, block: b,
       layoutOptions: { 'elk.portConstraints': 'FIXED_POS' } });
@@ -232,8 +240,15 @@ async function draw() {
       }
       const handle = svg('rect', { width: p.width, height: p.height, 'data-port': signal, 'data-io': io }, pg);
       if (state.pending === signal) pg.classList.add('pending');
-      svg('text', io === 'i' ? { x: 9, y: 6, text: name } : { x: -3, y: 6, 'text-anchor': 'end', text: name }, pg);
-      handle.addEventListener('click', (ev) => { ev.stopPropagation(); portClicked(signal, io === 'o'); });
+      const label = io === 'i' ? { x: 9, y: 6, text: name }
+        : io === 'l' ? { x: 3, y: -4, 'text-anchor': 'middle', class: 'light', text: name }
+          : { x: -3, y: 6, 'text-anchor': 'end', text: name };
+      svg('text', label, pg);
+      // A light port is either end of a connection: the first clicked, or the second.
+      handle.addEventListener('click', (ev) => {
+        ev.stopPropagation();
+        portClicked(signal, io === 'o' || (io === 'l' && !state.pending));
+      });
     }
     g.addEventListener('click', (ev) => { ev.stopPropagation(); select(b.name); });
     if (b.kind === 'box') g.addEventListener('dblclick', (ev) => { ev.stopPropagation(); enter(b.name); });
