@@ -27,7 +27,7 @@ using Mat = Eigen::MatrixXcd;
 using Vec = Eigen::VectorXcd;
 
 constexpr int kTaps = kLagrangeTaps;
-constexpr int kMaxSubsteps = 4096;
+constexpr int kGridSubsteps = 96;  // the most a stored path on the grid asks for
 constexpr size_t kMaxPaths = 100000;
 constexpr long kMaxHistory = 100000;  // samples of an input held
 
@@ -54,6 +54,10 @@ struct Path {
   double x_static = 0;
   std::vector<Segment> segs;  // from the terminal towards the beam
   std::vector<int> mods;      // the modulator (a member) after segs[k]
+  // A stored path too short for the grid: read at the node being computed
+  // and solved with the beams it joins (the loop's light taken as steady
+  // over the sub-step).
+  bool implicit = false;
 };
 
 // A linear combination of the inputs' samples (slot = input·(H + 1) + back).
@@ -77,6 +81,7 @@ struct CompiledPath {
   // Reading the stored beam: weights on nodes n + base … n + base + 5 (n the
   // node being computed), or the node n + base itself when `direct`.
   bool direct = false;
+  bool middle = false;  // timed at the sub-step's middle (a loop shorter than the grid)
   long base = 0;
   double taps[kTaps] = {};
   std::vector<PathStep> steps;  // per sub-step (recursion) or the last one (outputs)
@@ -112,9 +117,13 @@ struct Design {
   bool steady = true;
   int p = 1;  // sub-steps per step
   double rate = 0;
-  long l = 1;                                  // grid points held per stored beam
-  long hist = 0;                               // past samples held per input
-  std::vector<int> stored_beams;               // in evaluation order
+  long l = 1;                     // grid points held per stored beam
+  long hist = 0;                  // past samples held per input
+  std::vector<int> stored_beams;  // in evaluation order
+  // The stored beams in groups solved together (first, count), in order.
+  std::vector<std::pair<int, int>> groups;
+  std::vector<char> solved;   // per group: a linear solve
+  std::vector<char> stepped;  // per solved group: one beam, its loop's round trips summed exactly
   std::vector<std::vector<CompiledPath>> rec;  // per stored beam
   std::vector<int> needed;                     // beams the outputs read
   std::vector<int> needed_stored;              // per needed: its stored index or −1
@@ -154,13 +163,45 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
     C* fresh = reinterpret_cast<C*>(f.scratch);
     std::vector<C> v(f_), acc(f_);
     for (int i = 0; i < d.p; ++i)
-      for (int b = 0; b < ns_; ++b) {
-        std::fill(acc.begin(), acc.end(), C(0));
-        for (const CompiledPath& cp : d.rec[b]) {
-          Evaluate(f, fresh, hist.data(), cp, cp.steps[i], d.l + i, &v);
-          for (int j = 0; j < f_; ++j) acc[j] += v[j];
+      for (size_t g = 0; g < d.groups.size(); ++g) {
+        const auto [first, count] = d.groups[g];
+        if (!d.solved[g]) {
+          for (int b = first; b < first + count; ++b) {
+            std::fill(acc.begin(), acc.end(), C(0));
+            for (const CompiledPath& cp : d.rec[b]) {
+              Evaluate(f, fresh, hist.data(), cp, cp.steps[i], d.l + i, &v);
+              for (int j = 0; j < f_; ++j) acc[j] += v[j];
+            }
+            for (int j = 0; j < f_; ++j) fresh[(b * d.p + i) * f_ + j] = acc[j];
+          }
+          continue;
         }
-        for (int j = 0; j < f_; ++j) fresh[(b * d.p + i) * f_ + j] = acc[j];
+        if (d.stepped[g]) {
+          Continuum(f, fresh, hist.data(), first, i);
+          continue;
+        }
+        // Loops shorter than the grid: (I − A)·E = the light from outside them.
+        const int n = count * f_;
+        Mat a = Mat::Identity(n, n);
+        Vec rhs = Vec::Zero(n);
+        for (int b = first; b < first + count; ++b)
+          for (const CompiledPath& cp : d.rec[b]) {
+            const int t = cp.path.stored;
+            if (cp.path.implicit && t >= first && t < first + count) {
+              for (int q = 0; q < f_; ++q) {
+                std::fill(v.begin(), v.end(), C(0));
+                v[q] = 1;
+                Apply(hist.data(), cp.path, cp.steps[i], &v);
+                for (int j = 0; j < f_; ++j) a((b - first) * f_ + j, (t - first) * f_ + q) -= v[j];
+              }
+              continue;
+            }
+            Evaluate(f, fresh, hist.data(), cp, cp.steps[i], d.l + i, &v);
+            for (int j = 0; j < f_; ++j) rhs[(b - first) * f_ + j] += v[j];
+          }
+        const Vec e = a.partialPivLu().solve(rhs);
+        for (int b = first; b < first + count; ++b)
+          for (int j = 0; j < f_; ++j) fresh[(b * d.p + i) * f_ + j] = e[(b - first) * f_ + j];
       }
     // The beams the outputs read, at the step's time stamp.
     const long n = d.l + d.p - 1;
@@ -286,6 +327,53 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
         out[j] = acc;
       }
     }
+    Apply(hist, p, st, v);
+  }
+
+  // One beam cut from loops shorter than the grid, per component j: its
+  // round trips M_j (their delays τ_p), the light b_j arriving from outside,
+  // both at the sub-step's middle, summed over the sub-step h exactly as a
+  // loop of M_j per τ = Re(Σ K_p·τ_p / M_j):
+  //   E ← E_ss + M_j^{h/τ}·(E − E_ss),   E_ss = b_j/(1 − M_j)
+  // (FabryPerot's continuum for a cavity alone).
+  void Continuum(const Frame& f, C* fresh, const double* hist, int b, int i) const {
+    const Design& d = *d_;
+    std::vector<C> m(f_, C(0)), md(f_, C(0)), rhs(f_, C(0)), v(f_);
+    double lo = 0, hi = 0;
+    bool any = false;
+    for (const CompiledPath& cp : d.rec[b]) {
+      if (cp.path.implicit && cp.path.stored == b) {
+        for (int j = 0; j < f_; ++j) {
+          std::fill(v.begin(), v.end(), C(0));
+          v[j] = 1;
+          Apply(hist, cp.path, cp.steps[i], &v);
+          m[j] += v[j];
+          md[j] += v[j] * cp.path.delay;
+        }
+        lo = any ? std::min(lo, cp.path.delay) : cp.path.delay;
+        hi = any ? std::max(hi, cp.path.delay) : cp.path.delay;
+        any = true;
+        continue;
+      }
+      Evaluate(f, fresh, hist, cp, cp.steps[i], d.l + i, &v);
+      for (int j = 0; j < f_; ++j) rhs[j] += v[j];
+    }
+    const double h = 1 / (d.rate * d.p);
+    for (int j = 0; j < f_; ++j) {
+      C e = rhs[j];
+      if (m[j] != C(0)) {
+        const double tau = std::clamp((md[j] / m[j]).real(), lo, hi);
+        const C ss = rhs[j] / (1.0 - m[j]);
+        e = ss + std::exp(std::log(m[j]) * (h / tau)) * (Point(f, fresh, b, d.l + i - 1, j) - ss);
+      }
+      fresh[(b * d.p + i) * f_ + j] = e;
+    }
+  }
+
+  // The path's couplings and delays applied to the light *v at its end.
+  void Apply(const double* hist, const Path& p, const PathStep& st, std::vector<C>* v) const {
+    const Design& d = *d_;
+    std::vector<C>& out = *v;
     const double dnu = d.dnu >= 0 ? st.dnu.Eval(hist) : 0.0;
     const double x = st.x.Eval(hist) + p.x_static;
     const double theta = d.dnu >= 0 ? st.theta.Eval(hist) : 0.0;
@@ -782,19 +870,56 @@ class Builder {
   }
 
   void Storage() {
+    d_.rate = m_.rate / Fb(0).period;
     for (int b : cut_) rec_paths_.push_back(PathsOf(b));
-    // Evaluation order: a stored beam after those it reads without delay.
     const int ns = static_cast<int>(cut_.size());
-    std::vector<int> state(ns, 0);
-    std::function<void(int)> visit = [&](int s) {
-      state[s] = 1;
-      for (const Path& p : rec_paths_[s])
-        if (p.stored >= 0 && p.delay == 0 && state[p.stored] == 0) visit(p.stored);
-      state[s] = 2;
-      order_.push_back(s);
+    for (auto& paths : rec_paths_)
+      for (Path& p : paths) p.implicit = p.stored >= 0 && p.delay * d_.rate * kGridSubsteps < 6;
+    // Evaluation order: a stored beam after those it reads at once; the
+    // beams that read each other at once (a loop shorter than the grid) in
+    // one group, solved together. Tarjan's components come out each after
+    // those it reads.
+    std::vector<int> index(ns, -1), low(ns, 0), stack;
+    std::vector<char> on(ns, 0);
+    std::vector<std::vector<int>> groups;
+    int counter = 0;
+    std::function<void(int)> connect = [&](int v) {
+      index[v] = low[v] = counter++;
+      stack.push_back(v);
+      on[v] = 1;
+      for (const Path& p : rec_paths_[v]) {
+        if (!p.implicit) continue;
+        const int w = p.stored;
+        if (index[w] < 0) {
+          connect(w);
+          low[v] = std::min(low[v], low[w]);
+        } else if (on[w]) {
+          low[v] = std::min(low[v], index[w]);
+        }
+      }
+      if (low[v] == index[v]) {
+        groups.emplace_back();
+        for (int w = -1; w != v;) {
+          w = stack.back();
+          stack.pop_back();
+          on[w] = 0;
+          groups.back().push_back(w);
+        }
+      }
     };
-    for (int s = 0; s < ns; ++s)
-      if (!state[s]) visit(s);
+    for (int v = 0; v < ns; ++v)
+      if (index[v] < 0) connect(v);
+    for (const auto& g : groups) {
+      bool solve = g.size() > 1;
+      for (const Path& p : rec_paths_[g[0]]) solve |= p.implicit && p.stored == g[0];
+      bool stepped = solve && g.size() == 1;
+      for (const Path& p : rec_paths_[g[0]])
+        if (p.implicit && p.stored == g[0]) stepped &= p.mods.empty();
+      d_.groups.push_back({static_cast<int>(order_.size()), static_cast<int>(g.size())});
+      d_.solved.push_back(solve);
+      d_.stepped.push_back(stepped);
+      order_.insert(order_.end(), g.begin(), g.end());
+    }
     // Renumber the stored beams in that order.
     std::vector<int> rank(ns);
     for (int i = 0; i < ns; ++i) rank[order_[i]] = i;
@@ -813,26 +938,35 @@ class Builder {
   }
 
   void Plan() {
-    d_.rate = m_.rate / Fb(0).period;
     double shortest = 0;
     for (const auto& paths : rec_paths_)
       for (const Path& p : paths)
-        if (p.stored >= 0 && p.delay > 0 && (shortest == 0 || p.delay < shortest))
+        if (p.stored >= 0 && !p.implicit && (shortest == 0 || p.delay < shortest))
           shortest = p.delay;
-    if (shortest == 0) {
-      d_.p = 1;
-      return;
+    d_.p = 1;
+    if (shortest > 0) {
+      d_.p = std::max(4, static_cast<int>(std::ceil(6 / (shortest * d_.rate))));
+      while (shortest * d_.rate * d_.p < 6) ++d_.p;
     }
-    const double need = 6 / (shortest * d_.rate);
-    if (need > kMaxSubsteps)
-      throw DiagramError(
-          Fb(source_).where,
-          fmt::format("the light's shortest stored path ({:.6g} s) is shorter than "
-                      "six of {} sub-steps of the diagram's step: a cavity this short "
-                      "is a FabryPerot (docs/optics.md)",
-                      shortest, kMaxSubsteps));
-    d_.p = std::max(4, static_cast<int>(std::ceil(need)));
-    while (shortest * d_.rate * d_.p < 6) ++d_.p;
+    // A loop whose round trips are summed: sub-steps short against its
+    // storage time (at rest), as FabryPerot's continuum: 8 to 96.
+    for (size_t g = 0; g < d_.groups.size(); ++g) {
+      if (!d_.stepped[g]) continue;
+      const int b = d_.groups[g].first;
+      C m = 0, md = 0;
+      for (const Path& p : rec_paths_[b]) {
+        if (!p.implicit || p.stored != b) continue;
+        C k = std::polar(1.0, -d_.k0 * p.x_static);
+        for (const Segment& sg : p.segs) k *= sg.c[d_.carrier];
+        m += k, md += k * p.delay;
+      }
+      int steps = kGridSubsteps;
+      if (std::abs(m) > 0 && std::abs(m) < 1) {
+        const double storage = -(md / m).real() / std::log(std::abs(m));
+        steps = std::clamp(static_cast<int>(std::ceil(16 / (d_.rate * storage))), 8, kGridSubsteps);
+      }
+      d_.p = std::max(d_.p, steps);
+    }
   }
 
   void Readings() {
@@ -938,8 +1072,8 @@ class Builder {
     long lowest = 0;  // the lowest node read, relative to node l (sub-step 0)
     auto stencil = [&](CompiledPath& cp, bool recursion) {
       if (cp.path.stored < 0) return;
-      const double dd = cp.path.delay / h;
-      if (dd == 0) {
+      const double dd = cp.path.delay / h + (cp.middle ? 0.5 : 0.0);
+      if (dd == 0 || (recursion && cp.path.implicit)) {
         cp.direct = true;
         cp.base = 0;
         return;
@@ -957,6 +1091,11 @@ class Builder {
       cp.base = base - kTaps / 2 + 1;  // the stencil's first node, relative to n
       lowest = std::min(lowest, cp.base + (recursion ? 0 : p - 1));
     };
+    // A beam whose loop's round trips are summed over each sub-step takes
+    // everything at the sub-step's middle.
+    for (size_t g = 0; g < d_.groups.size(); ++g)
+      if (d_.stepped[g])
+        for (CompiledPath& cp : d_.rec[d_.groups[g].first]) cp.middle = true;
     for (auto& paths : d_.rec)
       for (CompiledPath& cp : paths) stencil(cp, true);
     for (auto& paths : d_.out)
@@ -967,7 +1106,7 @@ class Builder {
       const Path& path = cp.path;
       for (size_t k = 0; k < cp.steps.size(); ++k) {
         const int i = (recursion ? 0 : p - 1) + static_cast<int>(k);
-        const double back = (p - 1 - i) * h;
+        const double back = (p - 1 - i + (cp.middle ? 0.5 : 0.0)) * h;
         PathStep& st = cp.steps[k];
         std::vector<std::pair<int, std::pair<double, double>>> xs;
         for (const Read& r : path.x) xs.push_back({r.input, {back + r.back, r.weight}});
@@ -1039,10 +1178,17 @@ class Builder {
     s.Scratch(static_cast<int>(d_.stored_beams.size()) * d_.p * f * 2);
     std::string stored;
     for (int b : d_.stored_beams) stored += (stored.empty() ? "" : ", ") + PortName(b);
-    d_.describe =
-        fmt::format("optical network of {} components, {} frequencies, {} sub-step{} per step, {}",
-                    d_.members.size(), f, d_.p, d_.p == 1 ? "" : "s",
-                    stored.empty() ? "no loop of light" : "light stored at " + stored);
+    int solved = 0, stepped = 0;
+    for (size_t g = 0; g < d_.solved.size(); ++g) solved += d_.solved[g], stepped += d_.stepped[g];
+    d_.describe = fmt::format(
+        "optical network of {} components, {} frequencies, {} sub-step{} per step, {}{}",
+        d_.members.size(), f, d_.p, d_.p == 1 ? "" : "s",
+        stored.empty() ? "no loop of light" : "light stored at " + stored,
+        solved ? fmt::format(" ({} loop{} shorter than the grid: {} with {} round trips summed, {} "
+                             "solved as steady at each sub-step)",
+                             solved, solved == 1 ? "" : "s", stepped,
+                             stepped == 1 ? "its" : "their", solved - stepped)
+               : "");
     fb.block = std::make_unique<OpticalNetwork>(std::move(s),
                                                 std::make_shared<const Design>(std::move(d_)));
     return fb;

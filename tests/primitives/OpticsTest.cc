@@ -136,6 +136,48 @@ TEST(Optics, ACavityOfComponentsIsFabryPerotInTf) {
   }
 }
 
+// A loop shorter than the grid (10 m, or 57.65 m as a recycling cavity,
+// at 16384 Hz) has its round trips summed over each sub-step: the light
+// leaving the input mirror is FabryPerot's continuum to 1e-9 at every step,
+// through the start and a sweep at 1 and 32 µm/s. The light read elsewhere
+// differs by what FabryPerot leaves out there and the network does not: the
+// half round trip to the end mirror, the round trip back (after the start's
+// transient, at most 2e-2; docs/optics.md gives the figures).
+TEST(Optics, AShortCavityOfComponentsIsFabryPerotsContinuum) {
+  const double rate = 16384;
+  for (const double length : {10.0, 57.65})
+    for (const double v : {1e-6, 32e-6}) {
+      const double x0 = 3e-9;
+      const std::string drives = Block("drive", "Ramp",
+                                       {{"from", Num(-x0)},
+                                        {"to", Num(x0)},
+                                        {"start", "0.001"},
+                                        {"duration", Num(2 * x0 / v)}}) +
+                                 Link("drive.out", "etm.x") + Link("drive.out", "fp.x_end");
+      Model m =
+          BuildXml(ArmBesideFabryPerot(length, rate, drives), Steps(long(0.004 * rate), rate));
+      std::string network;
+      for (const FlatBlock& fb : m.blocks)
+        if (fb.type == "OpticalNetwork") network = fb.block->Describe();
+      EXPECT_NE(network.find("1 loop shorter than the grid: 1 with its round trips summed"),
+                std::string::npos)
+          << network;
+      const auto y = RunProbes(m);
+      for (const char* q : {"circ", "trans", "refl", "I", "Q", "F"}) {
+        const bool same = std::string(q) == "circ";
+        const auto& a = y.at(std::string("a_") + q);
+        const auto& b = y.at(std::string("b_") + q);
+        double worst = 0, peak = 0;
+        for (size_t k = 0; k < a.size(); ++k) {
+          peak = std::max(peak, std::abs(b[k]));
+          if (same || k >= 16) worst = std::max(worst, std::abs(a[k] - b[k]));
+        }
+        EXPECT_LT(worst, (same ? 1e-9 : 2e-2) * peak)
+            << q << ", " << length << " m at " << v << " m/s: " << worst / peak;
+      }
+    }
+}
+
 namespace {
 
 // A Michelson with a Schnupp asymmetry: the beam splitter sends the light
