@@ -32,6 +32,10 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   if (start != "steady" && start != "empty")
     throw ParamError("start", "start must be \"steady\" or \"empty\", not \"" + start + "\"");
   part.steady = start == "steady";
+  const long substeps = p.Integer("substeps");
+  if (substeps < 0 || substeps > 4096)
+    throw ParamError("substeps", "substeps must be from 0 (as the loops need) to 4096");
+  part.substeps = static_cast<int>(substeps);
   part.dnu_input = 0;
   part.intensity_input = 1;
   Signature s;
@@ -48,7 +52,9 @@ extern const PrimitiveType kLaser{
     "intensity as inputs",
     {Num("power", "1", "W", "power"), Num("wavelength", "1.064e-6", "m", "wavelength"),
      Text("start", "steady",
-          "the light at t = 0: steady (the network lit for long, inputs at 0) or empty (none)")},
+          "the light at t = 0: steady (the network lit for long, inputs at 0) or empty (none)"),
+     Int("substeps", "0",
+         "sub-steps per step of the network's light (0: as its loops need; docs/optics.md)")},
     Build,
     {},
     "light: out (an optical port; light arriving there is absorbed)"};

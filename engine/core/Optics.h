@@ -70,6 +70,7 @@ struct OpticalPart {
   double power = 0, wavelength = 0;
   int dnu_input = -1, intensity_input = -1;
   bool steady = true;  // the network starts lit (its steady state) or dark
+  int substeps = 0;    // sub-steps per step (0: as the loops need)
   // A phase modulator: component f_j goes to f_j + m·f_mod with amplitude
   // bessel[m + N] (m = −N … N) on its modulated couplings.
   double f_mod = 0;

@@ -109,6 +109,11 @@ struct Reading {
 struct Design {
   std::vector<Member> members;
   std::vector<double> freqs;
+  // When every frequency is a whole multiple mult[j] of `base` (one
+  // modulator), |mult| at most `top`; else mult is empty.
+  std::vector<int> mult;
+  double base = 0;
+  int top = 0;
   std::vector<std::vector<std::pair<int, std::pair<int, double>>>>
       mix;  // per member: (to, (from, J))
   double k0 = 0, power = 0;
@@ -157,11 +162,13 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
 
   void Output(const Frame& f, Tick) const override {
     const Design& d = *d_;
-    std::vector<double> hist(static_cast<size_t>(d.nu) * (d.hist + 1));
+    thread_local std::vector<double> hist;
+    hist.resize(static_cast<size_t>(d.nu) * (d.hist + 1));
     History(f, hist.data());
     // The fresh grid points: scratch[((b·P) + i)·F + j] as (re, im).
     C* fresh = reinterpret_cast<C*>(f.scratch);
-    std::vector<C> v(f_), acc(f_);
+    thread_local std::vector<C> v, acc;
+    v.resize(f_), acc.resize(f_);
     for (int i = 0; i < d.p; ++i)
       for (size_t g = 0; g < d.groups.size(); ++g) {
         const auto [first, count] = d.groups[g];
@@ -205,7 +212,9 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
       }
     // The beams the outputs read, at the step's time stamp.
     const long n = d.l + d.p - 1;
-    std::vector<std::vector<C>> beams(d.needed.size(), std::vector<C>(f_, C(0)));
+    thread_local std::vector<std::vector<C>> beams;
+    beams.resize(d.needed.size());
+    for (auto& beam : beams) beam.assign(f_, C(0));
     for (size_t q = 0, o = 0; q < d.needed.size(); ++q) {
       if (d.needed_stored[q] >= 0) {
         for (int j = 0; j < f_; ++j)
@@ -338,7 +347,8 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
   // (FabryPerot's continuum for a cavity alone).
   void Continuum(const Frame& f, C* fresh, const double* hist, int b, int i) const {
     const Design& d = *d_;
-    std::vector<C> m(f_, C(0)), md(f_, C(0)), rhs(f_, C(0)), v(f_);
+    thread_local std::vector<C> m, md, rhs, v;
+    m.assign(f_, C(0)), md.assign(f_, C(0)), rhs.assign(f_, C(0)), v.resize(f_);
     double lo = 0, hi = 0;
     bool any = false;
     for (const CompiledPath& cp : d.rec[b]) {
@@ -361,10 +371,18 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
     const double h = 1 / (d.rate * d.p);
     for (int j = 0; j < f_; ++j) {
       C e = rhs[j];
-      if (m[j] != C(0)) {
+      if (m[j].real() <= 0) {
+        // Far from resonance (the round trip's phase beyond ±90°) the loop
+        // stores its light for about a round trip: steady over the sub-step.
+        e = rhs[j] / (1.0 - m[j]);
+      } else if (m[j] != C(0)) {
         const double tau = std::clamp((md[j] / m[j]).real(), lo, hi);
         const C ss = rhs[j] / (1.0 - m[j]);
-        e = ss + std::exp(std::log(m[j]) * (h / tau)) * (Point(f, fresh, b, d.l + i - 1, j) - ss);
+        // M^{h/τ}, the principal power (std::log of a complex number is
+        // slower than its parts).
+        const double q = h / tau;
+        const C g = std::polar(std::exp(0.5 * std::log(std::norm(m[j])) * q), std::arg(m[j]) * q);
+        e = ss + g * (Point(f, fresh, b, d.l + i - 1, j) - ss);
       }
       fresh[(b * d.p + i) * f_ + j] = e;
     }
@@ -379,14 +397,26 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
     const double theta = d.dnu >= 0 ? st.theta.Eval(hist) : 0.0;
     const double phi = (d.k0 + 2 * M_PI * dnu / kC) * x + theta;
     const C turn = std::polar(1.0, -phi);
-    std::vector<C> tmp;
+    thread_local std::vector<C> tmp, power;
     for (size_t k = 0; k < p.segs.size(); ++k) {
       const Segment& sg = p.segs[k];
       const double xs = sg.x.empty() ? sg.x_static : st.segx[k].Eval(hist) + sg.x_static;
-      for (int j = 0; j < f_; ++j) {
-        C c = sg.c[j];
-        if (d.freqs[j] != 0 && xs != 0) c *= std::polar(1.0, -2 * M_PI * d.freqs[j] / kC * xs);
-        out[j] *= c;
+      if (xs == 0) {
+        for (int j = 0; j < f_; ++j) out[j] *= sg.c[j];
+      } else if (!d.mult.empty()) {
+        // Every frequency a multiple m_j of one: its turn the m_j-th power
+        // of that one's (one sine and cosine per segment).
+        const C w = std::polar(1.0, -2 * M_PI * d.base / kC * xs);
+        power.assign(d.top + 1, C(1));
+        for (int q = 1; q <= d.top; ++q) power[q] = power[q - 1] * w;
+        for (int j = 0; j < f_; ++j) {
+          const int q = d.mult[j];
+          out[j] *= sg.c[j] * (q >= 0 ? power[q] : std::conj(power[-q]));
+        }
+      } else {
+        for (int j = 0; j < f_; ++j)
+          out[j] *= d.freqs[j] == 0 ? sg.c[j]
+                                    : sg.c[j] * std::polar(1.0, -2 * M_PI * d.freqs[j] / kC * xs);
       }
       if (k < p.mods.size()) {
         tmp.assign(f_, C(0));
@@ -698,6 +728,22 @@ class Builder {
     }
     d_.freqs = f;
     d_.carrier = Find(0.0);
+    double base = 0;
+    for (double x : f)
+      if (x > 0 && (base == 0 || x < base)) base = x;
+    if (base > 0) {
+      std::vector<int> mult;
+      for (double x : f) {
+        const double q = std::round(x / base);
+        if (std::abs(q * base - x) > 1e-12 * std::abs(x) || std::abs(q) > 1000) {
+          mult.clear();
+          break;
+        }
+        mult.push_back(static_cast<int>(q));
+        d_.top = std::max(d_.top, std::abs(static_cast<int>(q)));
+      }
+      if (mult.size() == f.size()) d_.mult = mult, d_.base = base;
+    }
     d_.mix.assign(d_.members.size(), {});
     for (size_t e = 0; e < d_.members.size(); ++e) {
       const OpticalPart& p = *d_.members[e].part;
@@ -948,6 +994,16 @@ class Builder {
       d_.p = std::max(4, static_cast<int>(std::ceil(6 / (shortest * d_.rate))));
       while (shortest * d_.rate * d_.p < 6) ++d_.p;
     }
+    const int given = d_.members[source_].part->substeps;
+    if (given > 0) {
+      if (given < d_.p)
+        throw DiagramError(Fb(source_).where,
+                           fmt::format("substeps = {} is fewer than the {} the light's stored paths "
+                                       "need (six grid points on the shortest, {:.6g} s)",
+                                       given, d_.p, shortest));
+      d_.p = given;
+      return;
+    }
     // A loop whose round trips are summed: sub-steps short against its
     // storage time (at rest), as FabryPerot's continuum: 8 to 96.
     for (size_t g = 0; g < d_.groups.size(); ++g) {
@@ -1180,9 +1236,13 @@ class Builder {
     for (int b : d_.stored_beams) stored += (stored.empty() ? "" : ", ") + PortName(b);
     int solved = 0, stepped = 0;
     for (size_t g = 0; g < d_.solved.size(); ++g) solved += d_.solved[g], stepped += d_.stepped[g];
+    size_t paths = 0;
+    for (const auto& list : d_.rec) paths += list.size();
+    for (const auto& list : d_.out) paths += list.size();
     d_.describe = fmt::format(
-        "optical network of {} components, {} frequencies, {} sub-step{} per step, {}{}",
-        d_.members.size(), f, d_.p, d_.p == 1 ? "" : "s",
+        "optical network of {} components, {} frequencies, {} paths of light, {} sub-step{} per "
+        "step, {}{}",
+        d_.members.size(), f, paths, d_.p, d_.p == 1 ? "" : "s",
         stored.empty() ? "no loop of light" : "light stored at " + stored,
         solved ? fmt::format(" ({} loop{} shorter than the grid: {} with {} round trips summed, {} "
                              "solved as steady at each sub-step)",

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <complex>
 #include <map>
@@ -139,7 +140,9 @@ TEST(Optics, ACavityOfComponentsIsFabryPerotInTf) {
 // A loop shorter than the grid (10 m, or 57.65 m as a recycling cavity,
 // at 16384 Hz) has its round trips summed over each sub-step: the light
 // leaving the input mirror is FabryPerot's continuum to 1e-9 at every step,
-// through the start and a sweep at 1 and 32 µm/s. The light read elsewhere
+// through the start and a sweep at 1 and 32 µm/s (57.65 m: to 5e-9, its
+// 9 MHz sidebands being far from resonance, which the network takes as
+// steady over a sub-step and FabryPerot steps by the principal power). The light read elsewhere
 // differs by what FabryPerot leaves out there and the network does not: the
 // half round trip to the end mirror, the round trip back (after the start's
 // transient, at most 2e-2; docs/optics.md gives the figures).
@@ -172,7 +175,7 @@ TEST(Optics, AShortCavityOfComponentsIsFabryPerotsContinuum) {
           peak = std::max(peak, std::abs(b[k]));
           if (same || k >= 16) worst = std::max(worst, std::abs(a[k] - b[k]));
         }
-        EXPECT_LT(worst, (same ? 1e-9 : 2e-2) * peak)
+        EXPECT_LT(worst, (same ? (length < 20 ? 1e-9 : 5e-9) : 2e-2) * peak)
             << q << ", " << length << " m at " << v << " m/s: " << worst / peak;
       }
     }
@@ -388,6 +391,330 @@ TEST(Optics, BadNetworksAreRefusedAtTheirLine) {
       EXPECT_GT(e.where().line, 1) << what;
     }
   }
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+
+namespace {
+
+// An independent frequency-domain solution of boxes/interferometers.xml's
+// PRFPMI, written here from the physics at the level of beams (not paths):
+// every port's leaving field, per frequency component, is a linear function
+// of the fields entering the component's ports, (I − M(s))·E = source; the
+// small-signal response to a mirror's motion is
+// δE(s) = (I − M(s))⁻¹·(∂M/∂x)·E0, each space's delay e^{−sL/c} in M(s).
+class PrfpmiSolution {
+ public:
+  PrfpmiSolution() {
+    const double f_mod = 242.5 * kC / (2 * arm_);
+    for (int m = -order_; m <= order_; ++m) freqs_.push_back(m * f_mod);
+    f_mod_ = f_mod;
+    // The components, their ports in the box's order of connection.
+    laser_ = Port();
+    eom_in_ = Port(), eom_out_ = Port();
+    refl_in_ = Port(), refl_out_ = Port();
+    prm_f_ = Port(), prm_b_ = Port();
+    pop_in_ = Port(), pop_out_ = Port();
+    prc_a_ = Port(), prc_b_ = Port();
+    bs_f1_ = Port(), bs_f2_ = Port(), bs_b1_ = Port(), bs_b2_ = Port();
+    sx_a_ = Port(), sx_b_ = Port(), sy_a_ = Port(), sy_b_ = Port();
+    ix_f_ = Port(), ix_b_ = Port(), iy_f_ = Port(), iy_b_ = Port();
+    ax_a_ = Port(), ax_b_ = Port(), ay_a_ = Port(), ay_b_ = Port();
+    ex_f_ = Port(), ex_b_ = Port(), ey_f_ = Port(), ey_b_ = Port();
+    as_in_ = Port(), trx_in_ = Port(), try_in_ = Port();
+    for (auto [a, b] : {std::pair{laser_, eom_in_},
+                        {eom_out_, refl_out_},
+                        {refl_in_, prm_b_},
+                        {prm_f_, pop_in_},
+                        {pop_out_, prc_a_},
+                        {prc_b_, bs_f1_},
+                        {bs_b1_, sx_a_},
+                        {sx_b_, ix_b_},
+                        {ix_f_, ax_a_},
+                        {ax_b_, ex_f_},
+                        {ex_b_, trx_in_},
+                        {bs_f2_, sy_a_},
+                        {sy_b_, iy_b_},
+                        {iy_f_, ay_a_},
+                        {ay_b_, ey_f_},
+                        {ey_b_, try_in_},
+                        {bs_b2_, as_in_}})
+      partner_[a] = b, partner_[b] = a;
+  }
+
+  enum Mirror { kPrm, kBs, kItmx, kItmy, kEtmx, kEtmy, kMirrors };
+
+  // The fields leaving every port, at rest, and their response at s to the
+  // displacement of mirror `moved` (or none: −1).
+  Eigen::VectorXcd Solve(C s, int moved, Eigen::VectorXcd* e0) const {
+    const int n = ports_ * F();
+    Eigen::MatrixXcd m = Eigen::MatrixXcd::Zero(n, n), dm = Eigen::MatrixXcd::Zero(n, n);
+    Eigen::VectorXcd src = Eigen::VectorXcd::Zero(n);
+    src[Row(laser_, order_)] = std::sqrt(power_);
+    for (int j = 0; j < F(); ++j) {
+      const double k = 2 * M_PI * (kC / 1.064e-6 + freqs_[j]) / kC;
+      auto add = [&](int out, int in, C c, int mirror = -1, double lever = 0) {
+        const int q = partner_.count(in) ? partner_.at(in) : -1;
+        if (q < 0) return;
+        m(Row(out, j), Row(q, j)) += c;
+        if (mirror == moved && mirror >= 0) dm(Row(out, j), Row(q, j)) += C(0, -k * lever) * c;
+      };
+      auto space = [&](int a, int b, double len) {
+        const C d = std::polar(1.0, -2 * M_PI * freqs_[j] * len / kC) * std::exp(-s * len / kC);
+        add(a, b, d), add(b, a, d);
+      };
+      auto mirror = [&](int f, int b, double t, double loss, double offset, int id) {
+        const double r = std::sqrt(1 - t - loss), tt = std::sqrt(t);
+        add(f, f, r * std::polar(1.0, -2 * k * offset), id, 2);
+        add(b, b, -r * std::polar(1.0, 2 * k * offset), id, -2);
+        add(f, b, tt), add(b, f, tt);
+      };
+      mirror(prm_f_, prm_b_, 0.03, 0, 0, kPrm);
+      mirror(ix_f_, ix_b_, 0.014, 3e-5, 0, kItmx);
+      mirror(iy_f_, iy_b_, 0.014, 3e-5, 0, kItmy);
+      mirror(ex_f_, ex_b_, 5e-6, 3e-5, darm_offset_, kEtmx);
+      mirror(ey_f_, ey_b_, 5e-6, 3e-5, -darm_offset_, kEtmy);
+      const double r = std::sqrt(0.5), t = std::sqrt(0.5), c45 = std::cos(M_PI / 4);
+      add(bs_f1_, bs_f2_, r, kBs, 2 * c45), add(bs_f2_, bs_f1_, r, kBs, 2 * c45);
+      add(bs_b1_, bs_b2_, -r, kBs, -2 * c45), add(bs_b2_, bs_b1_, -r, kBs, -2 * c45);
+      add(bs_f1_, bs_b1_, t), add(bs_b1_, bs_f1_, t), add(bs_f2_, bs_b2_, t),
+          add(bs_b2_, bs_f2_, t);
+      space(prc_a_, prc_b_, 52.8), space(sx_a_, sx_b_, 4.89), space(sy_a_, sy_b_, 4.81);
+      space(ax_a_, ax_b_, arm_), space(ay_a_, ay_b_, arm_);
+      for (auto [a, b] : {std::pair{refl_in_, refl_out_}, {pop_in_, pop_out_}})
+        add(a, b, 1.0), add(b, a, 1.0);
+      add(eom_in_, eom_out_, 1.0);
+      // The modulator: component m feeds m + q with J_q(Γ).
+      for (int q = -order_; q <= order_; ++q) {
+        const int to = j + q;
+        if (to < 0 || to >= F()) continue;
+        const double jq =
+            std::cyl_bessel_j(double(std::abs(q)), depth_) * (q < 0 && q % 2 ? -1 : 1);
+        const int in = partner_.at(eom_in_);
+        m(Row(eom_out_, to), Row(in, j)) += jq;
+      }
+    }
+    const Eigen::MatrixXcd a = Eigen::MatrixXcd::Identity(n, n) - m;
+    if (s == C(0))
+      *e0 = a.partialPivLu().solve(src);
+    else
+      Solve(0, -1, e0);  // the fields at rest
+    if (moved < 0) return *e0;
+    return a.partialPivLu().solve(dm * *e0);
+  }
+
+  // The field entering a port (the partner's leaving field), component j.
+  C In(const Eigen::VectorXcd& e, int port, int j) const { return e[Row(partner_.at(port), j)]; }
+  double Power(const Eigen::VectorXcd& e, int port) const {
+    double p = 0;
+    for (int j = 0; j < F(); ++j) p += std::norm(In(e, port, j));
+    return p;
+  }
+  // Z = 2·Σ E_j·Ē_k over f_j − f_k = f_mod (phase 0): I + iQ.
+  C Beat(const Eigen::VectorXcd& e, int port) const {
+    C z = 0;
+    for (int j = 1; j < F(); ++j) z += In(e, port, j) * std::conj(In(e, port, j - 1));
+    return 2.0 * z;
+  }
+  // δP(s), δZ(s) and conj(δZ(s̄)) from the responses at s and s̄.
+  C DeltaPower(const Eigen::VectorXcd& e, const Eigen::VectorXcd& ds, const Eigen::VectorXcd& dc,
+               int port) const {
+    C v = 0;
+    for (int j = 0; j < F(); ++j)
+      v +=
+          std::conj(In(e, port, j)) * In(ds, port, j) + In(e, port, j) * std::conj(In(dc, port, j));
+    return v;
+  }
+  C DeltaI(const Eigen::VectorXcd& e, const Eigen::VectorXcd& ds, const Eigen::VectorXcd& dc,
+           int port, bool q) const {
+    C dz = 0, dzc = 0;
+    for (int j = 1; j < F(); ++j) {
+      dz += In(ds, port, j) * std::conj(In(e, port, j - 1)) +
+            In(e, port, j) * std::conj(In(dc, port, j - 1));
+      dzc += std::conj(In(dc, port, j)) * In(e, port, j - 1) +
+             std::conj(In(e, port, j)) * In(ds, port, j - 1);
+    }
+    return q ? (dz - dzc) / C(0, 1) : dz + dzc;  // 2·Re and 2·Im, Z = 2·Σ
+  }
+
+  int refl_in_, pop_in_, as_in_, trx_in_, try_in_;
+  int prm_f_, prm_b_, bs_f1_, bs_f2_, bs_b1_, bs_b2_, ix_f_, ix_b_, iy_f_, iy_b_, ex_f_, ex_b_,
+      ey_f_, ey_b_;
+
+ private:
+  int Port() { return ports_++; }
+  int F() const { return static_cast<int>(freqs_.size()); }
+  int Row(int port, int j) const { return port * F() + j; }
+
+  double arm_ = 3994.5, power_ = 1, depth_ = 0.3, darm_offset_ = 1e-11, f_mod_ = 0;
+  int order_ = 2;  // what accuracy 1e-6 keeps at Γ = 0.3
+  std::vector<double> freqs_;
+  int ports_ = 0;
+  int laser_, eom_in_, eom_out_, refl_out_, pop_out_, prc_a_, prc_b_, sx_a_, sx_b_, sy_a_, sy_b_,
+      ax_a_, ax_b_, ay_a_, ay_b_;
+  std::map<int, int> partner_;
+};
+
+const char* kPrfpmi = R"(<diagram name="p" rate="16384" duration="0.001">
+  <include file="interferometers.xml"/>
+  <block name="ifo" type="PRFPMI"/>
+</diagram>)";
+
+}  // namespace
+
+// The PRFPMI's static powers, RF signals and forces: the network's run
+// against the beam-level solution, to 1e-9.
+TEST(Optics, PrfpmiStaticFieldsAreTheFrequencyDomainSolution) {
+  const PrfpmiSolution sol;
+  Eigen::VectorXcd e;
+  sol.Solve(0, -1, &e);
+  Model m = BuildXml(kPrfpmi, Steps(3, 16384));
+  const std::vector<std::string> names = {"REFL_DC", "POP_DC", "AS_DC", "TRX",    "TRY",
+                                          "REFL_I",  "REFL_Q", "POP_I", "POP_Q",  "AS_I",
+                                          "AS_Q",    "F_prm",  "F_bs",  "F_itmx", "F_etmx"};
+  for (const std::string& n : names) AddProbes(m, {"ifo." + n});
+  const auto y = RunProbes(m);
+  auto force = [&](const std::vector<int>& front, const std::vector<int>& back, double along) {
+    double f = 0;
+    for (int p : front)
+      f += sol.Power(e, p) + [&] {
+        double t = 0;
+        for (int j = 0; j < 5; ++j) t += std::norm(e[p * 5 + j]);
+        return t;
+      }();
+    for (int p : back)
+      f -= sol.Power(e, p) + [&] {
+        double t = 0;
+        for (int j = 0; j < 5; ++j) t += std::norm(e[p * 5 + j]);
+        return t;
+      }();
+    return along * f / kC;
+  };
+  const std::map<std::string, double> expected = {
+      {"REFL_DC", sol.Power(e, sol.refl_in_)},
+      {"POP_DC", sol.Power(e, sol.pop_in_)},
+      {"AS_DC", sol.Power(e, sol.as_in_)},
+      {"TRX", sol.Power(e, sol.trx_in_)},
+      {"TRY", sol.Power(e, sol.try_in_)},
+      {"REFL_I", sol.Beat(e, sol.refl_in_).real()},
+      {"REFL_Q", sol.Beat(e, sol.refl_in_).imag()},
+      {"POP_I", sol.Beat(e, sol.pop_in_).real()},
+      {"POP_Q", sol.Beat(e, sol.pop_in_).imag()},
+      {"AS_I", sol.Beat(e, sol.as_in_).real()},
+      {"AS_Q", sol.Beat(e, sol.as_in_).imag()},
+      {"F_prm", force({sol.prm_f_}, {sol.prm_b_}, 1)},
+      {"F_bs", force({sol.bs_f1_, sol.bs_f2_}, {sol.bs_b1_, sol.bs_b2_}, std::cos(M_PI / 4))},
+      {"F_itmx", force({sol.ix_f_}, {sol.ix_b_}, 1)},
+      {"F_etmx", force({sol.ex_f_}, {sol.ex_b_}, 1)}};
+  // A recycling gain near 50, some 6.6 kW in each arm: the design works.
+  EXPECT_GT(expected.at("POP_DC"), 40);
+  EXPECT_GT(expected.at("TRX") / 5e-6, 5000);
+  // An RF signal is a sum of beats that nearly cancel (POP_Q: 1e-3 W of
+  // terms of 10 W): its precision is that of the terms, 2·Σ|E_j|·|E_{j−1}|.
+  auto terms = [&](int port) {
+    double t = 0;
+    for (int j = 1; j < 5; ++j)
+      t += 2 * std::abs(sol.In(e, port, j)) * std::abs(sol.In(e, port, j - 1));
+    return t;
+  };
+  const std::map<std::string, int> rf_port = {
+      {"REFL", sol.refl_in_}, {"POP", sol.pop_in_}, {"AS", sol.as_in_}};
+  for (const std::string& n : names) {
+    const double want = expected.at(n), got = y.at("ifo." + n).back();
+    const bool rf = n.find("_I") != std::string::npos || n.find("_Q") != std::string::npos;
+    const double scale = rf ? terms(rf_port.at(n.substr(0, n.find('_')))) : std::abs(want);
+    EXPECT_NEAR(got, want, 1e-9 * scale) << n;
+  }
+}
+
+// The optical gains of the length degrees of freedom (CARM, DARM, MICH,
+// PRCL) in the RF and DC signals, and their responses up to Nyquist: the
+// network's tf against the beam-level solution with every delay, to 1e-9
+// of each signal's largest response (3e-9 at 0.1 Hz, below).
+TEST(Optics, PrfpmiLengthSignalsAreTheFrequencyDomainSolution) {
+  const PrfpmiSolution sol;
+  ModelOptions o;
+  o.need_duration = false;
+  const Model m = BuildXml(kPrfpmi, o);
+  using M = PrfpmiSolution::Mirror;
+  struct Dof {
+    const char* name;
+    std::vector<std::pair<M, double>> mirrors;
+  };
+  // Each arm lengthens by x_itm + x_etm; MICH by the splitter's Y path.
+  const std::vector<Dof> dofs = {
+      {"CARM", {{M::kEtmx, 0.5}, {M::kEtmy, 0.5}}},
+      {"DARM", {{M::kEtmx, 1}, {M::kEtmy, -1}}},
+      {"MICH", {{M::kItmx, 1}, {M::kItmy, -1}}},
+      {"PRCL", {{M::kPrm, 1}}},
+  };
+  const char* inputs[] = {"ifo.x_prm",  "ifo.x_bs",   "ifo.x_itmx",
+                          "ifo.x_itmy", "ifo.x_etmx", "ifo.x_etmy"};
+  const std::vector<double> f = {0.1, 1, 10, 100, 1000, 4000, 8191.9};
+  struct Out {
+    const char* name;
+    int what;  // 0 P, 1 I, 2 Q
+    int port;
+  };
+  const std::vector<Out> outs = {{"ifo.REFL_I", 1, sol.refl_in_}, {"ifo.REFL_Q", 2, sol.refl_in_},
+                                 {"ifo.POP_I", 1, sol.pop_in_},   {"ifo.POP_Q", 2, sol.pop_in_},
+                                 {"ifo.AS_Q", 2, sol.as_in_},     {"ifo.AS_DC", 0, sol.as_in_},
+                                 {"ifo.TRX", 0, sol.trx_in_}};
+  // The solution's responses at s and s̄, per mirror and frequency.
+  Eigen::VectorXcd e;
+  sol.Solve(0, -1, &e);
+  std::map<std::pair<int, size_t>, std::pair<Eigen::VectorXcd, Eigen::VectorXcd>> responses;
+  auto response = [&](int mirror,
+                      size_t i) -> const std::pair<Eigen::VectorXcd, Eigen::VectorXcd>& {
+    auto it = responses.find({mirror, i});
+    if (it == responses.end()) {
+      const C s(0, 2 * M_PI * f[i]);
+      Eigen::VectorXcd rest;
+      Eigen::VectorXcd up = sol.Solve(s, mirror, &rest),
+                       down = sol.Solve(std::conj(s), mirror, &rest);
+      it = responses.emplace(std::make_pair(mirror, i), std::make_pair(up, down)).first;
+    }
+    return it->second;
+  };
+  std::map<std::string, std::vector<double>> error;
+  std::map<std::string, double> scale;
+  for (const Out& out : outs) error[out.name].assign(f.size(), 0.0);
+  for (const Out& out : outs)
+    for (const Dof& dof : dofs) {
+      SCOPED_TRACE(fmt::format("{} → {}", dof.name, out.name));
+      std::vector<C> net(f.size(), C(0)), want(f.size(), C(0));
+      ASSERT_TRUE(m.FindAnyOutput(out.name));
+      for (const auto& [mirror, weight] : dof.mirrors) {
+        ASSERT_FALSE(m.FindInputs(inputs[mirror]).empty());
+        const auto h =
+            FrequencyResponse(m, m.FindInputs(inputs[mirror]), *m.FindAnyOutput(out.name), f);
+        for (size_t i = 0; i < f.size(); ++i) {
+          const auto& [ds, dc] = response(mirror, i);
+          const C v = out.what == 0 ? sol.DeltaPower(e, ds, dc, out.port)
+                                    : sol.DeltaI(e, ds, dc, out.port, out.what == 2);
+          net[i] += weight * h[i];
+          want[i] += weight * v;
+        }
+      }
+      double peak = 0;
+      for (const C& v : want) peak = std::max(peak, std::abs(v));
+      EXPECT_GT(peak, 0);
+      for (size_t i = 0; i < f.size(); ++i)
+        error[out.name][i] = std::max(error[out.name][i], std::abs(net[i] - want[i]));
+      scale[out.name] = std::max(scale[out.name], peak);
+    }
+  // Each signal's error as a fraction of its largest response (over the
+  // degrees of freedom and frequencies): 1e-9 from 1 Hz up (measured at
+  // most 7e-10, and 1e-10 above 1 Hz); at 0.1 Hz, where CARM's response
+  // through the coupled cavities is largest (their conditioning ~1e7), 3e-9
+  // (measured 1.1e-9 in REFL_I, 2.2e-9 in POP_I): the rounding of either
+  // solution there.
+  for (const Out& out : outs)
+    for (size_t i = 0; i < f.size(); ++i)
+      EXPECT_LT(error[out.name][i], (f[i] >= 1 ? 1e-9 : 3e-9) * scale[out.name])
+          << out.name << " at " << f[i] << " Hz: " << error[out.name][i] / scale[out.name];
 }
 
 }  // namespace e2e::test

@@ -1,0 +1,133 @@
+<?xml version="1.0"?>
+<!-- Interferometers built from optical components (docs/optics.md,
+     "Interferometers from components").
+
+     PRFPMI: a power-recycled Fabry–Perot Michelson, LIGO-like. The laser's
+     light, phase-modulated at f_mod, passes the power-recycling mirror (PRM)
+     to the beam splitter (BS), which sends it through to the X arm and
+     reflects it to the Y arm; each arm is a Fabry–Perot cavity between an
+     input (ITM) and an end test mass (ETM). The arms' carrier resonates;
+     the recycling cavity (PRM to the ITMs, 57.65 m) resonates for the
+     carrier and for the sidebands, which the arms reflect (f_mod is an odd
+     multiple of half the arms' free spectral range). The Schnupp asymmetry
+     lx − ly lets the sidebands out of the dark port (AS). A static DARM
+     offset (ETMX +darm_offset, ETMY −darm_offset along their normals) lets
+     a little carrier out too: the DC readout of DARM.
+
+     Every mirror's x is along its normal from its front (reflecting) face
+     into it. The ITMs and ETMs face their arms, so each arm lengthens by
+     x_itm + x_etm: CARM = (Lx + Ly)/2, DARM = Lx − Ly. The PRM faces the BS
+     (+x lengthens the recycling cavity, PRCL); the BS's front faces the
+     PRM, and its x lengthens the round trip of the Y path, which it
+     reflects, by 2·x·cos 45° (MICH = lx − ly). The forces F are along the same normals: the light pushes each test mass
+     away from its arm.
+
+     Inputs   x_prm, x_bs, x_itmx, x_itmy, x_etmx, x_etmy  [m]
+              dnu [Hz]   the laser's frequency deviation
+     Outputs  REFL_I, REFL_Q, REFL_DC   the light reflected to the laser, at f_mod
+              POP_I, POP_Q, POP_DC      the recycling cavity's light (a pick-off)
+              AS_I, AS_Q, AS_DC         the dark port
+              TRX, TRY                  the power transmitted by each ETM  [W]
+              F_prm, F_bs, F_itmx, F_itmy, F_etmx, F_etmy  [N]
+-->
+<library name="interferometers">
+  <box name="PRFPMI">
+    <param name="power" value="1"/>                 <!-- W -->
+    <param name="L_arm" value="3994.5"/>            <!-- m -->
+    <param name="l_prm" value="52.8"/>              <!-- m, PRM to BS -->
+    <param name="lx" value="4.89"/>                 <!-- m, BS to ITMX -->
+    <param name="ly" value="4.81"/>                 <!-- m, BS to ITMY -->
+    <param name="f_mod" value="242.5*299792458/(2*L_arm)"/>  <!-- Hz, anti-resonant in the arms -->
+    <param name="mod_depth" value="0.3"/>           <!-- rad -->
+    <param name="mod_accuracy" value="1e-6"/>       <!-- the power left in the orders dropped -->
+    <param name="T_prm" value="0.03"/>
+    <param name="T_itm" value="0.014"/>
+    <param name="T_etm" value="5e-6"/>
+    <param name="loss" value="3e-5"/>               <!-- per test-mass reflection -->
+    <param name="darm_offset" value="1e-11"/>       <!-- m, for the DC readout -->
+    <param name="phase_refl" value="0"/>            <!-- deg -->
+    <param name="phase_pop" value="0"/>             <!-- deg -->
+    <param name="phase_as" value="0"/>              <!-- deg -->
+    <param name="substeps" value="16"/>             <!-- of the light per step (0: as its loops need) -->
+
+    <input name="x_prm"/> <input name="x_bs"/> <input name="x_itmx"/> <input name="x_itmy"/>
+    <input name="x_etmx"/> <input name="x_etmy"/> <input name="dnu"/>
+    <output name="REFL_I"/> <output name="REFL_Q"/> <output name="REFL_DC"/>
+    <output name="POP_I"/> <output name="POP_Q"/> <output name="POP_DC"/>
+    <output name="AS_I"/> <output name="AS_Q"/> <output name="AS_DC"/>
+    <output name="TRX"/> <output name="TRY"/>
+    <output name="F_prm"/> <output name="F_bs"/> <output name="F_itmx"/> <output name="F_itmy"/>
+    <output name="F_etmx"/> <output name="F_etmy"/>
+
+    <block name="laser" type="Laser">
+      <param name="power" value="power"/> <param name="substeps" value="substeps"/>
+    </block>
+    <block name="eom" type="Modulator">
+      <param name="f_mod" value="f_mod"/> <param name="depth" value="mod_depth"/>
+      <param name="accuracy" value="mod_accuracy"/>
+    </block>
+    <block name="refl" type="Photodiode">
+      <param name="f_demod" value="f_mod"/> <param name="phase" value="phase_refl"/>
+    </block>
+    <block name="prm" type="Mirror"><param name="T" value="T_prm"/></block>
+    <block name="pop" type="Photodiode">
+      <param name="f_demod" value="f_mod"/> <param name="phase" value="phase_pop"/>
+    </block>
+    <block name="prc" type="Space"><param name="length" value="l_prm"/></block>
+    <block name="bs" type="BeamSplitter"><param name="T" value="0.5"/></block>
+    <block name="sx" type="Space"><param name="length" value="lx"/></block>
+    <block name="sy" type="Space"><param name="length" value="ly"/></block>
+    <block name="itmx" type="Mirror"><param name="T" value="T_itm"/> <param name="loss" value="loss"/></block>
+    <block name="itmy" type="Mirror"><param name="T" value="T_itm"/> <param name="loss" value="loss"/></block>
+    <block name="armx" type="Space"><param name="length" value="L_arm"/></block>
+    <block name="army" type="Space"><param name="length" value="L_arm"/></block>
+    <block name="etmx" type="Mirror">
+      <param name="T" value="T_etm"/> <param name="loss" value="loss"/>
+      <param name="offset" value="darm_offset"/>
+    </block>
+    <block name="etmy" type="Mirror">
+      <param name="T" value="T_etm"/> <param name="loss" value="loss"/>
+      <param name="offset" value="-darm_offset"/>
+    </block>
+    <block name="as" type="Photodiode">
+      <param name="f_demod" value="f_mod"/> <param name="phase" value="phase_as"/>
+    </block>
+    <block name="trx" type="Photodiode"/>
+    <block name="try" type="Photodiode"/>
+
+    <!-- the light -->
+    <connect from="laser.out" to="eom.in"/>
+    <connect from="eom.out" to="refl.out"/>
+    <connect from="refl.in" to="prm.back"/>
+    <connect from="prm.front" to="pop.in"/>
+    <connect from="pop.out" to="prc.a"/>
+    <connect from="prc.b" to="bs.front1"/>
+    <connect from="bs.back1" to="sx.a"/>
+    <connect from="sx.b" to="itmx.back"/>
+    <connect from="itmx.front" to="armx.a"/>
+    <connect from="armx.b" to="etmx.front"/>
+    <connect from="etmx.back" to="trx.in"/>
+    <connect from="bs.front2" to="sy.a"/>
+    <connect from="sy.b" to="itmy.back"/>
+    <connect from="itmy.front" to="army.a"/>
+    <connect from="army.b" to="etmy.front"/>
+    <connect from="etmy.back" to="try.in"/>
+    <connect from="bs.back2" to="as.in"/>
+
+    <!-- the signals -->
+    <connect from="x_prm" to="prm.x"/> <connect from="x_bs" to="bs.x"/>
+    <connect from="x_itmx" to="itmx.x"/> <connect from="x_itmy" to="itmy.x"/>
+    <connect from="x_etmx" to="etmx.x"/> <connect from="x_etmy" to="etmy.x"/>
+    <connect from="dnu" to="laser.dnu"/>
+    <connect from="refl.I" to="REFL_I"/> <connect from="refl.Q" to="REFL_Q"/>
+    <connect from="refl.P" to="REFL_DC"/>
+    <connect from="pop.I" to="POP_I"/> <connect from="pop.Q" to="POP_Q"/>
+    <connect from="pop.P" to="POP_DC"/>
+    <connect from="as.I" to="AS_I"/> <connect from="as.Q" to="AS_Q"/>
+    <connect from="as.P" to="AS_DC"/>
+    <connect from="trx.P" to="TRX"/> <connect from="try.P" to="TRY"/>
+    <connect from="prm.F" to="F_prm"/> <connect from="bs.F" to="F_bs"/>
+    <connect from="itmx.F" to="F_itmx"/> <connect from="itmy.F" to="F_itmy"/>
+    <connect from="etmx.F" to="F_etmx"/> <connect from="etmy.F" to="F_etmy"/>
+  </box>
+</library>
