@@ -45,6 +45,11 @@
     <param name="T_etm" value="5e-6"/>
     <param name="loss" value="3e-5"/>               <!-- per test-mass reflection -->
     <param name="darm_offset" value="1e-11"/>       <!-- m, for the DC readout -->
+    <!-- Static displacements added to each optic's x (m): the operating
+         point moved (a static DOF offset, or optics that hang elsewhere). -->
+    <param name="offset_prm" value="0"/> <param name="offset_bs" value="0"/>
+    <param name="offset_itmx" value="0"/> <param name="offset_itmy" value="0"/>
+    <param name="offset_etmx" value="0"/> <param name="offset_etmy" value="0"/>
     <param name="phase_refl" value="0"/>            <!-- deg -->
     <param name="phase_pop" value="0"/>             <!-- deg -->
     <param name="phase_as" value="0"/>              <!-- deg -->
@@ -69,25 +74,35 @@
     <block name="refl" type="Photodiode">
       <param name="f_demod" value="f_mod"/> <param name="phase" value="phase_refl"/>
     </block>
-    <block name="prm" type="Mirror"><param name="T" value="T_prm"/></block>
+    <block name="prm" type="Mirror">
+      <param name="T" value="T_prm"/> <param name="offset" value="offset_prm"/>
+    </block>
     <block name="pop" type="Photodiode">
       <param name="f_demod" value="f_mod"/> <param name="phase" value="phase_pop"/>
     </block>
     <block name="prc" type="Space"><param name="length" value="l_prm"/></block>
-    <block name="bs" type="BeamSplitter"><param name="T" value="0.5"/></block>
+    <block name="bs" type="BeamSplitter">
+      <param name="T" value="0.5"/> <param name="offset" value="offset_bs"/>
+    </block>
     <block name="sx" type="Space"><param name="length" value="lx"/></block>
     <block name="sy" type="Space"><param name="length" value="ly"/></block>
-    <block name="itmx" type="Mirror"><param name="T" value="T_itm"/> <param name="loss" value="loss"/></block>
-    <block name="itmy" type="Mirror"><param name="T" value="T_itm"/> <param name="loss" value="loss"/></block>
+    <block name="itmx" type="Mirror">
+      <param name="T" value="T_itm"/> <param name="loss" value="loss"/>
+      <param name="offset" value="offset_itmx"/>
+    </block>
+    <block name="itmy" type="Mirror">
+      <param name="T" value="T_itm"/> <param name="loss" value="loss"/>
+      <param name="offset" value="offset_itmy"/>
+    </block>
     <block name="armx" type="Space"><param name="length" value="L_arm"/></block>
     <block name="army" type="Space"><param name="length" value="L_arm"/></block>
     <block name="etmx" type="Mirror">
       <param name="T" value="T_etm"/> <param name="loss" value="loss"/>
-      <param name="offset" value="darm_offset"/>
+      <param name="offset" value="darm_offset + offset_etmx"/>
     </block>
     <block name="etmy" type="Mirror">
       <param name="T" value="T_etm"/> <param name="loss" value="loss"/>
-      <param name="offset" value="-darm_offset"/>
+      <param name="offset" value="-darm_offset + offset_etmy"/>
     </block>
     <block name="as" type="Photodiode">
       <param name="f_demod" value="f_mod"/> <param name="phase" value="phase_as"/>
