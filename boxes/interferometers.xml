@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- Interferometers built from optical components (docs/optics.md,
-     "Interferometers from components").
+     "Interferometers from components"): Michelson (below) and PRFPMI.
 
      PRFPMI: a power-recycled Fabry–Perot Michelson, LIGO-like. The laser's
      light, phase-modulated at f_mod, passes the power-recycling mirror (PRM)
@@ -31,6 +31,59 @@
               F_prm, F_bs, F_itmx, F_itmy, F_etmx, F_etmy  [N]
 -->
 <library name="interferometers">
+  <!-- Michelson: a laser, phase-modulated at f_mod, split by a beam splitter
+       (transmitted to the X arm, reflected to the Y arm) between two end
+       mirrors; lx − ly is the Schnupp asymmetry that lets the sidebands out
+       of the dark port (AS). The mirrors' x is along their normals (away
+       from the splitter: +x lengthens the arm).
+       Inputs   x_bs, x_mx, x_my [m], dnu [Hz]
+       Outputs  AS_DC, AS_I, AS_Q     the dark port, at f_mod and phase
+                REFL_DC               the light back to the laser
+                F_bs, F_mx, F_my [N] -->
+  <box name="Michelson">
+    <param name="power" value="1"/>           <!-- W -->
+    <param name="lx" value="5.05"/>           <!-- m -->
+    <param name="ly" value="4.95"/>           <!-- m -->
+    <param name="f_mod" value="45e6"/>        <!-- Hz -->
+    <param name="mod_depth" value="0.3"/>     <!-- rad -->
+    <param name="T_bs" value="0.5"/>
+    <param name="T_mirror" value="1e-5"/>
+    <param name="phase" value="0"/>           <!-- deg, of AS_I and AS_Q -->
+
+    <input name="x_bs"/> <input name="x_mx"/> <input name="x_my"/> <input name="dnu"/>
+    <output name="AS_DC"/> <output name="AS_I"/> <output name="AS_Q"/> <output name="REFL_DC"/>
+    <output name="F_bs"/> <output name="F_mx"/> <output name="F_my"/>
+
+    <block name="laser" type="Laser"><param name="power" value="power"/></block>
+    <block name="eom" type="Modulator">
+      <param name="f_mod" value="f_mod"/> <param name="depth" value="mod_depth"/>
+    </block>
+    <block name="refl" type="Photodiode"/>
+    <block name="bs" type="BeamSplitter"><param name="T" value="T_bs"/></block>
+    <block name="sx" type="Space"><param name="length" value="lx"/></block>
+    <block name="sy" type="Space"><param name="length" value="ly"/></block>
+    <block name="mx" type="Mirror"><param name="T" value="T_mirror"/></block>
+    <block name="my" type="Mirror"><param name="T" value="T_mirror"/></block>
+    <block name="as" type="Photodiode">
+      <param name="f_demod" value="f_mod"/> <param name="phase" value="phase"/>
+    </block>
+
+    <connect from="laser.out" to="eom.in"/>
+    <connect from="eom.out" to="refl.out"/>
+    <connect from="refl.in" to="bs.front1"/>
+    <connect from="bs.back1" to="sx.a"/>
+    <connect from="sx.b" to="mx.front"/>
+    <connect from="bs.front2" to="sy.a"/>
+    <connect from="sy.b" to="my.front"/>
+    <connect from="bs.back2" to="as.in"/>
+
+    <connect from="x_bs" to="bs.x"/> <connect from="x_mx" to="mx.x"/>
+    <connect from="x_my" to="my.x"/> <connect from="dnu" to="laser.dnu"/>
+    <connect from="as.P" to="AS_DC"/> <connect from="as.I" to="AS_I"/>
+    <connect from="as.Q" to="AS_Q"/> <connect from="refl.P" to="REFL_DC"/>
+    <connect from="bs.F" to="F_bs"/> <connect from="mx.F" to="F_mx"/> <connect from="my.F" to="F_my"/>
+  </box>
+
   <box name="PRFPMI">
     <param name="power" value="1"/>                 <!-- W -->
     <param name="L_arm" value="3994.5"/>            <!-- m -->

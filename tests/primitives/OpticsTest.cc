@@ -267,6 +267,32 @@ TEST(Optics, MichelsonStaticFieldsAreTheClosedForm) {
   EXPECT_NEAR(y.at("Q2").back(), z2.imag(), 1e-9 * scale2);
 }
 
+// The Michelson of the box library is the same closed form: its defaults
+// (1 W, 45 MHz of depth 0.3, 5.05 m and 4.95 m, mirrors of T = 1e-5), the
+// end mirrors held off the dark fringe by constant positions.
+TEST(Optics, MichelsonBoxIsTheClosedForm) {
+  Michelson mi;
+  mi.power = 1, mi.depth = 0.3, mi.tmx = mi.tmy = 1e-5, mi.dx = mi.dy = 0;
+  const double xmx = 1e-10, xmy = -3e-11;
+  Model m = BuildXml(
+      "<diagram name=\"m\" rate=\"16384\" duration=\"0.001\">"
+      "<include file=\"interferometers.xml\"/><block name=\"ifo\" type=\"Michelson\"/>" +
+          Block("cx", "Constant", {{"value", Num(xmx)}}) +
+          Block("cy", "Constant", {{"value", Num(xmy)}}) +
+          Block("zero", "Constant", {{"value", "0"}}) + Link("cx.out", "ifo.x_mx") +
+          Link("cy.out", "ifo.x_my") + Link("zero.out", "ifo.x_bs") + Link("zero.out", "ifo.dnu") +
+          "<probe name=\"P\" signal=\"ifo.AS_DC\"/><probe name=\"I\" signal=\"ifo.AS_I\"/>"
+          "<probe name=\"Q\" signal=\"ifo.AS_Q\"/></diagram>",
+      Steps(3, 16384));
+  const auto y = RunProbes(m);
+  const double p = mi.Power(xmx, xmy);
+  const C z = mi.Demod(1, 0, xmx, xmy);
+  EXPECT_GT(p, 1e-6);
+  EXPECT_NEAR(y.at("P").back() / p, 1, 1e-9);
+  EXPECT_NEAR(y.at("I").back(), z.real(), 1e-9 * std::abs(z));
+  EXPECT_NEAR(y.at("Q").back(), z.imag(), 1e-9 * std::abs(z));
+}
+
 // DARM (the arms' difference) to the dark port's signals: the static gain
 // times the light's delay from the end mirror to the splitter, at every
 // frequency up to Nyquist (tf); and in a run, the mirror moving linearly,
