@@ -997,10 +997,11 @@ class Builder {
     const int given = d_.members[source_].part->substeps;
     if (given > 0) {
       if (given < d_.p)
-        throw DiagramError(Fb(source_).where,
-                           fmt::format("substeps = {} is fewer than the {} the light's stored paths "
-                                       "need (six grid points on the shortest, {:.6g} s)",
-                                       given, d_.p, shortest));
+        throw DiagramError(
+            Fb(source_).where,
+            fmt::format("substeps = {} is fewer than the {} the light's stored paths "
+                        "need (six grid points on the shortest, {:.6g} s)",
+                        given, d_.p, shortest));
       d_.p = given;
       return;
     }
