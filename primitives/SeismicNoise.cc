@@ -9,13 +9,21 @@
 // feedthrough; memory and cost per step are fixed. The shaping filter's
 // state is the block's state (sec1.x1, …), the generator its words; being a
 // source, it is not part of a linearization.
+//
+// origin="start" gives the motion from where the ground is at t = 0 (out − out(0),
+// the state `origin` holding out(0)): what a suspension hung at rest at t = 0
+// sees. The default, "mean", is the motion about the ground's mean position,
+// whose value at t = 0 is of the order of the whole record's rms (micrometres
+// for NLNM with fmin = 1e-3 Hz) — a step no lock survives.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <optional>
+#include <vector>
 
 #include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
@@ -32,11 +40,12 @@ namespace e2e {
 
 namespace {
 
-Signature NoiseSignature(size_t sections) {
+Signature NoiseSignature(size_t sections, bool from_start) {
   Signature s;
   s.Out("out", "m", Through::None);
   for (size_t j = 0; j < sections; ++j)
     s.State("sec" + std::to_string(j + 1) + ".x1").State("sec" + std::to_string(j + 1) + ".x2");
+  if (from_start) s.State("origin");
   return s.Words(kGaussianWords).Scratch(static_cast<int>(sections)).Noise();
 }
 
@@ -49,10 +58,12 @@ std::vector<double> SectionConstants(const Cascade& c) {
 // Constants: the shaping filter's sections.
 class SeismicNoise final : public Bodied<SeismicNoise> {
  public:
-  SeismicNoise(const ShapingFilter& filter, std::uint64_t seed)
-      : Bodied(NoiseSignature(filter.cascade.sections.size()), SectionConstants(filter.cascade)),
+  SeismicNoise(const ShapingFilter& filter, std::uint64_t seed, bool from_start)
+      : Bodied(NoiseSignature(filter.cascade.sections.size(), from_start),
+               SectionConstants(filter.cascade)),
         cascade_(filter.cascade),
         count_(static_cast<int>(filter.cascade.sections.size())),
+        from_start_(from_start),
         seed_(seed),
         root_(std::make_shared<const std::vector<double>>(StationaryStateRoot(filter.cascade))) {}
   // The generator seeded, and the filter's state drawn from its stationary
@@ -67,18 +78,27 @@ class SeismicNoise final : public Bodied<SeismicNoise> {
       for (size_t c = 0; c < n; ++c) v += (*root_)[c * n + r] * draw[c];
       f.x[r] = v;
     }
+    if (!from_start_) return;
+    // out(0): the first step's white sample drawn from a copy of the generator.
+    std::uint64_t words[kGaussianWords];
+    std::copy(f.words, f.words + kGaussianWords, words);
+    const double first = NextGaussian(words);
+    std::vector<double> x(f.x, f.x + n), noted(count_);
+    f.x[n] = RunSections(cascade_.sections.data(), count_, first, x.data(), noted.data());
   }
   // Output draws the step's white sample; Update advances the filter by it.
   template <class E>
   E2E_INLINE void Out(E& e) const {
     const auto n = NextGaussianOf<typename E::T, typename E::U>(WordsOf<E>{e, 0});
-    e.out(0, CascadeOf<kOutput>(e, 0, 0, 0, count_, n));
+    const auto y = CascadeOf<kOutput>(e, 0, 0, 0, count_, n);
+    e.out(0, from_start_ ? y - e.x(2 * count_) : y);
   }
   template <class E>
   E2E_INLINE void Next(E& e) const {
     CascadeOf<kCommit>(e, 0, 0, 0, count_, typename E::T{});
+    if (from_start_) e.set_x(2 * count_, e.x(2 * count_));
   }
-  std::vector<long> Structure() const { return {count_}; }
+  std::vector<long> Structure() const { return {count_, from_start_}; }
   // The shaping filter driven by unit white samples: |H(f)|·√(2/rate).
   bool NoiseAsd(int, double f, double rate, double* asd) const override {
     *asd = std::abs(cascade_.Response(f, rate)) * std::sqrt(2 / rate);
@@ -88,6 +108,7 @@ class SeismicNoise final : public Bodied<SeismicNoise> {
  private:
   Cascade cascade_;
   int count_;
+  bool from_start_;
   std::uint64_t seed_;
   std::shared_ptr<const std::vector<double>> root_;
 };
@@ -142,6 +163,9 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
                      fmt::format("fmin must be between 0 and rate/8 ({:g} Hz)", c.rate / 8));
   const long seed = p.Integer("seed");
   if (seed < 0) throw ParamError("seed", "seed must not be negative");
+  const std::string& origin = p.Text("origin");
+  if (origin != "mean" && origin != "start")
+    throw ParamError("origin", "origin must be \"mean\" or \"start\", not \"" + origin + "\"");
   // Designs take up to a second; a diagram often uses one target many times.
   static std::mutex mutex;
   static std::map<std::string, ShapingFilter> cache;
@@ -172,7 +196,8 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
     }
     filter = it->second;
   }
-  return std::make_unique<SeismicNoise>(filter, static_cast<std::uint64_t>(seed));
+  return std::make_unique<SeismicNoise>(filter, static_cast<std::uint64_t>(seed),
+                                        origin == "start");
 }
 
 }  // namespace
@@ -185,7 +210,10 @@ extern const PrimitiveType kSeismicNoise{
      Text("model", "", "NLNM or NHNM: Peterson's low/high noise models, in displacement"),
      Num("scale", "1", "", "multiplies the target ASD"),
      Int("seed", "0", "mixed with the run's seed and the block's path into its stream"),
-     Num("fmin", "1e-3", "Hz", "below fmin the target is held flat")},
+     Num("fmin", "1e-3", "Hz", "below fmin the target is held flat"),
+     Text("origin", "mean",
+          "mean (motion about the mean position) or start (from the position at t = 0: out(0) = "
+          "0)")},
     Build,
     {{"model", "NLNM"}}};
 

@@ -107,6 +107,30 @@ TEST(SeismicNoise, IsStationaryFromTheFirstStep) {
   EXPECT_NEAR(first / var, 1.0, 0.25);  // 300 samples: ±8 % standard error
 }
 
+// origin="start": the same motion, less where it starts — out(0) = 0, and
+// out − out(0) of the default run at every step (the same stream, the
+// constant exact to rounding of the one subtraction); a suspension hung at
+// rest at t = 0 sees no step. Any other origin is refused at its line.
+TEST(SeismicNoise, FromTheStartIsTheMotionLessItsFirstValue) {
+  const std::map<std::string, std::string> mean{{"model", "NLNM"}, {"seed", "3"}};
+  std::map<std::string, std::string> start = mean;
+  start["origin"] = "start";
+  const auto x = Noise(mean, 2048, 20), y = Noise(start, 2048, 20);
+  ASSERT_EQ(x.size(), y.size());
+  EXPECT_EQ(y[0], 0.0);
+  EXPECT_GT(std::fabs(x[0]), 1e-9);  // micrometres about the mean: a step no lock survives
+  for (size_t k = 0; k < x.size(); ++k)
+    ASSERT_NEAR(y[k], x[k] - x[0], 1e-15 * std::fabs(x[0])) << k;
+  const std::string path = WriteTemp("origin.xml", R"(<diagram name="s" rate="512" duration="1">
+  <block name="g" type="SeismicNoise"><param name="model" value="NLNM"/>
+    <param name="origin" value="zero"/></block>
+  <probe name="g" signal="g.out"/></diagram>)");
+  const CliResult r = RunCli("run " + path + " -o " + TempDir() + "/o.csv");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("origin.xml:3: error"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\"mean\" or \"start\""), std::string::npos) << r.err;
+}
+
 TEST(SeismicNoise, MemoryStaysFlatOverALongRun) {
   Model m = BuildXml(R"(<diagram name="s" rate="16384" duration="1000">
       <block name="n" type="SeismicNoise"><param name="model" value="NLNM"/></block></diagram>)");
