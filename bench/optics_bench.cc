@@ -1,6 +1,8 @@
 // Optical networks (docs/optics.md, "Interferometers from components") on
 // one core at 16384 Hz: the PRFPMI of boxes/interferometers.xml alone, its
-// end mirrors swinging by picometres; and a 4 km arm made of components
+// end mirrors swinging by picometres; examples/prfpmi_lock.xml, the same
+// interferometer on its six suspensions and seismic ground with its four
+// length loops closed (its probes not recorded); and a 4 km arm made of components
 // beside the same arm as one FabryPerot (the numbers of examples/
 // cavity_sweep.xml). Reports the time per step and the real-time factor
 // (simulated seconds per second, printed "/s").
@@ -13,15 +15,18 @@
 
 namespace {
 
-void Run(benchmark::State& state, const char* xml) {
+void Run(benchmark::State& state, const e2e::Diagram& diagram) {
   e2e::ModelOptions options;
   options.duration = 1e6;  // the run is as long as the benchmark wants
-  e2e::Model model = e2e::BuildModel(e2e::LoadDiagramText(xml, E2ESIM_SOURCE_DIR "/bench/x.xml"),
-                                     "bench", e2e::StandardPrimitives(), options);
+  e2e::Model model = e2e::BuildModel(diagram, "bench", e2e::StandardPrimitives(), options);
   e2e::Simulator sim(model);
   for (auto _ : state) sim.Step();
   state.counters["real_time_factor"] = benchmark::Counter(
       static_cast<double>(state.iterations()) / model.rate, benchmark::Counter::kIsRate);
+}
+
+void Run(benchmark::State& state, const char* xml) {
+  Run(state, e2e::LoadDiagramText(xml, E2ESIM_SOURCE_DIR "/bench/x.xml"));
 }
 
 void BM_Prfpmi(benchmark::State& state) {
@@ -33,6 +38,11 @@ void BM_Prfpmi(benchmark::State& state) {
     <connect from="swing.out" to="ifo.x_etmx"/></diagram>)");
 }
 BENCHMARK(BM_Prfpmi)->MinTime(3);
+
+void BM_PrfpmiLocked(benchmark::State& state) {
+  Run(state, e2e::LoadDiagram(E2ESIM_SOURCE_DIR "/examples/prfpmi_lock.xml"));
+}
+BENCHMARK(BM_PrfpmiLocked)->MinTime(5);
 
 void BM_ArmOfComponents(benchmark::State& state) {
   Run(state, R"(<diagram name="a" rate="16384">

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/analysis/Linearize.h"
+#include "engine/analysis/Loop.h"
 #include "engine/io/Csv.h"
 #include "primitives/support/FilterDesign.h"
 #include "tests/Harness.h"
@@ -117,6 +118,88 @@ TEST(Examples, ArmLockAcquiresAndHolds) {
   EXPECT_LT(phase[u], 40);
 }
 
+// A parameter's value as a diagram file writes it: <param name="NAME" value="…"/>.
+double ParamIn(const std::string& xml, const std::string& name) {
+  std::ifstream in(xml);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string key = "<param name=\"" + name + "\" value=\"";
+  const auto at = text.str().find(key);
+  if (at == std::string::npos) ADD_FAILURE() << name << " not in " << xml;
+  return at == std::string::npos ? NAN : std::stod(text.str().substr(at + key.size()));
+}
+
+// examples/prfpmi_lock.xml: the PRFPMI on its suspensions and NLNM ground,
+// its four length loops closed. The constants it holds are the light's at
+// its operating point; each loop has the unity gain and margin its comment
+// states, and the whole closed loop is stable; run for 4 s, the lock holds:
+// the arms' and the recycling cavity's powers within 2% of the operating
+// point's (the DC readout's carrier, leaving through the dark port as DARM
+// moves, changes the recycling gain by up to 1.5%), the dark port's power
+// within 40% of P_as (DARM within a fifth of its 10 pm offset).
+TEST(Examples, PrfpmiHoldsItsLockOnSeismicGround) {
+  const std::string xml = E2ESIM_EXAMPLES "/prfpmi_lock.xml";
+  ModelOptions o;
+  o.need_duration = false;
+  struct Crossing {
+    const char* at;
+    double lowest, highest, margin;
+  };
+  for (const Crossing& c : {Crossing{"darm.in", 35, 45, 50}, Crossing{"carm.in", 450, 550, 60},
+                            Crossing{"prcl.in", 32, 42, 30}, Crossing{"mich.in", 38, 48, 30}}) {
+    Model m = LoadModel(xml, StandardPrimitives(), o);
+    const LoopPoint p = OpenLoopAt(m, c.at);
+    const LoopMargins g = Margins(m, p, c.lowest, c.highest, 4);
+    ASSERT_EQ(g.unity_gain.size(), 1u) << c.at;
+    EXPECT_GT(g.unity_gain[0].f_hz, c.lowest) << c.at;
+    EXPECT_LT(g.unity_gain[0].f_hz, c.highest) << c.at;
+    EXPECT_GT(g.unity_gain[0].margin, c.margin) << c.at;
+  }
+  EXPECT_EQ(Stability(Eigenvalues(Linearize(LoadModel(xml, StandardPrimitives(), o), {}, {}))),
+            Eigenvalue::kStable);
+
+  const std::string out = TempDir() + "/prfpmi.csv";
+  ASSERT_EQ(RunCli("run " + xml +
+                   " --quiet --duration 4 --probe ifo.F_prm ifo.F_bs ifo.F_itmx ifo.F_itmy "
+                   "ifo.F_etmx ifo.F_etmy -o " +
+                   out)
+                .status,
+            0);
+  const CsvTable t = ReadCsv(out, true);
+  const auto& time = t.columns[0];
+  auto at0 = [&](const char* name) { return t.columns[t.Find(name)][0]; };
+  for (const auto& [probe, param] :
+       std::vector<std::pair<const char*, const char*>>{{"ifo.F_prm", "F_prm"},
+                                                        {"ifo.F_bs", "F_bs"},
+                                                        {"ifo.F_itmx", "F_itm"},
+                                                        {"ifo.F_itmy", "F_itm"},
+                                                        {"ifo.F_etmx", "F_etm"},
+                                                        {"ifo.F_etmy", "F_etm"},
+                                                        {"AS_DC", "P_as"}})
+    EXPECT_NEAR(at0(probe), ParamIn(xml, param), 1e-7 * at0(probe)) << probe;
+  const double p_as = ParamIn(xml, "P_as");
+  size_t rows = 0;
+  for (const char* name : {"TRX", "TRY", "POP_DC", "AS_DC"}) {
+    const auto& v = t.columns[t.Find(name)];
+    const double start = v[0];
+    double lowest = INFINITY, highest = -INFINITY;
+    rows = 0;
+    for (size_t k = 0; k < v.size(); ++k) {
+      if (time[k] < 0.5 || std::isnan(v[k])) continue;  // the probes' every="16"
+      lowest = std::min(lowest, v[k]);
+      highest = std::max(highest, v[k]);
+      ++rows;
+    }
+    if (std::string(name) == "AS_DC") {
+      EXPECT_GT(lowest, 0.6 * p_as);
+      EXPECT_LT(highest, 1.4 * p_as);
+    } else {
+      EXPECT_GT(lowest, 0.98 * start) << name;
+      EXPECT_LT(highest, 1.02 * start) << name;
+    }
+  }
+  EXPECT_GT(rows, 3.4 * 1024);
+}
 }  // namespace e2e::test
 
 namespace e2e::test {
