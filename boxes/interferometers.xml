@@ -106,6 +106,7 @@
     <param name="phase_refl" value="0"/>            <!-- deg -->
     <param name="phase_pop" value="0"/>             <!-- deg -->
     <param name="phase_as" value="0"/>              <!-- deg -->
+    <param name="shot_noise" value="0"/>           <!-- 1: every photodiode's shot noise -->
     <param name="substeps" value="16"/>             <!-- of the light per step (0: as its loops need) -->
 
     <input name="x_prm"/> <input name="x_bs"/> <input name="x_itmx"/> <input name="x_itmy"/>
@@ -126,12 +127,14 @@
     </block>
     <block name="refl" type="Photodiode">
       <param name="f_demod" value="f_mod"/> <param name="phase" value="phase_refl"/>
+      <param name="shot_noise" value="shot_noise"/>
     </block>
     <block name="prm" type="Mirror">
       <param name="T" value="T_prm"/> <param name="offset" value="offset_prm"/>
     </block>
     <block name="pop" type="Photodiode">
       <param name="f_demod" value="f_mod"/> <param name="phase" value="phase_pop"/>
+      <param name="shot_noise" value="shot_noise"/>
     </block>
     <block name="prc" type="Space"><param name="length" value="l_prm"/></block>
     <block name="bs" type="BeamSplitter">
@@ -159,9 +162,10 @@
     </block>
     <block name="as" type="Photodiode">
       <param name="f_demod" value="f_mod"/> <param name="phase" value="phase_as"/>
+      <param name="shot_noise" value="shot_noise"/>
     </block>
-    <block name="trx" type="Photodiode"/>
-    <block name="try" type="Photodiode"/>
+    <block name="trx" type="Photodiode"><param name="shot_noise" value="shot_noise"/></block>
+    <block name="try" type="Photodiode"><param name="shot_noise" value="shot_noise"/></block>
 
     <!-- the light -->
     <connect from="laser.out" to="eom.in"/>

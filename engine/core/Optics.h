@@ -20,10 +20,14 @@
 #pragma once
 
 #include <complex>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace e2e {
+
+class Block;
 
 // Light entering optical port `from` leaves at port `to`, multiplied by
 // `amplitude` (and by the displacement's phase if `input` ≥ 0; and mixed
@@ -46,6 +50,14 @@ struct OpticalReading {
   int port = 0;
   double f_demod = 0;  // Hz, a difference of two of the network's frequencies
   double phase = 0;    // rad: I + iQ = 2·Σ E_j·Ē_k·e^{−i·phase} over f_j − f_k = f_demod
+  // kPower, kDemod*: shot noise, or none (noise < 0). The component's input
+  // `noise` carries unit white Gaussian samples n (from its noise source,
+  // OpticalPart::noise_source); the reading adds √(variance·h·ν·P·rate)·n,
+  // P the power it reads at that step: a one-sided density 2·variance·h·ν·P
+  // (1 for the power, 2 for a demodulated signal, whose mixer folds the
+  // noise at f_demod ± f onto f).
+  int noise = -1;
+  double variance = 1;
   // kForce: Σ weight·P/c over the terms, P the power entering (`entering`)
   // or leaving port `port`.
   struct Term {
@@ -76,6 +88,11 @@ struct OpticalPart {
   double f_mod = 0;
   std::vector<double> bessel;
   std::vector<OpticalReading> readings;
+  // The source of the readings' shot noise: a block whose output k drives
+  // the component's input noise_inputs[k] (added to the model beside the
+  // network, named after the component, "<component>.shot").
+  std::function<std::unique_ptr<Block>()> noise_source;
+  std::vector<int> noise_inputs;
 };
 
 }  // namespace e2e

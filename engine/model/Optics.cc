@@ -22,6 +22,7 @@ namespace e2e {
 namespace {
 
 constexpr double kC = 299792458.0;
+constexpr double kPlanck = 6.62607015e-34;  // J·s
 using C = std::complex<double>;
 using Mat = Eigen::MatrixXcd;
 using Vec = Eigen::VectorXcd;
@@ -104,6 +105,8 @@ struct Reading {
   std::vector<std::pair<int, int>> pairs;     // (j, k) with f_j − f_k = f_demod
   C demod = 1;                                // e^{−i·phase}
   std::vector<std::pair<int, double>> terms;  // force: (needed beam, weight/c)
+  int noise = -1;                             // the network input of its shot noise, or −1
+  double variance = 1;                        // in units of h·ν·P·rate
 };
 
 struct Design {
@@ -134,7 +137,8 @@ struct Design {
   std::vector<int> needed_stored;              // per needed: its stored index or −1
   std::vector<std::vector<CompiledPath>> out;  // per needed beam not stored
   std::vector<Reading> readings;
-  std::vector<int> reads;  // the inputs the outputs read directly
+  std::vector<char> noise_input;  // per input: shot noise's unit samples
+  std::vector<int> reads;         // the inputs the outputs read directly
   int nu = 0, ny = 0;
   std::string describe;
 };
@@ -227,7 +231,8 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
       }
       ++o;
     }
-    for (const Reading& r : d.readings) f.out[r.output] = Value(r, beams);
+    for (const Reading& r : d.readings)
+      f.out[r.output] = Value(r, beams) + (r.noise < 0 ? 0.0 : Shot(r, beams) * *f.in[r.noise]);
   }
 
   void Update(const Frame& f, Tick) const override {
@@ -259,6 +264,14 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
     const C s(0, 2 * M_PI * freq);
     g->assign(static_cast<size_t>(d.ny) * d.nu, C(0));
     for (int m = 0; m < d.nu; ++m) {
+      if (d.noise_input[m]) {
+        // Shot noise's samples enter at once, scaled by the steady power.
+        std::vector<std::vector<C>> steady(b0.size());
+        for (size_t q = 0; q < b0.size(); ++q) steady[q].assign(b0[q].data(), b0[q].data() + f_);
+        for (const Reading& r : d.readings)
+          if (r.noise == m) (*g)[static_cast<size_t>(r.output) * d.nu + m] = Shot(r, steady);
+        continue;
+      }
       const std::vector<Vec> ds = Perturbed(u0, s0, m, s), dc = Perturbed(u0, s0, m, std::conj(s));
       for (const Reading& r : d.readings) {
         auto dpow = [&](int q) {
@@ -425,6 +438,15 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
       }
     }
     for (int j = 0; j < f_; ++j) out[j] *= turn;
+  }
+
+  // The shot noise's standard deviation per sample for reading r:
+  // √(variance·h·ν·P·rate), P the power of the beam it reads.
+  double Shot(const Reading& r, const std::vector<std::vector<C>>& beams) const {
+    double p = 0;
+    for (const C& e : beams[r.beam]) p += std::norm(e);
+    const double hnu = kPlanck * kC * d_->k0 / (2 * M_PI);
+    return std::sqrt(r.variance * hnu * std::max(p, 0.0) * d_->rate);
   }
 
   double Value(const Reading& r, const std::vector<std::vector<C>>& beams) const {
@@ -706,6 +728,9 @@ class Builder {
       y += static_cast<int>(Blk(static_cast<int>(e)).outputs().size());
     }
     d_.nu = u, d_.ny = y;
+    d_.noise_input.assign(u, 0);
+    for (const Member& mem : d_.members)
+      for (int i : mem.part->noise_inputs) d_.noise_input[mem.u0 + i] = 1;
     const Member& src = d_.members[source_];
     if (src.part->dnu_input >= 0) d_.dnu = src.u0 + src.part->dnu_input;
     if (src.part->intensity_input >= 0) d_.intensity = src.u0 + src.part->intensity_input;
@@ -1039,6 +1064,10 @@ class Builder {
         Reading out;
         out.what = r.what;
         out.output = mem.y0 + r.output;
+        if (r.noise >= 0) {
+          out.noise = mem.u0 + r.noise;
+          out.variance = r.variance;
+        }
         if (r.what == OpticalReading::What::kForce) {
           for (const OpticalReading::Term& t : r.terms) {
             const int beam = t.entering ? mem.partner[t.port] : mem.beam[t.port];
@@ -1219,6 +1248,11 @@ class Builder {
         fb.driver_where.push_back(mb.driver_where[i]);
       }
     }
+    // The outputs read the shot noise's samples at once, too.
+    for (int m = 0; m < d_.nu; ++m)
+      if (d_.noise_input[m] && !std::count(d_.reads.begin(), d_.reads.end(), m))
+        d_.reads.push_back(m);
+    std::sort(d_.reads.begin(), d_.reads.end());
     for (size_t e = 0; e < d_.members.size(); ++e)
       for (const PortSpec& o : Blk(static_cast<int>(e)).outputs())
         s.Out(d_.members[e].name + "." + o.name, o.unit, d_.reads);
@@ -1273,6 +1307,29 @@ class Builder {
 }  // namespace
 
 void FormOpticalNetworks(Model& model, const std::vector<OpticalLink>& links) {
+  // Each component's noise source (a photodiode's shot noise), beside it:
+  // its outputs drive the component's noise inputs.
+  for (size_t b = 0, before = model.blocks.size(); b < before; ++b) {
+    const OpticalPart* part = model.blocks[b].block->Optics();
+    if (!part || !part->noise_source) continue;
+    const int at = static_cast<int>(model.blocks.size());
+    FlatBlock& fb = model.blocks[b];
+    for (size_t k = 0; k < part->noise_inputs.size(); ++k) {
+      const int i = part->noise_inputs[k];
+      if (fb.drivers[i].connected())
+        throw DiagramError(fb.driver_where[i], "'" + fb.path + "." + fb.block->inputs()[i].name +
+                                                   "' carries the photodiode's own shot noise: "
+                                                   "connect nothing to it");
+      fb.drivers[i] = SignalRef{at, static_cast<int>(k)};
+    }
+    FlatBlock source;
+    source.path = fb.path + ".shot";
+    source.type = "ShotNoise";
+    source.where = fb.where;
+    source.period = fb.period;
+    source.block = part->noise_source();
+    model.blocks.push_back(std::move(source));
+  }
   const int n = static_cast<int>(model.blocks.size());
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);

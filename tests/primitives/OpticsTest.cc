@@ -7,11 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <map>
 #include <string>
 
+#include "engine/analysis/Budget.h"
 #include "engine/analysis/Linearize.h"
 #include "tests/Harness.h"
 
@@ -376,6 +378,57 @@ TEST(Optics, RadiationPressureIsTheMomentumBalance) {
   }
 }
 
+// Shot noise (Photodiode shot_noise="1"): white, of one-sided density
+// 2·h·ν·P on P and 4·h·ν·P on I and on Q, the three independent — measured
+// over 65536 steps (each standard deviation to 2%, its estimate's error
+// 0.3%), and `budget` gives each density exactly. Without it, P is exact.
+TEST(Optics, ShotNoiseIsTheLightsQuantumNoise) {
+  const double rate = 16384, hnu = 6.62607015e-34 * kC / 1064e-9;
+  for (const char* shot : {"0", "1"}) {
+    const std::string xml =
+        "<diagram name=\"s\" rate=\"16384\">" + Block("laser", "Laser", {{"power", "2"}}) +
+        Block("eom", "Modulator", {{"f_mod", "9e6"}, {"depth", "0.3"}, {"order", "1"}}) +
+        Block("pd", "Photodiode", {{"f_demod", "9e6"}, {"shot_noise", shot}}) +
+        Link("laser.out", "eom.in") + Link("eom.out", "pd.in") +
+        "<probe name=\"P\" signal=\"pd.P\"/><probe name=\"I\" signal=\"pd.I\"/>"
+        "<probe name=\"Q\" signal=\"pd.Q\"/></diagram>";
+    Model m = BuildXml(xml, Steps(65536, rate));
+    const auto runs = RunProbes(m);
+    const auto &p = runs.at("P"), &i = runs.at("I"), &q = runs.at("Q");
+    const double mean = 2 * (std::pow(std::cyl_bessel_j(0.0, 0.3), 2) +
+                             2 * std::pow(std::cyl_bessel_j(1.0, 0.3), 2));
+    auto stats = [](const std::vector<double>& a, const std::vector<double>& b) {
+      double ma = 0, mb = 0, ab = 0, aa = 0, bb = 0;
+      for (size_t k = 0; k < a.size(); ++k) ma += a[k] / a.size(), mb += b[k] / b.size();
+      for (size_t k = 0; k < a.size(); ++k)
+        ab += (a[k] - ma) * (b[k] - mb), aa += (a[k] - ma) * (a[k] - ma),
+            bb += (b[k] - mb) * (b[k] - mb);
+      return std::array<double, 3>{std::sqrt(aa / a.size()), ab / std::sqrt(aa * bb), ma};
+    };
+    if (std::string(shot) == "0") {
+      for (double v : p) ASSERT_NEAR(v, mean, 1e-12);
+      for (double v : i) ASSERT_EQ(v, 0.0);
+      continue;
+    }
+    ASSERT_EQ(p.size(), 65536u);
+    const auto [sp, rpi, mp] = stats(p, i);
+    const auto [si, riq, mi] = stats(i, q);
+    const auto [sq, rqp, mq] = stats(q, p);
+    EXPECT_NEAR(sp / std::sqrt(hnu * mean * rate), 1, 0.02);
+    EXPECT_NEAR(si / std::sqrt(2 * hnu * mean * rate), 1, 0.02);
+    EXPECT_NEAR(sq / std::sqrt(2 * hnu * mean * rate), 1, 0.02);
+    for (double r : {rpi, riq, rqp}) EXPECT_LT(std::fabs(r), 0.02);  // 5σ of 65536 samples
+    EXPECT_NEAR(mp, mean, 5 * sp / 256);
+    EXPECT_NEAR(mi, 0, 5 * si / 256);
+    EXPECT_NEAR(mq, 0, 5 * sq / 256);
+    for (const auto& [out, density] : std::vector<std::pair<std::string, double>>{
+             {"pd.P", 2 * hnu * mean}, {"pd.I", 4 * hnu * mean}, {"pd.Q", 4 * hnu * mean}}) {
+      const NoiseBudgetResult b = NoiseBudget(m, *m.FindAnyOutput(out), {1.0, 100.0, 5000.0});
+      for (double v : b.total) EXPECT_NEAR(v / std::sqrt(density), 1, 1e-9) << out;
+    }
+  }
+}
+
 // Diagrams the network cannot be made of are refused at their line.
 TEST(Optics, BadNetworksAreRefusedAtTheirLine) {
   struct Case {
@@ -407,6 +460,12 @@ TEST(Optics, BadNetworksAreRefusedAtTheirLine) {
            {laser + Block("e", "Modulator", {{"f_mod", "1e6"}, {"depth", "0"}}) +
                 Link("laser.out", "e.in"),
             "modulation depth"},
+           {laser + Block("pd", "Photodiode", {{"shot_noise", "2"}}) + Link("laser.out", "pd.in"),
+            "shot_noise must be 0 (none) or 1"},
+           {laser + Block("pd", "Photodiode", {{"shot_noise", "1"}}) +
+                Block("z", "Constant", {{"value", "0"}}) + Link("laser.out", "pd.in") +
+                Link("z.out", "pd.shot_P"),
+            "carries the photodiode's own shot noise"},
        }) {
     try {
       BuildXml("<diagram name=\"d\" rate=\"1000\" duration=\"1\">\n" + c.body + "</diagram>\n");
