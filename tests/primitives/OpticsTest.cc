@@ -361,6 +361,74 @@ TEST(Optics, ModulatorKeepsTheOrdersItsAccuracyNeeds) {
   }
 }
 
+// Two modulators in series (9 MHz of depth 0.3, 40 MHz of depth 0.2, each
+// to second order: 25 frequencies m·f1 + n·f2 of amplitude J_m(Γ1)·J_n(Γ2))
+// on a 10 m cavity (FSR 15 MHz) whose end mirror is 0.5 nm off the
+// carrier's resonance (a tenth of the line): the reflected light's power
+// and its beats at f1, f2, f2 − f1, 2·f1 and f1 + f2 are the sums over the
+// components of the cavity's static reflectivity, to 1e-9.
+TEST(Optics, TwoModulatorsBeatAsTheirSidebandsProducts) {
+  const double f1 = 9e6, f2 = 40e6, g1 = 0.3, g2 = 0.2, length = 10, t1 = 0.05, t2 = 0.01;
+  const double phase = 20, offset = 5e-10;  // deg, m
+  std::string xml =
+      "<diagram name=\"m\" rate=\"16384\">" + Block("laser", "Laser") +
+      Block("e1", "Modulator", {{"f_mod", Num(f1)}, {"depth", Num(g1)}, {"order", "2"}}) +
+      Block("e2", "Modulator", {{"f_mod", Num(f2)}, {"depth", Num(g2)}, {"order", "2"}}) +
+      Block("p0", "Photodiode") + Block("itm", "Mirror", {{"T", Num(t1)}}) +
+      Block("arm", "Space", {{"length", Num(length)}}) +
+      Block("etm", "Mirror", {{"T", Num(t2)}, {"offset", Num(offset)}}) +
+      Link("laser.out", "e1.in") + Link("e1.out", "e2.in");
+  const std::vector<double> demods{f1, f2, f2 - f1, 2 * f1, f1 + f2};
+  std::string chain = "e2.out";
+  for (size_t q = 0; q < demods.size(); ++q) {
+    const std::string pd = fmt::format("pd{}", q);
+    xml += Block(pd, "Photodiode", {{"f_demod", Num(demods[q])}, {"phase", Num(phase)}}) +
+           Link(chain, pd + ".out") +
+           fmt::format(
+               "<probe name=\"I{0}\" signal=\"pd{0}.I\"/>"
+               "<probe name=\"Q{0}\" signal=\"pd{0}.Q\"/>",
+               q);
+    chain = pd + ".in";
+  }
+  xml += Link(chain, "p0.out") + Link("p0.in", "itm.back") + Link("itm.front", "arm.a") +
+         Link("arm.b", "etm.front") + "<probe name=\"P\" signal=\"pd0.P\"/></diagram>";
+  Model m = BuildXml(xml, Steps(3, 16384));
+  const auto y = RunProbes(m);
+  EXPECT_NE(m.blocks.back().block->Describe().find("25 frequencies"), std::string::npos)
+      << m.blocks.back().block->Describe();
+  // The reflected components: −r1·a + t1²·r2·e^{−iφ}·a/(1 − r1·r2·e^{−iφ}),
+  // φ = 4π·f·L/c (the carrier's round trip a whole number of turns) plus
+  // 2·k·offset, k = 2π·(ν0 + f)/c.
+  const double r1 = std::sqrt(1 - t1), r2 = std::sqrt(1 - t2);
+  std::vector<std::pair<double, C>> e;
+  for (int a = -2; a <= 2; ++a)
+    for (int b = -2; b <= 2; ++b) {
+      const double f = a * f1 + b * f2;
+      const double k = 2 * M_PI * (kC / 1064e-9 + f) / kC;
+      const C turn = std::polar(1.0, -4 * M_PI * f * length / kC - 2 * k * offset);
+      const C amp = std::cyl_bessel_j(std::abs(a), g1) * (a < 0 && a % 2 ? -1.0 : 1.0) *
+                    std::cyl_bessel_j(std::abs(b), g2) * (b < 0 && b % 2 ? -1.0 : 1.0);
+      e.push_back({f, amp * (-r1 + t1 * r2 * turn / (1.0 - r1 * r2 * turn))});
+    }
+  double p = 0;
+  for (const auto& [f, v] : e) p += std::norm(v);
+  EXPECT_NEAR(y.at("P").back(), p, 1e-9 * p);
+  for (size_t q = 0; q < demods.size(); ++q) {
+    C z = 0;
+    double scale = 0;
+    for (const auto& [fj, vj] : e)
+      for (const auto& [fk, vk] : e)
+        if (std::fabs(fj - fk - demods[q]) < 1) {
+          z += 2.0 * vj * std::conj(vk);
+          scale += 2 * std::abs(vj) * std::abs(vk);
+        }
+    z *= std::polar(1.0, -phase * M_PI / 180);
+    ASSERT_GT(std::abs(z), 1e-3 * scale) << demods[q];  // a beat, not a cancellation
+    EXPECT_NEAR(y.at(fmt::format("I{}", q)).back(), z.real(), 1e-9 * scale) << demods[q];
+    EXPECT_NEAR(y.at(fmt::format("Q{}", q)).back(), z.imag(), 1e-9 * scale) << demods[q];
+  }
+}
+
 // Radiation pressure on a lone mirror: a beam of P on the front of a mirror
 // of T and loss pushes it with (2 − 2T − loss)·P/c... the light transmitted
 // goes on along +x; a beam on the back pushes it the other way.
