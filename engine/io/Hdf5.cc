@@ -210,6 +210,27 @@ void Hdf5Writer::Submit(size_t series) {
   changed_.notify_all();
 }
 
+void Hdf5Writer::SpillRows() {
+  const size_t n = buffers_.size();
+  for (size_t i = 0; i < n; ++i) {
+    Buffer& b = buffers_[i];
+    for (size_t r = 0; r < row_fill_;) {
+      const size_t take = std::min(row_fill_ - r, b.until_boundary - b.values.size());
+      const double* v = rows_.data() + r * n + i;
+      if (single_)
+        for (size_t k = 0; k < take; ++k)
+          if (std::fabs(v[k * n]) > kFloatMax && std::isfinite(v[k * n])) TooLarge(i, v[k * n]);
+      const size_t at = b.values.size();
+      b.values.resize(at + take);
+      double* out = b.values.data() + at;
+      for (size_t k = 0; k < take; ++k) out[k] = v[k * n];
+      r += take;
+      if (b.values.size() == b.until_boundary) Submit(i);
+    }
+  }
+  row_fill_ = 0;
+}
+
 void Hdf5Writer::Drain() {
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [&] { return (queue_.empty() && in_flight_ == 0) || failure_; });
@@ -240,6 +261,7 @@ void Hdf5Writer::WriteChunk(Job& job) {
 }
 
 void Hdf5Writer::Flush() {
+  if (row_fill_ > 0) SpillRows();
   for (size_t i = 0; i < buffers_.size(); ++i)
     if (!buffers_[i].values.empty()) Submit(i);
   Drain();

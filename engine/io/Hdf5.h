@@ -21,6 +21,7 @@
 // Every HDF5 call is checked; a failure is a RunError naming the file.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
@@ -83,6 +84,23 @@ class Hdf5Writer {
     b.values.push_back(value);
     if (b.values.size() == b.until_boundary) Submit(series);
   }
+  // A value of every series at once, for a run whose series all record at
+  // every step: Row() gives the row to fill (series i at [i]), Commit()
+  // appends it. Rows are kept in a block, turned into the series' buffers
+  // at a time — the same file as Append on each, at a store per value
+  // instead of a call. Not to be mixed with Append in one file.
+  double* Row() {
+    if (rows_.empty()) {
+      // Blocks of 64 KiB in all: the caches keep one while it is spilled.
+      const size_t n = std::max<size_t>(1, buffers_.size());
+      row_block_ = std::max<size_t>(16, 8192 / n);
+      rows_.resize(row_block_ * n);
+    }
+    return rows_.data() + row_fill_ * buffers_.size();
+  }
+  void Commit() {
+    if (++row_fill_ == row_block_) SpillRows();
+  }
   // Everything appended so far to the file, and the file to disk: a run
   // killed after this leaves a file that reads back to here.
   void Flush();
@@ -108,6 +126,7 @@ class Hdf5Writer {
     std::vector<unsigned char> packed;  // that chunk shuffled and deflated
   };
   void Submit(size_t series);
+  void SpillRows();  // the rows so far into the series' buffers
   [[noreturn]] void TooLarge(size_t series, double value) const;
   void Drain();  // waits until every submitted chunk is written; rethrows a failure
   void WriteChunk(Job& job);
@@ -118,6 +137,8 @@ class Hdf5Writer {
   std::vector<std::string> names_;
   std::int64_t file_ = -1;
   std::vector<Buffer> buffers_;
+  std::vector<double> rows_;  // Row()'s rows, row-major
+  size_t row_fill_ = 0, row_block_ = 0;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<Job> queue_;

@@ -167,8 +167,9 @@ TEST(Hdf5, EveryCodecReadsBackAsTheCsv) {
 
 // The writer with every codec: three series of 100000 values (six chunks
 // each and part of a seventh; gzip deflates whole chunks on several
-// threads), flushed mid-chunk twice on the way (the chunks after a flush
-// wait for the boundary again), read back as appended, bit for bit; the
+// threads), appended value by value and row by row, flushed mid-chunk twice
+// on the way (the chunks after a flush wait for the boundary again), read
+// back as appended, bit for bit; the
 // gzip file's chunks are HDF5's own (h5py and the tests above read them).
 TEST(Hdf5, TheWriterKeepsEveryValueThroughFlushesWithEveryCodec) {
   const std::string dir = TempDir();
@@ -193,6 +194,22 @@ TEST(Hdf5, TheWriterKeepsEveryValueThroughFlushesWithEveryCodec) {
     EXPECT_EQ(ReadHdf5Dataset(path, "a"), data[0]);
     EXPECT_EQ(ReadHdf5Dataset(path, "b"), data[1]);
     EXPECT_EQ(ReadHdf5Dataset(path, "c"), data[2]);
+    // The same a row at a time (Row, Commit: the rows kept in blocks of
+    // 2730, which neither the chunks nor the flushes line up with).
+    const std::string rows = dir + "/r_" + CompressionName(c) + ".h5";
+    {
+      Hdf5Writer w(rows, {{"a", "a", "", 1}, {"b", "b", "", 1}, {"c", "c", "", 1}}, false, "", c);
+      for (size_t i = 0; i < 100000; ++i) {
+        double* row = w.Row();
+        for (size_t s = 0; s < 3; ++s) row[s] = data[s][i];
+        w.Commit();
+        if (i == 20000 || i == 50001) w.Flush();
+      }
+      w.Close();
+    }
+    EXPECT_EQ(ReadHdf5Dataset(rows, "a"), data[0]);
+    EXPECT_EQ(ReadHdf5Dataset(rows, "b"), data[1]);
+    EXPECT_EQ(ReadHdf5Dataset(rows, "c"), data[2]);
   }
   // float32 with gzip (whole chunks converted, shuffled and deflated on the
   // writer threads, the rest by HDF5): each value rounded to nearest, ties

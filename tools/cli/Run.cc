@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -76,6 +77,8 @@ class Hdf5Recorder {
                const std::string& shown, Compression compression)
       : values_(values), writer_(path, SeriesOf(m), single, shown, compression) {
     for (const Probe& p : m.probes) every_.push_back(p.every);
+    next_.assign(every_.size(), 0);
+    every_step_ = std::all_of(every_.begin(), every_.end(), [](long e) { return e == 1; });
     writer_.RootText("e2esim", E2ESIM_VERSION);
     writer_.RootText("diagram", m.file);
     writer_.RootText("model", m.name);
@@ -94,10 +97,22 @@ class Hdf5Recorder {
     last_flush_ = std::chrono::steady_clock::now();
   }
 
+  // Called for k = 0, 1, 2, …. When every probe records at every step, one
+  // row a step (Hdf5Writer::Row); else each probe at its own steps,
+  // its next one kept (no division per value).
   void Record(long k) {
     if (StopSignal()) throw Interrupted{StopSignal(), k};
-    for (size_t i = 0; i < every_.size(); ++i)
-      if (k % every_[i] == 0) writer_.Append(i, values_[i]);
+    if (every_step_) {
+      double* row = writer_.Row();
+      for (size_t i = 0; i < every_.size(); ++i) row[i] = values_[i];
+      writer_.Commit();
+    } else {
+      for (size_t i = 0; i < every_.size(); ++i)
+        if (k == next_[i]) {
+          writer_.Append(i, values_[i]);
+          next_[i] += every_[i];
+        }
+    }
     if ((k & 65535) == 65535) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last_flush_ > std::chrono::seconds(5)) {
@@ -121,7 +136,8 @@ class Hdf5Recorder {
   }
   const ProbeValues& values_;
   Hdf5Writer writer_;
-  std::vector<long> every_;
+  std::vector<long> every_, next_;
+  bool every_step_ = false;
   std::chrono::steady_clock::time_point last_flush_;
 };
 
