@@ -263,15 +263,13 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
     std::vector<Vec> b0 = NeededBeams(u0, s0);
     const C s(0, 2 * M_PI * freq);
     g->assign(static_cast<size_t>(d.ny) * d.nu, C(0));
+    // Shot noise's samples enter at once, scaled by the steady power.
+    std::vector<std::vector<C>> steady(b0.size());
+    for (size_t q = 0; q < b0.size(); ++q) steady[q].assign(b0[q].data(), b0[q].data() + f_);
+    for (const Reading& r : d.readings)
+      if (r.noise >= 0) (*g)[static_cast<size_t>(r.output) * d.nu + r.noise] = Shot(r, steady);
     for (int m = 0; m < d.nu; ++m) {
-      if (d.noise_input[m]) {
-        // Shot noise's samples enter at once, scaled by the steady power.
-        std::vector<std::vector<C>> steady(b0.size());
-        for (size_t q = 0; q < b0.size(); ++q) steady[q].assign(b0[q].data(), b0[q].data() + f_);
-        for (const Reading& r : d.readings)
-          if (r.noise == m) (*g)[static_cast<size_t>(r.output) * d.nu + m] = Shot(r, steady);
-        continue;
-      }
+      if (d.noise_input[m]) continue;
       const std::vector<Vec> ds = Perturbed(u0, s0, m, s), dc = Perturbed(u0, s0, m, std::conj(s));
       for (const Reading& r : d.readings) {
         auto dpow = [&](int q) {
