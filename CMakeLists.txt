@@ -30,6 +30,12 @@ add_compile_options(-Wall -Wextra)
 # for FMA, the fast batches of engine/compile/Batch.h; the scalar engine and
 # the exact batches are compiled for targets without FMA.
 add_compile_options(-ffp-contract=fast)
+# The math functions never set errno (nothing reads it after them): a
+# square root is then one instruction, and a vector's lanes one vector
+# instruction, where with errno each lane tested its argument and called
+# libm (the Gaussian's square root was two fifths of the fast noise).
+# The results are the same: sqrt is correctly rounded either way.
+add_compile_options(-fno-math-errno)
 # GCC notes that vectors passed by value change ABI with the target; the
 # lane kernels' vectors never cross a call (engine/core/LaneMath.h).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -121,6 +121,13 @@ RigidBody::RigidBody(const MirrorParameters& p, double rate, const StateVector& 
     for (int i = 0; i < 6; ++i) k.push_back(bd(i, j));
   k.insert(k.end(), {p.tension() / p.l, p.b, p.tension() * p.R1 * p.R2 / p.l, p.d_load, p.k_pitch});
   SetConstants(k);
+  split_ = true;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j)
+      if (Yaw(i) != Yaw(j) && ad(i, j) != 0) split_ = false;
+    for (int j = 0; j < kInputs; ++j)
+      if (Yaw(i) != YawInput(j) && bd(i, j) != 0) split_ = false;
+  }
 }
 
 void RigidBody::Initialize(const Frame& f) const {

@@ -93,24 +93,20 @@ class RigidBody final : public Bodied<RigidBody> {
   // the first product, Bd·u from 0), the two then added; open inputs skipped
   // (mostly the chaining ones). Column by column, so that the six rows are
   // independent operations (the compiler's vectors in the scalar engine).
+  // Yaw does not couple to x and pitch (eqs. 69–71): where the hold keeps
+  // that (its other entries exactly 0, checked when built: `split_`), the
+  // terms between the two parts are skipped — 34 products where 60 were,
+  // for a mirror driven at its suspension point and by its three coils;
+  // the same numbers (a sum with a term 0·x left out differs at most in
+  // the sign of a zero).
   template <class E>
   E2E_INLINE void Next(E& e) const {
-    using T = typename E::T;
-    T s[6], q[6];
-    const T x0 = e.x(0);
-    for (int i = 0; i < 6; ++i) s[i] = e.k(i) * x0;
-    for (int j = 1; j < 6; ++j) {
-      const T xj = e.x(j);
-      for (int i = 0; i < 6; ++i) s[i] = s[i] + e.k(6 * j + i) * xj;
-    }
-    for (int i = 0; i < 6; ++i) q[i] = T{};
-    for (int j = 0; j < kInputs; ++j) {
-      if (e.open(j)) continue;
-      const T u = e.in(j);
-      for (int i = 0; i < 6; ++i) q[i] = q[i] + e.k(kBd + 6 * j + i) * u;
-    }
-    for (int i = 0; i < 6; ++i) e.set_x(i, s[i] + q[i]);
+    if (split_)
+      NextOf<true>(e);
+    else
+      NextOf<false>(e);
   }
+  std::vector<long> Structure() const { return {split_}; }
   std::string Describe() const override;
   const ContinuousForm* Continuous() const override { return continuous_.get(); }
 
@@ -136,8 +132,37 @@ class RigidBody final : public Bodied<RigidBody> {
   }
 
  private:
+  // Whether state or input j drives row i: yaw and its rate (states 2, 5;
+  // inputs yaw_sp, tau_yaw, tau_yaw_load) apart from the rest.
+  static constexpr bool Yaw(int state) { return state == 2 || state == 5; }
+  static constexpr bool YawInput(int input) { return input == 1 || input == 4 || input == 6; }
+  template <bool kSplit, class E>
+  E2E_INLINE void NextOf(E& e) const {
+    using T = typename E::T;
+    T s[6], q[6];
+    for (int j = 0; j < 6; ++j) {
+      const T xj = e.x(j);
+      for (int i = 0; i < 6; ++i) {
+        if (kSplit && Yaw(i) != Yaw(j)) continue;
+        const bool first = kSplit ? j == (Yaw(i) ? 2 : 0) : j == 0;
+        s[i] = first ? e.k(6 * j + i) * xj : s[i] + e.k(6 * j + i) * xj;
+      }
+    }
+    for (int i = 0; i < 6; ++i) q[i] = T{};
+    for (int j = 0; j < kInputs; ++j) {
+      if (e.open(j)) continue;
+      const T u = e.in(j);
+      for (int i = 0; i < 6; ++i) {
+        if (kSplit && Yaw(i) != YawInput(j)) continue;
+        q[i] = q[i] + e.k(kBd + 6 * j + i) * u;
+      }
+    }
+    for (int i = 0; i < 6; ++i) e.set_x(i, s[i] + q[i]);
+  }
+
   MirrorParameters p_;
   StateVector initial_;
+  bool split_ = false;
   std::shared_ptr<const ContinuousForm> continuous_;
 };
 

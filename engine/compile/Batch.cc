@@ -26,6 +26,7 @@ namespace e2e {
 namespace {
 
 constexpr int kChunk = 128;  // lanes per chunk
+static_assert(kChunk <= kMaxCallLanes, "a call's open inputs read kOpenLanes");
 // Chunks a batch needs before its lanes are shared among threads: below,
 // a step's share is shorter than handing it over (about a microsecond).
 constexpr int kChunksToShare = 8;
@@ -182,7 +183,7 @@ class BatchBlock final : public Primitive<BatchBlock> {
       const Position& p = b.positions[op.position];
       for (size_t i = 0; i < p.sources.size(); ++i) {
         const int s = p.sources[i];
-        ins[i] = s == kZeroSource ? nullptr
+        ins[i] = s == kZeroSource ? kOpenLanes
                                   : (s >= 0 ? signals + static_cast<size_t>(s) * stride + at
                                             : gathered + static_cast<size_t>(-1 - s) * stride + at);
       }

@@ -122,8 +122,8 @@ struct LaneEval {
   const LaneOptions& options;
   Tick tick;
 
-  E2E_LANE_INLINE T in(int i) const { return f.in[i] ? lanes::Load<T>(f.in[i] + g) : T{}; }
-  E2E_LANE_INLINE bool open(int i) const { return f.in[i] == nullptr; }
+  E2E_LANE_INLINE T in(int i) const { return lanes::Load<T>(f.in[i] + g); }
+  E2E_LANE_INLINE bool open(int i) const { return f.in[i] == kOpenLanes; }
   E2E_LANE_INLINE void out(int j, T v) const { lanes::Store(f.out + j * f.stride + g, v); }
   E2E_LANE_INLINE T x(int s) const { return lanes::Load<T>(f.x + s * f.stride_x + g); }
   E2E_LANE_INLINE void set_x(int s, T v) const { lanes::Store(f.x + s * f.stride_x + g, v); }
@@ -134,12 +134,10 @@ struct LaneEval {
     lanes::Store(f.scratch + s * f.stride_scratch + g, v);
   }
   E2E_LANE_INLINE U word(int i) const {
-    U w;
-    __builtin_memcpy(&w, f.words + static_cast<long>(i) * f.stride_x + g, sizeof w);
-    return w;
+    return lanes::LoadAt<U>(f.words + static_cast<long>(i) * f.stride_x + g);
   }
   E2E_LANE_INLINE void set_word(int i, U w) const {
-    __builtin_memcpy(f.words + static_cast<long>(i) * f.stride_x + g, &w, sizeof w);
+    lanes::StoreAt(f.words + static_cast<long>(i) * f.stride_x + g, w);
   }
   E2E_LANE_INLINE K k(int i) const { return lanes::At<kUniform, T>(konst, ks, i, g); }
   E2E_LANE_INLINE double t() const { return tick.t; }
@@ -246,8 +244,11 @@ class BodyLanes final : public LaneKernel {
   bool WordsByRow() const override { return true; }
 
   template <bool kFma, bool kUniform, int W>
-  E2E_LANE_INLINE static void Body(const BodyLanes& k, const LaneFrame& f, int n, int op,
+  E2E_LANE_INLINE static void Body(const BodyLanes& k, const LaneFrame& frame, int n, int op,
                                    Tick tick) {
+    // A copy the groups read: nothing they store can change it, so its
+    // pointers and strides stay in registers.
+    const LaneFrame f = frame;
     const double* c = k.k_.For(f);
     const int cs = k.k_.stride();
     const D& d = k.first_;

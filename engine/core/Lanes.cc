@@ -15,7 +15,10 @@ LaneConstants::LaneConstants(const std::vector<std::vector<double>>& values, int
   }
   if (same) {
     stride_ = 0;
-    data_ = values.empty() ? std::vector<double>{} : values[0];
+    data_.assign(count * kUniformWidth, 0.0);
+    for (size_t i = 0; i < count; ++i)
+      std::fill_n(data_.begin() + static_cast<long>(i) * kUniformWidth, kUniformWidth,
+                  values[0][i]);
     return;
   }
   stride_ = lanes;

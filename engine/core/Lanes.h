@@ -10,7 +10,7 @@
 // Values during a run, for lanes [0, n) of a call (n a multiple of
 // kLaneGroup; the pointers already placed at the call's first lane):
 //
-//   in[i]     input i of lane l at in[i][l]; nullptr: 0 in every lane
+//   in[i]     input i of lane l at in[i][l]; kOpenLanes: 0 in every lane
 //             (nothing drives it), and the kernel may skip its terms
 //   out       output j of lane l at out[j·stride + l]
 //   x         state s of lane l at x[s·stride_x + l]
@@ -30,8 +30,10 @@
 // such sum differs from the exact mode by at most half an ulp per term.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <new>
 #include <vector>
 
 #include "engine/core/Block.h"
@@ -39,6 +41,12 @@
 namespace e2e {
 
 constexpr int kLaneGroup = 8;
+
+// Where the inputs nothing drives point: zeros for the lanes of any call
+// (a call runs at most kMaxCallLanes), so that reading an input is one
+// load whether or not anything drives it.
+constexpr int kMaxCallLanes = 256;
+alignas(64) inline constexpr double kOpenLanes[kMaxCallLanes] = {};
 
 struct LaneOptions {
   bool fma = false;  // fused multiply-adds (and vector random numbers): not bit for bit
@@ -81,11 +89,36 @@ class LaneKernel {
   virtual bool WordsByRow() const { return false; }
 };
 
+// Memory on 64-byte cache lines (vectors of 8 doubles load from one line).
+template <class T>
+struct CacheLineAllocator {
+  using value_type = T;
+  CacheLineAllocator() = default;
+  template <class U>
+  CacheLineAllocator(const CacheLineAllocator<U>&) {}  // NOLINT: rebinding
+  T* allocate(std::size_t n) {
+    return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64)));
+  }
+  void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(64)); }
+  template <class U>
+  bool operator==(const CacheLineAllocator<U>&) const {
+    return true;
+  }
+  template <class U>
+  bool operator!=(const CacheLineAllocator<U>&) const {
+    return false;
+  }
+};
+
 // Constants per lane, structure of arrays: value i of lane l at
-// data[i·stride + l]; or, when every lane has the same values, once
-// (stride 0), so that a step reads them from the cache and broadcasts.
+// data[i·stride + l]; or, when every lane has the same values, once per
+// vector lane (stride 0): value i at data[i·kUniformWidth + w] for every
+// w < kUniformWidth, so that a step loads a constant as a vector (folded
+// into the operation that uses it) rather than loading and broadcasting
+// it (measured: the filters' constants took two instructions each).
 class LaneConstants {
  public:
+  static constexpr int kUniformWidth = 8;  // the widest vector (AVX-512)
   LaneConstants() = default;
   // values[l] is lane l's list; all of one length. `lanes` ≥ values.size(),
   // a multiple of kLaneGroup; padding lanes get zeros.
@@ -95,11 +128,10 @@ class LaneConstants {
   const double* For(const LaneFrame& f) const {
     return data_.data() + (stride_ == 0 ? 0 : f.first_lane);
   }
-  const double* data() const { return data_.data(); }
   int stride() const { return stride_; }
 
  private:
-  std::vector<double> data_;
+  std::vector<double, CacheLineAllocator<double>> data_;
   int stride_ = 0;
 };
 

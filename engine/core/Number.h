@@ -31,20 +31,52 @@ namespace lanes {
 // drops an attribute of an alias template.)
 template <int W>
 struct VecType;
+// The `unaligned_` types are the same vectors at any address of a double
+// or a word: loads and stores through them are typed (a store of doubles
+// cannot change an int or a pointer, so the compiler keeps a frame's
+// strides and pointers in registers across them, where a memcpy may alias
+// anything).
 template <>
 struct VecType<4> {
   typedef double type __attribute__((vector_size(4 * sizeof(double))));
   typedef std::uint64_t words __attribute__((vector_size(4 * sizeof(std::uint64_t))));
+  typedef double unaligned_type __attribute__((vector_size(4 * sizeof(double)), aligned(8)));
+  typedef std::uint64_t unaligned_words
+      __attribute__((vector_size(4 * sizeof(std::uint64_t)), aligned(8)));
 };
 template <>
 struct VecType<8> {
   typedef double type __attribute__((vector_size(8 * sizeof(double))));
   typedef std::uint64_t words __attribute__((vector_size(8 * sizeof(std::uint64_t))));
+  typedef double unaligned_type __attribute__((vector_size(8 * sizeof(double)), aligned(8)));
+  typedef std::uint64_t unaligned_words
+      __attribute__((vector_size(8 * sizeof(std::uint64_t)), aligned(8)));
 };
 template <int W>
 using VecOf = typename VecType<W>::type;
 template <int W>
 using WordsOf = typename VecType<W>::words;
+
+// A vector of doubles or of words at p (any address of its element type),
+// and a store there.
+template <class T, class P>
+E2E_INLINE T LoadAt(const P* p) {
+  constexpr int w = sizeof(T) / sizeof(P);
+  if constexpr (std::is_same_v<P, double>) {
+    return *reinterpret_cast<const typename VecType<w>::unaligned_type*>(p);
+  } else {
+    return *reinterpret_cast<const typename VecType<w>::unaligned_words*>(p);
+  }
+}
+template <class T, class P>
+E2E_INLINE void StoreAt(P* p, T v) {
+  constexpr int w = sizeof(T) / sizeof(P);
+  if constexpr (std::is_same_v<P, double>) {
+    *reinterpret_cast<typename VecType<w>::unaligned_type*>(p) = v;
+  } else {
+    *reinterpret_cast<typename VecType<w>::unaligned_words*>(p) = v;
+  }
+}
 
 }  // namespace lanes
 
@@ -86,17 +118,29 @@ E2E_INLINE T Select(C c, T a, T b) {
 // Whether a comparison holds in every lane, in some lane.
 E2E_INLINE bool All(bool c) { return c; }
 E2E_INLINE bool Any(bool c) { return c; }
+// (For vectors of 4 and 8, the lanes folded by halves — three shuffles
+// and three operations — rather than a test and a branch per lane.)
+template <class M>
+E2E_INLINE M FoldLanes(M m, bool with_and) {
+  constexpr int n = sizeof m / sizeof m[0];
+  auto op = [with_and](M a, M b) { return with_and ? (a & b) : (a | b); };
+  if constexpr (n == 8) {
+    m = op(m, __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3));
+    m = op(m, __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5));
+    return op(m, __builtin_shufflevector(m, m, 1, 0, 3, 2, 5, 4, 7, 6));
+  } else {
+    static_assert(n == 4, "masks of 4 or 8 lanes");
+    m = op(m, __builtin_shufflevector(m, m, 2, 3, 0, 1));
+    return op(m, __builtin_shufflevector(m, m, 1, 0, 3, 2));
+  }
+}
 template <class M>
 E2E_INLINE bool All(M m) {
-  for (int i = 0; i < int(sizeof m / sizeof m[0]); ++i)
-    if (!m[i]) return false;
-  return true;
+  return FoldLanes(m, true)[0] != 0;
 }
 template <class M>
 E2E_INLINE bool Any(M m) {
-  for (int i = 0; i < int(sizeof m / sizeof m[0]); ++i)
-    if (m[i]) return true;
-  return false;
+  return FoldLanes(m, false)[0] != 0;
 }
 
 template <class T>
@@ -116,7 +160,7 @@ E2E_INLINE T Clamp(T y, T lo, T hi) {
 // or y when limit is 0.
 template <class T, class K>
 E2E_INLINE T LimitOf(T y, K limit) {
-  const T hi = T{} + limit, lo = -hi;
+  const T hi = limit - T{}, lo = -hi;  // limit − 0 is limit: no operation
   return Select(limit > 0, Select(y < lo, lo, Select(hi < y, hi, y)), y);
 }
 template <class T>

@@ -36,9 +36,12 @@ struct Cascade {
 //   kCommit: the state update from the noted inputs (u unused);
 //   kBoth:   both in one pass, when the input is known by the output's time.
 enum CascadeOp { kOutput, kCommit, kBoth };
-template <CascadeOp kOp, class E, class T>
-E2E_INLINE T CascadeOf(const E& e, int kbase, int xbase, int vbase, int count, T u) {
-  for (int j = 0; j < count; ++j) {
+// The loop over sections: `kCount` of them (known, so that the compiler
+// unrolls it and keeps the indices constant), or `count` when kCount is 0.
+template <CascadeOp kOp, int kCount, class E, class T>
+E2E_INLINE T CascadeLoop(const E& e, int kbase, int xbase, int vbase, int count, T u) {
+  const int n = kCount > 0 ? kCount : count;
+  for (int j = 0; j < n; ++j) {
     const int c = kbase + 5 * j, x = xbase + 2 * j;
     const T x1 = e.x(x), x2 = e.x(x + 1);
     const T in = kOp == kCommit ? e.scratch(vbase + j) : u;
@@ -52,6 +55,23 @@ E2E_INLINE T CascadeOf(const E& e, int kbase, int xbase, int vbase, int count, T
     }
   }
   return u;
+}
+// Cascades of up to four sections (a filter module's, a damping loop's)
+// run unrolled; longer ones loop. The same operations either way.
+template <CascadeOp kOp, class E, class T>
+E2E_INLINE T CascadeOf(const E& e, int kbase, int xbase, int vbase, int count, T u) {
+  switch (count) {
+    case 1:
+      return CascadeLoop<kOp, 1>(e, kbase, xbase, vbase, count, u);
+    case 2:
+      return CascadeLoop<kOp, 2>(e, kbase, xbase, vbase, count, u);
+    case 3:
+      return CascadeLoop<kOp, 3>(e, kbase, xbase, vbase, count, u);
+    case 4:
+      return CascadeLoop<kOp, 4>(e, kbase, xbase, vbase, count, u);
+    default:
+      return CascadeLoop<kOp, 0>(e, kbase, xbase, vbase, count, u);
+  }
 }
 
 // A filter module's output limit (LimitOf, engine/core/Number.h).
