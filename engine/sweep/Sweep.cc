@@ -366,13 +366,17 @@ MemberResult SweepRunner::Run(long member, Worker& worker) {
   struct Interruption {};
   try {
     ProbeValues values(m, sim);
-    std::vector<long> every;
+    std::vector<long> every, next(n, 0);
     for (const Probe& p : m.probes) every.push_back(p.every);
     RunModel(
         m, sim,
         [&](long k) {
           for (size_t i = 0; i < n; ++i) {
-            if (k % every[i] != 0) continue;
+            // Probe i records the steps k % every == 0: the next one is
+            // known, so a step is one comparison, not a division (steps
+            // come one after another; a step past `next` is tested).
+            if (k != next[i] && (k < next[i] || k % every[i] != 0)) continue;
+            next[i] = k + every[i];
             const double v = values[i];
             if (keep) {
               series[i].push_back(v);
