@@ -202,6 +202,10 @@ class FileReader {
       const fs::path candidate =
           fs::path(file).is_absolute() ? fs::path(file) : fs::path(dir) / file;
       tried.push_back(candidate.string());
+      std::error_code ec;
+      if (fs::exists(candidate, ec) && !IsRegularFile(candidate) && !IsFolder(candidate))
+        throw DiagramError(
+            f.At(n), "include '" + file + "': '" + candidate.string() + "' is not a regular file");
       if (IsRegularFile(candidate)) {
         Read(candidate.string(), false, f.At(n));
         return;

@@ -11,6 +11,7 @@
 #include "engine/core/Error.h"
 #include "engine/core/Machine.h"
 #include "engine/io/Hdf5Support.h"
+#include "engine/io/ReadFile.h"
 
 namespace e2e {
 
@@ -317,6 +318,47 @@ void WriteHdf5Arrays(const std::string& path, const std::vector<Hdf5Matrix>& mat
   if (!ok) throw RunError("cannot write '" + path + "'" + hdf5::SystemReason());
 }
 
+namespace {
+
+// `path` opened to read, after the confinement of reads (ReadFile.h).
+hid_t OpenToRead(const std::string& path) {
+  try {
+    CheckReadable(path, {});
+  } catch (const DiagramError& e) {
+    throw std::runtime_error(e.message());
+  }
+  return H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+}
+
+// When reads are confined: `name` reached through hard links only, and its
+// data stored in the file itself (no external storage, no virtual dataset),
+// so that reading it reads no other file. Checked before anything follows
+// the links.
+void CheckSelfContained(hid_t file, const std::string& path, const std::string& name) {
+  if (ReadableFolders().empty()) return;
+  const auto refuse = [&](const std::string& why) {
+    throw std::runtime_error("'" + name + "' in '" + path + "' " + why +
+                             ": not read here (only what the file itself holds)");
+  };
+  for (std::size_t slash = name.find('/', 1);; slash = name.find('/', slash + 1)) {
+    const std::string prefix = name.substr(0, slash);
+    if (!prefix.empty() && prefix != "/") {
+      if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) return;  // reported by the caller
+      H5L_info_t info;
+      if (H5Lget_info(file, prefix.c_str(), &info, H5P_DEFAULT) < 0 || info.type != H5L_TYPE_HARD)
+        refuse("is reached through a soft or external link");
+    }
+    if (slash == std::string::npos) break;
+  }
+  const Handle d{H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose};
+  if (d.id < 0) return;
+  const Handle dcpl{H5Dget_create_plist(d.id), H5Pclose};
+  if (dcpl.id < 0 || H5Pget_external_count(dcpl.id) != 0 || H5Pget_layout(dcpl.id) == H5D_VIRTUAL)
+    refuse("keeps its data in other files (external storage or a virtual dataset)");
+}
+
+}  // namespace
+
 bool HasHdf5Extension(const std::string& path) {
   const auto dot = path.rfind('.');
   if (dot == std::string::npos) return false;
@@ -343,12 +385,14 @@ std::vector<double> ReadHdf5Values(const std::string& path, const std::string& d
 
 std::vector<std::string> ListHdf5Datasets(const std::string& path) {
   Quiet();
-  const Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  const Handle file{OpenToRead(path), H5Fclose};
   if (file.id < 0) throw std::runtime_error("'" + path + "' is not a readable HDF5 file");
   std::vector<std::string> names;
+  // Hard links only: an external or soft link is not followed to look.
   H5Literate(
       file.id, H5_INDEX_NAME, H5_ITER_INC, nullptr,
-      [](hid_t group, const char* name, const H5L_info_t*, void* out) -> herr_t {
+      [](hid_t group, const char* name, const H5L_info_t* link, void* out) -> herr_t {
+        if (link->type != H5L_TYPE_HARD) return 0;
         H5O_info_t info;
         if (H5Oget_info_by_name(group, name, &info, H5P_DEFAULT) >= 0 &&
             info.type == H5O_TYPE_DATASET)
@@ -361,7 +405,7 @@ std::vector<std::string> ListHdf5Datasets(const std::string& path) {
 
 std::string ReadHdf5RootText(const std::string& path, const std::string& attribute) {
   Quiet();
-  const Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  const Handle file{OpenToRead(path), H5Fclose};
   if (file.id < 0) throw std::runtime_error("'" + path + "' is not a readable HDF5 file");
   return hdf5::ReadTextAttribute(file.id, attribute.c_str());
 }
@@ -369,8 +413,9 @@ std::string ReadHdf5RootText(const std::string& path, const std::string& attribu
 std::vector<double> ReadHdf5Numbers(const std::string& path, const std::string& dataset, double* dx,
                                     bool any_rank, size_t first, size_t* declared) {
   Quiet();
-  const Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  const Handle file{OpenToRead(path), H5Fclose};
   if (file.id < 0) throw std::runtime_error("'" + path + "' is not a readable HDF5 file");
+  if (!dataset.empty()) CheckSelfContained(file.id, path, dataset);
   if (dataset.empty() || H5Lexists(file.id, dataset.c_str(), H5P_DEFAULT) <= 0 ||
       H5Oexists_by_name(file.id, dataset.c_str(), H5P_DEFAULT) <= 0) {
     std::string names;

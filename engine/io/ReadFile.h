@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "engine/core/Error.h"
 
@@ -15,6 +16,20 @@ constexpr std::size_t kMaxInputBytes = std::size_t{256} << 20;  // 256 MiB
 
 std::string ReadInputFile(const std::string& path, const SourceLocation& from,
                           std::size_t limit = kMaxInputBytes);
+
+// Confined reading. When the environment variable E2ESIM_READ_ONLY_UNDER
+// holds folders (separated by ':'), every input file — a diagram, an
+// include, a FileSource's CSV or HDF5 file, a StateSpace or foton file — must
+// be a regular file whose resolved path lies under one of them; any other is
+// refused before a byte of it is read, so no message can quote it. HDF5
+// files are then read without following external links, external storage
+// or virtual datasets. `e2esim serve` sets it to its folder and the box
+// library, for itself and for every command it runs. Unset: no limit.
+std::vector<std::string> ReadableFolders();
+
+// Throws DiagramError at `from` when reads are confined and `path` may not
+// be read; does nothing otherwise.
+void CheckReadable(const std::string& path, const SourceLocation& from);
 
 }  // namespace e2e
 

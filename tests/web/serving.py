@@ -15,14 +15,14 @@ class Server:
     """e2esim serve in `folder`: by default with arm_lock.xml and its box
     copied there, opening arm_lock.xml; `diagram=None` copies nothing."""
 
-    def __init__(self, folder, diagram="arm_lock.xml"):
+    def __init__(self, folder, diagram="arm_lock.xml", preexec=None):
         self.folder = str(folder)
         if diagram == "arm_lock.xml":
             shutil.copy(os.path.join(SOURCE, "examples", "arm_lock.xml"), self.folder)
             shutil.copy(os.path.join(SOURCE, "boxes", "arm_cavity.xml"), self.folder)
         self.process = subprocess.Popen(
             [EXE, "serve"] + ([diagram] if diagram else []), cwd=self.folder,
-            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=preexec)
         self.process.stdout.readline()  # e2esim serve: FOLDER
         line = self.process.stdout.readline().strip()
         opened = "&file=" + re.escape(diagram) if diagram else ""

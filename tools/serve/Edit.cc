@@ -114,19 +114,47 @@ pugi::xml_node Container(const pugi::xml_document& doc, const std::string& file,
   return container;
 }
 
-// The end of element `n` in the text: past its "/>" or its end tag.
+// Past the end of the markup that starts with `open` at text[i] and ends
+// with `close` (a comment, a CDATA section, a processing instruction);
+// npos when it does not end.
+std::size_t Past(const std::string& text, std::size_t i, std::string_view open,
+                 std::string_view close) {
+  const std::size_t at = text.find(close, i + open.size());
+  return at == std::string::npos ? at : at + close.size();
+}
+
+// The end of element `n` in the text: past its "/>" or its end tag. The
+// content is scanned as XML — comments, CDATA sections and processing
+// instructions skipped whole, nested elements counted — so that nothing
+// inside them (a comment holding "</probe>", say) is taken for the end.
 std::size_t TagEnd(const std::string& text, const pugi::xml_node& n) {
   const std::size_t lt = TagStart(text, n);
   const StartTag tag = ScanStartTag(text, lt, "");
   if (tag.close == std::string::npos) return std::string::npos;
   if (tag.empty) return tag.close + 1;
-  const std::string end = std::string("</") + n.name();
-  // Nested elements of the same name do not occur in the diagram format's
-  // <probe>, <connect>, <param> or <block>.
-  const std::size_t at = text.find(end, tag.close);
-  if (at == std::string::npos) return std::string::npos;
-  const std::size_t gt = text.find('>', at);
-  return gt == std::string::npos ? gt : gt + 1;
+  int depth = 1;
+  for (std::size_t i = text.find('<', tag.close); i != std::string::npos; i = text.find('<', i)) {
+    const std::string_view rest(text.data() + i, text.size() - i);
+    if (rest.substr(0, 4) == "<!--") {
+      i = Past(text, i, "<!--", "-->");
+    } else if (rest.substr(0, 9) == "<![CDATA[") {
+      i = Past(text, i, "<![CDATA[", "]]>");
+    } else if (rest.substr(0, 2) == "<?") {
+      i = Past(text, i, "<?", "?>");
+    } else if (rest.substr(0, 2) == "</") {
+      const std::size_t gt = text.find('>', i);
+      if (gt == std::string::npos) return gt;
+      if (--depth == 0) return gt + 1;
+      i = gt + 1;
+    } else {
+      const StartTag inner = ScanStartTag(text, i, "");
+      if (inner.close == std::string::npos) return std::string::npos;
+      if (!inner.empty) ++depth;
+      i = inner.close + 1;
+    }
+    if (i == std::string::npos) return i;
+  }
+  return std::string::npos;
 }
 
 }  // namespace

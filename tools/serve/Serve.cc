@@ -7,6 +7,7 @@
 #include <httplib.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,14 +16,18 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <pugixml.hpp>
 #include <random>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "engine/core/Error.h"
+#include "engine/diagram/Diagram.h"
 #include "engine/io/ReadFile.h"
 #include "tools/cli/Common.h"
 #include "tools/serve/Assets.h"
@@ -72,10 +77,27 @@ struct Refused : std::runtime_error {
   int status;
 };
 
+// The children running (runs and analyses): ended when the server is asked
+// to end, so that no request waits for one; none is started after that.
+struct Children {
+  std::mutex mutex;
+  std::set<pid_t> running;
+  bool ending = false;
+
+  void EndAll() {
+    std::lock_guard<std::mutex> lock(mutex);
+    ending = true;
+    for (pid_t pid : running) kill(pid, SIGTERM);
+  }
+};
+Children children;
+
 // `exe` with `args` as a child, its standard output and error to the pipes
 // returned in *out and *err (no shell; the signals the server blocks are
 // unblocked for it).
 pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, int* out, int* err) {
+  std::lock_guard<std::mutex> lock(children.mutex);
+  if (children.ending) throw Refused(503, "e2esim serve is ending");
   int o[2], e[2];
   if (pipe(o) != 0) throw Refused(500, "cannot start e2esim (pipe)");
   if (pipe(e) != 0) {
@@ -105,6 +127,7 @@ pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, int* o
   close(e[1]);
   *out = o[0];
   *err = e[0];
+  children.running.insert(pid);
   return pid;
 }
 
@@ -137,6 +160,12 @@ void Drain(int out, int err, Out on_out, Err on_err) {
 }
 
 int ExitStatus(pid_t pid) {
+  {
+    // Forgotten before it is reaped: its pid is never signalled once
+    // another process may have it.
+    std::lock_guard<std::mutex> lock(children.mutex);
+    children.running.erase(pid);
+  }
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -160,6 +189,14 @@ std::string Capture(const std::string& exe, const std::vector<std::string>& args
                   errors.empty() ? "e2esim " + args[0] + " failed" : errors);
   }
   return text;
+}
+
+// `v` written so that reading it back gives `v` again.
+std::string ExactText(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
 }
 
 // A CSV as e2esim writes it: the header's names and the rows.
@@ -195,7 +232,7 @@ class Run {
   Run(const std::string& exe, const std::string& file, double duration, const std::string& csv)
       : duration_(duration), csv_(csv) {
     int out = -1, err = -1;
-    pid_ = Spawn(exe, {"run", file, "--duration", Seconds(duration), "--quiet"}, &out, &err);
+    pid_ = Spawn(exe, {"run", file, "--duration", ExactText(duration), "--quiet"}, &out, &err);
     reader_ = std::thread([this, out, err] { Read(out, err); });
   }
   const std::string& csv() const { return csv_; }
@@ -230,13 +267,6 @@ class Run {
   }
 
  private:
-  static std::string Seconds(double v) {
-    std::ostringstream s;
-    s.precision(17);
-    s << v;
-    return s.str();
-  }
-
   void Line(const std::string& line) {
     std::vector<double> values;
     std::vector<std::string> names;
@@ -309,6 +339,7 @@ class Editor {
     if (!mkdtemp(pattern.data())) throw RunError("cannot make a temporary folder");
     temp_ = pattern;
   }
+  const std::string& temp() const { return temp_; }
   ~Editor() {
     run_.reset();
     std::error_code ec;
@@ -367,6 +398,7 @@ class Editor {
                              ": outside the folder e2esim serve was started in, so not edited; "
                              "set the box's parameters on its instance instead");
     }
+    file = Diagram(shown);  // only diagrams (.xml, regular files) are edited
     {
       std::lock_guard<std::mutex> lock(mutex_);
       const auto it = unsaved_.find(file);
@@ -378,6 +410,11 @@ class Editor {
       } catch (const DiagramError& e) {
         throw Refused(400, e.what());
       }
+      // Whatever the edit, it never leaves a file that is not XML.
+      pugi::xml_document check;
+      if (!check.load_buffer(edited.data(), edited.size()))
+        throw Refused(400, ShownPath(file, root_) +
+                               ": the edit would leave the file malformed XML; not made");
       if (edited == saved)
         unsaved_.erase(file);
       else
@@ -457,7 +494,7 @@ class Editor {
     for (const char* option : {"fmin", "fmax"})
       if (body.contains(option))
         args.insert(args.end(),
-                    {std::string("--") + option, std::to_string(body.at(option).get<double>())});
+                    {std::string("--") + option, ExactText(body.at(option).get<double>())});
     return CsvJson(Capture(exe_, args));
   }
 
@@ -492,19 +529,40 @@ class Editor {
   json Save() {
     std::lock_guard<std::mutex> lock(mutex_);
     json saved = json::array();
-    for (const auto& [path, text] : unsaved_) {
-      const std::string temp = path + ".e2esim-save";
-      {
-        std::ofstream out(temp, std::ios::binary);
-        out << text;
-        if (!out.flush()) throw Refused(500, ShownPath(path, root_) + ": cannot write");
-      }
-      if (std::rename(temp.c_str(), path.c_str()) != 0)
-        throw Refused(500, ShownPath(path, root_) + ": cannot replace");
-      saved.push_back(ShownPath(path, root_));
+    for (auto it = unsaved_.begin(); it != unsaved_.end(); it = unsaved_.erase(it)) {
+      WriteReplacing(it->first, it->second);
+      saved.push_back(ShownPath(it->first, root_));
     }
-    unsaved_.clear();
     return {{"saved", saved}};
+  }
+
+  // `text` as the new content of the diagram `path`: written beside it
+  // with its mode, then renamed over it; on any failure the old file stays
+  // and the temporary one is removed.
+  void WriteReplacing(const std::string& path, const std::string& text) const {
+    const std::string shown = ShownPath(path, root_);
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+      throw Refused(409, shown + ": no longer a regular file; not saved");
+    const std::string temp = path + ".e2esim-save";
+    const int fd =
+        ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0600);
+    if (fd < 0) throw Refused(500, shown + ": cannot write beside it: " + std::strerror(errno));
+    bool ok = ::fchmod(fd, st.st_mode & 07777) == 0;
+    for (std::size_t done = 0; ok && done < text.size();) {
+      const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      ok = n > 0;
+      if (ok) done += static_cast<std::size_t>(n);
+    }
+    const int error = errno;
+    ok = ::fsync(fd) == 0 && ok;
+    ok = ::close(fd) == 0 && ok;
+    if (!ok || std::rename(temp.c_str(), path.c_str()) != 0) {
+      const int e = ok ? errno : error;
+      ::unlink(temp.c_str());
+      throw Refused(500, shown + ": cannot save (" + std::strerror(e) + "); the file is as it was");
+    }
   }
 
   json Revert() {
@@ -572,6 +630,68 @@ class Editor {
 
 }  // namespace
 
+constexpr std::size_t kMaxBody = std::size_t{1} << 20;  // 1 MiB
+constexpr std::size_t kWorkers = 64;
+
+// Who may ask (docs/web.md, "Safe by default"): loopback; the Host the
+// server listens as; no page of another origin (Origin, Sec-Fetch-Site);
+// the token — for the API only in the header X-E2esim-Token, which no other
+// page can set (a cookie is sent by the browser to every port of the host);
+// a state change only as JSON; a body only with its length, within kMaxBody.
+httplib::Server::HandlerResponse Admit(const httplib::Request& req, httplib::Response& res,
+                                       int port, const std::string& token) {
+  auto refuse = [&](int status, const std::string& why) {
+    res.status = status;
+    res.set_content(json{{"error", why}}.dump(), "application/json");
+    return httplib::Server::HandlerResponse::Handled;
+  };
+  if (req.remote_addr != "127.0.0.1") return refuse(403, "only this machine may connect");
+  const std::string self = "127.0.0.1:" + std::to_string(port);
+  const std::string host = req.get_header_value("Host");
+  if (host != self && host != "localhost:" + std::to_string(port))
+    return refuse(403, "a request for another host than " + self);
+  const std::string origin = req.get_header_value("Origin");
+  const std::string site = req.get_header_value("Sec-Fetch-Site");
+  const bool other_page = (req.has_header("Origin") && origin != "http://" + self &&
+                           origin != "http://localhost:" + std::to_string(port)) ||
+                          site == "cross-site" || site == "same-site";
+  const bool api = req.path.rfind("/api/", 0) == 0;
+  if (other_page && (api || req.method != "GET"))
+    return refuse(
+        403, "a request from another page (" + (origin.empty() ? site : origin) + "): refused");
+  const bool query = req.has_param("token");
+  // The header, which no other page can set without the server's consent;
+  // for the page and its script also the address or the cookie.
+  const bool header = req.has_header("X-E2esim-Token");
+  const std::string given = header || api ? req.get_header_value("X-E2esim-Token")
+                            : query       ? req.get_param_value("token")
+                                          : CookieToken(req.get_header_value("Cookie"));
+  if (!SameToken(given, token) || (other_page && !query && !header))
+    return refuse(403, api ? "e2esim serve: the API takes its token in the header X-E2esim-Token"
+                           : "e2esim serve: open the address it printed (with its token)");
+  if (req.has_header("Transfer-Encoding"))
+    return refuse(411, "a request body is sent with its Content-Length");
+  const std::string length = req.get_header_value("Content-Length");
+  if (!length.empty() &&
+      (length.size() > 9 || length.find_first_not_of("0123456789") != std::string::npos ||
+       std::strtoul(length.c_str(), nullptr, 10) > kMaxBody))
+    return refuse(413, "a request body of at most 1 MiB");
+  if (req.method != "GET" && req.method != "HEAD") {
+    const std::string type = req.get_header_value("Content-Type");
+    if (type.substr(0, type.find(';')) != "application/json")
+      return refuse(415, "a change is sent as application/json");
+  }
+  // The page keeps the token as a cookie for its script and style.
+  res.set_header("Set-Cookie", "e2esim_token=" + token + "; Path=/; HttpOnly; SameSite=Strict");
+  res.set_header("Cache-Control", "no-store");
+  res.set_header("X-Content-Type-Options", "nosniff");
+  res.set_header("X-Frame-Options", "DENY");
+  res.set_header("Content-Security-Policy",
+                 "default-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'; "
+                 "frame-ancestors 'none'");
+  return httplib::Server::HandlerResponse::Unhandled;
+}
+
 int ServeCommand(const ServeArgs& args) {
   std::error_code ec;
   const std::string root = fs::canonical(fs::current_path(), ec).string();
@@ -581,6 +701,15 @@ int ServeCommand(const ServeArgs& args) {
   if (n <= 0) throw RunError("cannot find the e2esim executable (/proc/self/exe)");
   exe[n] = '\0';
   Editor editor(root, exe);
+  // Files are read only under the folder, the box library and the server's
+  // own temporary folder (a run's rows, for their ASD), by the server and by
+  // every command it starts (they inherit the variable).
+  std::string readable = root + ":" + fs::weakly_canonical(editor.temp(), ec).string();
+  for (const std::string& dir : BoxPath()) {
+    const std::string canonical = fs::weakly_canonical(dir, ec).string();
+    if (!ec && canonical.find(':') == std::string::npos) readable += ":" + canonical;
+  }
+  setenv("E2ESIM_READ_ONLY_UNDER", readable.c_str(), 1);
   std::string first;
   if (!args.diagram.empty()) {
     try {
@@ -594,36 +723,25 @@ int ServeCommand(const ServeArgs& args) {
 
   const std::string token = RandomToken();
   httplib::Server server;
-  server.set_payload_max_length(std::size_t{1} << 20);
+  server.set_payload_max_length(kMaxBody);
   // A connection left open by its client holds a worker no longer than a
-  // second, also when the server is asked to end.
+  // second, also when the server is asked to end; a client that sends
+  // nothing for two seconds is dropped. A pool of kWorkers threads serves
+  // the connections, so that a few dozen slow clients leave room for the page.
   server.set_keep_alive_timeout(1);
-  server.set_read_timeout(5, 0);
+  server.set_keep_alive_max_count(100);
+  server.set_read_timeout(2, 0);
+  server.set_write_timeout(5, 0);
+  server.new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
   int port = 0;
   server.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
-    auto refuse = [&](int status, const std::string& why) {
-      res.status = status;
-      res.set_content(why + "\n", "text/plain; charset=utf-8");
-      return httplib::Server::HandlerResponse::Handled;
-    };
-    if (req.remote_addr != "127.0.0.1") return refuse(403, "only this machine may connect");
-    const std::string host = req.get_header_value("Host");
-    if (host != "127.0.0.1:" + std::to_string(port) && host != "localhost:" + std::to_string(port))
-      return refuse(403, "a request for another host than 127.0.0.1:" + std::to_string(port));
-    const std::string given = req.has_param("token") ? req.get_param_value("token")
-                              : req.has_header("X-E2esim-Token")
-                                  ? req.get_header_value("X-E2esim-Token")
-                                  : CookieToken(req.get_header_value("Cookie"));
-    if (!SameToken(given, token))
-      return refuse(403, "e2esim serve: open the address it printed (with its token)");
-    // The page keeps the token as a cookie for its own requests.
-    res.set_header("Set-Cookie", "e2esim_token=" + token + "; Path=/; HttpOnly; SameSite=Strict");
-    res.set_header("Cache-Control", "no-store");
-    res.set_header("X-Content-Type-Options", "nosniff");
-    res.set_header("Content-Security-Policy",
-                   "default-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'");
-    return httplib::Server::HandlerResponse::Unhandled;
+    return Admit(req, res, port, token);
   });
+  server.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+        res.status = 500;
+        res.set_content(R"({"error":"e2esim serve: an internal error"})", "application/json");
+      });
   auto asset = [&](const std::string& name) {
     return [name](const httplib::Request&, httplib::Response& res) {
       const Asset* a = FindAsset(name);
@@ -635,21 +753,22 @@ int ServeCommand(const ServeArgs& args) {
   server.Get("/app.css", asset("app.css"));
   auto api = [](auto handler) {
     return [handler](const httplib::Request& req, httplib::Response& res) {
+      // Bytes that are not UTF-8 (in a file's text, say) are replaced, so
+      // that an answer is always JSON.
+      const auto send = [&](int status, const json& j) {
+        res.status = status;
+        res.set_content(j.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+      };
       try {
-        res.set_content(handler(req).dump(), "application/json");
+        send(200, handler(req));
       } catch (const Refused& r) {
-        res.status = r.status;
-        res.set_content(json{{"error", r.what()}}.dump(), "application/json");
+        send(r.status, {{"error", r.what()}});
       } catch (const DiagramError& e) {
-        res.status = 400;
-        res.set_content(json{{"error", e.what()}}.dump(), "application/json");
+        send(400, {{"error", e.what()}});
       } catch (const json::exception& e) {
-        res.status = 400;
-        res.set_content(json{{"error", std::string("a malformed request: ") + e.what()}}.dump(),
-                        "application/json");
+        send(400, {{"error", std::string("a malformed request: ") + e.what()}});
       } catch (const std::exception& e) {
-        res.status = 500;
-        res.set_content(json{{"error", e.what()}}.dump(), "application/json");
+        send(500, {{"error", e.what()}});
       }
     };
   };
@@ -724,6 +843,7 @@ int ServeCommand(const ServeArgs& args) {
     // stop(): wait until it listens (or has ended).
     while (!server.is_running() && !ended)
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    children.EndAll();  // a request waiting for a command ends with it
     server.stop();
   });
   std::printf("e2esim serve: %s\n  http://127.0.0.1:%d/?token=%s%s%s\n", root.c_str(), port,
