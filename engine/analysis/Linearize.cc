@@ -169,8 +169,16 @@ struct StepRows {
   }
 
   // Every signal in execution order; a block off its step holds its outputs.
+  // Twice: an output that no block or probe reads may come before the
+  // drivers of the inputs it reads (engine/model/Scheduler.h), and is right
+  // only once they are known; the outputs that are read are the same both
+  // times.
   void Signals(long k) {
     sig.assign(model.blocks.size(), {});
+    for (int pass = 0; pass < 2; ++pass) SignalsInOrder(k);
+  }
+
+  void SignalsInOrder(long k) {
     for (int b : model.order) {
       const FlatBlock& fb = model.blocks[b];
       const int nx = static_cast<int>(fb.block->state_names().size());

@@ -4,6 +4,7 @@
 
 #include "engine/compile/Fuse.h"
 #include "engine/core/Error.h"
+#include "engine/model/Scheduler.h"
 
 namespace e2e {
 
@@ -21,6 +22,8 @@ CompileReport CompileForRun(Model& model, const CompileOptions& options) {
     } catch (const std::invalid_argument& e) {
       throw DiagramError({}, options.probe_label + " " + e.what());
     }
+    // A probe may read an output that nothing read before: ordered anew.
+    model.order = ScheduleOrder(model);
   }
   // Named as drawn, before fusion moves them.
   for (Probe& p : model.probes) {

@@ -742,12 +742,13 @@ std::vector<Probe> Model::MatchProbes(const std::string& pattern, const std::str
   std::vector<std::pair<std::string, Probe>> all;
   for (size_t b = 0; b < blocks.size(); ++b) {
     const Block& blk = *blocks[b].block;
+    // A block made at load time may sit at the top level (a continuous
+    // group of top-level blocks): its ports' names are already full.
+    const std::string at = blocks[b].path.empty() ? "" : blocks[b].path + ".";
     for (size_t o = 0; o < blk.outputs().size(); ++o)
-      all.push_back({blocks[b].path + "." + blk.outputs()[o].name,
-                     Probe{"", {int(b), int(o)}, -1, 1, {}, {}, {}}});
+      all.push_back({at + blk.outputs()[o].name, Probe{"", {int(b), int(o)}, -1, 1, {}, {}, {}}});
     for (size_t x = 0; x < blk.state_names().size(); ++x)
-      all.push_back({blocks[b].path + "." + blk.state_names()[x],
-                     Probe{"", {int(b), -1}, int(x), 1, {}, {}, {}}});
+      all.push_back({at + blk.state_names()[x], Probe{"", {int(b), -1}, int(x), 1, {}, {}, {}}});
   }
   for (const auto& [port, s] : box_outputs)
     if (s.connected()) all.push_back({port, Probe{"", s, -1, 1, {}, {}, {}}});

@@ -11,20 +11,57 @@ namespace {
 
 using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS>;
 
+// Which inputs of each block must be computed before it within a step.
+class Feedthrough {
+ public:
+  explicit Feedthrough(const Model& m) : m_(m), read_(m.blocks.size()) {
+    for (size_t b = 0; b < m.blocks.size(); ++b)
+      read_[b].assign(m.blocks[b].block->outputs().size(), 0);
+    for (const FlatBlock& fb : m.blocks)
+      for (const SignalRef& d : fb.drivers)
+        if (d.connected()) read_[d.block][d.port] = 1;
+    for (const Probe& p : m.probes)
+      if (!p.is_state() && p.signal.connected()) read_[p.signal.block][p.signal.port] = 1;
+  }
+
+  // Whether block v must run after the driver of its input i: an output of
+  // v that something reads (a block, a probe) depends on input i directly.
+  // Outputs nothing reads are left out (a continuous group's coupling read
+  // only inside the group, say: `force.out` of a Sum of a spring's force and
+  // a controller's), so that no loop is made of them; a block none of whose
+  // outputs is read keeps every edge, which changes nothing since no loop
+  // can pass through it.
+  bool operator()(int v, int i) const {
+    const FlatBlock& fb = m_.blocks[v];
+    if (!fb.drivers[i].connected()) return false;
+    const auto& outputs = fb.block->outputs();
+    const bool any = std::find(read_[v].begin(), read_[v].end(), 1) != read_[v].end();
+    for (size_t o = 0; o < outputs.size(); ++o)
+      if ((read_[v][o] || !any) &&
+          std::find(outputs[o].reads.begin(), outputs[o].reads.end(), i) != outputs[o].reads.end())
+        return true;
+    return false;
+  }
+
+ private:
+  const Model& m_;
+  std::vector<std::vector<char>> read_;
+};
+
 // A feedthrough edge u -> v: block v reads an output of u at an input that
-// one of its outputs depends on directly.
-Graph FeedthroughGraph(const Model& m) {
+// one of its read outputs depends on directly.
+Graph FeedthroughGraph(const Model& m, const Feedthrough& through) {
   Graph g(m.blocks.size());
   for (size_t v = 0; v < m.blocks.size(); ++v) {
     const auto& drivers = m.blocks[v].drivers;
     for (size_t i = 0; i < drivers.size(); ++i)
-      if (drivers[i].connected() && m.blocks[v].block->ReadsDirectly(static_cast<int>(i)))
+      if (through(static_cast<int>(v), static_cast<int>(i)))
         boost::add_edge(drivers[i].block, v, g);
   }
   return g;
 }
 
-[[noreturn]] void ReportLoop(const Model& m, const Graph& g) {
+[[noreturn]] void ReportLoop(const Model& m, const Graph& g, const Feedthrough& through) {
   std::vector<int> component(m.blocks.size());
   boost::strong_components(
       g, boost::make_iterator_property_map(component.begin(), boost::get(boost::vertex_index, g)));
@@ -33,7 +70,7 @@ Graph FeedthroughGraph(const Model& m) {
   for (size_t v = 0; v < m.blocks.size() && start < 0; ++v) {
     const auto& drivers = m.blocks[v].drivers;
     for (size_t i = 0; i < drivers.size(); ++i)
-      if (drivers[i].connected() && m.blocks[v].block->ReadsDirectly(static_cast<int>(i)) &&
+      if (through(static_cast<int>(v), static_cast<int>(i)) &&
           component[drivers[i].block] == component[v]) {
         start = static_cast<int>(v);
         break;
@@ -49,8 +86,7 @@ Graph FeedthroughGraph(const Model& m) {
     int next = -1, input = -1;
     const auto& drivers = m.blocks[v].drivers;
     for (size_t i = 0; i < drivers.size(); ++i)
-      if (drivers[i].connected() && component[drivers[i].block] == component[v] &&
-          m.blocks[v].block->ReadsDirectly(static_cast<int>(i))) {
+      if (through(v, static_cast<int>(i)) && component[drivers[i].block] == component[v]) {
         next = drivers[i].block;
         input = static_cast<int>(i);
         break;
@@ -63,7 +99,8 @@ Graph FeedthroughGraph(const Model& m) {
       for (size_t i = path.size(); i-- > static_cast<size_t>(seen[next]);) {
         const FlatBlock& b = m.blocks[path[i]];
         const SignalRef d = b.drivers[via[i]];
-        hops.push_back(m.SignalName(d) + " → " + b.path + "." + b.block->inputs()[via[i]].name);
+        hops.push_back(m.SignalName(d) + " → " + (b.path.empty() ? "" : b.path + ".") +
+                       b.block->inputs()[via[i]].name);
       }
       std::string text;
       for (const auto& h : hops) text += (text.empty() ? "" : ", ") + h;
@@ -81,7 +118,8 @@ Graph FeedthroughGraph(const Model& m) {
 }  // namespace
 
 std::vector<int> ScheduleOrder(const Model& m) {
-  const Graph g = FeedthroughGraph(m);
+  const Feedthrough through(m);
+  const Graph g = FeedthroughGraph(m, through);
   // Of all valid orders, the one closest to the order the blocks were
   // declared in (Kahn's algorithm taking the lowest index ready): the blocks
   // of one box instance then run together, which keeps a step's memory
@@ -102,7 +140,7 @@ std::vector<int> ScheduleOrder(const Model& m) {
     for (auto [e, end] = boost::out_edges(v, g); e != end; ++e)
       if (--pending[boost::target(*e, g)] == 0) ready.push(static_cast<int>(boost::target(*e, g)));
   }
-  if (order.size() < n) ReportLoop(m, g);
+  if (order.size() < n) ReportLoop(m, g, through);
   return order;
 }
 

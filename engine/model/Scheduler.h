@@ -2,7 +2,11 @@
 // (feedthrough) runs after the blocks that drive those inputs. Edges exist
 // only into feedthrough blocks, so a Delay, a RigidBody or a strictly proper
 // Filter breaks a loop. A cycle of feedthrough connections is an algebraic
-// loop and is reported with every block and port on it.
+// loop and is reported with every block and port on it. Feedthrough is
+// taken output by output: only outputs something reads (a block's input, a
+// probe) order a block after its drivers, so that a continuous group whose
+// coupling inside reads a digital controller's output (a Sum of forces)
+// makes no loop of it; a probe added later needs the order made again.
 #pragma once
 
 #include <vector>
