@@ -5,7 +5,9 @@
      docs/suspensions.md). The chain of 2 bodies is one continuous system:
        e2esim check examples/double_seismic.xml         # the continuous group
        e2esim modes examples/double_seismic.xml         # modes and their Qs
-       e2esim tf    examples/double_seismic.xml --in sus.x_sp --out sus.x_tm --fmin 0.1 --fmax 50
+       (each [NAME VALUE] below is the option NAME VALUE with two dashes before it:
+       XML comments cannot hold two dashes in a row)
+       e2esim tf    examples/double_seismic.xml [in sus.x_sp, out sus.x_tm, fmin 0.1, fmax 50]
        e2esim run   examples/double_seismic.xml -o double.h5
        e2esim asd   double.h5 -o double_asd.csv
      Above its modes the test mass is isolated as f^-4 (the tf's slope). -->

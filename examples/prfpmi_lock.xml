@@ -38,7 +38,9 @@
      runs the diagram: the arms' and the recycling cavity's powers stay
      within 2% of the operating point's, DARM within a fifth of its offset.
        e2esim run examples/prfpmi_lock.xml -o prfpmi.csv
-       e2esim loop examples/prfpmi_lock.xml --open darm.in -->
+       (each [NAME VALUE] below is the option NAME VALUE with two dashes before it:
+       XML comments cannot hold two dashes in a row)
+       e2esim loop examples/prfpmi_lock.xml [open darm.in] -->
 <diagram name="prfpmi_lock" rate="16384" duration="10">
   <include file="interferometers.xml"/>
   <include file="suspension.xml"/>

@@ -5,7 +5,9 @@
      docs/suspensions.md). The chain of 4 bodies is one continuous system:
        e2esim check examples/quad_seismic.xml         # the continuous group
        e2esim modes examples/quad_seismic.xml         # modes and their Qs
-       e2esim tf    examples/quad_seismic.xml --in sus.x_sp --out sus.x_tm --fmin 0.1 --fmax 50
+       (each [NAME VALUE] below is the option NAME VALUE with two dashes before it:
+       XML comments cannot hold two dashes in a row)
+       e2esim tf    examples/quad_seismic.xml [in sus.x_sp, out sus.x_tm, fmin 0.1, fmax 50]
        e2esim run   examples/quad_seismic.xml -o quad.h5
        e2esim asd   quad.h5 -o quad_asd.csv
      Above its modes the test mass is isolated as f^-8 (the tf's slope). -->

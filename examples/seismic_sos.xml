@@ -3,7 +3,9 @@
      its suspension point by ground motion following Peterson's New Low
      Noise Model. Compare the spectra with
        e2esim run examples/seismic_sos.xml -o seismic.csv
-       e2esim asd seismic.csv -o seismic_asd.csv --segment 65536
+       (each [NAME VALUE] below is the option NAME VALUE with two dashes before it:
+       XML comments cannot hold two dashes in a row)
+       e2esim asd seismic.csv -o seismic_asd.csv [segment 65536]
        e2esim plot seismic_asd.csv -o seismic_asd.png
      Below the pendulum modes the mirror follows the ground; above them it
      is isolated as 1/f² (the position transfer function of eq. 59). -->

@@ -5,7 +5,9 @@
      docs/suspensions.md). The chain of 3 bodies is one continuous system:
        e2esim check examples/triple_seismic.xml         # the continuous group
        e2esim modes examples/triple_seismic.xml         # modes and their Qs
-       e2esim tf    examples/triple_seismic.xml --in sus.x_sp --out sus.x_tm --fmin 0.1 --fmax 50
+       (each [NAME VALUE] below is the option NAME VALUE with two dashes before it:
+       XML comments cannot hold two dashes in a row)
+       e2esim tf    examples/triple_seismic.xml [in sus.x_sp, out sus.x_tm, fmin 0.1, fmax 50]
        e2esim run   examples/triple_seismic.xml -o triple.h5
        e2esim asd   triple.h5 -o triple_asd.csv
      Above its modes the test mass is isolated as f^-6 (the tf's slope). -->
