@@ -5,10 +5,13 @@
 //
 // Solved exactly for the linear parts: with A the linearized step's state
 // matrix (over the states of every block that has inputs), x* solves
-// (I − A)·(x* − x) = F(x) − x, F one step from x; a nonlinear diagram is
-// iterated so (the chord method, A kept) until a step changes no state by
-// more than 1e-12 of the largest. The sources' own states stay as the run
-// starts them.
+// (I − A)·(x* − x) = F(x) − x, F one step from x, I − A equilibrated by
+// exact powers of two (a diagram with light is badly scaled: fields of
+// ~10 √W beside positions of 1e-10 m); a nonlinear diagram is iterated so
+// (the chord method, A kept) until a step changes no state by more than
+// 1e-12 of its own block's scale (its states' values, first changes and
+// the terms of their next values). The sources' own states stay as the
+// run starts them.
 #pragma once
 
 #include <cstdint>
@@ -21,8 +24,11 @@ namespace e2e {
 
 // The run's starting state at rest, for RunModel's `start`. Throws RunError
 // when there is none: a mode at z = 1 that the initial inputs drive (an
-// integrator, a free mass: it never comes to rest), no convergence, or a
-// diagram of several rates (not yet solved).
+// integrator, a free mass: it never comes to rest), no convergence, a step
+// from the rest found that changes a switching block's state (a
+// Threshold's), a diagram of several rates (not yet solved), or a model
+// compiled into batches of box instances (solved on the blocks themselves:
+// `run --start rest` compiles without batches).
 RunState RestState(const Model& model, std::optional<std::uint64_t> seed = {});
 
 }  // namespace e2e

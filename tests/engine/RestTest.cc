@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "engine/analysis/Rest.h"
+#include "engine/io/ReadFile.h"
 #include "engine/run/Simulator.h"
 #include "tests/Harness.h"
 
@@ -97,6 +98,84 @@ TEST(Rest, AStateAtRestIsOneAStepLeavesAsItIs) {
   const CliResult bad = RunCli("run " + d + " --start still --duration 1 --quiet -o -");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("must be initial or rest"), std::string::npos) << bad.err;
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+
+// The locked arm (examples/arm_lock.xml started on resonance with its
+// servo engaged): the light's push on each mirror balanced by the servo and
+// the suspensions. Its fields (~10 √W) and positions (1e-11 m) are twenty
+// orders apart, so at rest each state is judged against its own block, and
+// I − A is solved equilibrated.
+TEST(Rest, TheLockedArmStartsWithItsMirrorsAtRest) {
+  ModelOptions o;
+  o.sets = {{"offset", "0"}, {"trigger.initial", "high"}};
+  o.duration = 1.0;
+  Model m =
+      BuildXml(ReadInputFile(std::string(E2ESIM_SOURCE_DIR) + "/examples/arm_lock.xml", {}), o);
+  Simulator sim(m);
+  sim.Reset();
+  const RunState initial = sim.Save();
+  const RunState rest = RestState(m);
+  // Each mirror's coordinates (x, pitch, yaw) and their velocities: after a
+  // step from the start (the light's push and the servo's first force) and
+  // at rest, before and after a step.
+  sim.Restore(initial);
+  sim.Step();
+  const RunState after_initial = sim.Save();
+  sim.Restore(rest);
+  sim.Step();
+  const RunState after_rest = sim.Save();
+  const double dt = 1 / m.rate;
+  double pushed = 0, stepped = 0;
+  int coordinates = 0;
+  for (size_t b = 0; b < m.blocks.size(); ++b) {
+    const auto& names = m.blocks[b].block->state_names();
+    if (m.blocks[b].path.find("mirror") == std::string::npos) continue;
+    const int first = sim.state_offset(static_cast<int>(b));
+    for (size_t i = 0; i < names.size(); ++i) {
+      const auto dot = std::find(names.begin(), names.end(), names[i] + "_dot");
+      if (dot == names.end()) continue;
+      const int q = first + static_cast<int>(i), v = first + static_cast<int>(dot - names.begin());
+      // In a step at rest a mirror moves by less than 1e-12 of where it is
+      // (a velocity of 1e-18 m/s is the resolution of a position of 1e-6 m).
+      EXPECT_LE(std::fabs(rest.x[v]) * dt, 1e-12 * std::fabs(rest.x[q]) + 1e-300)
+          << m.blocks[b].path << "." << names[i] << ": " << rest.x[v] << " at " << rest.x[q];
+      pushed = std::max(pushed, std::fabs(after_initial.x[v] - initial.x[v]));
+      stepped = std::max(stepped, std::fabs(after_rest.x[v] - rest.x[v]));
+      ++coordinates;
+    }
+  }
+  EXPECT_EQ(coordinates, 6);  // x, pitch, yaw of the ITM and the ETM
+  EXPECT_GT(pushed, 1e-10);   // the start is pushed: it is not at rest
+  EXPECT_NE(rest.x, initial.x);
+  // A step from rest changes their velocities by less than 1e-12 of the
+  // push a step from the start gives them (the ground goes on in a step:
+  // the sources are held at their first values only in the solve).
+  EXPECT_LE(stepped, 1e-12 * pushed) << stepped << " " << pushed;
+  // And the run from there stays locked for its second, the servo holding
+  // the light's push: the length within 1e-10 m, the transmitted power near
+  // its peak.
+  const auto probe = [&](const std::string& name) {
+    for (const Probe& p : m.probes)
+      if (p.name == name) return sim.Signal(p.signal);
+    ADD_FAILURE() << "no probe " << name;
+    return sim.Signal(m.probes[0].signal);
+  };
+  const double* length = probe("length");
+  const double* power = probe("P_trans");
+  double worst_length = 0, least_power = HUGE_VAL;
+  RunModel(
+      m, sim,
+      [&](long) {
+        worst_length = std::max(worst_length, std::fabs(*length));
+        least_power = std::min(least_power, *power);
+      },
+      nullptr, nullptr, std::nullopt, &rest);
+  EXPECT_LT(worst_length, 1e-10);
+  EXPECT_GT(least_power, 0.99 * 6.27e-4);
 }
 
 }  // namespace e2e::test

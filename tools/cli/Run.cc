@@ -153,13 +153,18 @@ Model LoadForRun(const RunArgs& args) {
   CompileOptions compile;
   compile.probes = args.probes;
   compile.batching = ParseBatching(args.batch);
+  // The state at rest is solved on the blocks themselves, not on batches of
+  // them (engine/analysis/Rest.h): a run that starts there is not batched.
+  if (args.start == "rest") compile.batching = CompileOptions::Batching::kOff;
   // Probes, fusion, batches: engine/compile/Compile.h.
   const BatchReport batches = CompileForRun(model, compile).batches;
   if (model.probes.empty() && !args.quiet)
     std::cerr << "e2esim: warning: the diagram has no probes; the output has the column t only\n";
   if (!args.quiet) PrintWarnings(model);
   if (args.threads > 1 && batches.batched.empty() && !args.quiet) {
-    std::string why = args.batch == "off" ? "--batch off" : "no batch of identical box instances";
+    std::string why = args.start == "rest"  ? "--start rest runs without batches"
+                      : args.batch == "off" ? "--batch off"
+                                            : "no batch of identical box instances";
     for (const auto& [box, reason] : batches.scalar) why += fmt::format("; {}: {}", box, reason);
     std::cerr << "e2esim: warning: --threads " << args.threads
               << " shares nothing: the threads share batches' lanes, and there is none (" << why
