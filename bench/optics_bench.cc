@@ -2,7 +2,8 @@
 // one core at 16384 Hz: the PRFPMI of boxes/interferometers.xml alone, its
 // end mirrors swinging by picometres; examples/prfpmi_lock.xml, the same
 // interferometer on its six suspensions and seismic ground with its four
-// length loops closed (its probes not recorded); and a 4 km arm made of components
+// length loops closed (its probes not recorded), and built from boxes of
+// suspended optics (examples/prfpmi_boxes.xml); and a 4 km arm made of components
 // beside the same arm as one FabryPerot (the numbers of examples/
 // cavity_sweep.xml). Reports the time per step and the real-time factor
 // (simulated seconds per second, printed "/s").
@@ -43,6 +44,13 @@ void BM_PrfpmiLocked(benchmark::State& state) {
   Run(state, e2e::LoadDiagram(E2ESIM_SOURCE_DIR "/examples/prfpmi_lock.xml"));
 }
 BENCHMARK(BM_PrfpmiLocked)->MinTime(5);
+
+// examples/prfpmi_boxes.xml: the same, built from boxes/optics.xml's
+// suspended optics (the light through each optic's box).
+void BM_PrfpmiBoxes(benchmark::State& state) {
+  Run(state, e2e::LoadDiagram(E2ESIM_SOURCE_DIR "/examples/prfpmi_boxes.xml"));
+}
+BENCHMARK(BM_PrfpmiBoxes)->MinTime(5);
 
 void BM_ArmOfComponents(benchmark::State& state) {
   Run(state, R"(<diagram name="a" rate="16384">

@@ -58,6 +58,10 @@ struct BoxDef {
   std::vector<ParamDef> params;
   std::vector<PortDef> inputs;
   std::vector<PortDef> outputs;
+  // Optical ports (<optical name="front"/>): light passes through them to a
+  // component's optical port inside, both ways (docs/optics.md, "Light
+  // across box boundaries").
+  std::vector<PortDef> opticals;
   std::vector<BlockDef> blocks;
   std::vector<ConnectDef> connects;
   std::vector<ProbeDef> probes;

@@ -274,10 +274,21 @@ class FileReader {
         CheckAttributes(f, n, {"time", "set"});
         CheckEmpty(f, n);
         diagram_.events.push_back({Required(f, n, "time"), Required(f, n, "set"), f.At(n)});
-      } else if (!is_top && (name == "input" || name == "output")) {
+      } else if (!is_top && (name == "input" || name == "output" || name == "optical")) {
         CheckAttributes(f, n, {"name"});
         CheckEmpty(f, n);
-        (name == "input" ? box.inputs : box.outputs).push_back({Name(f, n), f.At(n)});
+        const std::string port = Name(f, n);
+        // An optical port's name is its own (inputs and outputs may share one).
+        for (const auto* list : {&box.inputs, &box.outputs, &box.opticals})
+          for (const PortDef& other : *list)
+            if (other.name == port && (name == "optical" || list == &box.opticals))
+              throw DiagramError(f.At(n), "box '" + box.name + "' has a port '" + port +
+                                              "' already (line " +
+                                              std::to_string(other.where.line) + ")");
+        (name == "input"    ? box.inputs
+         : name == "output" ? box.outputs
+                            : box.opticals)
+            .push_back({port, f.At(n)});
       } else if (is_top && name == "include") {
         Include(f, n);
       } else if (is_top && name == "box") {

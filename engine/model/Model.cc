@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <map>
@@ -56,6 +57,14 @@ std::string Suggest(const std::string& word, const std::vector<std::string>& can
 
 bool IsWildcard(const std::string& s) { return s.find_first_of("*?") != std::string::npos; }
 
+// One end of a connect that carries light.
+struct LightEnd {
+  std::string node;           // its full name
+  int block = -1, port = -1;  // a component's optical port; -1: a box's port
+  bool inside = false;        // a box's own port, named from inside the box
+  std::string text;           // as the connect writes it
+};
+
 class Flattener {
  public:
   Flattener(const Diagram& d, const std::string& file, const Catalogue& primitives,
@@ -93,6 +102,7 @@ class Flattener {
                            "--set " + name + ": there is no block parameter of that path");
     Wire();
     ReadIntegrator();
+    JoinLight();
     if (options_.optics) FormOpticalNetworks(model_, links_);  // engine/model/Optics.h
     FormContinuousGroups(model_);                              // engine/model/Continuous.h
     model_.order = ScheduleOrder(model_);
@@ -278,6 +288,8 @@ class Flattener {
         }
         for (const PortDef& in : inner.inputs) AddNode(path + "." + in.name, {NodeKind::BoxIn});
         for (const PortDef& out : inner.outputs) AddNode(path + "." + out.name, {NodeKind::BoxOut});
+        for (const PortDef& o : inner.opticals)
+          box_light_[path + "." + o.name] = {&inner, &o, path};
         instance_ports_[path] = {&inner, nullptr};
         model_.box_types[path] = inner.name;
         Expand(inner, path + ".", child, chain, own);
@@ -425,24 +437,39 @@ class Flattener {
     return prefix + text;
   }
 
-  // The optical port "block.port" of a primitive instance in this box names,
-  // as (block, optical port), if it names one.
-  std::optional<std::pair<int, int>> OpticalEnd(const BoxDef& box, const std::string& prefix,
-                                                const std::string& text) const {
+  // What an end of a connect in this box names, if it is optical: a
+  // primitive's optical port ("block.port"), an optical port of a box
+  // instance ("instance.port", seen from outside), or one of this box's own
+  // ("port", seen from inside). A box's port is the node "PATH.port" either
+  // way, so that its inside and outside joins meet there.
+  std::optional<LightEnd> OpticalEnd(const BoxDef& box, const std::string& prefix,
+                                     const std::string& text) const {
     const auto dot = text.find('.');
-    if (dot == std::string::npos) return std::nullopt;
+    if (dot == std::string::npos) {
+      for (const PortDef& o : box.opticals)
+        if (o.name == text) return LightEnd{prefix + text, -1, -1, true, text};
+      return std::nullopt;
+    }
     const std::string block = text.substr(0, dot), port = text.substr(dot + 1);
     bool direct_child = false;
     for (const BlockDef& b : box.blocks) direct_child |= b.name == block;
     auto inst = instance_ports_.find(prefix + block);
-    if (!direct_child || inst == instance_ports_.end() || !inst->second.block) return std::nullopt;
+    if (!direct_child || inst == instance_ports_.end()) return std::nullopt;
+    if (inst->second.box) {
+      for (const PortDef& o : inst->second.box->opticals)
+        if (o.name == port) return LightEnd{prefix + text, -1, -1, false, text};
+      return std::nullopt;
+    }
     const auto& ports = inst->second.block->signature().optical;
     const auto at = std::find(ports.begin(), ports.end(), port);
     if (at == ports.end()) return std::nullopt;
-    return std::make_pair(model_.FindBlock(prefix + block), static_cast<int>(at - ports.begin()));
+    return LightEnd{prefix + text, model_.FindBlock(prefix + block),
+                    static_cast<int>(at - ports.begin()), false, text};
   }
 
-  // A connection between two optical ports carries light both ways.
+  // A connection between two optical ends carries light both ways; the
+  // links between components are made once the whole hierarchy is known
+  // (JoinLight), through the box ports on the way.
   bool ConnectLight(const BoxDef& box, const std::string& prefix, const ConnectDef& c) {
     const auto a = OpticalEnd(box, prefix, c.from), b = OpticalEnd(box, prefix, c.to);
     if (!a && !b) return false;
@@ -450,16 +477,61 @@ class Flattener {
       throw DiagramError(c.where, "'" + (a ? c.from : c.to) + "' is an optical port and '" +
                                       (a ? c.to : c.from) +
                                       "' is not: light connects only to another optical port");
-    if (*a == *b) throw DiagramError(c.where, "'" + c.from + "' is connected to itself");
-    for (const auto& [end, text] : {std::make_pair(*a, c.from), std::make_pair(*b, c.to)})
-      for (const OpticalLink& l : links_)
-        if ((l.block_a == end.first && l.port_a == end.second) ||
-            (l.block_b == end.first && l.port_b == end.second))
-          throw DiagramError(c.where, "optical port '" + text +
-                                          "' is connected twice (first at line " +
-                                          std::to_string(l.where.line) + ")");
-    links_.push_back({a->first, a->second, b->first, b->second, c.where});
+    if (a->node == b->node) throw DiagramError(c.where, "'" + c.from + "' is connected to itself");
+    for (const LightEnd& end : {*a, *b}) {
+      auto& side = light_joins_[end.node][end.inside ? 1 : 0];
+      if (side.other)
+        throw DiagramError(c.where, "optical port '" + end.text +
+                                        "' is connected twice (first at line " +
+                                        std::to_string(side.where.line) + ")");
+    }
+    light_joins_[a->node][a->inside ? 1 : 0] = {std::make_shared<LightEnd>(*b), c.where};
+    light_joins_[b->node][b->inside ? 1 : 0] = {std::make_shared<LightEnd>(*a), c.where};
+    for (const LightEnd& end : {*a, *b})
+      if (end.block >= 0) light_ports_[end.node] = {end.block, end.port};
     return true;
+  }
+
+  // The links between components: each component's port followed through
+  // the box ports its light passes (in at one side, out at the other) to the
+  // component at the far end. A box port joined outside but to nothing
+  // inside is an error at its declaration; light that leaves through a box
+  // port joined to nothing outside leaves the network there, as it does at
+  // a component's open port.
+  void JoinLight() {
+    for (const auto& [node, at] : box_light_)
+      if (light_joins_.count(node) && !light_joins_[node][1].other)
+        throw DiagramError(at.port->where, "optical port '" + at.port->name + "' of box '" +
+                                               at.box->name + "' (instance '" + at.instance +
+                                               "') is joined to nothing inside");
+    std::set<std::pair<std::string, std::string>> made;
+    for (const auto& [node, ends] : light_ports_) {
+      const auto joined = light_joins_.find(node);
+      if (joined == light_joins_.end() || !joined->second[0].other) continue;
+      SourceLocation where = joined->second[0].where;
+      LightEnd far = *joined->second[0].other;
+      for (size_t hops = 0; far.block < 0; ++hops) {
+        // Through box port far.node: out at the side it was not reached by.
+        const auto& sides = light_joins_[far.node];
+        const int other_side = far.inside ? 0 : 1;
+        if (!sides[other_side].other || hops > light_joins_.size()) {
+          if (!sides[other_side].other && other_side == 1)
+            throw DiagramError(box_light_.at(far.node).port->where,
+                               "optical port '" + box_light_.at(far.node).port->name +
+                                   "' of box '" + box_light_.at(far.node).box->name +
+                                   "' is joined to nothing inside");
+          far.block = -2;  // leaves the network: an open port
+          break;
+        }
+        where = sides[other_side].where;
+        far = *sides[other_side].other;
+      }
+      if (far.block == -2) continue;
+      if (far.node == node)
+        throw DiagramError(where, "'" + node + "' is joined to itself through box ports");
+      if (!made.insert(std::minmax(node, far.node)).second) continue;
+      links_.push_back({ends.first, ends.second, far.block, far.port, where});
+    }
   }
 
   void Connect(const BoxDef& box, const std::string& prefix, const ConnectDef& c) {
@@ -631,6 +703,21 @@ class Flattener {
   std::map<std::string, InstancePorts> instance_ports_;
   std::vector<ProbeRequest> probe_requests_;
   std::vector<OpticalLink> links_;
+  // Light, as the connects join it: each optical node (a component's port,
+  // a box's port) with what it is joined to outside [0] and, for a box's
+  // port, inside [1].
+  struct LightJoin {
+    std::shared_ptr<LightEnd> other;
+    SourceLocation where;
+  };
+  std::map<std::string, std::array<LightJoin, 2>> light_joins_;
+  std::map<std::string, std::pair<int, int>> light_ports_;  // component ports: (block, port)
+  struct BoxLight {
+    const BoxDef* box;
+    const PortDef* port;
+    std::string instance;
+  };
+  std::map<std::string, BoxLight> box_light_;  // every box instance's optical ports
   std::map<std::string, std::string> pending_sets_;
   std::set<std::string> used_sets_;
 };

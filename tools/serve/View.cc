@@ -218,6 +218,8 @@ json LevelView(const std::string& file, const std::string& at,
   for (const PortDef& p : level->inputs) lv["inputs"].push_back(p.name);
   lv["outputs"] = json::array();
   for (const PortDef& p : level->outputs) lv["outputs"].push_back(p.name);
+  lv["light"] = json::array();  // the box's optical ports, seen from inside
+  for (const PortDef& p : level->opticals) lv["light"].push_back(p.name);
   lv["blocks"] = json::array();
   for (const BlockDef& b : level->blocks) {
     json jb;
@@ -240,6 +242,8 @@ json LevelView(const std::string& file, const std::string& at,
       jb["outputs"] = json::array();
       for (const PortDef& p : inner.outputs)
         jb["outputs"].push_back({{"name", p.name}, {"unit", ""}});
+      jb["light"] = json::array();
+      for (const PortDef& p : inner.opticals) jb["light"].push_back(p.name);
     } else if (const PrimitiveType* info = StandardPrimitives().Find(type)) {
       jb["kind"] = "primitive";
       jb["light"] = LightPorts(*info);

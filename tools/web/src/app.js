@@ -104,7 +104,11 @@ const warningPlaces = (view) => placeMessages(view, view.warnings);
 
 function endpoint(text, level, output) {
   const dot = text.indexOf('.');
-  if (dot < 0) return output ? `in:${text}` : `out:${text}`; // the level's own ports
+  if (dot < 0) {
+    // The level's own ports: an optical one carries light both ways.
+    if ((level.light || []).includes(text)) return `lt:${text}`;
+    return output ? `in:${text}` : `out:${text}`;
+  }
   const block = text.slice(0, dot);
   const port = text.slice(dot + 1);
   // An optical port carries light both ways: one port on the block's foot.
@@ -164,6 +168,11 @@ async function draw() {
       ports: [{ id: `out:${name}`, width: 1, height: 1, layoutOptions: { 'elk.port.side': 'WEST' } }],
       layoutOptions: { 'elk.layered.layering.layerConstraint': 'LAST' } });
   }
+  for (const name of level.light || []) {
+    known.add(`lt:${name}`);
+    children.push({ id: `t:light:${name}`, width: 90, height: 22, terminal: { name, light: true },
+      ports: [{ id: `lt:${name}`, width: 1, height: 1, layoutOptions: { 'elk.port.side': 'NORTH' } }] });
+  }
   const edges = [];
   level.connects.forEach((c, i) => {
     const source = endpoint(c.from, level, true);
@@ -208,7 +217,9 @@ async function draw() {
       g.setAttribute('class', 'terminal');
       g.setAttribute('data-port', n.terminal.name);
       svg('rect', { width: n.width, height: n.height, rx: 10 }, g);
-      svg('text', { x: 10, y: 15, text: `${n.terminal.input ? '▶ ' : ''}${n.terminal.name}${n.terminal.input ? '' : ' ▶'}` }, g);
+      const label = n.terminal.light ? `◈ ${n.terminal.name}`
+        : `${n.terminal.input ? '▶ ' : ''}${n.terminal.name}${n.terminal.input ? '' : ' ▶'}`;
+      svg('text', { x: 10, y: 15, text: label }, g);
       // A level's input is a source of its blocks' inputs; its output, a target.
       g.addEventListener('click', (ev) => { ev.stopPropagation(); portClicked(n.terminal.name, n.terminal.input); });
       continue;
