@@ -17,6 +17,7 @@
   X(Gain)                 \
   X(HighPass)             \
   X(Integrator)           \
+  X(Isolator)             \
   X(Laser)                \
   X(Matrix)               \
   X(Mirror)               \
