@@ -8,11 +8,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 
 #include "engine/compile/Compile.h"
 #include "engine/io/Csv.h"
 #include "engine/io/Hdf5.h"
+#include "engine/io/Npz.h"
 #include "engine/run/Probes.h"
 #include "engine/run/Simulator.h"
 #include "tools/cli/Common.h"
@@ -27,10 +29,20 @@ struct Interrupted {
   long step;
 };
 
+// Where a run's recorded values go: one of the recorders below, chosen by
+// the output's name. Record(k) after step k; Finish once, with the run's
+// status ("complete", or why it stopped).
+class Sink {
+ public:
+  virtual ~Sink() = default;
+  virtual void Record(long k) = 0;
+  virtual void Finish(const std::string& status) = 0;
+};
+
 // Streams probe rows as CSV: "t,<probes>", one row for every step at which
 // some probe records; a probe that does not record at that step (every > 1)
 // leaves its field empty. Rows are written whole.
-class CsvRecorder {
+class CsvRecorder final : public Sink {
  public:
   CsvRecorder(const Model& m, const ProbeValues& values, OutputTarget& out)
       : out_(out), rate_(m.rate), values_(values) {
@@ -42,7 +54,7 @@ class CsvRecorder {
     buffer_ += "\n";
   }
 
-  void Record(long k) {
+  void Record(long k) override {
     if (StopSignal()) throw Interrupted{StopSignal(), k};
     bool any = every_.empty();
     for (long e : every_) any |= k % e == 0;
@@ -59,6 +71,7 @@ class CsvRecorder {
     out_.Write(buffer_);
     buffer_.clear();
   }
+  void Finish(const std::string&) override { Flush(); }
 
  private:
   OutputTarget& out_;
@@ -71,7 +84,7 @@ class CsvRecorder {
 // Streams each probe into its own HDF5 dataset (engine/io/Hdf5.h), flushed
 // to disk every few seconds of wall time, so that even a killed run leaves
 // a file that reads back to there.
-class Hdf5Recorder {
+class Hdf5Recorder final : public Sink {
  public:
   Hdf5Recorder(const Model& m, const ProbeValues& values, const std::string& path, bool single,
                const std::string& shown, Compression compression)
@@ -100,7 +113,7 @@ class Hdf5Recorder {
   // Called for k = 0, 1, 2, …. When every probe records at every step, one
   // row a step (Hdf5Writer::Row); else each probe at its own steps,
   // its next one kept (no division per value).
-  void Record(long k) {
+  void Record(long k) override {
     if (StopSignal()) throw Interrupted{StopSignal(), k};
     if (every_step_) {
       double* row = writer_.Row();
@@ -121,7 +134,7 @@ class Hdf5Recorder {
       }
     }
   }
-  void Finish(const std::string& status) {
+  void Finish(const std::string& status) override {
     writer_.RootText("status", status);
     writer_.Close();
   }
@@ -139,6 +152,48 @@ class Hdf5Recorder {
   std::vector<long> every_, next_;
   bool every_step_ = false;
   std::chrono::steady_clock::time_point last_flush_;
+};
+
+// A NumPy archive (engine/io/Npz.h): the array t, the times of the rows a
+// CSV would have (every step at which some probe records), and one array
+// per probe of the values it records — the CSV's column without its empty
+// fields, equal to it bit for bit.
+class NpzRecorder final : public Sink {
+ public:
+  NpzRecorder(const Model& m, const ProbeValues& values, const std::string& path)
+      : values_(values), rate_(m.rate), writer_(path, Names(m)) {
+    for (const Probe& p : m.probes) every_.push_back(p.every);
+    next_.assign(every_.size(), 0);
+  }
+  void Record(long k) override {
+    if (StopSignal()) throw Interrupted{StopSignal(), k};
+    bool any = every_.empty();
+    for (size_t i = 0; i < every_.size(); ++i)
+      if (k == next_[i]) {
+        writer_.Append(i + 1, values_[i]);
+        next_[i] += every_[i];
+        any = true;
+      }
+    if (any) writer_.Append(0, static_cast<double>(k) / rate_);
+  }
+  void Finish(const std::string&) override { writer_.Close(); }
+
+ private:
+  static std::vector<std::string> Names(const Model& m) {
+    std::vector<std::string> names{"t"};
+    for (const Probe& p : m.probes) {
+      if (p.name == "t")
+        throw DiagramError(p.where,
+                           "a probe named 't' in a NumPy archive would be the time's "
+                           "array: name it otherwise");
+      names.push_back(p.name);
+    }
+    return names;
+  }
+  const ProbeValues& values_;
+  double rate_;
+  NpzWriter writer_;
+  std::vector<long> every_, next_;
 };
 
 // Loaded and compiled as `run` executes it, with the warnings it gives.
@@ -184,12 +239,14 @@ int RunCommand(const RunArgs& args) {
   Simulator sim(model, args.threads);
   const std::optional<RunState> rest = StartState(args.start, model);
 
-  const bool hdf5 = HasHdf5Extension(args.output);
+  const bool hdf5 = HasHdf5Extension(args.output), npz = HasNpzExtension(args.output);
   if (args.float32 && !hdf5)
     throw DiagramError({"--float32", 0},
-                       "--float32 applies to HDF5 output (-o NAME.h5); CSV is written in full");
+                       "--float32 applies to HDF5 output (-o NAME.h5); CSV and NumPy archives are "
+                       "written in full");
   const Compression compression = CompressionArg(args.compression, hdf5);
-  OutputTarget out(args.output, hdf5 ? OutputTarget::Kind::kFile : OutputTarget::Kind::kStream);
+  OutputTarget out(args.output,
+                   hdf5 || npz ? OutputTarget::Kind::kFile : OutputTarget::Kind::kStream);
   const bool show_progress = !args.quiet && isatty(STDERR_FILENO) && model.steps > 100000;
   auto last = std::chrono::steady_clock::now();
   auto progress = [&](long k) {
@@ -201,21 +258,19 @@ int RunCommand(const RunArgs& args) {
                  k / model.rate, model.duration);
   };
   ProbeValues values(model, sim);
-  std::optional<CsvRecorder> csv;
-  std::optional<Hdf5Recorder> h5;
+  std::unique_ptr<Sink> sink;
   if (hdf5)
-    h5.emplace(model, values, out.temp_path(), args.float32, out.shown(), compression);
+    sink = std::make_unique<Hdf5Recorder>(model, values, out.temp_path(), args.float32, out.shown(),
+                                          compression);
+  else if (npz)
+    sink = std::make_unique<NpzRecorder>(model, values, out.temp_path());
   else
-    csv.emplace(model, values, out);
+    sink = std::make_unique<CsvRecorder>(model, values, out);
   try {
     RunModel(
-        model, sim, [&](long k) { hdf5 ? h5->Record(k) : csv->Record(k); }, progress, &values,
-        std::nullopt, rest ? &*rest : nullptr);
-    if (hdf5) {
-      h5->Finish("complete");
-    } else {
-      csv->Flush();
-    }
+        model, sim, [&](long k) { sink->Record(k); }, progress, &values, std::nullopt,
+        rest ? &*rest : nullptr);
+    sink->Finish("complete");
     out.Commit();
   } catch (const Interrupted& i) {
     if (show_progress) std::fputs("\n", stderr);
@@ -225,10 +280,7 @@ int RunCommand(const RunArgs& args) {
     if (args.keep_partial) {
       const std::string why =
           fmt::format("partial run: stopped by {} at {}", SignalName(i.signo), when);
-      if (hdf5)
-        h5->Finish(why);
-      else
-        csv->Flush();
+      sink->Finish(why);
       kept = "partial output in " + out.KeepPartial("# e2esim: " + why);
     }
     std::cerr << "e2esim: error: stopped by " << SignalName(i.signo) << " at " << when << "; "

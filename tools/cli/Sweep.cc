@@ -17,6 +17,7 @@
 #include "engine/core/Error.h"
 #include "engine/io/Csv.h"
 #include "engine/io/Hdf5.h"
+#include "engine/io/Npz.h"
 #include "engine/sweep/SweepFile.h"
 #include "primitives/Registry.h"
 #include "tools/cli/Common.h"
@@ -200,6 +201,11 @@ int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
   if (args.output.empty())
     throw DiagramError({"-o", 0}, "give -o RESULTS.h5 (or a folder for CSV files)");
   const bool hdf5 = HasHdf5Extension(args.output);
+  if (HasNpzExtension(args.output))
+    throw DiagramError({"-o", 0}, "'" + args.output +
+                                      "': a sweep writes RESULTS.h5 or a folder of CSV files; "
+                                      "NumPy archives are written by run (h5py reads the sweep's "
+                                      "file into NumPy)");
   if (args.resume && !hdf5) throw DiagramError({"--resume", 0}, "--resume needs -o NAME.h5");
   const Compression compression = CompressionArg(args.compression, hdf5);
   auto [from, to] = args.members.empty() ? std::pair<long, long>{0, d.members()}
