@@ -40,7 +40,7 @@ LinearSystem::LinearSystem(ContinuousForm form, bool continuous, double rate, Ei
       x0_(std::move(x0)) {
   Eigen::MatrixXd ad = form.a, bd = form.b;
   if (continuous) {
-    HeldStep h = ZeroOrderHold(form.a, form.b, 1 / rate);
+    HeldStep h = ZeroOrderHold(form.a, form.b, 1 / rate, Eigen::VectorXd(), form.c);
     ad = std::move(h.ad);
     bd = std::move(h.bd);
   }
@@ -214,8 +214,13 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
     for (Eigen::Index i = 0; i < given.size(); ++i) x0(i) = given.data()[i];
   }
   const Eigen::Index m = f.inputs(), o = f.outputs(), n = f.states();
-  return std::make_unique<LinearSystem>(std::move(f), domain == "continuous", c.rate, std::move(x0),
-                                        Numbered("in", m), Numbered("out", o), Numbered("x", n));
+  try {
+    return std::make_unique<LinearSystem>(std::move(f), domain == "continuous", c.rate,
+                                          std::move(x0), Numbered("in", m), Numbered("out", o),
+                                          Numbered("x", n));
+  } catch (const std::range_error& e) {
+    throw ParamError(p.Given("file") ? "file" : "A", std::string("the system: ") + e.what());
+  }
 }
 
 }  // namespace

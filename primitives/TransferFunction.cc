@@ -102,9 +102,13 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   if (n > 0) f.b(n - 1, 0) = 1;
   std::vector<std::string> states;
   for (int i = 0; i < n; ++i) states.push_back(fmt::format("x{}", i + 1));
-  return std::make_unique<LinearSystem>(std::move(f), true, c.rate, Eigen::VectorXd::Zero(n),
-                                        std::vector<std::string>{"in"},
-                                        std::vector<std::string>{"out"}, std::move(states));
+  try {
+    return std::make_unique<LinearSystem>(std::move(f), true, c.rate, Eigen::VectorXd::Zero(n),
+                                          std::vector<std::string>{"in"},
+                                          std::vector<std::string>{"out"}, std::move(states));
+  } catch (const std::range_error& e) {
+    throw ParamError(poly ? "den" : "poles", std::string("the transfer function: ") + e.what());
+  }
 }
 
 }  // namespace

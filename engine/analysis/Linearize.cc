@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "engine/core/Body.h"
+#include "engine/core/Continuous.h"
 #include "engine/run/Simulator.h"
 
 namespace e2e {
@@ -96,36 +97,6 @@ std::vector<BlockJacobian> OperatingJacobians(const Model& model) {
     jac[b] = Differentiate(as, x0, u0, {wo, wo + as.signature().words}, tick);
   }
   return jac;
-}
-
-// Balancing (Parlett and Reinsch): D⁻¹·A·D with D diagonal, in powers of two
-// (so exactly), that makes each row and column alike in norm. A diagram's
-// states live on scales far apart — a mirror's metres beside a cavity's
-// √W fields, 1e-34 beside 1e7 in one matrix — and an eigen-solver on the
-// raw matrix then loses its small eigenvalues in the rounding of the large
-// entries; on the balanced one it does not. The eigenvalues are those of
-// A; an eigenvector v of the balanced matrix is D·v for A.
-Eigen::VectorXd Balance(Eigen::MatrixXd& a) {
-  const int n = static_cast<int>(a.rows());
-  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (int i = 0; i < n; ++i) {
-      const double c = a.col(i).cwiseAbs().sum() - std::fabs(a(i, i));
-      const double r = a.row(i).cwiseAbs().sum() - std::fabs(a(i, i));
-      if (c == 0 || r == 0 || !std::isfinite(c) || !std::isfinite(r)) continue;
-      double f = 1, cc = c, rr = r;
-      while (cc < rr / 2) cc *= 2, rr /= 2, f *= 2;
-      while (cc >= rr * 2) cc /= 2, rr *= 2, f /= 2;
-      if (cc + rr < 0.95 * (c + r)) {
-        d(i) *= f;
-        a.row(i) /= f;
-        a.col(i) *= f;
-        changed = true;
-      }
-    }
-  }
-  return d;
 }
 
 }  // namespace
@@ -459,9 +430,15 @@ std::vector<std::complex<double>> FrequencyResponse(const Model& model,
         const BlockJacobian& j = jac[b];
         g = j.D.cast<Cx>();
         if (j.A.rows() > 0) {
-          Eigen::MatrixXcd zi = -j.A.cast<Cx>();
+          // Solved balanced (D⁻¹·A·D, C·D, D⁻¹·B): a companion form's
+          // stop band keeps its digits.
+          Eigen::MatrixXd a = j.A;
+          const Eigen::VectorXd d = Balance(a, j.C.cwiseAbs().colwise().sum().transpose());
+          Eigen::MatrixXcd zi = -a.cast<Cx>();
           zi.diagonal().array() += z;
-          g += j.C.cast<Cx>() * zi.partialPivLu().solve(j.B.cast<Cx>());
+          const Eigen::MatrixXd bb = d.cwiseInverse().asDiagonal() * j.B;
+          const Eigen::MatrixXd cc = j.C * d.asDiagonal();
+          g += cc.cast<Cx>() * zi.partialPivLu().solve(bb.cast<Cx>());
         }
       }
       for (int c = 0; c < nu; ++c) {

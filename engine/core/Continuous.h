@@ -26,13 +26,31 @@ struct ContinuousForm {
 
 // The exact discretization of dx/dt = A·x + B·u + e over dt for u held:
 // x_{k+1} = Ad·x_k + Bd·u_k + ed, from [Ad Bd ed; 0 I 0; 0 0 1] =
-// exp([A B e; 0 0 0; 0 0 0]·dt) (Padé with scaling and squaring, after
-// balancing nothing: the exponential of a block-triangular matrix).
+// exp([A B e; 0 0 0; 0 0 0]·dt) (Padé with scaling and squaring), computed
+// in states scaled by exact powers of two so that the matrix — with the
+// output matrix `c`, when given, weighing each state as the outputs read
+// it — is balanced, and returned in the states as given. A realization
+// whose states differ in scale by many orders (a companion form of a
+// high-order filter, coefficients from 1 to ω¹²; a pole at 1e300 rad/s) is
+// otherwise far from normal, and the exponential loses most of its digits
+// (tests/python/test_exact_hold.py: Butterworth low-passes of orders 2–12
+// against a 50-digit exact hold).
+// Balancing (Parlett and Reinsch, as LAPACK's gebal): a ← D⁻¹·a·D with D
+// diagonal powers of two (so exactly) that makes each row and column of the
+// off-diagonal part alike in norm, column i also counting outputs(i) (how
+// outputs read state i; none when empty). Returns D. A diagram's states
+// live on scales far apart — a mirror's metres beside a cavity's √W
+// fields, a companion form's states from 1 to ω¹² — and exponentials,
+// eigen-solvers and solves on the raw matrix lose their small parts in the
+// rounding of the large ones; on the balanced one they do not.
+Eigen::VectorXd Balance(Eigen::MatrixXd& a, const Eigen::VectorXd& outputs = Eigen::VectorXd());
+
 struct HeldStep {
   Eigen::MatrixXd ad, bd;
   Eigen::VectorXd ed;
 };
 HeldStep ZeroOrderHold(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double dt,
-                       const Eigen::VectorXd& e = Eigen::VectorXd());
+                       const Eigen::VectorXd& e = Eigen::VectorXd(),
+                       const Eigen::MatrixXd& c = Eigen::MatrixXd());
 
 }  // namespace e2e

@@ -164,7 +164,7 @@ class LinearGroup final : public Bodied<LinearGroup> {
         if (std::find(outputs()[r].reads.begin(), outputs()[r].reads.end(), j) ==
             outputs()[r].reads.end())
           s.d(r, j) = 0;
-    const HeldStep held = ZeroOrderHold(s.a, s.b, dt, s.e);
+    const HeldStep held = ZeroOrderHold(s.a, s.b, dt, s.e, s.c);
     std::vector<double> k;
     SplitRows(held.ad, &k);
     bd_ = PatternOf(held.bd.transpose(), &k);  // by columns
