@@ -49,7 +49,7 @@ add_custom_target(e2e_web DEPENDS ${web_out}/app.js ${web_out}/app.css ${web_out
 file(GLOB E2E_SERVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/serve/*.cc)
 add_library(e2e_serve STATIC ${E2E_SERVE_SOURCES})
 target_link_libraries(e2e_serve PUBLIC e2e_cli PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
-                                       pugixml::pugixml fmt::fmt)
+                                       pugixml::pugixml fmt::fmt PkgConfig::LIBDEFLATE)
 target_compile_definitions(e2e_serve PRIVATE E2ESIM_WEB_DIR="${web_out}")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/serve/Assets.cc PROPERTIES OBJECT_DEPENDS
   "${web_out}/app.js;${web_out}/app.css;${web_out}/index.html")

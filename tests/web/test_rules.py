@@ -287,3 +287,42 @@ def test_sigterm_ends_the_server_while_a_command_runs(tmp_path):
     assert s.close() == 0
     assert time.monotonic() - start < 5
     t.join(timeout=20)
+
+
+def test_the_page_files_are_compressed_once_and_cached_by_their_hash(server):
+    import gzip
+    import re
+    status, page = server.get(f"/?token={server.token}", token=False)
+    assert status == 200
+    names = dict(re.findall(r'"/(app\.js|app\.css)\?v=([0-9a-f]{16})"', page))
+    assert set(names) == {"app.js", "app.css"}, page[:400]
+    plain = {}
+    for name, digest in names.items():
+        conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=20)
+        conn.request("GET", f"/{name}?v={digest}", headers={
+            "Cookie": f"e2esim_token={server.token}", "Accept-Encoding": "br, gzip, deflate"})
+        r = conn.getresponse()
+        body = r.read()
+        # One encoding, the server's own gzip — never compressed again on top.
+        assert r.getheader("Content-Encoding") == "gzip"
+        assert len(r.msg.get_all("Content-Encoding")) == 1
+        assert r.getheader("Cache-Control") == "private, max-age=31536000, immutable"
+        assert r.getheader("ETag") == f'"{digest}"'
+        conn.close()
+        conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=20)
+        conn.request("GET", f"/{name}", headers={"Cookie": f"e2esim_token={server.token}"})
+        r = conn.getresponse()
+        plain[name] = r.read()
+        assert r.getheader("Content-Encoding") is None
+        assert r.getheader("Cache-Control") == "no-cache"  # not named by its hash
+        conn.close()
+        assert gzip.decompress(body) == plain[name]
+    assert b"elk" in plain["app.js"].lower() or len(plain["app.js"]) > 100000
+    # The API is never cached.
+    conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=20)
+    conn.request("GET", "/api/files", headers={"X-E2esim-Token": server.token,
+                                               "Accept-Encoding": "br, gzip"})
+    r = conn.getresponse()
+    r.read()
+    assert r.getheader("Cache-Control") == "no-store"
+    conn.close()

@@ -29,7 +29,7 @@ def test_the_token_is_needed(server):
     assert server.get(f"/?token={server.token}x", token=False)[0] == 403
     # The printed address opens the page; the page's cookie is the token.
     status, page = server.get(f"/?token={server.token}&file=arm_lock.xml", token=False)
-    assert status == 200 and '<script type="module" src="/app.js">' in page
+    assert status == 200 and '<script type="module" src="/app.js?v=' in page
     assert server.get("/app.js", {"Cookie": f"e2esim_token={server.token}"}, token=False)[0] == 200
     assert server.get("/app.js", {"Cookie": "e2esim_token=nope"}, token=False)[0] == 403
     # Two servers never share a token.

@@ -681,9 +681,19 @@ httplib::Server::HandlerResponse Admit(const httplib::Request& req, httplib::Res
     if (type.substr(0, type.find(';')) != "application/json")
       return refuse(415, "a change is sent as application/json");
   }
+  // The server compresses the page's files once itself (Asset::gzip); the
+  // library would compress every answer again for each request (brotli:
+  // seconds for the script). It decides by the request's Accept-Encoding,
+  // so that is kept under another name for the files and hidden from it.
+  auto& mutable_req = const_cast<httplib::Request&>(req);
+  if (mutable_req.has_header("Accept-Encoding")) {
+    mutable_req.headers.emplace("X-E2esim-Accept-Encoding",
+                                mutable_req.get_header_value("Accept-Encoding"));
+    mutable_req.headers.erase("Accept-Encoding");
+  }
   // The page keeps the token as a cookie for its script and style.
   res.set_header("Set-Cookie", "e2esim_token=" + token + "; Path=/; HttpOnly; SameSite=Strict");
-  res.set_header("Cache-Control", "no-store");
+  if (api) res.set_header("Cache-Control", "no-store");  // the page's files say their own
   res.set_header("X-Content-Type-Options", "nosniff");
   res.set_header("X-Frame-Options", "DENY");
   res.set_header("Content-Security-Policy",
@@ -742,15 +752,45 @@ int ServeCommand(const ServeArgs& args) {
         res.status = 500;
         res.set_content(R"({"error":"e2esim serve: an internal error"})", "application/json");
       });
-  auto asset = [&](const std::string& name) {
-    return [name](const httplib::Request&, httplib::Response& res) {
-      const Asset* a = FindAsset(name);
-      res.set_content(a->content.data(), a->content.size(), a->mime);
-    };
+  // The page, its script and style: compressed once (Asset::gzip), the
+  // script and style cached by the browser under their content's hash (the
+  // page names them /app.js?v=HASH), the page itself never.
+  FindAsset("app.js"), FindAsset("app.css"), FindAsset("index.html");  // made before serving
+  auto send = [](const httplib::Request& req, httplib::Response& res, const Asset& a,
+                 const std::string& text) {
+    const bool gzip =
+        req.get_header_value("X-E2esim-Accept-Encoding").find("gzip") != std::string::npos;
+    res.set_header("Vary", "Accept-Encoding");
+    if (gzip && !a.gzip.empty() && text.size() == a.content.size()) {
+      res.set_header("Content-Encoding", "gzip");
+      res.set_content(a.gzip.data(), a.gzip.size(), a.mime);
+    } else {
+      res.set_content(text, a.mime);
+    }
   };
-  server.Get("/", asset("index.html"));
-  server.Get("/app.js", asset("app.js"));
-  server.Get("/app.css", asset("app.css"));
+  server.Get("/", [&](const httplib::Request& req, httplib::Response& res) {
+    const Asset& page = *FindAsset("index.html");
+    std::string text(page.content);
+    for (const char* name : {"app.js", "app.css"}) {
+      const std::string plain = std::string("\"/") + name + "\"";
+      const auto at = text.find(plain);
+      if (at != std::string::npos)
+        text.replace(at, plain.size(),
+                     std::string("\"/") + name + "?v=" + FindAsset(name)->hash + "\"");
+    }
+    res.set_header("Cache-Control", "no-store");
+    send(req, res, page, text);
+  });
+  for (const char* name : {"app.js", "app.css"})
+    server.Get(std::string("/") + name,
+               [&send, name](const httplib::Request& req, httplib::Response& res) {
+                 const Asset& a = *FindAsset(name);
+                 res.set_header("Cache-Control", req.get_param_value("v") == a.hash
+                                                     ? "private, max-age=31536000, immutable"
+                                                     : "no-cache");
+                 res.set_header("ETag", "\"" + a.hash + "\"");
+                 send(req, res, a, std::string(a.content));
+               });
   auto api = [](auto handler) {
     return [handler](const httplib::Request& req, httplib::Response& res) {
       // Bytes that are not UTF-8 (in a file's text, say) are replaced, so
