@@ -32,7 +32,10 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   if (order < 0 || order > kMaxOrder)
     throw ParamError("order",
                      fmt::format("the order must be from 0 (from accuracy) to {}", kMaxOrder));
-  if (!(accuracy > 0 && accuracy < 1)) throw ParamError("accuracy", "must be between 0 and 1");
+  if (!(accuracy > 0 && accuracy < 1))
+    throw ParamError("accuracy",
+                     "accuracy (the power fraction left in the orders dropped) must be above 0 "
+                     "and below 1");
   int n = static_cast<int>(order);
   if (n == 0) {
     double kept = std::pow(std::cyl_bessel_j(0.0, depth), 2);

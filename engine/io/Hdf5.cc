@@ -374,6 +374,25 @@ bool IsHdf5File(const std::string& path) {
   return in.gcount() == 8 && std::memcmp(head, "\x89HDF\r\n\x1a\n", 8) == 0;
 }
 
+std::string ReadHdf5AttributeText(const std::string& path, const std::string& dataset,
+                                  const std::string& attribute) {
+  Quiet();
+  const Handle file{OpenToRead(path), H5Fclose};
+  if (file.id < 0 || H5Lexists(file.id, dataset.c_str(), H5P_DEFAULT) <= 0) return "";
+  const Handle d{H5Dopen2(file.id, dataset.c_str(), H5P_DEFAULT), H5Dclose};
+  if (d.id < 0 || H5Aexists(d.id, attribute.c_str()) <= 0) return "";
+  const Handle a{H5Aopen(d.id, attribute.c_str(), H5P_DEFAULT), H5Aclose};
+  const Handle type{H5Aget_type(a.id), H5Tclose};
+  const Handle space{H5Aget_space(a.id), H5Sclose};
+  const H5T_class_t cls = type.id >= 0 ? H5Tget_class(type.id) : H5T_NO_CLASS;
+  if ((cls == H5T_FLOAT || cls == H5T_INTEGER) && H5Sget_simple_extent_npoints(space.id) == 1) {
+    double v = 0;
+    if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &v) >= 0) return fmt::format("{:g}", v);
+  }
+  if (cls == H5T_STRING) return "a text (" + hdf5::ReadTextAttribute(d.id, attribute.c_str()) + ")";
+  return "not a number";
+}
+
 std::vector<double> ReadHdf5Dataset(const std::string& path, const std::string& dataset, double* dx,
                                     size_t first, size_t* declared) {
   return ReadHdf5Numbers(path, dataset, dx, false, first, declared);

@@ -167,6 +167,11 @@ bool HasHdf5Extension(const std::string& path);
 // Whether the file starts with HDF5's signature.
 bool IsHdf5File(const std::string& path);
 
+// The attribute `attribute` of `dataset` as text (a number as %g, a string
+// quoted), "" when there is none.
+std::string ReadHdf5AttributeText(const std::string& path, const std::string& dataset,
+                                  const std::string& attribute);
+
 // A one-dimensional numeric dataset of an HDF5 file, as doubles; `dx` gets
 // its "dx" attribute (seconds between samples) or 0 if it has none. Throws
 // std::runtime_error with a message that names the file and dataset, and

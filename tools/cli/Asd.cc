@@ -100,7 +100,16 @@ Series ReadHdf5Series(const std::string& path, const std::vector<std::string>& w
       s.names.push_back(n);
       s.columns.push_back(std::move(x));
     }
-    if (s.names.empty()) throw DiagramError(at, "no dataset with a sample spacing (dx)");
+    if (s.names.empty()) {
+      // Say what the datasets' dx is, where they have one that is no spacing.
+      for (const std::string& n : names) {
+        const std::string dx = ReadHdf5AttributeText(path, n, "dx");
+        if (!dx.empty())
+          throw DiagramError(at, "the dataset '" + n + "' has dx = " + dx +
+                                     ": a sample spacing is a positive number of seconds");
+      }
+      throw DiagramError(at, "no dataset with a sample spacing (dx)");
+    }
     if (s.columns[0].size() < 8) throw DiagramError(at, "fewer than 8 samples");
     return s;
   } catch (const std::runtime_error& e) {
@@ -187,7 +196,18 @@ size_t Index(const Series& s, const std::string& name, const char* option) {
 }  // namespace
 
 Series ReadSeries(const std::string& path, const std::vector<std::string>& want) {
-  return IsHdf5File(path) ? ReadHdf5Series(path, want) : ReadCsvSeries(path, want);
+  for (const std::string& w : want)
+    if (w == "t")
+      throw DiagramError({path, 0}, "'t' is the time of the rows, not a signal: name a probe");
+  Series s = IsHdf5File(path) ? ReadHdf5Series(path, want) : ReadCsvSeries(path, want);
+  // As in a CSV, a value that is not a number is refused (its spectrum
+  // would be NaN throughout).
+  for (size_t c = 0; c < s.columns.size(); ++c)
+    for (size_t k = 0; k < s.columns[c].size(); ++k)
+      if (!std::isfinite(s.columns[c][k]))
+        throw DiagramError({path, 0}, fmt::format("sample {} of '{}' is {}, not a finite number", k,
+                                                  s.names[c], s.columns[c][k]));
+  return s;
 }
 
 int AsdCommand(const SpectrumArgs& a) {

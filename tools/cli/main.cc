@@ -16,6 +16,20 @@
 
 namespace {
 
+// A Welch segment, when given: a whole number of at least 4 samples.
+CLI::Validator SegmentSize() {
+  return CLI::Validator(
+      [](std::string& v) {
+        char* end = nullptr;
+        const long n = std::strtol(v.c_str(), &end, 10);
+        return end && *end == '\0' && n >= 4 ? std::string()
+                                             : "a segment is a positive number of at least 4 "
+                                               "samples, not '" +
+                                                   v + "'";
+      },
+      "", "SEGMENT");
+}
+
 using namespace e2e;
 
 // Every subcommand's arguments, and the subcommand that holds them.
@@ -144,8 +158,10 @@ void AddAnalyses(CLI::App& app, Commands& c) {
                          "Welch frequencies");
   c.budget_cmd->add_option("--duration", c.budget.duration, "--simulate: seconds");
   c.budget_cmd->add_option("--start", c.budget.start, "--simulate: initial (default) or rest");
-  c.budget_cmd->add_option("--segment", c.budget.segment,
-                           "--simulate: samples per Welch segment (default: about 8 segments)");
+  c.budget_cmd
+      ->add_option("--segment", c.budget.segment,
+                   "--simulate: samples per Welch segment (default: about 8 segments)")
+      ->check(SegmentSize());
   c.budget_cmd->add_option("--rate", c.budget.rate, "Hz (overrides the diagram's)");
   c.budget_cmd->add_option("--set", c.budget.sets, "NAME=VALUE");
 
@@ -171,7 +187,8 @@ void AddPictures(CLI::App& app, Commands& c) {
   auto spectrum = [](CLI::App* cmd, SpectrumArgs& s) {
     cmd->add_option("file", s.file, "CSV or HDF5 written by e2esim run")->required();
     cmd->add_option("-o,--output", s.output, "CSV file (default: stdout)");
-    cmd->add_option("--segment", s.segment, "samples per segment (default: about 8 segments)");
+    cmd->add_option("--segment", s.segment, "samples per segment (default: about 8 segments)")
+        ->check(SegmentSize());
     cmd->add_option("--overlap", s.overlap, "fraction (default 0.5)");
     cmd->add_option("--window", s.window, "hann (default), hamming, blackman, rect");
     cmd->add_option("--average", s.average, "mean (default) or median of the segments");
@@ -320,6 +337,15 @@ int main(int argc, char** argv) {
   AddSweeps(app, c);
   AddFoton(app, c);
   AddServe(app, c);
+  // A value given empty is no value: refused (not taken as the default).
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    for (CLI::Option* o : sub->get_options())
+      if (o->get_type_size() != 0 && !o->get_positional())
+        o->check(CLI::Validator(
+            [](std::string& v) {
+              return v.empty() ? std::string("an empty value") : std::string();
+            },
+            "", "NONEMPTY"));
   if (UnknownCommand(app, argc, argv)) return 2;
   try {
     app.parse(argc, argv);
