@@ -234,7 +234,12 @@ def test_slow_clients_do_not_starve_the_page(server):
             s.close()
 
 
+def _rss_kib(pid):
+    return int(open(f"/proc/{pid}/status").read().split("VmRSS:")[1].split()[0])
+
+
 def test_a_chunked_body_is_bounded(server):
+    before = _rss_kib(server.process.pid)
     conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=20)
     def chunks():
         for _ in range(40):
@@ -248,8 +253,8 @@ def test_a_chunked_body_is_bounded(server):
     except (BrokenPipeError, ConnectionResetError):
         pass  # refused before the whole body was sent
     conn.close()
-    rss = int(open(f"/proc/{server.process.pid}/status").read().split("VmRSS:")[1].split()[0])
-    assert rss < 200 * 1024, rss  # kB
+    grown = _rss_kib(server.process.pid) - before
+    assert grown < 20 * 1024, grown  # KiB: the 40 MiB were never held
     status, text = _request(server, "POST", "/api/param", b"[" * (2 << 20),
                             {"X-E2esim-Token": server.token, "Content-Type": "application/json"})
     assert status == 413
