@@ -13,10 +13,23 @@ target_sources(e2esim_tests PRIVATE fuzz/Targets.cc)
 
 # The Python module's tests (pytest from Debian, against Debian's python3).
 if(E2ESIM_PYTHON_BUILT)
-  add_test(NAME Python.pytest
-    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(Python.pytest PROPERTIES TIMEOUT 300 ENVIRONMENT
+  # The two long files (a grid of exact holds against mpmath; the PRFPMI's
+  # loops twice) run as tests of their own, beside the rest.
+  set(E2E_PY_ENV
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;E2ESIM_EXE=$<TARGET_FILE:e2esim>;E2ESIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  set(E2E_PY_LONG test_exact_hold.py test_prfpmi_boxes.py)
+  set(E2E_PY_IGNORE "")
+  foreach(f ${E2E_PY_LONG})
+    list(APPEND E2E_PY_IGNORE --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/${f})
+    string(REGEX REPLACE "^test_(.*)\\.py$" "\\1" name ${f})
+    add_test(NAME Python.${name}
+      COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/${f})
+    set_tests_properties(Python.${name} PROPERTIES TIMEOUT 900 ENVIRONMENT "${E2E_PY_ENV}")
+  endforeach()
+  add_test(NAME Python.pytest
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${E2E_PY_IGNORE}
+            ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.pytest PROPERTIES TIMEOUT 600 ENVIRONMENT "${E2E_PY_ENV}")
 endif()
 
 # e2esim-mpi on two ranks against the threaded sweep (needs Open MPI's mpirun).
