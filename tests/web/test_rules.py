@@ -234,30 +234,44 @@ def test_slow_clients_do_not_starve_the_page(server):
             s.close()
 
 
-def _rss_kib(pid):
-    return int(open(f"/proc/{pid}/status").read().split("VmRSS:")[1].split()[0])
+def _peak_kib(pid):
+    return int(open(f"/proc/{pid}/status").read().split("VmHWM:")[1].split()[0])
 
 
 def test_a_chunked_body_is_bounded(server):
-    before = _rss_kib(server.process.pid)
+    # Refused before its body is read, and the connection closed: the
+    # server reads none of the 40 MiB (its peak memory barely moves; it
+    # once read them all, and a reader of 2.6 GiB was possible).
+    before = _peak_kib(server.process.pid)
     conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=20)
+    sent = [0]
+
     def chunks():
         for _ in range(40):
+            sent[0] += 1
             yield b"[" * (1 << 20)
-    conn.request("POST", "/api/param", body=chunks(), encode_chunked=True,
-                 headers={"X-E2esim-Token": server.token, "Content-Type": "application/json",
-                          "Transfer-Encoding": "chunked"})
     try:
-        r = conn.getresponse()
-        assert r.status == 411
+        conn.request("POST", "/api/param", body=chunks(), encode_chunked=True,
+                     headers={"X-E2esim-Token": server.token, "Content-Type": "application/json",
+                              "Transfer-Encoding": "chunked"})
+        assert conn.getresponse().status == 411
     except (BrokenPipeError, ConnectionResetError):
-        pass  # refused before the whole body was sent
+        pass  # refused and closed while it was still sending
     conn.close()
-    grown = _rss_kib(server.process.pid) - before
-    assert grown < 20 * 1024, grown  # KiB: the 40 MiB were never held
-    status, text = _request(server, "POST", "/api/param", b"[" * (2 << 20),
-                            {"X-E2esim-Token": server.token, "Content-Type": "application/json"})
-    assert status == 413
+    assert sent[0] < 40, sent[0]  # the server stopped taking it
+    grown = _peak_kib(server.process.pid) - before
+    assert grown < 20 * 1024, grown  # KiB
+    # A declared length over the limit: answered 413 from the headers alone
+    # (the body is never waited for).
+    conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=20)
+    conn.putrequest("POST", "/api/param")
+    for k, v in {"X-E2esim-Token": server.token, "Content-Type": "application/json",
+                 "Content-Length": str(2 << 20)}.items():
+        conn.putheader(k, v)
+    conn.endheaders()
+    assert conn.getresponse().status == 413
+    conn.close()
+    assert server.get("/api/files")[0] == 200  # and goes on serving
 
 
 def test_a_body_that_is_not_json_is_a_400_with_its_reason(server):

@@ -669,13 +669,18 @@ httplib::Server::HandlerResponse Admit(const httplib::Request& req, httplib::Res
   if (!SameToken(given, token) || (other_page && !query && !header))
     return refuse(403, api ? "e2esim serve: the API takes its token in the header X-E2esim-Token"
                            : "e2esim serve: open the address it printed (with its token)");
-  if (req.has_header("Transfer-Encoding"))
+  // A body refused is not read: the connection is closed after the answer.
+  if (req.has_header("Transfer-Encoding")) {
+    res.set_header("Connection", "close");
     return refuse(411, "a request body is sent with its Content-Length");
+  }
   const std::string length = req.get_header_value("Content-Length");
   if (!length.empty() &&
       (length.size() > 9 || length.find_first_not_of("0123456789") != std::string::npos ||
-       std::strtoul(length.c_str(), nullptr, 10) > kMaxBody))
+       std::strtoul(length.c_str(), nullptr, 10) > kMaxBody)) {
+    res.set_header("Connection", "close");
     return refuse(413, "a request body of at most 1 MiB");
+  }
   if (req.method != "GET" && req.method != "HEAD") {
     const std::string type = req.get_header_value("Content-Type");
     if (type.substr(0, type.find(';')) != "application/json")
@@ -734,12 +739,14 @@ int ServeCommand(const ServeArgs& args) {
   const std::string token = RandomToken();
   httplib::Server server;
   server.set_payload_max_length(kMaxBody);
-  // A connection left open by its client holds a worker no longer than a
-  // second, also when the server is asked to end; a client that sends
-  // nothing for two seconds is dropped. A pool of kWorkers threads serves
+  // One request per connection: a body refused is then never read (the
+  // connection closes after the answer, where keeping it alive would read
+  // the body as the next request), and a connection holds a worker no
+  // longer than its request; a client that sends nothing for two seconds
+  // is dropped. A pool of kWorkers threads serves
   // the connections, so that a few dozen slow clients leave room for the page.
   server.set_keep_alive_timeout(1);
-  server.set_keep_alive_max_count(100);
+  server.set_keep_alive_max_count(1);
   server.set_read_timeout(2, 0);
   server.set_write_timeout(5, 0);
   server.new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
