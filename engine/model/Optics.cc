@@ -15,6 +15,7 @@
 
 #include "engine/core/Delays.h"
 #include "engine/core/Optics.h"
+#include "engine/core/Stop.h"
 #include "engine/model/Replace.h"
 
 namespace e2e {
@@ -30,6 +31,10 @@ using Vec = Eigen::VectorXcd;
 constexpr int kTaps = kLagrangeTaps;
 constexpr int kGridSubsteps = 96;  // the most a stored path on the grid asks for
 constexpr size_t kMaxPaths = 100000;
+// The light's frequencies (carrier and every sideband the modulators make):
+// each is a field on every path at every sub-step, so a network of more is
+// no model anyone can run; refused before it is built.
+constexpr size_t kMaxFrequencies = 1000;
 constexpr long kMaxHistory = 100000;  // samples of an input held
 
 // A scalar input read `back` seconds before the path's time, times `weight`.
@@ -149,6 +154,32 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
     f_ = static_cast<int>(d_->freqs.size());
     ns_ = static_cast<int>(d_->stored_beams.size());
     hist0_ = ns_ * static_cast<int>(d_->l) * f_ * 2;
+  }
+
+  // The round trip of the stored light at constant inputs (stored beam →
+  // stored beam, every frequency; the carrier alone for a large network):
+  // its largest |λ|, and the stored beam most in that eigenvector. A loop
+  // that loses nothing has |λ| = 1 whatever its detuning.
+  std::pair<double, int> LargestRoundTrip() const {
+    if (ns_ == 0) return {0.0, -1};
+    const bool all = ns_ * f_ <= 400;
+    const int w = all ? f_ : 1, n = ns_ * w;
+    std::vector<double> u0(d_->nu, 0.0);
+    Mat l = Mat::Zero(n, n);
+    for (int b = 0; b < ns_; ++b)
+      for (const CompiledPath& cp : d_->rec[b]) {
+        if (cp.path.stored < 0) continue;
+        const Mat k = PathAt(cp.path, u0.data()).k;
+        if (all)
+          l.block(b * w, cp.path.stored * w, w, w) += k;
+        else
+          l(b, cp.path.stored) += k(d_->carrier, d_->carrier);
+      }
+    const Eigen::ComplexEigenSolver<Mat> es(l);
+    Eigen::Index top = 0, at = 0;
+    es.eigenvalues().cwiseAbs().maxCoeff(&top);
+    es.eigenvectors().col(top).cwiseAbs().maxCoeff(&at);
+    return {std::abs(es.eigenvalues()[top]), static_cast<int>(at / w)};
   }
 
   void Initialize(const Frame& f) const override {
@@ -740,14 +771,25 @@ class Builder {
 
   void Frequencies() {
     std::vector<double> f = {0.0};
-    for (const Member& mem : d_.members) {
-      const OpticalPart& p = *mem.part;
+    std::string made;  // the modulators so far, for the message
+    for (size_t e = 0; e < d_.members.size(); ++e) {
+      const OpticalPart& p = *d_.members[e].part;
       if (p.bessel.empty()) continue;
       const int n = static_cast<int>(p.bessel.size()) / 2;
+      made += fmt::format("{}'{}' ({} lines)", made.empty() ? "" : " × ", d_.members[e].name,
+                          2 * n + 1);
       std::vector<double> next;
+      next.reserve(f.size() * (2 * n + 1));
       for (double base : f)
         for (int m = -n; m <= n; ++m) next.push_back(base + m * p.f_mod);
+      ThrowIfStopRequested();
       f = Unique(next);
+      if (f.size() > kMaxFrequencies)
+        throw DiagramError(
+            Fb(static_cast<int>(e)).where,
+            fmt::format("the light's modulators {} make {} frequencies, more than the {} a "
+                        "network may carry; lower their order or raise their accuracy",
+                        made, f.size(), kMaxFrequencies));
     }
     d_.freqs = f;
     d_.carrier = Find(0.0);
@@ -789,9 +831,13 @@ class Builder {
       if (out.empty() || !Same(out.back(), x)) out.push_back(x);
     return out;
   }
+  // d_.freqs is sorted (Unique) and its neighbours differ by more than Same
+  // allows, so the one it can be is beside where f would go.
   int Find(double f) const {
-    for (size_t j = 0; j < d_.freqs.size(); ++j)
-      if (Same(d_.freqs[j], f)) return static_cast<int>(j);
+    const auto& v = d_.freqs;
+    const size_t i = std::lower_bound(v.begin(), v.end(), f) - v.begin();
+    for (size_t j = i > 0 ? i - 1 : 0; j < std::min(v.size(), i + 2); ++j)
+      if (Same(v[j], f)) return static_cast<int>(j);
     return -1;
   }
 
@@ -915,6 +961,7 @@ class Builder {
         next.segs.push_back({std::vector<C>(f, C(1)), {}, 0});
       }
       Expand(in, false, std::move(next), out);
+      ThrowIfStopRequested();
       if (out->size() > kMaxPaths)
         throw DiagramError(Fb(e).where, "the light reaches '" + PortName(b) + "' by more than " +
                                             std::to_string(kMaxPaths) + " paths");
@@ -1266,7 +1313,11 @@ class Builder {
         s.State(fmt::format("{}_{}", s.inputs[m].name, k), s.inputs[m].difference_step);
     s.Scratch(static_cast<int>(d_.stored_beams.size()) * d_.p * f * 2);
     std::string stored;
-    for (int b : d_.stored_beams) stored += (stored.empty() ? "" : ", ") + PortName(b);
+    for (int b : d_.stored_beams) {
+      stored += (stored.empty() ? "" : ", ") + PortName(b);
+      stored_names_.push_back(PortName(b));
+    }
+    for (const auto& [e, p] : beam_at_) beam_member_block_.push_back(d_.members[e].block);
     int solved = 0, stepped = 0;
     for (size_t g = 0; g < d_.solved.size(); ++g) solved += d_.solved[g], stepped += d_.stepped[g];
     size_t paths = 0;
@@ -1282,8 +1333,19 @@ class Builder {
                              solved, solved == 1 ? "" : "s", stepped,
                              stepped == 1 ? "its" : "their", solved - stepped)
                : "");
-    fb.block = std::make_unique<OpticalNetwork>(std::move(s),
+    const std::vector<int> stored_beams = d_.stored_beams;
+    auto net = std::make_unique<OpticalNetwork>(std::move(s),
                                                 std::make_shared<const Design>(std::move(d_)));
+    if (const auto [largest, at] = net->LargestRoundTrip(); largest >= 1 - 1e-13) {
+      const int beam = stored_beams[at];
+      throw DiagramError(
+          m_.blocks[beam_member_block_[beam]].where,
+          fmt::format("the light stored at '{}' goes round a loop that loses none of it (a round "
+                      "trip keeps {:.15g} of its amplitude), so its field would ring for ever or "
+                      "grow without bound; give a mirror on the loop a transmissivity or a loss",
+                      stored_names_[at], largest));
+    }
+    fb.block = std::move(net);
     return fb;
   }
 
@@ -1299,6 +1361,8 @@ class Builder {
   std::vector<int> cut_;
   std::vector<int> order_;
   std::vector<std::vector<Path>> rec_paths_;
+  std::vector<std::string> stored_names_;  // per stored beam, for messages
+  std::vector<int> beam_member_block_;     // per beam: its member's block
   int source_ = -1;
 };
 

@@ -47,7 +47,7 @@ std::optional<Model> SampleInstance(const PrimitiveType& info) {
   b.name = "sample";
   b.type = info.type;
   b.dir = ".";
-  for (const auto& [name, value] : info.sample) b.params.push_back({name, value, {}});
+  for (const auto& [name, value] : info.sample) b.params.push_back({name, value, {}, {}});
   d.top.blocks.push_back(b);
   ModelOptions options;
   options.need_duration = false;
@@ -139,13 +139,12 @@ void AddCommandLineProbes(Model& m, const std::vector<std::string>& patterns) {
 }
 
 namespace {
-volatile std::sig_atomic_t stop_signal = 0;
-extern "C" void AskToStop(int signo) { stop_signal = signo; }
+extern "C" void AskToStop(int signo) { RequestStop(signo); }
 constexpr int kStopSignals[3] = {SIGINT, SIGTERM, SIGHUP};
 }  // namespace
 
 StopOnSignals::StopOnSignals() {
-  stop_signal = 0;
+  ClearStopRequest();
   struct sigaction sa {};
   sa.sa_handler = AskToStop;
   sigemptyset(&sa.sa_mask);
@@ -156,11 +155,7 @@ StopOnSignals::~StopOnSignals() {
   for (int i = 0; i < 3; ++i) sigaction(kStopSignals[i], &saved_[i], nullptr);
 }
 
-int StopSignal() { return stop_signal; }
-
-void RequestStop(int signo) {
-  if (!stop_signal) stop_signal = signo;
-}
+int StopSignal() { return StopRequestedBy(); }
 
 const char* SignalName(int signo) {
   return signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : "SIGHUP";

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/core/Context.h"
+#include "engine/core/Stop.h"
 #include "engine/io/Hdf5.h"
 #include "engine/io/Json.h"
 #include "engine/model/Model.h"
@@ -79,10 +80,10 @@ class StopOnSignals {
  private:
   struct sigaction saved_[3];
 };
+// (The flag is the engine's, engine/core/Stop.h: RequestStop(signo) acts as
+// if `signo` had come — e2esim-mpi: another rank was sent it — and the
+// engine's long builds stop on it.)
 int StopSignal();
-// As if `signo` had come (e2esim-mpi: another rank was sent it); the first
-// one asked for is kept.
-void RequestStop(int signo);
 const char* SignalName(int signo);
 
 }  // namespace e2e
