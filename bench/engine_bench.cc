@@ -20,7 +20,7 @@ e2e::Diagram ChainOfCells(int cells) {
   auto block = [&](std::string name, std::string type,
                    std::vector<std::pair<std::string, std::string>> params) {
     e2e::BlockDef b{std::move(name), std::move(type), {}, {"bench", 1}, ".", ""};
-    for (auto& [k, v] : params) b.params.push_back({k, v, {"bench", 1}});
+    for (auto& [k, v] : params) b.params.push_back({k, v, {"bench", 1}, {}});
     d.top.blocks.push_back(std::move(b));
   };
   auto connect = [&](std::string from, std::string to) {

@@ -33,20 +33,20 @@
 
   <!-- WireStage: one body on its wires (the wires above it). -->
   <box name="WireStage">
-    <param name="g" value="9.81"/>
-    <param name="m" value="39.6"/>          <!-- kg -->
-    <param name="I_pitch" value="0.4"/>     <!-- kg·m² -->
-    <param name="I_yaw" value="0.4"/>       <!-- kg·m² -->
-    <param name="m_below" value="0"/>       <!-- kg hanging from this body -->
+    <param name="g" value="9.81" range="(0, inf)"/>
+    <param name="m" value="39.6" range="(0, inf)"/>          <!-- kg -->
+    <param name="I_pitch" value="0.4" range="(0, inf)"/>     <!-- kg·m² -->
+    <param name="I_yaw" value="0.4" range="(0, inf)"/>       <!-- kg·m² -->
+    <param name="m_below" value="0" range="[0, inf)"/>       <!-- kg hanging from this body -->
     <param name="d_below" value="0.001"/>   <!-- m: break-off of the wires below it, under its centre -->
     <param name="d_above" value="0.001"/>   <!-- m: break-off of its wires above its centre -->
-    <param name="l_wire" value="0.6"/>      <!-- m -->
-    <param name="n_top" value="0.1712"/>    <!-- m: transverse half-separation at the suspension point -->
-    <param name="n_body" value="0.1712"/>   <!-- m: at this body -->
-    <param name="s" value="0.015"/>         <!-- m: longitudinal half-separation (front/back) -->
-    <param name="nw" value="4"/>            <!-- wires -->
-    <param name="r" value="200e-6"/>        <!-- m: wire radius -->
-    <param name="Y" value="7e10"/>          <!-- Pa: Young's modulus -->
+    <param name="l_wire" value="0.6" range="(0, inf)"/>      <!-- m -->
+    <param name="n_top" value="0.1712" range="[0, inf)"/>    <!-- m: transverse half-separation at the suspension point -->
+    <param name="n_body" value="0.1712" range="[0, inf)"/>   <!-- m: at this body -->
+    <param name="s" value="0.015" range="[0, inf)"/>         <!-- m: longitudinal half-separation (front/back) -->
+    <param name="nw" value="4" range="(0, inf)"/>            <!-- wires -->
+    <param name="r" value="200e-6" range="(0, inf)"/>        <!-- m: wire radius -->
+    <param name="Y" value="7e10" range="(0, inf)"/>          <!-- Pa: Young's modulus -->
     <param name="c" value="sqrt(l_wire^2-(n_top-n_body)^2)/l_wire"/>
     <param name="T" value="g*(m+m_below)"/>
     <param name="k" value="Y*pi*r^2/l_wire*nw/2"/>
@@ -84,22 +84,22 @@
   <!-- QuadPendulum: top mass (N), upper intermediate (1), penultimate (2)
        and test mass (3), undamped. quadopt.m v14 values. -->
   <box name="QuadPendulum">
-    <param name="g" value="9.81"/>
-    <param name="mn" value="22.11"/> <param name="Iny" value="0.0712"/> <param name="Inz" value="0.4547"/>
-    <param name="m1" value="22.011"/> <param name="I1y" value="0.0598"/> <param name="I1z" value="0.5205"/>
-    <param name="ir" value="0.17"/> <param name="ix" value="0.2"/>
-    <param name="m2" value="39.6"/> <param name="I2y" value="m2*(ir^2/4+ix^2/12)"/> <param name="I2z" value="I2y"/>
-    <param name="tr" value="0.17"/> <param name="tx" value="0.2"/>
-    <param name="m3" value="39.6"/> <param name="I3y" value="m3*(tr^2/4+tx^2/12)"/> <param name="I3z" value="I3y"/>
-    <param name="ln" value="0.445"/> <param name="l1" value="0.3085"/> <param name="l2" value="0.341"/> <param name="l3" value="0.6"/>
-    <param name="nwn" value="2"/> <param name="nw1" value="4"/> <param name="nw2" value="4"/> <param name="nw3" value="4"/>
-    <param name="rn" value="540e-6"/> <param name="r1" value="350e-6"/> <param name="r2" value="310e-6"/> <param name="r3" value="200e-6"/>
-    <param name="Y1" value="2.2e11"/> <param name="Y2" value="2.2e11"/> <param name="Y3" value="7e10"/>
+    <param name="g" value="9.81" range="(0, inf)"/>
+    <param name="mn" value="22.11" range="(0, inf)"/> <param name="Iny" value="0.0712" range="(0, inf)"/> <param name="Inz" value="0.4547" range="(0, inf)"/>
+    <param name="m1" value="22.011" range="(0, inf)"/> <param name="I1y" value="0.0598" range="(0, inf)"/> <param name="I1z" value="0.5205" range="(0, inf)"/>
+    <param name="ir" value="0.17" range="(0, inf)"/> <param name="ix" value="0.2" range="(0, inf)"/>
+    <param name="m2" value="39.6" range="(0, inf)"/> <param name="I2y" value="m2*(ir^2/4+ix^2/12)" range="(0, inf)"/> <param name="I2z" value="I2y" range="(0, inf)"/>
+    <param name="tr" value="0.17" range="(0, inf)"/> <param name="tx" value="0.2" range="(0, inf)"/>
+    <param name="m3" value="39.6" range="(0, inf)"/> <param name="I3y" value="m3*(tr^2/4+tx^2/12)" range="(0, inf)"/> <param name="I3z" value="I3y" range="(0, inf)"/>
+    <param name="ln" value="0.445" range="(0, inf)"/> <param name="l1" value="0.3085" range="(0, inf)"/> <param name="l2" value="0.341" range="(0, inf)"/> <param name="l3" value="0.6" range="(0, inf)"/>
+    <param name="nwn" value="2" range="(0, inf)"/> <param name="nw1" value="4" range="(0, inf)"/> <param name="nw2" value="4" range="(0, inf)"/> <param name="nw3" value="4" range="(0, inf)"/>
+    <param name="rn" value="540e-6" range="(0, inf)"/> <param name="r1" value="350e-6" range="(0, inf)"/> <param name="r2" value="310e-6" range="(0, inf)"/> <param name="r3" value="200e-6" range="(0, inf)"/>
+    <param name="Y1" value="2.2e11" range="(0, inf)"/> <param name="Y2" value="2.2e11" range="(0, inf)"/> <param name="Y3" value="7e10" range="(0, inf)"/>
     <param name="dm" value="0.001"/> <param name="dn" value="0.001"/> <param name="d0" value="0.001"/>
     <param name="d1" value="0.001"/> <param name="d2" value="0.001"/> <param name="d3" value="0.001"/> <param name="d4" value="0.001"/>
-    <param name="su" value="0.003"/> <param name="si" value="0.003"/> <param name="sl" value="0.015"/>
-    <param name="nn0" value="0.25"/> <param name="nn1" value="0.09"/> <param name="n0" value="0.2"/> <param name="n1" value="0.06"/>
-    <param name="n2" value="0.14"/> <param name="n3" value="ir+0.0062"/> <param name="n4" value="tr+0.0012"/> <param name="n5" value="tr+0.0012"/>
+    <param name="su" value="0.003" range="[0, inf)"/> <param name="si" value="0.003" range="[0, inf)"/> <param name="sl" value="0.015" range="[0, inf)"/>
+    <param name="nn0" value="0.25" range="[0, inf)"/> <param name="nn1" value="0.09" range="[0, inf)"/> <param name="n0" value="0.2" range="[0, inf)"/> <param name="n1" value="0.06" range="[0, inf)"/>
+    <param name="n2" value="0.14" range="[0, inf)"/> <param name="n3" value="ir+0.0062" range="[0, inf)"/> <param name="n4" value="tr+0.0012" range="[0, inf)"/> <param name="n5" value="tr+0.0012" range="[0, inf)"/>
     <input name="x_sp"/> <input name="yaw_sp"/>
     <input name="F_top"/> <input name="tau_pitch_top"/> <input name="tau_yaw_top"/>
     <input name="F_uim"/> <input name="tau_pitch_uim"/> <input name="tau_yaw_uim"/>
@@ -154,21 +154,21 @@
   <!-- TriplePendulum: the quadruple's upper intermediate, penultimate and
        test masses, the first on quadopt's stage-1 wires from a fixed point. -->
   <box name="TriplePendulum">
-    <param name="g" value="9.81"/>
-    <param name="m1" value="22.011"/> <param name="I1y" value="0.0598"/> <param name="I1z" value="0.5205"/>
-    <param name="ir" value="0.17"/> <param name="ix" value="0.2"/>
-    <param name="m2" value="39.6"/> <param name="I2y" value="m2*(ir^2/4+ix^2/12)"/> <param name="I2z" value="I2y"/>
-    <param name="tr" value="0.17"/> <param name="tx" value="0.2"/>
-    <param name="m3" value="39.6"/> <param name="I3y" value="m3*(tr^2/4+tx^2/12)"/> <param name="I3z" value="I3y"/>
-    <param name="l1" value="0.3085"/> <param name="l2" value="0.341"/> <param name="l3" value="0.6"/>
-    <param name="nw1" value="4"/> <param name="nw2" value="4"/> <param name="nw3" value="4"/>
-    <param name="r1" value="350e-6"/> <param name="r2" value="310e-6"/> <param name="r3" value="200e-6"/>
-    <param name="Y1" value="2.2e11"/> <param name="Y2" value="2.2e11"/> <param name="Y3" value="7e10"/>
+    <param name="g" value="9.81" range="(0, inf)"/>
+    <param name="m1" value="22.011" range="(0, inf)"/> <param name="I1y" value="0.0598" range="(0, inf)"/> <param name="I1z" value="0.5205" range="(0, inf)"/>
+    <param name="ir" value="0.17" range="(0, inf)"/> <param name="ix" value="0.2" range="(0, inf)"/>
+    <param name="m2" value="39.6" range="(0, inf)"/> <param name="I2y" value="m2*(ir^2/4+ix^2/12)" range="(0, inf)"/> <param name="I2z" value="I2y" range="(0, inf)"/>
+    <param name="tr" value="0.17" range="(0, inf)"/> <param name="tx" value="0.2" range="(0, inf)"/>
+    <param name="m3" value="39.6" range="(0, inf)"/> <param name="I3y" value="m3*(tr^2/4+tx^2/12)" range="(0, inf)"/> <param name="I3z" value="I3y" range="(0, inf)"/>
+    <param name="l1" value="0.3085" range="(0, inf)"/> <param name="l2" value="0.341" range="(0, inf)"/> <param name="l3" value="0.6" range="(0, inf)"/>
+    <param name="nw1" value="4" range="(0, inf)"/> <param name="nw2" value="4" range="(0, inf)"/> <param name="nw3" value="4" range="(0, inf)"/>
+    <param name="r1" value="350e-6" range="(0, inf)"/> <param name="r2" value="310e-6" range="(0, inf)"/> <param name="r3" value="200e-6" range="(0, inf)"/>
+    <param name="Y1" value="2.2e11" range="(0, inf)"/> <param name="Y2" value="2.2e11" range="(0, inf)"/> <param name="Y3" value="7e10" range="(0, inf)"/>
     <param name="d0" value="0.001"/> <param name="d1" value="0.001"/> <param name="d2" value="0.001"/>
     <param name="d3" value="0.001"/> <param name="d4" value="0.001"/>
-    <param name="su" value="0.003"/> <param name="si" value="0.003"/> <param name="sl" value="0.015"/>
-    <param name="n0" value="0.2"/> <param name="n1" value="0.06"/> <param name="n2" value="0.14"/>
-    <param name="n3" value="ir+0.0062"/> <param name="n4" value="tr+0.0012"/> <param name="n5" value="tr+0.0012"/>
+    <param name="su" value="0.003" range="[0, inf)"/> <param name="si" value="0.003" range="[0, inf)"/> <param name="sl" value="0.015" range="[0, inf)"/>
+    <param name="n0" value="0.2" range="[0, inf)"/> <param name="n1" value="0.06" range="[0, inf)"/> <param name="n2" value="0.14" range="[0, inf)"/>
+    <param name="n3" value="ir+0.0062" range="[0, inf)"/> <param name="n4" value="tr+0.0012" range="[0, inf)"/> <param name="n5" value="tr+0.0012" range="[0, inf)"/>
     <input name="x_sp"/> <input name="yaw_sp"/>
     <input name="F_top"/> <input name="tau_pitch_top"/> <input name="tau_yaw_top"/>
     <input name="F_pum"/> <input name="tau_pitch_pum"/> <input name="tau_yaw_pum"/>
@@ -211,18 +211,18 @@
   <!-- DoublePendulum: the quadruple's penultimate and test masses, the
        first on quadopt's stage-2 wires from a fixed point. -->
   <box name="DoublePendulum">
-    <param name="g" value="9.81"/>
-    <param name="ir" value="0.17"/> <param name="ix" value="0.2"/>
-    <param name="m2" value="39.6"/> <param name="I2y" value="m2*(ir^2/4+ix^2/12)"/> <param name="I2z" value="I2y"/>
-    <param name="tr" value="0.17"/> <param name="tx" value="0.2"/>
-    <param name="m3" value="39.6"/> <param name="I3y" value="m3*(tr^2/4+tx^2/12)"/> <param name="I3z" value="I3y"/>
-    <param name="l2" value="0.341"/> <param name="l3" value="0.6"/>
-    <param name="nw2" value="4"/> <param name="nw3" value="4"/>
-    <param name="r2" value="310e-6"/> <param name="r3" value="200e-6"/>
-    <param name="Y2" value="2.2e11"/> <param name="Y3" value="7e10"/>
+    <param name="g" value="9.81" range="(0, inf)"/>
+    <param name="ir" value="0.17" range="(0, inf)"/> <param name="ix" value="0.2" range="(0, inf)"/>
+    <param name="m2" value="39.6" range="(0, inf)"/> <param name="I2y" value="m2*(ir^2/4+ix^2/12)" range="(0, inf)"/> <param name="I2z" value="I2y" range="(0, inf)"/>
+    <param name="tr" value="0.17" range="(0, inf)"/> <param name="tx" value="0.2" range="(0, inf)"/>
+    <param name="m3" value="39.6" range="(0, inf)"/> <param name="I3y" value="m3*(tr^2/4+tx^2/12)" range="(0, inf)"/> <param name="I3z" value="I3y" range="(0, inf)"/>
+    <param name="l2" value="0.341" range="(0, inf)"/> <param name="l3" value="0.6" range="(0, inf)"/>
+    <param name="nw2" value="4" range="(0, inf)"/> <param name="nw3" value="4" range="(0, inf)"/>
+    <param name="r2" value="310e-6" range="(0, inf)"/> <param name="r3" value="200e-6" range="(0, inf)"/>
+    <param name="Y2" value="2.2e11" range="(0, inf)"/> <param name="Y3" value="7e10" range="(0, inf)"/>
     <param name="d2" value="0.001"/> <param name="d3" value="0.001"/> <param name="d4" value="0.001"/>
-    <param name="si" value="0.003"/> <param name="sl" value="0.015"/>
-    <param name="n2" value="0.14"/> <param name="n3" value="ir+0.0062"/> <param name="n4" value="tr+0.0012"/> <param name="n5" value="tr+0.0012"/>
+    <param name="si" value="0.003" range="[0, inf)"/> <param name="sl" value="0.015" range="[0, inf)"/>
+    <param name="n2" value="0.14" range="[0, inf)"/> <param name="n3" value="ir+0.0062" range="[0, inf)"/> <param name="n4" value="tr+0.0012" range="[0, inf)"/> <param name="n5" value="tr+0.0012" range="[0, inf)"/>
     <input name="x_sp"/> <input name="yaw_sp"/>
     <input name="F_top"/> <input name="tau_pitch_top"/> <input name="tau_yaw_top"/>
     <input name="F_tm"/> <input name="tau_pitch_tm"/> <input name="tau_yaw_tm"/>

@@ -144,6 +144,9 @@ Eigen::MatrixXd JsonMatrix(const nlohmann::json& j, const std::string& key,
         throw ParamError("file",
                          fmt::format("{}: \"{}\"[{}][{}] is not a number", where, key, i, k));
       m(i, k) = rows[i][k].get<double>();
+      if (!std::isfinite(m(i, k)))
+        throw ParamError(
+            "file", fmt::format("{}: \"{}\"[{}][{}] is not a finite number", where, key, i, k));
     }
   }
   return m;
@@ -173,6 +176,19 @@ ContinuousForm FromLinearizeFile(const Params& p, const BuildContext& c) {
     std::string what = e.what();
     if (auto colon = what.rfind(": "); colon != std::string::npos) what = what.substr(colon + 2);
     throw ParamError("file", fmt::format("{}:{}: not JSON: {}", path, line, what));
+  } catch (const nlohmann::json::exception& e) {
+    // A number beyond a double's range (1e400): "number overflow parsing
+    // '1e400'" — found in the text for its line.
+    std::string what = e.what();
+    long line = 0;
+    if (const size_t q = what.find('\''), r = what.rfind('\''); q != std::string::npos && r > q) {
+      const std::string number = what.substr(q + 1, r - q - 1);
+      if (const size_t at = text.find(number); at != std::string::npos)
+        line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+      what = "the number " + number + " is beyond the range of a double";
+    }
+    throw ParamError("file", line ? fmt::format("{}:{}: {}", path, line, what)
+                                  : fmt::format("{}: {}", path, what));
   }
   if (!j.is_object() || !j.contains("rate") || !j["rate"].is_number())
     throw ParamError("file", path + ": not a file of `e2esim linearize` (no \"rate\")");

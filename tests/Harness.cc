@@ -47,7 +47,7 @@ Surroundings LightAround(const PrimitiveType& type, const std::string& name) {
   b.name = name;
   b.type = type.type;
   b.dir = ".";
-  for (const auto& [param, value] : type.sample) b.params.push_back({param, value, {}});
+  for (const auto& [param, value] : type.sample) b.params.push_back({param, value, {}, {}});
   d.top.blocks.push_back(b);
   ModelOptions options;
   options.need_duration = false;
@@ -117,7 +117,7 @@ std::vector<std::vector<double>> RunPrimitive(const std::string& type,
   d.top.name = "harness";
   d.top.dir = ".";
   BlockDef b{"dut", type, {}, {"harness", 1}, ".", ""};
-  for (const auto& [k, v] : params) b.params.push_back({k, v, {"harness", 1}});
+  for (const auto& [k, v] : params) b.params.push_back({k, v, {"harness", 1}, {}});
   d.top.blocks.push_back(b);
   ModelOptions options;
   options.rate = rate;

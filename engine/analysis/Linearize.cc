@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <random>
 #include <stdexcept>
 
 #include "engine/core/Body.h"
@@ -300,6 +301,23 @@ std::vector<Mode> OscillatingModes(const LinearModel& lin, int* other) {
   Eigen::MatrixXd balanced = lin.A;
   const Eigen::VectorXd scale = Balance(balanced);
   Eigen::EigenSolver<Eigen::MatrixXd> es(balanced);
+  // How far rounding moves each eigenvalue, measured: the eigenvalues again
+  // after a random perturbation the size of the solver's own rounding
+  // (ε·‖A‖, fixed seed), each matched to its nearest. (The first-order
+  // bound through the left eigenvectors would refuse every diagram of
+  // identical suspensions: their repeated modes have no well-defined
+  // eigenvectors, though the eigenvalues are well defined.)
+  const Eigen::Index n = balanced.rows();
+  Eigen::MatrixXd moved = balanced;
+  {
+    std::mt19937_64 random(20261225);
+    std::normal_distribution<double> normal;
+    const double size = std::numeric_limits<double>::epsilon() * balanced.norm() /
+                        std::sqrt(static_cast<double>(n));
+    for (Eigen::Index c = 0; c < n; ++c)
+      for (Eigen::Index r = 0; r < n; ++r) moved(r, c) += size * normal(random);
+  }
+  const Eigen::VectorXcd shifted = Eigen::EigenSolver<Eigen::MatrixXd>(moved, false).eigenvalues();
   for (int j = 0; j < lin.A.rows(); ++j) {
     const std::complex<double> z = es.eigenvalues()(j);
     // A pair shows up twice; keep the upper half. Roots at z = 0 (delays,
@@ -325,6 +343,9 @@ std::vector<Mode> OscillatingModes(const LinearModel& lin, int* other) {
     // a huge Q of either sign.
     if (std::fabs(m.gamma) < 1e-11 * lin.rate) m.gamma = 0;
     m.q = m.gamma != 0 ? std::abs(m.s) / (2 * m.gamma) : INFINITY;
+    const double shift = (shifted.array() - z).abs().minCoeff();
+    m.uncertainty = shift / std::abs(z - std::complex<double>(1));
+    if (!std::isfinite(m.uncertainty)) m.uncertainty = INFINITY;
     const Eigen::VectorXcd v =
         scale.cast<std::complex<double>>().asDiagonal() * es.eigenvectors().col(j);
     int big = 0;

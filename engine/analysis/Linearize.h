@@ -66,6 +66,10 @@ struct Mode {
   std::complex<double> s;  // continuous-time eigenvalue rate·ln(z), Im s > 0
   double f_hz, q, gamma;
   std::vector<std::complex<double>> vector;  // on state_names, largest component 1
+  // How well s is known, relative: how far a perturbation of A the size of
+  // rounding moves z, over |z − 1| — large where the rate puts a slow mode
+  // within rounding of z = 1.
+  double uncertainty = 0;
 };
 
 // The oscillating modes (one per conjugate pair), sorted by frequency; and

@@ -55,6 +55,9 @@ struct LoopMargins {
 
 // Every crossing between fmin and fmax: found on `points` log-spaced
 // frequencies and refined by bisection to a relative 1e-13 in frequency.
+// `points` log-spaced frequencies, from kMinLoopPoints to kMaxLoopPoints
+// (every front end checks its own argument against these).
+constexpr int kMinLoopPoints = 2, kMaxLoopPoints = 1000000;
 LoopMargins Margins(const Model& opened, const LoopPoint& p, double fmin, double fmax, int points);
 
 }  // namespace e2e

@@ -2,6 +2,7 @@
 // is checked against the format of docs/guide.md ("The diagram format"); anything else is an
 // error at its line.
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -178,6 +179,36 @@ class FileReader {
     }
   }
 
+  // "(lo, hi)", "[lo, hi]" or a mix; lo and hi numbers, inf or -inf.
+  static ParamRange ReadRange(const SourceLocation& at, const std::string& param,
+                              const std::string& text) {
+    ParamRange r;
+    r.text = text;
+    const std::string t = Trim(text);
+    const size_t comma = t.find(',');
+    auto bad = [&](const std::string& why) {
+      return DiagramError(at, "parameter '" + param + "': range=\"" + text + "\" " + why +
+                                  " (write it as (lo, hi) or [lo, hi], each end open or closed; "
+                                  "inf for none)");
+    };
+    if (t.size() < 5 || (t.front() != '(' && t.front() != '[') ||
+        (t.back() != ')' && t.back() != ']') || comma == std::string::npos ||
+        t.find(',', comma + 1) != std::string::npos)
+      throw bad("is not a range");
+    r.lo_open = t.front() == '(';
+    r.hi_open = t.back() == ')';
+    auto end = [&](const std::string& side, double* v) {
+      const std::string s = Trim(side);
+      char* stop = nullptr;
+      *v = std::strtod(s.c_str(), &stop);
+      if (s.empty() || *stop != '\0' || std::isnan(*v)) throw bad("has an end that is no number");
+    };
+    end(t.substr(1, comma - 1), &r.lo);
+    end(t.substr(comma + 1, t.size() - comma - 2), &r.hi);
+    if (!(r.lo < r.hi || (r.lo == r.hi && !r.lo_open && !r.hi_open))) throw bad("holds no value");
+    return r;
+  }
+
   static std::string Required(const File& f, const pugi::xml_node& n, const char* attr) {
     pugi::xml_attribute a = n.attribute(attr);
     if (!a) throw DiagramError(f.At(n), std::string("<") + n.name() + "> needs " + attr + "=\"…\"");
@@ -238,9 +269,11 @@ class FileReader {
       CheckNode(f, n);
       const std::string name = n.name();
       if (name == "param") {
-        CheckAttributes(f, n, {"name", "value"});
+        CheckAttributes(f, n, {"name", "value", "range"});
         CheckEmpty(f, n);
-        box.params.push_back({Name(f, n), Required(f, n, "value"), f.At(n)});
+        box.params.push_back({Name(f, n), Required(f, n, "value"), f.At(n), {}});
+        if (pugi::xml_attribute r = n.attribute("range"))
+          box.params.back().range = ReadRange(f.At(n), box.params.back().name, r.value());
       } else if (name == "block") {
         CheckAttributes(f, n, {"name", "type", "rate"});
         BlockDef b{Name(f, n), Required(f, n, "type"), {}, f.At(n), f.dir, ""};
@@ -255,7 +288,7 @@ class FileReader {
                                             "> in <block> (expected <param>)");
           CheckAttributes(f, p, {"name", "value"});
           CheckEmpty(f, p);
-          b.params.push_back({Name(f, p), Required(f, p, "value"), f.At(p)});
+          b.params.push_back({Name(f, p), Required(f, p, "value"), f.At(p), {}});
         }
         box.blocks.push_back(std::move(b));
       } else if (name == "connect") {

@@ -62,6 +62,33 @@ void RequireCompression(Compression c) {
         CompressionName(c), c == Compression::kLz4 ? "LZ4" : "Blosc", id, package));
 }
 
+// Why a dataset's filters cannot decode it: the first filter this HDF5
+// lacks, with the Debian package that brings it; "" when none is missing.
+static std::string MissingFilter(hid_t dataset) {
+  const Handle plist{H5Dget_create_plist(dataset), H5Pclose};
+  if (plist.id < 0) return "";
+  const int n = H5Pget_nfilters(plist.id);
+  for (int i = 0; i < n; ++i) {
+    unsigned flags = 0, config = 0;
+    size_t nvalues = 0;
+    char name[128] = {};
+    const H5Z_filter_t id = H5Pget_filter2(plist.id, static_cast<unsigned>(i), &flags, &nvalues,
+                                           nullptr, sizeof name, name, &config);
+    if (id < 0 || H5Zfilter_avail(id) > 0) continue;
+    const char* package = id == 32004   ? "hdf5-filter-plugin"
+                          : id == 32001 ? "hdf5-filter-plugin-blosc-serial"
+                                        : nullptr;
+    const std::string called = id == 32004 ? "LZ4" : id == 32001 ? "Blosc" : name;
+    return fmt::format(
+        "it is compressed with the {} filter (filter {}), which this HDF5 does not have; {}(HDF5 "
+        "finds its plugins in /usr/lib/<arch>/hdf5/serial/plugins, or where HDF5_PLUGIN_PATH "
+        "says)",
+        called.empty() ? "unnamed" : called, id,
+        package ? fmt::format("install Debian's {} ", package) : std::string());
+  }
+  return "";
+}
+
 Hdf5Writer::Hdf5Writer(const std::string& path, const std::vector<Series>& series, bool single,
                        const std::string& shown, Compression compression)
     : path_(shown.empty() ? path : shown), single_(single) {
@@ -478,8 +505,11 @@ std::vector<double> ReadHdf5Numbers(const std::string& path, const std::string& 
            H5Dread(d.id, H5T_NATIVE_DOUBLE, memory_space.id, space.id, H5P_DEFAULT,
                    values.data()) >= 0;
   }
-  if (!read)
-    throw std::runtime_error("cannot read the dataset '" + dataset + "' of '" + path + "'");
+  if (!read) {
+    const std::string missing = MissingFilter(d.id);
+    throw std::runtime_error("cannot read the dataset '" + dataset + "' of '" + path + "'" +
+                             (missing.empty() ? "" : ": " + missing));
+  }
   if (dx) {
     *dx = 0;
     if (H5Aexists(d.id, "dx") > 0) {

@@ -186,10 +186,30 @@ class Flattener {
       if (name.rfind(path + ".", 0) != 0) continue;
       const std::string param = name.substr(path.size() + 1);
       if (param.find('.') != std::string::npos) continue;
-      given[param] = {param, value, {"--set " + name, 0}};
+      given[param] = {param, value, {"--set " + name, 0}, {}};
       pending_sets_[param] = name;
     }
     return given;
+  }
+
+  // Each declared range (<param … range="…">) holds for this instance's
+  // value: refused where the value was given (the use site's line, --set) or
+  // at the default's line.
+  static void CheckRanges(const BoxDef& box, const std::string& path, const BlockDef& b,
+                          const std::map<std::string, ParamDef>& given, const ParamScope& scope) {
+    for (const ParamDef& p : box.params) {
+      if (!p.range) continue;
+      const auto g = given.find(p.name);
+      const SourceLocation at = g == given.end() ? p.where
+                                : g->second.where.line || !g->second.where.file.empty()
+                                    ? g->second.where
+                                    : b.where;
+      const double v = scope.Number(p.name, at);
+      if (!p.range->Holds(v))
+        throw DiagramError(at, fmt::format("box '{}' parameter '{}' is {:g} in '{}', outside its "
+                                           "range {}",
+                                           box.name, p.name, v, path, p.range->text));
+    }
   }
 
   void MarkSetUsed(const std::string& param) {
@@ -286,6 +306,7 @@ class Flattener {
           child.Define(name, p.value, p.where, &scope);
           MarkSetUsed(name);
         }
+        CheckRanges(inner, path, b, given, child);
         for (const PortDef& in : inner.inputs) AddNode(path + "." + in.name, {NodeKind::BoxIn});
         for (const PortDef& out : inner.outputs) AddNode(path + "." + out.name, {NodeKind::BoxOut});
         for (const PortDef& o : inner.opticals)

@@ -217,7 +217,7 @@ Cascade BilinearScaled(const AnalogZpk& zpk, double rate, double prewarp_hz, dou
   if (log10_scale != 0 || !std::isfinite(k.real()) || (k == 0.0 && zpk.gain != 0.0)) {
     k = LogGain(zpk, c, log10_scale);
     if (!std::isfinite(k.real()))
-      throw std::invalid_argument("the filter's gain is out of the range of a double");
+      throw std::invalid_argument("the overall gain is out of the range of a double");
   }
   return SectionsOf(std::move(ez), std::move(ep), k);
 }

@@ -39,7 +39,7 @@ Sample Build(const std::string& type,
   b.type = type;
   b.where = SourceLocation{"declarations.xml", 1};
   b.dir = ".";
-  for (const auto& [name, value] : params) b.params.push_back({name, value, {}});
+  for (const auto& [name, value] : params) b.params.push_back({name, value, {}, {}});
   d.top.blocks.push_back(b);
   // An optical component is sampled in its network, which is the block.
   if (const PrimitiveType* t = StandardPrimitives().Find(type)) {

@@ -186,4 +186,52 @@ TEST(FotonCorpus, TheFotonCommandComparesEveryDesignWithItsStoredSections) {
   EXPECT_EQ(b.err.rfind(bad + ":3: error: ", 0), 0u) << b.err;
 }
 
+// A design that parses but cannot be discretized — a root at or above the
+// rate, a gain of 7000 dB, a thousand poles — is one design refused at its
+// line; the file goes on and its good designs are reported (once each
+// aborted the whole file, exit 1, with no line). A tolerance that is not a
+// positive number is refused.
+TEST(FotonCorpus, ADesignThatCannotBeDiscretizedIsRefusedAtItsLineAndTheFileGoesOn) {
+  const fs::path one = CorpusFiles().front();
+  std::ifstream in(one);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("# DESIGN");
+  const size_t end = text.find('\n', at);
+  const CliResult whole = RunCli("foton " + one.string());
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  std::string thousand;
+  for (int i = 0; i < 1000; ++i) thousand += i ? ";1" : "1";
+  for (const auto& [design, why] : std::vector<std::pair<std::string, std::string>>{
+           {"zpk([40000],[1],1,\"n\")", "is at or above the sampling rate"},
+           {"gain(7000,\"dB\")", "the overall gain is out of the range of a double"},
+           {"zpk([],[" + thousand + "],1,\"n\")", "the overall gain is out of the range"}}) {
+    // The first design replaced (its stored sections stay).
+    // "# DESIGN   NAME 0 design": all up to the design kept.
+    std::string label = text.substr(at, end - at);
+    size_t cut = 1;
+    for (int word = 0; word < 3; ++word) {  // DESIGN, NAME, 0
+      cut = label.find_first_not_of(' ', cut);
+      cut = label.find(' ', cut);
+    }
+    label = label.substr(0, cut + 1);
+    const std::string changed =
+        WriteTemp("undiscretizable.txt", text.substr(0, at) + label + design + text.substr(end));
+    const CliResult v = RunCli("foton -v " + changed);
+    ASSERT_EQ(v.status, 0) << v.err;
+    EXPECT_TRUE(v.err.empty()) << v.err;
+    // At the line of the module's stored sections, as every refusal.
+    EXPECT_NE(v.out.find(fmt::format("  refused {}:", changed)), std::string::npos) << v.out;
+    EXPECT_NE(v.out.find(fmt::format("FM1 '{}': ", design)), std::string::npos) << v.out;
+    EXPECT_NE(v.out.find(why), std::string::npos) << v.out;
+    EXPECT_NE(v.out.find(" 1 refused"), std::string::npos) << v.out;
+  }
+  for (const char* bad : {"nan", "inf", "0", "-1", "1e-6x"}) {
+    const CliResult t = RunCli(fmt::format("foton --tolerance {} {}", bad, one.string()));
+    EXPECT_EQ(t.status, 2) << bad;
+    EXPECT_NE(t.err.find("--tolerance: the tolerance must be a positive finite number"),
+              std::string::npos)
+        << t.err;
+  }
+}
+
 }  // namespace e2e::test

@@ -1,10 +1,15 @@
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <sstream>
 
 #include "engine/analysis/Spectrum.h"
 #include "engine/run/Simulator.h"
@@ -211,7 +216,7 @@ TEST(SeismicNoise, ADesignKeptBetweenRunsIsTheDesignToTheBit) {
   ASSERT_EQ(files.size(), 1u);
   std::ifstream in(files[0]);
   std::string whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(whole.rfind("e2esim shaping filter v1\nkey shaping design", 0), 0u) << whole;
+  EXPECT_EQ(whole.rfind("e2esim shaping filter v2\nkey shaping design", 0), 0u) << whole;
   EXPECT_NE(whole.find("model=NHNM"), std::string::npos) << whole;
   const CliResult read = RunCli("run " + d + " --quiet -o -");
   EXPECT_EQ(read.out, designed.out);
@@ -223,6 +228,47 @@ TEST(SeismicNoise, ADesignKeptBetweenRunsIsTheDesignToTheBit) {
   std::ifstream back(files[0]);
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(back)), std::istreambuf_iterator<char>()),
             whole);
+  auto reads_back_whole = [&] {
+    std::ifstream f(files[0]);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>()) ==
+           whole;
+  };
+  // One coefficient scaled by 1.1 (the checksum no longer holds): designed
+  // again, not read — once it changed the noise silently.
+  const size_t sections = whole.find("\nsections ");
+  const size_t row = whole.find('\n', sections + 1) + 1;
+  const size_t end_of_first = whole.find(' ', row);
+  const double b0 = std::stod(whole.substr(row, end_of_first - row));
+  const std::string scaled =
+      whole.substr(0, row) + fmt::format("{:.17g}", 1.1 * b0) + whole.substr(end_of_first);
+  std::ofstream(files[0]) << scaled;
+  EXPECT_EQ(RunCli("run " + d + " --quiet -o -").out, first.out);
+  EXPECT_TRUE(reads_back_whole());
+  // An unstable design with a checksum that holds (d0 of the first section
+  // negated: a real pole outside the unit circle) — once "ground.out became
+  // NaN at step 0" — is designed again too.
+  {
+    std::vector<std::string> words;
+    const size_t row_end = whole.find('\n', row);
+    std::istringstream first_row(whole.substr(row, row_end - row));
+    for (std::string w; first_row >> w;) words.push_back(w);
+    ASSERT_EQ(words.size(), 5u);
+    words[3] = fmt::format("{:.17g}", -std::abs(std::stod(words[3])) - 1e-3);
+    std::string body = whole.substr(0, row) + fmt::format("{}", fmt::join(words, " ")) +
+                       whole.substr(row_end, whole.rfind("check ") - row_end);
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : body) h = (h ^ c) * 1099511628211ull;
+    std::ofstream(files[0]) << body << fmt::format("check {:016x}\n", h);
+  }
+  EXPECT_EQ(RunCli("run " + d + " --quiet -o -").out, first.out);
+  EXPECT_TRUE(reads_back_whole());
+  // A FIFO where the entry is: never opened to wait on (it hung every run),
+  // designed again and replaced by the file.
+  fs::remove(files[0]);
+  ASSERT_EQ(mkfifo(files[0].c_str(), 0600), 0);
+  EXPECT_EQ(RunCli("run " + d + " --quiet -o -").out, first.out);
+  EXPECT_TRUE(fs::is_regular_file(files[0]));
+  EXPECT_TRUE(reads_back_whole());
   // off: nothing is kept.
   fs::remove_all(cache);
   ASSERT_EQ(setenv("E2ESIM_CACHE", "off", 1), 0);

@@ -97,6 +97,21 @@ def test_loop_is_the_command_lines_bit_for_bit():
     assert np.allclose(got["L"], -h / (1 + h), rtol=1e-9, atol=0)
     with pytest.raises(e2esim.Error, match="nothing drives"):
         m.loop("sus.sus.mirror.x_sp", [1.0])
+    # points as the command line's --points: a whole number from 2 to 10^6
+    # (2.5 was once taken as 2).
+    for bad in [2.5, 1, 10**7, "20", True]:
+        with pytest.raises(e2esim.Error, match="points: .*a whole number of frequencies from 2 "
+                                               "to 1000000"):
+            m.loop("sus.sus.control.G3.in", [1.0], fmax=100, points=bad)
+    assert m.loop("sus.sus.control.G3.in", [1.0], fmax=100, points=2000.0)["unity_gain"] == \
+        got["unity_gain"]
+
+
+def test_a_run_longer_than_memory_names_the_duration():
+    # Once MemoryError: std::bad_alloc.
+    with pytest.raises(e2esim.Error, match=r"duration: 1e\+13 s at .* more than this "
+                                           r"machine's memory"):
+        e2esim.load(MIRROR).run(duration=1e13)
 
 
 def test_budget_is_the_command_lines_bit_for_bit():

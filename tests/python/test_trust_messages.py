@@ -75,3 +75,96 @@ def test_nan_in_hdf5_is_refused_as_in_csv(tmp_path):
     assert "sample 500 of 'x' is nan, not a finite number" in refused("asd", f, "-o",
                                                                      tmp_path / "a.csv")
     assert not (tmp_path / "a.csv").exists()
+
+
+QUAD = """<diagram name="q" rate="4096" duration="0.01">
+  <include file="multistage.xml"/>
+  <block name="sus" type="QuadPendulum">{given}</block>
+  <probe name="x" signal="sus.x_tm"/>
+</diagram>"""
+
+
+@pytest.mark.parametrize("param,value", [("m3", "-39.6"), ("nw3", "-4"), ("l3", "0"),
+                                         ("I2y", "-1e-3")])
+def test_a_box_parameter_outside_its_declared_range_names_itself(tmp_path, param, value):
+    # Once: m3 = -39.6 blamed 'k_yaw*c*l_wire/(T*n_body)' and nw3 = -4 said
+    # "k_pitch must not be negative", both in the box file.
+    d = tmp_path / "q.xml"
+    d.write_text(QUAD.format(given=""))
+    err = refused("modes", d, "--set", f"sus.{param}={value}")
+    assert err.startswith(f"e2esim: error: --set sus.{param}: box 'QuadPendulum' parameter "
+                          f"'{param}' is "), err
+    assert "outside its range (0, inf)" in err, err
+    d.write_text(QUAD.format(given=f'\n    <param name="{param}" value="{value}"/>'))
+    err = refused("run", d, "-o", tmp_path / "o.csv")
+    assert err.startswith(f"{d}:4: error: box 'QuadPendulum' parameter '{param}'"), err
+    assert not (tmp_path / "o.csv").exists()
+
+
+def test_a_range_is_checked_where_it_is_declared(tmp_path):
+    for bad, said in [("0, 1", "is not a range"), ("(0, x)", "has an end that is no number"),
+                      ("(1, 0)", "holds no value"), ("(0, 1, 2)", "is not a range")]:
+        d = tmp_path / "r.xml"
+        d.write_text(f"""<diagram name="r" rate="1024" duration="0.01">
+  <box name="B"><param name="k" value="1" range="{bad}"/>
+    <output name="y"/><block name="c" type="Constant"><param name="value" value="k"/></block>
+    <connect from="c.out" to="y"/></box>
+  <block name="b" type="B"/><probe name="y" signal="b.y"/>
+</diagram>""")
+        err = refused("check", d)
+        assert err.startswith(f"{d}:2: error: parameter 'k': range=\"{bad}\" {said}"), err
+    # Each end open or closed: k = 0 is in [0, 1] and not in (0, 1].
+    d.write_text(d.read_text().replace(f'range="{bad}"', 'range="[0, 1]"'))
+    assert subprocess.run([EXE, "check", d, "--set", "b.k=0"], capture_output=True).returncode == 0
+    d.write_text(d.read_text().replace('range="[0, 1]"', 'range="(0, 1]"'))
+    assert "'k' is 0 in 'b', outside its range (0, 1]" in refused("check", d, "--set", "b.k=0")
+
+
+def test_a_state_space_file_with_a_number_beyond_a_double(tmp_path):
+    f = tmp_path / "ss.json"
+    f.write_text('{"rate": 1024,\n "A": [[0.5]], "B": [[1]],\n "C": [[1e400]], "D": [[0]]}\n')
+    d = tmp_path / "s.xml"
+    d.write_text(f"""<diagram name="s" rate="1024" duration="0.01">
+  <block name="u" type="Constant"><param name="value" value="1"/></block>
+  <block name="ss" type="StateSpace"><param name="file" value="{f}"/></block>
+  <connect from="u.out" to="ss.in1"/><probe name="y" signal="ss.out1"/>
+</diagram>""")
+    err = refused("run", d, "-o", tmp_path / "o.csv")
+    assert f"(StateSpace): {f}:3: the number 1e400 is beyond the range of a double" in err, err
+
+
+def test_an_hdf5_file_whose_filter_this_hdf5_lacks_names_the_plugin(tmp_path):
+    f = tmp_path / "r.h5"
+    r = subprocess.run([EXE, "run", DIAGRAM, "-o", f, "--compression", "lz4", "--quiet"],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        pytest.skip("no LZ4 plugin here: " + r.stderr)
+    env = dict(os.environ, HDF5_PLUGIN_PATH=str(tmp_path / "no-plugins"))
+    r = subprocess.run([EXE, "asd", f, "-o", tmp_path / "a.csv"], capture_output=True, text=True,
+                       env=env)
+    assert r.returncode != 0 and r.stderr.count("error:") == 1, r.stderr
+    assert "compressed with the LZ4 filter (filter 32004), which this HDF5 does not have; " \
+           "install Debian's hdf5-filter-plugin" in r.stderr, r.stderr
+
+
+def test_modes_the_rate_puts_within_rounding_of_one_are_refused_or_said():
+    # The quad's modes at 1e12 Hz were once printed 5e-4 off, and called
+    # marginally stable; rounding moves them by 30% there.
+    quad = os.path.join(SOURCE, "examples", "quad_seismic.xml")
+    err = refused("modes", quad, "--rate", "1e12")
+    assert err.startswith("e2esim: error: --rate: at 1e+12 Hz the eigenvalues of 12 modes"), err
+    assert "within rounding of z = 1; analyse at a lower rate" in err, err
+    # At 1e9 Hz they hold to about 2e-4: printed, and said.
+    r = subprocess.run([EXE, "modes", quad, "--rate", "1e9", "--json"], capture_output=True,
+                       text=True)
+    assert r.returncode == 0 and "e2esim: warning: the eigenvalues of 12 modes" in r.stderr
+    import json
+    got = json.loads(r.stdout)["modes"]
+    # Against 1e6 Hz, where rounding leaves them whole (the loop's delay of
+    # one sample moves them by ~1e-6 from one rate to the other).
+    want = json.loads(subprocess.run([EXE, "modes", quad, "--json", "--rate", "1e6"],
+                                     capture_output=True, text=True, check=True).stdout)["modes"]
+    assert len(got) == len(want) == 12
+    for g, w in zip(got, want):
+        assert 1e-6 < g["uncertainty"] < 1e-2 and w["uncertainty"] < 1e-6
+        assert abs(g["f_hz"] - w["f_hz"]) <= max(g["uncertainty"], 1e-5) * w["f_hz"]

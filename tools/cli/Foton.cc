@@ -84,7 +84,12 @@ int FotonCommand(const FotonArgs& args) {
             ++x;
             if (args.verbose) fmt::print("  differs by {:.2g}: {}\n", diff, where);
           }
-        } catch (const DesignError& e) {
+        } catch (const std::bad_alloc&) {
+          throw;
+        } catch (const std::exception& e) {
+          // A design string refused (DesignError) or one that cannot be
+          // discretized (a root at or above the rate, a gain out of range):
+          // that design is refused at its line, and the file goes on.
           ++r;
           ++reasons[ClassOf(e.what())];
           if (args.verbose) fmt::print("  refused {}: {}\n", where, e.what());

@@ -15,8 +15,9 @@ namespace e2e {
 
 int LoopCommand(const LoopArgs& a) {
   if (a.open.empty()) throw DiagramError({}, "loop needs --open BLOCK.INPUT: where to open it");
-  if (a.points < 2 || a.points > 1000000)
-    throw DiagramError({}, "--points must be from 2 to 1000000");
+  if (a.points < kMinLoopPoints || a.points > kMaxLoopPoints)
+    throw DiagramError(
+        {}, fmt::format("--points must be from {} to {}", kMinLoopPoints, kMaxLoopPoints));
   Model m = LoadWithStandardPrimitives(a.diagram, AnalysisOptions(a.sets, a.rate));
   // The closed loop's stability, from the diagram as written.
   const Eigenvalue::Stability closed = Stability(Eigenvalues(Linearize(m, {}, {})));

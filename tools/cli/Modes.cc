@@ -47,9 +47,10 @@ void PrintJson(const LinearModel& lin, const std::vector<Mode>& modes,
   for (size_t j = 0; j < modes.size(); ++j) {
     const Mode& md = modes[j];
     out += fmt::format(
-        "{}\n  {{\"f_hz\": {}, \"q\": {}, \"gamma\": {}, \"stability\": \"{}\", \"vector\": {{",
+        "{}\n  {{\"f_hz\": {}, \"q\": {}, \"gamma\": {}, \"stability\": \"{}\", "
+        "\"uncertainty\": {}, \"vector\": {{",
         j ? "," : "", JsonNumber(md.f_hz), JsonNumber(md.q), JsonNumber(md.gamma),
-        ModeStability(md));
+        ModeStability(md), JsonNumber(md.uncertainty));
     for (size_t k = 0; k < md.vector.size(); ++k)
       out += fmt::format("{}{}: [{}, {}]", k ? ", " : "", JsonString(lin.state_names[k]),
                          JsonNumber(md.vector[k].real()), JsonNumber(md.vector[k].imag()));
@@ -102,6 +103,36 @@ void PrintText(const Model& m, const LinearModel& lin, const std::vector<Mode>& 
   }
 }
 
+// Modes whose eigenvalues rounding moves by more than kWarn of |z − 1| are
+// said (with the modes' numbers), and by more than kRefuse (not two digits
+// right: a rate that puts them within rounding of z = 1) refused.
+void CheckResolvedModes(const Model& m, const std::vector<Mode>& modes) {
+  constexpr double kWarn = 1e-6, kRefuse = 1e-2;
+  std::string which;
+  const Mode* worst = nullptr;
+  int count = 0;
+  for (size_t j = 0; j < modes.size(); ++j)
+    if (modes[j].uncertainty > kWarn) {
+      ++count;
+      which += (which.empty() ? "" : ", ") + std::to_string(j + 1);
+      if (!worst || modes[j].uncertainty > worst->uncertainty) worst = &modes[j];
+    }
+  if (!worst) return;
+  const std::string what = fmt::format(
+      "the eigenvalues of {} mode{} ({}) are known only to {:.1e} relative (the worst at "
+      "{:.6g} Hz)",
+      count, count == 1 ? "" : "s", which, worst->uncertainty, worst->f_hz);
+  if (worst->uncertainty > kRefuse)
+    throw DiagramError({"--rate", 0},
+                       fmt::format("at {:g} Hz {}: the rate puts them within rounding of z = 1; "
+                                   "analyse at a lower rate",
+                                   m.rate, what));
+  std::cerr << fmt::format(
+      "e2esim: warning: {}: modes repeated by identical parts, or a rate that puts them near "
+      "z = 1; their f and Q hold to that\n",
+      what);
+}
+
 }  // namespace
 
 int ModesCommand(const std::string& diagram, const std::vector<std::string>& sets,
@@ -112,6 +143,7 @@ int ModesCommand(const std::string& diagram, const std::vector<std::string>& set
   std::vector<Mode> modes = OscillatingModes(lin, &other);
   const std::vector<Eigenvalue> eig = Eigenvalues(lin);
   const Eigenvalue::Stability stability = Stability(eig);
+  CheckResolvedModes(m, modes);
   if (!normalize.empty()) Normalize(lin, normalize, &modes);
   if (json)
     PrintJson(lin, modes, eig, stability);

@@ -2,8 +2,10 @@
 // arguments; each subcommand runs in its own file of this folder.
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 
@@ -255,7 +257,15 @@ void AddFoton(CLI::App& app, Commands& c) {
       ->add_option("--tolerance", c.foton.tolerance,
                    "largest relative difference of the responses that counts as the same "
                    "(default 1e-6)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            char* end = nullptr;
+            const double t = std::strtod(v.c_str(), &end);
+            return std::isfinite(t) && t > 0 && end && *end == '\0'
+                       ? ""
+                       : "the tolerance must be a positive finite number, not " + v;
+          },
+          "POSITIVE", "a positive finite number"));
   c.foton_cmd->add_flag("-v,--verbose", c.foton.verbose,
                         "list every design that differs or is refused");
 }
@@ -371,6 +381,10 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::cerr << "e2esim: error: out of memory\n";
     return 1;
+  } catch (const StopRequested& e) {
+    std::cerr << "e2esim: error: stopped by " << SignalName(e.signo)
+              << " while building the model; no output written\n";
+    return 128 + e.signo;
   } catch (const std::exception& e) {
     std::cerr << "e2esim: error: " << Printable(e.what()) << "\n";
     return 1;

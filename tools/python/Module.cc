@@ -18,6 +18,7 @@
 #include "engine/analysis/Loop.h"
 #include "engine/compile/Compile.h"
 #include "engine/core/Error.h"
+#include "engine/core/Machine.h"
 #include "engine/model/Scheduler.h"
 #include "engine/run/Probes.h"
 #include "engine/run/Simulator.h"
@@ -280,6 +281,17 @@ class PyModel {
     CompileForRun(m, compile);  // engine/compile/Compile.h, as `e2esim run`
     Simulator sim(m, threads);
     ProbeValues values(m, sim);
+    double samples = 0;  // what the arrays will hold, checked before a byte is taken
+    for (const Probe& p : m.probes)
+      samples += std::floor(static_cast<double>(m.steps) / p.every) + 1;
+    if (samples * sizeof(double) > MachineMemoryBytes())
+      throw DiagramError(
+          {}, fmt::format("duration: {:g} s at {:g} Hz records {:.3g} samples of {} probes "
+                          "({:.3g} GB), more than this machine's memory ({:.3g} GB); record "
+                          "every N steps (a probe's every=\"N\") or write the run to a file "
+                          "with `e2esim run -o FILE`",
+                          m.duration, m.rate, samples, m.probes.size(),
+                          samples * sizeof(double) * 1e-9, MachineMemoryBytes() * 1e-9));
     std::vector<std::vector<double>> data(m.probes.size());
     for (size_t i = 0; i < m.probes.size(); ++i)
       data[i].reserve(static_cast<size_t>(m.steps / m.probes[i].every + 1));
@@ -358,6 +370,7 @@ class PyModel {
       d["q"] = md.q;
       d["gamma"] = md.gamma;
       d["stability"] = md.gamma > 0 ? "stable" : md.gamma == 0 ? "marginal" : "unstable";
+      d["uncertainty"] = md.uncertainty;  // relative, as `e2esim modes` says it
       py::dict v;
       for (size_t k = 0; k < md.vector.size(); ++k) v[py::str(lin.state_names[k])] = md.vector[k];
       d["vector"] = v;
@@ -417,7 +430,9 @@ class PyModel {
     if (!(fmin > 0) || !(top > fmin) || top > m.rate / 2)
       throw DiagramError(
           {}, fmt::format("loop: need 0 < fmin < fmax <= {:g} Hz (Nyquist)", m.rate / 2));
-    if (points < 2) throw DiagramError({}, "loop: points must be at least 2");
+    if (points < kMinLoopPoints || points > kMaxLoopPoints)
+      throw DiagramError(
+          {}, fmt::format("loop: points must be from {} to {}", kMinLoopPoints, kMaxLoopPoints));
     std::vector<double> freqs(f.data(), f.data() + f.size());
     for (double x : freqs)
       if (!(x > 0) || x > m.rate / 2)
@@ -689,6 +704,7 @@ py::dict Sweep(const std::string& file, const std::vector<std::string>& axes, lo
 PYBIND11_MODULE(_e2esim, m) {
   using namespace e2e;
   m.doc() = "e2esim: block-diagram simulation of suspended optics (engine bindings)";
+  m.attr("loop_points") = py::make_tuple(kMinLoopPoints, kMaxLoopPoints);
   // Errors become e2esim.Error (diagram and argument mistakes, with file and
   // line) and e2esim.RunError (a failure while running), defined in Python.
   py::register_exception_translator([](std::exception_ptr p) {

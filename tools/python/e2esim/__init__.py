@@ -227,7 +227,8 @@ class Model:
 
     def modes(self):
         """The oscillating modes (list of dicts: f_hz, q, gamma, stability,
-        vector) and every eigenvalue (z, s), as `e2esim modes --json`."""
+        uncertainty — how far rounding moves the mode, relative — and vector)
+        and every eigenvalue (z, s), as `e2esim modes --json`."""
         return self._m._modes()
 
     def tf(self, input, output, f):
@@ -250,7 +251,10 @@ class Model:
         phase_deg) and "phase_crossover" (f_hz, gain_margin_db). The
         sensitivity is 1/(1 + L), the complementary sensitivity L/(1 + L)."""
         return self._m._loop(_name("open", open), _frequencies("f", f), float(fmin),
-                             None if fmax is None else float(fmax), int(points))
+                             None if fmax is None else float(fmax),
+                             _whole("points", points, *_e2esim.loop_points,
+                                    "a whole number of frequencies from {} to {}".format(
+                                        *_e2esim.loop_points)))
 
     def __repr__(self):
         return f"Model('{self.file}': {len(self.blocks)} blocks at {self.rate:g} Hz)"
