@@ -36,6 +36,7 @@ constexpr size_t kMaxPaths = 100000;
 // no model anyone can run; refused before it is built.
 constexpr size_t kMaxFrequencies = 1000;
 constexpr long kMaxHistory = 100000;  // samples of an input held
+constexpr double kMaxHeld = 4e6;      // fields held on the loops' grids
 
 // A scalar input read `back` seconds before the path's time, times `weight`.
 struct Read {
@@ -1232,6 +1233,16 @@ class Builder {
     for (auto& paths : d_.out)
       for (CompiledPath& cp : paths) stencil(cp, false);
     d_.l = std::max(1L, -lowest);
+    const double held = static_cast<double>(d_.l) * static_cast<double>(d_.stored_beams.size()) *
+                        static_cast<double>(d_.freqs.size());
+    if (held > kMaxHeld)
+      throw DiagramError(
+          Fb(source_).where,
+          fmt::format("the light's loops would hold {:.3g} fields ({} stored beams × {} "
+                      "frequencies × {} grid points: light stored for {:.3g} s), more than the "
+                      "{:g} a network may hold; a loop this long is no cavity to run in time",
+                      held, d_.stored_beams.size(), d_.freqs.size(), d_.l,
+                      static_cast<double>(d_.l) / (d_.rate * p), kMaxHeld));
     // Input weights per sub-step.
     auto weights = [&](CompiledPath& cp, bool recursion) {
       const Path& path = cp.path;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <random>
 #include <sstream>
 
 #include "tests/fuzz/Targets.h"
@@ -17,9 +18,14 @@ namespace fs = std::filesystem;
 
 TEST(Fuzz, KeptInputsRunThroughTheirTargets) {
   const std::map<std::string, std::function<void(const std::string&)>> targets = {
-      {"diagram", fuzz::Diagram}, {"expression", fuzz::Expression},
-      {"foton", fuzz::Foton},     {"design", fuzz::Design},
-      {"csv", fuzz::Csv},         {"sweep", fuzz::Sweep}};
+      {"diagram", fuzz::Diagram},
+      {"expression", fuzz::Expression},
+      {"foton", fuzz::Foton},
+      {"design", fuzz::Design},
+      {"csv", fuzz::Csv},
+      {"sweep", fuzz::Sweep},
+      {"continuous", fuzz::Continuous},
+      {"light", fuzz::Light}};
   int inputs = 0;
   auto run = [&](const fs::path& file, const std::function<void(const std::string&)>& target) {
     std::ifstream in(file, std::ios::binary);
@@ -45,6 +51,20 @@ TEST(Fuzz, KeptInputsRunThroughTheirTargets) {
     }
   }
   EXPECT_GT(inputs, 10);
+}
+
+// The structured targets on inputs of a fixed random stream: a short fuzz of
+// continuous groups and optical networks in every run of the suite (and
+// under the sanitizers in CI); tools/fuzz runs them for as long as asked.
+TEST(Fuzz, StructuredTargetsTakeRandomDiagrams) {
+  std::mt19937_64 random(46);
+  for (const auto& target : {fuzz::Continuous, fuzz::Light})
+    for (int i = 0; i < 400; ++i) {
+      std::string bytes(8 + random() % 56, '\0');
+      for (char& b : bytes) b = static_cast<char>(random());
+      SCOPED_TRACE(i);
+      EXPECT_NO_THROW(target(bytes));
+    }
 }
 
 }  // namespace e2e::test

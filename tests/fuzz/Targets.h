@@ -30,4 +30,16 @@ void Csv(const std::string& data);
 // the first, and the first members run (each for at most 8192 steps).
 void Sweep(const std::string& data);
 
+// Structured targets: the bytes choose a diagram (blocks, parameters from a
+// table of ordinary and extreme values, and wiring), which is then built,
+// run for a few steps and analysed (modes, a transfer function). Every
+// diagram they make is valid XML, so the fuzzer spends its time on the
+// engine, not on the reader.
+// Continuous groups: RigidBody, StateSpace, TransferFunction, Integrator,
+// Gain, Sum, digital Filters and Delays, wired at random (loops included).
+void Continuous(const std::string& data);
+// Optical networks within the limits: a laser, modulators, mirrors, beam
+// splitters, spaces, photodiodes and isolators joined at random.
+void Light(const std::string& data);
+
 }  // namespace e2e::fuzz

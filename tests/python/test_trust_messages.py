@@ -168,3 +168,22 @@ def test_modes_the_rate_puts_within_rounding_of_one_are_refused_or_said():
     for g, w in zip(got, want):
         assert 1e-6 < g["uncertainty"] < 1e-2 and w["uncertainty"] < 1e-6
         assert abs(g["f_hz"] - w["f_hz"]) <= max(g["uncertainty"], 1e-5) * w["f_hz"]
+
+
+def test_the_uncertainties_the_docs_quote():
+    # docs/analysis.md, "modes": the quad holds its modes to 1e-6 at 1e7 Hz,
+    # to ~2e-4 at 1e9 Hz, and moves them by 30% at 1e12 Hz; the PRFPMI's
+    # repeated modes hold to 4e-3 at the example's own rate.
+    import json
+    quad = os.path.join(SOURCE, "examples", "quad_seismic.xml")
+    def worst(*args):
+        r = subprocess.run([EXE, "modes", *args, "--json"], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        return max(m["uncertainty"] for m in json.loads(r.stdout)["modes"]), r.stderr
+    u, err = worst(quad, "--rate", "1e7")
+    assert u < 1e-6 and "warning" not in err
+    u, err = worst(quad, "--rate", "1e9")
+    assert 1e-4 < u < 3e-4, u
+    assert "known only to 3.0e-01" in refused("modes", quad, "--rate", "1e12")
+    u, err = worst(os.path.join(SOURCE, "examples", "prfpmi_lock.xml"))
+    assert 3.5e-3 < u < 5e-3 and "known only to 4.2e-03 relative" in err, (u, err)
