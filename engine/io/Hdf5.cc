@@ -311,10 +311,13 @@ void Hdf5Writer::Close() {
 
 void WriteHdf5Arrays(const std::string& path, const std::vector<Hdf5Matrix>& matrices,
                      const std::vector<std::pair<std::string, std::vector<std::string>>>& names,
-                     const std::vector<std::pair<std::string, double>>& numbers) {
+                     const std::vector<std::pair<std::string, double>>& numbers,
+                     const std::string& shown) {
   Quiet();
+  const std::string named = shown.empty() ? path : shown;
   const Handle file{H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
-  if (file.id < 0) throw RunError("cannot create the HDF5 file '" + path + "'");
+  if (file.id < 0)
+    throw RunError("cannot create the HDF5 file '" + named + "'" + hdf5::SystemReason());
   bool ok = true;
   for (const Hdf5Matrix& m : matrices) {
     const hsize_t dims[2] = {m.rows, m.cols};
@@ -342,7 +345,7 @@ void WriteHdf5Arrays(const std::string& path, const std::vector<Hdf5Matrix>& mat
   for (const auto& [name, v] : numbers)
     ok = ok && WriteNumberAttribute(file.id, name.c_str(), H5T_NATIVE_DOUBLE, &v);
   ok = ok && H5Fflush(file.id, H5F_SCOPE_GLOBAL) >= 0;
-  if (!ok) throw RunError("cannot write '" + path + "'" + hdf5::SystemReason());
+  if (!ok) throw RunError("cannot write '" + named + "'" + hdf5::SystemReason());
 }
 
 namespace {

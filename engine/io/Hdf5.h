@@ -157,9 +157,12 @@ struct Hdf5Matrix {
   size_t rows = 0, cols = 0;
   std::vector<double> values;  // row-major
 };
+// `shown`: the name messages give the file (the target a temporary file
+// is renamed to), or "" for `path`.
 void WriteHdf5Arrays(const std::string& path, const std::vector<Hdf5Matrix>& matrices,
                      const std::vector<std::pair<std::string, std::vector<std::string>>>& names,
-                     const std::vector<std::pair<std::string, double>>& numbers);
+                     const std::vector<std::pair<std::string, double>>& numbers,
+                     const std::string& shown = "");
 
 // Whether a file name asks for HDF5: it ends in .h5, .hdf5 or .hdf (any case).
 bool HasHdf5Extension(const std::string& path);

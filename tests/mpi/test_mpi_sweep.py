@@ -130,6 +130,12 @@ def test_a_signal_or_a_killed_rank_stops_the_sweep_saying_so(tmp_path, tmp_path_
         job.communicate()
         pytest.fail("the job was still running 20 s after the signal")
     assert job.returncode != 0, err
+    # A signalled rank's status is a plain sweep's, 128 + the signal; a
+    # signalled mpirun ends with 1, Open MPI's rule (docs/sweeps.md).
+    if target == "mpirun":
+        assert job.returncode == 1, err
+    elif signo != "SIGKILL":
+        assert job.returncode == 128 + getattr(signal, signo), (job.returncode, err)
     assert "e2esim-mpi: error:" in err or "e2esim: error: stopped by" in err, err
     with h5py.File(out, "r", locking=False) as f:
         status = f.attrs["status"]

@@ -187,3 +187,18 @@ def test_the_uncertainties_the_docs_quote():
     assert "known only to 3.0e-01" in refused("modes", quad, "--rate", "1e12")
     u, err = worst(os.path.join(SOURCE, "examples", "prfpmi_lock.xml"))
     assert 3.5e-3 < u < 5e-3 and "known only to 4.2e-03 relative" in err, (u, err)
+
+
+@pytest.mark.parametrize("ext", ["h5", "json"])
+def test_a_linearize_that_cannot_be_written_names_its_target_and_why(tmp_path, ext):
+    # Once the HDF5 message named the temporary file and left the reason to
+    # guess. A file-size limit stands for a full disk (both are said).
+    import resource
+    out = tmp_path / f"ss.{ext}"
+    quad = os.path.join(SOURCE, "examples", "quad_seismic.xml")
+    r = subprocess.run([EXE, "linearize", quad, "-o", out], capture_output=True, text=True,
+                       preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (2000, 2000)))
+    assert r.returncode == 1 and r.stderr.count("error:") == 1, r.stderr
+    assert f"cannot write '{out}': File too large" in r.stderr or \
+        f"cannot write {out}: File too large" in r.stderr, r.stderr
+    assert list(tmp_path.iterdir()) == []

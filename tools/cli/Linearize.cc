@@ -71,7 +71,7 @@ int LinearizeCommand(const LinearizeArgs& a) {
         target.temp_path(),
         {ToHdf5("A", lin.A), ToHdf5("B", lin.B), ToHdf5("C", lin.C), ToHdf5("D", lin.D)},
         {{"states", lin.state_names}, {"inputs", a.in}, {"outputs", a.out}},
-        {{"dt", 1 / lin.rate}, {"rate", lin.rate}});
+        {{"dt", 1 / lin.rate}, {"rate", lin.rate}}, target.shown());
   } else {
     target.Write(fmt::format(
         "{{\n  \"model\": {},\n  \"rate\": {},\n  \"dt\": {},\n  \"states\": {},\n  \"inputs\": "
