@@ -25,7 +25,7 @@ class Saturation final : public Bodied<Saturation> {
   E2E_INLINE void Out(E& e) const {
     using T = typename E::T;
     const T u = e.in(0), lo = T{} + e.k(0), hi = T{} + e.k(1);
-    e.out(0, Select(u < lo, lo, Select(u > hi, hi, u)));
+    e.out(0, Clamp(u, lo, hi));
   }
 };
 

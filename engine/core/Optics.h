@@ -9,7 +9,8 @@
 // component tells the network is this description: how light entering one
 // of its ports leaves at another, what it emits, what it delays, and which
 // of its outputs are read from the light. The engine knows no component by
-// name; primitives/Optics.cc declares the standard ones.
+// name; each component's file in primitives/ (Mirror.cc, Space.cc, …)
+// declares its own.
 //
 // Conventions. A field is a vector of frequency components (the carrier and
 // its sidebands, offsets f_j from the laser's frequency ν0), complex

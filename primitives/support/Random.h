@@ -50,7 +50,6 @@ E2E_INLINE U NextBitsOf(U* s) {
   s[3] = rotl(s[3], 45);
   return result;
 }
-inline std::uint64_t NextBits(std::uint64_t* s) { return NextBitsOf(s); }
 
 // The Box–Muller transform's functions, written with + − × ÷ only, so that
 // lanes compute them as vectors and to the bit of the scalar engine (and

@@ -130,14 +130,6 @@ void WriteOut(const std::string& path, const std::string& text) {
   out.Commit();
 }
 
-void AddCommandLineProbes(Model& m, const std::vector<std::string>& patterns) {
-  try {
-    AddProbes(m, patterns);
-  } catch (const std::invalid_argument& e) {
-    throw DiagramError({}, std::string("--probe ") + e.what());
-  }
-}
-
 namespace {
 extern "C" void AskToStop(int signo) { RequestStop(signo); }
 constexpr int kStopSignals[3] = {SIGINT, SIGTERM, SIGHUP};

@@ -63,11 +63,6 @@ void PrintWarnings(const Model& m);
 // decimal digits), or "" when it is one.
 std::string SeedProblem(const std::string& text);
 
-// `--probe` arguments added to the model's probes (AddProbes); throws
-// DiagramError ("--probe X: …") for one that names nothing or repeats a
-// probe's name.
-void AddCommandLineProbes(Model& m, const std::vector<std::string>& patterns);
-
 // Catches SIGINT, SIGTERM and SIGHUP for its lifetime (the previous
 // handlers come back): StopSignal() then says which one came, or 0.
 class StopOnSignals {
