@@ -12,14 +12,32 @@
 
 namespace e2e {
 
+// Each stored biquad (1 + b1 z⁻¹ + b2 z⁻²)/(1 + a1 z⁻¹ + a2 z⁻²) in delta
+// form, the module's gain g on the first. The sums are formed from the stored
+// numbers before the gain multiplies them — d0 = (1 + a1) + a2,
+// c0 = g·(((1 + b1) + b2) − d0), c1 = g·((2 + b1) − d1) — and for the
+// coefficients foton stores (a1, b1 near −2, a2, b2 near 1) every sum but
+// the last is exact (Sterbenz), so each constant is the stored filter's
+// to one rounding. Multiplying g into b1 and b2 first, as FromSos does for
+// arbitrary rows, lost up to 1.1e-5 of the response where zeros sit near
+// z = 1 (K1VISPRM PRM_TM_DAMP_Y FM10 at 0.153 Hz).
 Cascade FotonSection::ToCascade() const {
-  std::vector<std::array<double, 6>> sos;
+  Cascade out;
   for (size_t i = 0; i < coefficients.size(); ++i) {
-    const auto& c = coefficients[i];
+    const auto& [a1, a2, b1, b2] = coefficients[i];
+    for (double v : coefficients[i])
+      if (!std::isfinite(v)) throw std::invalid_argument("a coefficient is not finite");
     const double g = i == 0 ? gain : 1.0;
-    sos.push_back({g, g * c[2], g * c[3], 1.0, c[0], c[1]});
+    if (!std::isfinite(g)) throw std::invalid_argument("a coefficient is not finite");
+    Section s;
+    s.b0 = g;
+    s.d1 = 2 + a1;
+    s.d0 = (1 + a1) + a2;
+    s.c1 = g * ((2 + b1) - s.d1);
+    s.c0 = g * (((1 + b1) + b2) - s.d0);
+    out.sections.push_back(s);
   }
-  return FromSos(sos);
+  return out;
 }
 
 namespace {

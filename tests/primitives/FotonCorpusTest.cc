@@ -154,7 +154,7 @@ TEST(FotonCorpus, TheFotonCommandComparesEveryDesignWithItsStoredSections) {
   for (const fs::path& p : CorpusFiles()) args += " " + p.string();
   const CliResult r = RunCli("foton" + args);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find(fmt::format("all {} files: 201 designs: 201 as foton stored them (100.0%), "
+  EXPECT_NE(r.out.find(fmt::format("all {} files: 211 designs: 211 as foton stored them (100.0%), "
                                    "0 differ, 0 refused",
                                    CorpusFiles().size())),
             std::string::npos)
@@ -232,6 +232,73 @@ TEST(FotonCorpus, ADesignThatCannotBeDiscretizedIsRefusedAtItsLineAndTheFileGoes
               std::string::npos)
         << t.err;
   }
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+
+// The stored sections as a FilterBank and `e2esim foton` read them: each
+// module's response against the stored biquads evaluated directly in long
+// double (g·Π (1 + b1 w + b2 w²)/(1 + a1 w + a2 w²), w = e^{−iω}), on 400
+// frequencies from 1e-4 Hz to 0.49 × the rate — within 4e-7 of the response
+// (or of 1e-6 of its largest, where it is smaller). K1VISPRM PRM_TM_DAMP_Y FM10 (zeros at
+// 0.153 Hz beside poles at 0.156 Hz) was 1.1e-5 off when the gain was
+// multiplied into b1 and b2 before the sums were formed.
+TEST(FotonCorpus, StoredSectionsAreReadWithoutLoss) {
+  using LC = std::complex<long double>;
+  double worst = 0;
+  std::string where;
+  int modules = 0;
+  for (const fs::path& path : CorpusFiles()) {
+    const FotonFile file = ReadFoton(path.string());
+    for (const auto& [module, sections] : file.modules) {
+      const auto it = file.module_rate.find(module);
+      const double rate = it != file.module_rate.end() ? it->second.hz : file.rate;
+      for (size_t j = 0; j < sections.size(); ++j) {
+        const FotonSection& s = sections[j];
+        if (!s.defined || s.coefficients.empty()) continue;
+        ++modules;
+        const Cascade c = s.ToCascade();
+        std::vector<long double> exact, magnitude;
+        long double top = 0;
+        for (int k = 0; k < 400; ++k) {
+          const double f = 1e-4 * std::pow(0.49 * rate / 1e-4, k / 399.0);
+          const long double w = -2 * 3.14159265358979323846264338327950288L * f / rate;
+          const LC z1(std::cos(w), std::sin(w));
+          LC h = s.gain;
+          for (const auto& q : s.coefficients) {
+            const long double a1 = q[0], a2 = q[1], b1 = q[2], b2 = q[3];
+            h *= (1.0L + b1 * z1 + b2 * z1 * z1) / (1.0L + a1 * z1 + a2 * z1 * z1);
+          }
+          // The sections read, evaluated in long double too: what is
+          // measured is the reading, not double arithmetic near a resonance.
+          const long double half = std::sin(w / 2);
+          const LC delta(-2 * half * half, -std::sin(w));  // z − 1, z = e^{iω}
+          LC read = 1;
+          for (const Section& q : c.sections)
+            read *= static_cast<long double>(q.b0) +
+                    (static_cast<long double>(q.c0) + static_cast<long double>(q.c1) * delta) /
+                        (delta * delta + static_cast<long double>(q.d1) * delta +
+                         static_cast<long double>(q.d0));
+          top = std::max(top, std::abs(h));
+          exact.push_back(std::abs(read - h));
+          magnitude.push_back(std::abs(h));
+        }
+        // Relative to the response, or to 1e-6 of its largest where it is
+        // smaller (a high-pass far below its corner, a notch: there the
+        // delta form's own b0 − c0/d0 cancels, whatever the reading).
+        for (size_t k = 0; k < exact.size(); ++k) exact[k] /= std::max(magnitude[k], 1e-6L * top);
+        for (long double e : exact)
+          if (e > worst) {
+            worst = static_cast<double>(e);
+            where = fmt::format("{} {} FM{}", path.filename().string(), module, j + 1);
+          }
+      }
+    }
+  }
+  EXPECT_GT(modules, 150);
+  EXPECT_LT(worst, 4e-7) << where;
 }
 
 }  // namespace e2e::test
