@@ -132,8 +132,18 @@ AnalogZpk WarpEachRoot(const AnalogZpk& zpk, double rate) {
                         "foton's prewarp is not established",
                         zero ? "zero" : "pole", m / kTwoPi, rate));
       const double f = c * std::tan(m / c) / m;
+      const bool was_right = r.imag() == 0 && r.real() > 0;
       r *= f;
       scale = zero ? scale / f : scale * f;
+      // The sign foton's stored sections show for a real root in the right
+      // half-plane after the warp (docs/filters.md, "Roots in the right
+      // half-plane"): its factor is −1 at DC while the root lies below
+      // 2·rate (its image z = (c + a)/(c − a) beyond +1) and +1 above (z
+      // beyond −1); the warp above kept the DC value the root had before.
+      if (r.imag() == 0 && r.real() > 0) {
+        const bool minus = r.real() < c;
+        if (minus != was_right) scale = -scale;
+      }
     }
   };
   warp(warped.zeros, true);
@@ -442,6 +452,18 @@ class DesignParser {
                !std::isspace(static_cast<unsigned char>(s_[i_])))
           item += s_[i_++];
         if (i_ >= s_.size()) throw DesignError(at, "unterminated list: expected ']'");
+        // A root written with a leading dot, ".1": foton read it without
+        // the dot (L1LSC LSC_POPAIR_B_RF90_I, zpk([],[.1],1,"n"), stored as
+        // a pole at 1 Hz), and so does this, saying so.
+        if (item.size() > 1 && item[0] == '.' &&
+            std::all_of(item.begin() + 1, item.end(),
+                        [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); })) {
+          Note(
+              fmt::format("a root written '{}' is read as {}, as foton reads it; write {}, or 0{} "
+                          "if that is what was meant",
+                          item, item.substr(1), item.substr(1), item));
+          item = item.substr(1);
+        }
         Complex c;
         if (!item.empty() && !ParseComplex(item, &c)) c = Named(item, at);
         if (!item.empty()) a.list.push_back(c);
@@ -469,6 +491,19 @@ class DesignParser {
         a.number = v;
       } else if (item.empty()) {
         throw DesignError(i_, "expected a number");
+      } else if (const size_t read = static_cast<size_t>(stop - item.c_str());
+                 read > 0 && item[read] == '.' &&
+                 item.substr(0, read).find('.') != std::string::npos &&
+                 item.find_first_not_of("0123456789", read + 1) == std::string::npos &&
+                 std::isfinite(v)) {
+        // A number with a second dot, "16.875.5": foton read the number up
+        // to it (K1VISETMYT ETMY_BF_DAMP_L FM7, five notches stored at
+        // 16.875 Hz and the like), and so does this, saying so.
+        Note(
+            fmt::format("a number with a second dot, '{}', is read as {}, as foton reads it "
+                        "(the text from the second dot on dropped)",
+                        item, item.substr(0, read)));
+        a.number = v;
       } else {
         a.number = Named(item, i_);
       }
@@ -891,10 +926,14 @@ class DesignParser {
           if (zero) continue;  // a zero at s = ∞
           throw DesignError(a[1].at, "an sos section has a pole at z = −1");
         }
-        if (!zero && std::abs(root) >= 1)
-          throw DesignError(a[1].at, fmt::format("an sos section has a pole at |z| = {:.9g}, on "
-                                                 "or outside the unit circle",
-                                                 std::abs(root)));
+        // A pole on the unit circle (an integrator, z = 1) or outside it
+        // is designed as foton designs and stores it (ISI feed-forward
+        // files hold both); outside, it is said.
+        if (!zero && std::abs(root) > 1 + 1e-12)
+          Note(
+              fmt::format("an sos section has a pole at |z| = {:.9g}, outside the unit circle: "
+                          "the filter is unstable, as written",
+                          std::abs(root)));
         Complex s = k * (root - 1.0) / (root + 1.0);
         const double m = std::abs(s);
         if (m > 0) s *= k * std::atan(m / k) / m;  // undo foton's prewarp

@@ -525,9 +525,25 @@ TEST(Filter, FotonsLenientAndDigitalFormsAreReadAsFotonDoes) {
   notes.clear();
   const Cascade nyq = cascade("zpk([8192;-8192],[100;100],1,\"n\")", rate, &notes);
   EXPECT_EQ(notes.size(), 2u);
-  EXPECT_NEAR(nyq.Response(1e-3, rate).real(), -1.0, 1e-9);  // (s − 2π·8192) is −1 at DC
+  // The right-half-plane root −8192 ("n") warps to s = +∞, beyond 2·rate:
+  // its factor is +1 at DC, as foton stores such roots (the 2048;−2048
+  // pairs at 4096 Hz of L1ISIHAM4_damp_x_excerpt.txt; docs/filters.md).
+  EXPECT_NEAR(nyq.Response(1e-3, rate).real(), 1.0, 1e-9);
   EXPECT_LT(std::abs(nyq.Response(8191, rate)), 1e-6 * std::abs(nyq.Response(4000, rate)));
-  for (const char* refused : {"sos(1,[1;2;3])", "sos(1,[0;0;-2.5;1.2])", "sos(1,[0;0;0;0],\"x\")",
+  // A section with a pole outside the unit circle is designed as written,
+  // and said (foton stores such sections); an integrator (z = 1) silently.
+  notes.clear();
+  const Cascade unstable = cascade("sos(1,[0;0;-2.5;1.2])", rate, &notes);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("outside the unit circle: the filter is unstable"), std::string::npos);
+  EXPECT_NEAR(std::abs(unstable.Response(1, rate)),
+              std::abs(1.0 / (1.0 - 2.5 * std::polar(1.0, -2 * M_PI / rate) +
+                              1.2 * std::polar(1.0, -4 * M_PI / rate))),
+              1e-6);
+  notes.clear();
+  cascade("sos(1,[0;0;-1.5;0.5])", rate, &notes);  // (1 − 1/z)(1 − 0.5/z)
+  EXPECT_TRUE(notes.empty());
+  for (const char* refused : {"sos(1,[1;2;3])", "sos(1,[0;0;0;0],\"x\")",
                               "sos([1],[0;0;0;0])", "zpk([16384],[1],1,\"n\")", "zpk(,[1],1)"})
     EXPECT_THROW(cascade(refused, rate), std::exception) << refused;
   EXPECT_THROW(ParseDesign("sos(1,[0;0;0;0])"), DesignError);  // no rate: not digital
