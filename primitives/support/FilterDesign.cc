@@ -232,6 +232,39 @@ Cascade BilinearScaled(const AnalogZpk& zpk, double rate, double prewarp_hz, dou
   return SectionsOf(std::move(ez), std::move(ep), k);
 }
 
+Cascade BilinearInFotonsArithmetic(const AnalogZpk& zpk, double rate) {
+  Cascade exact = Bilinear(zpk, rate);  // the pairing, the order, the gain, the refusals
+  const AnalogZpk w = WarpEachRoot(zpk, rate);
+  const double c = 2 * rate;
+  // Each root's image z = (c + a)/(c − a) in plain double, as foton forms
+  // it; e = 1 − z for pairing as Bilinear pairs.
+  auto images = [&](const std::vector<Complex>& roots, size_t pad) {
+    std::vector<Complex> e;
+    for (Complex a : roots) e.push_back(1.0 - (c + a) / (c - a));
+    while (e.size() < pad) e.push_back(2.0);  // z = −1
+    return e;
+  };
+  std::vector<Complex> ep = images(w.poles, 0), ez = images(w.zeros, w.poles.size());
+  if (ep.size() % 2) ep.push_back(1.0), ez.push_back(1.0);
+  const auto pp = Pairs(ep), zp = Pairs(ez);
+  if (pp.size() != exact.sections.size()) return exact;
+  for (size_t i = 0; i < pp.size(); ++i) {
+    // The direct form's a1 = −(z1 + z2), a2 = z1·z2 rounded as foton stores
+    // them, then the delta form from those as a stored section is read.
+    const Complex p1 = 1.0 - pp[i].first, p2 = 1.0 - pp[i].second;
+    const Complex q1 = 1.0 - zp[i].first, q2 = 1.0 - zp[i].second;
+    const double a1 = -(p1 + p2).real(), a2 = (p1 * p2).real();
+    const double b1 = -(q1 + q2).real(), b2 = (q1 * q2).real();
+    Section& s = exact.sections[i];
+    const double g = s.b0;
+    s.d1 = 2 + a1;
+    s.d0 = (1 + a1) + a2;
+    s.c1 = g * ((2 + b1) - s.d1);
+    s.c0 = g * (((1 + b1) + b2) - s.d0);
+  }
+  return exact;
+}
+
 Cascade FromSos(const std::vector<std::array<double, 6>>& sos) {
   Cascade out;
   for (const auto& row : sos) {

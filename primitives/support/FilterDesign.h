@@ -71,6 +71,11 @@ Cascade Bilinear(const AnalogZpk& zpk, double rate, double prewarp_hz = kPrewarp
 // The same for the filter 10^log10_scale · zpk, whose gain may lie outside
 // the range of a double (many roots far from 1 rad/s).
 Cascade BilinearScaled(const AnalogZpk& zpk, double rate, double prewarp_hz, double log10_scale);
+// As Bilinear with foton's prewarp, but each section's direct-form
+// coefficients formed in plain double from the roots' images, as foton forms
+// and stores them (`e2esim foton` compares designs both ways; a Filter keeps
+// the exact design).
+Cascade BilinearInFotonsArithmetic(const AnalogZpk& zpk, double rate);
 
 // Sections b0 b1 b2 a0 a1 a2, used as given.
 Cascade FromSos(const std::vector<std::array<double, 6>>& sos);

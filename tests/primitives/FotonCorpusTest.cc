@@ -161,8 +161,8 @@ TEST(FotonCorpus, TheFotonCommandComparesEveryDesignWithItsStoredSections) {
   for (const fs::path& p : CorpusFiles()) args += " " + p.string();
   const CliResult r = RunCli("foton" + args);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find(fmt::format("all {} files: 242 designs: 239 as foton stored them (98.8%), "
-                                   "3 within rounding of them (100.00% together), 0 differ, 0 "
+  EXPECT_NE(r.out.find(fmt::format("all {} files: 242 designs: 240 as foton stored them (99.2%), "
+                                   "2 within rounding of them (100.00% together), 0 differ, 0 "
                                    "refused",
                                    CorpusFiles().size())),
             std::string::npos)

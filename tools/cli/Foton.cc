@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 
 #include "primitives/support/FilterDesign.h"
@@ -124,13 +125,22 @@ int FotonCommand(const FotonArgs& args) {
         }
         try {
           std::vector<std::string> notes;
-          const Cascade mine = Bilinear(ParseDesign(section.design, rate, {}, &notes), rate);
+          const AnalogZpk zpk = ParseDesign(section.design, rate, {}, &notes);
+          const Cascade mine = Bilinear(zpk, rate);
           for (const std::string& n : notes) {
             ++lenient[ClassOf(n)];
             if (args.verbose) fmt::print("  warning {}: {}\n", where, n);
           }
-          const Comparison c =
+          Comparison c =
               Compare(mine, section, rate, args.tolerance, WrittenRounding(section.design));
+          // The design formed in foton's own arithmetic (each section's
+          // direct form in plain double) where the exact one is not within
+          // tolerance: foton's stored sections are often those to the bit.
+          if (!(c.worst < args.tolerance)) {
+            const Comparison f = Compare(BilinearInFotonsArithmetic(zpk, rate), section, rate,
+                                         args.tolerance, WrittenRounding(section.design));
+            if (f.worst < c.worst) c = f;
+          }
           if (c.worst < args.tolerance) {
             ++s;
           } else if (c.within_rounding) {
