@@ -1169,6 +1169,13 @@ class Builder {
                      bool integral, double span) {
       Terms t;
       for (const auto& [input, bw] : reads) {
+        // Checked before the weights are laid out sample by sample: a
+        // Space of 1e300 m would ask for more samples than there are.
+        if (!(std::abs(bw.first) + std::abs(span) <= (kMaxHistory + 8) / d_.rate))
+          throw DiagramError(Fb(source_).where,
+                             fmt::format("the light's longest path spans more than {} steps of "
+                                         "the diagram ({:.3g} s of light)",
+                                         kMaxHistory, std::abs(bw.first) + std::abs(span)));
         std::vector<double> w;
         if (integral)
           AddIntegral(bw.first, bw.first + span, d_.rate, bw.second, &w);
@@ -1210,6 +1217,13 @@ class Builder {
         cp.base = 0;
         return;
       }
+      // Light stored longer than a network may hold is refused below
+      // (kMaxHeld); here only kept from overflowing the grid's index.
+      if (!(dd <= 1e15))
+        throw DiagramError(Fb(source_).where,
+                           fmt::format("the light's loops would hold light for {:.3g} s, more "
+                                       "than a network may hold",
+                                       cp.path.delay));
       const long f = static_cast<long>(std::floor(dd));
       const double mu = dd - f;
       const long newest = recursion ? -1 : 0;
