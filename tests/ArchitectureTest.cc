@@ -7,6 +7,8 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 namespace e2e::test {
 
@@ -111,6 +113,38 @@ TEST(Architecture, PrimitivesIncludeNoCompileHeaderAndNoIntrinsics) {
       EXPECT_EQ(text.find(banned), std::string::npos) << e.path().string() << ": " << banned;
   }
   EXPECT_GT(files, 25);
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+
+// tools/: the front ends do not include each other's insides. The editor's
+// server includes nothing of the command line (what both need — reading a
+// run's series, a primitive's sample instance — lives in engine/ and
+// primitives/); the command line includes only the server's entry point,
+// to start it.
+TEST(Architecture, TheFrontEndsDoNotIncludeEachOther) {
+  const fs::path tools = fs::path(E2ESIM_SOURCE_DIR) / "tools";
+  int files = 0;
+  for (const auto& [folder, forbidden, allowed] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"serve", "#include \"tools/cli/", ""},
+           {"cli", "#include \"tools/serve/", "#include \"tools/serve/Serve.h\""}}) {
+    for (const auto& e : fs::recursive_directory_iterator(tools / folder)) {
+      const std::string ext = e.path().extension().string();
+      if (!e.is_regular_file() || (ext != ".h" && ext != ".cc")) continue;
+      ++files;
+      std::istringstream text(Slurp(e.path()));
+      int line = 0;
+      for (std::string l; std::getline(text, l);) {
+        ++line;
+        if (l.rfind(forbidden, 0) == 0 && (allowed.empty() || l.rfind(allowed, 0) != 0))
+          ADD_FAILURE() << e.path().string() << ":" << line << ": " << l;
+      }
+    }
+  }
+  EXPECT_GT(files, 20);
 }
 
 }  // namespace e2e::test

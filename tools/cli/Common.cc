@@ -40,25 +40,6 @@ std::string SeedProblem(const std::string& text) {
   return {};
 }
 
-std::optional<Model> SampleInstance(const PrimitiveType& info) {
-  Diagram d;
-  d.top.name = "sample";
-  BlockDef b;
-  b.name = "sample";
-  b.type = info.type;
-  b.dir = ".";
-  for (const auto& [name, value] : info.sample) b.params.push_back({name, value, {}, {}});
-  d.top.blocks.push_back(b);
-  ModelOptions options;
-  options.need_duration = false;
-  options.optics = false;
-  try {
-    return BuildModel(d, "sample", StandardPrimitives(), options);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
 void PrintWarnings(const Model& m) {
   for (const auto& w : m.warnings) std::cerr << w << "\n";
 }

@@ -10,27 +10,15 @@
 #include "engine/core/Stop.h"
 #include "engine/io/Hdf5.h"
 #include "engine/io/Json.h"
+#include "engine/io/Series.h"
 #include "engine/model/Model.h"
+#include "primitives/support/Sample.h"
 #include "tools/cli/Commands.h"
 
 namespace e2e {
 
 // A diagram loaded with the standard primitives.
 Model LoadWithStandardPrimitives(const std::string& file, const ModelOptions& options);
-
-// One block, an instance of `info` with its sample parameters: the ports
-// `e2esim list` prints (nullopt when it cannot be built).
-std::optional<Model> SampleInstance(const PrimitiveType& info);
-
-// A run's signals as asd reads them, evenly sampled at dt: the columns of a
-// CSV that `run` wrote (`want` empty: every one), or the datasets of its
-// HDF5 file. Throws DiagramError at the file.
-struct Series {
-  double dt = 0;
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> columns;
-};
-Series ReadSeries(const std::string& path, const std::vector<std::string>& want);
 
 // Options of the analysis commands: --set values, no duration needed.
 // --fmin and --fmax (their defaults when not given), checked: positive,

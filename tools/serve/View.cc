@@ -5,9 +5,10 @@
 
 #include "engine/diagram/Diagram.h"
 #include "engine/io/ReadFile.h"
+#include "engine/io/Series.h"
 #include "engine/model/Model.h"
 #include "primitives/Registry.h"
-#include "tools/cli/Common.h"
+#include "primitives/support/Sample.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
