@@ -148,3 +148,29 @@ TEST(Architecture, TheFrontEndsDoNotIncludeEachOther) {
 }
 
 }  // namespace e2e::test
+
+namespace e2e::test {
+
+// The engine speaks no front end's language: no command-line option text
+// ("--set", "--rate", …) in engine/ — a mistake in a setting of the run is
+// at AtSetting("set NAME"), which each front end words (Error.h).
+TEST(Architecture, TheEngineHoldsNoOptionText) {
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(E2ESIM_SOURCE_DIR) / "engine")) {
+    const std::string ext = e.path().extension().string();
+    if (!e.is_regular_file() || (ext != ".h" && ext != ".cc")) continue;
+    ++files;
+    std::istringstream text(Slurp(e.path()));
+    int line = 0;
+    for (std::string l; std::getline(text, l);) {
+      ++line;
+      // Error.cc words a setting for the command line, the one place that may.
+      if (l.find("\"--") != std::string::npos &&
+          l.find("the command line's words for it") == std::string::npos)
+        ADD_FAILURE() << e.path().string() << ":" << line << ": " << l;
+    }
+  }
+  EXPECT_GT(files, 30);
+}
+
+}  // namespace e2e::test

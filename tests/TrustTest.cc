@@ -392,7 +392,7 @@ const Case kCases[] = {
      "--seed: must be a whole number from 0 to 18446744073709551615"},
     {"EventCommandLineMalformed",
      D("<block name=\"g\" type=\"Gain\"><param name=\"k\" value=\"1\"/></block>"),
-     RUN " --event 0.05", 2, CMD, "--event takes T:NAME=VALUE"},
+     RUN " --event 0.05", 2, CMD, "--event: an event is T:NAME=VALUE"},
     {"WhiteNoiseNegativeSigma",
      D("<block name=\"w\" type=\"WhiteNoise\"><param name=\"sigma\" "
        "value=\"-1\"/></block>"),

@@ -20,7 +20,12 @@ CompileReport CompileForRun(Model& model, const CompileOptions& options) {
     try {
       AddProbes(model, options.probes);
     } catch (const std::invalid_argument& e) {
-      throw DiagramError({}, options.probe_label + " " + e.what());
+      // AddProbes says "PATTERN: why": the pattern is the setting's.
+      const std::string what = e.what();
+      const size_t colon = what.find(": ");
+      if (colon == std::string::npos) throw DiagramError(AtSetting(options.probe_setting), what);
+      throw DiagramError(AtSetting(options.probe_setting + " " + what.substr(0, colon)),
+                         what.substr(colon + 2));
     }
     // A probe may read an output that nothing read before: ordered anew.
     model.order = ScheduleOrder(model);

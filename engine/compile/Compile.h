@@ -23,7 +23,7 @@ namespace e2e {
 
 struct CompileOptions {
   std::vector<std::string> probes;      // patterns to probe (Model::MatchProbes)
-  std::string probe_label = "--probe";  // how messages name them
+  std::string probe_setting = "probe";  // the setting messages name them by
   enum class Batching { kExact, kFast, kOff } batching = Batching::kExact;
 };
 

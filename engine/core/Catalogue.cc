@@ -14,7 +14,9 @@ std::string BuildContext::Resolve(const std::string& name) const {
 
 void BuildContext::Warn(const SourceLocation& where, const std::string& message) const {
   if (!warnings) return;
-  std::string at = where.file.empty() ? "e2esim" : where.file;
+  std::string at = !where.setting.empty() ? "e2esim: the setting " + where.setting
+                   : where.file.empty()   ? "e2esim"
+                                          : where.file;
   if (where.line > 0) at += ":" + std::to_string(where.line);
   warnings->push_back(at + ": warning: " + Printable(message));
 }

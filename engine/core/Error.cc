@@ -18,10 +18,10 @@ size_t Utf8Length(const std::string& s, size_t i) {
 
 std::string Format(const SourceLocation& where, const std::string& message) {
   std::string out;
-  if (where.file.empty())
+  if (!where.setting.empty())
+    out = "e2esim: error: --" + where.setting + ": ";  // the command line's words for it
+  else if (where.file.empty())
     out = "e2esim: error: ";
-  else if (where.file.rfind("--", 0) == 0)  // a command-line option
-    out = "e2esim: error: " + where.file + ": ";
   else
     out = where.file + (where.line > 0 ? ":" + std::to_string(where.line) : "") + ": error: ";
   return out + Printable(message);

@@ -11,9 +11,20 @@
 namespace e2e {
 
 struct SourceLocation {
+  SourceLocation() = default;
+  SourceLocation(std::string f, int l, std::string s = "")
+      : file(std::move(f)), line(l), setting(std::move(s)) {}
   std::string file;
   int line = 0;
+  // A setting of the run rather than a place in a file: "set NAME", "rate",
+  // "duration", "event TEXT", "seeds", "reduce", … — the engine's name of
+  // it, which each front end words in its own terms (the command line as
+  // the option --set NAME, Python as the argument set['NAME']).
+  std::string setting;
 };
+
+// Where a mistake in a setting of the run is reported.
+inline SourceLocation AtSetting(std::string setting) { return {"", 0, std::move(setting)}; }
 
 // `text` with control characters and bytes that are not UTF-8 written as
 // \xNN, so that a message never echoes raw bytes of a binary file.

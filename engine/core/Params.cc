@@ -48,7 +48,9 @@ bool Params::Given(const std::string& name) const { return Get(name).given; }
 
 SourceLocation Params::Where(const std::string& name) const {
   auto it = values_.find(name);
-  return it == values_.end() || it->second.where.line == 0 ? block_ : it->second.where;
+  return it == values_.end() || (it->second.where.line == 0 && it->second.where.setting.empty())
+             ? block_
+             : it->second.where;
 }
 
 double Params::Evaluate(const std::string& expr, const std::string& param) const {

@@ -56,7 +56,7 @@ void RequireCompression(Compression c) {
   if (H5Zfilter_avail(id) <= 0 || H5Zget_filter_info(id, &config) < 0 ||
       !(config & H5Z_FILTER_CONFIG_ENCODE_ENABLED))
     throw RunError(fmt::format(
-        "--compression {}: this HDF5 has no {} filter (filter {}); install Debian's {} (HDF5 "
+        "the {} compression: this HDF5 has no {} filter (filter {}); install Debian's {} (HDF5 "
         "finds its plugins in /usr/lib/<arch>/hdf5/serial/plugins, or where HDF5_PLUGIN_PATH "
         "says)",
         CompressionName(c), c == Compression::kLz4 ? "LZ4" : "Blosc", id, package));

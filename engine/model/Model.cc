@@ -26,7 +26,6 @@ namespace e2e {
 
 namespace {
 
-const SourceLocation kCommandLine{"", 0};
 constexpr double kMaxSteps = 4611686018427387904.0;  // 2^62
 constexpr double kMaxRate = 1e12;                    // Hz
 constexpr size_t kMaxDepth = 100;                    // boxes within boxes
@@ -79,9 +78,8 @@ class Flattener {
     for (const auto& [name, value] : options_.sets) {
       if (name.find('.') != std::string::npos) continue;
       if (!globals_.Has(name))
-        throw DiagramError(kCommandLine,
-                           "--set " + name + ": the diagram has no parameter '" + name + "'");
-      globals_.Define(name, value, {"--set " + name, 0});
+        throw DiagramError(AtSetting("set " + name), "the diagram has no parameter '" + name + "'");
+      globals_.Define(name, value, AtSetting("set " + name));
       used_sets_.insert(name);
     }
     for (const ParamDef& p : diagram_.top.params) {
@@ -98,8 +96,7 @@ class Flattener {
     Expand(diagram_.top, "", globals_, {});
     for (const auto& [name, value] : options_.sets)
       if (!used_sets_.count(name))
-        throw DiagramError(kCommandLine,
-                           "--set " + name + ": there is no block parameter of that path");
+        throw DiagramError(AtSetting("set " + name), "there is no block parameter of that path");
     Wire();
     ReadIntegrator();
     JoinLight();
@@ -125,8 +122,7 @@ class Flattener {
   }
 
   void ReadTiming() {
-    const SourceLocation rate_where =
-        options_.rate ? SourceLocation{"--rate", 0} : diagram_.rate_where;
+    const SourceLocation rate_where = options_.rate ? AtSetting("rate") : diagram_.rate_where;
     if (options_.rate) {
       model_.rate = *options_.rate;
     } else if (!diagram_.dt.empty()) {
@@ -144,7 +140,7 @@ class Flattener {
                                                  "({:g} Hz)",
                                                  model_.rate, kMaxRate));
     const SourceLocation duration_where =
-        options_.duration ? SourceLocation{"--duration", 0} : diagram_.duration_where;
+        options_.duration ? AtSetting("duration") : diagram_.duration_where;
     bool have_duration = true;
     if (options_.duration) {
       model_.duration = *options_.duration;
@@ -186,7 +182,7 @@ class Flattener {
       if (name.rfind(path + ".", 0) != 0) continue;
       const std::string param = name.substr(path.size() + 1);
       if (param.find('.') != std::string::npos) continue;
-      given[param] = {param, value, {"--set " + name, 0}, {}};
+      given[param] = {param, value, AtSetting("set " + name), {}};
       pending_sets_[param] = name;
     }
     return given;
@@ -201,7 +197,8 @@ class Flattener {
       if (!p.range) continue;
       const auto g = given.find(p.name);
       const SourceLocation at = g == given.end() ? p.where
-                                : g->second.where.line || !g->second.where.file.empty()
+                                : g->second.where.line || !g->second.where.file.empty() ||
+                                        !g->second.where.setting.empty()
                                     ? g->second.where
                                     : b.where;
       const double v = scope.Number(p.name, at);
@@ -301,7 +298,7 @@ class Flattener {
         for (const auto& [name, p] : given) {
           if (std::find(known.begin(), known.end(), name) == known.end())
             throw DiagramError(
-                p.where.line ? p.where : b.where,
+                p.where.line || !p.where.setting.empty() ? p.where : b.where,
                 "box '" + inner.name + "' has no parameter '" + name + "'" + Suggest(name, known));
           child.Define(name, p.value, p.where, &scope);
           MarkSetUsed(name);
@@ -343,7 +340,7 @@ class Flattener {
     for (const auto& [name, p] : given)
       if (std::find(known.begin(), known.end(), name) == known.end())
         throw DiagramError(
-            p.where.line || !p.where.file.empty() ? p.where : b.where,
+            p.where.line || !p.where.file.empty() || !p.where.setting.empty() ? p.where : b.where,
             "'" + b.type + "' has no parameter '" + name + "'" + Suggest(name, known));
     Params params(&scope, b.where);
     for (const ParamSpec& s : info.params) {
@@ -986,8 +983,8 @@ void AddEvents(Model& model, const Diagram& diagram, const std::string& file,
   for (const std::string& text : options.events) {
     const auto colon = text.find(':');
     if (colon == std::string::npos)
-      throw DiagramError({"--event", 0}, "--event takes T:NAME=VALUE, not '" + text + "'");
-    add(text.substr(0, colon), text.substr(colon + 1), {"--event " + text, 0});
+      throw DiagramError(AtSetting("event"), "an event is T:NAME=VALUE, not '" + text + "'");
+    add(text.substr(0, colon), text.substr(colon + 1), AtSetting("event " + text));
   }
   std::stable_sort(events.begin(), events.end(),
                    [](const Event& a, const Event& b) { return a.step < b.step; });

@@ -1091,7 +1091,11 @@ class Builder {
       int steps = kGridSubsteps;
       if (std::abs(m) > 0 && std::abs(m) < 1) {
         const double storage = -(md / m).real() / std::log(std::abs(m));
-        steps = std::clamp(static_cast<int>(std::ceil(16 / (d_.rate * storage))), 8, kGridSubsteps);
+        // Clamped as a double: a loop of 1e-12 m stores its light for
+        // 1e-20 s, and the ratio is no int.
+        const double want = std::ceil(16 / (d_.rate * storage));
+        steps = want >= 8 ? static_cast<int>(std::min<double>(want, kGridSubsteps)) : 8;
+        if (!(want == want)) steps = kGridSubsteps;
       }
       d_.p = std::max(d_.p, steps);
     }

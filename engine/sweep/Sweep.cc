@@ -52,11 +52,11 @@ std::string Text(double v) {
 SweepAxis ParseSweepAxis(const std::string& arg) {
   const auto eq = arg.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw DiagramError(
-        {}, "--set needs NAME=VALUE or NAME=a:b:n[:log] or NAME=v1,v2,…, not '" + arg + "'");
+    throw DiagramError(AtSetting("set"),
+                       "needs NAME=VALUE or NAME=a:b:n[:log] or NAME=v1,v2,…, not '" + arg + "'");
   SweepAxis axis{arg.substr(0, eq), {}};
   const std::string value = arg.substr(eq + 1);
-  const SourceLocation where{"--set " + axis.name, 0};
+  const SourceLocation where = AtSetting("set " + axis.name);
   if (value.find(':') != std::string::npos) {
     const auto parts = Split(value, ':');
     const bool log = parts.size() == 4 && parts[3] == "log";
@@ -93,7 +93,7 @@ Reduce ParseReduce(const std::string& text) {
   if (text == "asd") return Reduce::kAsd;
   if (text == "rms") return Reduce::kRms;
   if (text == "minmax") return Reduce::kMinMax;
-  throw DiagramError({"--reduce", 0}, "'" + text + "' is not one of asd, rms, minmax");
+  throw DiagramError(AtSetting("reduce"), "'" + text + "' is not one of asd, rms, minmax");
 }
 
 const char* ReduceName(Reduce r) {
@@ -110,23 +110,23 @@ const char* ReduceName(Reduce r) {
 }
 
 void SweepDefinition::Check() const {
-  if (seeds < 1) throw DiagramError({"--seeds", 0}, "give 1 or more seeds");
+  if (seeds < 1) throw DiagramError(AtSetting("seeds"), "give 1 or more seeds");
   if (seeds > kMaxMembers)
-    throw DiagramError({"--seeds", 0},
+    throw DiagramError(AtSetting("seeds"),
                        fmt::format("{} seeds: a sweep has at most {} members", seeds, kMaxMembers));
   long n = seeds;
   for (const SweepAxis& a : axes) {
     const long k = static_cast<long>(a.values.size());
     if (k > kMaxMembers / n)
-      throw DiagramError({"--set " + a.name, 0},
+      throw DiagramError(AtSetting("set " + a.name),
                          fmt::format("with it the sweep would have more than {} members "
                                      "(settings × seeds)",
                                      kMaxMembers));
     n *= k;
   }
   if (base_seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(seeds - 1))
-    throw DiagramError({"--seed", 0}, fmt::format("the run seeds {} … {} + {} pass 2^64 − 1",
-                                                  base_seed, base_seed, seeds - 1));
+    throw DiagramError(AtSetting("seed"), fmt::format("the run seeds {} … {} + {} pass 2^64 − 1",
+                                                      base_seed, base_seed, seeds - 1));
 }
 
 long SweepDefinition::settings() const {
@@ -178,7 +178,7 @@ SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& pri
   for (size_t i = 0; i < definition_.axes.size(); ++i)
     for (size_t j = 0; j < i; ++j)
       if (definition_.axes[i].name == definition_.axes[j].name)
-        throw DiagramError({"--set " + definition_.axes[i].name, 0}, "given twice");
+        throw DiagramError(AtSetting("set " + definition_.axes[i].name), "given twice");
   // The results' shape is the first setting's that builds; a setting that
   // does not is left to fail as its members. When none builds, the first
   // one's error is the sweep's.
@@ -201,8 +201,8 @@ SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& pri
   }
   if (probes_.empty())
     throw DiagramError({definition_.diagram, 0},
-                       "the diagram has no probes: a sweep would record nothing (add <probe> or "
-                       "--probe SIGNAL)");
+                       "the diagram has no probes: a sweep would record nothing (add a <probe>, "
+                       "or name the signals to probe)");
   // A member's series are held in memory (--reduce none and asd): one that
   // would not fit in half of this machine's memory is refused before any
   // member runs (it was a 10 GB allocation, or the kernel's OOM killer).
@@ -213,10 +213,10 @@ SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& pri
     const double memory = MachineMemoryBytes();
     if (bytes > memory / 2)
       throw DiagramError(
-          {"--reduce " + std::string(ReduceName(definition_.reduce)), 0},
+          AtSetting("reduce " + std::string(ReduceName(definition_.reduce))),
           fmt::format("a member's probes hold {:.3g} GB ({} steps), more than half this "
-                      "machine's memory ({:.3g} GB): give --reduce rms or minmax (kept as the "
-                      "run goes), a shorter --duration, or probes with every=\"N\"",
+                      "machine's memory ({:.3g} GB): reduce them as the run goes (rms or "
+                      "minmax), shorten the duration, or give the probes every=\"N\"",
                       bytes * 1e-9, first->steps, memory * 1e-9));
   }
   // Every member's spectra would fail alike: refused before any runs.
@@ -225,15 +225,15 @@ SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& pri
       const size_t samples = static_cast<size_t>((first->steps + p.every - 1) / p.every);
       const size_t n = WelchSegment(samples, definition_.welch);
       if (n < 4)
-        throw DiagramError({"--segment", 0}, fmt::format("a segment needs at least 4 samples, "
-                                                         "not {}",
-                                                         n));
+        throw DiagramError(AtSetting("segment"), fmt::format("a segment needs at least 4 samples, "
+                                                             "not {}",
+                                                             n));
       if (n > samples)
         throw DiagramError(
-            {definition_.welch.segment ? "--segment" : "--reduce asd", 0},
-            fmt::format("probe '{}' records {} samples, fewer than a segment of {}{}", p.name,
-                        samples, n,
-                        definition_.welch.segment ? "" : " (give --segment, or a longer run)"));
+            AtSetting(definition_.welch.segment ? "segment" : "reduce asd"),
+            fmt::format(
+                "probe '{}' records {} samples, fewer than a segment of {}{}", p.name, samples, n,
+                definition_.welch.segment ? "" : " (give a shorter segment, or a longer run)"));
     }
   CheckShapes();
 }
@@ -285,7 +285,7 @@ void SweepRunner::CheckShapes() {
       std::string set;
       for (size_t i = 0; i < definition_.axes.size(); ++i)
         set += (set.empty() ? "" : " ") + definition_.axes[i].name + "=" + values[i];
-      throw DiagramError({"--set " + set, 0},
+      throw DiagramError(AtSetting("set " + set),
                          "this setting changes " + difference +
                              "; the members of a sweep share the first's rate, duration and "
                              "probes (docs/sweeps.md)");

@@ -39,11 +39,12 @@ struct SweepAxis {
 };
 
 // "NAME=a:b:n" (n values from a to b), "NAME=a:b:n:log" (log-spaced,
-// a, b > 0), "NAME=v1,v2,…" or "NAME=v". Throws DiagramError at "--set NAME".
+// a, b > 0), "NAME=v1,v2,…" or "NAME=v". Throws DiagramError at the
+// setting "set NAME".
 SweepAxis ParseSweepAxis(const std::string& arg);
 
 enum class Reduce { kNone, kAsd, kRms, kMinMax };
-// "none", "asd", "rms", "minmax"; throws DiagramError at "--reduce".
+// "none", "asd", "rms", "minmax"; throws DiagramError at the setting "reduce".
 Reduce ParseReduce(const std::string& text);
 const char* ReduceName(Reduce r);
 

@@ -168,16 +168,18 @@ SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
   H5Pset_cache(fapl.id, 0, 0, 0, 1.0);
   if (resuming) {
     if (H5Fis_hdf5(path.c_str()) <= 0)
-      throw DiagramError({path, 0}, "--resume: not an HDF5 file a sweep wrote");
+      throw DiagramError({path, 0}, "not an HDF5 file a sweep wrote: nothing to resume");
     file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.id);
     if (file_ < 0) throw RunError("cannot open '" + path + "' to resume the sweep");
     const std::string was = ReadTextAttribute(file_, "sweep");
-    if (was.empty()) throw DiagramError({path, 0}, "--resume: the file is not a sweep's results");
+    if (was.empty())
+      throw DiagramError({path, 0}, "the file is not a sweep's results: nothing to resume");
     if (was != d.Describe())
-      throw DiagramError({path, 0}, "--resume: the file holds another sweep (" + was +
-                                        "); give the same diagram, unedited (its files' digest is "
-                                        "\"sources\"), --set, --seeds, --seed, --duration, --rate, "
-                                        "--probe and --reduce, or a new file");
+      throw DiagramError({path, 0}, "the file holds another sweep (" + was +
+                                        "), not this one to resume; give the same diagram, "
+                                        "unedited (its files' digest is \"sources\"), the same "
+                                        "settings, seeds, seed, duration, rate, probes and "
+                                        "reduction, or a new file");
     if (!ReadAll(file_, "/members/status", H5T_NATIVE_INT8, &status_) ||
         status_.size() != static_cast<size_t>(members))
       throw RunError("cannot read the members' status from '" + path + "'");
@@ -405,20 +407,21 @@ void SweepFile::Finish(const std::string& status) {
 std::pair<long, long> ParseMemberRange(const std::string& text, long members) {
   const auto colon = text.find(':');
   if (colon == std::string::npos)
-    throw DiagramError({"--members", 0}, "give a range i:j of member numbers, not '" + text + "'");
+    throw DiagramError(AtSetting("members"),
+                       "give a range i:j of member numbers, not '" + text + "'");
   auto read = [&](const std::string& s, long fallback) {
     if (s.empty()) return fallback;
     char* end = nullptr;
     errno = 0;
     const long v = std::strtol(s.c_str(), &end, 10);
     if (end != s.c_str() + s.size() || v < 0 || errno == ERANGE)
-      throw DiagramError({"--members", 0}, "'" + s + "' is not a member number (0 up)");
+      throw DiagramError(AtSetting("members"), "'" + s + "' is not a member number (0 up)");
     return v;
   };
   const long from = read(text.substr(0, colon), 0);
   const long to = read(text.substr(colon + 1), members);
   if (from >= to || to > members)
-    throw DiagramError({"--members", 0},
+    throw DiagramError(AtSetting("members"),
                        fmt::format("{} {} of this sweep (0:{}, {} members)", text,
                                    from >= to ? "holds no member" : "goes past the last member",
                                    members, members));

@@ -77,7 +77,7 @@ class SweepFile {
 };
 
 // Members in "i:j" (i ≤ m < j, either end may be left out) of a sweep of
-// `members`; throws DiagramError at "--members".
+// `members`; throws DiagramError at the setting "members".
 std::pair<long, long> ParseMemberRange(const std::string& text, long members);
 
 // Merges the files of one sweep run in parts (--members i:j) into `out`:

@@ -442,8 +442,8 @@ TEST(Sweep, BadInputIsRefusedWithExitTwo) {
             "a segment of 4096"},
            {"--reduce asd --duration 0.05",
             "--reduce asd: probe 'y' records 13 samples, fewer "
-            "than a segment of 16 (give --segment, or a longer "
-            "run)"},
+            "than a segment of 16 (give a shorter segment, or a "
+            "longer run)"},
        }) {
     const std::string out = args.find(" -o ") == std::string::npos ? " -o " + dir + "/x.h5" : "";
     const CliResult r = RunCli("sweep " + xml + " --quiet " + args + out);

@@ -202,3 +202,21 @@ def test_a_linearize_that_cannot_be_written_names_its_target_and_why(tmp_path, e
     assert f"cannot write '{out}': File too large" in r.stderr or \
         f"cannot write {out}: File too large" in r.stderr, r.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_settings_are_named_in_each_front_ends_words(tmp_path):
+    # The engine says which setting of the run is wrong ("set NAME",
+    # "probes X"); the command line words it --set NAME, Python set['NAME']
+    # (docs/architecture.md). Once the engine wrote "--set" itself and the
+    # Python module rewrote it.
+    import e2esim
+    err = refused("run", DIAGRAM, "-o", tmp_path / "o.csv", "--set", "nope=1")
+    assert err.startswith("e2esim: error: --set nope: the diagram has no parameter 'nope'"), err
+    with pytest.raises(e2esim.Error) as e:
+        e2esim.load(DIAGRAM, set={"nope": 1})
+    assert str(e.value) == "error: set['nope']: the diagram has no parameter 'nope'"
+    err = refused("run", DIAGRAM, "-o", tmp_path / "o.csv", "--probe", "nothing.out")
+    assert err.startswith("e2esim: error: --probe nothing.out: probe of a missing signal"), err
+    with pytest.raises(e2esim.Error) as e:
+        e2esim.load(DIAGRAM).run(probes=["nothing.out"], duration=0.1)
+    assert str(e.value).startswith("error: probes 'nothing.out': probe of a missing signal")

@@ -26,15 +26,16 @@ std::vector<std::string> Split(const std::string& list) {
 }
 
 WelchOptions Options(const SpectrumArgs& a) {
-  if (a.segment < 0) throw DiagramError({"--segment", 0}, "must be a positive number of samples");
+  if (a.segment < 0)
+    throw DiagramError(AtSetting("segment"), "must be a positive number of samples");
   if (a.segment > 0 && a.segment < 4)
-    throw DiagramError({"--segment", 0}, "a segment needs at least 4 samples");
+    throw DiagramError(AtSetting("segment"), "a segment needs at least 4 samples");
   if (!(a.overlap >= 0 && a.overlap < 1))
-    throw DiagramError({"--overlap", 0}, "must be at least 0 and below 1");
+    throw DiagramError(AtSetting("overlap"), "must be at least 0 and below 1");
   if (!(a.settle >= 0) || !std::isfinite(a.settle))
-    throw DiagramError({"--settle", 0}, "must be 0 or more seconds");
+    throw DiagramError(AtSetting("settle"), "must be 0 or more seconds");
   if (a.prewhiten < 0 || a.prewhiten > 8)
-    throw DiagramError({"--prewhiten", 0}, "the order of differences must be from 0 to 8");
+    throw DiagramError(AtSetting("prewhiten"), "the order of differences must be from 0 to 8");
   WelchOptions o;
   o.segment = static_cast<size_t>(std::max(0L, a.segment));
   o.overlap = a.overlap;
@@ -43,15 +44,16 @@ WelchOptions Options(const SpectrumArgs& a) {
   o.detrend = a.detrend;
   for (const auto& [what, value, known] :
        {std::tuple<const char*, std::string, std::vector<std::string>>{
-            "--window", a.window, {"hann", "hamming", "blackman", "rect"}},
-        {"--average", a.average, {"mean", "median"}},
-        {"--detrend", a.detrend, {"constant", "linear", "none"}}}) {
+            "window", a.window, {"hann", "hamming", "blackman", "rect"}},
+        {"average", a.average, {"mean", "median"}},
+        {"detrend", a.detrend, {"constant", "linear", "none"}}}) {
     if (std::find(known.begin(), known.end(), value) != known.end()) continue;
     std::string list;
     for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
     const std::string near = NearestName(value, known);
-    throw DiagramError({what, 0}, "unknown " + std::string(what + 2) + " '" + value + "' (" + list +
-                                      ")" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
+    throw DiagramError(AtSetting(what), "unknown " + std::string(what) + " '" + value + "' (" +
+                                            list + ")" +
+                                            (near.empty() ? "" : "; did you mean '" + near + "'?"));
   }
   return o;
 }
@@ -61,7 +63,7 @@ std::vector<double> Conditioned(const std::vector<double>& x, double dt, const S
                                 const std::string& name) {
   const size_t drop = static_cast<size_t>(std::llround(a.settle / dt));
   if (drop + 8 > x.size())
-    throw DiagramError({"--settle", 0},
+    throw DiagramError(AtSetting("settle"),
                        fmt::format("{:g} s leaves fewer than 8 samples of '{}' ({} samples of "
                                    "{:g} s)",
                                    a.settle, name, x.size(), dt));
@@ -86,7 +88,7 @@ CrossSpectrum Cross(const Series& s, size_t i, size_t j, const SpectrumArgs& a,
     const std::vector<double> y = Conditioned(s.columns[j], s.dt, a, s.names[j]);
     return WelchCsd(x, y, 1 / s.dt, o);
   } catch (const std::invalid_argument& e) {
-    throw DiagramError({"--segment", 0}, e.what());
+    throw DiagramError(AtSetting("segment"), e.what());
   }
 }
 
@@ -117,7 +119,8 @@ int AsdCommand(const SpectrumArgs& a) {
       ok = ok && !hi.empty() && *end == '\0';
     }
     if (!ok || !(band_lo >= 0) || !(band_hi > band_lo) || !std::isfinite(band_hi))
-      throw DiagramError({"--band", 0}, "'" + a.band + "' is not a band A:B with 0 <= A < B (Hz)");
+      throw DiagramError(AtSetting("band"),
+                         "'" + a.band + "' is not a band A:B with 0 <= A < B (Hz)");
   }
   const Series s = ReadSeries(a.file, Split(a.channels));
   std::vector<CrossSpectrum> spectra;
@@ -155,7 +158,7 @@ int AsdCommand(const SpectrumArgs& a) {
                            Number(std::sqrt(sum)));
     }
     if (count == 0)
-      throw DiagramError({"--band", 0},
+      throw DiagramError(AtSetting("band"),
                          fmt::format("no bin of the spectrum ({:g} Hz apart) lies from {:g} to "
                                      "{:g} Hz",
                                      df, band_lo, band_hi));

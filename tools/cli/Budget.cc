@@ -17,7 +17,8 @@ int BudgetCommand(const BudgetArgs& a) {
   if (a.out.empty()) throw DiagramError({}, "budget needs --out SIGNAL: the signal budgeted");
   if (a.points < 1 || a.points > 1000000)
     throw DiagramError({}, "--points must be from 1 to 1000000");
-  if (a.segment < 0) throw DiagramError({"--segment", 0}, "must be a positive number of samples");
+  if (a.segment < 0)
+    throw DiagramError(AtSetting("segment"), "must be a positive number of samples");
   CheckStart(a.start);
   ModelOptions o = AnalysisOptions(a.sets, a.rate);
   if (a.simulate) {
@@ -49,7 +50,7 @@ int BudgetCommand(const BudgetArgs& a) {
     try {
       s = WelchAsd(y, m.rate, w);
     } catch (const std::invalid_argument& e) {
-      throw DiagramError({"--segment", 0}, e.what());
+      throw DiagramError(AtSetting("segment"), e.what());
     }
     for (size_t j = 1; j < s.f.size(); ++j)
       if (s.f[j] >= fmin && s.f[j] <= fmax) {
@@ -57,7 +58,7 @@ int BudgetCommand(const BudgetArgs& a) {
         simulated.push_back(s.asd[j]);
       }
     if (f.empty())
-      throw DiagramError({"--segment", 0},
+      throw DiagramError(AtSetting("segment"),
                          fmt::format("no frequency of the run's spectrum ({:g} Hz apart) lies "
                                      "between {:g} and {:g} Hz",
                                      s.f.size() > 1 ? s.f[1] : 0.0, fmin, fmax));

@@ -67,22 +67,22 @@ std::pair<double, double> FrequencyBand(std::optional<double> fmin, std::optiona
 
 void CheckStart(const std::string& start) {
   if (start != "initial" && start != "rest")
-    throw DiagramError({"--start", 0}, "must be initial or rest, not '" + start + "'");
+    throw DiagramError(AtSetting("start"), "must be initial or rest, not '" + start + "'");
 }
 
 Compression CompressionArg(const std::string& text, bool hdf5) {
   if (text.empty()) return Compression::kGzip;
   Compression c;
   if (!ParseCompression(text, &c))
-    throw DiagramError({"--compression", 0},
+    throw DiagramError(AtSetting("compression"),
                        "must be gzip, lz4, blosc or none, not '" + text + "'");
   if (!hdf5)
-    throw DiagramError({"--compression", 0},
+    throw DiagramError(AtSetting("compression"),
                        "applies to HDF5 output (-o NAME.h5); CSV is not compressed");
   try {
     RequireCompression(c);
   } catch (const RunError& e) {
-    throw DiagramError({"--compression", 0}, e.what());
+    throw DiagramError(AtSetting("compression"), e.what());
   }
   return c;
 }
@@ -93,7 +93,7 @@ std::optional<RunState> StartState(const std::string& start, const Model& model)
   try {
     return RestState(model);
   } catch (const RunError& e) {
-    throw DiagramError({"--start", 0}, e.what());
+    throw DiagramError(AtSetting("start"), e.what());
   }
 }
 

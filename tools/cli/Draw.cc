@@ -139,9 +139,9 @@ int DrawCommand(const DrawArgs& a) {
     return 0;
   }
   if (format != "svg" && format != "png" && format != "pdf")
-    throw DiagramError({"--output", 0}, "'" + a.output +
-                                            "': the picture is .svg, .png or .pdf (or .dot for "
-                                            "the Graphviz text)");
+    throw DiagramError(AtSetting("output"), "'" + a.output +
+                                                "': the picture is .svg, .png or .pdf (or .dot for "
+                                                "the Graphviz text)");
   OutputTarget out(a.output, OutputTarget::Kind::kFile);
   // Graphviz reads the text from a file beside the result and writes the
   // picture to the result's temporary name.

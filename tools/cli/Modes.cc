@@ -123,7 +123,7 @@ void CheckResolvedModes(const Model& m, const std::vector<Mode>& modes) {
       "{:.6g} Hz)",
       count, count == 1 ? "" : "s", which, worst->uncertainty, worst->f_hz);
   if (worst->uncertainty > kRefuse)
-    throw DiagramError({"--rate", 0},
+    throw DiagramError(AtSetting("rate"),
                        fmt::format("at {:g} Hz {}: the rate puts them within rounding of z = 1; "
                                    "analyse at a lower rate",
                                    m.rate, what));

@@ -18,13 +18,13 @@ namespace fs = std::filesystem;
 
 OutputTarget::OutputTarget(const std::string& path, Kind kind) : shown_(path) {
   if (kind == Kind::kFile && (path.empty() || path == "-"))
-    throw DiagramError({"--output", 0}, "HDF5 cannot go to standard output; give -o FILE.h5");
+    throw DiagramError(AtSetting("output"), "HDF5 cannot go to standard output; give -o FILE.h5");
   if (path.empty() || path == "-") {
     fd_ = STDOUT_FILENO;
     shown_ = "standard output";
     return;
   }
-  const SourceLocation option{"--output", 0};
+  const SourceLocation option = AtSetting("output");
   struct stat st {};
   const bool exists = ::stat(path.c_str(), &st) == 0;
   if (exists && S_ISDIR(st.st_mode))

@@ -70,7 +70,7 @@ void ParseXRange(const PlotArgs& a, Kind kind, double* x_from, double* x_to) {
   if (colon == std::string::npos || !number(a.xrange.substr(0, colon), x_from) ||
       !number(a.xrange.substr(colon + 1), x_to) || !(*x_from < *x_to) ||
       (kind != kTime && !(*x_from > 0)))
-    throw DiagramError({"--xrange", 0},
+    throw DiagramError(AtSetting("xrange"),
                        "--xrange must be A:B, two numbers with A < B (A > 0 on a "
                        "frequency axis), not '" +
                            a.xrange + "'");
@@ -213,11 +213,12 @@ int PlotCommand(const PlotArgs& a) {
   // gnuplot writes beside the final name; the picture is renamed into place
   // only when gnuplot succeeded.
   if (IsFolder(a.output))
-    throw DiagramError({"--output", 0}, "'" + a.output + "' is a folder; give a file name");
+    throw DiagramError(AtSetting("output"), "'" + a.output + "' is a folder; give a file name");
   const fs::path final_path = fs::absolute(a.output);
   if (!IsFolder(final_path.parent_path()))
-    throw DiagramError({"--output", 0}, "cannot write '" + a.output + "': there is no folder '" +
-                                            final_path.parent_path().string() + "'");
+    throw DiagramError(AtSetting("output"), "cannot write '" + a.output +
+                                                "': there is no folder '" +
+                                                final_path.parent_path().string() + "'");
   const std::string drawn = (final_path.parent_path() / ("." + final_path.filename().string() +
                                                          "." + std::to_string(::getpid()) + ".png"))
                                 .string();

@@ -241,7 +241,7 @@ int RunCommand(const RunArgs& args) {
 
   const bool hdf5 = HasHdf5Extension(args.output), npz = HasNpzExtension(args.output);
   if (args.float32 && !hdf5)
-    throw DiagramError({"--float32", 0},
+    throw DiagramError(AtSetting("float32"),
                        "--float32 applies to HDF5 output (-o NAME.h5); CSV and NumPy archives are "
                        "written in full");
   const Compression compression = CompressionArg(args.compression, hdf5);

@@ -175,7 +175,8 @@ SweepDefinition DefinitionOf(const SweepArgs& args) {
   d.rate = args.rate;
   d.probes = args.probes;
   d.reduce = ParseReduce(args.reduce);
-  if (args.segment < 0) throw DiagramError({"--segment", 0}, "give a positive number of samples");
+  if (args.segment < 0)
+    throw DiagramError(AtSetting("segment"), "give a positive number of samples");
   d.welch.segment = static_cast<size_t>(args.segment);
   d.Check();
   return d;
@@ -206,7 +207,7 @@ int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
                                       "': a sweep writes RESULTS.h5 or a folder of CSV files; "
                                       "NumPy archives are written by run (h5py reads the sweep's "
                                       "file into NumPy)");
-  if (args.resume && !hdf5) throw DiagramError({"--resume", 0}, "--resume needs -o NAME.h5");
+  if (args.resume && !hdf5) throw DiagramError(AtSetting("resume"), "--resume needs -o NAME.h5");
   const Compression compression = CompressionArg(args.compression, hdf5);
   auto [from, to] = args.members.empty() ? std::pair<long, long>{0, d.members()}
                                          : ParseMemberRange(args.members, d.members());

@@ -31,6 +31,16 @@ namespace e2e {
 
 namespace {
 
+// The engine's name of a setting of the run ("set NAME", "rate", "probes
+// X", …) as this module's arguments name it: set['NAME'], rate, probes 'X'.
+std::string PythonSetting(const std::string& setting) {
+  const size_t space = setting.find(' ');
+  if (space == std::string::npos) return setting;
+  const std::string arg = setting.substr(0, space), value = setting.substr(space + 1);
+  if (arg == "set") return "set['" + value + "']";
+  return arg + " '" + value + "'";
+}
+
 // Called without the GIL on the thread that released it: runs Python's
 // signal handlers there and says whether one raised (Ctrl-C's
 // KeyboardInterrupt), leaving the exception set for error_already_set.
@@ -277,7 +287,7 @@ class PyModel {
     Model m = LoadModel(o_.file, StandardPrimitives(), o_.For(true, duration));
     if (only) m.probes.clear();
     compile.probes = probes;
-    compile.probe_label = "probe";
+    compile.probe_setting = "probes";
     CompileForRun(m, compile);  // engine/compile/Compile.h, as `e2esim run`
     Simulator sim(m, threads);
     ProbeValues values(m, sim);
@@ -633,10 +643,8 @@ py::dict Sweep(const std::string& file, const std::vector<std::string>& axes, lo
   try {
     d.Check();
   } catch (const DiagramError& e) {  // named as Python names the arguments
-    std::string name = e.where().file;
-    if (name.rfind("--set ", 0) == 0) name = "set['" + name.substr(6) + "']";
-    if (name.rfind("--", 0) == 0) name = name.substr(2);
-    throw DiagramError({name, 0}, e.message());
+    if (e.where().setting.empty()) throw;
+    throw DiagramError({PythonSetting(e.where().setting), 0}, e.message());
   }
   SweepRunner runner(d, StandardPrimitives());
   const long members = d.members();
@@ -719,7 +727,10 @@ PYBIND11_MODULE(_e2esim, m) {
     try {
       std::rethrow_exception(p);
     } catch (const DiagramError& e) {
-      raise("Error", e.message(), e.where().file, e.where().line);
+      if (!e.where().setting.empty())  // an argument: worded as Python names it
+        raise("Error", PythonSetting(e.where().setting) + ": " + e.message(), "", 0);
+      else
+        raise("Error", e.message(), e.where().file, e.where().line);
     } catch (const ParamError& e) {
       raise("Error", e.param() + ": " + e.what(), "", 0);
     } catch (const RunError& e) {

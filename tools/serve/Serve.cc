@@ -736,7 +736,7 @@ int ServeCommand(const ServeArgs& args) {
     }
   }
   if (args.port < 0 || args.port > 65535)
-    throw DiagramError({"--port"}, "a port is a number from 0 to 65535");
+    throw DiagramError(AtSetting("port"), "a port is a number from 0 to 65535");
 
   const std::string token = RandomToken();
   httplib::Server server;

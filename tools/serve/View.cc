@@ -116,6 +116,12 @@ std::string Resolved(const std::string& type, const BoxDef* box, const BlockDef*
 }
 
 json ErrorJson(const DiagramError& e, const std::string& root) {
+  if (!e.where().setting.empty())  // a setting of the run: the page names its field
+    return {{"file", ""},
+            {"line", 0},
+            {"setting", e.where().setting},
+            {"message", e.message()},
+            {"text", e.where().setting + ": error: " + e.message()}};
   return {{"file", ShownPath(e.where().file, root)},
           {"line", e.where().line},
           {"message", e.message()},
