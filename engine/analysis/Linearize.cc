@@ -1,5 +1,7 @@
 #include "engine/analysis/Linearize.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -213,6 +215,14 @@ LiftedSteps Lift(const Model& model, const std::vector<std::vector<std::pair<int
     if (fb.block->inputs().empty()) continue;
     for (const auto& s : fb.block->state_names()) l.names.push_back(Dotted(fb.path, s)), ++n;
   }
+  // Every matrix of the linearization is dense: bounded before any is
+  // made (light held on a long loop's grid is millions of states).
+  constexpr int kMaxStates = 10000;
+  if (n > kMaxStates)
+    throw std::invalid_argument(fmt::format(
+        "the diagram has {} states, more than the {} a linearization holds (its matrices are "
+        "dense: {:.3g} GB each)",
+        n, kMaxStates, 8e-9 * static_cast<double>(n) * static_cast<double>(n)));
   for (int b = 0; b < nb; ++b) {
     const FlatBlock& fb = model.blocks[b];
     if (fb.period == 1 || fb.block->inputs().empty()) continue;
