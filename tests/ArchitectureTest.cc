@@ -124,26 +124,33 @@ namespace e2e::test {
 // run's series, a primitive's sample instance — lives in engine/ and
 // primitives/); the command line includes only the server's entry point,
 // to start it.
+// Calls line(path, number, text) for every line of the .h and .cc files
+// under `folder`; returns how many files it read.
+int ForEachSourceLine(const fs::path& folder,
+                      const std::function<void(const fs::path&, int, const std::string&)>& line) {
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(folder)) {
+    const std::string ext = e.path().extension().string();
+    if (!e.is_regular_file() || (ext != ".h" && ext != ".cc")) continue;
+    ++files;
+    std::istringstream text(Slurp(e.path()));
+    int n = 0;
+    for (std::string l; std::getline(text, l);) line(e.path(), ++n, l);
+  }
+  return files;
+}
+
 TEST(Architecture, TheFrontEndsDoNotIncludeEachOther) {
   const fs::path tools = fs::path(E2ESIM_SOURCE_DIR) / "tools";
   int files = 0;
   for (const auto& [folder, forbidden, allowed] :
        std::vector<std::tuple<std::string, std::string, std::string>>{
            {"serve", "#include \"tools/cli/", ""},
-           {"cli", "#include \"tools/serve/", "#include \"tools/serve/Serve.h\""}}) {
-    for (const auto& e : fs::recursive_directory_iterator(tools / folder)) {
-      const std::string ext = e.path().extension().string();
-      if (!e.is_regular_file() || (ext != ".h" && ext != ".cc")) continue;
-      ++files;
-      std::istringstream text(Slurp(e.path()));
-      int line = 0;
-      for (std::string l; std::getline(text, l);) {
-        ++line;
-        if (l.rfind(forbidden, 0) == 0 && (allowed.empty() || l.rfind(allowed, 0) != 0))
-          ADD_FAILURE() << e.path().string() << ":" << line << ": " << l;
-      }
-    }
-  }
+           {"cli", "#include \"tools/serve/", "#include \"tools/serve/Serve.h\""}})
+    files += ForEachSourceLine(tools / folder, [&](const fs::path& p, int n, const std::string& l) {
+      if (l.rfind(forbidden, 0) == 0 && (allowed.empty() || l.rfind(allowed, 0) != 0))
+        ADD_FAILURE() << p.string() << ":" << n << ": " << l;
+    });
   EXPECT_GT(files, 20);
 }
 
@@ -155,21 +162,13 @@ namespace e2e::test {
 // ("--set", "--rate", …) in engine/ — a mistake in a setting of the run is
 // at AtSetting("set NAME"), which each front end words (Error.h).
 TEST(Architecture, TheEngineHoldsNoOptionText) {
-  int files = 0;
-  for (const auto& e : fs::recursive_directory_iterator(fs::path(E2ESIM_SOURCE_DIR) / "engine")) {
-    const std::string ext = e.path().extension().string();
-    if (!e.is_regular_file() || (ext != ".h" && ext != ".cc")) continue;
-    ++files;
-    std::istringstream text(Slurp(e.path()));
-    int line = 0;
-    for (std::string l; std::getline(text, l);) {
-      ++line;
-      // Error.cc words a setting for the command line, the one place that may.
-      if (l.find("\"--") != std::string::npos &&
-          l.find("the command line's words for it") == std::string::npos)
-        ADD_FAILURE() << e.path().string() << ":" << line << ": " << l;
-    }
-  }
+  const int files = ForEachSourceLine(
+      fs::path(E2ESIM_SOURCE_DIR) / "engine", [](const fs::path& p, int n, const std::string& l) {
+        // Error.cc words a setting for the command line, the one place that may.
+        if (l.find("\"--") != std::string::npos &&
+            l.find("the command line's words for it") == std::string::npos)
+          ADD_FAILURE() << p.string() << ":" << n << ": " << l;
+      });
   EXPECT_GT(files, 30);
 }
 

@@ -543,8 +543,8 @@ TEST(Filter, FotonsLenientAndDigitalFormsAreReadAsFotonDoes) {
   notes.clear();
   cascade("sos(1,[0;0;-1.5;0.5])", rate, &notes);  // (1 − 1/z)(1 − 0.5/z)
   EXPECT_TRUE(notes.empty());
-  for (const char* refused : {"sos(1,[1;2;3])", "sos(1,[0;0;0;0],\"x\")",
-                              "sos([1],[0;0;0;0])", "zpk([16384],[1],1,\"n\")", "zpk(,[1],1)"})
+  for (const char* refused : {"sos(1,[1;2;3])", "sos(1,[0;0;0;0],\"x\")", "sos([1],[0;0;0;0])",
+                              "zpk([16384],[1],1,\"n\")", "zpk(,[1],1)"})
     EXPECT_THROW(cascade(refused, rate), std::exception) << refused;
   EXPECT_THROW(ParseDesign("sos(1,[0;0;0;0])"), DesignError);  // no rate: not digital
 }
