@@ -1,6 +1,7 @@
 #include "engine/analysis/Budget.h"
 
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "engine/analysis/Linearize.h"
@@ -13,6 +14,7 @@ NoiseBudgetResult NoiseBudget(const Model& model, SignalRef out,
   r.f = frequencies;
   r.total.assign(frequencies.size(), 0.0);
   double probe = 0;
+  std::unique_ptr<FrequencyResponder> response;  // made at the first source: Jacobians once
   for (size_t b = 0; b < model.blocks.size(); ++b) {
     const Block& block = *model.blocks[b].block;
     for (size_t p = 0; p < block.outputs().size(); ++p) {
@@ -32,8 +34,10 @@ NoiseBudgetResult NoiseBudget(const Model& model, SignalRef out,
       std::vector<std::complex<double>> h(frequencies.size(), 0.0);
       if (out.block == source.block && out.port == source.port)
         h.assign(frequencies.size(), 1.0);  // the signal is the source itself
-      else if (!inputs.empty())
-        h = FrequencyResponse(model, inputs, out, frequencies);
+      else if (!inputs.empty()) {
+        if (!response) response = std::make_unique<FrequencyResponder>(model);
+        h = (*response)(inputs, out, frequencies);
+      }
       for (size_t j = 0; j < frequencies.size(); ++j) {
         double asd = 0;
         block.NoiseAsd(static_cast<int>(p), frequencies[j], model.rate, &asd);

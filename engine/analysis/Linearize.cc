@@ -423,13 +423,31 @@ std::vector<std::complex<double>> HarmonicResponse(const Model& model,
 
 }  // namespace
 
+struct FrequencyResponder::Jacobians {
+  std::vector<BlockJacobian> blocks;
+};
+
+FrequencyResponder::FrequencyResponder(const Model& model) : model_(model) {
+  if (!Multirate(model))
+    jac_ = std::make_unique<const Jacobians>(Jacobians{OperatingJacobians(model)});
+}
+
+FrequencyResponder::~FrequencyResponder() = default;
+
 std::vector<std::complex<double>> FrequencyResponse(const Model& model,
                                                     const std::vector<std::pair<int, int>>& input,
                                                     SignalRef output,
                                                     const std::vector<double>& frequencies) {
+  return FrequencyResponder(model)(input, output, frequencies);
+}
+
+std::vector<std::complex<double>> FrequencyResponder::operator()(
+    const std::vector<std::pair<int, int>>& input, SignalRef output,
+    const std::vector<double>& frequencies) const {
   using Cx = std::complex<double>;
-  if (Multirate(model)) return HarmonicResponse(model, input, output, frequencies);
-  const std::vector<BlockJacobian> jac = OperatingJacobians(model);
+  const Model& model = model_;
+  if (!jac_) return HarmonicResponse(model, input, output, frequencies);
+  const std::vector<BlockJacobian>& jac = jac_->blocks;
   const int nb = static_cast<int>(model.blocks.size());
   // One unknown per output port of every block: y = G(z)·u, u = wiring·y + excitation.
   std::vector<int> out_offset(nb);

@@ -14,6 +14,7 @@
 
 #include <Eigen/Dense>
 #include <complex>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,25 @@ std::vector<std::complex<double>> FrequencyResponse(const Model& model,
                                                     const std::vector<std::pair<int, int>>& input,
                                                     SignalRef output,
                                                     const std::vector<double>& frequencies);
+
+// FrequencyResponse for many calls on one model (a loop's crossings refined
+// by bisection, a budget's noise sources): the operating point's Jacobians
+// are taken once, when it is made. `model` must outlive it, unchanged.
+class FrequencyResponder {
+ public:
+  explicit FrequencyResponder(const Model& model);
+  ~FrequencyResponder();
+  FrequencyResponder(const FrequencyResponder&) = delete;
+  FrequencyResponder& operator=(const FrequencyResponder&) = delete;
+  std::vector<std::complex<double>> operator()(const std::vector<std::pair<int, int>>& input,
+                                               SignalRef output,
+                                               const std::vector<double>& frequencies) const;
+
+ private:
+  struct Jacobians;
+  const Model& model_;
+  std::unique_ptr<const Jacobians> jac_;  // none for a multi-rate model (lifted per call)
+};
 
 // Every eigenvalue of A: z, the continuous-time s = rate·ln(z) (principal
 // branch), and whether it is stable (|z| < 1 − 1e-12), marginal (|z| within

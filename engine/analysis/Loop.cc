@@ -40,7 +40,12 @@ LoopPoint OpenLoopAt(Model& model, const std::string& dotted) {
 
 std::vector<std::complex<double>> LoopGain(const Model& opened, const LoopPoint& p,
                                            const std::vector<double>& frequencies) {
-  std::vector<std::complex<double>> l = FrequencyResponse(opened, p.inputs, p.driver, frequencies);
+  return LoopGain(FrequencyResponder(opened), p, frequencies);
+}
+
+std::vector<std::complex<double>> LoopGain(const FrequencyResponder& opened, const LoopPoint& p,
+                                           const std::vector<double>& frequencies) {
+  std::vector<std::complex<double>> l = opened(p.inputs, p.driver, frequencies);
   for (auto& v : l) v = -v;
   return l;
 }
@@ -67,11 +72,12 @@ double Bisect(const std::function<double(double)>& g, double a, double b, double
 }  // namespace
 
 LoopMargins Margins(const Model& opened, const LoopPoint& p, double fmin, double fmax, int points) {
-  auto at = [&](double f) { return LoopGain(opened, p, {f})[0]; };
+  const FrequencyResponder response(opened);  // the Jacobians once, for every bisection step
+  auto at = [&](double f) { return LoopGain(response, p, {f})[0]; };
   std::vector<double> f(points);
   for (int i = 0; i < points; ++i)
     f[i] = points == 1 ? fmin : fmin * std::pow(fmax / fmin, i / double(points - 1));
-  const std::vector<std::complex<double>> l = LoopGain(opened, p, f);
+  const std::vector<std::complex<double>> l = LoopGain(response, p, f);
   auto log_mag = [&](double x) { return std::log(std::abs(at(x))); };
   auto imag = [&](double x) { return at(x).imag(); };
   LoopMargins out;

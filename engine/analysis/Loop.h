@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/analysis/Linearize.h"
 #include "engine/model/Model.h"
 
 namespace e2e {
@@ -40,6 +41,9 @@ LoopPoint OpenLoopAt(Model& model, const std::string& dotted);
 
 // L at each frequency (Hz) of a model opened at `p`.
 std::vector<std::complex<double>> LoopGain(const Model& opened, const LoopPoint& p,
+                                           const std::vector<double>& frequencies);
+// The same through a responder of the opened model (its Jacobians taken once).
+std::vector<std::complex<double>> LoopGain(const FrequencyResponder& opened, const LoopPoint& p,
                                            const std::vector<double>& frequencies);
 
 struct LoopCrossing {
