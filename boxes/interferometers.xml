@@ -202,4 +202,147 @@
     <connect from="itmx.F" to="F_itmx"/> <connect from="itmy.F" to="F_itmy"/>
     <connect from="etmx.F" to="F_etmx"/> <connect from="etmy.F" to="F_etmy"/>
   </box>
+  <!-- DRFPMI: Advanced LIGO's dual-recycled Fabry–Perot Michelson — the
+       PRFPMI above with a signal-recycling mirror (SRM) at the dark port and
+       the laser modulated at two frequencies, f1 (anti-resonant in the
+       arms, resonant in the power-recycling cavity) and f2 = 5·f1 (resonant
+       in both recycling cavities, reaching the signal-recycling cavity
+       through the Schnupp asymmetry). The SRM's microscopic position
+       (srm_tuning, m along its normal) is set for resonant sideband
+       extraction: the signal-recycling cavity widens DARM's line from the
+       arm's pole (42 Hz) to several hundred hertz. Each photodiode reads
+       the beam at both frequencies (REFL9 and REFL45 are one beam).
+
+       The SRM faces the BS: +x lengthens the signal-recycling cavity
+       (SRCL); the other optics as in PRFPMI.
+
+       Inputs   x_prm, x_bs, x_srm, x_itmx, x_itmy, x_etmx, x_etmy  [m]
+                dnu [Hz]
+       Outputs  REFL9_I, REFL9_Q, REFL45_I, REFL45_Q, REFL_DC
+                POP9_I, POP9_Q, POP45_I, POP45_Q, POP_DC
+                AS45_I, AS45_Q, AS_DC   the light through the SRM
+                TRX, TRY  [W]
+                F_prm, F_bs, F_srm, F_itmx, F_itmy, F_etmx, F_etmy  [N] -->
+  <box name="DRFPMI">
+    <param name="power" value="1"/>                 <!-- W -->
+    <param name="L_arm" value="3994.5"/>            <!-- m -->
+    <param name="l_prm" value="52.8"/>              <!-- m, PRM to BS -->
+    <param name="l_srm" value="51.1"/>              <!-- m, BS to SRM: f2 resonant in the 55.95 m cavity -->
+    <param name="lx" value="4.89"/>                 <!-- m, BS to ITMX -->
+    <param name="ly" value="4.81"/>                 <!-- m, BS to ITMY -->
+    <param name="f1" value="242.5*299792458/(2*L_arm)"/>  <!-- Hz, 9.099 MHz -->
+    <param name="f2" value="5*f1"/>                 <!-- Hz, 45.50 MHz -->
+    <param name="depth1" value="0.2"/>              <!-- rad -->
+    <param name="depth2" value="0.2"/>              <!-- rad -->
+    <param name="mod_accuracy" value="1e-4"/>       <!-- the power left in the orders dropped, each modulator -->
+    <param name="T_prm" value="0.03"/>
+    <param name="T_srm" value="0.35"/>
+    <param name="T_itm" value="0.014"/>
+    <param name="T_etm" value="5e-6"/>
+    <param name="loss" value="3e-5"/>               <!-- per test-mass reflection -->
+    <param name="darm_offset" value="1e-11"/>       <!-- m, for the DC readout -->
+    <param name="srm_tuning" value="1.064e-6/4"/>   <!-- m: a quarter wave, resonant sideband extraction -->
+    <param name="offset_prm" value="0"/> <param name="offset_bs" value="0"/> <param name="offset_srm" value="0"/>
+    <param name="offset_itmx" value="0"/> <param name="offset_itmy" value="0"/>
+    <param name="offset_etmx" value="0"/> <param name="offset_etmy" value="0"/>
+    <param name="phase_refl9" value="0"/> <param name="phase_refl45" value="0"/>   <!-- deg -->
+    <param name="phase_pop9" value="0"/> <param name="phase_pop45" value="0"/>     <!-- deg -->
+    <param name="phase_as45" value="0"/>                                           <!-- deg -->
+    <param name="shot_noise" value="0"/>            <!-- 1: every photodiode's shot noise -->
+    <param name="substeps" value="16"/>             <!-- of the light per step (0: as its loops need) -->
+
+    <input name="x_prm"/> <input name="x_bs"/> <input name="x_srm"/> <input name="x_itmx"/> <input name="x_itmy"/>
+    <input name="x_etmx"/> <input name="x_etmy"/> <input name="dnu"/>
+    <output name="REFL9_I"/> <output name="REFL9_Q"/> <output name="REFL45_I"/> <output name="REFL45_Q"/>
+    <output name="REFL_DC"/>
+    <output name="POP9_I"/> <output name="POP9_Q"/> <output name="POP45_I"/> <output name="POP45_Q"/>
+    <output name="POP_DC"/>
+    <output name="AS45_I"/> <output name="AS45_Q"/> <output name="AS_DC"/>
+    <output name="TRX"/> <output name="TRY"/>
+    <output name="F_prm"/> <output name="F_bs"/> <output name="F_srm"/> <output name="F_itmx"/> <output name="F_itmy"/>
+    <output name="F_etmx"/> <output name="F_etmy"/>
+
+    <block name="laser" type="Laser">
+      <param name="power" value="power"/> <param name="substeps" value="substeps"/>
+    </block>
+    <block name="eom1" type="Modulator">
+      <param name="f_mod" value="f1"/> <param name="depth" value="depth1"/> <param name="accuracy" value="mod_accuracy"/>
+    </block>
+    <block name="eom2" type="Modulator">
+      <param name="f_mod" value="f2"/> <param name="depth" value="depth2"/> <param name="accuracy" value="mod_accuracy"/>
+    </block>
+    <block name="refl45" type="Photodiode">
+      <param name="f_demod" value="f2"/> <param name="phase" value="phase_refl45"/> <param name="shot_noise" value="shot_noise"/>
+    </block>
+    <block name="refl9" type="Photodiode">
+      <param name="f_demod" value="f1"/> <param name="phase" value="phase_refl9"/> <param name="shot_noise" value="shot_noise"/>
+    </block>
+    <block name="prm" type="Mirror"><param name="T" value="T_prm"/> <param name="offset" value="offset_prm"/></block>
+    <block name="pop9" type="Photodiode">
+      <param name="f_demod" value="f1"/> <param name="phase" value="phase_pop9"/> <param name="shot_noise" value="shot_noise"/>
+    </block>
+    <block name="pop45" type="Photodiode">
+      <param name="f_demod" value="f2"/> <param name="phase" value="phase_pop45"/> <param name="shot_noise" value="shot_noise"/>
+    </block>
+    <block name="prc" type="Space"><param name="length" value="l_prm"/></block>
+    <block name="bs" type="BeamSplitter"><param name="T" value="0.5"/> <param name="offset" value="offset_bs"/></block>
+    <block name="sx" type="Space"><param name="length" value="lx"/></block>
+    <block name="sy" type="Space"><param name="length" value="ly"/></block>
+    <block name="itmx" type="Mirror">
+      <param name="T" value="T_itm"/> <param name="loss" value="loss"/> <param name="offset" value="offset_itmx"/>
+    </block>
+    <block name="itmy" type="Mirror">
+      <param name="T" value="T_itm"/> <param name="loss" value="loss"/> <param name="offset" value="offset_itmy"/>
+    </block>
+    <block name="armx" type="Space"><param name="length" value="L_arm"/></block>
+    <block name="army" type="Space"><param name="length" value="L_arm"/></block>
+    <block name="etmx" type="Mirror">
+      <param name="T" value="T_etm"/> <param name="loss" value="loss"/> <param name="offset" value="darm_offset + offset_etmx"/>
+    </block>
+    <block name="etmy" type="Mirror">
+      <param name="T" value="T_etm"/> <param name="loss" value="loss"/> <param name="offset" value="-darm_offset + offset_etmy"/>
+    </block>
+    <block name="src" type="Space"><param name="length" value="l_srm"/></block>
+    <block name="srm" type="Mirror">
+      <param name="T" value="T_srm"/> <param name="offset" value="srm_tuning + offset_srm"/>
+    </block>
+    <block name="as" type="Photodiode">
+      <param name="f_demod" value="f2"/> <param name="phase" value="phase_as45"/> <param name="shot_noise" value="shot_noise"/>
+    </block>
+    <block name="trx" type="Photodiode"><param name="shot_noise" value="shot_noise"/></block>
+    <block name="try" type="Photodiode"><param name="shot_noise" value="shot_noise"/></block>
+
+    <!-- the light -->
+    <connect from="laser.out" to="eom1.in"/> <connect from="eom1.out" to="eom2.in"/>
+    <connect from="eom2.out" to="refl45.out"/> <connect from="refl45.in" to="refl9.out"/>
+    <connect from="refl9.in" to="prm.back"/>
+    <connect from="prm.front" to="pop9.in"/> <connect from="pop9.out" to="pop45.in"/>
+    <connect from="pop45.out" to="prc.a"/>
+    <connect from="prc.b" to="bs.front1"/>
+    <connect from="bs.back1" to="sx.a"/> <connect from="sx.b" to="itmx.back"/>
+    <connect from="itmx.front" to="armx.a"/> <connect from="armx.b" to="etmx.front"/>
+    <connect from="etmx.back" to="trx.in"/>
+    <connect from="bs.front2" to="sy.a"/> <connect from="sy.b" to="itmy.back"/>
+    <connect from="itmy.front" to="army.a"/> <connect from="army.b" to="etmy.front"/>
+    <connect from="etmy.back" to="try.in"/>
+    <connect from="bs.back2" to="src.a"/> <connect from="src.b" to="srm.front"/>
+    <connect from="srm.back" to="as.in"/>
+
+    <!-- the signals -->
+    <connect from="x_prm" to="prm.x"/> <connect from="x_bs" to="bs.x"/> <connect from="x_srm" to="srm.x"/>
+    <connect from="x_itmx" to="itmx.x"/> <connect from="x_itmy" to="itmy.x"/>
+    <connect from="x_etmx" to="etmx.x"/> <connect from="x_etmy" to="etmy.x"/>
+    <connect from="dnu" to="laser.dnu"/>
+    <connect from="refl9.I" to="REFL9_I"/> <connect from="refl9.Q" to="REFL9_Q"/>
+    <connect from="refl45.I" to="REFL45_I"/> <connect from="refl45.Q" to="REFL45_Q"/>
+    <connect from="refl9.P" to="REFL_DC"/>
+    <connect from="pop9.I" to="POP9_I"/> <connect from="pop9.Q" to="POP9_Q"/>
+    <connect from="pop45.I" to="POP45_I"/> <connect from="pop45.Q" to="POP45_Q"/>
+    <connect from="pop9.P" to="POP_DC"/>
+    <connect from="as.I" to="AS45_I"/> <connect from="as.Q" to="AS45_Q"/> <connect from="as.P" to="AS_DC"/>
+    <connect from="trx.P" to="TRX"/> <connect from="try.P" to="TRY"/>
+    <connect from="prm.F" to="F_prm"/> <connect from="bs.F" to="F_bs"/> <connect from="srm.F" to="F_srm"/>
+    <connect from="itmx.F" to="F_itmx"/> <connect from="itmy.F" to="F_itmy"/>
+    <connect from="etmx.F" to="F_etmx"/> <connect from="etmy.F" to="F_etmy"/>
+  </box>
 </library>

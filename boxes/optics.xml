@@ -19,6 +19,9 @@
                     SuspensionLOS, chosen by `suspension`): actuation at the
                     optic; its OSEM signals.
 
+     TripleSplitter  a BeamSplitter on the triple (as TripleOptic): optical
+                    ports front1, front2, back1, back2 — Advanced LIGO's
+                    beam splitter hangs from a triple.
      PendulumSplitter  a BeamSplitter on the single pendulum (`suspension`):
                     optical ports front1, front2, back1, back2.
 
@@ -107,6 +110,48 @@
     <connect from="damp.F_x" to="sus.F_top"/> <connect from="damp.tau_pitch" to="sus.tau_pitch_top"/> <connect from="damp.tau_yaw" to="sus.tau_yaw_top"/>
     <connect from="sus.x_tm" to="optic.x"/>
     <connect from="front" to="optic.front"/> <connect from="optic.back" to="back"/>
+    <connect from="sus.x_tm" to="x"/> <connect from="sus.pitch_tm" to="pitch"/> <connect from="sus.yaw_tm" to="yaw"/>
+    <connect from="sensed_x.out" to="osem_x"/> <connect from="sensed_pitch.out" to="osem_pitch"/> <connect from="sensed_yaw.out" to="osem_yaw"/>
+    <connect from="optic.F" to="F_light"/>
+  </box>
+
+  <box name="TripleSplitter">
+    <param name="T" value="0.5"/>
+    <param name="loss" value="0"/>
+    <param name="angle" value="45"/>      <!-- deg: of incidence -->
+    <param name="offset" value="0"/>
+    <param name="c_x" value="100"/> <param name="c_pitch" value="1"/> <param name="c_yaw" value="4"/>
+    <input name="x_sp"/> <input name="yaw_sp"/>
+    <input name="F_pum"/> <input name="tau_pitch_pum"/> <input name="tau_yaw_pum"/>
+    <input name="F"/> <input name="tau_pitch"/> <input name="tau_yaw"/>  <!-- on the optic: N, N·m -->
+    <input name="n_x"/> <input name="n_pitch"/> <input name="n_yaw"/>
+    <output name="x"/> <output name="pitch"/> <output name="yaw"/>
+    <output name="osem_x"/> <output name="osem_pitch"/> <output name="osem_yaw"/>
+    <output name="F_light"/>
+    <optical name="front1"/> <optical name="front2"/> <optical name="back1"/> <optical name="back2"/>
+    <block name="sus" type="TriplePendulum"/>
+    <block name="damp" type="TopMassDamping">
+      <param name="c_x" value="c_x"/> <param name="c_pitch" value="c_pitch"/> <param name="c_yaw" value="c_yaw"/>
+    </block>
+    <block name="sensed_x" type="Sum"/> <block name="sensed_pitch" type="Sum"/> <block name="sensed_yaw" type="Sum"/>
+    <block name="optic" type="BeamSplitter">
+      <param name="T" value="T"/> <param name="loss" value="loss"/> <param name="angle" value="angle"/>
+      <param name="offset" value="offset"/>
+    </block>
+    <block name="force" type="Sum"/>
+    <connect from="x_sp" to="sus.x_sp"/> <connect from="yaw_sp" to="sus.yaw_sp"/>
+    <connect from="F_pum" to="sus.F_pum"/> <connect from="tau_pitch_pum" to="sus.tau_pitch_pum"/> <connect from="tau_yaw_pum" to="sus.tau_yaw_pum"/>
+    <connect from="F" to="force.in1"/> <connect from="optic.F" to="force.in2"/>
+    <connect from="force.out" to="sus.F_tm"/>
+    <connect from="tau_pitch" to="sus.tau_pitch_tm"/> <connect from="tau_yaw" to="sus.tau_yaw_tm"/>
+    <connect from="sus.x_top" to="sensed_x.in1"/> <connect from="n_x" to="sensed_x.in2"/>
+    <connect from="sus.pitch_top" to="sensed_pitch.in1"/> <connect from="n_pitch" to="sensed_pitch.in2"/>
+    <connect from="sus.yaw_top" to="sensed_yaw.in1"/> <connect from="n_yaw" to="sensed_yaw.in2"/>
+    <connect from="sensed_x.out" to="damp.x"/> <connect from="sensed_pitch.out" to="damp.pitch"/> <connect from="sensed_yaw.out" to="damp.yaw"/>
+    <connect from="damp.F_x" to="sus.F_top"/> <connect from="damp.tau_pitch" to="sus.tau_pitch_top"/> <connect from="damp.tau_yaw" to="sus.tau_yaw_top"/>
+    <connect from="sus.x_tm" to="optic.x"/>
+    <connect from="front1" to="optic.front1"/> <connect from="front2" to="optic.front2"/>
+    <connect from="back1" to="optic.back1"/> <connect from="back2" to="optic.back2"/>
     <connect from="sus.x_tm" to="x"/> <connect from="sus.pitch_tm" to="pitch"/> <connect from="sus.yaw_tm" to="yaw"/>
     <connect from="sensed_x.out" to="osem_x"/> <connect from="sensed_pitch.out" to="osem_pitch"/> <connect from="sensed_yaw.out" to="osem_yaw"/>
     <connect from="optic.F" to="F_light"/>
