@@ -137,6 +137,7 @@ struct Design {
   // The stored beams in groups solved together (first, count), in order.
   std::vector<std::pair<int, int>> groups;
   std::vector<char> solved;   // per group: a linear solve
+  std::vector<char> unmixed;  // per solved group: no path in it passes a modulator
   std::vector<char> stepped;  // per solved group: one beam, its loop's round trips summed exactly
   std::vector<std::vector<CompiledPath>> rec;  // per stored beam
   std::vector<int> needed;                     // beams the outputs read
@@ -224,6 +225,10 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
           continue;
         }
         // Loops shorter than the grid: (I − A)·E = the light from outside them.
+        if (d.unmixed[g]) {
+          SolveEachFrequency(f, fresh, hist.data(), first, count, i);
+          continue;
+        }
         const int n = count * f_;
         Mat a = Mat::Identity(n, n);
         Vec rhs = Vec::Zero(n);
@@ -428,6 +433,72 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
         e = ss + g * (Point(f, fresh, b, d.l + i - 1, j) - ss);
       }
       fresh[(b * d.p + i) * f_ + j] = e;
+    }
+  }
+
+  // A group of short loops none of whose paths passes a modulator: each
+  // frequency's light stays at its frequency, so (I − A)·E = b is one small
+  // system per frequency (count × count), not one of count·F — the same
+  // solution, F² times fewer columns applied and F³/F times less to factor.
+  void SolveEachFrequency(const Frame& f, C* fresh, const double* hist, int first, int count,
+                          int i) const {
+    const Design& d = *d_;
+    const size_t n = static_cast<size_t>(count);
+    // a[j·n² + r·n + c]: frequency j's matrix, row r, column c; rhs[j·n + r].
+    thread_local std::vector<C> a, rhs, v;
+    a.assign(static_cast<size_t>(f_) * n * n, C(0));
+    rhs.assign(static_cast<size_t>(f_) * n, C(0));
+    v.resize(f_);
+    for (int j = 0; j < f_; ++j)
+      for (size_t r = 0; r < n; ++r) a[(j * n + r) * n + r] = 1;
+    for (int b = first; b < first + count; ++b)
+      for (const CompiledPath& cp : d.rec[b]) {
+        const int t = cp.path.stored;
+        if (cp.path.implicit && t >= first && t < first + count) {
+          std::fill(v.begin(), v.end(), C(1));
+          Apply(hist, cp.path, cp.steps[i], &v);
+          for (int j = 0; j < f_; ++j) a[(j * n + (b - first)) * n + (t - first)] -= v[j];
+          continue;
+        }
+        Evaluate(f, fresh, hist, cp, cp.steps[i], d.l + i, &v);
+        for (int j = 0; j < f_; ++j) rhs[j * n + (b - first)] += v[j];
+      }
+    for (int j = 0; j < f_; ++j) {
+      C* m = a.data() + j * n * n;
+      C* e = rhs.data() + j * n;
+      SolveSmall(m, e, n);
+      for (int b = first; b < first + count; ++b) fresh[(b * d.p + i) * f_ + j] = e[b - first];
+    }
+  }
+
+  // Solves m·e = rhs in place (rhs becomes e) for a small dense n × n m by
+  // Gaussian elimination with partial pivoting (pivots chosen by |re| + |im|,
+  // which orders them as the modulus does to within √2 and needs no square
+  // root). The matrix is I − A for loops that lose light, never singular.
+  static void SolveSmall(C* m, C* rhs, size_t n) {
+    const auto l1 = [](C z) { return std::abs(z.real()) + std::abs(z.imag()); };
+    for (size_t k = 0; k < n; ++k) {
+      size_t piv = k;
+      for (size_t r = k + 1; r < n; ++r)
+        if (l1(m[r * n + k]) > l1(m[piv * n + k])) piv = r;
+      if (piv != k) {
+        for (size_t c = k; c < n; ++c) std::swap(m[k * n + c], m[piv * n + c]);
+        std::swap(rhs[k], rhs[piv]);
+      }
+      const C p = m[k * n + k];
+      const C inv = std::conj(p) / std::norm(p);
+      for (size_t r = k + 1; r < n; ++r) {
+        const C g = m[r * n + k] * inv;
+        if (g == C(0)) continue;
+        for (size_t c = k + 1; c < n; ++c) m[r * n + c] -= g * m[k * n + c];
+        rhs[r] -= g * rhs[k];
+      }
+    }
+    for (size_t k = n; k-- > 0;) {
+      C sum = rhs[k];
+      for (size_t c = k + 1; c < n; ++c) sum -= m[k * n + c] * rhs[c];
+      const C p = m[k * n + k];
+      rhs[k] = sum * (std::conj(p) / std::norm(p));
     }
   }
 
@@ -1033,7 +1104,13 @@ class Builder {
       for (const Path& p : rec_paths_[g[0]])
         if (p.implicit && p.stored == g[0]) stepped &= p.mods.empty();
       d_.groups.push_back({static_cast<int>(order_.size()), static_cast<int>(g.size())});
+      bool unmixed = true;
+      for (int w : g)
+        for (const Path& p : rec_paths_[w])
+          if (p.implicit && std::find(g.begin(), g.end(), p.stored) != g.end())
+            unmixed &= p.mods.empty();
       d_.solved.push_back(solve);
+      d_.unmixed.push_back(unmixed);
       d_.stepped.push_back(stepped);
       order_.insert(order_.end(), g.begin(), g.end());
     }
