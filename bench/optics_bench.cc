@@ -3,7 +3,8 @@
 // end mirrors swinging by picometres; examples/prfpmi_lock.xml, the same
 // interferometer on its six suspensions and seismic ground with its four
 // length loops closed (its probes not recorded), and built from boxes of
-// suspended optics (examples/prfpmi_boxes.xml); and a 4 km arm made of components
+// suspended optics (examples/prfpmi_boxes.xml); the dual-recycled
+// interferometer alone and locked (examples/drfpmi_lock.xml); and a 4 km arm made of components
 // beside the same arm as one FabryPerot (the numbers of examples/
 // cavity_sweep.xml). Reports the time per step and the real-time factor
 // (simulated seconds per second, printed "/s").
@@ -51,6 +52,25 @@ void BM_PrfpmiBoxes(benchmark::State& state) {
   Run(state, e2e::LoadDiagram(E2ESIM_SOURCE_DIR "/examples/prfpmi_boxes.xml"));
 }
 BENCHMARK(BM_PrfpmiBoxes)->MinTime(5);
+
+// The dual-recycled interferometer (DRFPMI of boxes/interferometers.xml:
+// two modulators, nine frequencies) alone, its end mirror swinging; and
+// examples/drfpmi_lock.xml, the same on its seven suspensions (four quads,
+// three triples) and seismic ground with its five length loops closed.
+void BM_Drfpmi(benchmark::State& state) {
+  Run(state, R"(<diagram name="d" rate="16384">
+    <include file="interferometers.xml"/>
+    <block name="ifo" type="DRFPMI"/>
+    <block name="swing" type="Sine"><param name="amplitude" value="1e-12"/>
+      <param name="frequency" value="3"/></block>
+    <connect from="swing.out" to="ifo.x_etmx"/></diagram>)");
+}
+BENCHMARK(BM_Drfpmi)->MinTime(3);
+
+void BM_DrfpmiLocked(benchmark::State& state) {
+  Run(state, e2e::LoadDiagram(E2ESIM_SOURCE_DIR "/examples/drfpmi_lock.xml"));
+}
+BENCHMARK(BM_DrfpmiLocked)->MinTime(5);
 
 void BM_ArmOfComponents(benchmark::State& state) {
   Run(state, R"(<diagram name="a" rate="16384">

@@ -1,6 +1,7 @@
 <?xml version="1.0"?>
 <!-- Interferometers built from optical components (docs/optics.md,
-     "Interferometers from components"): Michelson (below) and PRFPMI.
+     "Interferometers from components"): Michelson (below), PRFPMI and
+     DRFPMI (Advanced LIGO's dual-recycled configuration, at the end).
 
      PRFPMI: a power-recycled Fabry–Perot Michelson, LIGO-like. The laser's
      light, phase-modulated at f_mod, passes the power-recycling mirror (PRM)
