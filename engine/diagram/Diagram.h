@@ -111,4 +111,9 @@ Diagram LoadDiagramText(const std::string& text, const std::string& path);
 // The folders searched for included libraries after the including file's own.
 std::vector<std::string> BoxPath();
 
+// The file of the box library (a directory of BoxPath) that declares a box
+// named `name`, as an <include file="…"/> would name it, or "" if none does:
+// for the message when a diagram names a box it does not include.
+std::string LibraryFileOfBox(const std::string& name);
+
 }  // namespace e2e

@@ -32,6 +32,24 @@ std::vector<std::string> BoxPath() {
   return path;
 }
 
+std::string LibraryFileOfBox(const std::string& name) {
+  for (const std::string& dir : BoxPath()) {
+    std::error_code ec;
+    std::vector<fs::path> files;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+      if (it->path().extension() == ".xml" && it->is_regular_file(ec)) files.push_back(it->path());
+    std::sort(files.begin(), files.end());
+    for (const fs::path& file : files) {
+      if (fs::file_size(file, ec) > (1u << 22) || ec) continue;
+      pugi::xml_document doc;
+      if (!doc.load_file(file.c_str())) continue;
+      for (pugi::xml_node box : doc.document_element().children("box"))
+        if (name == box.attribute("name").value()) return file.filename().string();
+    }
+  }
+  return "";
+}
+
 namespace {
 
 class FileReader {

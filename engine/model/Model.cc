@@ -54,6 +54,12 @@ std::string Suggest(const std::string& word, const std::vector<std::string>& can
   return near.empty() ? "" : " (did you mean '" + near + "'?)";
 }
 
+// Why a box the diagram names is unknown: its library file is not included.
+std::string NotIncluded(const std::string& file) {
+  return "a box of the library's " + file +
+         ", which this diagram does not include (add <include file=\"" + file + "\"/>)";
+}
+
 bool IsWildcard(const std::string& s) { return s.find_first_of("*?") != std::string::npos; }
 
 // One end of a connect that carries light.
@@ -254,9 +260,12 @@ class Flattener {
     if (!primitives_.Find(chosen.type) && !diagram_.boxes.count(chosen.type)) {
       std::vector<std::string> all = primitives_.Names();
       for (const auto& [n, def] : diagram_.boxes) all.push_back(n);
-      throw DiagramError(b.where, "block '" + b.name + "': the parameter '" + name + "' names '" +
-                                      chosen.type + "', which is no block type" +
-                                      Suggest(chosen.type, all));
+      const std::string file = LibraryFileOfBox(chosen.type);
+      throw DiagramError(
+          b.where, "block '" + b.name + "': the parameter '" + name + "' names '" + chosen.type +
+                       "', " +
+                       (file.empty() ? "which is no block type" + Suggest(chosen.type, all)
+                                     : NotIncluded(file)));
     }
     return chosen;
   }
@@ -314,7 +323,10 @@ class Flattener {
       } else {
         std::vector<std::string> all = primitives_.Names();
         for (const auto& [name, def] : diagram_.boxes) all.push_back(name);
-        throw DiagramError(b.where, "unknown block type '" + b.type + "'" + Suggest(b.type, all));
+        const std::string file = LibraryFileOfBox(b.type);
+        throw DiagramError(
+            b.where, file.empty() ? "unknown block type '" + b.type + "'" + Suggest(b.type, all)
+                                  : "'" + b.type + "': " + NotIncluded(file));
       }
     }
     for (const ConnectDef& c : box.connects) Connect(box, prefix, c);

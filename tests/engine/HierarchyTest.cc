@@ -110,6 +110,25 @@ TEST(Hierarchy, IncludeIsFoundThroughTheBoxPath) {
 
 namespace e2e::test {
 
+// A box of the library written without its include: the message names the
+// file to include.
+TEST(Hierarchy, ABoxNotIncludedIsNamedWithItsLibraryFile) {
+  try {
+    LoadModel(WriteTemp("notincluded.xml",
+                        "<diagram name=\"d\" rate=\"16384\" duration=\"1\">\n"
+                        "  <block name=\"q\" type=\"QuadTestMass\"/>\n</diagram>\n"),
+              StandardPrimitives());
+    ADD_FAILURE();
+  } catch (const DiagramError& e) {
+    EXPECT_EQ(e.where().line, 2);
+    EXPECT_NE(std::string(e.what()).find("'QuadTestMass': a box of the library's optics.xml, "
+                                         "which this diagram does not include (add <include "
+                                         "file=\"optics.xml\"/>)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // type="{name}": a box's parameter selects its parts — the arm's two test
 // masses are whichever suspension box its `suspension` names.
 TEST(Hierarchy, ABoxsParameterSelectsTheTypeOfItsParts) {
@@ -127,7 +146,12 @@ TEST(Hierarchy, ABoxsParameterSelectsTheTypeOfItsParts) {
   for (const auto& [value, says] : std::vector<std::pair<std::string, std::string>>{
            {"SuspensionSOSS",
             "names 'SuspensionSOSS', which is no block type (did you mean "
-            "'SuspensionSOS'?)"}}) {
+            "'SuspensionSOS'?)"},
+           // A box of the library that the arm's file does not include:
+           // named with its file, not as a type that does not exist.
+           {"QuadSuspension",
+            "names 'QuadSuspension', a box of the library's multistage.xml, which this "
+            "diagram does not include (add <include file=\"multistage.xml\"/>)"}}) {
     o.sets = {{"arm.suspension", value}};
     try {
       LoadModel(E2ESIM_EXAMPLES "/arm_lock.xml", StandardPrimitives(), o);
