@@ -24,6 +24,8 @@
                     beam splitter hangs from a triple.
      PendulumSplitter  a BeamSplitter on the single pendulum (`suspension`):
                     optical ports front1, front2, back1, back2.
+     SuspendedArm   a Fabry–Perot arm of two of the above (`suspension`: any
+                    of QuadTestMass, TripleOptic, PendulumOptic), at the end.
 
      Common to all, so that a box's `{suspension}`-like parameter may name
      any of them: inputs x_sp and yaw_sp (the ground at the suspension
@@ -211,5 +213,45 @@
     <connect from="sus.x" to="x"/> <connect from="sus.pitch" to="pitch"/> <connect from="sus.yaw" to="yaw"/>
     <connect from="sus.m1" to="m1"/> <connect from="sus.m2" to="m2"/> <connect from="sus.m3" to="m3"/> <connect from="sus.m4" to="m4"/>
     <connect from="optic.F" to="F_light"/>
+  </box>
+  <!-- SuspendedArm: a Fabry–Perot arm of two suspended optics facing each
+       other across `length` — the ITM and the ETM each a box of this library
+       that `suspension` names (QuadTestMass, TripleOptic or PendulumOptic:
+       any with the common ports above). The light enters at `in` (the
+       ITM's back) and leaves at `trans` (the ETM's back). Each optic's x is
+       along its normal from its front (facing the arm) into it: the arm
+       lengthens by x_itm + x_etm (`length`), and the light pushes each
+       optic away from the arm (F_light_itm, F_light_etm).
+       Inputs   ground_itm, ground_etm [m]  each suspension point (along
+                its optic's normal); F_itm, F_etm [N] on each optic
+       Outputs  x_itm, x_etm, length [m]; F_light_itm, F_light_etm [N] -->
+  <box name="SuspendedArm">
+    <param name="suspension" value="QuadTestMass"/>  <!-- or TripleOptic, PendulumOptic -->
+    <param name="length" value="3994.5" range="(0, inf)"/>  <!-- m -->
+    <param name="T_itm" value="0.014"/>
+    <param name="T_etm" value="5e-6"/>
+    <param name="loss" value="0"/>                    <!-- per reflection, each optic -->
+    <param name="offset_itm" value="0"/> <param name="offset_etm" value="0"/>  <!-- m -->
+    <input name="ground_itm"/> <input name="ground_etm"/>
+    <input name="F_itm"/> <input name="F_etm"/>
+    <output name="x_itm"/> <output name="x_etm"/> <output name="length"/>
+    <output name="F_light_itm"/> <output name="F_light_etm"/>
+    <optical name="in"/> <optical name="trans"/>
+    <block name="itm" type="{suspension}">
+      <param name="T" value="T_itm"/> <param name="loss" value="loss"/> <param name="offset" value="offset_itm"/>
+    </block>
+    <block name="etm" type="{suspension}">
+      <param name="T" value="T_etm"/> <param name="loss" value="loss"/> <param name="offset" value="offset_etm"/>
+    </block>
+    <block name="arm" type="Space"><param name="length" value="length"/></block>
+    <block name="change" type="Sum"/>
+    <connect from="in" to="itm.back"/> <connect from="itm.front" to="arm.a"/>
+    <connect from="arm.b" to="etm.front"/> <connect from="etm.back" to="trans"/>
+    <connect from="ground_itm" to="itm.x_sp"/> <connect from="ground_etm" to="etm.x_sp"/>
+    <connect from="F_itm" to="itm.F"/> <connect from="F_etm" to="etm.F"/>
+    <connect from="itm.x" to="x_itm"/> <connect from="etm.x" to="x_etm"/>
+    <connect from="itm.x" to="change.in1"/> <connect from="etm.x" to="change.in2"/>
+    <connect from="change.out" to="length"/>
+    <connect from="itm.F_light" to="F_light_itm"/> <connect from="etm.F_light" to="F_light_etm"/>
   </box>
 </library>

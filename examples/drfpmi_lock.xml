@@ -7,9 +7,10 @@
      point by its five length loops (docs/optics.md, "The dual-recycled
      interferometer").
 
-     Optics: the four test masses on LIGO's quadruple suspension
-     (QuadTestMass, top masses damped); PRM and SRM on triples
-     (TripleOptic), the beam splitter on a triple (TripleSplitter). Each
+     Optics: the two arms (SuspendedArm: an ITM and an ETM on LIGO's
+     quadruple suspension, QuadTestMass, top masses damped, 3994.5 m
+     apart); PRM and SRM on triples (TripleOptic), the beam splitter on a
+     triple (TripleSplitter). Each
      suspension point on its own NLNM ground from where it is at t = 0;
      each optic's static light force held by a constant force (F_*, the
      light's at the operating point: tests/python/test_drfpmi_lock.py).
@@ -74,8 +75,6 @@
   <block name="prc" type="Space"><param name="length" value="l_prm"/></block>
   <block name="sx" type="Space"><param name="length" value="lx"/></block>
   <block name="sy" type="Space"><param name="length" value="ly"/></block>
-  <block name="armx" type="Space"><param name="length" value="L_arm"/></block>
-  <block name="army" type="Space"><param name="length" value="L_arm"/></block>
   <block name="src" type="Space"><param name="length" value="l_srm"/></block>
   <connect from="laser.out" to="eom1.in"/> <connect from="eom1.out" to="eom2.in"/>
   <connect from="eom2.out" to="refl45.out"/> <connect from="refl45.in" to="refl9.out"/>
@@ -83,12 +82,10 @@
   <connect from="prm.front" to="pop9.in"/> <connect from="pop9.out" to="pop45.in"/>
   <connect from="pop45.out" to="prc.a"/>
   <connect from="prc.b" to="bs.front1"/>
-  <connect from="bs.back1" to="sx.a"/> <connect from="sx.b" to="itmx.back"/>
-  <connect from="itmx.front" to="armx.a"/> <connect from="armx.b" to="etmx.front"/>
-  <connect from="etmx.back" to="trx.in"/>
-  <connect from="bs.front2" to="sy.a"/> <connect from="sy.b" to="itmy.back"/>
-  <connect from="itmy.front" to="army.a"/> <connect from="army.b" to="etmy.front"/>
-  <connect from="etmy.back" to="try.in"/>
+  <connect from="bs.back1" to="sx.a"/> <connect from="sx.b" to="armx.in"/>
+  <connect from="armx.trans" to="trx.in"/>
+  <connect from="bs.front2" to="sy.a"/> <connect from="sy.b" to="army.in"/>
+  <connect from="army.trans" to="try.in"/>
   <connect from="bs.back2" to="src.a"/> <connect from="src.b" to="srm.front"/>
   <connect from="srm.back" to="as.in"/>
 
@@ -111,26 +108,30 @@
   <block name="srm_force" type="Sum"/>
   <connect from="srm_ground.out" to="srm.x_sp"/>
   <connect from="srm_hold.out" to="srm_force.in2"/> <connect from="srm_force.out" to="srm.F"/>
-  <block name="itmx" type="QuadTestMass"><param name="T" value="T_itm"/> <param name="loss" value="loss"/></block>
+  <block name="armx" type="SuspendedArm">
+    <param name="length" value="L_arm"/> <param name="T_itm" value="T_itm"/> <param name="T_etm" value="T_etm"/>
+    <param name="loss" value="loss"/> <param name="offset_etm" value="darm_offset"/>
+  </block>
   <block name="itmx_ground" type="SeismicNoise"><param name="model" value="NLNM"/> <param name="origin" value="start"/></block>
   <block name="itmx_hold" type="Constant"><param name="value" value="-F_itmx"/></block>
-  <connect from="itmx_ground.out" to="itmx.x_sp"/> <connect from="itmx_hold.out" to="itmx.F"/>
-  <block name="itmy" type="QuadTestMass"><param name="T" value="T_itm"/> <param name="loss" value="loss"/></block>
-  <block name="itmy_ground" type="SeismicNoise"><param name="model" value="NLNM"/> <param name="origin" value="start"/></block>
-  <block name="itmy_hold" type="Constant"><param name="value" value="-F_itmy"/></block>
-  <connect from="itmy_ground.out" to="itmy.x_sp"/> <connect from="itmy_hold.out" to="itmy.F"/>
-  <block name="etmx" type="QuadTestMass"><param name="T" value="T_etm"/> <param name="loss" value="loss"/> <param name="offset" value="darm_offset"/></block>
+  <connect from="itmx_ground.out" to="armx.ground_itm"/> <connect from="itmx_hold.out" to="armx.F_itm"/>
   <block name="etmx_ground" type="SeismicNoise"><param name="model" value="NLNM"/> <param name="origin" value="start"/></block>
   <block name="etmx_hold" type="Constant"><param name="value" value="-F_etmx"/></block>
   <block name="etmx_force" type="Sum"/>
-  <connect from="etmx_ground.out" to="etmx.x_sp"/>
-  <connect from="etmx_hold.out" to="etmx_force.in2"/> <connect from="etmx_force.out" to="etmx.F"/>
-  <block name="etmy" type="QuadTestMass"><param name="T" value="T_etm"/> <param name="loss" value="loss"/> <param name="offset" value="-darm_offset"/></block>
+  <connect from="etmx_ground.out" to="armx.ground_etm"/>
+  <connect from="etmx_hold.out" to="etmx_force.in2"/> <connect from="etmx_force.out" to="armx.F_etm"/>
+  <block name="army" type="SuspendedArm">
+    <param name="length" value="L_arm"/> <param name="T_itm" value="T_itm"/> <param name="T_etm" value="T_etm"/>
+    <param name="loss" value="loss"/> <param name="offset_etm" value="-darm_offset"/>
+  </block>
+  <block name="itmy_ground" type="SeismicNoise"><param name="model" value="NLNM"/> <param name="origin" value="start"/></block>
+  <block name="itmy_hold" type="Constant"><param name="value" value="-F_itmy"/></block>
+  <connect from="itmy_ground.out" to="army.ground_itm"/> <connect from="itmy_hold.out" to="army.F_itm"/>
   <block name="etmy_ground" type="SeismicNoise"><param name="model" value="NLNM"/> <param name="origin" value="start"/></block>
   <block name="etmy_hold" type="Constant"><param name="value" value="-F_etmy"/></block>
   <block name="etmy_force" type="Sum"/>
-  <connect from="etmy_ground.out" to="etmy.x_sp"/>
-  <connect from="etmy_hold.out" to="etmy_force.in2"/> <connect from="etmy_force.out" to="etmy.F"/>
+  <connect from="etmy_ground.out" to="army.ground_etm"/>
+  <connect from="etmy_hold.out" to="etmy_force.in2"/> <connect from="etmy_force.out" to="army.F_etm"/>
 
   <!-- The servos. -->
   <block name="as_ref" type="Constant"><param name="value" value="-P_as"/></block>
@@ -181,6 +182,6 @@
   <probe name="POP_DC" signal="pop9.P" every="16"/>
   <probe name="TRX" signal="trx.P" every="16"/>
   <probe name="TRY" signal="try.P" every="16"/>
-  <probe name="x_etmx" signal="etmx.x" every="16"/>
+  <probe name="x_etmx" signal="armx.x_etm" every="16"/>
   <probe name="dnu" signal="dac.out" every="16"/>
 </diagram>

@@ -242,4 +242,69 @@ TEST(OpticalBox, AnArmOfQuadTestMassesIsTheArmWrittenFlat) {
   EXPECT_GT(a.at("F_etm").back(), 1e-9);
 }
 
+// SuspendedArm (boxes/optics.xml): its `suspension` takes any of the
+// suspended optics. Lit at the start, each arm holds the Airy formula's
+// light (5 W, resonant: P_trans = P·T_itm·T_etm/(1 − r_itm·r_etm)²) and
+// the ETM's push from it; its `length` is x_itm + x_etm at every step while
+// the ground moves both; and with quads it is the arm written of two
+// QuadTestMass boxes, to 1e-12.
+TEST(OpticalBox, ASuspendedArmTakesAnyOfTheSuspendedOptics) {
+  const std::string drives = R"(
+  <block name="laser" type="Laser"><param name="power" value="5"/></block>
+  <block name="refl" type="Photodiode"/> <block name="trans" type="Photodiode"/>
+  <block name="ground" type="SeismicNoise"><param name="model" value="NLNM"/>
+    <param name="seed" value="5"/><param name="origin" value="start"/></block>
+  <connect from="laser.out" to="refl.out"/>
+  <probe name="P_trans" signal="trans.P"/><probe name="P_refl" signal="refl.P"/>)";
+  const double t1 = 0.014, t2 = 5e-6, r1 = std::sqrt(1 - t1), r2 = std::sqrt(1 - t2);
+  const double circ = 5 * t1 / ((1 - r1 * r2) * (1 - r1 * r2));
+  for (const std::string sus : {"QuadTestMass", "TripleOptic", "PendulumOptic"}) {
+    SCOPED_TRACE(sus);
+    Model m = BuildXml(R"(<diagram name="arm" rate="16384" duration="0.25">
+  <include file="optics.xml"/>)" +
+                       drives +
+                       R"(
+  <block name="arm" type="SuspendedArm"><param name="suspension" value=")" +
+                       sus + R"("/></block>
+  <connect from="refl.in" to="arm.in"/> <connect from="arm.trans" to="trans.in"/>
+  <connect from="ground.out" to="arm.ground_itm"/> <connect from="ground.out" to="arm.ground_etm"/>
+  <probe name="x_itm" signal="arm.x_itm"/><probe name="x_etm" signal="arm.x_etm"/>
+  <probe name="length" signal="arm.length"/><probe name="F_etm" signal="arm.F_light_etm"/>
+</diagram>)");
+    EXPECT_EQ(m.box_types.at("arm.itm"), sus);
+    const auto a = RunProbes(m);
+    EXPECT_NEAR(a.at("P_trans")[0], circ * t2, 1e-10 * circ * t2);
+    EXPECT_NEAR(a.at("F_etm")[0], circ * (2 - 2 * t2) / 299792458.0, 1e-10 * circ / 3e8);
+    double moved = 0;
+    for (size_t k = 0; k < a.at("length").size(); ++k) {
+      EXPECT_EQ(a.at("length")[k], a.at("x_itm")[k] + a.at("x_etm")[k]);
+      moved = std::max(moved, std::fabs(a.at("x_etm")[k]));
+    }
+    EXPECT_GT(moved, 1e-12);  // the ground moved the optics
+    if (sus != "QuadTestMass") continue;
+    Model pair = BuildXml(R"(<diagram name="pair" rate="16384" duration="0.25">
+  <include file="optics.xml"/>)" +
+                          drives +
+                          R"(
+  <block name="itm" type="QuadTestMass"><param name="T" value="0.014"/></block>
+  <block name="etm" type="QuadTestMass"><param name="T" value="5e-6"/></block>
+  <block name="space" type="Space"><param name="length" value="3994.5"/></block>
+  <connect from="refl.in" to="itm.back"/> <connect from="itm.front" to="space.a"/>
+  <connect from="space.b" to="etm.front"/> <connect from="etm.back" to="trans.in"/>
+  <connect from="ground.out" to="itm.x_sp"/> <connect from="ground.out" to="etm.x_sp"/>
+  <probe name="x_itm" signal="itm.x"/><probe name="x_etm" signal="etm.x"/>
+  <probe name="F_etm" signal="etm.F_light"/>
+</diagram>)");
+    const auto b = RunProbes(pair);
+    for (const std::string name : {"P_trans", "P_refl", "x_itm", "x_etm", "F_etm"}) {
+      double worst = 0, scale = 0;
+      for (size_t k = 0; k < b.at(name).size(); ++k) {
+        worst = std::max(worst, std::fabs(b.at(name)[k] - a.at(name)[k]));
+        scale = std::max(scale, std::fabs(b.at(name)[k]));
+      }
+      EXPECT_LE(worst, 1e-12 * scale) << name;
+    }
+  }
+}
+
 }  // namespace e2e::test

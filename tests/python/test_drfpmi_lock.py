@@ -35,18 +35,19 @@ def param(name):
 
 def test_the_light_at_the_start_is_the_operating_point(tmp_path):
     out = tmp_path / "start.csv"
-    probes = [f"{m}.F_light" for m in ["prm", "bs", "srm", "itmx", "itmy", "etmx", "etmy"]]
-    cli("run", EXAMPLE, "--duration", "0.001", "--quiet", "-o", out, "--probe", *probes)
+    light = {m: f"{m}.F_light" for m in ["prm", "bs", "srm"]}
+    light.update({f"{o}{a}": f"arm{a}.F_light_{o}" for o in ["itm", "etm"] for a in "xy"})
+    cli("run", EXAMPLE, "--duration", "0.001", "--quiet", "-o", out, "--probe", *light.values())
     rows = list(csv.reader(open(out)))
     got = dict(zip(rows[0], map(float, rows[1])))
     fd = drfpmi_fd.Solution()
     for name, pd in [("AS_DC", "as"), ("POP_DC", "pop9"), ("TRX", "trx"), ("TRY", "try")]:
         assert abs(got[name] - fd.power(pd)) <= 1e-9 * fd.power(pd), name
     assert abs(param("P_as") - got["AS_DC"]) <= 1e-7 * got["AS_DC"]
-    for m in ["prm", "bs", "srm", "itmx", "itmy", "etmx", "etmy"]:
-        light = got[f"{m}.F_light"]
-        assert abs(light - fd.force(m)) <= 1e-9 * abs(light), m
-        assert abs(param("F_" + m) - light) <= 1e-7 * abs(light), m
+    for m, probe in light.items():
+        force = got[probe]
+        assert abs(force - fd.force(m)) <= 1e-9 * abs(force), m
+        assert abs(param("F_" + m) - force) <= 1e-7 * abs(force), m
 
 
 # Each loop opened at its filter's input, the other four closed: the unity-
