@@ -35,6 +35,9 @@
     <param name="f_mod" value="9.1e6"/>
     <param name="mod_depth" value="0.3"/>
     <param name="demod_phase" value="-90"/>
+    <!-- The sidebands' highest order kept: 2·f_mod is 485.0015 free spectral
+         ranges, so the second-order sidebands resonate with the carrier. -->
+    <param name="order" value="2"/>
     <param name="offset" value="0"/>
     <!-- Local damping of each mirror's position (1/s): about critical for
          the 0.75 Hz pendulum mode at 2·2π·0.75·0.5. -->
@@ -60,6 +63,7 @@
       <param name="loss_in" value="loss_in"/> <param name="loss_end" value="loss_end"/>
       <param name="f_mod" value="f_mod"/> <param name="mod_depth" value="mod_depth"/>
       <param name="demod_phase" value="demod_phase"/> <param name="offset" value="offset"/>
+      <param name="order" value="order"/>
     </block>
     <block name="etm_force" type="Sum"/>
     <!-- yaw of the suspension points and applied torques: none here -->

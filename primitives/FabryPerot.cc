@@ -14,7 +14,8 @@
 //                              cos(2π·f_mod·t + demod_phase)
 //            F_in, F_end [N]   radiation pressure on each mirror, along +x
 //
-// For each frequency component j (carrier 0, sidebands ±1) the field E_j(t)
+// For each frequency component j (the carrier, order 0, and the sidebands of
+// orders ±1 … ±order at j·Ω, J_|j|(Γ)·√P each) the field E_j(t)
 // just inside the input mirror, heading to the end mirror, obeys
 //
 //   E_j(t) = t_in·a_j + r_in·r_end·e^{−iφ_j(t)}·E_j(t − τ),   τ = 2L/c,
@@ -58,13 +59,21 @@ using C = std::complex<double>;
 constexpr int kTaps = kLagrangeTaps;  // the grid's interpolation (engine/core/Delays.h)
 constexpr int kMaxSubsteps = 96;      // the delay regime's P at τ = dt/16
 constexpr int kContinuumSteps = 8;    // at least
+constexpr int kMaxOrder = 5;          // the highest order of sidebands kept
+constexpr int kMaxComponents = 2 * kMaxOrder + 1;
+
+// Component j's order of sidebands: 0, +1, −1, +2, −2, …
+constexpr int OrderOf(int j) { return j == 0 ? 0 : (j % 2 ? (j + 1) / 2 : -j / 2); }
+// The component of order m.
+constexpr int ComponentOf(int m) { return m == 0 ? 0 : (m > 0 ? 2 * m - 1 : -2 * m); }
 
 class FabryPerot final : public Bodied<FabryPerot> {
  public:
   struct Spec {
     double length, power, wavelength, f_mod, depth, t_in, t_end, loss_in, loss_end, offset,
         demod_deg, rate;
-    bool steady;  // start with the fields of the static cavity (else: empty)
+    bool steady;    // start with the fields of the static cavity (else: empty)
+    int order = 1;  // the sidebands' highest order kept
   };
 
   // The sub-steps and their weights, from the spec alone.
@@ -135,7 +144,15 @@ class FabryPerot final : public Bodied<FabryPerot> {
   }
 
   // The carrier, and the sidebands if there are any.
-  static int Components(const Spec& s) { return s.depth > 0 ? 3 : 1; }
+  static int Components(const Spec& s) { return s.depth > 0 ? 2 * s.order + 1 : 1; }
+
+  // Component j's state name: Ec, Eu, El (the carrier and first sidebands),
+  // then E+2, E-2, …
+  static std::string PartName(int j, bool im) {
+    const char* part = im ? "_im" : "_re";
+    if (j < 3) return std::string(j == 0 ? "Ec" : j == 1 ? "Eu" : "El") + part;
+    return fmt::format("E{:+d}{}", OrderOf(j), part);
+  }
 
   static Signature MakeSignature(const Spec& s, const Plan& p) {
     Signature g;
@@ -145,10 +162,11 @@ class FabryPerot final : public Bodied<FabryPerot> {
     for (const char* name : {"P_circ", "P_trans", "P_refl", "pdh_I", "pdh_Q"})
       g.Out(name, "W", p.reads);
     g.Out("F_in", "N", p.reads).Out("F_end", "N", p.reads);
-    static const char* kPart[6] = {"Ec_re", "Ec_im", "Eu_re", "Eu_im", "El_re", "El_im"};
     for (long i = 0; i < p.l; ++i)
-      for (int c = 0; c < 2 * Components(s); ++c)
-        g.State(p.l == 1 ? kPart[c] : fmt::format("{}[{}]", kPart[c], i - p.l + 1));
+      for (int c = 0; c < 2 * Components(s); ++c) {
+        const std::string part = PartName(c / 2, c % 2);
+        g.State(p.l == 1 ? part : fmt::format("{}[{}]", part, i - p.l + 1));
+      }
     // The inputs' past, with their inputs' difference steps.
     g.Scratch(2 * Components(s) * (p.delay ? p.p : 1));
     g.State("x_in_1", s.wavelength * 1e-9);
@@ -166,8 +184,8 @@ class FabryPerot final : public Bodied<FabryPerot> {
     const double n = 1 / (s.rate * tau);
     const double log_rr = std::log(r_in * r_end);
     const double omega = 2 * M_PI * s.f_mod;
-    const double a0 = std::cyl_bessel_j(0.0, s.depth) * std::sqrt(s.power);
-    const double a1 = std::cyl_bessel_j(1.0, s.depth) * std::sqrt(s.power);
+    components_ = Components(s);
+    order_ = (components_ - 1) / 2;
     stride_ = 2 + (p.hx + 1) + (p.hd + 1);
     std::vector<double> k(kFixed + stride_ * p.p, 0.0);
     k[kRR] = std::exp(log_rr);
@@ -183,9 +201,16 @@ class FabryPerot final : public Bodied<FabryPerot> {
     k[kRin] = r_in;
     k[kEndPush] = 2 - 2 * s.t_end - s.loss_end;
     k[kTend] = s.t_end;
-    k[kA0] = a0;
-    k[kA1] = a1;
-    k[kIncident] = a0 * a0 + 2 * a1 * a1;
+    double incident = 0;
+    for (int j = 0; j < components_; ++j) {
+      const int m = OrderOf(j);
+      const double a = std::cyl_bessel_j(static_cast<double>(std::abs(m)), s.depth) *
+                       std::sqrt(s.power) * (m < 0 && m % 2 ? -1 : 1);  // J_{−m} = (−1)^m·J_m
+      a_[j] = a;
+      k[kAmp + j] = a;
+      incident += a * a;
+    }
+    k[kIncident] = incident;
     k[kDemodRe] = std::cos(s.demod_deg * M_PI / 180);
     k[kDemodIm] = -std::sin(s.demod_deg * M_PI / 180);
     double w[kTaps];
@@ -201,8 +226,6 @@ class FabryPerot final : public Bodied<FabryPerot> {
     }
     SetConstants(k);
     log_rr_ = log_rr;
-    a_[0] = a0, a_[1] = a1, a_[2] = -a1;
-    components_ = Components(s);
     x_in1_ = 2 * components_ * static_cast<int>(p.l);
     x_end1_ = x_in1_ + 1;
     dnu1_ = x_end1_ + p.hx;
@@ -215,7 +238,7 @@ class FabryPerot final : public Bodied<FabryPerot> {
     const double tin = constants()[kTin];
     for (long i = 0; i < plan_.l; ++i)
       for (int j = 0; j < components_; ++j) {
-        const double sign = j == 0 ? 0 : (j == 1 ? 1 : -1);
+        const double sign = OrderOf(j);
         const double phi =
             std::remainder(2 * s_.offset * (constants()[kK0] + sign * constants()[kOmegaC]) +
                                sign * constants()[kSide],
@@ -229,12 +252,41 @@ class FabryPerot final : public Bodied<FabryPerot> {
   }
 
   // Out keeps this step's fresh grid points (or the continuum's field) in
-  // scratch for Next; OutNext needs none.
+  // scratch for Next; OutNext needs none. The grid's arrays are sized for
+  // the orders kept, 1, 2 or up to 5 (their elements are zeroed when made:
+  // 96 sub-steps × 11 components would cost a third of the arm's step).
   template <class E>
   E2E_INLINE void Out(E& e) const {
-    Phasor<typename E::T> fresh[kMaxSubsteps][3];
-    Evolve(e, fresh);
-    Emit(e, fresh);
+    if (components_ <= 3)
+      OutOf<3>(e);
+    else if (components_ <= 5)
+      OutOf<5>(e);
+    else
+      OutOf<kMaxComponents>(e);
+  }
+  template <class E>
+  E2E_INLINE void Next(E& e) const {
+    if (components_ <= 3)
+      NextOf<3>(e);
+    else if (components_ <= 5)
+      NextOf<5>(e);
+    else
+      NextOf<kMaxComponents>(e);
+  }
+  template <class E>
+  E2E_INLINE void OutNext(E& e) const {
+    if (components_ <= 3)
+      OutNextOf<3>(e);
+    else if (components_ <= 5)
+      OutNextOf<5>(e);
+    else
+      OutNextOf<kMaxComponents>(e);
+  }
+  template <int N, class E>
+  E2E_INLINE void OutOf(E& e) const {
+    Phasor<typename E::T> fresh[kMaxSubsteps][N];
+    Evolve<N>(e, fresh);
+    Emit<N>(e, fresh);
     const int n = plan_.delay ? plan_.p : 1;
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < components_; ++j) {
@@ -242,22 +294,22 @@ class FabryPerot final : public Bodied<FabryPerot> {
         e.set_scratch(2 * components_ * i + 2 * j + 1, fresh[i][j].im);
       }
   }
-  template <class E>
-  E2E_INLINE void Next(E& e) const {
-    Phasor<typename E::T> fresh[kMaxSubsteps][3];
+  template <int N, class E>
+  E2E_INLINE void NextOf(E& e) const {
+    Phasor<typename E::T> fresh[kMaxSubsteps][N];
     const int n = plan_.delay ? plan_.p : 1;
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < components_; ++j)
         fresh[i][j] = {e.scratch(2 * components_ * i + 2 * j),
                        e.scratch(2 * components_ * i + 2 * j + 1)};
-    Store(e, fresh);
+    Store<N>(e, fresh);
   }
-  template <class E>
-  E2E_INLINE void OutNext(E& e) const {
-    Phasor<typename E::T> fresh[kMaxSubsteps][3];
-    Evolve(e, fresh);
-    Emit(e, fresh);
-    Store(e, fresh);
+  template <int N, class E>
+  E2E_INLINE void OutNextOf(E& e) const {
+    Phasor<typename E::T> fresh[kMaxSubsteps][N];
+    Evolve<N>(e, fresh);
+    Emit<N>(e, fresh);
+    Store<N>(e, fresh);
   }
 
   // The exact response of every output to every input about the steady
@@ -271,10 +323,10 @@ class FabryPerot final : public Bodied<FabryPerot> {
     if (!s_.steady) return false;  // an empty cavity: the step's own response
     const double tau = 2 * s_.length / kC, tin = constants()[kTin], rin = constants()[kRin];
     const double dl = s_.offset + u0[1] - u0[0], dnu = u0[2];
-    C e[3], r[3], ret[3], m[3];
-    double kj[3];
-    for (int j = 0; j < 3; ++j) {
-      const double sign = j == 0 ? 0 : (j == 1 ? 1 : -1);
+    C e[kMaxComponents], r[kMaxComponents], ret[kMaxComponents], m[kMaxComponents];
+    double kj[kMaxComponents];
+    for (int j = 0; j < components_; ++j) {
+      const double sign = OrderOf(j);
       kj[j] = constants()[kK0] + constants()[kDnuC] * dnu + sign * constants()[kOmegaC];
       const double phi = std::remainder(2 * dl * kj[j], 2 * M_PI) +
                          std::remainder(2 * M_PI * dnu * tau, 2 * M_PI) + sign * constants()[kSide];
@@ -302,19 +354,23 @@ class FabryPerot final : public Bodied<FabryPerot> {
     for (int i = 0; i < 3; ++i) {
       // |z|² moves by z̄·δz + z·δz̄, the latter's transfer conj(δz(s̄)).
       C circ = 0, refl = 0, back = 0;
-      for (int j = 0; j < 3; ++j) {
+      for (int j = 0; j < components_; ++j) {
         const C d = field(j, i, s), dc = std::conj(field(j, i, sc));
         circ += std::conj(e[j]) * d + e[j] * dc;
         refl += tin * (std::conj(r[j]) * d + r[j] * dc) / rin;
         back += (std::conj(ret[j]) * d + ret[j] * dc) / rin;
       }
-      // pdh: B = r_{+1}·r̄_0 + r_0·r̄_{−1}, δr_j = t_in/r_in·δE_j.
+      // pdh: B = Σ_m r_{m+1}·r̄_m over neighbouring orders, δr_j = t_in/r_in·δE_j.
       const double k = tin / rin;
       auto dr = [&](int j, C at) { return k * field(j, i, at); };
-      const C w = demod * (dr(1, s) * std::conj(r[0]) + r[1] * std::conj(dr(0, sc)) +
-                           dr(0, s) * std::conj(r[2]) + r[0] * std::conj(dr(2, sc)));
-      const C wc = std::conj(demod * (dr(1, sc) * std::conj(r[0]) + r[1] * std::conj(dr(0, s)) +
-                                      dr(0, sc) * std::conj(r[2]) + r[0] * std::conj(dr(2, s))));
+      C w = 0, wc = 0;
+      for (int o = -order_; o < order_; ++o) {
+        const int up = ComponentOf(o + 1), lo = ComponentOf(o);
+        w += dr(up, s) * std::conj(r[lo]) + r[up] * std::conj(dr(lo, sc));
+        wc += dr(up, sc) * std::conj(r[lo]) + r[up] * std::conj(dr(lo, s));
+      }
+      w *= demod;
+      wc = std::conj(demod * wc);
       const C beat = w + wc;                // 2·Re(B·e^{−iθ})
       const C beat_q = (w - wc) / C(0, 1);  // 2·Im(B·e^{−iθ})
       (*g)[0 * 3 + i] = circ;
@@ -359,18 +415,17 @@ class FabryPerot final : public Bodied<FabryPerot> {
     kRin,       // r_in
     kEndPush,   // 2 − 2·T_end − loss_end
     kTend,      // T_end (power)
-    kA0,        // carrier amplitude J0(Γ)·√P
-    kA1,        // upper sideband J1(Γ)·√P (the lower: −)
     kIncident,  // incident power
     kDemodRe,   // e^{−i·demod_phase}
     kDemodIm,
-    kTap,                      // the grid's weights for E(t − τ)
-    kHalfTap = kTap + kTaps,   // and for E(t − τ/2)
-    kFixed = kHalfTap + kTaps  // then per sub-step: x_in's 2 weights, x_end's, θ's
+    kAmp,                          // component j's incident amplitude J_m(Γ)·√P
+    kTap = kAmp + kMaxComponents,  // the grid's weights for E(t − τ)
+    kHalfTap = kTap + kTaps,       // and for E(t − τ/2)
+    kFixed = kHalfTap + kTaps      // then per sub-step: x_in's 2 weights, x_end's, θ's
   };
 
   // The carrier's round-trip phase at sub-step i, φ0 (not reduced mod 2π),
-  // and the sidebands' difference from it, φ_{±1} = φ0 ± δ.
+  // and the first sidebands' difference from it: order m turns by φ0 + m·δ.
   template <class E>
   E2E_INLINE void Phases(E& e, int i, typename E::T* phi0, typename E::T* delta) const {
     using T = typename E::T;
@@ -391,8 +446,8 @@ class FabryPerot final : public Bodied<FabryPerot> {
 
   // Grid point c of this step's sequence: the held ones (c < l), then the
   // fresh ones.
-  template <class E>
-  E2E_INLINE Phasor<typename E::T> Point(E& e, const Phasor<typename E::T> (*fresh)[3], long c,
+  template <int N, class E>
+  E2E_INLINE Phasor<typename E::T> Point(E& e, const Phasor<typename E::T> (*fresh)[N], long c,
                                          int j) const {
     if (c < plan_.l)
       return {e.x(static_cast<int>(2 * components_ * c + 2 * j)),
@@ -401,35 +456,41 @@ class FabryPerot final : public Bodied<FabryPerot> {
   }
 
   // The fields at this step's sub-steps (the last at its time stamp).
-  template <class E>
-  E2E_INLINE void Evolve(E& e, Phasor<typename E::T> (*fresh)[3]) const {
+  template <int N, class E>
+  E2E_INLINE void Evolve(E& e, Phasor<typename E::T> (*fresh)[N]) const {
     using T = typename E::T;
     const Phasor<T> one{T{} + 1.0, T{}};
     T phi0, delta;
     if (plan_.delay) {
       for (int i = 0; i < plan_.p; ++i) {
         Phases(e, i, &phi0, &delta);
-        const Phasor<T> m0 = Polar(e.k(kRR), -phi0);
-        Phasor<T> turn{T{} + 1.0, T{}};
-        if (components_ > 1) turn = Polar(1.0, -delta);
+        // Order o's round trip m0·turn^o: the powers of one turn.
+        Phasor<T> m[N];
+        m[0] = Polar(e.k(kRR), -phi0);
+        if (components_ > 1) {
+          const Phasor<T> turn = Polar(1.0, -delta);
+          for (int o = 1; o <= order_; ++o) {
+            m[ComponentOf(o)] = m[ComponentOf(o - 1)] * turn;
+            m[ComponentOf(-o)] = m[ComponentOf(1 - o)] * Conj(turn);
+          }
+        }
         const long base = plan_.l + i - plan_.f - 1;
         for (int j = 0; j < components_; ++j) {
           Phasor<T> back{T{}, T{}};
           for (int q = 0; q < kTaps; ++q)
-            back = back + Scale(e.k(kTap + q), Point(e, fresh, base + q - kTaps / 2 + 1, j));
-          const Phasor<T> m = j == 0 ? m0 : (j == 1 ? m0 * turn : m0 * Conj(turn));
-          fresh[i][j] = Phasor<T>{e.k(kTin) * Amplitude(e, j), T{}} + m * back;
+            back = back + Scale(e.k(kTap + q), Point<N>(e, fresh, base + q - kTaps / 2 + 1, j));
+          fresh[i][j] = Phasor<T>{e.k(kTin) * Amplitude(e, j), T{}} + m[j] * back;
         }
       }
       return;
     }
-    Phasor<T> f[3];
+    Phasor<T> f[N];
     for (int j = 0; j < components_; ++j) f[j] = {e.x(2 * j), e.x(2 * j + 1)};
     for (int i = 0; i < plan_.p; ++i) {
       Phases(e, i, &phi0, &delta);
       for (int j = 0; j < components_; ++j) {
         // the principal power: each component's phase in (−π, π]
-        const T phi = WrapPhase(j == 0 ? phi0 : phi0 + (j == 1 ? delta : -delta));
+        const T phi = WrapPhase(phi0 + static_cast<double>(OrderOf(j)) * delta);
         const Phasor<T> m = Polar(e.k(kRR), -phi);
         const Phasor<T> g = Polar(e.k(kRRm), -(e.k(kM) * phi));
         f[j] = g * f[j] + Scale(e.k(kTin) * Amplitude(e, j), (one - g) / (one - m));
@@ -438,18 +499,18 @@ class FabryPerot final : public Bodied<FabryPerot> {
     for (int j = 0; j < components_; ++j) fresh[0][j] = f[j];
   }
 
-  // The incident amplitude of component j (carrier, upper, lower).
+  // The incident amplitude of component j.
   template <class E>
   E2E_INLINE static typename E::T Amplitude(E& e, int j) {
-    return typename E::T{} + (j == 2 ? -e.k(kA1) : e.k(j == 0 ? kA0 : kA1));
+    return typename E::T{} + e.k(kAmp + j);
   }
 
-  template <class E>
-  E2E_INLINE void Emit(E& e, const Phasor<typename E::T> (*fresh)[3]) const {
+  template <int N, class E>
+  E2E_INLINE void Emit(E& e, const Phasor<typename E::T> (*fresh)[N]) const {
     using T = typename E::T;
     const int last = plan_.delay ? plan_.p - 1 : 0;
     T circ{}, refl{}, back{}, circ_end{};
-    Phasor<T> r[3];
+    Phasor<T> r[N];
     for (int j = 0; j < components_; ++j) {
       const Phasor<T> now = fresh[last][j];
       circ = circ + Norm(now);
@@ -465,7 +526,7 @@ class FabryPerot final : public Bodied<FabryPerot> {
         const long base = plan_.l + plan_.p - 1 - plan_.half;
         Phasor<T> half{T{}, T{}};
         for (int q = 0; q < kTaps; ++q)
-          half = half + Scale(e.k(kHalfTap + q), Point(e, fresh, base + q - kTaps / 2 + 1, j));
+          half = half + Scale(e.k(kHalfTap + q), Point<N>(e, fresh, base + q - kTaps / 2 + 1, j));
         circ_end = circ_end + Norm(half);
       }
     }
@@ -473,7 +534,9 @@ class FabryPerot final : public Bodied<FabryPerot> {
     Phasor<T> beat{T{}, T{}};
     if (components_ > 1) {
       const Phasor<T> demod{T{} + e.k(kDemodRe), T{} + e.k(kDemodIm)};
-      beat = (r[1] * Conj(r[0]) + r[0] * Conj(r[2])) * demod;
+      for (int o = -order_; o < order_; ++o)
+        beat = beat + r[ComponentOf(o + 1)] * Conj(r[ComponentOf(o)]);
+      beat = beat * demod;
     }
     e.out(0, circ);
     e.out(1, e.k(kTend) * circ_end);
@@ -489,13 +552,13 @@ class FabryPerot final : public Bodied<FabryPerot> {
     e.out(6, e.k(kEndPush) * circ_end / kC);
   }
 
-  template <class E>
-  E2E_INLINE void Store(E& e, const Phasor<typename E::T> (*fresh)[3]) const {
+  template <int N, class E>
+  E2E_INLINE void Store(E& e, const Phasor<typename E::T> (*fresh)[N]) const {
     if (plan_.delay) {
       for (long c = 0; c < plan_.l; ++c) {
         const long src = c + plan_.p;
         for (int j = 0; j < components_; ++j) {
-          const auto v = Point(e, fresh, src, j);
+          const auto v = Point<N>(e, fresh, src, j);
           e.set_x(static_cast<int>(2 * components_ * c + 2 * j), v.re);
           e.set_x(static_cast<int>(2 * components_ * c + 2 * j + 1), v.im);
         }
@@ -517,9 +580,35 @@ class FabryPerot final : public Bodied<FabryPerot> {
   Plan plan_;
   int stride_ = 0, x_in1_ = 0, x_end1_ = 0, dnu1_ = 0;
   int components_ = 3;  // the carrier, and the sidebands if there are any
+  int order_ = 1;       // their highest order (0 without sidebands)
   double log_rr_;
-  double a_[3];
+  double a_[kMaxComponents];
 };
+
+// A default order that drops sidebands the cavity makes resonate: orders
+// above it whose power (2·J_m², relative) is at least 1e-6 and whose round-
+// trip phase m·2L·Ω/c is within three half-widths of the carrier's
+// resonance (2·f_mod a whole number of free spectral ranges, say). Said,
+// not decided: order="m" keeps them, order="1" keeps the first only.
+void WarnIfDroppedOrdersResonate(const FabryPerot::Spec& s, const Params& p,
+                                 const BuildContext& c) {
+  const double rr = std::sqrt((1 - s.t_in - s.loss_in) * (1 - s.t_end - s.loss_end));
+  const double half_width = (1 - rr) / std::sqrt(rr);  // of the round-trip phase
+  const double turn = 2 * s.length * 2 * M_PI * s.f_mod / kC;
+  for (int m = s.order + 1; m <= kMaxOrder; ++m) {
+    const double fraction = 2 * std::pow(std::cyl_bessel_j(static_cast<double>(m), s.depth), 2);
+    if (fraction < 1e-6) break;
+    const double off = std::fabs(std::remainder(m * turn, 2 * M_PI));
+    if (off > 3 * half_width) continue;
+    c.Warn(p.Where("mod_depth"),
+           fmt::format("the sidebands of order {0} ({1:.2g} of the power) resonate in the cavity "
+                       "({0}·f_mod is {2:.6g} free spectral ranges, {3:.2g} half-widths from the "
+                       "carrier's resonance) but only order 1 is kept: give order=\"{0}\" to keep "
+                       "them, or order=\"1\" to drop them",
+                       m, fraction, m * turn / (2 * M_PI), off / half_width));
+    return;
+  }
+}
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   FabryPerot::Spec s{p.Number("length"),
@@ -565,6 +654,12 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   }
   if (!std::isfinite(s.offset)) throw ParamError("offset", "the offset must be finite");
   if (!std::isfinite(s.demod_deg)) throw ParamError("demod_phase", "must be finite");
+  const long order = p.Integer("order");
+  if (order < 1 || order > kMaxOrder)
+    throw ParamError("order",
+                     fmt::format("the order of sidebands kept must be from 1 to {}", kMaxOrder));
+  s.order = static_cast<int>(order);
+  if (s.depth > 0 && !p.Given("order")) WarnIfDroppedOrdersResonate(s, p, c);
   if (2 * s.length / kC * s.rate > 2500)
     throw ParamError(
         "length", fmt::format("the round trip ({:.6g} s) spans more than 2500 steps of the diagram",
@@ -588,6 +683,9 @@ extern const PrimitiveType kFabryPerot{
      Num("loss_end", "0", "", "end mirror loss per reflection"),
      Num("offset", "0", "m", "static detuning added to the length"),
      Num("demod_phase", "0", "deg", "demodulation phase of pdh_I, pdh_Q"),
+     Int("order", "1",
+         "the sidebands' highest order kept, 1 to 5 (a warning when the default drops orders "
+         "that resonate)"),
      Text("start", "steady",
           "the fields at t = 0: steady (lit for long, mirrors at 0) or empty (no light)")},
     Build,

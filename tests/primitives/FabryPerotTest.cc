@@ -572,4 +572,102 @@ TEST(FabryPerot, TheFreeSpectralRangeResonanceIsThere) {
   EXPECT_LT(std::abs(d[1]), 1e-9 * std::abs(d[0]));
 }
 
+// Sidebands of every order a modulator makes, to `order`: the 4 km arm at
+// f_mod = 9.1 MHz puts 2·f_mod at 485.0015 free spectral ranges, within the
+// line: the second-order sidebands resonate. The static reflected power and
+// PDH signals (B = Σ_m r_{m+1}·r̄_m over neighbouring orders) and the PDH
+// slope are the Airy sums of each order kept, to 1e-9 (the slope to 1e-5,
+// by differences); keeping the second order moves the slope by −0.35%;
+// tf's slope about the steady cavity is the same. A 10 m cavity (its round
+// trips summed: the continuum) holds order 3's sums too. Left at the
+// default order (1), the arm is told its second order resonates, at the
+// mod_depth's line; order="1" given says it is meant.
+TEST(FabryPerot, SidebandsOfEachOrderKeptAreTheAirySums) {
+  const double fm = 9.1e6, gamma = 0.3, lambda = 1.064e-6, k = 2 * M_PI / lambda;
+  auto closed = [&](const Cavity& c, int order, double offset) {
+    const double side = std::remainder(2 * c.L * 2 * M_PI * fm / kC, 2 * M_PI);
+    std::map<int, C> r;
+    double refl = 0;
+    for (int m = -order; m <= order; ++m) {
+      const double a =
+          std::cyl_bessel_j(static_cast<double>(std::abs(m)), gamma) * (m < 0 && m % 2 ? -1 : 1);
+      const double phi = 2 * offset * (k + m * 2 * M_PI * fm / kC) + m * side;
+      r[m] = c.Reflected(phi, a);
+      refl += std::norm(r[m]);
+    }
+    C beat = 0;
+    for (int m = -order; m < order; ++m) beat += r[m + 1] * std::conj(r[m]);
+    return std::pair{refl, 2.0 * beat};
+  };
+  for (const double length : {3994.5, 10.0}) {
+    Cavity c;
+    c.L = length;
+    c.T1 = 0.03;
+    for (const int order : {1, 2, 3}) {
+      SCOPED_TRACE(fmt::format("{} m, order {}", length, order));
+      auto params = [&](double offset) {
+        auto p = c.Params(offset);
+        p["f_mod"] = fmt::format("{}", fm);
+        p["mod_depth"] = fmt::format("{}", gamma);
+        p["order"] = fmt::format("{}", order);
+        return p;
+      };
+      const double d = 1e-13, offset = 3e-12;
+      const long steps = 6000;  // 280 storage times of the arm
+      const auto y = Steady(params(offset), 16384, steps);
+      const auto [refl, beat] = closed(c, order, offset);
+      EXPECT_NEAR(y[2], refl, 1e-9 * refl);
+      EXPECT_NEAR(y[3], beat.real(), 1e-9 * std::abs(beat));
+      EXPECT_NEAR(y[4], beat.imag(), 1e-9 * std::abs(beat));
+      const auto yp = Steady(params(d), 16384, steps), ym = Steady(params(-d), 16384, steps);
+      const C slope = (closed(c, order, d).second - closed(c, order, -d).second) / (2 * d);
+      EXPECT_NEAR((yp[3] - ym[3]) / (2 * d), slope.real(), 1e-5 * std::abs(slope));
+      EXPECT_NEAR((yp[4] - ym[4]) / (2 * d), slope.imag(), 1e-5 * std::abs(slope));
+      if (length > 100 && order == 2) {
+        const C first = (closed(c, 1, d).second - closed(c, 1, -d).second) / (2 * d);
+        EXPECT_NEAR(std::abs(slope) / std::abs(first) - 1, -0.0035, 0.0005);
+      }
+      ModelOptions o;
+      o.need_duration = false;
+      const Model m = BuildXml(fmt::format(R"(<diagram name="fp" rate="16384">
+      <block name="fp" type="FabryPerot"><param name="length" value="{}"/>
+        <param name="T_in" value="0.03"/><param name="T_end" value="5e-6"/>
+        <param name="f_mod" value="{}"/><param name="mod_depth" value="{}"/>
+        <param name="order" value="{}"/></block>
+      </diagram>)",
+                                           length, fm, gamma, order),
+                               o);
+      const auto h =
+          FrequencyResponse(m, m.FindInputs("fp.x_end"), *m.FindOutput("fp.pdh_Q"), {1e-3});
+      EXPECT_NEAR(h[0].real(), slope.imag(), 1e-5 * std::abs(slope));
+      for (const std::string& w : m.warnings)
+        EXPECT_EQ(w.find("sidebands"), std::string::npos) << w;
+    }
+  }
+  ModelOptions o;
+  o.need_duration = false;
+  const std::string xml = R"(<diagram name="fp" rate="16384">
+      <block name="fp" type="FabryPerot"><param name="length" value="3994.5"/>
+        <param name="T_in" value="0.03"/><param name="T_end" value="5e-6"/>
+        <param name="f_mod" value="9.1e6"/>
+        <param name="mod_depth" value="0.3"/>ORDER</block>
+      </diagram>)";
+  auto with = [&](const std::string& order) {
+    std::string text = xml;
+    text.replace(text.find("ORDER"), 5, order);
+    std::vector<std::string> said;
+    for (const std::string& w : BuildXml(text, o).warnings)
+      if (w.find("sidebands") != std::string::npos) said.push_back(w);
+    return said;
+  };
+  const auto w = with("");
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find(":5: warning: the sidebands of order 2 (0.00025 of the power) resonate "
+                      "in the cavity (2·f_mod is 485.002 free spectral ranges"),
+            std::string::npos)
+      << w[0];
+  EXPECT_TRUE(with(R"(<param name="order" value="1"/>)").empty());
+  EXPECT_TRUE(with(R"(<param name="order" value="2"/>)").empty());
+}
+
 }  // namespace e2e::test
