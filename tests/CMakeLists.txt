@@ -13,11 +13,12 @@ target_sources(e2esim_tests PRIVATE fuzz/Targets.cc)
 
 # The Python module's tests (pytest from Debian, against Debian's python3).
 if(E2ESIM_PYTHON_BUILT)
-  # The three long files (a grid of exact holds against mpmath; the PRFPMI's
-  # loops twice; the DRFPMI locked for 60 s) run as tests of their own, beside the rest.
+  # The long files (a grid of exact holds against mpmath; the PRFPMI's
+  # loops twice; the DRFPMI locked for 60 s; runs measured against tf) run as tests of
+  # their own, beside the rest.
   set(E2E_PY_ENV
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;E2ESIM_EXE=$<TARGET_FILE:e2esim>;E2ESIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
-  set(E2E_PY_LONG test_exact_hold.py test_prfpmi_boxes.py test_drfpmi_lock.py)
+  set(E2E_PY_LONG test_exact_hold.py test_prfpmi_boxes.py test_drfpmi_lock.py test_substeps.py)
   set(E2E_PY_IGNORE "")
   foreach(f ${E2E_PY_LONG})
     list(APPEND E2E_PY_IGNORE --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/${f})
