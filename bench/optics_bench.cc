@@ -10,6 +10,8 @@
 // (simulated seconds per second, printed "/s").
 #include <benchmark/benchmark.h>
 
+#include <string>
+
 #include "engine/diagram/Diagram.h"
 #include "engine/model/Model.h"
 #include "engine/run/Simulator.h"
@@ -31,14 +33,20 @@ void Run(benchmark::State& state, const char* xml) {
   Run(state, e2e::LoadDiagramText(xml, E2ESIM_SOURCE_DIR "/bench/x.xml"));
 }
 
-void BM_Prfpmi(benchmark::State& state) {
-  Run(state, R"(<diagram name="p" rate="16384">
+// An interferometer box of boxes/interferometers.xml alone, its ETMX
+// swinging by a picometre at 3 Hz.
+void RunAlone(benchmark::State& state, const std::string& box) {
+  const std::string xml = R"(<diagram name="alone" rate="16384">
     <include file="interferometers.xml"/>
-    <block name="ifo" type="PRFPMI"/>
+    <block name="ifo" type=")" +
+                          box + R"("/>
     <block name="swing" type="Sine"><param name="amplitude" value="1e-12"/>
       <param name="frequency" value="3"/></block>
-    <connect from="swing.out" to="ifo.x_etmx"/></diagram>)");
+    <connect from="swing.out" to="ifo.x_etmx"/></diagram>)";
+  Run(state, xml.c_str());
 }
+
+void BM_Prfpmi(benchmark::State& state) { RunAlone(state, "PRFPMI"); }
 BENCHMARK(BM_Prfpmi)->MinTime(3);
 
 void BM_PrfpmiLocked(benchmark::State& state) {
@@ -57,14 +65,7 @@ BENCHMARK(BM_PrfpmiBoxes)->MinTime(5);
 // two modulators, nine frequencies) alone, its end mirror swinging; and
 // examples/drfpmi_lock.xml, the same on its seven suspensions (four quads,
 // three triples) and seismic ground with its five length loops closed.
-void BM_Drfpmi(benchmark::State& state) {
-  Run(state, R"(<diagram name="d" rate="16384">
-    <include file="interferometers.xml"/>
-    <block name="ifo" type="DRFPMI"/>
-    <block name="swing" type="Sine"><param name="amplitude" value="1e-12"/>
-      <param name="frequency" value="3"/></block>
-    <connect from="swing.out" to="ifo.x_etmx"/></diagram>)");
-}
+void BM_Drfpmi(benchmark::State& state) { RunAlone(state, "DRFPMI"); }
 BENCHMARK(BM_Drfpmi)->MinTime(3);
 
 void BM_DrfpmiLocked(benchmark::State& state) {
