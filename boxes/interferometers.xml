@@ -231,7 +231,7 @@
     <param name="l_srm" value="51.1"/>              <!-- m, BS to SRM: f2 resonant in the 55.95 m cavity -->
     <param name="lx" value="4.89"/>                 <!-- m, BS to ITMX -->
     <param name="ly" value="4.81"/>                 <!-- m, BS to ITMY -->
-    <param name="f1" value="242.5*299792458/(2*L_arm)"/>  <!-- Hz, 9.099 MHz -->
+    <param name="f1" value="242.5*299792458/(2*L_arm)"/>  <!-- Hz, 9.100 MHz -->
     <param name="f2" value="5*f1"/>                 <!-- Hz, 45.50 MHz -->
     <param name="depth1" value="0.2"/>              <!-- rad -->
     <param name="depth2" value="0.2"/>              <!-- rad -->

@@ -2,7 +2,7 @@
 <!-- Advanced LIGO's configuration: a dual-recycled Fabry–Perot Michelson
      (the DRFPMI of boxes/interferometers.xml: the PRFPMI with a
      signal-recycling mirror tuned for resonant sideband extraction, and a
-     laser modulated at f1 = 9.099 MHz and f2 = 5·f1) built from the box
+     laser modulated at f1 = 9.100 MHz and f2 = 5·f1) built from the box
      library's suspended optics (boxes/optics.xml), held at its operating
      point by its five length loops (docs/optics.md, "The dual-recycled
      interferometer").
