@@ -42,6 +42,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <type_traits>
 
 #include "engine/core/Body.h"
 #include "engine/core/Catalogue.h"
@@ -257,30 +258,25 @@ class FabryPerot final : public Bodied<FabryPerot> {
   // 96 sub-steps × 11 components would cost a third of the arm's step).
   template <class E>
   E2E_INLINE void Out(E& e) const {
-    if (components_ <= 3)
-      OutOf<3>(e);
-    else if (components_ <= 5)
-      OutOf<5>(e);
-    else
-      OutOf<kMaxComponents>(e);
+    Sized([&](auto n) { OutOf<decltype(n)::value>(e); });
   }
   template <class E>
   E2E_INLINE void Next(E& e) const {
-    if (components_ <= 3)
-      NextOf<3>(e);
-    else if (components_ <= 5)
-      NextOf<5>(e);
-    else
-      NextOf<kMaxComponents>(e);
+    Sized([&](auto n) { NextOf<decltype(n)::value>(e); });
   }
   template <class E>
   E2E_INLINE void OutNext(E& e) const {
+    Sized([&](auto n) { OutNextOf<decltype(n)::value>(e); });
+  }
+  // Calls f with the least array size (3, 5 or all) that holds the components.
+  template <class F>
+  E2E_INLINE void Sized(F&& f) const {
     if (components_ <= 3)
-      OutNextOf<3>(e);
+      f(std::integral_constant<int, 3>{});
     else if (components_ <= 5)
-      OutNextOf<5>(e);
+      f(std::integral_constant<int, 5>{});
     else
-      OutNextOf<kMaxComponents>(e);
+      f(std::integral_constant<int, kMaxComponents>{});
   }
   template <int N, class E>
   E2E_INLINE void OutOf(E& e) const {
