@@ -759,6 +759,16 @@ const Case kCases[] = {
        "<param name=\"T_in\" value=\"0.01\"/><param name=\"T_end\" value=\"1e-5\"/>"
        "<param name=\"f_mod\" value=\"-9e6\"/></block>"),
      "check $D/d.xml", 2, AT2, "f_mod must be 0 or more"},
+    {"FabryPerotOrderSix",
+     D("<block name=\"c\" type=\"FabryPerot\"><param name=\"length\" value=\"4000\"/>"
+       "<param name=\"T_in\" value=\"0.01\"/><param name=\"T_end\" value=\"1e-5\"/>"
+       "<param name=\"order\" value=\"6\"/></block>"),
+     "check $D/d.xml", 2, AT2, "the order of sidebands kept must be from 1 to 5"},
+    {"FabryPerotOrderZero",
+     D("<block name=\"c\" type=\"FabryPerot\"><param name=\"length\" value=\"4000\"/>"
+       "<param name=\"T_in\" value=\"0.01\"/><param name=\"T_end\" value=\"1e-5\"/>"
+       "<param name=\"order\" value=\"0\"/></block>"),
+     "check $D/d.xml", 2, AT2, "the order of sidebands kept must be from 1 to 5"},
     {"PlotXrangeBackwards", nullptr, "plot $D/data.csv -o $D/p.png --xrange 5:1", 2, CMD,
      "--xrange must be A:B"},
     {"PlotXrangeWord", nullptr, "plot $D/data.csv -o $D/p.png --xrange 0:x", 2, CMD, "not '0:x'"},
