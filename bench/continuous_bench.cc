@@ -86,13 +86,13 @@ e2e::Model Quads(int n) {
 
 void Quads(benchmark::State& state, e2e::CompileOptions::Batching batching) {
   const int n = static_cast<int>(state.range(0));
-  e2e::Model model = Quads(n);
   e2e::CompileOptions options;
   options.batching = batching;
-  const e2e::CompileReport report = e2e::CompileForRun(model, options);
-  if ((batching != e2e::CompileOptions::Batching::kOff) != !report.batches.batched.empty())
+  const e2e::Program program = e2e::Compile(Quads(n), options);
+  if ((batching != e2e::CompileOptions::Batching::kOff) !=
+      !program.report().batches.batched.empty())
     state.SkipWithError("the quadruples are not batched as expected");
-  e2e::Simulator sim(model);
+  e2e::Simulator sim(program);
   for (auto _ : state) sim.Step();
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["ns_per_quad"] =

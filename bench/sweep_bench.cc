@@ -19,9 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/compile/Fuse.h"
-#include "engine/run/Probes.h"
+#include "engine/compile/Compile.h"
+#include "engine/run/Run.h"
 #include "engine/run/Simulator.h"
+#include "engine/run/Sinks.h"
 #include "engine/sweep/Sweep.h"
 #include "engine/sweep/SweepFile.h"
 #include "primitives/Registry.h"
@@ -75,21 +76,15 @@ double ByHand(const e2e::SweepDefinition& d) {
     o.sets["sus.g_x"] = d.Setting(s)[0];
     o.rate = d.rate;
     o.duration = d.duration;
-    e2e::Model m = e2e::LoadModel(d.diagram, e2e::StandardPrimitives(), o);
-    e2e::FuseLinearBlocks(m);
-    e2e::Simulator sim(m);
-    const size_t n = m.probes.size();
+    const e2e::Program program =
+        e2e::Compile(e2e::LoadModel(d.diagram, e2e::StandardPrimitives(), o), {});
+    e2e::Simulator sim(program);
     for (long j = 0; j < d.seeds; ++j) {
-      std::vector<std::vector<double>> series(n);
-      e2e::ProbeValues values(m, sim);
-      e2e::RunModel(
-          m, sim,
-          [&](long k) {
-            for (size_t i = 0; i < n; ++i)
-              if (k % m.probes[i].every == 0) series[i].push_back(values[i]);
-          },
-          nullptr, &values, d.SeedOf(s * d.seeds + j));
-      for (const auto& x : series) {
+      e2e::MemorySink memory(program);
+      e2e::RunControl control;
+      control.seed = d.SeedOf(s * d.seeds + j);
+      e2e::Run(program, sim, {&memory}, control);
+      for (const auto& x : memory.series()) {
         double q = 0;
         for (double v : x) q += v * v;
         sink += std::sqrt(q / x.size());

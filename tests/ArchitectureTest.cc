@@ -172,4 +172,39 @@ TEST(Architecture, TheEngineHoldsNoOptionText) {
   EXPECT_GT(files, 30);
 }
 
+// One place builds the run pipeline and one records probes: the front ends
+// (tools/, the sweeps, the analyses, the tests' harness) compile with
+// Compile and run with Run (engine/run/Run.h); none calls a compile pass
+// or reads probe values itself.
+TEST(Architecture, FrontEndsCompileAndRunThroughTheEngine) {
+  const std::vector<std::string> passes = {"FuseLinearBlocks(", "BatchInstances(", "AddProbes(",
+                                           "ProbeValues", "Plan("};
+  const fs::path root(E2ESIM_SOURCE_DIR);
+  int files = 0;
+  for (const fs::path& dir :
+       {root / "tools", root / "engine" / "sweep", root / "engine" / "analysis"})
+    files += ForEachSourceLine(dir, [&](const fs::path& p, int n, const std::string& l) {
+      for (const std::string& pass : passes)
+        if (l.find(pass) != std::string::npos)
+          ADD_FAILURE() << p.string() << ":" << n << ": a front end calls " << pass << ": " << l;
+    });
+  for (const char* harness : {"Harness.cc", "Harness.h"}) {
+    std::istringstream text(Slurp(root / "tests" / harness));
+    int n = 0;
+    for (std::string l; std::getline(text, l);) {
+      ++n;
+      for (const std::string& pass : passes)
+        if (l.find(pass) != std::string::npos) ADD_FAILURE() << harness << ":" << n << ": " << l;
+    }
+    ++files;
+  }
+  EXPECT_GT(files, 40);
+  // ProbeValues and the step loop live in engine/run alone.
+  ForEachSourceLine(root / "engine", [&](const fs::path& p, int n, const std::string& l) {
+    const std::string folder = p.parent_path().filename().string();
+    if (folder != "run" && l.find("ProbeValues") != std::string::npos)
+      ADD_FAILURE() << p.string() << ":" << n << ": " << l;
+  });
+}
+
 }  // namespace e2e::test

@@ -12,8 +12,9 @@
 #include <vector>
 
 #include "engine/diagram/Diagram.h"
-#include "engine/run/Probes.h"
+#include "engine/run/Run.h"
 #include "engine/run/Simulator.h"
+#include "engine/run/Sinks.h"
 #include "primitives/Registry.h"
 
 namespace e2e::test {
@@ -80,17 +81,21 @@ Surroundings LightAround(const PrimitiveType& type, const std::string& name) {
   return s;
 }
 
-std::map<std::string, std::vector<double>> RunProbes(Model& model) {
-  Simulator sim(model);
+CompileOptions AsBuilt() {
+  CompileOptions o;
+  o.batching = CompileOptions::Batching::kOff;
+  o.fuse = false;
+  return o;
+}
+
+std::map<std::string, std::vector<double>> RunProbes(const Model& model) {
+  const Program program = Compile(model, AsBuilt());
+  Simulator sim(program);
+  MemorySink memory(program);
+  Run(program, sim, {&memory});
   std::map<std::string, std::vector<double>> out;
-  ProbeValues values(model, sim);
-  RunModel(
-      model, sim,
-      [&](long k) {
-        for (size_t i = 0; i < model.probes.size(); ++i)
-          if (k % model.probes[i].every == 0) out[model.probes[i].name].push_back(values[i]);
-      },
-      nullptr, &values);
+  for (size_t i = 0; i < program.probes().size(); ++i)
+    out[program.probes()[i].name] = std::move(memory.series()[i]);
   return out;
 }
 
@@ -136,12 +141,18 @@ std::vector<std::vector<double>> RunPrimitive(const std::string& type,
   for (size_t i = 1; i < m.blocks.size(); ++i) m.order.push_back(static_cast<int>(i));
   m.order.push_back(0);
   m.steps = steps;
-  Simulator sim(m);
-  std::vector<std::vector<double>> out(m.blocks[0].block->outputs().size());
-  RunModel(m, sim, [&](long) {
-    for (size_t p = 0; p < out.size(); ++p) out[p].push_back(*sim.Signal({0, static_cast<int>(p)}));
-  });
-  return out;
+  // Every output of the primitive probed, each step.
+  for (size_t p = 0; p < m.blocks[0].block->outputs().size(); ++p) {
+    Probe probe;
+    probe.name = m.blocks[0].block->outputs()[p].name;
+    probe.signal = {0, static_cast<int>(p)};
+    m.probes.push_back(probe);
+  }
+  const Program program = Compile(std::move(m), AsBuilt());
+  Simulator sim(program);
+  MemorySink memory(program);
+  Run(program, sim, {&memory});
+  return std::move(memory.series());
 }
 
 CliResult RunCli(const std::string& args) {

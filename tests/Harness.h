@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/compile/Compile.h"
 #include "engine/model/Model.h"
 #include "primitives/Registry.h"
 
@@ -17,8 +18,12 @@ std::string WriteTemp(const std::string& name, const std::string& text);
 std::string TempDir();
 
 Model BuildXml(const std::string& xml, ModelOptions options = {});
-// Runs the model for all its steps and returns each probe's recorded values.
-std::map<std::string, std::vector<double>> RunProbes(Model& model);
+// Compiled as built: no fusion, no batches (the blocks and their layout
+// those of the model, so that a state solved on the model fits the program).
+CompileOptions AsBuilt();
+// Runs the model for all its steps (compiled AsBuilt, engine/run/Run.h) and returns each probe's
+// recorded values.
+std::map<std::string, std::vector<double>> RunProbes(const Model& model);
 
 // One primitive of `type` with `params`, its inputs fed from `inputs[j][k]`
 // (one series per input port, in port order); returns the outputs

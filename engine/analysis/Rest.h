@@ -22,7 +22,7 @@
 
 namespace e2e {
 
-// The run's starting state at rest, for RunModel's `start`. Throws RunError
+// The run's starting state at rest, for the run call's `start` (engine/run/Run.h). Throws RunError
 // when there is none: a mode at z = 1 that the initial inputs drive (an
 // integrator, a free mass: it never comes to rest), no convergence, a step
 // from the rest found that changes a switching block's state (a

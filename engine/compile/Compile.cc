@@ -15,7 +15,9 @@ CompileOptions::Batching ParseBatching(const std::string& text) {
   throw std::invalid_argument("batch must be 'exact', 'fast' or 'off', not '" + text + "'");
 }
 
-CompileReport CompileForRun(Model& model, const CompileOptions& options) {
+Program Compile(Model&& source, const CompileOptions& options) {
+  Program program(std::move(source));
+  Model& model = program.model_;
   if (!options.probes.empty()) {
     try {
       AddProbes(model, options.probes);
@@ -36,14 +38,14 @@ CompileReport CompileForRun(Model& model, const CompileOptions& options) {
     p.unit = model.ProbeUnit(p);
     p.channel = model.ProbeTarget(p);
   }
-  CompileReport report;
-  report.fused = FuseLinearBlocks(model);
+  CompileReport& report = program.report_;
+  if (options.fuse) report.fused = FuseLinearBlocks(model);
   if (options.batching != CompileOptions::Batching::kOff) {
     LaneOptions lanes;
     lanes.fma = options.batching == CompileOptions::Batching::kFast;
     report.batches = BatchInstances(model, lanes);
   }
-  return report;
+  return program;
 }
 
 }  // namespace e2e

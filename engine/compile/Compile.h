@@ -1,13 +1,18 @@
-// What a model goes through between loading and running: the one call that
-// `run`, `check`, `sweep` and the Python module make, so that each runs the
-// same diagram the same way.
+// From a model to the program that runs it. A Model (engine/model/Model.h)
+// is the diagram as physics: flattened, wired, scheduled, and never changed
+// afterwards — the analyses read it. Compiling gives a Program: a model of
+// its own, changed for running only:
 //
-//   1. probes named on the command line (or in a call) join the diagram's
-//      (engine/model/Model.h, AddProbes);
+//   1. probes named by the front end (a command line's --probe, Python's
+//      probes=…) join the diagram's (Model::MatchProbes), and are named as
+//      drawn before anything moves them;
 //   2. linear chains and controllers are folded (engine/compile/Fuse.h);
 //   3. identical box instances become batches of lanes
 //      (engine/compile/Batch.h), unless batching is off.
 //
+// Every front end (`run`, `check`, `sweep`, `budget --simulate`, Python, the
+// tests' harness) compiles through Compile and runs the program with
+// engine/run/Run.h, so that each runs the same diagram the same way.
 // Continuous groups (engine/model/Continuous.h) are formed earlier, when the
 // model is built: they change the physics the model stands for, so the
 // analyses see them too; these passes change only how a run computes it.
@@ -25,6 +30,8 @@ struct CompileOptions {
   std::vector<std::string> probes;      // patterns to probe (Model::MatchProbes)
   std::string probe_setting = "probe";  // the setting messages name them by
   enum class Batching { kExact, kFast, kOff } batching = Batching::kExact;
+  // Off only where one block is to be seen as built (the tests' harness).
+  bool fuse = true;
 };
 
 struct CompileReport {
@@ -35,8 +42,31 @@ struct CompileReport {
 // Reads "exact", "fast" or "off"; throws std::invalid_argument otherwise.
 CompileOptions::Batching ParseBatching(const std::string& text);
 
-// Prepares `model` for a run as described above. Throws DiagramError for a
+// What runs: the compiled model, its probes in the order sinks receive
+// them, and what compiling did. Nothing changes it once made; simulators
+// (engine/run/Simulator.h) of one program may run at once, each in its own
+// thread.
+class Program {
+ public:
+  const Model& model() const { return model_; }
+  const std::vector<Probe>& probes() const { return model_.probes; }
+  const CompileReport& report() const { return report_; }
+  double rate() const { return model_.rate; }
+  long steps() const { return model_.steps; }
+
+ private:
+  friend Program Compile(Model&& model, const CompileOptions& options);
+  Program(Model&& model) : model_(std::move(model)) {}
+  Model model_;
+  CompileReport report_;
+};
+
+// Compiles as described above: `model` is taken (a front end that keeps
+// its model for analyses passes model.Copy()). Throws DiagramError for a
 // probe pattern that names nothing.
-CompileReport CompileForRun(Model& model, const CompileOptions& options);
+Program Compile(Model&& model, const CompileOptions& options);
+inline Program Compile(const Model& model, const CompileOptions& options) {
+  return Compile(model.Copy(), options);
+}
 
 }  // namespace e2e

@@ -7,6 +7,23 @@ namespace e2e {
 
 const double kOpenInput = 0.0;
 
+std::unique_ptr<const Block> Block::Clone() const {
+  // Allocated as `new T` would be, so that deleting the copy (T's own
+  // deleting destructor) gives the memory back the way it was taken.
+  const bool aligned = Align() > __STDCPP_DEFAULT_NEW_ALIGNMENT__;
+  void* memory =
+      aligned ? ::operator new(Size(), std::align_val_t(Align())) : ::operator new(Size());
+  try {
+    return std::unique_ptr<const Block>(CopyInto(memory));
+  } catch (...) {
+    if (aligned)
+      ::operator delete(memory, std::align_val_t(Align()));
+    else
+      ::operator delete(memory);
+    throw;
+  }
+}
+
 Signature& Signature::In(std::string name, std::string unit) {
   inputs.push_back({std::move(name), std::move(unit), {}});
   return *this;

@@ -223,6 +223,8 @@ class Block {
   virtual Block* CopyInto(void* memory) const = 0;
   virtual std::size_t Size() const = 0;
   virtual std::size_t Align() const = 0;
+  // A copy of the block on its own (a model copied to be compiled, Model::Copy).
+  std::unique_ptr<const Block> Clone() const;
 
  protected:
   explicit Block(Signature signature);

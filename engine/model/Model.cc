@@ -754,6 +754,15 @@ class Flattener {
 
 }  // namespace
 
+FlatBlock::FlatBlock(const FlatBlock& other)
+    : path(other.path),
+      type(other.type),
+      block(other.block ? other.block->Clone() : nullptr),
+      where(other.where),
+      period(other.period),
+      drivers(other.drivers),
+      driver_where(other.driver_where) {}
+
 int Model::FindBlock(const std::string& path) const {
   for (size_t i = 0; i < blocks.size(); ++i)
     if (blocks[i].path == path) return static_cast<int>(i);

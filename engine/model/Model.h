@@ -33,6 +33,13 @@ struct FlatBlock {
   long period = 1;
   std::vector<SignalRef> drivers;            // one per input
   std::vector<SourceLocation> driver_where;  // the connect that drives each input
+
+  FlatBlock() = default;
+  FlatBlock(FlatBlock&&) = default;
+  FlatBlock& operator=(FlatBlock&&) = default;
+  // A copy has its own copy of the block (Block::Clone).
+  FlatBlock(const FlatBlock& other);
+  FlatBlock& operator=(const FlatBlock&) = delete;
 };
 
 // What a probe records: an output port (a primitive's, or a box port's
@@ -115,6 +122,13 @@ class Model {
   // Every box instance's path and its box type ("sus" → "SuspensionSOS").
   std::map<std::string, std::string> box_types;
 
+  Model() = default;
+  Model(Model&&) = default;
+  Model& operator=(Model&&) = default;
+  // A deep copy (each block cloned; the events' models, which are only
+  // read, shared): what compiling a model that stays as it was starts from.
+  Model Copy() const { return Model(*this); }
+
   int FindBlock(const std::string& path) const;
   // "a.b.port" -> the output port; nullopt if there is none of that name.
   std::optional<SignalRef> FindOutput(const std::string& dotted) const;
@@ -142,6 +156,9 @@ class Model {
   // nothing drives, a wildcard that matches nothing).
   std::vector<Probe> MatchProbes(const std::string& pattern, const std::string& prefix = "",
                                  const std::string& name = "") const;
+
+ private:
+  Model(const Model&) = default;  // Copy(): never by accident
 };
 
 // An input port by name (a primitive's, or a box instance's, which may feed

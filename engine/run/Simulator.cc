@@ -8,7 +8,6 @@
 
 #include "engine/compile/Batch.h"
 #include "engine/core/Error.h"
-#include "engine/run/Probes.h"
 
 #if defined(__SSE2__)
 #include <xmmintrin.h>
@@ -149,53 +148,5 @@ FlushSubnormals::~FlushSubnormals() { asm volatile("msr fpcr, %0" : : "r"(saved_
 FlushSubnormals::FlushSubnormals() = default;
 FlushSubnormals::~FlushSubnormals() = default;
 #endif
-
-void RunModel(const Model& model, Simulator& sim, const std::function<void(long)>& record,
-              const std::function<void(long)>& progress, ProbeValues* values,
-              std::optional<std::uint64_t> seed, const RunState* start) {
-  const FlushSubnormals flush;
-  if (seed)
-    sim.Reset(*seed);
-  else
-    sim.Reset();
-  if (start) sim.Restore(*start);
-  // The probed values are checked every step, before they are recorded;
-  // everything else every 256 steps, from a saved state. When a check fails,
-  // the run goes back to that state and steps one at a time to name the
-  // first signal that went wrong, and the step.
-  std::vector<const double*> probed;
-  for (const Probe& p : model.probes)
-    probed.push_back(p.is_state() ? sim.State(p.signal.block) + p.state : sim.Signal(p.signal));
-  if (values) values->Begin();
-  RunState checkpoint;
-  sim.Save(&checkpoint);
-  size_t next_event = 0;
-  auto fail = [&]() {
-    sim.Restore(checkpoint);
-    while (sim.step() < model.steps) {
-      sim.Step();
-      sim.CheckFinite();
-    }
-    throw RunError("a value became non-finite, but stepping again did not reproduce it");
-  };
-  for (long k = 0; k < model.steps; ++k) {
-    if (next_event < model.events.size() && model.events[next_event].step == k) {
-      while (next_event < model.events.size() && model.events[next_event].step == k)
-        sim.Apply(*model.events[next_event++].model);
-      sim.Save(&checkpoint);  // a failure is looked for with these blocks
-    }
-    sim.Step();
-    for (const double* v : probed)
-      if (!std::isfinite(*v)) fail();
-    if (values) values->Next();
-    if (record) record(k);
-    if ((k & 255) == 255) {
-      if (!sim.AllFinite()) fail();
-      sim.Save(&checkpoint);
-      if (progress) progress(k + 1);
-    }
-  }
-  if (!sim.AllFinite()) fail();
-}
 
 }  // namespace e2e

@@ -14,6 +14,7 @@
 // ComputeOutputs() then Advance() do the two halves; Step() interleaves
 // them (engine/compile/Plan.h) with the same result to the bit.
 //
+// Runs go through engine/run/Run.h, which records the probes into sinks.
 // A Simulator compiles its own Plan from the model and owns the Context the
 // plan is bound to: the model is only read, so several simulators of one
 // model may run at once, each in its own thread.
@@ -26,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/compile/Compile.h"
 #include "engine/compile/Plan.h"
 #include "engine/core/Context.h"
 #include "engine/model/Model.h"
@@ -39,6 +41,10 @@ class Simulator {
   // lanes among that many threads, this one included; the results are
   // those of one thread to the bit.
   Simulator(const Model& model, int threads);
+  // A simulator of a compiled program (engine/compile/Compile.h), for the
+  // run call (engine/run/Run.h).
+  explicit Simulator(const Program& program, int threads = 1)
+      : Simulator(program.model(), threads) {}
   ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
@@ -109,18 +115,5 @@ class FlushSubnormals {
  private:
   std::uint64_t saved_ = 0;
 };
-
-// Runs the whole model with Step() (subnormals flushed, see above), calling
-// `record(k)` after every step (the signals are those of step k), and
-// `progress(k)` every 256 steps. A NaN or infinity anywhere stops the run
-// with a RunError that names the first signal that had one and its step;
-// `record` never sees a probed value that is not finite.
-// With `values`, they are brought to each step before `record` (Probes.h).
-// The run starts from Reset(), or Reset(*seed) when given; then from
-// `start` when given (a state Save() gave: the diagram at rest, Rest.h).
-class ProbeValues;
-void RunModel(const Model& model, Simulator& sim, const std::function<void(long)>& record,
-              const std::function<void(long)>& progress = nullptr, ProbeValues* values = nullptr,
-              std::optional<std::uint64_t> seed = {}, const RunState* start = nullptr);
 
 }  // namespace e2e

@@ -18,8 +18,9 @@
 #include "engine/core/Machine.h"
 #include "engine/io/Csv.h"
 #include "engine/io/Json.h"
-#include "engine/run/Probes.h"
+#include "engine/run/Run.h"
 #include "engine/run/Simulator.h"
+#include "engine/run/Sinks.h"
 
 namespace e2e {
 
@@ -182,19 +183,20 @@ SweepRunner::SweepRunner(const SweepDefinition& definition, const Catalogue& pri
   // The results' shape is the first setting's that builds; a setting that
   // does not is left to fail as its members. When none builds, the first
   // one's error is the sweep's.
-  std::shared_ptr<const Model> first;
+  std::shared_ptr<const Program> program;
   std::optional<DiagramError> first_error;
   for (first_ = 0; first_ < definition_.settings(); ++first_) {
     try {
-      first = Build(first_);
+      program = Build(first_);
       break;
     } catch (const DiagramError& e) {
       if (!first_error) first_error = e;
       if (models_.size() < 16) models_[first_].failure = e.what();
     }
   }
-  if (!first) throw *first_error;
-  models_[first_].model = first;
+  if (!program) throw *first_error;
+  models_[first_].program = program;
+  const Model* first = &program->model();
   for (const Probe& p : first->probes) {
     probes_.push_back({p.name, first->ProbeTarget(p), first->ProbeUnit(p), p.every / first->rate,
                        p.every, first->rate});
@@ -271,15 +273,15 @@ std::string ShapeDifference(const Model& first, const Model& m) {
 // counts) is refused, naming it; a setting that cannot be built is left to
 // fail as its members (a failed member, as before).
 void SweepRunner::CheckShapes() {
-  const Model& first = *models_[first_].model;
+  const Model& first = models_[first_].program->model();
   for (long setting = first_ + 1; setting < definition_.settings(); ++setting) {
-    std::shared_ptr<const Model> m;
+    std::shared_ptr<const Program> m;
     try {
       m = Build(setting);
     } catch (const DiagramError&) {
       continue;
     }
-    const std::string difference = ShapeDifference(first, *m);
+    const std::string difference = ShapeDifference(first, m->model());
     if (!difference.empty()) {
       const auto values = definition_.Setting(setting);
       std::string set;
@@ -290,39 +292,37 @@ void SweepRunner::CheckShapes() {
                              "; the members of a sweep share the first's rate, duration and "
                              "probes (docs/sweeps.md)");
     }
-    if (models_.size() < 16) models_[setting].model = std::move(m);
+    if (models_.size() < 16) models_[setting].program = std::move(m);
   }
 }
 
-std::shared_ptr<const Model> SweepRunner::Build(long setting) const {
+std::shared_ptr<const Program> SweepRunner::Build(long setting) const {
   ModelOptions options;
   const auto values = definition_.Setting(setting);
   for (size_t i = 0; i < definition_.axes.size(); ++i)
     options.sets[definition_.axes[i].name] = values[i];
   options.duration = definition_.duration;
   options.rate = definition_.rate;
-  auto model =
-      std::make_shared<Model>(BuildModel(diagram_, definition_.diagram, primitives_, options));
   // As `run` does it (exact batches: the numbers of `run` bit for bit).
   CompileOptions compile;
   compile.probes = definition_.probes;
-  CompileForRun(*model, compile);
-  return model;
+  return std::make_shared<const Program>(
+      Compile(BuildModel(diagram_, definition_.diagram, primitives_, options), compile));
 }
 
-std::shared_ptr<const Model> SweepRunner::ModelOf(long setting, std::string* failure) {
+std::shared_ptr<const Program> SweepRunner::ProgramOf(long setting, std::string* failure) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = models_.find(setting);
     if (it != models_.end()) {
       *failure = it->second.failure;
-      return it->second.model;
+      return it->second.program;
     }
   }
   // Built outside the lock (several settings at once); the first to finish keeps its own.
   Built built;
   try {
-    built.model = Build(setting);
+    built.program = Build(setting);
   } catch (const DiagramError& e) {
     built.failure = e.what();
   }
@@ -332,7 +332,7 @@ std::shared_ptr<const Model> SweepRunner::ModelOf(long setting, std::string* fai
   auto [it, fresh] = models_.emplace(setting, std::move(built));
   (void)fresh;
   *failure = it->second.failure;
-  return it->second.model;
+  return it->second.program;
 }
 
 MemberResult SweepRunner::Run(long member, Worker& worker) {
@@ -344,69 +344,55 @@ MemberResult SweepRunner::Run(long member, Worker& worker) {
   const long setting = definition_.SettingOf(member);
   if (worker.setting != setting) {
     worker.sim.reset();
-    worker.model = ModelOf(setting, &r.message);
+    worker.program = ProgramOf(setting, &r.message);
     worker.setting = setting;
-    if (worker.model) worker.sim = std::make_unique<Simulator>(*worker.model);
+    if (worker.program) worker.sim = std::make_unique<Simulator>(*worker.program);
   }
-  if (!worker.model) {
-    if (r.message.empty()) ModelOf(setting, &r.message);
+  if (!worker.program) {
+    if (r.message.empty()) ProgramOf(setting, &r.message);
     return r;
   }
-  const Model& m = *worker.model;
-  Simulator& sim = *worker.sim;
-  const size_t n = m.probes.size();
-  // Series are kept for kNone and kAsd; rms and min/max are accumulated as
-  // the run goes (in the same order, so to the same bits), in constant memory.
-  const bool keep = definition_.reduce == Reduce::kNone || definition_.reduce == Reduce::kAsd;
-  std::vector<std::vector<double>> series(n);
-  std::vector<double> squares(n, 0.0), lo(n, INFINITY), hi(n, -INFINITY);
-  std::vector<long> count(n, 0);
-  if (keep)
-    for (size_t i = 0; i < n; ++i) series[i].reserve(m.steps / m.probes[i].every + 1);
-  struct Interruption {};
+  const Program& program = *worker.program;
+  const size_t n = program.probes().size();
+  // Series are kept for kNone and kAsd (none: unless a member file takes
+  // them); rms and min/max are accumulated as the run goes, in constant memory.
   try {
-    ProbeValues values(m, sim);
-    std::vector<long> every, next(n, 0);
-    for (const Probe& p : m.probes) every.push_back(p.every);
-    RunModel(
-        m, sim,
-        [&](long k) {
-          for (size_t i = 0; i < n; ++i) {
-            // Probe i records the steps k % every == 0: the next one is
-            // known, so a step is one comparison, not a division (steps
-            // come one after another; a step past `next` is tested).
-            if (k != next[i] && (k < next[i] || k % every[i] != 0)) continue;
-            next[i] = k + every[i];
-            const double v = values[i];
-            if (keep) {
-              series[i].push_back(v);
-            } else {
-              squares[i] += v * v;
-              if (v < lo[i] || count[i] == 0) lo[i] = v;     // the first least,
-              if (!(v < hi[i]) || count[i] == 0) hi[i] = v;  // the last greatest
-              ++count[i];
-            }
-          }
-          if ((k & 4095) == 4095 && worker.stop && worker.stop()) throw Interruption{};
-        },
-        nullptr, &values, definition_.SeedOf(member));
+    std::unique_ptr<Sink> file = member_file_ ? member_file_(member, program) : nullptr;
+    const bool keep =
+        (definition_.reduce == Reduce::kNone && !file) || definition_.reduce == Reduce::kAsd;
+    std::optional<MemorySink> memory;
+    std::optional<StatsSink> stats;
+    std::vector<Sink*> sinks;
+    if (file) sinks.push_back(file.get());
+    if (keep) sinks.push_back(&memory.emplace(program));
+    if (definition_.reduce == Reduce::kRms || definition_.reduce == Reduce::kMinMax)
+      sinks.push_back(&stats.emplace(program));
+    RunControl control;
+    control.seed = definition_.SeedOf(member);
+    control.stop = worker.stop;
+    if (e2e::Run(program, *worker.sim, sinks, control).stopped) {
+      r.interrupted = true;
+      r.message = "interrupted";
+      return r;
+    }
+    if (file) file->Finish("complete");
     switch (definition_.reduce) {
       case Reduce::kNone:
-        r.data = std::move(series);
+        if (memory) r.data = std::move(memory->series());
         break;
       case Reduce::kAsd:
         for (size_t i = 0; i < n; ++i) {
-          Spectrum s = WelchAsd(series[i], m.rate / every[i], definition_.welch);
+          Spectrum s = WelchAsd(memory->series()[i], program.rate() / program.probes()[i].every,
+                                definition_.welch);
           r.data.push_back(std::move(s.asd));
           r.frequencies.push_back(std::move(s.f));
         }
         break;
       case Reduce::kRms:
-        for (size_t i = 0; i < n; ++i)
-          r.data.push_back({std::sqrt(squares[i] / static_cast<double>(count[i]))});
+        for (size_t i = 0; i < n; ++i) r.data.push_back({stats->rms(i)});
         break;
       case Reduce::kMinMax:
-        for (size_t i = 0; i < n; ++i) r.data.push_back({lo[i], hi[i]});
+        for (size_t i = 0; i < n; ++i) r.data.push_back({stats->min(i), stats->max(i)});
         break;
     }
     r.ok = true;
@@ -414,9 +400,6 @@ MemberResult SweepRunner::Run(long member, Worker& worker) {
     r.message = e.what();
   } catch (const std::exception& e) {  // an ASD of too few samples, …
     r.message = e.what();
-  } catch (const Interruption&) {
-    r.interrupted = true;
-    r.message = "interrupted";
   }
   if (!r.ok) r.data.clear();
   if (r.ok && prepare_) prepare_(r);

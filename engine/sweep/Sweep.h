@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "engine/analysis/Spectrum.h"
+#include "engine/compile/Compile.h"
 #include "engine/core/Catalogue.h"
 #include "engine/diagram/Diagram.h"
 #include "engine/model/Model.h"
@@ -31,6 +32,7 @@
 namespace e2e {
 
 class Simulator;
+class Sink;
 
 // One swept parameter and its values, each text read as `--set` reads it.
 struct SweepAxis {
@@ -124,14 +126,14 @@ class SweepRunner {
    public:
     Worker();
     ~Worker();
-    // Polled every 4096 steps of a member's run: when it says true the run
+    // Polled every 4096 steps of a member's run (engine/run/Run.h): when it says true the run
     // stops and its result is `interrupted`.
     std::function<bool()> stop;
 
    private:
     friend class SweepRunner;
     long setting = -1;
-    std::shared_ptr<const Model> model;
+    std::shared_ptr<const Program> program;
     std::unique_ptr<Simulator> sim;
   };
   // Runs member m. Safe to call from several threads, each with its own
@@ -142,11 +144,18 @@ class SweepRunner {
   // before it is passed on: a results file compresses the series there, on
   // as many threads as the members run (set before any member runs).
   void Prepare(std::function<void(MemberResult&)> prepare) { prepare_ = std::move(prepare); }
+  // Each member's run also written by a sink of its own (a folder's
+  // member_<m>.csv or .npz), made by `file` in the thread that runs it and
+  // finished when the run completes (a member that fails or is stopped
+  // leaves none: the sink is destroyed unfinished). With --reduce none its
+  // series are then not kept in the result. Set before any member runs.
+  using MemberFile = std::function<std::unique_ptr<Sink>(long member, const Program&)>;
+  void WriteMembers(MemberFile file) { member_file_ = std::move(file); }
 
  private:
-  std::shared_ptr<const Model> Build(long setting) const;  // throws DiagramError
-  void CheckShapes();                                      // throws DiagramError
-  std::shared_ptr<const Model> ModelOf(long setting, std::string* failure);
+  std::shared_ptr<const Program> Build(long setting) const;  // throws DiagramError
+  void CheckShapes();                                        // throws DiagramError
+  std::shared_ptr<const Program> ProgramOf(long setting, std::string* failure);
   SweepDefinition definition_;
   long first_ = 0;  // the first setting that builds: the results' shape is its
   const Catalogue& primitives_;
@@ -154,11 +163,12 @@ class SweepRunner {
   std::vector<SweepProbe> probes_;
   std::mutex mutex_;
   struct Built {
-    std::shared_ptr<const Model> model;
+    std::shared_ptr<const Program> program;
     std::string failure;
   };
   std::map<long, Built> models_;
   std::function<void(MemberResult&)> prepare_;
+  MemberFile member_file_;
 };
 
 // The q-quantile (0 ≤ q ≤ 1) of `values` by linear interpolation between

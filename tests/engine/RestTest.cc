@@ -8,7 +8,9 @@
 
 #include "engine/analysis/Rest.h"
 #include "engine/io/ReadFile.h"
+#include "engine/run/Run.h"
 #include "engine/run/Simulator.h"
+#include "engine/run/Sinks.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -28,15 +30,15 @@ std::string Suspension(const std::string& more = "") {
 
 // The RMS of the mirror's motion relative to the ground over each 10 s.
 std::vector<double> WindowRms(Model& m, bool rest) {
-  Simulator sim(m);
+  const Program program = Compile(m, AsBuilt());
+  Simulator sim(program);
   std::optional<RunState> start;
   if (rest) start = RestState(m);
   std::vector<double> sum(20, 0.0);
-  const double* x = sim.Signal(m.probes[1].signal);
-  const double* g = sim.Signal(m.probes[0].signal);
-  RunModel(
-      m, sim, [&](long k) { sum[k / 10240] += std::pow(*x - *g, 2); }, nullptr, nullptr,
-      std::nullopt, start ? &*start : nullptr);
+  RowSink rms([&](const Row& r) { sum[r.k / 10240] += std::pow(r.values[1] - r.values[0], 2); });
+  RunControl control;
+  control.start = start ? &*start : nullptr;
+  Run(program, sim, {&rms}, control);
   for (double& s : sum) s = std::sqrt(s / 10240);
   return sum;
 }
@@ -158,22 +160,23 @@ TEST(Rest, TheLockedArmStartsWithItsMirrorsAtRest) {
   // And the run from there stays locked for its second, the servo holding
   // the light's push: the length within 1e-10 m, the transmitted power near
   // its peak.
+  const Program program = Compile(m, AsBuilt());
   const auto probe = [&](const std::string& name) {
-    for (const Probe& p : m.probes)
-      if (p.name == name) return sim.Signal(p.signal);
+    for (size_t i = 0; i < program.probes().size(); ++i)
+      if (program.probes()[i].name == name) return i;
     ADD_FAILURE() << "no probe " << name;
-    return sim.Signal(m.probes[0].signal);
+    return size_t{0};
   };
-  const double* length = probe("length");
-  const double* power = probe("P_trans");
+  const size_t length = probe("length"), power = probe("P_trans");
   double worst_length = 0, least_power = HUGE_VAL;
-  RunModel(
-      m, sim,
-      [&](long) {
-        worst_length = std::max(worst_length, std::fabs(*length));
-        least_power = std::min(least_power, *power);
-      },
-      nullptr, nullptr, std::nullopt, &rest);
+  RowSink extremes([&](const Row& r) {
+    worst_length = std::max(worst_length, std::fabs(r.values[length]));
+    least_power = std::min(least_power, r.values[power]);
+  });
+  Simulator locked(program);
+  RunControl control;
+  control.start = &rest;
+  e2e::Run(program, locked, {&extremes}, control);
   EXPECT_LT(worst_length, 1e-10);
   EXPECT_GT(least_power, 0.99 * 6.27e-4);
 }

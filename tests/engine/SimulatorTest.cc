@@ -5,7 +5,9 @@
 #include <thread>
 
 #include "engine/compile/Fuse.h"
+#include "engine/run/Run.h"
 #include "engine/run/Simulator.h"
+#include "engine/run/Sinks.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -163,22 +165,24 @@ const char* kNoisySuspension = R"(<diagram name="n" rate="2048" duration="2">
     <probe name="x" signal="sus.x"/><probe name="pitch" signal="sus.pitch"/>
   </diagram>)";
 
-std::vector<double> RunAlone(const Model& m) {
-  Simulator sim(m);
+std::vector<double> RunAlone(const Program& program) {
+  Simulator sim(program);
   std::vector<double> out;
-  const double* x = sim.Signal(m.probes[0].signal);
-  RunModel(m, sim, [&](long) { out.push_back(*x); });
+  RowSink first([&](const Row& r) { out.push_back(r.values[0]); });
+  Run(program, sim, {&first});
   return out;
 }
+std::vector<double> RunAlone(const Model& m) { return RunAlone(Compile(m, AsBuilt())); }
 
 TEST(Simulator, TwoSimulatorsOfOneModelRunAtOnceInTwoThreads) {
   for (const bool fuse : {false, true}) {
     Model m = BuildXml(kNoisySuspension);
     if (fuse) FuseLinearBlocks(m);
-    const std::vector<double> alone = RunAlone(m);
+    const Program program = Compile(m, AsBuilt());
+    const std::vector<double> alone = RunAlone(program);
     std::vector<double> a, b;
-    std::thread ta([&] { a = RunAlone(m); });
-    std::thread tb([&] { b = RunAlone(m); });
+    std::thread ta([&] { a = RunAlone(program); });
+    std::thread tb([&] { b = RunAlone(program); });
     ta.join();
     tb.join();
     ASSERT_EQ(alone.size(), 4096u);

@@ -211,8 +211,8 @@ void BuildRunAnalyse(const std::string& xml, long steps, bool analyse) {
       if (lin.A.rows() <= 200) OscillatingModes(lin);
     });
   }
-  CompileForRun(m, {});
-  Simulator sim(m);
+  const Program program = Compile(std::move(m), {});
+  Simulator sim(program);
   const FlushSubnormals flush;
   for (long k = 0; k < steps; ++k) sim.Step();
   sim.CheckFinite();

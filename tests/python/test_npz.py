@@ -2,7 +2,9 @@
 and one array per probe (the CSV's column without its empty fields) —
 equal to the run's CSV bit for bit, as numpy.load reads it; also with
 probes of different intervals, and for a run stopped with --keep-partial.
-A sweep refuses the name rather than make a folder of it."""
+A sweep into a folder writes each member's run with the same sinks
+(`--format npz` or csv), each equal to `run --seed` of that member; a
+sweep refuses NAME.npz rather than make a folder of it."""
 
 import csv
 import os
@@ -93,5 +95,41 @@ def test_a_probe_named_t_and_a_sweep_are_refused(tmp_path):
     r = subprocess.run([EXE, "sweep", os.path.join(SOURCE, "examples", "seismic_sos.xml"),
                         "--set", "sus.g_x=1:2:2", "--reduce", "rms", "-o", tmp_path / "s.npz"],
                        capture_output=True, text=True)
-    assert r.returncode == 2 and "NumPy archives are written by run" in r.stderr, r.stderr
+    assert r.returncode == 2 and "-o FOLDER --format npz" in r.stderr, r.stderr
     assert not (tmp_path / "s.npz").exists()
+    for extra in (["--reduce", "rms", "-o", tmp_path / "f"], ["-o", tmp_path / "f.h5"],
+                  ["--format", "zip", "-o", tmp_path / "f"]):
+        r = subprocess.run([EXE, "sweep", os.path.join(SOURCE, "examples", "seismic_sos.xml"),
+                            "--set", "sus.g_x=1:2:2", "--format", "npz", *extra],
+                           capture_output=True, text=True)
+        assert r.returncode == 2 and "--format" in r.stderr, r.stderr
+        assert not (tmp_path / "f").exists() and not (tmp_path / "f.h5").exists()
+
+
+def test_a_sweeps_member_files_are_the_runs_own(tmp_path):
+    """Both formats of a sweep's members against `run` of each member's
+    setting and seed: the NumPy archive bit for bit, the CSV file byte for
+    byte; with probes of two intervals."""
+    d = tmp_path / "d.xml"
+    d.write_text('<diagram name="d" rate="256" duration="3"><param name="a" value="1"/>'
+                 '<block name="n" type="WhiteNoise"><param name="sigma" value="a"/></block>'
+                 '<block name="f" type="Filter"><param name="design" value="zpk([],[5],1,&quot;n&quot;)"/></block>'
+                 '<connect from="n.out" to="f.in"/>'
+                 '<probe name="n" signal="n.out" every="3"/><probe name="f" signal="f.out"/></diagram>')
+    for fmt in ("npz", "csv"):
+        out = tmp_path / fmt
+        run("sweep", d, "--set", "a=1,2", "--seeds", "2", "--seed", "5", "--format", fmt,
+            "-o", out, "--quiet", "-j", "2")
+        for m, (a, seed) in enumerate([(1, 5), (1, 6), (2, 5), (2, 6)]):
+            alone = tmp_path / f"alone{m}.{fmt}"
+            run("run", d, "--set", f"a={a}", "--seed", seed, "-o", alone, "--quiet")
+            member = out / f"member_{m:06d}.{fmt}"
+            if fmt == "csv":
+                assert member.read_bytes() == alone.read_bytes(), m
+            else:
+                x, y = np.load(member), np.load(alone)
+                assert list(x.files) == ["t", "n", "f"] == list(y.files)
+                for k in x.files:
+                    assert np.array_equal(x[k], y[k]), (m, k)
+                assert len(x["n"]) == 256 and len(x["f"]) == 768
+        assert (out / "members.csv").exists()

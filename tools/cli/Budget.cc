@@ -8,7 +8,10 @@
 
 #include "engine/analysis/Measure.h"
 #include "engine/analysis/Spectrum.h"
+#include "engine/compile/Compile.h"
+#include "engine/run/Run.h"
 #include "engine/run/Simulator.h"
+#include "engine/run/Sinks.h"
 #include "tools/cli/Common.h"
 
 namespace e2e {
@@ -35,15 +38,22 @@ int BudgetCommand(const BudgetArgs& a) {
   }
   std::vector<double> f, simulated;
   if (a.simulate) {
-    // The run, its signal at every step, and Welch's estimate of it.
-    std::vector<double> y;
-    y.reserve(static_cast<size_t>(m.steps));
-    Simulator sim(m);
-    const double* v = sim.Signal(out);
-    const std::optional<RunState> rest = StartState(a.start, m);
-    RunModel(
-        m, sim, [&](long) { y.push_back(*v); }, nullptr, nullptr, std::nullopt,
-        rest ? &*rest : nullptr);
+    // The run, its signal at every step (the one probe), and Welch's
+    // estimate of it; compiled as `run` compiles (--start rest: no batches).
+    Model running = m.Copy();
+    running.probes.clear();
+    CompileOptions compile;
+    compile.probes = {a.out};
+    compile.probe_setting = "out";
+    if (a.start == "rest") compile.batching = CompileOptions::Batching::kOff;
+    const Program program = Compile(std::move(running), compile);
+    Simulator sim(program);
+    MemorySink memory(program);
+    const std::optional<RunState> rest = StartState(a.start, program.model());
+    RunControl control;
+    control.start = rest ? &*rest : nullptr;
+    Run(program, sim, {&memory}, control);
+    const std::vector<double>& y = memory.series()[0];
     WelchOptions w;
     w.segment = static_cast<size_t>(a.segment);
     Spectrum s;

@@ -12,9 +12,7 @@ int CheckCommand(const std::string& diagram, const std::vector<std::string>& set
   ModelOptions options;
   options.sets = ParseSets(sets);
   options.need_duration = false;
-  // Read once (the diagram may come from standard input), built twice.
-  const Diagram text = LoadDiagram(diagram);
-  Model m = BuildModel(text, diagram, StandardPrimitives(), options);
+  const Model m = LoadWithStandardPrimitives(diagram, options);
   fmt::print("{}: {} blocks, rate {} Hz, duration {} s ({} steps)\n", m.name, m.blocks.size(),
              m.rate, m.duration, m.steps);
   fmt::print("execution order:\n");
@@ -45,8 +43,8 @@ int CheckCommand(const std::string& diagram, const std::vector<std::string>& set
   // What `run` makes of it: the box instances it steps together as lanes
   // (engine/compile/Batch.h), and the boxes of several instances that stay
   // one by one, with the reason.
-  Model running = BuildModel(text, diagram, StandardPrimitives(), options);
-  const BatchReport batches = CompileForRun(running, {}).batches;
+  const Program program = Compile(m, {});
+  const BatchReport& batches = program.report().batches;
   if (!batches.batched.empty() || !batches.scalar.empty()) {
     fmt::print("run batches:\n");
     for (const auto& g : batches.batched)

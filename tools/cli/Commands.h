@@ -117,7 +117,8 @@ struct SweepArgs {
   std::optional<double> duration, rate;
   long segment = 0;  // --reduce asd: samples per Welch segment
   bool resume = false, quiet = false;
-  std::string compression;  // HDF5: gzip (default), lz4, blosc, none
+  std::string compression;     // HDF5: gzip (default), lz4, blosc, none
+  std::string format = "csv";  // a folder's member files: csv or npz
 };
 int SweepCommand(const SweepArgs& args);
 int MergeCommand(const std::vector<std::string>& parts, const std::string& output);

@@ -18,6 +18,7 @@
 #include "engine/io/Csv.h"
 #include "engine/io/Hdf5.h"
 #include "engine/io/Npz.h"
+#include "engine/run/Sinks.h"
 #include "engine/sweep/SweepFile.h"
 #include "primitives/Registry.h"
 #include "tools/cli/Common.h"
@@ -29,8 +30,8 @@ namespace e2e {
 namespace {
 
 // A folder of CSV files: members.csv, and by --reduce member_<m>.csv
-// (t and the probes), asd_<probe>.csv (f, then median, p05 and p95 of each
-// setting), rms.csv or minmax.csv (a row per member).
+// (t and the probes, or member_<m>.npz; written by WriteMemberFiles), asd_<probe>.csv (f, then
+// median, p05 and p95 of each setting), rms.csv or minmax.csv (a row per member).
 class CsvFolder {
  public:
   CsvFolder(const std::string& dir, const SweepDefinition& d, const std::vector<SweepProbe>& probes)
@@ -44,46 +45,16 @@ class CsvFolder {
     for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
       const std::string name = e.path().filename().string();
       const bool csv = name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0;
+      const bool npz = name.size() > 4 && name.compare(name.size() - 4, 4, ".npz") == 0;
+      if (npz && name.rfind("member_", 0) == 0) std::filesystem::remove(e.path(), ec);
       if (csv && (name == "members.csv" || name == "rms.csv" || name == "minmax.csv" ||
                   name.rfind("member_", 0) == 0 || name.rfind("asd_", 0) == 0))
         std::filesystem::remove(e.path(), ec);
     }
   }
-  void Write(MemberResult&& r) {
-    if (d_.reduce == Reduce::kNone && r.ok) {
-      // Rows on the steps where some probe has a sample: multiples of the
-      // greatest common divisor of the probes' intervals.
-      long grid = 0;
-      for (const auto& p : probes_) grid = std::gcd(grid, p.every);
-      std::string text = "t";
-      for (const auto& p : probes_) text += "," + p.name;
-      text += "\n";
-      long steps = 0;
-      for (size_t i = 0; i < probes_.size(); ++i)
-        steps = std::max(steps, static_cast<long>(r.data[i].size()) * probes_[i].every);
-      auto sample = [&](size_t i, long step) {
-        const long every = probes_[i].every;
-        return step % every == 0 && step / every < static_cast<long>(r.data[i].size());
-      };
-      for (long step = 0; step < steps; step += grid) {
-        // A long member's file takes seconds to format: a stop leaves it
-        // unwritten (the member is then "not run").
-        if (((step / grid) & 0xFFFF) == 0xFFFF && StopSignal()) return;
-        bool any = false;
-        for (size_t i = 0; i < probes_.size(); ++i) any |= sample(i, step);
-        if (!any) continue;
-        AppendNumber(text, static_cast<double>(step) / probes_[0].rate);  // as `run` writes t
-        for (size_t i = 0; i < probes_.size(); ++i) {
-          text += ',';
-          if (sample(i, step)) AppendNumber(text, r.data[i][step / probes_[i].every]);
-        }
-        text += '\n';
-      }
-      Save(fmt::format("member_{:06d}.csv", r.member), text);
-      r.data.clear();
-    }
-    results_[r.member] = std::move(r);
-  }
+  // Each member's run file is written as it runs (WriteMemberFiles); here
+  // its row of members.csv and what the reductions keep.
+  void Write(MemberResult&& r) { results_[r.member] = std::move(r); }
   void Finish() {
     std::string t = "member,setting,seed";
     for (const auto& a : d_.axes) t += "," + a.name;
@@ -165,6 +136,39 @@ class CsvFolder {
 
 }  // namespace
 
+// A member's own file: the sink `run` uses for it (engine/run/Sinks.h),
+// written to a temporary file and put under its name when the member's
+// run completes; a member that fails or is stopped leaves none.
+class MemberFile final : public Sink {
+ public:
+  MemberFile(const Program& program, const std::string& path, bool npz)
+      : out_(path, npz ? OutputTarget::Kind::kFile : OutputTarget::Kind::kStream) {
+    if (npz)
+      sink_ = std::make_unique<NpzSink>(program, out_.temp_path());
+    else
+      sink_ = std::make_unique<CsvSink>(program, [this](const std::string& t) { out_.Write(t); });
+  }
+  void Write(const Row& row) override { sink_->Write(row); }
+  void Finish(const std::string& status) override {
+    sink_->Finish(status);
+    out_.Commit();
+  }
+
+ private:
+  OutputTarget out_;
+  std::unique_ptr<Sink> sink_;
+};
+
+void WriteMemberFiles(SweepRunner& runner, const SweepArgs& args) {
+  if (HasHdf5Extension(args.output) || runner.definition().reduce != Reduce::kNone) return;
+  const bool npz = args.format == "npz";
+  const std::string dir = args.output;
+  runner.WriteMembers([dir, npz](long member, const Program& program) -> std::unique_ptr<Sink> {
+    return std::make_unique<MemberFile>(
+        program, fmt::format("{}/member_{:06d}.{}", dir, member, npz ? "npz" : "csv"), npz);
+  });
+}
+
 SweepDefinition DefinitionOf(const SweepArgs& args) {
   SweepDefinition d;
   d.diagram = args.diagram;
@@ -204,9 +208,15 @@ int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
   const bool hdf5 = HasHdf5Extension(args.output);
   if (HasNpzExtension(args.output))
     throw DiagramError({"-o", 0}, "'" + args.output +
-                                      "': a sweep writes RESULTS.h5 or a folder of CSV files; "
-                                      "NumPy archives are written by run (h5py reads the sweep's "
-                                      "file into NumPy)");
+                                      "': a sweep writes RESULTS.h5 or a folder; its members' "
+                                      "runs as NumPy archives are -o FOLDER --format npz");
+  if (args.format != "csv" && args.format != "npz")
+    throw DiagramError(AtSetting("format"), "must be csv or npz, not '" + args.format + "'");
+  if (args.format == "npz" && (hdf5 || d.reduce != Reduce::kNone))
+    throw DiagramError(AtSetting("format"),
+                       hdf5 ? "npz is the format of a folder's member files: give -o FOLDER"
+                            : "npz is the format of each member's run (--reduce none); a "
+                              "reduction is written as CSV");
   if (args.resume && !hdf5) throw DiagramError(AtSetting("resume"), "--resume needs -o NAME.h5");
   const Compression compression = CompressionArg(args.compression, hdf5);
   auto [from, to] = args.members.empty() ? std::pair<long, long>{0, d.members()}
@@ -220,6 +230,7 @@ int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
     runner.Prepare([&f = *file](MemberResult& r) { f.Pack(r); });
   else
     folder.emplace(args.output, runner.definition(), runner.probes());
+  WriteMemberFiles(runner, args);
   std::vector<long> todo;
   for (long m = from; m < to; ++m)
     if (!file || file->status()[m] == 0) todo.push_back(m);
@@ -320,6 +331,8 @@ void AddSweepOptions(CLI::App* cmd, SweepArgs& sweep) {
   cmd->add_option("--rate", sweep.rate, "Hz (overrides the diagram's)");
   cmd->add_option("--probe", sweep.probes, "SIGNAL: also record it (wildcards * ** ?)");
   cmd->add_flag("--quiet", sweep.quiet, "no progress");
+  cmd->add_option("--format", sweep.format,
+                  "-o FOLDER: each member's run as member_<m>.csv (csv, the default) or .npz");
   cmd->add_option("--compression", sweep.compression,
                   "HDF5 members' series: gzip (the default), lz4, blosc (their readers need "
                   "HDF5's filter plugin) or none");

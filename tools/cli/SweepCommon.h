@@ -27,6 +27,12 @@ using SweepExecutor = std::function<void(SweepRunner& runner, const std::vector<
 // output, resuming, progress, the exit status.
 int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute);
 
+// A sweep into a folder (-o FOLDER): each member's run written by the sink
+// `run` uses, as FOLDER/member_<m>.csv or, with --format npz, .npz — by the
+// process and thread that run it (every rank of e2esim-mpi). Nothing for
+// an HDF5 file or a reduction.
+void WriteMemberFiles(SweepRunner& runner, const SweepArgs& args);
+
 // The definition the command line gives; throws DiagramError.
 SweepDefinition DefinitionOf(const SweepArgs& args);
 std::string MemberFailure(const MemberResult& r);

@@ -129,7 +129,7 @@ void Work(SweepRunner& runner) {
     }
     return told;
   };
-  // Looked at every 4096 steps of a member, on this thread.
+  // Looked at every 4096 steps of a member (engine/run/Run.h), on this thread.
   worker.stop = [&] { return StopSignal() != 0 || told || hear(); };
   std::vector<char> message;  // the first request carries no result
   for (;;) {
@@ -313,7 +313,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<SweepRunner> runner;
     try {
       runner = std::make_unique<SweepRunner>(DefinitionOf(args), StandardPrimitives());
-    } catch (const std::exception&) {  // rank 0 meets the same and reports it
+      WriteMemberFiles(*runner, args);  // a folder's member files, written where they run
+    } catch (const std::exception&) {   // rank 0 meets the same and reports it
     }
     int go = 0;
     MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD);

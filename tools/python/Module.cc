@@ -20,8 +20,9 @@
 #include "engine/core/Error.h"
 #include "engine/core/Machine.h"
 #include "engine/model/Scheduler.h"
-#include "engine/run/Probes.h"
+#include "engine/run/Run.h"
 #include "engine/run/Simulator.h"
+#include "engine/run/Sinks.h"
 #include "engine/sweep/Sweep.h"
 #include "primitives/Registry.h"
 
@@ -48,7 +49,6 @@ bool PythonSignalled() {
   py::gil_scoped_acquire gil;
   return PyErr_CheckSignals() != 0;
 }
-struct Signalled {};
 
 // How a diagram is loaded: kept so that a run with another duration or
 // other probes loads it again, exactly as the command line would.
@@ -288,53 +288,47 @@ class PyModel {
     if (only) m.probes.clear();
     compile.probes = probes;
     compile.probe_setting = "probes";
-    CompileForRun(m, compile);  // engine/compile/Compile.h, as `e2esim run`
-    Simulator sim(m, threads);
-    ProbeValues values(m, sim);
+    const Program program = Compile(std::move(m), compile);  // as `e2esim run`
+    const Model& pm = program.model();
     double samples = 0;  // what the arrays will hold, checked before a byte is taken
-    for (const Probe& p : m.probes)
-      samples += std::floor(static_cast<double>(m.steps) / p.every) + 1;
+    for (const Probe& p : pm.probes)
+      samples += std::floor(static_cast<double>(pm.steps) / p.every) + 1;
     if (samples * sizeof(double) > MachineMemoryBytes())
       throw DiagramError(
           {}, fmt::format("duration: {:g} s at {:g} Hz records {:.3g} samples of {} probes "
                           "({:.3g} GB), more than this machine's memory ({:.3g} GB); record "
                           "every N steps (a probe's every=\"N\") or write the run to a file "
                           "with `e2esim run -o FILE`",
-                          m.duration, m.rate, samples, m.probes.size(),
+                          pm.duration, pm.rate, samples, pm.probes.size(),
                           samples * sizeof(double) * 1e-9, MachineMemoryBytes() * 1e-9));
-    std::vector<std::vector<double>> data(m.probes.size());
-    for (size_t i = 0; i < m.probes.size(); ++i)
-      data[i].reserve(static_cast<size_t>(m.steps / m.probes[i].every + 1));
-    try {
+    Simulator sim(program, threads);
+    MemorySink memory(program);
+    RunControl control;
+    control.stop = PythonSignalled;
+    bool stopped = false;
+    {
       py::gil_scoped_release free;
-      RunModel(
-          m, sim,
-          [&](long k) {
-            for (size_t i = 0; i < data.size(); ++i)
-              if (k % m.probes[i].every == 0) data[i].push_back(values[i]);
-            if ((k & 0xFFFF) == 0xFFFF && PythonSignalled()) throw Signalled{};
-          },
-          nullptr, &values);
-    } catch (const Signalled&) {
-      throw py::error_already_set();  // KeyboardInterrupt, as Python raised it
+      stopped = e2e::Run(program, sim, {&memory}, control).stopped;
     }
+    if (stopped) throw py::error_already_set();  // KeyboardInterrupt, as Python raised it
+    const std::vector<std::vector<double>>& data = memory.series();
     py::dict out, series, units, channels, every;
-    for (size_t i = 0; i < m.probes.size(); ++i) {
-      const Probe& p = m.probes[i];
+    for (size_t i = 0; i < pm.probes.size(); ++i) {
+      const Probe& p = pm.probes[i];
       series[py::str(p.name)] = py::array_t<double>(data[i].size(), data[i].data());
-      units[py::str(p.name)] = UnitOf(m, p);
-      channels[py::str(p.name)] = m.ProbeTarget(p);
+      units[py::str(p.name)] = UnitOf(pm, p);
+      channels[py::str(p.name)] = pm.ProbeTarget(p);
       every[py::str(p.name)] = p.every;
     }
     out["series"] = series;
     out["units"] = units;
     out["channels"] = channels;
     out["every"] = every;
-    out["rate"] = m.rate;
-    out["steps"] = m.steps;
+    out["rate"] = pm.rate;
+    out["steps"] = pm.steps;
     out["names"] = [&] {
       py::list l;
-      for (const Probe& p : m.probes) l.append(p.name);
+      for (const Probe& p : pm.probes) l.append(p.name);
       return l;
     }();
     return out;

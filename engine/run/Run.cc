@@ -1,0 +1,110 @@
+#include "engine/run/Run.h"
+
+#include <cmath>
+
+#include "engine/core/Error.h"
+#include "engine/run/Probes.h"
+#include "engine/run/Simulator.h"
+
+namespace e2e {
+
+namespace {
+
+// Which probes record at each step, and their values gathered into one
+// row: probe i records at k when k is its next multiple of every_i (kept,
+// so that a step costs one comparison per probe, not a division).
+class Recording {
+ public:
+  Recording(const Program& program, ProbeValues& values) : values_(values) {
+    for (const Probe& p : program.probes()) every_.push_back(p.every);
+    next_.assign(every_.size(), 0);
+    row_values_.assign(every_.size(), 0.0);
+    records_.assign(every_.size(), 0);
+    row_.values = row_values_.data();
+    row_.records = records_.data();
+    dt_ = 1.0 / program.rate();
+  }
+  // The row of step k, or nullptr when no probe records at it.
+  const Row* At(long k) {
+    bool any = every_.empty(), all = true;
+    for (size_t i = 0; i < every_.size(); ++i) {
+      const bool now = k == next_[i];
+      if (now) {
+        next_[i] += every_[i];
+        row_values_[i] = values_[i];
+      }
+      records_[i] = now;
+      any |= now;
+      all &= now;
+    }
+    if (!any) return nullptr;
+    row_.k = k;
+    row_.t = static_cast<double>(k) * dt_;
+    row_.all = all;
+    return &row_;
+  }
+
+ private:
+  ProbeValues& values_;
+  std::vector<long> every_, next_;
+  std::vector<double> row_values_;
+  std::vector<unsigned char> records_;
+  Row row_;
+  double dt_ = 0;
+};
+
+}  // namespace
+
+RunOutcome Run(const Program& program, Simulator& sim, const std::vector<Sink*>& sinks,
+               const RunControl& control) {
+  const Model& model = program.model();
+  const FlushSubnormals flush;
+  if (control.seed)
+    sim.Reset(*control.seed);
+  else
+    sim.Reset();
+  if (control.start) sim.Restore(*control.start);
+  // The probed values are checked every step, before they are recorded;
+  // everything else every 256 steps, from a saved state. When a check fails,
+  // the run goes back to that state and steps one at a time to name the
+  // first signal that went wrong, and the step.
+  std::vector<const double*> probed;
+  for (const Probe& p : model.probes)
+    probed.push_back(p.is_state() ? sim.State(p.signal.block) + p.state : sim.Signal(p.signal));
+  ProbeValues values(model, sim);
+  Recording recording(program, values);
+  RunState checkpoint;
+  sim.Save(&checkpoint);
+  size_t next_event = 0;
+  auto fail = [&]() {
+    sim.Restore(checkpoint);
+    while (sim.step() < model.steps) {
+      sim.Step();
+      sim.CheckFinite();
+    }
+    throw RunError("a value became non-finite, but stepping again did not reproduce it");
+  };
+  for (long k = 0; k < model.steps; ++k) {
+    if ((k & 4095) == 0 && control.stop && control.stop()) return {true, k};
+    if (next_event < model.events.size() && model.events[next_event].step == k) {
+      while (next_event < model.events.size() && model.events[next_event].step == k)
+        sim.Apply(*model.events[next_event++].model);
+      sim.Save(&checkpoint);  // a failure is looked for with these blocks
+    }
+    sim.Step();
+    for (const double* v : probed)
+      if (!std::isfinite(*v)) fail();
+    values.Next();
+    if (const Row* row = recording.At(k))
+      for (Sink* s : sinks) s->Write(*row);
+    if ((k & 255) == 255) {
+      if (!sim.AllFinite()) fail();
+      sim.Save(&checkpoint);
+      if (control.progress) control.progress(k + 1);
+    }
+  }
+  if (!sim.AllFinite()) fail();
+  return {false, model.steps};
+}
+
+}  // namespace e2e
