@@ -25,6 +25,8 @@ class ProbeValues {
   void Next();
   size_t size() const { return now_.size(); }
   double operator[](size_t i) const { return *now_[i]; }
+  // Where each value is (for a row: engine/run/Sink.h); stable for the run.
+  const double* const* at() const { return now_.data(); }
   // What the simulator holds now for probe i (for states: x_{k+1}), for
   // checking values before they are recorded.
   const double* live(size_t i) const { return live_[i]; }

@@ -10,29 +10,33 @@ namespace e2e {
 
 namespace {
 
-// Which probes record at each step, and their values gathered into one
-// row: probe i records at k when k is its next multiple of every_i (kept,
-// so that a step costs one comparison per probe, not a division).
+// Which probes record at each step, and where their values are: probe i records at k when k is its
+// next multiple of every_i (kept, so that a step costs one comparison per probe, not a division).
 class Recording {
  public:
-  Recording(const Program& program, ProbeValues& values) : values_(values) {
+  explicit Recording(const Program& program, const ProbeValues& values) {
     for (const Probe& p : program.probes()) every_.push_back(p.every);
     next_.assign(every_.size(), 0);
-    row_values_.assign(every_.size(), 0.0);
     records_.assign(every_.size(), 0);
-    row_.values = row_values_.data();
+    row_.at = values.at();
     row_.records = records_.data();
     dt_ = 1.0 / program.rate();
+    every_step_ = !every_.empty();
+    for (long e : every_) every_step_ &= e == 1;
+    if (every_step_) records_.assign(every_.size(), 1);
+    row_.all = every_step_;
   }
   // The row of step k, or nullptr when no probe records at it.
   const Row* At(long k) {
+    if (every_step_) {  // the common case: every probe, every step
+      row_.k = k;
+      row_.t = static_cast<double>(k) * dt_;
+      return &row_;
+    }
     bool any = every_.empty(), all = true;
     for (size_t i = 0; i < every_.size(); ++i) {
       const bool now = k == next_[i];
-      if (now) {
-        next_[i] += every_[i];
-        row_values_[i] = values_[i];
-      }
+      if (now) next_[i] += every_[i];
       records_[i] = now;
       any |= now;
       all &= now;
@@ -45,12 +49,11 @@ class Recording {
   }
 
  private:
-  ProbeValues& values_;
   std::vector<long> every_, next_;
-  std::vector<double> row_values_;
   std::vector<unsigned char> records_;
   Row row_;
   double dt_ = 0;
+  bool every_step_ = false;
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 // (engine/run/Sinks.h), or whatever a front end adds as one class.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace e2e {
@@ -13,11 +14,13 @@ namespace e2e {
 struct Row {
   long k = 0;    // the step
   double t = 0;  // its time, k / rate
-  // Probe i's value at step k, in the program's order of probes (Program::
-  // probes()); meaningful only where records[i] is nonzero.
-  const double* values = nullptr;
+  // Probe i's value at step k is *at[i] (value(i)), in the program's order
+  // of probes (Program::probes()): read where the step wrote it, never
+  // copied; meaningful only where records[i] is nonzero.
+  const double* const* at = nullptr;
   const unsigned char* records = nullptr;
   bool all = false;  // every probe records at step k
+  double value(std::size_t i) const { return *at[i]; }
 };
 
 class Sink {

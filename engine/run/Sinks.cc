@@ -21,7 +21,7 @@ void CsvSink::Write(const Row& row) {
   AppendNumber(buffer_, row.t);
   for (size_t i = 0; i < columns_; ++i) {
     buffer_ += ',';
-    if (row.records[i]) AppendNumber(buffer_, row.values[i]);
+    if (row.records[i]) AppendNumber(buffer_, row.value(i));
   }
   buffer_ += '\n';
   if (buffer_.size() > (1 << 16)) Flush();
@@ -88,11 +88,11 @@ Hdf5Sink::Hdf5Sink(const Program& program, const std::string& path, bool single,
 void Hdf5Sink::Write(const Row& row) {
   if (every_step_) {
     double* out = writer_.Row();
-    for (size_t i = 0; i < columns_; ++i) out[i] = row.values[i];
+    for (size_t i = 0; i < columns_; ++i) out[i] = row.value(i);
     writer_.Commit();
   } else {
     for (size_t i = 0; i < columns_; ++i)
-      if (row.records[i]) writer_.Append(i, row.values[i]);
+      if (row.records[i]) writer_.Append(i, row.value(i));
   }
   if ((row.k & 65535) == 65535) {
     const auto now = std::chrono::steady_clock::now();
@@ -113,7 +113,7 @@ NpzSink::NpzSink(const Program& program, const std::string& path)
 
 void NpzSink::Write(const Row& row) {
   for (size_t i = 0; i < columns_; ++i)
-    if (row.records[i]) writer_.Append(i + 1, row.values[i]);
+    if (row.records[i]) writer_.Append(i + 1, row.value(i));
   writer_.Append(0, row.t);
 }
 
@@ -135,7 +135,7 @@ StatsSink::StatsSink(const Program& program) {
 void StatsSink::Write(const Row& row) {
   for (size_t i = 0; i < count_.size(); ++i) {
     if (!row.records[i]) continue;
-    const double v = row.values[i];
+    const double v = row.value(i);
     squares_[i] += v * v;
     if (v < lo_[i] || count_[i] == 0) lo_[i] = v;     // the first least,
     if (!(v < hi_[i]) || count_[i] == 0) hi_[i] = v;  // the last greatest

@@ -77,7 +77,7 @@ class MemorySink final : public Sink {
   explicit MemorySink(const Program& program);
   void Write(const Row& row) override {
     for (size_t i = 0; i < series_.size(); ++i)
-      if (row.records[i]) series_[i].push_back(row.values[i]);
+      if (row.records[i]) series_[i].push_back(row.value(i));
   }
   // Probe i's samples: steps 0, every_i, 2·every_i, …
   std::vector<std::vector<double>>& series() { return series_; }

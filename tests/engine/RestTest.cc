@@ -35,7 +35,7 @@ std::vector<double> WindowRms(Model& m, bool rest) {
   std::optional<RunState> start;
   if (rest) start = RestState(m);
   std::vector<double> sum(20, 0.0);
-  RowSink rms([&](const Row& r) { sum[r.k / 10240] += std::pow(r.values[1] - r.values[0], 2); });
+  RowSink rms([&](const Row& r) { sum[r.k / 10240] += std::pow(r.value(1) - r.value(0), 2); });
   RunControl control;
   control.start = start ? &*start : nullptr;
   Run(program, sim, {&rms}, control);
@@ -170,8 +170,8 @@ TEST(Rest, TheLockedArmStartsWithItsMirrorsAtRest) {
   const size_t length = probe("length"), power = probe("P_trans");
   double worst_length = 0, least_power = HUGE_VAL;
   RowSink extremes([&](const Row& r) {
-    worst_length = std::max(worst_length, std::fabs(r.values[length]));
-    least_power = std::min(least_power, r.values[power]);
+    worst_length = std::max(worst_length, std::fabs(r.value(length)));
+    least_power = std::min(least_power, r.value(power));
   });
   Simulator locked(program);
   RunControl control;

@@ -168,7 +168,7 @@ const char* kNoisySuspension = R"(<diagram name="n" rate="2048" duration="2">
 std::vector<double> RunAlone(const Program& program) {
   Simulator sim(program);
   std::vector<double> out;
-  RowSink first([&](const Row& r) { out.push_back(r.values[0]); });
+  RowSink first([&](const Row& r) { out.push_back(r.value(0)); });
   Run(program, sim, {&first});
   return out;
 }
