@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/io/Csv.h"
+#include "engine/model/Builder.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -18,10 +19,24 @@ const char* kGainAndIntegrator = R"(<diagram name="e" rate="1000" duration="0.03
   <probe name="y" signal="g.out"/><probe name="x" signal="i.out"/>
 </diagram>)";
 
+// The same diagram in C++ (engine/model/Builder.h).
+DiagramBuilder GainAndIntegrator() {
+  DiagramBuilder d("e");
+  d.Rate(1000).Duration(0.03).Param("gain", 1);
+  d.Add("c", "Constant").Set("value", 1);
+  d.Add("g", "Gain").Set("k", "gain");
+  d.Add("i", "Integrator");
+  d.Connect("c.out", "g.in").Connect("g.out", "i.in");
+  d.Event(0.0105, "gain=3").Event(0.02, "c.value=-1");
+  d.Probe("y", "g.out").Probe("x", "i.out");
+  return d;
+}
+
 // A change at T takes effect at the first step with t ≥ T (k = 11 for
 // 10.5 ms at 1 kHz; k = 20 for 20 ms exactly), and the states carry on.
 TEST(Events, TakeEffectAtTheFirstStepAtOrAfterTheirTime) {
-  Model m = BuildXml(kGainAndIntegrator);
+  const Model m = GainAndIntegrator().Build(StandardPrimitives());
+  EXPECT_EQ(RunProbes(BuildXml(kGainAndIntegrator)), RunProbes(m));  // the file's, to the bit
   ASSERT_EQ(m.events.size(), 2u);
   EXPECT_EQ(m.events[0].step, 11);
   EXPECT_EQ(m.events[1].step, 20);
