@@ -87,7 +87,11 @@ LoopMargins Margins(const Model& opened, const LoopPoint& p, double fmin, double
       const double fu = m0 == 0 ? f[i] : Bisect(log_mag, f[i], f[i + 1], m0);
       const std::complex<double> v = at(fu);
       const double phase = std::arg(v) * 180 / M_PI;
-      out.unity_gain.push_back({fu, std::fabs(std::remainder(180 + phase, 360.0)), phase});
+      // The lag (> 0) or lead (< 0) that would move this crossing onto −1,
+      // signed by what meeting −1 there does (Loop.h): as it is where |L|
+      // falls with frequency, the other way where it rises.
+      const double turn = std::remainder(180 + phase, 360.0);
+      out.unity_gain.push_back({fu, m1 < m0 ? turn : -turn, phase});
     }
     // Phase crossover: L crosses the negative real axis.
     const double i0 = l[i].imag(), i1 = l[i + 1].imag();
@@ -96,8 +100,12 @@ LoopMargins Margins(const Model& opened, const LoopPoint& p, double fmin, double
       const std::complex<double> v = at(fp);
       // Not where L passes through infinity (a pole on the unit circle).
       const double bound = 10 * std::max(std::abs(l[i]), std::abs(l[i + 1]));
+      // Signed as the phase margin: −20·log10|L| where the phase falls
+      // through −180° (Im L from negative to positive), the other way where
+      // it rises.
+      const double db = -20 * std::log10(std::abs(v));
       if (v.real() < 0 && std::abs(v) <= bound)
-        out.phase_crossover.push_back({fp, -20 * std::log10(std::abs(v)), 180});
+        out.phase_crossover.push_back({fp, i0 < i1 ? db : -db, 180});
     }
   }
   return out;

@@ -10,10 +10,24 @@
 // evaluated exactly through the linearized diagram (FrequencyResponse). With
 // it: the sensitivity S = 1/(1 + L), the complementary sensitivity
 // T = L/(1 + L) (the closed loop from a reference at the cut to y, sign
-// aside); at each unity-gain frequency |L| = 1 the phase margin
-// 180° + arg L, at each phase crossover (L real and negative) the gain margin
-// −20·log10|L| dB. Whether the closed loop is stable is the closed
-// diagram's eigenvalues' to say (Eigenvalues), not the margins'.
+// aside); at each unity-gain frequency |L| = 1 the phase margin, at each
+// phase crossover (L real and negative) the gain margin. Whether the closed
+// loop is stable is the closed diagram's eigenvalues' to say (Eigenvalues).
+//
+// Margins are signed. A margin is what it takes to move its crossing onto
+// −1: at a unity-gain frequency the phase lag (180° + arg L, wrapped into
+// (−180°, 180°]; a lead when negative), at a phase crossover the gain
+// (−20·log10|L| dB, a reduction when negative). Moving a crossing through
+// −1 changes the closed loop's count of unstable poles (Nyquist), by +2 or
+// −2 according to the way the curve crosses there: the margin is positive
+// when reaching −1 would add unstable poles — the loop is stable at that
+// crossing by that much — and negative when it would remove them — the
+// loop is unstable at that crossing. For the usual crossing, where |L|
+// falls with frequency (or the phase falls through −180°), this is the
+// familiar 180° + arg L (or −20·log10|L|); where |L| rises (a velocity
+// damper's lower unity-gain frequency, phase +90°) or the phase rises
+// through −180° (a conditionally stable loop's lower crossover), the sign
+// is turned: +90°, not −90°, for a damper that is stable there.
 #pragma once
 
 #include <complex>
@@ -48,8 +62,8 @@ std::vector<std::complex<double>> LoopGain(const FrequencyResponder& opened, con
 
 struct LoopCrossing {
   double f_hz;
-  // At a unity-gain frequency: the phase margin [deg], the distance of arg L
-  // from −180° (0 to 180); at a phase crossover: the gain margin [dB].
+  // At a unity-gain frequency: the phase margin [deg], in (−180°, 180°]; at
+  // a phase crossover: the gain margin [dB]; both signed as above.
   double margin;
   double phase_deg;  // arg L there, in (−180°, 180°]
 };

@@ -95,6 +95,55 @@ TEST(Loop, MarginsAreTheClosedFormsToOneInAMillion) {
   EXPECT_GT(pm2, 89);
 }
 
+// The damper's sign turned: velocity fed back positively, negative damping
+// (unstable). Each unity-gain frequency's margin is negative (the loop is
+// unstable there) by the distance of arg L from −180°: the lower one, where
+// |L| rises, as much as the upper one, where it falls.
+TEST(Loop, MarginsAreNegativeWhereTheLoopIsUnstableThere) {
+  std::string text = Damper();
+  const std::string neg = R"(<param name="k" value="-1"/>)";
+  text.replace(text.find(neg), neg.size(), R"(<param name="k" value="1"/>)");
+  Model m = BuildXml(text);
+  EXPECT_EQ(Stability(Eigenvalues(Linearize(m, {}, {}))), Eigenvalue::kUnstable);
+  const LoopPoint p = OpenLoopAt(m, "plant.in");
+  const LoopMargins got = Margins(m, p, 0.01, kRate / 2, 2000);
+  auto mag = [](double f) { return std::log(std::abs(ClosedForm(f))); };
+  const double u1 = Root(mag, 0.3, 0.99), u2 = Root(mag, 1.01, 3);
+  ASSERT_EQ(got.unity_gain.size(), 2u);
+  for (const auto& [u, c] : {std::pair{u1, got.unity_gain[0]}, std::pair{u2, got.unity_gain[1]}}) {
+    const double distance =
+        std::fabs(std::remainder(180 + std::arg(-ClosedForm(u)) * 180 / M_PI, 360));
+    EXPECT_NEAR(c.f_hz, u, 1e-6 * u);
+    EXPECT_NEAR(c.margin, -distance, 1e-6) << u;
+    EXPECT_LT(c.margin, -89) << u;
+  }
+  // The command line says so in words, in --json and with the verdict.
+  const std::string d = WriteTemp("antidamper.xml", text);
+  const CliResult r = RunCli("loop " + d + " --open plant.in");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("phase margin -9"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("is unstable"), std::string::npos) << r.out;
+}
+
+// docs/analysis.md's numbers: the yaw damping loop of examples/damped_los.xml
+// as it is (stable: +90.8° where |L| rises, +85.4° where it falls) and with
+// its gain's sign flipped (unstable: −89.2° and −94.6°).
+TEST(Loop, TheDocumentedYawLoopMarginsAreSigned) {
+  const std::string base = std::string("loop ") + E2ESIM_SOURCE_DIR +
+                           "/examples/damped_los.xml --open sus.sus.control.G3.in --fmax 100";
+  const CliResult stable = RunCli(base);
+  ASSERT_EQ(stable.status, 0) << stable.err;
+  EXPECT_NE(stable.out.find("phase margin 90.7923 deg"), std::string::npos) << stable.out;
+  EXPECT_NE(stable.out.find("phase margin 85.3848 deg"), std::string::npos) << stable.out;
+  EXPECT_NE(stable.out.find("gain margin 35.4613 dB"), std::string::npos) << stable.out;
+  EXPECT_NE(stable.out.find("is stable"), std::string::npos) << stable.out;
+  const CliResult flipped = RunCli(base + " --set 'sus.g_yaw=-2*2*pi*0.50'");
+  ASSERT_EQ(flipped.status, 0) << flipped.err;
+  EXPECT_NE(flipped.out.find("phase margin -89.2077 deg"), std::string::npos) << flipped.out;
+  EXPECT_NE(flipped.out.find("phase margin -94.6152 deg"), std::string::npos) << flipped.out;
+  EXPECT_NE(flipped.out.find("is unstable"), std::string::npos) << flipped.out;
+}
+
 TEST(Loop, TheLoopCommandReportsMarginsAndRefusesWhatIsNoLoop) {
   const std::string d = WriteTemp("damper.xml", Damper());
   const CliResult r = RunCli("loop " + d + " --open plant.in");

@@ -91,6 +91,12 @@ def test_loop_is_the_command_lines_bit_for_bit():
     for g, w in zip(got["unity_gain"] + got["phase_crossover"],
                     want["unity_gain"] + want["phase_crossover"]):
         assert g == w
+    assert got["closed_loop"] == want["closed_loop"] == "stable"
+    # The gain's sign flipped: negative damping, negative margins, unstable.
+    flipped = e2esim.load(damped, set={"sus.g_yaw": "-2*2*pi*0.50"})
+    bad = flipped.loop("sus.sus.control.G3.in", [1.0], fmax=100)
+    assert bad["closed_loop"] == "unstable"
+    assert [round(c["phase_margin_deg"], 4) for c in bad["unity_gain"]] == [-89.2077, -94.6152]
     # With the loop closed, an excitation added at the cut reaches what drove
     # it as h = -T = -L/(1 + L): so L = -h/(1 + h).
     h = m.tf("sus.sus.control.G3.in", "sus.sus.input.U4.out3", [0.5, 1.0])

@@ -461,6 +461,8 @@ class PyModel {
     out["L"] = py::array_t<std::complex<double>>(l.size(), l.data());
     out["unity_gain"] = rows(margins.unity_gain, "phase_margin_deg");
     out["phase_crossover"] = rows(margins.phase_crossover, "gain_margin_db");
+    // As `e2esim loop` says it: from the diagram as written (not opened).
+    out["closed_loop"] = StabilityName(Stability(Eigenvalues(Linearize(model_, {}, {}))));
     return out;
   }
 

@@ -709,37 +709,22 @@ httplib::Server::HandlerResponse Admit(const httplib::Request& req, httplib::Res
   return httplib::Server::HandlerResponse::Unhandled;
 }
 
-int ServeCommand(const ServeArgs& args) {
+namespace {
+
+// Files are read only under the folder, the box library and the server's
+// own temporary folder (a run's rows, for their ASD), by the server and by
+// every command it starts (they inherit the variable).
+void ConfineReads(const std::string& root, const Editor& editor) {
   std::error_code ec;
-  const std::string root = fs::canonical(fs::current_path(), ec).string();
-  if (ec) throw DiagramError({}, "cannot read the current folder");
-  char exe[4096];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n <= 0) throw RunError("cannot find the e2esim executable (/proc/self/exe)");
-  exe[n] = '\0';
-  Editor editor(root, exe);
-  // Files are read only under the folder, the box library and the server's
-  // own temporary folder (a run's rows, for their ASD), by the server and by
-  // every command it starts (they inherit the variable).
   std::string readable = root + ":" + fs::weakly_canonical(editor.temp(), ec).string();
   for (const std::string& dir : BoxPath()) {
     const std::string canonical = fs::weakly_canonical(dir, ec).string();
     if (!ec && canonical.find(':') == std::string::npos) readable += ":" + canonical;
   }
   setenv("E2ESIM_READ_ONLY_UNDER", readable.c_str(), 1);
-  std::string first;
-  if (!args.diagram.empty()) {
-    try {
-      first = ShownPath(editor.Diagram(args.diagram), root);
-    } catch (const Refused& r) {
-      throw DiagramError({}, r.what());
-    }
-  }
-  if (args.port < 0 || args.port > 65535)
-    throw DiagramError(AtSetting("port"), "a port is a number from 0 to 65535");
+}
 
-  const std::string token = RandomToken();
-  httplib::Server server;
+void LimitConnections(httplib::Server& server) {
   server.set_payload_max_length(kMaxBody);
   // One request per connection: a body refused is then never read (the
   // connection closes after the answer, where keeping it alive would read
@@ -752,21 +737,15 @@ int ServeCommand(const ServeArgs& args) {
   server.set_read_timeout(2, 0);
   server.set_write_timeout(5, 0);
   server.new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
-  int port = 0;
-  server.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
-    return Admit(req, res, port, token);
-  });
-  server.set_exception_handler(
-      [](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
-        res.status = 500;
-        res.set_content(R"({"error":"e2esim serve: an internal error"})", "application/json");
-      });
+}
+
+void RoutePage(httplib::Server& server) {
   // The page, its script and style: compressed once (Asset::gzip), the
   // script and style cached by the browser under their content's hash (the
   // page names them /app.js?v=HASH), the page itself never.
   FindAsset("app.js"), FindAsset("app.css"), FindAsset("index.html");  // made before serving
-  auto send = [](const httplib::Request& req, httplib::Response& res, const Asset& a,
-                 const std::string& text) {
+  static const auto send = [](const httplib::Request& req, httplib::Response& res, const Asset& a,
+                              const std::string& text) {
     const bool gzip =
         req.get_header_value("X-E2esim-Accept-Encoding").find("gzip") != std::string::npos;
     res.set_header("Vary", "Accept-Encoding");
@@ -777,7 +756,7 @@ int ServeCommand(const ServeArgs& args) {
       res.set_content(text, a.mime);
     }
   };
-  server.Get("/", [&](const httplib::Request& req, httplib::Response& res) {
+  server.Get("/", [](const httplib::Request& req, httplib::Response& res) {
     const Asset& page = *FindAsset("index.html");
     std::string text(page.content);
     for (const char* name : {"app.js", "app.css"}) {
@@ -792,7 +771,7 @@ int ServeCommand(const ServeArgs& args) {
   });
   for (const char* name : {"app.js", "app.css"})
     server.Get(std::string("/") + name,
-               [&send, name](const httplib::Request& req, httplib::Response& res) {
+               [name](const httplib::Request& req, httplib::Response& res) {
                  const Asset& a = *FindAsset(name);
                  res.set_header("Cache-Control", req.get_param_value("v") == a.hash
                                                      ? "private, max-age=31536000, immutable"
@@ -800,6 +779,10 @@ int ServeCommand(const ServeArgs& args) {
                  res.set_header("ETag", "\"" + a.hash + "\"");
                  send(req, res, a, std::string(a.content));
                });
+}
+
+void RouteApi(httplib::Server& server, Editor& editor, const std::string& first,
+              const std::string& root) {
   auto api = [](auto handler) {
     return [handler](const httplib::Request& req, httplib::Response& res) {
       // Bytes that are not UTF-8 (in a file's text, say) are replaced, so
@@ -870,14 +853,12 @@ int ServeCommand(const ServeArgs& args) {
                  throw Refused(400, "since: a row number");
                return editor.RunStatus(from);
              }));
+}
 
-  port = args.port == 0 ? server.bind_to_any_port("127.0.0.1")
-                        : (server.bind_to_port("127.0.0.1", args.port) ? args.port : -1);
-  if (port <= 0)
-    throw RunError("cannot listen on 127.0.0.1:" + std::to_string(args.port) +
-                   " (is another server there?)");
-  // SIGINT and SIGTERM end the server: taken by a thread of its own (the
-  // server's threads, started after this, inherit the blocked mask).
+// Serves until SIGINT or SIGTERM: taken by a thread of its own (the
+// server's threads, started after this, inherit the blocked mask).
+void ServeUntilStopped(httplib::Server& server, int port, const std::string& token,
+                       const std::string& root, const std::string& first) {
   sigset_t stop_signals;
   sigemptyset(&stop_signals);
   sigaddset(&stop_signals, SIGINT);
@@ -903,6 +884,51 @@ int ServeCommand(const ServeArgs& args) {
   // Ended otherwise than by a signal: wake the thread waiting for one.
   pthread_kill(stopper.native_handle(), SIGTERM);
   stopper.join();
+}
+
+}  // namespace
+
+int ServeCommand(const ServeArgs& args) {
+  std::error_code ec;
+  const std::string root = fs::canonical(fs::current_path(), ec).string();
+  if (ec) throw DiagramError({}, "cannot read the current folder");
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) throw RunError("cannot find the e2esim executable (/proc/self/exe)");
+  exe[n] = '\0';
+  Editor editor(root, exe);
+  ConfineReads(root, editor);
+  std::string first;
+  if (!args.diagram.empty()) {
+    try {
+      first = ShownPath(editor.Diagram(args.diagram), root);
+    } catch (const Refused& r) {
+      throw DiagramError({}, r.what());
+    }
+  }
+  if (args.port < 0 || args.port > 65535)
+    throw DiagramError(AtSetting("port"), "a port is a number from 0 to 65535");
+
+  const std::string token = RandomToken();
+  httplib::Server server;
+  LimitConnections(server);
+  int port = 0;
+  server.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
+    return Admit(req, res, port, token);
+  });
+  server.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+        res.status = 500;
+        res.set_content(R"({"error":"e2esim serve: an internal error"})", "application/json");
+      });
+  RoutePage(server);
+  RouteApi(server, editor, first, root);
+  port = args.port == 0 ? server.bind_to_any_port("127.0.0.1")
+                        : (server.bind_to_port("127.0.0.1", args.port) ? args.port : -1);
+  if (port <= 0)
+    throw RunError("cannot listen on 127.0.0.1:" + std::to_string(args.port) +
+                   " (is another server there?)");
+  ServeUntilStopped(server, port, token, root, first);
   return 0;
 }
 

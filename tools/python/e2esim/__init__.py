@@ -248,8 +248,11 @@ class Model:
         the open-loop gain L = -y/d at the frequencies f [Hz] ("L", complex),
         the signal y that fed `open` ("driver"), and the margins found from
         fmin to fmax (default Nyquist): "unity_gain" (f_hz, phase_margin_deg,
-        phase_deg) and "phase_crossover" (f_hz, gain_margin_db). The
-        sensitivity is 1/(1 + L), the complementary sensitivity L/(1 + L)."""
+        phase_deg) and "phase_crossover" (f_hz, gain_margin_db), each signed
+        (negative where the loop is unstable at that crossing, docs/analysis.md),
+        and "closed_loop": "stable", "marginal" or "unstable" (the diagram as
+        written). The sensitivity is 1/(1 + L), the complementary
+        sensitivity L/(1 + L)."""
         return self._m._loop(_name("open", open), _frequencies("f", f), float(fmin),
                              None if fmax is None else float(fmax),
                              _whole("points", points, *_e2esim.loop_points,
