@@ -1,5 +1,8 @@
 // WhiteNoise: out = sigma·n_k, n_k independent standard Gaussian samples
-// (support/Random.h). No inputs; the generator is the block's discrete state,
+// (support/Random.h). Given by its one-sided amplitude spectral density
+// `asd` instead, sigma = asd·√(rate/2) at the block's own rate: the same
+// density at every rate (the budget's and a run's), where a sigma per sample
+// gives √(2/rate)·sigma, a density that halves when the rate is 4 times. No inputs; the generator is the block's discrete state,
 // seeded from the run's stream for the block (engine/core/Streams.h). As
 // lanes, each lane draws from its own generator: the same samples.
 #include <cmath>
@@ -35,19 +38,31 @@ class WhiteNoise final : public Bodied<WhiteNoise> {
   std::uint64_t seed_;
 };
 
-std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
-  if (p.Number("sigma") < 0) throw ParamError("sigma", "sigma must not be negative");
+std::unique_ptr<Block> Build(const Params& p, const BuildContext& ctx) {
   const long seed = p.Integer("seed");
   if (seed < 0) throw ParamError("seed", "seed must not be negative");
-  return std::make_unique<WhiteNoise>(p.Number("sigma"), static_cast<std::uint64_t>(seed));
+  double sigma = p.Number("sigma");
+  if (p.Given("asd")) {
+    if (p.Given("sigma"))
+      throw ParamError("asd", "give sigma (per sample) or asd (per √Hz), not both");
+    const double asd = p.Number("asd");
+    if (!(asd >= 0) || !std::isfinite(asd))
+      throw ParamError("asd", "asd must be a finite density, not negative");
+    sigma = asd * std::sqrt(ctx.rate / 2);
+  }
+  if (sigma < 0) throw ParamError("sigma", "sigma must not be negative");
+  return std::make_unique<WhiteNoise>(sigma, static_cast<std::uint64_t>(seed));
 }
 
 }  // namespace
 
 extern const PrimitiveType kWhiteNoise{
     "WhiteNoise",
-    "independent Gaussian samples of standard deviation sigma",
-    {Num("sigma", "1", "", "standard deviation"),
+    "independent Gaussian samples of standard deviation sigma, or of one-sided density asd",
+    {Num("sigma", "1", "", "standard deviation of each sample"),
+     Num("asd", "", "1/√Hz",
+         "instead of sigma: the one-sided amplitude spectral density (the output's unit per "
+         "√Hz), the same at every rate: sigma = asd·√(rate/2)"),
      Int("seed", "0", "mixed with the run's seed and the block's path into its stream")},
     Build};
 

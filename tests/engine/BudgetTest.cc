@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/analysis/Budget.h"
+#include "engine/analysis/Spectrum.h"
 #include "engine/io/Csv.h"
 #include "primitives/support/AsdTarget.h"
 #include "primitives/support/FilterDesign.h"
@@ -102,6 +103,69 @@ TEST(Budget, GroundMotionDeclaresItsTargetSpectrum) {
   const AsdTarget nlnm = AsdTarget::Peterson("NLNM");
   for (size_t j = 0; j < f.size(); ++j)
     EXPECT_LT(std::fabs(20 * std::log10(b.total[j] / nlnm(f[j]))), 0.4) << f[j];
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+
+// A noise given by its density (WhiteNoise asd) is the same noise at every
+// rate: the budget gives the density exactly, a run's Welch estimate gives
+// it within its statistics, at 2048, 4096 and 16384 Hz, alone and through
+// a filter (a 10 Hz pole).
+TEST(Budget, ANoiseGivenByItsDensityIsTheSameAtEveryRate) {
+  const double asd = 3e-9;
+  for (const double rate : {2048.0, 4096.0, 16384.0}) {
+    ModelOptions o;
+    o.rate = rate;
+    Model m = BuildXml(R"(<diagram name="n" rate="16384" duration="64">
+      <block name="n" type="WhiteNoise"><param name="asd" value="3e-9"/></block>
+      <block name="f" type="Filter"><param name="design" value='zpk([],[10],1,"n")'/></block>
+      <connect from="n.out" to="f.in"/>
+      <probe name="n" signal="n.out"/><probe name="f" signal="f.out"/></diagram>)",
+                       o);
+    const std::vector<double> freqs = {1, 5, 10, 40, 100, 300};
+    const NoiseBudgetResult alone = NoiseBudget(m, *m.FindAnyOutput("n.out"), freqs);
+    const NoiseBudgetResult filtered = NoiseBudget(m, *m.FindAnyOutput("f.out"), freqs);
+    for (size_t j = 0; j < freqs.size(); ++j) {
+      EXPECT_NEAR(alone.total[j], asd, 1e-12 * asd) << rate;
+      // The pole's analog form, |1/(1 + i f/10)|, which the digital filter
+      // follows to 1e-3 well below the rate (its warping grows as (f/rate)²).
+      const double h = 1 / std::hypot(1, freqs[j] / 10);
+      if (freqs[j] <= 10)
+        EXPECT_NEAR(filtered.total[j], asd * h, 1e-3 * asd * h) << rate << " " << freqs[j];
+    }
+    const auto runs = RunProbes(m);
+    WelchOptions w;
+    w.segment = static_cast<size_t>(rate * 4);  // 0.25 Hz bins, 31 segments with overlap
+    const Spectrum s = WelchAsd(runs.at("n"), rate, w);
+    // The mean density over 20–200 Hz (720 bins): within 2% (its spread is ~0.3%).
+    double sum = 0;
+    int bins = 0;
+    for (size_t j = 0; j < s.f.size(); ++j)
+      if (s.f[j] >= 20 && s.f[j] <= 200) {
+        sum += s.asd[j] * s.asd[j];
+        ++bins;
+      }
+    EXPECT_NEAR(std::sqrt(sum / bins), asd, 0.02 * asd) << rate;
+  }
+}
+
+TEST(Budget, ANoiseIsGivenBySigmaOrByDensityNotBoth) {
+  EXPECT_THROW(BuildXml(R"(<diagram name="n" duration="1"><block name="n" type="WhiteNoise">
+    <param name="asd" value="1e-9"/><param name="sigma" value="1"/></block></diagram>)"),
+               DiagramError);
+  EXPECT_THROW(BuildXml(R"(<diagram name="n" duration="1"><block name="n" type="WhiteNoise">
+    <param name="asd" value="-1e-9"/></block></diagram>)"),
+               DiagramError);
+  // sigma = asd·√(rate/2): 1e-9·√8192 at 16384 Hz.
+  const Model m = BuildXml(R"(<diagram name="n" rate="16384" duration="1">
+    <block name="n" type="WhiteNoise"><param name="asd" value="1e-9"/></block>
+    <probe name="n" signal="n.out"/></diagram>)");
+  const auto r = RunProbes(m);
+  double q = 0;
+  for (double v : r.at("n")) q += v * v;
+  EXPECT_NEAR(std::sqrt(q / r.at("n").size()), 1e-9 * std::sqrt(8192.0), 0.02e-9 * std::sqrt(8192.0));
 }
 
 }  // namespace e2e::test
