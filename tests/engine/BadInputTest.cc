@@ -340,4 +340,36 @@ TEST(CommandLine, ListPrintsTheCatalogue) {
   EXPECT_EQ(RunCli("list Matrx").status, 2);
 }
 
+// A box of the library is listed as a primitive is: its file, its ports
+// with the units of the primitive ports they stand for, its parameters
+// with their defaults and ranges.
+TEST(CommandLine, ListPrintsABoxOfTheLibrary) {
+  const CliResult r = RunCli("list QuadSuspension");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("QuadSuspension\n  a box of multistage.xml (<include "
+                        "file=\"multistage.xml\"/>)",
+                        0),
+            0u)
+      << r.out;
+  EXPECT_NE(r.out.find("inputs:  x_sp [m], yaw_sp [rad], F_tm [N]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("x_tm [m]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("c_x            (default 200)"), std::string::npos) << r.out;
+  const CliResult arm = RunCli("list SuspendedArm");
+  ASSERT_EQ(arm.status, 0) << arm.err;
+  EXPECT_NE(arm.out.find("optical: in, trans"), std::string::npos) << arm.out;
+  EXPECT_NE(arm.out.find("length         (default 3994.5) range (0, inf)"), std::string::npos)
+      << arm.out;
+  const CliResult typo = RunCli("list Quadsuspension");
+  EXPECT_EQ(typo.status, 2);
+  EXPECT_NE(typo.err.find("did you mean 'QuadSuspension'?"), std::string::npos) << typo.err;
+  // The whole catalogue ends with every box of the library.
+  const CliResult all = RunCli("list");
+  ASSERT_EQ(all.status, 0);
+  const size_t boxes = all.out.find("Boxes of the library");
+  ASSERT_NE(boxes, std::string::npos);
+  for (const char* name :
+       {"\nSuspensionSOS\n", "\nQuadSuspension\n", "\nDRFPMI\n", "\nTripleOptic\n"})
+    EXPECT_NE(all.out.find(name, boxes), std::string::npos) << name;
+}
+
 }  // namespace e2e::test

@@ -104,8 +104,8 @@ void AddAnalyses(CLI::App& app, Commands& c) {
   c.check_cmd->add_option("diagram", c.check_file, "diagram file")->required();
   c.check_cmd->add_option("--set", c.check_sets, "NAME=VALUE");
 
-  c.list_cmd = app.add_subcommand("list", "the primitive catalogue");
-  c.list_cmd->add_option("type", c.list_type, "one primitive type");
+  c.list_cmd = app.add_subcommand("list", "the primitive catalogue and the boxes of the library");
+  c.list_cmd->add_option("type", c.list_type, "one primitive type or box");
 
   c.modes_cmd = app.add_subcommand("modes", "eigen-modes of the linearized diagram");
   c.modes_cmd->add_option("diagram", c.modes_file, "diagram file")->required();
