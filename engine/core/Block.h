@@ -60,6 +60,10 @@ struct PortSpec {
   // Inputs only: one that is normally left open (a load hanging from a
   // body that has none): `check` does not warn when nothing drives it.
   bool optional = false;
+  // Inputs only: driven inside the block itself (a continuous group's member
+  // input that another member drives): it reads 0 from outside, and what is
+  // given there adds to the coupling — an excitation, not a free input.
+  bool coupled = false;
 };
 
 // Which inputs an output reads directly.

@@ -596,6 +596,7 @@ class Grouper {
       const PortSpec& in = blk.inputs()[i];
       s->In(rel + "." + in.name, in.unit, in.difference_step);
       s->inputs.back().optional = in.optional;
+      s->inputs.back().coupled = inside;
       fb->drivers.push_back(inside ? SignalRef{} : d);
       fb->driver_where.push_back(mb.driver_where[i]);
     }

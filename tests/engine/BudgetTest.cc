@@ -132,8 +132,9 @@ TEST(Budget, ANoiseGivenByItsDensityIsTheSameAtEveryRate) {
       // The pole's analog form, |1/(1 + i f/10)|, which the digital filter
       // follows to 1e-3 well below the rate (its warping grows as (f/rate)²).
       const double h = 1 / std::hypot(1, freqs[j] / 10);
-      if (freqs[j] <= 10)
+      if (freqs[j] <= 10) {
         EXPECT_NEAR(filtered.total[j], asd * h, 1e-3 * asd * h) << rate << " " << freqs[j];
+      }
     }
     const auto runs = RunProbes(m);
     WelchOptions w;

@@ -506,3 +506,24 @@ def test_a_set_value_of_the_wrong_kind_is_an_error_naming_it(tmp_path):
         e2esim.sweep(DRIVEN, set={"k": object()})
     with pytest.raises(e2esim.Error, match="set: the names must be strings"):
         e2esim.sweep(DRIVEN, set={3: [1, 2]})
+
+
+def test_free_inputs_are_those_nothing_drives():
+    """A quadruple suspension is one continuous group: the inputs its stages
+    drive inside it (each lower stage's load on the one above, each stage's
+    suspension point from the one above) are coupled, not free; free_inputs
+    lists only inputs nothing drives, and set_input on a coupled one is an
+    error rather than an addition to the coupling."""
+    sim = e2esim.load(os.path.join(SRC, "examples", "quad_seismic.xml")).simulator()
+    free = sim.free_inputs
+    # The top's pitch and yaw points (the ground drives x), each stage's
+    # forces and torques, and the test mass's load ports (nothing hangs below).
+    want = ["sus.sus.top.body.yaw_sp", "sus.sus.top.body.pitch_sp"]
+    for stage in ("uim", "pum", "tm"):
+        want += [f"sus.sus.{stage}.body.{p}" for p in ("F_x", "tau_pitch", "tau_yaw")]
+    want += [f"sus.sus.tm.body.{p}" for p in ("F_load", "tau_yaw_load", "tau_pitch_load")]
+    assert sorted(free) == sorted(want), free
+    inner = "sus.sus.uim.body.x_sp"
+    assert inner not in free
+    with pytest.raises(e2esim.Error, match="driven by the diagram"):
+        sim.set_input(inner, 1e-9)

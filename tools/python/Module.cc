@@ -92,9 +92,12 @@ class PySimulator {
     // source, holding 0 (what an unconnected input reads) until set.
     const size_t n = model_.blocks.size();
     std::vector<std::pair<int, int>> free;
+    // (Not one a continuous group drives inside itself: that one is coupled.)
     for (size_t b = 0; b < n; ++b)
       for (size_t i = 0; i < model_.blocks[b].drivers.size(); ++i)
-        if (!model_.blocks[b].drivers[i].connected()) free.push_back({int(b), int(i)});
+        if (!model_.blocks[b].drivers[i].connected() &&
+            !model_.blocks[b].block->inputs()[i].coupled)
+          free.push_back({int(b), int(i)});
     values_.assign(free.size(), 0.0);  // never resized: the sources point into it
     for (size_t j = 0; j < free.size(); ++j) {
       const auto [b, i] = free[j];
