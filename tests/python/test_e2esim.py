@@ -64,6 +64,19 @@ def test_modes_are_the_command_lines_bit_for_bit():
         for name, (re, im) in w["vector"].items():
             assert g["vector"][name] == complex(re, im)
     assert got["stability"] == want["stability"] == "stable"
+
+
+def test_an_undamped_modes_q_is_inf(tmp_path):
+    """modes --json writes q as a number or "inf" (never null); Python's is
+    float("inf")."""
+    d = tmp_path / "free.xml"
+    d.write_text('<diagram name="free" rate="16384"><block name="mirror" type="RigidBody">'
+                 '<param name="preset" value="SOS"/></block></diagram>')
+    want = json.loads(cli("modes", "--json", str(d)))
+    assert len(want["modes"]) == 3
+    assert [w["q"] for w in want["modes"]] == ["inf"] * 3
+    got = e2esim.load(str(d)).modes()
+    assert [g["q"] for g in got["modes"]] == [float("inf")] * 3
     z = [complex(*e["z"]) for e in want["eigenvalues"]]
     assert np.array_equal(got["z"], np.array(z))
 

@@ -49,7 +49,8 @@ void PrintJson(const LinearModel& lin, const std::vector<Mode>& modes,
     out += fmt::format(
         "{}\n  {{\"f_hz\": {}, \"q\": {}, \"gamma\": {}, \"stability\": \"{}\", "
         "\"uncertainty\": {}, \"vector\": {{",
-        j ? "," : "", JsonNumber(md.f_hz), JsonNumber(md.q), JsonNumber(md.gamma),
+        j ? "," : "", JsonNumber(md.f_hz),
+        std::isinf(md.q) ? std::string("\"inf\"") : JsonNumber(md.q), JsonNumber(md.gamma),
         ModeStability(md), JsonNumber(md.uncertainty));
     for (size_t k = 0; k < md.vector.size(); ++k)
       out += fmt::format("{}{}: [{}, {}]", k ? ", " : "", JsonString(lin.state_names[k]),

@@ -601,7 +601,7 @@ async function analysis(kind) {
       for (const h of ['#', 'f [Hz]', 'Q', 'γ [1/s]', 'stability']) el('th', { text: h }, head);
       r.modes.forEach((m, i) => {
         const tr = el('tr', {}, table);
-        for (const v of [i + 1, number(m.f_hz), m.q == null ? '—' : number(m.q), number(m.gamma), m.stability])
+        for (const v of [i + 1, number(m.f_hz), m.q === 'inf' ? '∞' : m.q == null ? '—' : number(m.q), number(m.gamma), m.stability])
           el('td', { text: String(v) }, tr);
       });
     }
