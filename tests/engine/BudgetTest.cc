@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 
 #include "engine/analysis/Budget.h"
 #include "engine/analysis/Spectrum.h"
@@ -166,7 +167,38 @@ TEST(Budget, ANoiseIsGivenBySigmaOrByDensityNotBoth) {
   const auto r = RunProbes(m);
   double q = 0;
   for (double v : r.at("n")) q += v * v;
-  EXPECT_NEAR(std::sqrt(q / r.at("n").size()), 1e-9 * std::sqrt(8192.0), 0.02e-9 * std::sqrt(8192.0));
+  EXPECT_NEAR(std::sqrt(q / r.at("n").size()), 1e-9 * std::sqrt(8192.0),
+              0.02e-9 * std::sqrt(8192.0));
+}
+
+}  // namespace e2e::test
+
+namespace e2e::test {
+
+// One frequency is a budget (--points 1, --fmin = --fmax), the same number
+// as that frequency in a longer list; --points with --simulate, whose
+// frequencies are the run's, is refused rather than ignored.
+TEST(Budget, OneFrequencyIsABudgetAndPointsWithSimulateIsRefused) {
+  const std::string d = std::string(E2ESIM_SOURCE_DIR) + "/examples/seismic_sos.xml";
+  const CliResult one = RunCli("budget " + d + " --out sus.x --points 1 --fmin 10 --fmax 10");
+  ASSERT_EQ(one.status, 0) << one.err;
+  const CliResult two = RunCli("budget " + d + " --out sus.x --points 2 --fmin 10 --fmax 20");
+  ASSERT_EQ(two.status, 0) << two.err;
+  const auto lines = [](const std::string& text) {
+    std::vector<std::string> v;
+    std::stringstream in(text);
+    for (std::string l; std::getline(in, l);) v.push_back(l);
+    return v;
+  };
+  const auto a = lines(one.out), b = lines(two.out);
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), 3u);
+  EXPECT_EQ(a[0], b[0]);  // the header
+  EXPECT_EQ(a[1], b[1]);  // 10 Hz, to the digit
+  EXPECT_EQ(a[1].rfind("10,", 0), 0u) << a[1];
+  const CliResult both = RunCli("budget " + d + " --out sus.x --simulate --points 50");
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("--points: with --simulate"), std::string::npos) << both.err;
 }
 
 }  // namespace e2e::test

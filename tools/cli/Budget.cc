@@ -18,8 +18,13 @@ namespace e2e {
 
 int BudgetCommand(const BudgetArgs& a) {
   if (a.out.empty()) throw DiagramError({}, "budget needs --out SIGNAL: the signal budgeted");
-  if (a.points < 1 || a.points > 1000000)
-    throw DiagramError({}, "--points must be from 1 to 1000000");
+  const int points = a.points.value_or(200);
+  if (points < 1 || points > 1000000)
+    throw DiagramError(AtSetting("points"), "must be from 1 to 1000000");
+  if (a.simulate && a.points)
+    throw DiagramError(AtSetting("points"),
+                       "with --simulate the budget is evaluated at the run's own frequencies, "
+                       "its Welch estimate's (--segment sets how many); leave --points out");
   if (a.segment < 0)
     throw DiagramError(AtSetting("segment"), "must be a positive number of samples");
   CheckStart(a.start);
@@ -29,7 +34,11 @@ int BudgetCommand(const BudgetArgs& a) {
     o.duration = a.duration;
   }
   Model m = LoadWithStandardPrimitives(a.diagram, o);
-  const auto [fmin, fmax] = FrequencyBand(a.fmin, a.fmax, 0.1, std::min(100.0, m.rate / 2), m.rate);
+  // One frequency: --points 1 with --fmin equal to --fmax.
+  const bool one = points == 1 && a.fmin && a.fmax && *a.fmin == *a.fmax;
+  const auto [fmin, fmax] =
+      one ? FrequencyBand(a.fmin, std::optional<double>(), 0.1, m.rate / 2, m.rate)
+          : FrequencyBand(a.fmin, a.fmax, 0.1, std::min(100.0, m.rate / 2), m.rate);
   SignalRef out;
   try {
     out = RequireOutput(m, a.out);
@@ -73,7 +82,7 @@ int BudgetCommand(const BudgetArgs& a) {
                                      "between {:g} and {:g} Hz",
                                      s.f.size() > 1 ? s.f[1] : 0.0, fmin, fmax));
   } else {
-    f = LogSpaced(fmin, fmax, a.points);
+    f = LogSpaced(fmin, one ? fmin : fmax, points);
   }
   NoiseBudgetResult b;
   try {

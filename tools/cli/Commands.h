@@ -51,7 +51,7 @@ int TfCommand(const TfArgs& args);
 struct BudgetArgs {
   std::string diagram, out, output;
   std::optional<double> rate, fmin, fmax, duration;
-  int points = 200;
+  std::optional<int> points;      // log-spaced points (200); not with --simulate
   bool simulate = false;          // a run's ASD of --out beside, at its Welch frequencies
   std::string start = "initial";  // --simulate: initial or rest, as run's
   long segment = 0;
