@@ -51,6 +51,7 @@ struct ProbeDef {
   std::string signal;
   std::string every = "1";
   SourceLocation where;
+  std::string decimate;  // decimate="N": filtered, then every N steps (Model.h, Probe)
 };
 
 // <event time="T" set="NAME=VALUE"/>: a parameter changed during a run.

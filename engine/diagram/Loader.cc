@@ -314,12 +314,20 @@ class FileReader {
         CheckEmpty(f, n);
         box.connects.push_back({Required(f, n, "from"), Required(f, n, "to"), f.At(n)});
       } else if (name == "probe") {
-        CheckAttributes(f, n, {"name", "signal", "every"});
+        CheckAttributes(f, n, {"name", "signal", "every", "decimate"});
         CheckEmpty(f, n);
         // name= is optional: a probe is named by its signal (a wildcard's
         // matches by their paths).
-        ProbeDef p{n.attribute("name") ? Name(f, n) : "", Required(f, n, "signal"), "1", f.At(n)};
+        ProbeDef p{n.attribute("name") ? Name(f, n) : "", Required(f, n, "signal"), "1", f.At(n),
+                   ""};
         if (n.attribute("every")) p.every = n.attribute("every").value();
+        if (n.attribute("decimate")) {
+          if (n.attribute("every"))
+            throw DiagramError(f.At(n),
+                               "a probe takes every=\"N\" (every N-th step, as it is) "
+                               "or decimate=\"N\" (filtered first), not both");
+          p.decimate = n.attribute("decimate").value();
+        }
         box.probes.push_back(std::move(p));
       } else if (is_top && name == "event") {
         CheckAttributes(f, n, {"time", "set"});

@@ -92,7 +92,7 @@ DiagramBuilder& DiagramBuilder::Connect(const std::string& from, const std::stri
 
 DiagramBuilder& DiagramBuilder::Probe(const std::string& name, const std::string& signal,
                                       long every, const char* file, int line) {
-  diagram_.top.probes.push_back({name, signal, std::to_string(every), At(file, line)});
+  diagram_.top.probes.push_back({name, signal, std::to_string(every), At(file, line), ""});
   return *this;
 }
 

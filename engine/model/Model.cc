@@ -27,6 +27,7 @@ namespace e2e {
 namespace {
 
 constexpr double kMaxSteps = 4611686018427387904.0;  // 2^62
+constexpr long kMaxDecimation = 4096;                // a probe's decimate="N"
 constexpr double kMaxRate = 1e12;                    // Hz
 constexpr size_t kMaxDepth = 100;                    // boxes within boxes
 
@@ -336,10 +337,18 @@ class Flattener {
             p.where,
             "a wildcard probe is named by the paths it matches: drop name=\"" + p.name + "\"");
       ProbeRequest r{p.name.empty() ? "" : prefix + p.name, prefix, p.signal, 1, p.where};
-      const double every = scope.Number(p.every, p.where);
+      const bool filtered = !p.decimate.empty();
+      const double every = scope.Number(filtered ? p.decimate : p.every, p.where);
       if (!(every >= 1) || every != std::floor(every) || every > kMaxSteps)
-        throw DiagramError(p.where, "every must be a whole number of steps from 1 to 2^62");
+        throw DiagramError(p.where, std::string(filtered ? "decimate" : "every") +
+                                        " must be a whole number of steps from 1 to 2^62");
+      if (filtered && every > kMaxDecimation)
+        throw DiagramError(p.where, fmt::format("decimate must be at most {} (the anti-aliasing "
+                                                "filter's corner would be below its rounding); "
+                                                "for longer intervals give every=\"N\"",
+                                                kMaxDecimation));
       r.every = static_cast<long>(every);
+      r.filtered = filtered && every > 1;
       probe_requests_.push_back(r);
     }
   }
@@ -670,6 +679,7 @@ class Flattener {
         if (!names.insert(p.name).second)
           throw DiagramError(r.where, "duplicate probe name '" + p.name + "'");
         p.every = r.every;
+        p.filtered = r.filtered;
         p.where = r.where;
         model_.probes.push_back(std::move(p));
       }
@@ -718,6 +728,7 @@ class Flattener {
     std::string name, prefix, signal;
     long every;
     SourceLocation where;
+    bool filtered = false;
   };
 
   const Diagram& diagram_;

@@ -55,6 +55,10 @@ struct Probe {
   // moves `signal` to another block's output (a unit gain becomes a wire);
   // empty until the compile pipeline sets it (Model::ProbeTarget).
   std::string channel, unit;
+  // decimate="N" (then every == N): recorded as a DAQ channel stored at
+  // rate/N is, through the run's anti-aliasing filter first
+  // (engine/run/Daq.h); false: the value of every N-th step as it is.
+  bool filtered = false;
   bool is_state() const { return state >= 0; }
 };
 

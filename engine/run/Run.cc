@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/core/Error.h"
+#include "engine/run/Daq.h"
 #include "engine/run/Probes.h"
 #include "engine/run/Simulator.h"
 
@@ -14,11 +15,21 @@ namespace {
 // next multiple of every_i (kept, so that a step costs one comparison per probe, not a division).
 class Recording {
  public:
-  explicit Recording(const Program& program, const ProbeValues& values) {
+  Recording(const Program& program, const ProbeValues& values) : values_(values) {
     for (const Probe& p : program.probes()) every_.push_back(p.every);
     next_.assign(every_.size(), 0);
     records_.assign(every_.size(), 0);
-    row_.at = values.at();
+    // A probe decimated as a DAQ channel reads its filter's output (Daq.h).
+    at_.assign(values.at(), values.at() + every_.size());
+    filtered_out_.reserve(every_.size());
+    for (size_t i = 0; i < every_.size(); ++i)
+      if (program.probes()[i].filtered) {
+        daq_.emplace_back(program.probes()[i].every, program.rate());
+        daq_probe_.push_back(i);
+        filtered_out_.push_back(0.0);
+        at_[i] = &filtered_out_.back();
+      }
+    row_.at = at_.data();
     row_.records = records_.data();
     dt_ = 1.0 / program.rate();
     every_step_ = !every_.empty();
@@ -28,6 +39,11 @@ class Recording {
   }
   // The row of step k, or nullptr when no probe records at it.
   const Row* At(long k) {
+    for (size_t j = 0; j < daq_.size(); ++j) {
+      const double x = values_[daq_probe_[j]];
+      if (k == 0) daq_[j].Start(x);
+      filtered_out_[j] = daq_[j].Step(x);
+    }
     if (every_step_) {  // the common case: every probe, every step
       row_.k = k;
       row_.t = static_cast<double>(k) * dt_;
@@ -49,8 +65,13 @@ class Recording {
   }
 
  private:
+  const ProbeValues& values_;
   std::vector<long> every_, next_;
   std::vector<unsigned char> records_;
+  std::vector<const double*> at_;
+  std::vector<DaqFilter> daq_;
+  std::vector<size_t> daq_probe_;
+  std::vector<double> filtered_out_;  // never reallocated: at_ points into it
   Row row_;
   double dt_ = 0;
   bool every_step_ = false;

@@ -261,6 +261,9 @@ std::string ShapeDifference(const Model& first, const Model& m) {
     if (a.every != b.every)
       return fmt::format("how often '{}' is recorded (every {} steps, not {})", a.name, b.every,
                          a.every);
+    if (a.filtered != b.filtered)
+      return fmt::format("how '{}' is recorded ({}, not as the first member)", a.name,
+                         b.filtered ? "decimated through its filter" : "plain samples");
   }
   return {};
 }

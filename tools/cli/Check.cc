@@ -38,7 +38,11 @@ int CheckCommand(const std::string& diagram, const std::vector<std::string>& set
     fmt::print("probes:\n");
     for (const Probe& p : m.probes)
       fmt::print("  {:<20} {}{}\n", p.name, m.ProbeTarget(p),
-                 p.every > 1 ? fmt::format("  every {}", p.every) : "");
+                 p.every > 1
+                     ? fmt::format(p.filtered ? "  decimated by {} (filtered, engine/run/Daq.h)"
+                                              : "  every {}",
+                                   p.every)
+                     : "");
   }
   // What `run` makes of it: the box instances it steps together as lanes
   // (engine/compile/Batch.h), and the boxes of several instances that stay
