@@ -23,7 +23,7 @@
      - -set trigger_off=1e9 - -in arm.force_etm - -out servo.out, the loop
      gain being −servo.out; "- -" stands for two dashes, which XML comments
      cannot hold):
-     unity gain at 40 Hz with 34° of phase margin; the lead (zero 10 Hz,
+     unity gain at 40 Hz with 33.4° of phase margin; the lead (zero 10 Hz,
      pole 160 Hz) against the free mass's −180° and the cavity pole at
      91 Hz; the boost (zero 3 Hz, pole 0.1 Hz) for the microseism.
 

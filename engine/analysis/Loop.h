@@ -14,20 +14,22 @@
 // phase crossover (L real and negative) the gain margin. Whether the closed
 // loop is stable is the closed diagram's eigenvalues' to say (Eigenvalues).
 //
-// Margins are signed. A margin is what it takes to move its crossing onto
-// −1: at a unity-gain frequency the phase lag (180° + arg L, wrapped into
-// (−180°, 180°]; a lead when negative), at a phase crossover the gain
-// (−20·log10|L| dB, a reduction when negative). Moving a crossing through
-// −1 changes the closed loop's count of unstable poles (Nyquist), by +2 or
-// −2 according to the way the curve crosses there: the margin is positive
-// when reaching −1 would add unstable poles — the loop is stable at that
-// crossing by that much — and negative when it would remove them — the
-// loop is unstable at that crossing. For the usual crossing, where |L|
-// falls with frequency (or the phase falls through −180°), this is the
-// familiar 180° + arg L (or −20·log10|L|); where |L| rises (a velocity
-// damper's lower unity-gain frequency, phase +90°) or the phase rises
-// through −180° (a conditionally stable loop's lower crossover), the sign
-// is turned: +90°, not −90°, for a damper that is stable there.
+// Margins are signed. A margin's size is what would move its crossing onto
+// −1: at a unity-gain frequency a change of phase (the shorter way round,
+// |remainder(180° + arg L, 360°)|), at a phase crossover a change of gain
+// (|20·log10|L|| dB: up where |L| < 1, down where |L| > 1). Moving a
+// crossing through −1 changes the closed loop's count of unstable poles
+// (Nyquist) by +2 or −2, by the way the curve crosses there: the margin is
+// positive when reaching −1 would add unstable poles — the loop is stable
+// at that crossing by that much — and negative when it would remove them.
+// At the usual crossing, where |L| falls with frequency (or the phase falls
+// through −180°), that is the familiar 180° + arg L (or −20·log10|L|);
+// where |L| rises (a velocity damper's lower unity-gain frequency, phase
+// +90°) or the phase rises through −180° the sign is turned: +90° for a
+// damper that is stable there. A conditionally stable loop has crossings of
+// both signs: the locked arm of examples/arm_lock.xml has +27.7 dB at
+// 4.97 Hz and −63.7 dB at 1.02 Hz (|L| = 24 and 1531) — its gain lowered by
+// more than 27.7 dB it is unstable, by more than 63.7 dB stable again.
 #pragma once
 
 #include <complex>

@@ -144,6 +144,36 @@ TEST(Loop, TheDocumentedYawLoopMarginsAreSigned) {
   EXPECT_NE(flipped.out.find("is unstable"), std::string::npos) << flipped.out;
 }
 
+// docs/analysis.md's conditionally stable loop: the locked arm's margins,
+// each checked against the closed loop's eigenvalues with the servo's gain
+// k (−0.006 N/W) changed across it.
+TEST(Loop, TheLockedArmIsConditionallyStableAsItsMarginsSay) {
+  const std::string base = std::string("loop ") + E2ESIM_SOURCE_DIR +
+                           "/examples/arm_lock.xml --open servo.in --set offset=0 --set "
+                           "trigger.initial=high --fmax 1000";
+  const CliResult r = RunCli(base);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* says :
+       {"unity-gain frequency 39.953", "phase margin 33.4", "phase crossover 1.0214",
+        "gain margin -63.69", "phase crossover 4.9712", "gain margin 27.68",
+        "phase crossover 103.43", "gain margin 12.67", "is stable"})
+    EXPECT_NE(r.out.find(says), std::string::npos) << says << "\n" << r.out;
+  // Raised by 14 dB (past 12.7): unstable. Lowered by 26 dB: stable; by 29.5
+  // dB (past 27.7): unstable; by 57.5 dB: still; by 80 dB (past 63.7): stable.
+  for (const auto& [k, verdict] :
+       std::vector<std::pair<std::string, std::string>>{{"-0.03", "unstable"},
+                                                        {"-3e-4", "stable"},
+                                                        {"-2e-4", "unstable"},
+                                                        {"-8e-6", "unstable"},
+                                                        {"-6e-7", "stable"}}) {
+    const CliResult c = RunCli(base + " --set k=" + k);
+    ASSERT_EQ(c.status, 0) << c.err;
+    EXPECT_NE(c.out.find("(the diagram as written) is " + verdict + "\n"), std::string::npos)
+        << k << "\n"
+        << c.out;
+  }
+}
+
 TEST(Loop, TheLoopCommandReportsMarginsAndRefusesWhatIsNoLoop) {
   const std::string d = WriteTemp("damper.xml", Damper());
   const CliResult r = RunCli("loop " + d + " --open plant.in");
