@@ -28,11 +28,13 @@ TEST(Spectra, PrewhiteningFollowsASteepSpectrumWhereWindowsLeak) {
   ModelOptions o;
   o.need_duration = false;
   Model m = LoadModel(d, StandardPrimitives(), o);
+  std::string err;
   auto worst = [&](const std::string& options) {
     const std::string csv = dir + "/asd.csv";
     const CliResult r =
         RunCli("asd " + dir + "/nlnm.h5 --segment 32768 --settle 60 " + options + " -o " + csv);
     EXPECT_EQ(r.status, 0) << r.err;
+    err = r.err;
     const CsvTable t = ReadCsv(csv);
     std::vector<double> f;
     std::vector<size_t> rows;
@@ -52,7 +54,27 @@ TEST(Spectra, PrewhiteningFollowsASteepSpectrumWhereWindowsLeak) {
     return std::exp(far);  // the largest factor either way
   };
   EXPECT_LT(worst("--prewhiten 2"), 1.05);  // within 5 % from 0.3 to 100 Hz
-  EXPECT_GT(worst(""), 3);                  // the Hann window's leakage: many times too high
+  EXPECT_EQ(err.find("leakage"), std::string::npos) << err;
+  EXPECT_GT(worst(""), 3);  // the Hann window's leakage: many times too high
+  // … and asd says so, naming the signal and the option that fixes it.
+  EXPECT_NE(err.find("warning: 'x' from "), std::string::npos) << err;
+  EXPECT_NE(err.find("is leakage-dominated"), std::string::npos) << err;
+  EXPECT_NE(err.find("give --prewhiten 2"), std::string::npos) << err;
+}
+
+// White noise is not leakage-dominated: no warning, with or without
+// prewhitening.
+TEST(Spectra, AFlatSpectrumIsNotWarnedOfLeakage) {
+  const std::string d = WriteTemp("white.xml", R"(<diagram name="w" rate="1024" duration="64">
+    <block name="n" type="WhiteNoise"><param name="asd" value="1e-9"/></block>
+    <probe name="n" signal="n.out"/></diagram>)");
+  const std::string dir = d.substr(0, d.rfind('/'));
+  ASSERT_EQ(RunCli("run " + d + " --quiet -o " + dir + "/w.csv").status, 0);
+  for (const char* options : {"", "--prewhiten 2", "--segment 4096"}) {
+    const CliResult r = RunCli("asd " + dir + "/w.csv " + options + " -o " + dir + "/a.csv");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err.find("leakage"), std::string::npos) << options << ": " << r.err;
+  }
 }
 
 }  // namespace e2e::test

@@ -763,6 +763,12 @@ TEST(Optics, PrfpmiStaticFieldsAreTheFrequencyDomainSolution) {
       {"F_etmx", force({sol.ex_f_}, {sol.ex_b_}, 1)}};
   // A recycling gain near 50, some 6.6 kW in each arm: the design works.
   EXPECT_GT(expected.at("POP_DC"), 40);
+  // docs/optics.md's numbers: the carrier's recycling gain (its power at the
+  // pick-off over the carrier's share J0(0.3)² of the laser's 1 W) and
+  // POP_DC / P, the sidebands with it.
+  const double j0 = std::cyl_bessel_j(0.0, 0.3);
+  EXPECT_NEAR(std::norm(sol.In(e, sol.pop_in_, 2)) / (j0 * j0), 49.12, 0.01);
+  EXPECT_NEAR(expected.at("POP_DC"), 52.6, 0.05);
   EXPECT_GT(expected.at("TRX") / 5e-6, 5000);
   // An RF signal is a sum of beats that nearly cancel (POP_Q: 1e-3 W of
   // terms of 10 W): its precision is that of the terms, 2·Σ|E_j|·|E_{j−1}|.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <iostream>
 #include <sstream>
 
 #include "engine/analysis/Spectrum.h"
@@ -102,6 +103,43 @@ size_t Index(const Series& s, const std::string& name, const char* option) {
   return static_cast<size_t>(it - s.names.begin());
 }
 
+// A plain estimate (no --prewhiten) of a steep spectrum is leakage-
+// dominated: the window's sidelobes carry the power of lower frequencies
+// into the bins above them, and the estimate there is the window's, not the
+// signal's. Checked against the estimate of the series' second differences
+// (divided back out), which leaks far less where the spectrum falls: where
+// the plain one is more than 1.5 times it (in amplitude) over at least 5%
+// of the bins, a warning names the band, the factor and the options that
+// fix it. Never for a prewhitened estimate; only a warning: the output is
+// the estimate asked for.
+void WarnOfLeakage(const Series& s, size_t c, const std::vector<double>& psd, const SpectrumArgs& a,
+                   const WelchOptions& o) {
+  if (a.prewhiten != 0 || psd.size() < 20) return;
+  SpectrumArgs whitened = a;
+  whitened.prewhiten = 2;
+  CrossSpectrum w;
+  try {
+    w = Cross(s, c, c, whitened, o);
+  } catch (const DiagramError&) {
+    return;  // too short to difference: nothing to compare with
+  }
+  size_t leaky = 0, first = 0, last = 0;
+  double worst = 0;
+  for (size_t j = 1; j < psd.size() && j < w.f.size(); ++j) {
+    const double reference = w.p[j].real() / Whitening(w.f[j], s.dt, 2);
+    if (!(reference > 0) || !(psd[j] > 2.25 * reference)) continue;
+    if (leaky++ == 0) first = j;
+    last = j;
+    worst = std::max(worst, std::sqrt(psd[j] / reference));
+  }
+  if (leaky < std::max<size_t>(5, psd.size() / 20)) return;
+  std::cerr << fmt::format(
+      "e2esim: warning: '{}' from {:g} to {:g} Hz is leakage-dominated: the window's sidelobes "
+      "carry the power of lower frequencies there ({} bins, up to {:.3g} times the estimate of "
+      "its differences); give --prewhiten 2 (and --settle S to leave out a start transient)\n",
+      s.names[c], w.f[first], w.f[last], leaky, worst);
+}
+
 }  // namespace
 
 int AsdCommand(const SpectrumArgs& a) {
@@ -143,6 +181,7 @@ int AsdCommand(const SpectrumArgs& a) {
       total += psd[c][j] * df;
       rms[c][j] = std::sqrt(total);
     }
+    WarnOfLeakage(s, c, psd[c], a, o);
   }
   if (!a.band.empty()) {
     // Σ density·df over the bins from A to B.
