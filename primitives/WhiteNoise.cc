@@ -2,9 +2,9 @@
 // (support/Random.h). Given by its one-sided amplitude spectral density
 // `asd` instead, sigma = asd·√(rate/2) at the block's own rate: the same
 // density at every rate (the budget's and a run's), where a sigma per sample
-// gives √(2/rate)·sigma, a density that halves when the rate is 4 times. No inputs; the generator is the block's discrete state,
-// seeded from the run's stream for the block (engine/core/Streams.h). As
-// lanes, each lane draws from its own generator: the same samples.
+// gives √(2/rate)·sigma, a density that halves when the rate is 4 times. No inputs; the generator
+// is the block's discrete state, seeded from the run's stream for the block
+// (engine/core/Streams.h). As lanes, each lane draws from its own generator: the same samples.
 #include <cmath>
 
 #include "engine/core/Body.h"
