@@ -20,9 +20,6 @@ namespace {
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   const auto [r, t] = SurfaceAmplitudes(p);
   const double angle = p.Number("angle"), offset = p.Number("offset");
-  if (!(angle >= 0 && angle < 90))
-    throw ParamError("angle", "the angle must be from 0 to below 90°");
-  if (!std::isfinite(offset)) throw ParamError("offset", "the offset must be finite");
   const double along = std::cos(angle * M_PI / 180);
   OpticalPart part;
   enum { kF1, kF2, kB1, kB2 };
@@ -46,8 +43,9 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
 extern const PrimitiveType kBeamSplitter{
     "BeamSplitter",
     "a beam splitter in an optical network: a mirror met at an angle, four ports",
-    {Num("T", "0.5", "", "power transmissivity"), Num("loss", "0", "", "power lost per reflection"),
-     Num("angle", "45", "deg", "angle of incidence"),
+    {Num("T", "0.5", "", "power transmissivity").In("[0, 1]"),
+     Num("loss", "0", "", "power lost per reflection").In("[0, 1]"),
+     Num("angle", "45", "deg", "angle of incidence").In("[0, 90)"),
      Num("offset", "0", "m", "a static displacement added to x")},
     Build,
     {},

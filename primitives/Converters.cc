@@ -141,13 +141,7 @@ std::unique_ptr<Block> BuildAdc(const Params& p, const BuildContext&) {
   const double range = p.Number("range");
   const long bits = p.Integer("bits");
   const double noise = p.Number("noise");
-  if (!(range > 0) || !std::isfinite(range))
-    throw ParamError("range", "the range must be a finite number of volts > 0");
-  if (bits < 2 || bits > 32) throw ParamError("bits", "bits must be from 2 to 32");
-  if (!(noise >= 0) || !std::isfinite(noise))
-    throw ParamError("noise", "the noise must be a finite RMS ≥ 0 (counts)");
   const long seed = p.Integer("seed");
-  if (seed < 0) throw ParamError("seed", "seed must not be negative");
   const double full = std::ldexp(1.0, static_cast<int>(bits - 1));
   return std::make_unique<Adc>(full / range, -full, full - 1, noise,
                                static_cast<std::uint64_t>(seed));
@@ -156,9 +150,6 @@ std::unique_ptr<Block> BuildAdc(const Params& p, const BuildContext&) {
 std::unique_ptr<Block> BuildDac(const Params& p, const BuildContext&) {
   const double range = p.Number("range");
   const long bits = p.Integer("bits");
-  if (!(range > 0) || !std::isfinite(range))
-    throw ParamError("range", "the range must be a finite number of volts > 0");
-  if (bits < 2 || bits > 32) throw ParamError("bits", "bits must be from 2 to 32");
   const double full = std::ldexp(1.0, static_cast<int>(bits - 1));
   double limit = full - 1;
   if (p.Given("limit")) {
@@ -171,12 +162,8 @@ std::unique_ptr<Block> BuildDac(const Params& p, const BuildContext&) {
 }
 
 std::unique_ptr<Block> BuildRamp(const Params& p, const BuildContext&) {
-  const double duration = p.Number("duration");
-  if (!(duration >= 0) || !std::isfinite(duration))
-    throw ParamError("duration", "the ramp time must be a finite number of seconds ≥ 0");
-  for (const char* n : {"from", "to", "start"})
-    if (!std::isfinite(p.Number(n))) throw ParamError(n, std::string(n) + " must be finite");
-  return std::make_unique<Ramp>(p.Number("from"), p.Number("to"), p.Number("start"), duration);
+  return std::make_unique<Ramp>(p.Number("from"), p.Number("to"), p.Number("start"),
+                                p.Number("duration"));
 }
 
 Cascade RateFilter(const Params& p, const BuildContext& c, long factor, bool* zero_pad) {
@@ -188,8 +175,6 @@ Cascade RateFilter(const Params& p, const BuildContext& c, long factor, bool* ze
     return DesignCascade(p, c, kPrewarpEachRoot);
   }
   if (kind == "none") return Cascade{};
-  if (kind != "rcg")
-    throw ParamError("filter", "filter is rcg (the real-time code's), none, or give design=\"…\"");
   if (c.rate != 65536)
     throw ParamError("filter", fmt::format("the real-time code's filters are designed at 65536 Hz "
                                            "(the IOP); this block runs at {:g} Hz (give rate= on "
@@ -202,12 +187,6 @@ Cascade RateFilter(const Params& p, const BuildContext& c, long factor, bool* ze
                                            factor));
   *zero_pad = true;
   return out;
-}
-
-long Factor(const Params& p) {
-  const long factor = p.Integer("factor");
-  if (factor < 1 || factor > 1 << 20) throw ParamError("factor", "factor must be from 1 to 2^20");
-  return factor;
 }
 
 // Decimate and Upsample: a cascade at the fast rate; Upsample's zero padding
@@ -252,14 +231,14 @@ class RateChange final : public Bodied<RateChange> {
 };
 
 std::unique_ptr<Block> BuildDecimate(const Params& p, const BuildContext& c) {
-  const long factor = Factor(p);
+  const long factor = p.Integer("factor");
   bool pad;
   const Cascade cascade = RateFilter(p, c, factor, &pad);
   return std::make_unique<RateChange>(cascade, factor, false, false);
 }
 
 std::unique_ptr<Block> BuildUpsample(const Params& p, const BuildContext& c) {
-  const long factor = Factor(p);
+  const long factor = p.Integer("factor");
   bool pad;
   const Cascade cascade = RateFilter(p, c, factor, &pad);
   return std::make_unique<RateChange>(cascade, factor, true, pad);
@@ -317,24 +296,26 @@ bool RcgDecimationFilter(long factor, Cascade* out) {
 extern const PrimitiveType kADC{
     "ADC",
     "analog-to-digital converter: volts to counts, rounded and clipped, optional white noise",
-    {Num("range", "20", "V", "full scale: ±range volts are ±2^(bits−1) counts"),
-     Int("bits", "16", "resolution"),
-     Num("noise", "0", "", "RMS of white noise added before rounding, in counts"),
-     Int("seed", "0", "of the noise, mixed with the run's seed and the block's path")},
+    {Num("range", "20", "V", "full scale: ±range volts are ±2^(bits−1) counts").In("(0, inf)"),
+     Int("bits", "16", "resolution").In("[2, 32]"),
+     Num("noise", "0", "", "RMS of white noise added before rounding, in counts").In("[0, inf)"),
+     Int("seed", "0", "of the noise, mixed with the run's seed and the block's path")
+         .In("[0, inf)")},
     BuildAdc};
 
 extern const PrimitiveType kDAC{
     "DAC",
     "digital-to-analog converter: counts rounded and clipped to volts, held between steps",
-    {Num("range", "10", "V", "full scale: ±2^(bits−1) counts are ±range volts"),
-     Int("bits", "16", "resolution"),
+    {Num("range", "10", "V", "full scale: ±2^(bits−1) counts are ±range volts").In("(0, inf)"),
+     Int("bits", "16", "resolution").In("[2, 32]"),
      Num("limit", "", "", "the clip in counts (default 2^(bits−1) − 1)")},
     BuildDac};
 
 std::vector<ParamSpec> RateParams() {
-  return {Int("factor", "", "the rate ratio"),
-          Text("filter", "rcg", "rcg (the real-time code's, at 65536 Hz), none"),
-          Text("design", "", "a foton design string at the block's rate, instead")};
+  return {
+      Int("factor", "", "the rate ratio").In("[1, 1048576]"),
+      Text("filter", "rcg", "the real-time code's (at 65536 Hz), or none").OneOf({"rcg", "none"}),
+      Text("design", "", "a foton design string at the block's rate, instead")};
 }
 
 extern const PrimitiveType kDecimate{
@@ -351,13 +332,14 @@ extern const PrimitiveType kUpsample{
     BuildUpsample,
     {{"factor", "4"}, {"filter", "none"}}};
 
-extern const PrimitiveType kRamp{"Ramp",
-                                 "out goes from `from` to `to` linearly over `duration` s from "
-                                 "`start`",
-                                 {Num("from", "0", "", "the value before start"),
-                                  Num("to", "1", "", "the value after start + duration"),
-                                  Num("start", "0", "s", "when the ramp begins"),
-                                  Num("duration", "1", "s", "the ramp time (0: a step)")},
-                                 BuildRamp};
+extern const PrimitiveType kRamp{
+    "Ramp",
+    "out goes from `from` to `to` linearly over `duration` s from "
+    "`start`",
+    {Num("from", "0", "", "the value before start"),
+     Num("to", "1", "", "the value after start + duration"),
+     Num("start", "0", "s", "when the ramp begins"),
+     Num("duration", "1", "s", "the ramp time (0: a step)").In("[0, inf)")},
+    BuildRamp};
 
 }  // namespace e2e

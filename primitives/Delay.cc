@@ -44,8 +44,6 @@ class Delay final : public Bodied<Delay> {
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   const long n = p.Integer("samples");
-  if (n < 1) throw ParamError("samples", "samples must be at least 1");
-  if (n > 1000000) throw ParamError("samples", "samples must be at most 1000000");
   return std::make_unique<Delay>(n, p.Number("initial"));
 }
 
@@ -54,7 +52,7 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
 extern const PrimitiveType kDelay{
     "Delay",
     "out[k] = in[k - samples]; no feedthrough (breaks feedback loops)",
-    {Int("samples", "1", "delay in steps (≥ 1)"),
+    {Int("samples", "1", "delay in steps").In("[1, 1000000]"),
      Num("initial", "0", "", "output before the first input arrives")},
     Build};
 

@@ -620,41 +620,16 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
                      p.Number("demod_phase"),
                      c.rate,
                      true};
-  const std::string& start = p.Text("start");
-  if (start != "steady" && start != "empty")
-    throw ParamError("start", "start must be \"steady\" or \"empty\", not \"" + start + "\"");
-  s.steady = start == "steady";
-  if (!(s.length > 0) || !std::isfinite(s.length))
-    throw ParamError("length", "the length must be positive");
-  if (!(s.wavelength > 0) || !std::isfinite(s.wavelength))
-    throw ParamError("wavelength", "the wavelength must be positive");
-  if (!(s.power >= 0) || !std::isfinite(s.power))
-    throw ParamError("power", "the power must be 0 or more");
-  if (!(s.f_mod >= 0) || !std::isfinite(s.f_mod))
-    throw ParamError("f_mod", "f_mod must be 0 or more");
-  if (!(s.depth >= 0) || !std::isfinite(s.depth))
-    throw ParamError("mod_depth", "the modulation depth must be 0 or more");
+  s.steady = p.Text("start") == "steady";
   if (!(s.depth == 0 || s.f_mod > 0))
     throw ParamError("f_mod", "sidebands (mod_depth > 0) need f_mod > 0");
   for (const char* m : {"in", "end"}) {
     const double t = p.Number(std::string("T_") + m), l = p.Number(std::string("loss_") + m);
-    if (!(t > 0 && t < 1))
-      throw ParamError(std::string("T_") + m,
-                       std::string("T_") + m + " (a transmissivity) must be between 0 and 1");
-    if (!(l >= 0 && l < 1))
-      throw ParamError(std::string("loss_") + m,
-                       std::string("loss_") + m + " must be from 0 to below 1");
     if (!(t + l < 1))
       throw ParamError(std::string("loss_") + m,
                        std::string("T_") + m + " + loss_" + m + " must be below 1");
   }
-  if (!std::isfinite(s.offset)) throw ParamError("offset", "the offset must be finite");
-  if (!std::isfinite(s.demod_deg)) throw ParamError("demod_phase", "must be finite");
-  const long order = p.Integer("order");
-  if (order < 1 || order > kMaxOrder)
-    throw ParamError("order",
-                     fmt::format("the order of sidebands kept must be from 1 to {}", kMaxOrder));
-  s.order = static_cast<int>(order);
+  s.order = static_cast<int>(p.Integer("order"));  // from 1 to kMaxOrder, as declared
   if (s.depth > 0 && !p.Given("order")) WarnIfDroppedOrdersResonate(s, p, c);
   if (2 * s.length / kC * s.rate > 2500)
     throw ParamError(
@@ -669,21 +644,24 @@ extern const PrimitiveType kFabryPerot{
     "FabryPerot",
     "a Fabry–Perot cavity: fields by the round-trip recursion, powers, PDH signals, radiation "
     "pressure",
-    {Required(Num("length", "", "m", "cavity length (resonant for the carrier)")),
-     Num("power", "1", "W", "laser power"), Num("wavelength", "1.064e-6", "m", "laser wavelength"),
-     Num("f_mod", "0", "Hz", "phase-modulation frequency"),
-     Num("mod_depth", "0", "rad", "phase-modulation depth Γ (0: no sidebands)"),
-     Required(Num("T_in", "", "", "input mirror power transmissivity")),
-     Required(Num("T_end", "", "", "end mirror power transmissivity")),
-     Num("loss_in", "0", "", "input mirror loss per reflection"),
-     Num("loss_end", "0", "", "end mirror loss per reflection"),
+    {Required(Num("length", "", "m", "cavity length (resonant for the carrier)").In("(0, inf)")),
+     Num("power", "1", "W", "laser power").In("[0, inf)"),
+     Num("wavelength", "1.064e-6", "m", "laser wavelength").In("(0, inf)"),
+     Num("f_mod", "0", "Hz", "phase-modulation frequency").In("[0, inf)"),
+     Num("mod_depth", "0", "rad", "phase-modulation depth Γ (0: no sidebands)").In("[0, inf)"),
+     Required(Num("T_in", "", "", "input mirror power transmissivity").In("(0, 1)")),
+     Required(Num("T_end", "", "", "end mirror power transmissivity").In("(0, 1)")),
+     Num("loss_in", "0", "", "input mirror loss per reflection").In("[0, 1)"),
+     Num("loss_end", "0", "", "end mirror loss per reflection").In("[0, 1)"),
      Num("offset", "0", "m", "static detuning added to the length"),
      Num("demod_phase", "0", "deg", "demodulation phase of pdh_I, pdh_Q"),
      Int("order", "1",
-         "the sidebands' highest order kept, 1 to 5 (a warning when the default drops orders "
-         "that resonate)"),
+         "the sidebands' highest order kept (a warning when the default drops orders that "
+         "resonate)")
+         .In(fmt::format("[1, {}]", kMaxOrder)),
      Text("start", "steady",
-          "the fields at t = 0: steady (lit for long, mirrors at 0) or empty (no light)")},
+          "the fields at t = 0: steady (lit for long, mirrors at 0) or empty (no light)")
+         .OneOf({"steady", "empty"})},
     Build,
     {{"length", "4000"}, {"T_in", "0.014"}, {"T_end", "5e-6"}}};
 

@@ -45,7 +45,8 @@ std::vector<ParamSpec> FilterParams(bool with_roots) {
     p = {Text("zeros", "", "s-plane zeros in the units of plane; complex as a+bi with conjugate"),
          Text("poles", "", "s-plane poles, as zeros"),
          Num("gain", "1", "", "zpk gain (plane n: the DC gain)"),
-         Text("plane", "n", "s (rad/s), f (Hz, gain as given) or n (Hz, DC-normalized)")};
+         Text("plane", "n", "s (rad/s), f (Hz, gain as given) or n (Hz, DC-normalized)")
+             .OneOf({"s", "f", "n"})};
   }
   std::vector<ParamSpec> rest = {
       MatrixParam("sos", "sections b0 b1 b2 a0 a1 a2; ..."),

@@ -38,7 +38,7 @@ namespace {
 std::vector<ParamSpec> BankParams() {
   std::vector<ParamSpec> p = {Num("offset", "0", "", "added to the input"),
                               Num("gain", "1", "", "output gain"),
-                              Num("limit", "0", "", "output limit (0: none)")};
+                              Num("limit", "0", "", "output limit (0: none)").In("[0, inf)")};
   const auto rest = FilterParams(false);
   p.insert(p.end(), rest.begin(), rest.end());
   p.push_back(Text("available", "",
@@ -237,7 +237,6 @@ std::unique_ptr<Block> Switched(const Params& p, const BuildContext& c) {
     }
     fms.push_back(m);
   }
-  if (p.Number("limit") < 0) throw ParamError("limit", "limit must not be negative (0: none)");
   return std::make_unique<SwitchedBank>(std::move(fms), sections, p.Number("offset"),
                                         p.Number("gain"), p.Number("limit"), std::move(cascades));
 }
@@ -246,7 +245,6 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   if (p.Given("available") && !p.Text("available").empty()) return Switched(p, c);
   if (p.Given("ramp") && !p.Text("ramp").empty())
     throw ParamError("ramp", "ramp= applies to a module with available= (sections that switch)");
-  if (p.Number("limit") < 0) throw ParamError("limit", "limit must not be negative (0: none)");
   return std::make_unique<Filter>(CascadeFromParams(p, c, false), p.Number("offset"),
                                   p.Number("gain"), p.Number("limit"));
 }

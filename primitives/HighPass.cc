@@ -48,8 +48,6 @@ class HighPass final : public Bodied<HighPass> {
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   const double f_c = p.Number("f_c");
-  if (!(f_c > 0) || !std::isfinite(f_c))
-    throw ParamError("f_c", "the corner frequency f_c must be a finite number of Hz > 0");
   return std::make_unique<HighPass>(f_c, c.rate);
 }
 
@@ -58,7 +56,7 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
 extern const PrimitiveType kHighPass{
     "HighPass",
     "first-order high-pass s/(s + 2π·f_c), continuous, stepped exactly",
-    {Required(Num("f_c", "", "Hz", "the corner frequency"))},
+    {Required(Num("f_c", "", "Hz", "the corner frequency").In("(0, inf)"))},
     Build,
     {{"f_c", "1"}}};
 

@@ -56,11 +56,7 @@ class Integrator final : public Bodied<Integrator> {
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   const std::string& method = p.Text("method");
-  if (method != "euler" && method != "trapezoid")
-    throw ParamError("method", "method must be \"euler\" or \"trapezoid\", not \"" + method + "\"");
   const double limit = p.Number("limit");
-  if (!(limit >= 0) || !std::isfinite(limit))
-    throw ParamError("limit", "limit must be a finite number ≥ 0 (0: none)");
   const double initial = p.Number("initial");
   if (limit > 0 && std::fabs(initial) > limit)
     throw ParamError("initial",
@@ -73,9 +69,10 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
 extern const PrimitiveType kIntegrator{
     "Integrator",
     "out = initial + ∫ in dt, by forward Euler or the trapezoid rule; optional limit",
-    {Text("method", "euler", "euler (no feedthrough) or trapezoid"),
+    {Text("method", "euler", "euler (no feedthrough) or trapezoid").OneOf({"euler", "trapezoid"}),
      Num("initial", "0", "", "the output at t = 0 (euler; trapezoid adds T/2·in)"),
-     Num("limit", "0", "", "output and state clamped to ±limit, anti-windup (0: none)")},
+     Num("limit", "0", "", "output and state clamped to ±limit, anti-windup (0: none)")
+         .In("[0, inf)")},
     Build};
 
 }  // namespace e2e

@@ -20,9 +20,6 @@ namespace {
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   const double loss = p.Number("loss"), isolation = p.Number("isolation");
-  if (!(loss >= 0 && loss < 1)) throw ParamError("loss", "the loss must be from 0 to below 1");
-  if (!(isolation >= 0 && isolation <= 1))
-    throw ParamError("isolation", "the isolation (a power fraction) must be from 0 to 1");
   if (!(isolation + loss <= 1))
     throw ParamError("isolation", "isolation + loss must be at most 1 (the light going back)");
   const double t = std::sqrt(1 - loss);
@@ -41,8 +38,9 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
 extern const PrimitiveType kIsolator{
     "Isolator",
     "a Faraday isolator in an optical network: in to out, out back to reject, a leak back to in",
-    {Num("loss", "0", "", "power lost passing it, either way"),
-     Num("isolation", "1e-3", "", "the power fraction of the light going back that reaches in")},
+    {Num("loss", "0", "", "power lost passing it, either way").In("[0, 1)"),
+     Num("isolation", "1e-3", "", "the power fraction of the light going back that reaches in")
+         .In("[0, 1]")},
     Build,
     {},
     "light: in, out (transmitted from in), reject (the light going back)"};

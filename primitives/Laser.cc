@@ -24,18 +24,8 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   part.source = true;
   part.power = p.Number("power");
   part.wavelength = p.Number("wavelength");
-  if (!(part.power >= 0) || !std::isfinite(part.power))
-    throw ParamError("power", "the power must be 0 or more");
-  if (!(part.wavelength > 0) || !std::isfinite(part.wavelength))
-    throw ParamError("wavelength", "the wavelength must be positive");
-  const std::string& start = p.Text("start");
-  if (start != "steady" && start != "empty")
-    throw ParamError("start", "start must be \"steady\" or \"empty\", not \"" + start + "\"");
-  part.steady = start == "steady";
-  const long substeps = p.Integer("substeps");
-  if (substeps < 0 || substeps > 4096)
-    throw ParamError("substeps", "substeps must be from 0 (as the loops need) to 4096");
-  part.substeps = static_cast<int>(substeps);
+  part.steady = p.Text("start") == "steady";
+  part.substeps = static_cast<int>(p.Integer("substeps"));
   part.dnu_input = 0;
   part.intensity_input = 1;
   Signature s;
@@ -50,11 +40,14 @@ extern const PrimitiveType kLaser{
     "Laser",
     "the light of an optical network: a carrier of given power and wavelength, its frequency and "
     "intensity as inputs",
-    {Num("power", "1", "W", "power"), Num("wavelength", "1.064e-6", "m", "wavelength"),
+    {Num("power", "1", "W", "power").In("[0, inf)"),
+     Num("wavelength", "1.064e-6", "m", "wavelength").In("(0, inf)"),
      Text("start", "steady",
-          "the light at t = 0: steady (the network lit for long, inputs at 0) or empty (none)"),
+          "the light at t = 0: steady (the network lit for long, inputs at 0) or empty (none)")
+         .OneOf({"steady", "empty"}),
      Int("substeps", "0",
-         "sub-steps per step of the network's light (0: as its loops need; docs/optics.md)")},
+         "sub-steps per step of the network's light (0: as its loops need; docs/optics.md)")
+         .In("[0, 4096]")},
     Build,
     {},
     "light: out (an optical port; light arriving there is absorbed)"};

@@ -22,7 +22,6 @@ namespace {
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   const auto [r, t] = SurfaceAmplitudes(p);
   const double offset = p.Number("offset");
-  if (!std::isfinite(offset)) throw ParamError("offset", "the offset must be finite");
   OpticalPart part;
   part.couplings.push_back({0, 0, r, 0, 2, offset, false});
   part.couplings.push_back({1, 1, -r, 0, -2, offset, false});
@@ -41,8 +40,8 @@ extern const PrimitiveType kMirror{
     "Mirror",
     "a mirror in an optical network: reflection, transmission and loss, moved by x, pushed by "
     "the light",
-    {Required(Num("T", "", "", "power transmissivity")),
-     Num("loss", "0", "", "power lost per reflection"),
+    {Required(Num("T", "", "", "power transmissivity").In("[0, 1]")),
+     Num("loss", "0", "", "power lost per reflection").In("[0, 1]"),
      Num("offset", "0", "m", "a static displacement added to x")},
     Build,
     {{"T", "0.01"}},

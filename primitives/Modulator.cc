@@ -25,17 +25,6 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   part.f_mod = p.Number("f_mod");
   const double depth = p.Number("depth"), accuracy = p.Number("accuracy");
   const long order = p.Integer("order");
-  if (!(part.f_mod > 0) || !std::isfinite(part.f_mod))
-    throw ParamError("f_mod", "the modulation frequency must be positive");
-  if (!(depth > 0) || !std::isfinite(depth) || depth > 20)
-    throw ParamError("depth", "the modulation depth must be above 0 and at most 20 rad");
-  if (order < 0 || order > kMaxOrder)
-    throw ParamError("order",
-                     fmt::format("the order must be from 0 (from accuracy) to {}", kMaxOrder));
-  if (!(accuracy > 0 && accuracy < 1))
-    throw ParamError("accuracy",
-                     "accuracy (the power fraction left in the orders dropped) must be above 0 "
-                     "and below 1");
   int n = static_cast<int>(order);
   if (n == 0) {
     double kept = std::pow(std::cyl_bessel_j(0.0, depth), 2);
@@ -63,10 +52,12 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
 extern const PrimitiveType kModulator{
     "Modulator",
     "a phase modulator: sidebands at multiples of f_mod, Bessel orders to a stated accuracy",
-    {Required(Num("f_mod", "", "Hz", "modulation frequency")),
-     Required(Num("depth", "", "rad", "modulation depth Γ")),
-     Int("order", "0", "highest Bessel order kept (0: the least that meets accuracy)"),
-     Num("accuracy", "1e-9", "", "the largest power fraction left in the orders dropped")},
+    {Required(Num("f_mod", "", "Hz", "modulation frequency").In("(0, inf)")),
+     Required(Num("depth", "", "rad", "modulation depth Γ").In("(0, 20]")),
+     Int("order", "0", "highest Bessel order kept (0: the least that meets accuracy)")
+         .In(fmt::format("[0, {}]", kMaxOrder)),
+     Num("accuracy", "1e-9", "", "the largest power fraction left in the orders dropped")
+         .In("(0, 1)")},
     Build,
     {{"f_mod", "9e6"}, {"depth", "0.3"}},
     "light: in, out (modulated from in to out)"};

@@ -56,11 +56,7 @@ class ShotNoise final : public Bodied<ShotNoise> {
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   const double f = p.Number("f_demod"), phase = p.Number("phase");
-  if (!(f >= 0) || !std::isfinite(f)) throw ParamError("f_demod", "f_demod must be 0 or more");
-  if (!std::isfinite(phase)) throw ParamError("phase", "the phase must be finite");
   const long shot = p.Integer("shot_noise");
-  if (shot != 0 && shot != 1)
-    throw ParamError("shot_noise", "shot_noise must be 0 (none) or 1 (the light's shot noise)");
   OpticalPart part;
   part.couplings.push_back({0, 1, 1.0, -1, 0, 0, false});
   part.couplings.push_back({1, 0, 1.0, -1, 0, 0, false});
@@ -95,9 +91,11 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
 extern const PrimitiveType kPhotodiode{
     "Photodiode",
     "a photodetector in an optical network: power, and I and Q demodulated at any frequency",
-    {Num("f_demod", "0", "Hz", "demodulation frequency (a difference of the light's frequencies)"),
+    {Num("f_demod", "0", "Hz", "demodulation frequency (a difference of the light's frequencies)")
+         .In("[0, inf)"),
      Num("phase", "0", "deg", "demodulation phase"),
-     Int("shot_noise", "0", "1: the light's shot noise on P, I and Q (its source: <name>.shot)")},
+     Int("shot_noise", "0", "1: the light's shot noise on P, I and Q (its source: <name>.shot)")
+         .In("[0, 1]")},
     Build,
     {},
     "light: in (read), out (the light read, passed on)"};

@@ -149,13 +149,7 @@ namespace {
 std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   MirrorParameters mp;
   const bool preset = p.Given("preset");
-  if (preset) {
-    try {
-      mp = MirrorParameters::Preset(p.Text("preset"));
-    } catch (const std::invalid_argument& e) {
-      throw ParamError("preset", e.what());
-    }
-  }
+  if (preset) mp = MirrorParameters::Preset(p.Text("preset"));
   struct Field {
     const char* name;
     double* value;
@@ -176,13 +170,12 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
                                            "out when I_pitch and I_yaw are given)",
                                            f.name));
   }
-  for (const Field& f : geometry) {
-    const std::string name = f.name;
-    if (name != "H" && name != "b" && needed(name) && !(*f.value > 0))
-      throw ParamError(name, fmt::format("{} must be positive, not {}", name, *f.value));
-  }
-  if (mp.H < 0 || mp.R < 0) throw ParamError(mp.H < 0 ? "H" : "R", "R and H must not be negative");
-  if (mp.b < 0) throw ParamError("b", "b must not be negative");
+  // Each value lies in its declared range; R also gives the default moments
+  // of inertia, which need R > 0.
+  if (needed("R") && !(mp.R > 0))
+    throw ParamError("R",
+                     "R must be positive for the moments of inertia of eq. (2) (or give "
+                     "I_pitch and I_yaw)");
   if (mp.b >= mp.l)
     throw ParamError("b", fmt::format("b = {} m must be smaller than l = {} m (the model is for "
                                       "b ≪ l)",
@@ -190,21 +183,13 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   const double i2 = mp.m * (3 * mp.R * mp.R + mp.H * mp.H) / 12;  // eq. (2)
   mp.I_pitch = p.Given("I_pitch") ? p.Number("I_pitch") : i2;
   mp.I_yaw = p.Given("I_yaw") ? p.Number("I_yaw") : i2;
-  if (!(mp.I_pitch > 0)) throw ParamError("I_pitch", "I_pitch must be positive");
-  if (!(mp.I_yaw > 0)) throw ParamError("I_yaw", "I_yaw must be positive");
   mp.g = p.Number("g");
-  if (!(mp.g > 0)) throw ParamError("g", "g must be positive");
   mp.m_load = p.Number("m_load");
   mp.d_load = p.Number("d_load");
-  if (mp.m_load < 0) throw ParamError("m_load", "m_load must not be negative");
-  if (mp.d_load < 0) throw ParamError("d_load", "d_load must not be negative");
   mp.k_pitch = p.Number("k_pitch");
-  if (mp.k_pitch < 0) throw ParamError("k_pitch", "k_pitch must not be negative");
   mp.gamma_x = p.Number("gamma_x");
   mp.gamma_pitch = p.Number("gamma_pitch");
   mp.gamma_yaw = p.Number("gamma_yaw");
-  for (const char* name : {"gamma_x", "gamma_pitch", "gamma_yaw"})
-    if (p.Number(name) < 0) throw ParamError(name, fmt::format("{} must not be negative", name));
   RigidBody::StateVector x0;
   x0 << p.Number("x0"), p.Number("pitch0"), p.Number("yaw0"), p.Number("x_dot0"),
       p.Number("pitch_dot0"), p.Number("yaw_dot0");
@@ -217,25 +202,29 @@ extern const PrimitiveType kRigidBody{
     "RigidBody",
     "the suspended mirror: x, pitch, yaw driven by the suspension point and forces "
     "(eqs. 69-71)",
-    {Text("preset", "", "SOS or LOS: Tables 1 and 2"),
-     Num("m", "", "kg", "mirror mass"),
-     Num("R", "", "m", "mirror radius"),
-     Num("H", "", "m", "mirror thickness"),
-     Num("l", "", "m", "wire length"),
-     Num("b", "", "m", "height of the wire clamps above the centre of mass"),
-     Num("R1", "", "m", "half-separation of the wire clamps on the mirror (yaw)"),
-     Num("R2", "", "m", "half-separation of the wires at the suspension point (yaw)"),
-     Num("I_pitch", "", "kg·m²", "default I2 of eq. (2)"),
-     Num("I_yaw", "", "kg·m²", "default I2 of eq. (2)"),
-     Num("g", "9.81", "m/s²", ""),
+    {Text("preset", "", "SOS or LOS: Tables 1 and 2").OneOf({"SOS", "LOS"}),
+     Num("m", "", "kg", "mirror mass").In("(0, inf)"),
+     Num("R", "", "m", "mirror radius").In("[0, inf)"),
+     Num("H", "", "m", "mirror thickness").In("[0, inf)"),
+     Num("l", "", "m", "wire length").In("(0, inf)"),
+     Num("b", "", "m", "height of the wire clamps above the centre of mass").In("[0, inf)"),
+     Num("R1", "", "m", "half-separation of the wire clamps on the mirror (yaw)").In("(0, inf)"),
+     Num("R2", "", "m", "half-separation of the wires at the suspension point (yaw)")
+         .In("(0, inf)"),
+     Num("I_pitch", "", "kg·m²", "default I2 of eq. (2)").In("(0, inf)"),
+     Num("I_yaw", "", "kg·m²", "default I2 of eq. (2)").In("(0, inf)"),
+     Num("g", "9.81", "m/s²", "").In("(0, inf)"),
      Num("m_load", "0", "kg",
-         "the mass hanging from this body (a lower stage): its wires carry it too"),
-     Num("d_load", "0", "m", "depth below the centre of mass where the load hangs (x_low, F_load)"),
+         "the mass hanging from this body (a lower stage): its wires carry it too")
+         .In("[0, inf)"),
+     Num("d_load", "0", "m", "depth below the centre of mass where the load hangs (x_low, F_load)")
+         .In("[0, inf)"),
      Num("k_pitch", "0", "N·m/rad",
-         "pitch stiffness to the suspension point (stretching wires clamped apart along the beam)"),
-     Num("gamma_x", "0", "1/s", "viscous damping"),
-     Num("gamma_pitch", "0", "1/s", ""),
-     Num("gamma_yaw", "0", "1/s", ""),
+         "pitch stiffness to the suspension point (stretching wires clamped apart along the beam)")
+         .In("[0, inf)"),
+     Num("gamma_x", "0", "1/s", "viscous damping").In("[0, inf)"),
+     Num("gamma_pitch", "0", "1/s", "").In("[0, inf)"),
+     Num("gamma_yaw", "0", "1/s", "").In("[0, inf)"),
      Num("x0", "0", "m", "initial state"),
      Num("pitch0", "0", "rad", ""),
      Num("yaw0", "0", "rad", ""),

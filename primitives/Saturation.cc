@@ -37,8 +37,6 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   double lo, hi;
   if (limit) {
     const double l = p.Number("limit");
-    if (!(l > 0) || !std::isfinite(l))
-      throw ParamError("limit", "the limit must be a finite number > 0");
     lo = -l;
     hi = l;
   } else {
@@ -47,8 +45,6 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
                        "give the range: `limit` (±limit), or both `lower` and `upper`");
     lo = p.Number("lower");
     hi = p.Number("upper");
-    if (!std::isfinite(lo)) throw ParamError("lower", "`lower` must be a finite number");
-    if (!std::isfinite(hi)) throw ParamError("upper", "`upper` must be a finite number");
     if (!(lo < hi))
       throw ParamError("upper", fmt::format("upper = {:g} must lie above lower = {:g}", hi, lo));
   }
@@ -57,12 +53,13 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
 
 }  // namespace
 
-extern const PrimitiveType kSaturation{"Saturation",
-                                       "out = in clamped to [lower, upper] (or ±limit)",
-                                       {Num("limit", "", "", "the symmetric range ±limit (> 0)"),
-                                        Num("lower", "", "", "the lower end of the range"),
-                                        Num("upper", "", "", "the upper end of the range")},
-                                       Build,
-                                       {{"limit", "1"}}};
+extern const PrimitiveType kSaturation{
+    "Saturation",
+    "out = in clamped to [lower, upper] (or ±limit)",
+    {Num("limit", "", "", "the symmetric range ±limit").In("(0, inf)"),
+     Num("lower", "", "", "the lower end of the range"),
+     Num("upper", "", "", "the upper end of the range")},
+    Build,
+    {{"limit", "1"}}};
 
 }  // namespace e2e

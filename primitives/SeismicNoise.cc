@@ -156,16 +156,11 @@ AsdTarget TargetFromParams(const Params& p, const BuildContext& c) {
 std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   AsdTarget target = TargetFromParams(p, c);
   target.scale = p.Number("scale");
-  if (!(target.scale > 0)) throw ParamError("scale", "scale must be positive");
   const double fmin = p.Number("fmin");
-  if (!(fmin > 0) || fmin >= c.rate / 8)
-    throw ParamError("fmin",
-                     fmt::format("fmin must be between 0 and rate/8 ({:g} Hz)", c.rate / 8));
+  if (fmin >= c.rate / 8)  // the range that depends on the rate
+    throw ParamError("fmin", fmt::format("fmin must lie below rate/8 ({:g} Hz)", c.rate / 8));
   const long seed = p.Integer("seed");
-  if (seed < 0) throw ParamError("seed", "seed must not be negative");
   const std::string& origin = p.Text("origin");
-  if (origin != "mean" && origin != "start")
-    throw ParamError("origin", "origin must be \"mean\" or \"start\", not \"" + origin + "\"");
   // Designs take up to a second; a diagram often uses one target many times.
   static std::mutex mutex;
   static std::map<std::string, ShapingFilter> cache;
@@ -207,13 +202,17 @@ extern const PrimitiveType kSeismicNoise{
     "Gaussian ground motion whose ASD follows a target, from fmin to rate/4",
     {Text("asd", "", "points \"f1:a1 f2:a2 …\" (Hz:units/√Hz), log-log, flat beyond the ends"),
      Text("asd_file", "", "CSV with columns f, asd"),
-     Text("model", "", "NLNM or NHNM: Peterson's low/high noise models, in displacement"),
-     Num("scale", "1", "", "multiplies the target ASD"),
-     Int("seed", "0", "mixed with the run's seed and the block's path into its stream"),
-     Num("fmin", "1e-3", "Hz", "below fmin the target is held flat"),
+     Text("model", "", "NLNM or NHNM: Peterson's low/high noise models, in displacement")
+         .OneOf({"NLNM", "NHNM"}),
+     Num("scale", "1", "", "multiplies the target ASD").In("(0, inf)"),
+     Int("seed", "0", "mixed with the run's seed and the block's path into its stream")
+         .In("[0, inf)"),
+     Num("fmin", "1e-3", "Hz", "below fmin the target is held flat (and below rate/8)")
+         .In("(0, inf)"),
      Text("origin", "mean",
           "mean (motion about the mean position) or start (from the position at t = 0: out(0) = "
-          "0)")},
+          "0)")
+         .OneOf({"mean", "start"})},
     Build,
     {{"model", "NLNM"}}};
 

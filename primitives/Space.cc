@@ -18,8 +18,6 @@ namespace {
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   OpticalPart part;
   part.length = p.Number("length");
-  if (!(part.length > 0) || !std::isfinite(part.length))
-    throw ParamError("length", "the length must be positive");
   Signature s;
   s.Optical("a").Optical("b");
   return std::make_unique<OpticalComponent>(std::move(s), std::move(part));
@@ -29,7 +27,7 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
 
 extern const PrimitiveType kSpace{"Space",
                                   "free space in an optical network: an exact delay each way",
-                                  {Required(Num("length", "", "m", "length"))},
+                                  {Required(Num("length", "", "m", "length").In("(0, inf)"))},
                                   Build,
                                   {{"length", "4000"}},
                                   "light: a, b"};

@@ -219,8 +219,6 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& c) {
   if (f.a.size() == 0) f.a.resize(0, 0);
   CheckShapes(f);
   const std::string domain = from_file ? "discrete" : p.Text("domain");
-  if (domain != "continuous" && domain != "discrete")
-    throw ParamError("domain", "domain is continuous or discrete, not '" + domain + "'");
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(f.states());
   if (p.Given("x0")) {
     const Eigen::MatrixXd given = FromRows(p, "x0");
@@ -246,7 +244,8 @@ extern const PrimitiveType kStateSpace{
     "dx/dt = A·x + B·u, y = C·x + D·u (or x[k+1] = A·x[k] + B·u[k] when discrete)",
     {MatrixParam("A", "N×N, rows separated by ';' (none: a static gain D)"),
      MatrixParam("B", "N×M"), MatrixParam("C", "P×N"), MatrixParam("D", "P×M (default zeros)"),
-     Text("domain", "continuous", "continuous (exact hold of the matrices) or discrete"),
+     Text("domain", "continuous", "continuous (exact hold of the matrices) or discrete")
+         .OneOf({"continuous", "discrete"}),
      MatrixParam("x0", "the initial state, N values (default zeros)"),
      Text("file", "",
           "instead of A, B, C, D: the JSON that `e2esim linearize` writes (discrete, "

@@ -28,8 +28,6 @@ class Switch final : public Bodied<Switch> {
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   const double threshold = p.Number("threshold");
-  if (!std::isfinite(threshold))
-    throw ParamError("threshold", "the threshold must be a finite number");
   return std::make_unique<Switch>(threshold);
 }
 

@@ -49,18 +49,12 @@ class Threshold final : public Bodied<Threshold> {
 std::unique_ptr<Block> Build(const Params& p, const BuildContext&) {
   const double on = p.Number("on");
   const double off = p.Given("off") ? p.Number("off") : on;
-  if (!std::isfinite(on)) throw ParamError("on", "the level `on` must be a finite number");
-  if (!std::isfinite(off)) throw ParamError("off", "the level `off` must be a finite number");
   if (off > on)
     throw ParamError("off", fmt::format("off = {:g} lies above on = {:g}: the output must "
                                         "rise at `on` and fall below `off` ≤ on",
                                         off, on));
   const double high = p.Number("high"), low = p.Number("low");
-  if (!std::isfinite(high)) throw ParamError("high", "`high` must be a finite number");
-  if (!std::isfinite(low)) throw ParamError("low", "`low` must be a finite number");
   const std::string& initial = p.Text("initial");
-  if (initial != "low" && initial != "high")
-    throw ParamError("initial", "initial must be \"low\" or \"high\", not \"" + initial + "\"");
   return std::make_unique<Threshold>(on, off, high, low, initial == "high");
 }
 
@@ -72,7 +66,7 @@ extern const PrimitiveType kThreshold{
     {Required(Num("on", "", "", "the level at or above which the output goes high")),
      Num("off", "", "", "the level below which it goes low again (default: on; ≤ on)"),
      Num("high", "1", "", "the output when high"), Num("low", "0", "", "the output when low"),
-     Text("initial", "low", "the state before the first step: low or high")},
+     Text("initial", "low", "the state before the first step: low or high").OneOf({"low", "high"})},
     Build,
     {{"on", "1"}}};
 

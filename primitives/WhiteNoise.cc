@@ -40,17 +40,12 @@ class WhiteNoise final : public Bodied<WhiteNoise> {
 
 std::unique_ptr<Block> Build(const Params& p, const BuildContext& ctx) {
   const long seed = p.Integer("seed");
-  if (seed < 0) throw ParamError("seed", "seed must not be negative");
   double sigma = p.Number("sigma");
   if (p.Given("asd")) {
     if (p.Given("sigma"))
       throw ParamError("asd", "give sigma (per sample) or asd (per √Hz), not both");
-    const double asd = p.Number("asd");
-    if (!(asd >= 0) || !std::isfinite(asd))
-      throw ParamError("asd", "asd must be a finite density, not negative");
-    sigma = asd * std::sqrt(ctx.rate / 2);
+    sigma = p.Number("asd") * std::sqrt(ctx.rate / 2);
   }
-  if (sigma < 0) throw ParamError("sigma", "sigma must not be negative");
   return std::make_unique<WhiteNoise>(sigma, static_cast<std::uint64_t>(seed));
 }
 
@@ -59,11 +54,13 @@ std::unique_ptr<Block> Build(const Params& p, const BuildContext& ctx) {
 extern const PrimitiveType kWhiteNoise{
     "WhiteNoise",
     "independent Gaussian samples of standard deviation sigma, or of one-sided density asd",
-    {Num("sigma", "1", "", "standard deviation of each sample"),
+    {Num("sigma", "1", "", "standard deviation of each sample").In("[0, inf)"),
      Num("asd", "", "1/√Hz",
          "instead of sigma: the one-sided amplitude spectral density (the output's unit per "
-         "√Hz), the same at every rate: sigma = asd·√(rate/2)"),
-     Int("seed", "0", "mixed with the run's seed and the block's path into its stream")},
+         "√Hz), the same at every rate: sigma = asd·√(rate/2)")
+         .In("[0, inf)"),
+     Int("seed", "0", "mixed with the run's seed and the block's path into its stream")
+         .In("[0, inf)")},
     Build};
 
 }  // namespace e2e

@@ -230,7 +230,7 @@ const Case kCases[] = {
     {"IntegerHuge",
      D("<block name=\"z\" type=\"Delay\"><param name=\"samples\" "
        "value=\"1e30\"/></block>"),
-     RUN, 2, AT2, "whole number"},
+     RUN, 2, AT2, "samples is 1e+30, outside its range [1, 1000000]"},
     {"UnknownBoxParameter",
      D("<include file=\"lib.xml\"/><block name=\"b\" type=\"B\">"
        "<param name=\"kk\" value=\"1\"/></block>"),
@@ -319,11 +319,11 @@ const Case kCases[] = {
     {"DelayZero",
      D("<block name=\"z\" type=\"Delay\"><param name=\"samples\" value=\"0\"/>"
        "</block>"),
-     RUN, 2, AT2, "at least 1"},
+     RUN, 2, AT2, "samples is 0, outside its range [1, 1000000]"},
     {"DelayTooLong",
      D("<block name=\"z\" type=\"Delay\"><param name=\"samples\" value=\"2e6\"/>"
        "</block>"),
-     RUN, 2, AT2, "at most 1000000"},
+     RUN, 2, AT2, "samples is 2000000, outside its range [1, 1000000]"},
     {"RateDoesNotDivide",
      D("<block name=\"g\" type=\"Gain\" rate=\"300\"><param name=\"k\" value=\"1\"/></block>"), RUN,
      2, AT2, "does not divide the diagram's rate 1024 Hz (the nearest that does: 341.333333 Hz)"},
@@ -335,11 +335,11 @@ const Case kCases[] = {
      2, AT2, "must be a positive number of Hz"},
     {"RampNegativeTime",
      D("<block name=\"r\" type=\"Ramp\"><param name=\"duration\" value=\"-1\"/></block>"), RUN, 2,
-     AT2, "ramp time must be a finite number of seconds"},
+     AT2, "duration is -1, outside its range [0, inf)"},
     {"AdcBits", D("<block name=\"a\" type=\"ADC\"><param name=\"bits\" value=\"40\"/></block>"),
-     RUN, 2, AT2, "bits must be from 2 to 32"},
+     RUN, 2, AT2, "bits is 40, outside its range [2, 32]"},
     {"AdcRange", D("<block name=\"a\" type=\"ADC\"><param name=\"range\" value=\"0\"/></block>"),
-     RUN, 2, AT2, "range must be a finite number of volts"},
+     RUN, 2, AT2, "range is 0, outside its range (0, inf)"},
     {"DacLimit", D("<block name=\"a\" type=\"DAC\"><param name=\"limit\" value=\"1e6\"/></block>"),
      RUN, 2, AT2, "limit is a whole number of counts from 1 to 32768"},
     {"DecimateRcgAtTheWrongRate",
@@ -348,7 +348,7 @@ const Case kCases[] = {
     {"DecimateBadFilter",
      D("<block name=\"d\" type=\"Decimate\"><param name=\"factor\" value=\"4\"/>"
        "<param name=\"filter\" value=\"fir\"/></block>"),
-     RUN, 2, AT2, "filter is rcg"},
+     RUN, 2, AT2, "filter must be \"rcg\" or \"none\", not \"fir\""},
     {"UpsampleReadsTheWrongRate",
      D("<block name=\"s\" type=\"Sine\" rate=\"512\"><param name=\"frequency\" "
        "value=\"1\"/></block>\n"
@@ -396,11 +396,11 @@ const Case kCases[] = {
     {"WhiteNoiseNegativeSigma",
      D("<block name=\"w\" type=\"WhiteNoise\"><param name=\"sigma\" "
        "value=\"-1\"/></block>"),
-     RUN, 2, AT2, "sigma must not be negative"},
+     RUN, 2, AT2, "sigma is -1, outside its range [0, inf)"},
     {"WhiteNoiseNegativeSeed",
      D("<block name=\"w\" type=\"WhiteNoise\"><param name=\"seed\" "
        "value=\"-1\"/></block>"),
-     RUN, 2, AT2, "seed must not be negative"},
+     RUN, 2, AT2, "seed is -1, outside its range [0, inf)"},
     {"StateSpaceNotSquare",
      D("<block name=\"s\" type=\"StateSpace\"><param name=\"A\" value=\"1 2\"/>"
        "<param name=\"B\" value=\"1\"/><param name=\"C\" value=\"1\"/></block>"),
@@ -421,7 +421,7 @@ const Case kCases[] = {
     {"StateSpaceDomain",
      D("<block name=\"s\" type=\"StateSpace\"><param name=\"D\" value=\"1\"/>"
        "<param name=\"domain\" value=\"z\"/></block>"),
-     RUN, 2, AT2, "continuous or discrete"},
+     RUN, 2, AT2, "domain must be \"continuous\" or \"discrete\", not \"z\""},
     {"StateSpaceX0Count",
      D("<block name=\"s\" type=\"StateSpace\"><param name=\"A\" value=\"-1\"/>"
        "<param name=\"B\" value=\"1\"/><param name=\"C\" value=\"1\"/>"
@@ -480,7 +480,7 @@ const Case kCases[] = {
     {"RigidBodyNegativeLoad",
      D("<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" value=\"SOS\"/>"
        "<param name=\"m_load\" value=\"-1\"/></block>"),
-     RUN, 2, AT2, "m_load must not be negative"},
+     RUN, 2, AT2, "m_load is -1, outside its range [0, inf)"},
     {"DiagramIntegrator",
      "<diagram name=\"d\" rate=\"1024\" duration=\"0.1\" integrator=\"euler\">\n"
      "<block name=\"c\" type=\"Constant\"/>\n</diagram>\n",
@@ -496,11 +496,11 @@ const Case kCases[] = {
     {"IntegratorNegativeLimit",
      D("<block name=\"i\" type=\"Integrator\"><param name=\"limit\" "
        "value=\"-1\"/></block>"),
-     RUN, 2, AT2, "limit must be"},
+     RUN, 2, AT2, "limit is -1, outside its range [0, inf)"},
     {"FilterBankNegativeLimit",
      D("<block name=\"f\" type=\"FilterBank\"><param name=\"limit\" "
        "value=\"-1\"/></block>"),
-     RUN, 2, AT2, "limit must not be negative"},
+     RUN, 2, AT2, "limit is -1, outside its range [0, inf)"},
     {"FilterNothing", D("<block name=\"f\" type=\"Filter\"/>"), RUN, 2, AT2,
      "needs zeros/poles, sos, design or foton"},
     {"FilterTwoWays",
@@ -553,15 +553,15 @@ const Case kCases[] = {
     {"RigidBodyZeroGravity",
      D("<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" "
        "value=\"SOS\"/><param name=\"g\" value=\"0\"/></block>"),
-     RUN, 2, AT2, "g must be positive"},
+     RUN, 2, AT2, "g is 0, outside its range (0, inf)"},
     {"RigidBodyNegativeDamping",
      D("<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" "
        "value=\"SOS\"/><param name=\"gamma_x\" value=\"-1\"/></block>"),
-     RUN, 2, AT2, "gamma_x must not be negative"},
+     RUN, 2, AT2, "gamma_x is -1, outside its range [0, inf)"},
     {"RigidBodyZeroInertia",
      D("<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" "
        "value=\"SOS\"/><param name=\"I_yaw\" value=\"0\"/></block>"),
-     RUN, 2, AT2, "I_yaw must be positive"},
+     RUN, 2, AT2, "I_yaw is 0, outside its range (0, inf)"},
     {"SeismicNothing", D("<block name=\"g\" type=\"SeismicNoise\"/>"), RUN, 2, AT2, "give asd="},
     {"SeismicBadPoint",
      D("<block name=\"g\" type=\"SeismicNoise\"><param name=\"asd\" "
@@ -570,11 +570,11 @@ const Case kCases[] = {
     {"SeismicNegativeScale",
      D("<block name=\"g\" type=\"SeismicNoise\"><param name=\"model\" "
        "value=\"NLNM\"/><param name=\"scale\" value=\"-2\"/></block>"),
-     RUN, 2, AT2, "scale must be positive"},
+     RUN, 2, AT2, "scale is -2, outside its range (0, inf)"},
     {"SeismicFminTooHigh",
      D("<block name=\"g\" type=\"SeismicNoise\"><param name=\"model\" "
        "value=\"NLNM\"/><param name=\"fmin\" value=\"500\"/></block>"),
-     RUN, 2, AT2, "fmin must be between"},
+     RUN, 2, AT2, "fmin must lie below rate/8 (128 Hz)"},
     {"SeismicNegativeAsdInFile",
      D("<block name=\"g\" type=\"SeismicNoise\"><param "
        "name=\"asd_file\" value=\"asd_neg.csv\"/></block>"),
@@ -740,11 +740,11 @@ const Case kCases[] = {
     {"FabryPerotTransmissivityZero",
      D("<block name=\"c\" type=\"FabryPerot\"><param name=\"length\" value=\"4000\"/>"
        "<param name=\"T_in\" value=\"0\"/><param name=\"T_end\" value=\"1e-5\"/></block>"),
-     "check $D/d.xml", 2, AT2, "T_in (a transmissivity) must be between 0 and 1"},
+     "check $D/d.xml", 2, AT2, "T_in is 0, outside its range (0, 1)"},
     {"FabryPerotTransmissivityOne",
      D("<block name=\"c\" type=\"FabryPerot\"><param name=\"length\" value=\"4000\"/>"
        "<param name=\"T_in\" value=\"0.01\"/><param name=\"T_end\" value=\"1\"/></block>"),
-     "check $D/d.xml", 2, AT2, "T_end (a transmissivity) must be between 0 and 1"},
+     "check $D/d.xml", 2, AT2, "T_end is 1, outside its range (0, 1)"},
     {"FabryPerotLossTooLarge",
      D("<block name=\"c\" type=\"FabryPerot\"><param name=\"length\" value=\"4000\"/>"
        "<param name=\"T_in\" value=\"0.6\"/><param name=\"loss_in\" value=\"0.5\"/>"
@@ -753,22 +753,22 @@ const Case kCases[] = {
     {"FabryPerotLengthZero",
      D("<block name=\"c\" type=\"FabryPerot\"><param name=\"length\" value=\"0\"/>"
        "<param name=\"T_in\" value=\"0.01\"/><param name=\"T_end\" value=\"1e-5\"/></block>"),
-     "check $D/d.xml", 2, AT2, "the length must be positive"},
+     "check $D/d.xml", 2, AT2, "length is 0, outside its range (0, inf)"},
     {"FabryPerotNegativeFmod",
      D("<block name=\"c\" type=\"FabryPerot\"><param name=\"length\" value=\"4000\"/>"
        "<param name=\"T_in\" value=\"0.01\"/><param name=\"T_end\" value=\"1e-5\"/>"
        "<param name=\"f_mod\" value=\"-9e6\"/></block>"),
-     "check $D/d.xml", 2, AT2, "f_mod must be 0 or more"},
+     "check $D/d.xml", 2, AT2, "f_mod is -9000000, outside its range [0, inf)"},
     {"FabryPerotOrderSix",
      D("<block name=\"c\" type=\"FabryPerot\"><param name=\"length\" value=\"4000\"/>"
        "<param name=\"T_in\" value=\"0.01\"/><param name=\"T_end\" value=\"1e-5\"/>"
        "<param name=\"order\" value=\"6\"/></block>"),
-     "check $D/d.xml", 2, AT2, "the order of sidebands kept must be from 1 to 5"},
+     "check $D/d.xml", 2, AT2, "order is 6, outside its range [1, 5]"},
     {"FabryPerotOrderZero",
      D("<block name=\"c\" type=\"FabryPerot\"><param name=\"length\" value=\"4000\"/>"
        "<param name=\"T_in\" value=\"0.01\"/><param name=\"T_end\" value=\"1e-5\"/>"
        "<param name=\"order\" value=\"0\"/></block>"),
-     "check $D/d.xml", 2, AT2, "the order of sidebands kept must be from 1 to 5"},
+     "check $D/d.xml", 2, AT2, "order is 0, outside its range [1, 5]"},
     {"PlotXrangeBackwards", nullptr, "plot $D/data.csv -o $D/p.png --xrange 5:1", 2, CMD,
      "--xrange must be A:B"},
     {"PlotXrangeWord", nullptr, "plot $D/data.csv -o $D/p.png --xrange 0:x", 2, CMD, "not '0:x'"},
@@ -799,7 +799,7 @@ const Case kCases[] = {
     {"SaturationNegativeLimit",
      D("<block name=\"s\" type=\"Saturation\"><param name=\"limit\" value=\"-3\"/>"
        "</block>"),
-     "check $D/d.xml", 2, AT2, "the limit must be a finite number > 0"},
+     "check $D/d.xml", 2, AT2, "limit is -3, outside its range (0, inf)"},
     {"DesignBandPassEdges",
      D("<block name=\"f\" type=\"Filter\"><param name=\"design\" "
        "value=\"butter(&quot;BandPass&quot;,2,20,10)\"/></block>"),

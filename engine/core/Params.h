@@ -2,7 +2,9 @@
 // evaluated by the loader in the instance's scope.
 #pragma once
 
+#include <initializer_list>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,25 @@ class ParamScope;
 
 enum class ParamKind { Number, Integer, Text, Matrix };
 
+// The values a number may take: "(0, inf)", "[0, 1]", "[1, 64]" — each end
+// open or closed, `inf` for none. An open end at ±inf refuses an infinite
+// value; NaN lies in no range. The same notation serves primitives'
+// declarations and a box's <param … range="…">.
+struct ParamRange {
+  double lo = 0, hi = 0;
+  bool lo_open = false, hi_open = false;
+  std::string text;  // as written
+  bool Holds(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+};
+// Reads a range; nullopt and `why` set if `text` is not one.
+std::optional<ParamRange> ParseRange(const std::string& text, std::string* why);
+
+// One parameter of a primitive type, declared once: what the loader checks
+// before the type's build sees the value (its kind, its range or allowed
+// words), and what `e2esim list`, docs/catalogue.md, the web inspector and
+// every front end's errors show.
 struct ParamSpec {
   std::string name;
   ParamKind kind = ParamKind::Number;
@@ -21,6 +42,18 @@ struct ParamSpec {
   std::string unit;
   std::string doc;
   bool required = false;
+  std::optional<ParamRange> range;   // Number and Integer: the values allowed
+  std::vector<std::string> choices;  // Text: the words allowed (empty: any text)
+
+  // Declares the range ("(0, inf)" …); a malformed one is a std::logic_error.
+  ParamSpec In(const std::string& range) &&;
+  // Declares the words a Text parameter may be.
+  ParamSpec OneOf(std::initializer_list<const char*> words) &&;
+  // "" if `v` is allowed, else why not ("is -1, outside (0, inf)").
+  std::string Refuses(double v) const;
+  std::string Refuses(const std::string& word) const;
+  // The declared values, for listings: "range (0, inf)", "one of a, b", "".
+  std::string Allowed() const;
 };
 
 // Declarations, for the parameter lists of primitive types.

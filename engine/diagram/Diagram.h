@@ -10,19 +10,9 @@
 #include <vector>
 
 #include "engine/core/Error.h"
+#include "engine/core/Params.h"  // ParamRange: a box parameter's range="…"
 
 namespace e2e {
-
-// The values a box's (or the diagram's) parameter may take, declared with
-// it: range="(0, inf)", "[0, 1]", "[1, 64]" — each end open or closed.
-struct ParamRange {
-  double lo = 0, hi = 0;
-  bool lo_open = false, hi_open = false;
-  std::string text;  // as written
-  bool Holds(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
-};
 
 struct ParamDef {
   std::string name;

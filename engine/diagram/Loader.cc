@@ -200,31 +200,11 @@ class FileReader {
   // "(lo, hi)", "[lo, hi]" or a mix; lo and hi numbers, inf or -inf.
   static ParamRange ReadRange(const SourceLocation& at, const std::string& param,
                               const std::string& text) {
-    ParamRange r;
-    r.text = text;
-    const std::string t = Trim(text);
-    const size_t comma = t.find(',');
-    auto bad = [&](const std::string& why) {
-      return DiagramError(at, "parameter '" + param + "': range=\"" + text + "\" " + why +
-                                  " (write it as (lo, hi) or [lo, hi], each end open or closed; "
-                                  "inf for none)");
-    };
-    if (t.size() < 5 || (t.front() != '(' && t.front() != '[') ||
-        (t.back() != ')' && t.back() != ']') || comma == std::string::npos ||
-        t.find(',', comma + 1) != std::string::npos)
-      throw bad("is not a range");
-    r.lo_open = t.front() == '(';
-    r.hi_open = t.back() == ')';
-    auto end = [&](const std::string& side, double* v) {
-      const std::string s = Trim(side);
-      char* stop = nullptr;
-      *v = std::strtod(s.c_str(), &stop);
-      if (s.empty() || *stop != '\0' || std::isnan(*v)) throw bad("has an end that is no number");
-    };
-    end(t.substr(1, comma - 1), &r.lo);
-    end(t.substr(comma + 1, t.size() - comma - 2), &r.hi);
-    if (!(r.lo < r.hi || (r.lo == r.hi && !r.lo_open && !r.hi_open))) throw bad("holds no value");
-    return r;
+    std::string why;
+    if (std::optional<ParamRange> r = ParseRange(text, &why)) return *r;
+    throw DiagramError(at, "parameter '" + param + "': range=\"" + text + "\" " + why +
+                               " (write it as (lo, hi) or [lo, hi], each end open or closed; "
+                               "inf for none)");
   }
 
   static std::string Required(const File& f, const pugi::xml_node& n, const char* attr) {

@@ -395,6 +395,12 @@ class Flattener {
             v.matrix = scope.Matrix(raw, v.where);
             break;
         }
+        const std::string refused = s.kind == ParamKind::Text     ? s.Refuses(v.text)
+                                    : s.kind == ParamKind::Matrix ? std::string()
+                                                                  : s.Refuses(v.number);
+        if (!refused.empty())
+          throw DiagramError(v.where,
+                             "block '" + path + "' (" + b.type + "): " + s.name + " " + refused);
       }
       params.Set(s.name, std::move(v));
     }

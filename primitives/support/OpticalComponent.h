@@ -40,12 +40,11 @@ inline OpticalReading ForceReading(int output, std::vector<int> front, std::vect
   return r;
 }
 
-inline  // A surface's transmissivity and loss, checked; r and t.
+inline  // A surface's transmissivity and loss (each declared in [0, 1]), checked
+        // together; r and t.
     std::pair<double, double>
     SurfaceAmplitudes(const Params& p) {
   const double t = p.Number("T"), l = p.Number("loss");
-  if (!(t >= 0 && t <= 1)) throw ParamError("T", "T (a transmissivity) must be from 0 to 1");
-  if (!(l >= 0 && l <= 1)) throw ParamError("loss", "the loss must be from 0 to 1");
   if (!(t + l <= 1)) throw ParamError("loss", "T + loss must be at most 1");
   return {std::sqrt(1 - t - l), std::sqrt(t)};
 }

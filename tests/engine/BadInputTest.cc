@@ -183,15 +183,15 @@ const BadCase kCases[] = {
     {"RigidBodyNegativeMass",
      HEAD "<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" value=\"SOS\"/>\n"
           "<param name=\"m\" value=\"-1\"/></block>\n</diagram>",
-     3, "m must be positive"},
+     3, "m is -1, outside its range (0, inf)"},
     {"RigidBodyNegativeLength",
      HEAD "<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" value=\"LOS\"/>\n"
           "<param name=\"l\" value=\"-0.4\"/></block>\n</diagram>",
-     3, "l must be positive"},
+     3, "l is -0.4, outside its range (0, inf)"},
     {"RigidBodyUnknownPreset",
      HEAD "<block name=\"m\" type=\"RigidBody\">\n<param name=\"preset\" value=\"XOS\"/>"
           "</block>\n</diagram>",
-     3, "unknown preset 'XOS' (SOS or LOS)"},
+     3, "preset must be \"SOS\" or \"LOS\", not \"XOS\""},
     {"RigidBodyBNotBelowL",
      HEAD "<block name=\"m\" type=\"RigidBody\"><param name=\"preset\" value=\"SOS\"/>\n"
           "<param name=\"b\" value=\"0.3\"/></block>\n</diagram>",
@@ -216,7 +216,7 @@ const BadCase kCases[] = {
     {"SeismicUnknownModel",
      HEAD "<block name=\"n\" type=\"SeismicNoise\">\n<param name=\"model\" "
           "value=\"NMNM\"/></block>\n</diagram>",
-     3, "unknown model 'NMNM'"},
+     3, "model must be \"NLNM\" or \"NHNM\", not \"NMNM\""},
     {"SeismicMissingAsdFile",
      HEAD "<block name=\"n\" type=\"SeismicNoise\">\n<param name=\"asd_file\" "
           "value=\"nofile.csv\"/></block>\n</diagram>",
@@ -261,7 +261,7 @@ const BadCase kCases[] = {
      HEAD "<block name=\"a\" type=\"Constant\"/><block name=\"d\" type=\"Decimate\"><param "
           "name=\"factor\" value=\"0\"/><param name=\"filter\" value=\"none\"/></block>\n"
           "<connect from=\"a.out\" to=\"d.in\"/>\n</diagram>",
-     2, "factor must be from 1 to 2^20"},
+     2, "factor is 0, outside its range [1, 1048576]"},
 };
 #undef HEAD
 

@@ -397,7 +397,7 @@ TEST(Sweep, AFirstSettingTheDiagramRefusesIsAFailedMember) {
       RunCli("sweep " + xml + " --quiet --set g.sigma=-1,1 --reduce rms -o " + dir + "/f.h5");
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("member 0 failed: "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("sigma must not be negative"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sigma is -1, outside its range [0, inf)"), std::string::npos) << r.err;
   EXPECT_EQ(Dataset(dir + "/f.h5", "/members/status"), (std::vector<double>{2, 1}));
   ASSERT_EQ(
       RunCli("sweep " + xml + " --quiet --set g.sigma=1 --reduce rms -o " + dir + "/o.h5").status,
@@ -406,7 +406,8 @@ TEST(Sweep, AFirstSettingTheDiagramRefusesIsAFailedMember) {
   const CliResult none =
       RunCli("sweep " + xml + " --quiet --set g.sigma=-1,-2 -o " + dir + "/n.h5");
   EXPECT_EQ(none.status, 2) << none.err;
-  EXPECT_NE(none.err.find("sigma must not be negative"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("sigma is -1, outside its range [0, inf)"), std::string::npos)
+      << none.err;
   EXPECT_EQ(std::count(none.err.begin(), none.err.end(), '\n'), 1) << none.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/n.h5"));
 }

@@ -1,7 +1,9 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <numeric>
 
 #include "engine/core/Catalogue.h"
@@ -121,6 +123,27 @@ TEST(FileSource, ReadsOneRowPerStepByNameOrIndex) {
   EXPECT_EQ(p["b"], (std::vector<double>{10, 20, 30}));
 }
 
+// The diagram of one sample instance of `type` (lit and seen, if optical)
+// with `extra` parameters beside its sample's.
+std::string SampleDiagram(const PrimitiveType& type, const std::string& csv,
+                          const std::map<std::string, std::string>& extra = {}) {
+  std::map<std::string, std::string> given(type.sample.begin(), type.sample.end());
+  for (const auto& [name, value] : extra) given[name] = value;
+  std::string params;
+  for (const auto& [name, value] : given)
+    params += "<param name=\"" + name + "\" value='" +
+              (type.type == "FileSource" && name == "file" ? csv : value) + "'/>";
+  // An optical component runs in a network: lit by a Laser, seen by a Photodiode.
+  std::string light;
+  const Surroundings around = LightAround(type, "b");
+  for (const BlockDef& e : around.blocks)
+    light += "<block name='" + e.name + "' type='" + e.type + "'/>";
+  for (const ConnectDef& c : around.connects)
+    light += "<connect from='" + c.from + "' to='" + c.to + "'/>";
+  return "<diagram name='s' rate='16' duration='0.125'><block name='b' type='" + type.type + "'>" +
+         params + "</block>" + light + "</diagram>";
+}
+
 TEST(Registry, TableIsSortedAndEveryTypeBuildsWithItsSample) {
   const auto& t = StandardPrimitives().types();
   ASSERT_GE(t.size(), 15u);
@@ -132,19 +155,7 @@ TEST(Registry, TableIsSortedAndEveryTypeBuildsWithItsSample) {
     SCOPED_TRACE(type->type);
     EXPECT_FALSE(type->summary.empty());
     EXPECT_EQ(StandardPrimitives().Find(type->type), type);
-    std::string params;
-    for (const auto& [name, value] : type->sample)
-      params += "<param name=\"" + name + "\" value='" +
-                (type->type == "FileSource" && name == "file" ? csv : value) + "'/>";
-    // An optical component runs in a network: lit by a Laser, seen by a Photodiode.
-    std::string light;
-    const Surroundings around = LightAround(*type, "b");
-    for (const BlockDef& e : around.blocks)
-      light += "<block name='" + e.name + "' type='" + e.type + "'/>";
-    for (const ConnectDef& c : around.connects)
-      light += "<connect from='" + c.from + "' to='" + c.to + "'/>";
-    Model m = BuildXml("<diagram name='s' rate='16' duration='0.125'><block name='b' type='" +
-                       type->type + "'>" + params + "</block>" + light + "</diagram>");
+    Model m = BuildXml(SampleDiagram(*type, csv));
     const Block& b = *m.blocks[0].block;
     EXPECT_FALSE(b.outputs().empty());
     // Every output's direct inputs are among the declared inputs.
@@ -153,6 +164,54 @@ TEST(Registry, TableIsSortedAndEveryTypeBuildsWithItsSample) {
     // A sample runs.
     EXPECT_NO_THROW(RunProbes(m));
   }
+}
+
+// A parameter's declared range or words (engine/core/Params.h) are checked
+// by the loader for every type, before the type's own build sees the value:
+// a value just outside is refused at its line, naming the parameter and the
+// range; and every default lies inside its own declaration.
+TEST(Registry, EveryDeclaredRangeIsCheckedBeforeTheTypeBuilds) {
+  const std::string csv = WriteTemp("sample.csv", "a\n1\n2\n");
+  int checked = 0;
+  for (const PrimitiveType* type : StandardPrimitives().types()) {
+    for (const ParamSpec& spec : type->params) {
+      SCOPED_TRACE(type->type + "." + spec.name);
+      if (!spec.default_value.empty() && spec.range) {
+        char* end = nullptr;
+        const double v = std::strtod(spec.default_value.c_str(), &end);
+        if (*end == '\0') {
+          EXPECT_EQ(spec.Refuses(v), "") << "default " << spec.default_value;
+        }
+      }
+      if (!spec.default_value.empty() && !spec.choices.empty()) {
+        EXPECT_EQ(spec.Refuses(spec.default_value), "");
+      }
+      std::string outside, says;
+      if (spec.range) {
+        const ParamRange& r = *spec.range;
+        const double v =
+            std::isfinite(r.lo) ? (r.lo_open ? r.lo : r.lo - 1) : (r.hi_open ? r.hi : r.hi + 1);
+        outside = fmt::format("{:.12g}", v);
+        says = spec.name + " is " + outside + ", outside its range " + r.text;
+      } else if (!spec.choices.empty()) {
+        outside = "no-such-word";
+        says = spec.name + " must be \"" + spec.choices[0];
+      } else {
+        continue;
+      }
+      try {
+        BuildXml(SampleDiagram(*type, csv, {{spec.name, outside}}));
+        ADD_FAILURE() << spec.name << "=" << outside << " was accepted";
+      } catch (const DiagramError& e) {
+        EXPECT_NE(std::string(e.what()).find("block 'b' (" + type->type + "): " + says),
+                  std::string::npos)
+            << e.what();
+        EXPECT_GT(e.where().line, 0) << e.what();
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 60);  // the declarations that replaced the hand-written checks
 }
 
 }  // namespace e2e::test

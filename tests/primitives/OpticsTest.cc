@@ -521,15 +521,15 @@ TEST(Optics, BadNetworksAreRefusedAtTheirLine) {
             "is no difference of the light's frequencies"},
            {laser + Block("pd", "Photodiode") + Link("laser.out", "pd.out"), "receives no light"},
            {laser + Block("s", "Space", {{"length", "0"}}) + Link("laser.out", "s.a"),
-            "the length must be positive"},
+            "length is 0, outside its range (0, inf)"},
            {laser + Block("m3", "Mirror", {{"T", "0.7"}, {"loss", "0.4"}}) +
                 Link("laser.out", "m3.back"),
             "T + loss must be at most 1"},
            {laser + Block("e", "Modulator", {{"f_mod", "1e6"}, {"depth", "0"}}) +
                 Link("laser.out", "e.in"),
-            "modulation depth"},
+            "depth is 0, outside its range (0, 20]"},
            {laser + Block("pd", "Photodiode", {{"shot_noise", "2"}}) + Link("laser.out", "pd.in"),
-            "shot_noise must be 0 (none) or 1"},
+            "shot_noise is 2, outside its range [0, 1]"},
            {laser + Block("pd", "Photodiode", {{"shot_noise", "1"}}) +
                 Block("z", "Constant", {{"value", "0"}}) + Link("laser.out", "pd.in") +
                 Link("z.out", "pd.shot_P"),

@@ -42,8 +42,10 @@ void PrintPrimitive(const PrimitiveType& info) {
     std::string def = p.required
                           ? "required"
                           : (p.default_value.empty() ? "optional" : "default " + p.default_value);
-    fmt::print("    {:<14} {:<22} {}{}\n", p.name, "(" + def + ")",
-               p.unit.empty() ? "" : "[" + p.unit + "] ", p.doc);
+    const std::string allowed = p.Allowed();
+    fmt::print("    {:<14} {:<22} {}{}{}\n", p.name, "(" + def + ")",
+               p.unit.empty() ? "" : "[" + p.unit + "] ", p.doc,
+               allowed.empty() ? "" : (p.doc.empty() ? "" : "; ") + allowed);
   }
 }
 

@@ -300,7 +300,8 @@ json CatalogueView() {
                           {"default", s.default_value},
                           {"unit", s.unit},
                           {"doc", s.doc},
-                          {"required", s.required}});
+                          {"required", s.required},
+                          {"allowed", s.Allowed()}});
       auto [ins, outs] = SamplePorts(*p);
       out[p->type] = {{"summary", p->summary},
                       {"params", params},

@@ -332,7 +332,8 @@ function inspect() {
     const info = state.catalogue[b.resolved] || { summary: '', params: [] };
     el('div', { class: 'summary', text: `${b.resolved}: ${info.summary}` }, box).after(table);
     const rows = info.params.map((s) => ({ name: s.name, value: given.get(s.name)?.value, line: given.get(s.name)?.line,
-      default: s.required ? 'required' : s.default, unit: s.unit, doc: s.doc }));
+      default: s.required ? 'required' : s.default, unit: s.unit,
+      doc: s.allowed ? `${s.doc ? `${s.doc}; ` : ''}${s.allowed}` : s.doc }));
     for (const p of b.params) if (!info.params.some((s) => s.name === p.name))
       rows.push({ name: p.name, value: p.value, line: p.line, doc: 'not a parameter of this type' });
     paramRows(table, rows, editParam(target));
