@@ -113,7 +113,7 @@ FotonModule ReadFotonModule(const Params& p, const BuildContext& c) {
   if (!IsRegularFile(path))
     throw ParamError("foton", "foton file '" + path.string() + "' not found");
   const FotonFile file = ReadFoton(path.string());
-  for (const std::string& w : file.warnings) c.WarnText(w);
+  for (const Warning& w : file.warnings) c.Warn(w.where, w.message);
   if (!p.Given("module")) throw ParamError("foton", "a foton filter needs module=\"…\"");
   const std::string& module = p.Text("module");
   auto it = file.modules.find(module);

@@ -13,16 +13,7 @@ std::string BuildContext::Resolve(const std::string& name) const {
 }
 
 void BuildContext::Warn(const SourceLocation& where, const std::string& message) const {
-  if (!warnings) return;
-  std::string at = !where.setting.empty() ? "e2esim: the setting " + where.setting
-                   : where.file.empty()   ? "e2esim"
-                                          : where.file;
-  if (where.line > 0) at += ":" + std::to_string(where.line);
-  warnings->push_back(at + ": warning: " + Printable(message));
-}
-
-void BuildContext::WarnText(const std::string& line) const {
-  if (warnings) warnings->push_back(Printable(line));
+  if (warnings) warnings->push_back({where, message});
 }
 
 Catalogue::Catalogue(std::vector<const PrimitiveType*> types) : types_(std::move(types)) {

@@ -25,15 +25,13 @@ struct BuildContext {
   double rate = 16384;  // Hz
   long steps = 0;       // N = round(duration * rate)
   std::string dir;      // folder of the file that declares the block
-  // Where a primitive's warnings go ("file:line: warning: …"); may be null.
-  std::vector<std::string>* warnings = nullptr;
+  // Where a primitive's warnings go; may be null.
+  std::vector<Warning>* warnings = nullptr;
 
   // A file named by a parameter: as given if absolute, else relative to dir.
   std::string Resolve(const std::string& name) const;
   // A warning about something the user may not have meant, at `where`.
   void Warn(const SourceLocation& where, const std::string& message) const;
-  // A warning already formatted as "file:line: warning: …".
-  void WarnText(const std::string& line) const;
 };
 
 struct PrimitiveType {

@@ -16,14 +16,17 @@ size_t Utf8Length(const std::string& s, size_t i) {
   return n;
 }
 
-std::string Format(const SourceLocation& where, const std::string& message) {
+// "error" or "warning" at `where`, as the command line words it.
+std::string Format(const SourceLocation& where, const char* what, const std::string& message) {
   std::string out;
   if (!where.setting.empty())
-    out = "e2esim: error: --" + where.setting + ": ";  // the command line's words for it
+    out = "e2esim: " + std::string(what) + ": --" + where.setting +
+          ": ";  // the command line's words for it
   else if (where.file.empty())
-    out = "e2esim: error: ";
+    out = "e2esim: " + std::string(what) + ": ";
   else
-    out = where.file + (where.line > 0 ? ":" + std::to_string(where.line) : "") + ": error: ";
+    out =
+        where.file + (where.line > 0 ? ":" + std::to_string(where.line) : "") + ": " + what + ": ";
   return out + Printable(message);
 }
 
@@ -48,6 +51,10 @@ std::string Printable(const std::string& text) {
 }
 
 DiagramError::DiagramError(SourceLocation where, const std::string& message)
-    : std::runtime_error(Format(where, message)), where_(std::move(where)), message_(message) {}
+    : std::runtime_error(Format(where, "error", message)),
+      where_(std::move(where)),
+      message_(message) {}
+
+std::string WarningText(const Warning& w) { return Format(w.where, "warning", w.message); }
 
 }  // namespace e2e

@@ -23,6 +23,17 @@ struct SourceLocation {
   std::string setting;
 };
 
+// A warning about something the user may not have meant: where, and what.
+// Each front end words it (the command line as WarningText, the editor's
+// page at the block, Python with its own names of the settings).
+struct Warning {
+  SourceLocation where;
+  std::string message;
+};
+// As the command line prints it: "FILE:LINE: warning: …", "e2esim: warning:
+// --set NAME: …" for a setting of the run, "e2esim: warning: …" for none.
+std::string WarningText(const Warning& w);
+
 // Where a mistake in a setting of the run is reported.
 inline SourceLocation AtSetting(std::string setting) { return {"", 0, std::move(setting)}; }
 

@@ -655,8 +655,8 @@ class Flattener {
              fb.block->inputs()[i].name},
             model_.warnings.size(), std::vector<std::string>{});
         if (fresh)
-          model_.warnings.push_back(fb.where.file + ":" + std::to_string(fb.where.line) +
-                                    ": warning: input '" + node + "' is not connected; it reads 0");
+          model_.warnings.push_back(
+              {fb.where, "input '" + node + "' is not connected; it reads 0"});
         else
           it->second.second.push_back(node);
       }
@@ -664,7 +664,7 @@ class Flattener {
     for (const auto& [key, group] : unconnected) {
       const auto& [index, others] = group;
       if (others.empty()) continue;
-      std::string& w = model_.warnings[index];
+      std::string& w = model_.warnings[index].message;
       w += fmt::format(" (the same in {} other instance{}: '{}'", others.size(),
                        others.size() == 1 ? "" : "s", others[0]);
       if (others.size() > 1) w += fmt::format(", '{}'", others[1]);
@@ -698,7 +698,6 @@ class Flattener {
   // sampled with whatever lies above the slow Nyquist frequency (a warning).
   void CheckRates() {
     auto hz = [&](long period) { return fmt::format("{:g} Hz", model_.rate / period); };
-    auto at = [](const SourceLocation& w) { return w.file + ":" + std::to_string(w.line); };
     for (const FlatBlock& fb : model_.blocks) {
       const Signature& sig = fb.block->signature();
       for (size_t i = 0; i < fb.drivers.size(); ++i) {
@@ -713,15 +712,16 @@ class Flattener {
                                     hz(fb.period * sig.upsamples), from.path, hz(from.period)));
         const long decimates = from.block->signature().decimates;
         if (decimates > 0 && fb.period != from.period * decimates)
-          model_.warnings.push_back(fmt::format(
-              "{}: warning: '{}' at {} reads Decimate '{}', which decimates to {}", at(fb.where),
-              fb.path, hz(fb.period), from.path, hz(from.period * decimates)));
+          model_.warnings.push_back(
+              {fb.where,
+               fmt::format("'{}' at {} reads Decimate '{}', which decimates to {}", fb.path,
+                           hz(fb.period), from.path, hz(from.period * decimates))});
         if (fb.period > from.period && decimates == 0 && !ConstantValue(*from.block))
-          model_.warnings.push_back(fmt::format(
-              "{}: warning: '{}' at {} samples '{}.{}' made at {} without an anti-alias filter "
-              "(a Decimate) between them",
-              at(fb.where), fb.path, hz(fb.period), from.path, from.block->outputs()[d.port].name,
-              hz(from.period)));
+          model_.warnings.push_back(
+              {fb.where, fmt::format("'{}' at {} samples '{}.{}' made at {} without an "
+                                     "anti-alias filter (a Decimate) between them",
+                                     fb.path, hz(fb.period), from.path,
+                                     from.block->outputs()[d.port].name, hz(from.period))});
       }
     }
   }

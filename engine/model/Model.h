@@ -111,7 +111,7 @@ class Model {
   std::vector<int> order;  // execution order (indices into blocks)
   std::vector<Probe> probes;
   std::vector<Event> events;  // in time order
-  std::vector<std::string> warnings;
+  std::vector<Warning> warnings;
   IntegratorSettings integrator;
   std::vector<ContinuousGroupInfo> groups;  // engine/model/Continuous.h
   // The diagram's own parameters as the run read them (--set applied), in

@@ -1233,43 +1233,122 @@ class Builder {
     return s + " Hz from the carrier";
   }
 
-  // Paths into their per-sub-step weights.
-  void Compile() {
-    const int p = d_.p;
-    const double h = 1 / (d_.rate * p);
-    long max_sample = 0;
-    // Lin terms as (input, sample, weight) first; slots once H is known.
+  // A path's reads as (input, sample, weight) first; slots once the
+  // history's length is known.
+  struct Terms {
     struct Term {
       int input;
       long sample;
       double w;
     };
-    using Terms = std::vector<Term>;
-    std::vector<std::pair<Lin*, Terms>> all;
-    auto point = [&](Lin* lin, const std::vector<std::pair<int, std::pair<double, double>>>& reads,
-                     bool integral, double span) {
-      Terms t;
-      for (const auto& [input, bw] : reads) {
-        // Checked before the weights are laid out sample by sample: a
-        // Space of 1e300 m would ask for more samples than there are.
-        if (!(std::abs(bw.first) + std::abs(span) <= (kMaxHistory + 8) / d_.rate))
-          throw DiagramError(Fb(source_).where,
-                             fmt::format("the light's longest path spans more than {} steps of "
-                                         "the diagram ({:.3g} s of light)",
-                                         kMaxHistory, std::abs(bw.first) + std::abs(span)));
-        std::vector<double> w;
-        if (integral)
-          AddIntegral(bw.first, bw.first + span, d_.rate, bw.second, &w);
-        else
-          AddPoint(bw.first, d_.rate, bw.second, &w);
-        for (size_t s = 0; s < w.size(); ++s)
-          if (w[s] != 0) {
-            t.push_back({input, static_cast<long>(s), w[s]});
-            max_sample = std::max(max_sample, static_cast<long>(s));
-          }
+    std::vector<std::pair<Lin*, std::vector<Term>>> all;
+    long max_sample = 0;
+  };
+  using Reads = std::vector<std::pair<int, std::pair<double, double>>>;  // input, (back, weight)
+
+  // The weights of `reads` (each `back` seconds ago, or integrated over
+  // `span` from there) sample by sample, for `lin`.
+  void AddTerms(Terms* terms, Lin* lin, const Reads& reads, bool integral, double span) const {
+    std::vector<Terms::Term> t;
+    for (const auto& [input, bw] : reads) {
+      // Checked before the weights are laid out sample by sample: a
+      // Space of 1e300 m would ask for more samples than there are.
+      if (!(std::abs(bw.first) + std::abs(span) <= (kMaxHistory + 8) / d_.rate))
+        throw DiagramError(Fb(source_).where,
+                           fmt::format("the light's longest path spans more than {} steps of "
+                                       "the diagram ({:.3g} s of light)",
+                                       kMaxHistory, std::abs(bw.first) + std::abs(span)));
+      std::vector<double> w;
+      if (integral)
+        AddIntegral(bw.first, bw.first + span, d_.rate, bw.second, &w);
+      else
+        AddPoint(bw.first, d_.rate, bw.second, &w);
+      for (size_t s = 0; s < w.size(); ++s)
+        if (w[s] != 0) {
+          t.push_back({input, static_cast<long>(s), w[s]});
+          terms->max_sample = std::max(terms->max_sample, static_cast<long>(s));
+        }
+    }
+    terms->all.push_back({lin, std::move(t)});
+  }
+
+  // A path's stencil into the grid of stored light; lowers `lowest`, the
+  // lowest node read relative to node l (sub-step 0).
+  void Stencil(CompiledPath& cp, bool recursion, long* lowest) const {
+    if (cp.path.stored < 0) return;
+    const int p = d_.p;
+    const double h = 1 / (d_.rate * p);
+    const double dd = cp.path.delay / h + (cp.middle ? 0.5 : 0.0);
+    if (dd == 0 || (recursion && cp.path.implicit)) {
+      cp.direct = true;
+      cp.base = 0;
+      return;
+    }
+    // Light stored longer than a network may hold is refused by CheckHeld;
+    // here only kept from overflowing the grid's index.
+    if (!(dd <= 1e15))
+      throw DiagramError(Fb(source_).where,
+                         fmt::format("the light's loops would hold light for {:.3g} s, more "
+                                     "than a network may hold",
+                                     cp.path.delay));
+    const long f = static_cast<long>(std::floor(dd));
+    const double mu = dd - f;
+    const long newest = recursion ? -1 : 0;
+    long base = -f - 1;
+    double u = 1 - mu;
+    if (base + kTaps / 2 > newest) {
+      base = newest - kTaps / 2;
+      u = -dd - base;
+    }
+    LagrangeWeights(u, cp.taps);
+    cp.base = base - kTaps / 2 + 1;  // the stencil's first node, relative to n
+    *lowest = std::min(*lowest, cp.base + (recursion ? 0 : p - 1));
+  }
+
+  void CheckHeld() const {
+    const double held = static_cast<double>(d_.l) * static_cast<double>(d_.stored_beams.size()) *
+                        static_cast<double>(d_.freqs.size());
+    if (held > kMaxHeld)
+      throw DiagramError(
+          Fb(source_).where,
+          fmt::format("the light's loops would hold {:.3g} fields ({} stored beams × {} "
+                      "frequencies × {} grid points: light stored for {:.3g} s), more than the "
+                      "{:g} a network may hold; a loop this long is no cavity to run in time",
+                      held, d_.stored_beams.size(), d_.freqs.size(), d_.l,
+                      static_cast<double>(d_.l) / (d_.rate * d_.p), kMaxHeld));
+  }
+
+  // A path's input weights per sub-step.
+  void PathWeights(Terms* terms, CompiledPath& cp, bool recursion) const {
+    const int p = d_.p;
+    const double h = 1 / (d_.rate * p);
+    const Path& path = cp.path;
+    for (size_t k = 0; k < cp.steps.size(); ++k) {
+      const int i = (recursion ? 0 : p - 1) + static_cast<int>(k);
+      const double back = (p - 1 - i + (cp.middle ? 0.5 : 0.0)) * h;
+      PathStep& st = cp.steps[k];
+      Reads xs;
+      for (const Read& r : path.x) xs.push_back({r.input, {back + r.back, r.weight}});
+      AddTerms(terms, &st.x, xs, false, 0);
+      if (d_.dnu >= 0) {
+        AddTerms(terms, &st.dnu, {{d_.dnu, {back, 1.0}}}, false, 0);
+        if (path.delay > 0)
+          AddTerms(terms, &st.theta, {{d_.dnu, {back, 2 * M_PI}}}, true, path.delay);
       }
-      all.push_back({lin, std::move(t)});
-    };
+      if (d_.intensity >= 0 && path.stored < 0)
+        AddTerms(terms, &st.intensity, {{d_.intensity, {back + path.delay, 1.0}}}, false, 0);
+      st.segx.resize(path.segs.size());
+      for (size_t s = 0; s < path.segs.size(); ++s) {
+        Reads sx;
+        for (const Read& r : path.segs[s].x) sx.push_back({r.input, {back + r.back, r.weight}});
+        if (!sx.empty()) AddTerms(terms, &st.segx[s], sx, false, 0);
+      }
+    }
+  }
+
+  // The recursion's and the outputs' paths, each with its sub-steps.
+  void LayOutPaths() {
+    const int p = d_.p;
     auto compile = [&](const Path& path, bool recursion) {
       CompiledPath cp;
       cp.path = path;
@@ -1288,93 +1367,38 @@ class Builder {
       d_.out.emplace_back();
       for (const Path& path : PathsOf(beam)) d_.out.back().push_back(compile(path, false));
     }
-    // Stencils, and the history they need.
-    long lowest = 0;  // the lowest node read, relative to node l (sub-step 0)
-    auto stencil = [&](CompiledPath& cp, bool recursion) {
-      if (cp.path.stored < 0) return;
-      const double dd = cp.path.delay / h + (cp.middle ? 0.5 : 0.0);
-      if (dd == 0 || (recursion && cp.path.implicit)) {
-        cp.direct = true;
-        cp.base = 0;
-        return;
-      }
-      // Light stored longer than a network may hold is refused below
-      // (kMaxHeld); here only kept from overflowing the grid's index.
-      if (!(dd <= 1e15))
-        throw DiagramError(Fb(source_).where,
-                           fmt::format("the light's loops would hold light for {:.3g} s, more "
-                                       "than a network may hold",
-                                       cp.path.delay));
-      const long f = static_cast<long>(std::floor(dd));
-      const double mu = dd - f;
-      const long newest = recursion ? -1 : 0;
-      long base = -f - 1;
-      double u = 1 - mu;
-      if (base + kTaps / 2 > newest) {
-        base = newest - kTaps / 2;
-        u = -dd - base;
-      }
-      LagrangeWeights(u, cp.taps);
-      cp.base = base - kTaps / 2 + 1;  // the stencil's first node, relative to n
-      lowest = std::min(lowest, cp.base + (recursion ? 0 : p - 1));
-    };
-    // A beam whose loop's round trips are summed over each sub-step takes
-    // everything at the sub-step's middle.
+  }
+
+  // Paths into their per-sub-step weights.
+  void Compile() {
+    LayOutPaths();
+    // Stencils, and the history they need. A beam whose loop's round trips
+    // are summed over each sub-step takes everything at the sub-step's
+    // middle.
     for (size_t g = 0; g < d_.groups.size(); ++g)
       if (d_.stepped[g])
         for (CompiledPath& cp : d_.rec[d_.groups[g].first]) cp.middle = true;
+    long lowest = 0;
     for (auto& paths : d_.rec)
-      for (CompiledPath& cp : paths) stencil(cp, true);
+      for (CompiledPath& cp : paths) Stencil(cp, true, &lowest);
     for (auto& paths : d_.out)
-      for (CompiledPath& cp : paths) stencil(cp, false);
+      for (CompiledPath& cp : paths) Stencil(cp, false, &lowest);
     d_.l = std::max(1L, -lowest);
-    const double held = static_cast<double>(d_.l) * static_cast<double>(d_.stored_beams.size()) *
-                        static_cast<double>(d_.freqs.size());
-    if (held > kMaxHeld)
-      throw DiagramError(
-          Fb(source_).where,
-          fmt::format("the light's loops would hold {:.3g} fields ({} stored beams × {} "
-                      "frequencies × {} grid points: light stored for {:.3g} s), more than the "
-                      "{:g} a network may hold; a loop this long is no cavity to run in time",
-                      held, d_.stored_beams.size(), d_.freqs.size(), d_.l,
-                      static_cast<double>(d_.l) / (d_.rate * p), kMaxHeld));
-    // Input weights per sub-step.
-    auto weights = [&](CompiledPath& cp, bool recursion) {
-      const Path& path = cp.path;
-      for (size_t k = 0; k < cp.steps.size(); ++k) {
-        const int i = (recursion ? 0 : p - 1) + static_cast<int>(k);
-        const double back = (p - 1 - i + (cp.middle ? 0.5 : 0.0)) * h;
-        PathStep& st = cp.steps[k];
-        std::vector<std::pair<int, std::pair<double, double>>> xs;
-        for (const Read& r : path.x) xs.push_back({r.input, {back + r.back, r.weight}});
-        point(&st.x, xs, false, 0);
-        if (d_.dnu >= 0) {
-          point(&st.dnu, {{d_.dnu, {back, 1.0}}}, false, 0);
-          if (path.delay > 0) point(&st.theta, {{d_.dnu, {back, 2 * M_PI}}}, true, path.delay);
-        }
-        if (d_.intensity >= 0 && path.stored < 0)
-          point(&st.intensity, {{d_.intensity, {back + path.delay, 1.0}}}, false, 0);
-        st.segx.resize(path.segs.size());
-        for (size_t s = 0; s < path.segs.size(); ++s) {
-          std::vector<std::pair<int, std::pair<double, double>>> sx;
-          for (const Read& r : path.segs[s].x) sx.push_back({r.input, {back + r.back, r.weight}});
-          if (!sx.empty()) point(&st.segx[s], sx, false, 0);
-        }
-      }
-    };
+    CheckHeld();
+    Terms terms;
     for (auto& paths : d_.rec)
-      for (CompiledPath& cp : paths) weights(cp, true);
+      for (CompiledPath& cp : paths) PathWeights(&terms, cp, true);
     for (auto& paths : d_.out)
-      for (CompiledPath& cp : paths) weights(cp, false);
-    if (max_sample > kMaxHistory)
+      for (CompiledPath& cp : paths) PathWeights(&terms, cp, false);
+    if (terms.max_sample > kMaxHistory)
       throw DiagramError(Fb(source_).where,
                          fmt::format("the light's longest path spans more than {} steps of the "
                                      "diagram",
                                      kMaxHistory));
-    d_.hist = max_sample;
+    d_.hist = terms.max_sample;
     std::set<int> direct;
-    for (auto& [lin, terms] : all)
-      for (const Term& t : terms) {
+    for (auto& [lin, ts] : terms.all)
+      for (const Terms::Term& t : ts) {
         lin->w.push_back(
             {t.input * static_cast<int>(d_.hist + 1) + static_cast<int>(t.sample), t.w});
         if (t.sample == 0) direct.insert(t.input);

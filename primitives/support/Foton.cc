@@ -61,8 +61,8 @@ std::map<std::string, std::array<FotonSection, 10>>::iterator Module(FotonFile& 
                                                                      size_t line) {
   auto it = f.modules.find(name);
   if (it != f.modules.end()) return it;
-  f.warnings.push_back(f.path + ":" + std::to_string(line + 1) + ": warning: module '" + name +
-                       "' is not listed in # MODULES; read all the same");
+  f.warnings.push_back({{f.path, static_cast<int>(line + 1)},
+                        "module '" + name + "' is not listed in # MODULES; read all the same"});
   return f.modules.emplace(name, std::array<FotonSection, 10>{}).first;
 }
 }  // namespace

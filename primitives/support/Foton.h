@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/Error.h"
 #include "primitives/support/FilterDesign.h"
 
 namespace e2e {
@@ -52,7 +53,7 @@ struct FotonFile {
   };
   std::map<std::string, Rate> module_rate;  // "# SAMPLING MODULE …" lines
   std::map<std::string, std::array<FotonSection, 10>> modules;
-  std::vector<std::string> warnings;  // "file:line: warning: …"
+  std::vector<Warning> warnings;
 };
 
 // Throws DiagramError at the file's own line for anything malformed.

@@ -44,7 +44,8 @@ TEST(Multirate, SlowBlocksSampleAndHold) {
   // The warning names both ends of the fast → slow read.
   bool warned = false;
   for (const auto& w : m.warnings)
-    warned |= w.find("'slow' at 128 Hz samples 's.out' made at 1024 Hz") != std::string::npos;
+    warned |=
+        w.message.find("'slow' at 128 Hz samples 's.out' made at 1024 Hz") != std::string::npos;
   EXPECT_TRUE(warned);
 }
 

@@ -640,8 +640,8 @@ TEST(FabryPerot, SidebandsOfEachOrderKeptAreTheAirySums) {
       const auto h =
           FrequencyResponse(m, m.FindInputs("fp.x_end"), *m.FindOutput("fp.pdh_Q"), {1e-3});
       EXPECT_NEAR(h[0].real(), slope.imag(), 1e-5 * std::abs(slope));
-      for (const std::string& w : m.warnings)
-        EXPECT_EQ(w.find("sidebands"), std::string::npos) << w;
+      for (const Warning& w : m.warnings)
+        EXPECT_EQ(w.message.find("sidebands"), std::string::npos) << w.message;
     }
   }
   ModelOptions o;
@@ -656,8 +656,8 @@ TEST(FabryPerot, SidebandsOfEachOrderKeptAreTheAirySums) {
     std::string text = xml;
     text.replace(text.find("ORDER"), 5, order);
     std::vector<std::string> said;
-    for (const std::string& w : BuildXml(text, o).warnings)
-      if (w.find("sidebands") != std::string::npos) said.push_back(w);
+    for (const Warning& w : BuildXml(text, o).warnings)
+      if (w.message.find("sidebands") != std::string::npos) said.push_back(WarningText(w));
     return said;
   };
   const auto w = with("");

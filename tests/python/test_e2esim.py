@@ -540,3 +540,26 @@ def test_free_inputs_are_those_nothing_drives():
     assert inner not in free
     with pytest.raises(e2esim.Error, match="driven by the diagram"):
         sim.set_input(inner, 1e-9)
+
+
+def test_a_warning_about_a_setting_names_it_in_each_front_ends_words(tmp_path):
+    # The engine's warnings are structured (where, what): the command line
+    # words a setting as its option, Python as its argument; a warning in a
+    # file keeps the file's line.
+    d = tmp_path / "f.xml"
+    d.write_text('<diagram name="f" rate="1024" duration="0.01">\n'
+                 '  <block name="f" type="Filter"><param name="design" value="gain(1)"/></block>\n'
+                 '  <block name="c" type="Constant"/><connect from="c.out" to="f.in"/>\n'
+                 '</diagram>\n')
+    design = 'zpk([],[.1],1,"n")'
+    m = e2esim.load(str(d), set={"f.design": design})
+    assert len(m.warnings) == 1, m.warnings
+    said = "a root written '.1' is read as 1"
+    assert m.warnings[0].startswith(f"set['f.design']: warning: in design '{design}': {said}"), \
+        m.warnings
+    r = subprocess.run([EXE, "check", str(d), "--set", "f.design=" + design],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert f"e2esim: warning: --set f.design: in design '{design}': {said}" in r.stderr, r.stderr
+    d.write_text(d.read_text().replace("gain(1)", design.replace('"', "&quot;")))
+    assert e2esim.load(str(d)).warnings[0].startswith(f"{d}:2: warning: in design '{design}': {said}")

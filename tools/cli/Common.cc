@@ -41,7 +41,7 @@ std::string SeedProblem(const std::string& text) {
 }
 
 void PrintWarnings(const Model& m) {
-  for (const auto& w : m.warnings) std::cerr << w << "\n";
+  for (const Warning& w : m.warnings) std::cerr << WarningText(w) << "\n";
 }
 
 std::string Number(double v) {

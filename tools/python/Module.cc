@@ -515,7 +515,16 @@ class PyModel {
     for (const Probe& q : model_.probes) p.push_back(q.name);
     return p;
   }
-  std::vector<std::string> warnings() const { return model_.warnings; }
+  // Each as "FILE:LINE: warning: …", a setting named as this module's
+  // arguments name it.
+  std::vector<std::string> warnings() const {
+    std::vector<std::string> out;
+    for (const Warning& w : model_.warnings)
+      out.push_back(w.where.setting.empty()
+                        ? WarningText(w)
+                        : PythonSetting(w.where.setting) + ": warning: " + Printable(w.message));
+    return out;
+  }
 
  private:
   Options o_;

@@ -130,6 +130,24 @@ json ErrorJson(const DiagramError& e, const std::string& root) {
                        ": error: " + e.message()}};
 }
 
+// A warning at its file and line (shown relative to the folder), or at the
+// setting of the run, whose field the page marks.
+json WarningJson(const Warning& w, const std::string& root) {
+  if (!w.where.setting.empty())
+    return {{"file", ""},
+            {"line", 0},
+            {"setting", w.where.setting},
+            {"message", w.message},
+            {"text", w.where.setting + ": warning: " + Printable(w.message)}};
+  const std::string file = ShownPath(w.where.file, root);
+  return {{"file", file},
+          {"line", w.where.line},
+          {"message", Printable(w.message)},
+          {"text", (file.empty() ? "e2esim" : file) +
+                       (w.where.line > 0 ? ":" + std::to_string(w.where.line) : "") +
+                       ": warning: " + Printable(w.message)}};
+}
+
 }  // namespace
 
 std::string ShownPath(const std::string& path, const std::string& root) {
@@ -169,22 +187,7 @@ json LevelView(const std::string& file, const std::string& at,
   try {
     model.emplace(BuildModel(d, file, StandardPrimitives(), options));
     for (const FlatBlock& fb : model->blocks) flat[fb.path] = &fb;
-    for (const std::string& w : model->warnings) {
-      // "FILE:LINE: warning: MESSAGE", or a warning of no place.
-      const std::size_t mark = w.find(": warning: ");
-      const std::size_t colon = mark == std::string::npos ? mark : w.rfind(':', mark - 1);
-      const std::string digits =
-          colon == std::string::npos ? "" : w.substr(colon + 1, mark - colon - 1);
-      if (!digits.empty() && digits.size() < 9 &&
-          digits.find_first_not_of("0123456789") == std::string::npos)
-        view["warnings"].push_back(
-            {{"file", ShownPath(w.substr(0, colon), root)},
-             {"line", std::stoi(digits)},
-             {"message", w.substr(mark + 11)},
-             {"text", ShownPath(w.substr(0, colon), root) + w.substr(colon)}});
-      else
-        view["warnings"].push_back({{"file", ""}, {"line", 0}, {"message", w}, {"text", w}});
-    }
+    for (const Warning& w : model->warnings) view["warnings"].push_back(WarningJson(w, root));
   } catch (const DiagramError& e) {
     view["errors"].push_back(ErrorJson(e, root));
   }
