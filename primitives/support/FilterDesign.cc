@@ -1003,107 +1003,122 @@ class DesignParser {
     return z;
   }
 
+  AnalogZpk Rpoly(const std::vector<Arg>& a, size_t at) {
+    // rpoly([n0;n1;…],[d0;d1;…],k): k·(n0·s^N + n1·s^(N−1) + …)/(d0·s^M + …),
+    // coefficients of powers of s (rad/s), highest first.
+    if (a.size() < 3 || a[0].kind != Arg::kList || a[1].kind != Arg::kList)
+      throw DesignError(at, "rpoly needs ([numerator], [denominator], gain)");
+    AtMost(a, 3, "rpoly", "([numerator], [denominator], gain)");
+    AnalogZpk z;
+    double lead = Want(a, 2, "rpoly", at);
+    z.zeros = PolynomialRoots(a[0].list, a[0].at, &lead, true);
+    z.poles = PolynomialRoots(a[1].list, a[1].at, &lead, false);
+    z.gain = lead;
+    return z;
+  }
+
+  AnalogZpk Zpk(const std::vector<Arg>& a, size_t at) {
+    if (a.size() < 3 || a[0].kind != Arg::kList || a[1].kind != Arg::kList)
+      throw DesignError(at, "zpk needs ([zeros], [poles], gain[, \"plane\"])");
+    AtMost(a, 4, "zpk", "([zeros], [poles], gain[, plane])");
+    const std::string plane = Text(a, 3, "s", "the plane, quoted: \"s\", \"f\" or \"n\"");
+    return ZpkFromRoots(a[0].list, a[1].list, Want(a, 2, "zpk", at), plane);
+  }
+
+  AnalogZpk Gain(const std::vector<Arg>& a, size_t at) {
+    AtMost(a, 2, "gain", "(g[, \"dB\" or \"scalar\"])");
+    double g = Want(a, 0, "gain", at);
+    const std::string format = Text(a, 1, "scalar", "the format, quoted: \"dB\" or \"scalar\"");
+    const std::string lower = Lower(format);
+    if (lower == "db")
+      g = std::pow(10.0, g / 20);
+    else if (lower != "scalar")
+      throw DesignError(a[1].at,
+                        "the gain's format is \"dB\" or \"scalar\", not \"" + format + "\"");
+    if (format != "dB" && format != "scalar")  // foton reads the unit in either case
+      Note(fmt::format("gain's format \"{}\" is read as \"{}\"", format,
+                       lower == "db" ? "dB" : "scalar"));
+    AnalogZpk z;
+    z.gain = g;
+    return z;
+  }
+
+  AnalogZpk PoleOrZero(const std::string& f, const std::vector<Arg>& a, size_t at) {
+    AtMost(a, 3, f, "(f[, gain[, plane]])");
+    const double fr = Want(a, 0, f, at);
+    const double g = a.size() > 1 ? Want(a, 1, f, at) : 1.0;
+    const std::string plane = Text(a, 2, "n", "the plane, quoted: \"s\", \"f\" or \"n\"");
+    std::vector<Complex> root{fr};
+    return f == "pole" ? ZpkFromRoots({}, root, g, plane) : ZpkFromRoots(root, {}, g, plane);
+  }
+
+  AnalogZpk Pair(const std::string& f, const std::vector<Arg>& a, size_t at) {
+    AtMost(a, 4, f, "(f, Q[, gain[, \"n\"]])");
+    const double fr = Want(a, 0, f, at), q = Want(a, 1, f, at);
+    if (!(q > 0)) throw DesignError(a[1].at, "Q must be positive");
+    const double g = a.size() > 2 ? Want(a, 2, f, at) : 1.0;
+    if (Text(a, 3, "n", "the plane, quoted: \"s\", \"f\" or \"n\"") != "n")
+      throw DesignError(a[3].at, f + " is read in the normalized plane \"n\" only (the "
+                                     "gain at DC); write another plane's pair with zpk");
+    AnalogZpk z;
+    (f == "pole2" ? z.poles : z.zeros) = PairAt(fr, q);
+    const double w2 = std::pow(kTwoPi * fr, 2);
+    z.gain = g * (f == "pole2" ? w2 : 1 / w2);  // g at DC
+    return z;
+  }
+
+  AnalogZpk Comb(const std::vector<Arg>& a, size_t at) {
+    // comb(f0, Q, amp, N) with amp < 0 (teeth of depth −amp dB) is foton's
+    // product notch(f0, Q, −amp) notch(2·f0, Q, −amp) … notch(N·f0, Q, −amp):
+    // one tooth per harmonic, the same Q for every one. Read from foton's
+    // stored coefficients (381 sections of 15 real designs, alone and in
+    // products, at 2048 and 16384 Hz, to 1e-9; ../shared/foton.md).
+    // Nothing shows what amp ≥ 0 or a missing N means: refused, saying so.
+    AtMost(a, 4, "comb", "(f0, Q, amp, N)");
+    if (a.size() < 4)
+      throw DesignError(at,
+                        "comb is read as comb(f0, Q, amp, N), all four given (what foton "
+                        "does with fewer has not been established)");
+    const double f0 = Want(a, 0, "comb", at), q = Want(a, 1, "comb", at),
+                 amp = Want(a, 2, "comb", at);
+    const double n = Want(a, 3, "comb", at);
+    if (!(f0 > 0)) throw DesignError(a[0].at, "the fundamental frequency must be positive");
+    if (!(amp < 0))
+      throw DesignError(a[2].at,
+                        "comb is read with amp < 0 only (teeth of depth −amp dB); "
+                        "what foton does with amp ≥ 0 has not been established");
+    if (!(n >= 1 && n <= 1000 && n == std::floor(n)))
+      throw DesignError(a[3].at,
+                        "the number of harmonics N must be a whole number from 1 "
+                        "to 1000");
+    if (rate_ > 0 && !(n * f0 < rate_ / 2))
+      throw DesignError(a[3].at,
+                        "the comb's last tooth, N·f0, must be below the Nyquist "
+                        "frequency (what foton does there has not been "
+                        "established)");
+    AnalogZpk z;
+    for (int k = 1; k <= static_cast<int>(n); ++k) z.Append(Notch(k * f0, q, -amp, a));
+    return z;
+  }
+
+  AnalogZpk Resonance(const std::string& f, const std::vector<Arg>& a, size_t at) {
+    AtMost(a, 3, f, f == "notch" ? "(f, Q, depth)" : "(f, Q, height)");
+    const double fr = Want(a, 0, f, at), q = Want(a, 1, f, at), db = Want(a, 2, f, at);
+    if (!(fr > 0)) throw DesignError(a[0].at, "the frequency must be positive");
+    return f == "notch" ? Notch(fr, q, db, a) : Invert(Notch(fr, q, db, a));
+  }
+
   AnalogZpk Call(const std::string& f, const std::vector<Arg>& a, size_t at) {
     try {
       if (f == "butter" || f == "cheby1" || f == "cheby2" || f == "ellip") return Classic(f, a, at);
-      if (f == "rpoly") {
-        // rpoly([n0;n1;…],[d0;d1;…],k): k·(n0·s^N + n1·s^(N−1) + …)/(d0·s^M + …),
-        // coefficients of powers of s (rad/s), highest first.
-        if (a.size() < 3 || a[0].kind != Arg::kList || a[1].kind != Arg::kList)
-          throw DesignError(at, "rpoly needs ([numerator], [denominator], gain)");
-        AtMost(a, 3, f, "([numerator], [denominator], gain)");
-        AnalogZpk z;
-        double lead = Want(a, 2, f, at);
-        z.zeros = PolynomialRoots(a[0].list, a[0].at, &lead, true);
-        z.poles = PolynomialRoots(a[1].list, a[1].at, &lead, false);
-        z.gain = lead;
-        return z;
-      }
+      if (f == "rpoly") return Rpoly(a, at);
       if (f == "sos") return Sos(a, at);
-      if (f == "zpk") {
-        if (a.size() < 3 || a[0].kind != Arg::kList || a[1].kind != Arg::kList)
-          throw DesignError(at, "zpk needs ([zeros], [poles], gain[, \"plane\"])");
-        AtMost(a, 4, f, "([zeros], [poles], gain[, plane])");
-        const std::string plane = Text(a, 3, "s", "the plane, quoted: \"s\", \"f\" or \"n\"");
-        return ZpkFromRoots(a[0].list, a[1].list, Want(a, 2, f, at), plane);
-      }
-      if (f == "gain") {
-        AtMost(a, 2, f, "(g[, \"dB\" or \"scalar\"])");
-        double g = Want(a, 0, f, at);
-        const std::string format = Text(a, 1, "scalar", "the format, quoted: \"dB\" or \"scalar\"");
-        const std::string lower = Lower(format);
-        if (lower == "db")
-          g = std::pow(10.0, g / 20);
-        else if (lower != "scalar")
-          throw DesignError(a[1].at,
-                            "the gain's format is \"dB\" or \"scalar\", not \"" + format + "\"");
-        if (format != "dB" && format != "scalar")  // foton reads the unit in either case
-          Note(fmt::format("gain's format \"{}\" is read as \"{}\"", format,
-                           lower == "db" ? "dB" : "scalar"));
-        AnalogZpk z;
-        z.gain = g;
-        return z;
-      }
-      if (f == "pole" || f == "zero") {
-        AtMost(a, 3, f, "(f[, gain[, plane]])");
-        const double fr = Want(a, 0, f, at);
-        const double g = a.size() > 1 ? Want(a, 1, f, at) : 1.0;
-        const std::string plane = Text(a, 2, "n", "the plane, quoted: \"s\", \"f\" or \"n\"");
-        std::vector<Complex> root{fr};
-        return f == "pole" ? ZpkFromRoots({}, root, g, plane) : ZpkFromRoots(root, {}, g, plane);
-      }
-      if (f == "pole2" || f == "zero2") {
-        AtMost(a, 4, f, "(f, Q[, gain[, \"n\"]])");
-        const double fr = Want(a, 0, f, at), q = Want(a, 1, f, at);
-        if (!(q > 0)) throw DesignError(a[1].at, "Q must be positive");
-        const double g = a.size() > 2 ? Want(a, 2, f, at) : 1.0;
-        if (Text(a, 3, "n", "the plane, quoted: \"s\", \"f\" or \"n\"") != "n")
-          throw DesignError(a[3].at, f + " is read in the normalized plane \"n\" only (the "
-                                         "gain at DC); write another plane's pair with zpk");
-        AnalogZpk z;
-        (f == "pole2" ? z.poles : z.zeros) = PairAt(fr, q);
-        const double w2 = std::pow(kTwoPi * fr, 2);
-        z.gain = g * (f == "pole2" ? w2 : 1 / w2);  // g at DC
-        return z;
-      }
-      if (f == "comb") {
-        // comb(f0, Q, amp, N) with amp < 0 (teeth of depth −amp dB) is foton's
-        // product notch(f0, Q, −amp) notch(2·f0, Q, −amp) … notch(N·f0, Q, −amp):
-        // one tooth per harmonic, the same Q for every one. Read from foton's
-        // stored coefficients (381 sections of 15 real designs, alone and in
-        // products, at 2048 and 16384 Hz, to 1e-9; ../shared/foton.md).
-        // Nothing shows what amp ≥ 0 or a missing N means: refused, saying so.
-        AtMost(a, 4, f, "(f0, Q, amp, N)");
-        if (a.size() < 4)
-          throw DesignError(at,
-                            "comb is read as comb(f0, Q, amp, N), all four given (what foton "
-                            "does with fewer has not been established)");
-        const double f0 = Want(a, 0, f, at), q = Want(a, 1, f, at), amp = Want(a, 2, f, at);
-        const double n = Want(a, 3, f, at);
-        if (!(f0 > 0)) throw DesignError(a[0].at, "the fundamental frequency must be positive");
-        if (!(amp < 0))
-          throw DesignError(a[2].at,
-                            "comb is read with amp < 0 only (teeth of depth −amp dB); "
-                            "what foton does with amp ≥ 0 has not been established");
-        if (!(n >= 1 && n <= 1000 && n == std::floor(n)))
-          throw DesignError(a[3].at,
-                            "the number of harmonics N must be a whole number from 1 "
-                            "to 1000");
-        if (rate_ > 0 && !(n * f0 < rate_ / 2))
-          throw DesignError(a[3].at,
-                            "the comb's last tooth, N·f0, must be below the Nyquist "
-                            "frequency (what foton does there has not been "
-                            "established)");
-        AnalogZpk z;
-        for (int k = 1; k <= static_cast<int>(n); ++k) z.Append(Notch(k * f0, q, -amp, a));
-        return z;
-      }
-      if (f == "resgain" || f == "notch") {
-        AtMost(a, 3, f, f == "notch" ? "(f, Q, depth)" : "(f, Q, height)");
-        const double fr = Want(a, 0, f, at), q = Want(a, 1, f, at), db = Want(a, 2, f, at);
-        if (!(fr > 0)) throw DesignError(a[0].at, "the frequency must be positive");
-        return f == "notch" ? Notch(fr, q, db, a) : Invert(Notch(fr, q, db, a));
-      }
+      if (f == "zpk") return Zpk(a, at);
+      if (f == "gain") return Gain(a, at);
+      if (f == "pole" || f == "zero") return PoleOrZero(f, a, at);
+      if (f == "pole2" || f == "zero2") return Pair(f, a, at);
+      if (f == "comb") return Comb(a, at);
+      if (f == "resgain" || f == "notch") return Resonance(f, a, at);
     } catch (const std::invalid_argument& e) {
       throw DesignError(at, e.what());
     }

@@ -176,108 +176,144 @@ void Go(int go) { MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD); }
 
 // Rank 0: hands out `todo`, runs members on a thread of its own, and passes
 // every result to `done` on this thread.
-void Coordinate(SweepRunner& runner, const std::vector<long>& todo, int ranks,
-                const std::function<void(MemberResult&&)>& done,
-                const std::function<bool()>& stop) {
-  Go(1);
-  std::mutex mutex;
-  size_t next = 0;
-  std::atomic<bool> halt{false};
-  auto take = [&]() -> long {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (halt || next >= todo.size()) return -1;
-    return todo[next++];
-  };
-  std::deque<MemberResult> local;
-  std::atomic<bool> local_running{true};
-  std::exception_ptr failure;
-  std::thread own([&] {
-    SweepRunner::Worker worker;
-    worker.stop = [&] { return halt.load(); };
+class Coordinator {
+ public:
+  Coordinator(SweepRunner& runner, const std::vector<long>& todo, int ranks,
+              const std::function<void(MemberResult&&)>& done, const std::function<bool()>& stop)
+      : runner_(runner),
+        todo_(todo),
+        ranks_(ranks),
+        workers_(ranks - 1),
+        done_(done),
+        stop_(stop) {}
+
+  void Run() {
+    Go(1);
+    own_ = std::thread([this] { RunOwn(); });
+    // A result that cannot be written (a full disk) ends the sweep: this
+    // rank's own thread is stopped and joined before the failure goes on.
     try {
-      for (long m; (m = take()) >= 0;) {
-        MemberResult r = runner.Run(m, worker);
-        if (r.interrupted) break;
-        std::lock_guard<std::mutex> lock(mutex);
-        local.push_back(std::move(r));
+      while (workers_ > 0 || local_running_) {
+        if (stopping_ && std::chrono::steady_clock::now() - *stopping_ > kStopGrace) {
+          // Ranks that have not answered: the file keeps what came back.
+          if (own_.joinable()) own_.join();
+          for (auto& r : local_) done_(std::move(r));
+          throw RunError(fmt::format("{} of {} ranks did not answer within {} s of the stop",
+                                     workers_, ranks_ - 1, kStopGrace.count() / 1000.0));
+        }
+        bool idle = !Receive();
+        idle &= !PassOwnResults();
+        CheckStop();
+        if (idle) std::this_thread::sleep_for(std::chrono::microseconds(200));
       }
     } catch (...) {
-      failure = std::current_exception();
+      halt_ = true;
+      if (own_.joinable()) own_.join();
+      throw;
     }
-    local_running = false;
-  });
-  int workers = ranks - 1;
-  std::vector<char> buffer;
-  std::optional<std::chrono::steady_clock::time_point> stopping;
-  auto check_stop = [&] {
-    if (stop && stop() && !halt) {
-      std::lock_guard<std::mutex> lock(mutex);
-      halt = true;
+    own_.join();
+    for (auto& r : local_) done_(std::move(r));
+    if (failure_) std::rethrow_exception(failure_);
+  }
+
+ private:
+  long Take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (halt_ || next_ >= todo_.size()) return -1;
+    return todo_[next_++];
+  }
+
+  // This rank's own thread: members until none is left or the sweep stops.
+  void RunOwn() {
+    SweepRunner::Worker worker;
+    worker.stop = [this] { return halt_.load(); };
+    try {
+      for (long m; (m = Take()) >= 0;) {
+        MemberResult r = runner_.Run(m, worker);
+        if (r.interrupted) break;
+        std::lock_guard<std::mutex> lock(mutex_);
+        local_.push_back(std::move(r));
+      }
+    } catch (...) {
+      failure_ = std::current_exception();
     }
-    if (halt && !stopping) {
-      stopping = std::chrono::steady_clock::now();
+    local_running_ = false;
+  }
+
+  void CheckStop() {
+    if (stop_ && stop_() && !halt_) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      halt_ = true;
+    }
+    if (halt_ && !stopping_) {
+      stopping_ = std::chrono::steady_clock::now();
       // Every rank stops its member part way and answers within
-      // milliseconds; a rank that cannot (killed) is given up on below.
-      for (int r = 1; r < ranks; ++r) {
+      // milliseconds; a rank that cannot (killed) is given up on in Run.
+      for (int r = 1; r < ranks_; ++r) {
         MPI_Request request;
         MPI_Isend(nullptr, 0, MPI_CHAR, r, kStop, MPI_COMM_WORLD, &request);
         MPI_Request_free(&request);
       }
     }
-  };
-  // A result that cannot be written (a full disk) ends the sweep: this
-  // rank's own thread is stopped and joined before the failure goes on.
-  try {
-    while (workers > 0 || local_running) {
-      if (stopping && std::chrono::steady_clock::now() - *stopping > kStopGrace) {
-        // Ranks that have not answered: the file keeps what came back.
-        if (own.joinable()) own.join();
-        for (auto& r : local) done(std::move(r));
-        throw RunError(fmt::format("{} of {} ranks did not answer within {} s of the stop", workers,
-                                   ranks - 1, kStopGrace.count() / 1000.0));
-      }
-      bool idle = true;
-      int flag = 0;
-      MPI_Status status;
-      if (workers > 0) MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &status);
-      if (flag) {
-        idle = false;
-        int size = 0;
-        MPI_Get_count(&status, MPI_CHAR, &size);
-        buffer.resize(size);
-        MPI_Recv(buffer.data(), size, MPI_CHAR, status.MPI_SOURCE, kResult, MPI_COMM_WORLD,
-                 MPI_STATUS_IGNORE);
-        if (size > 0) {
-          int signo = 0;
-          MemberResult r = Deserialize(buffer, &signo);
-          if (signo) RequestStop(signo);  // a rank was signalled: the sweep stops
-          if (!r.interrupted) done(std::move(r));
-        }
-        check_stop();
-        const std::int64_t member = take();
-        MPI_Send(&member, 1, MPI_INT64_T, status.MPI_SOURCE, kMember, MPI_COMM_WORLD);
-        if (member < 0) --workers;
-      }
-      std::deque<MemberResult> ready;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        ready.swap(local);
-      }
-      for (auto& r : ready) {
-        idle = false;
-        done(std::move(r));
-      }
-      check_stop();
-      if (idle) std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
-  } catch (...) {
-    halt = true;
-    if (own.joinable()) own.join();
-    throw;
   }
-  own.join();
-  for (auto& r : local) done(std::move(r));
-  if (failure) std::rethrow_exception(failure);
+
+  // One rank's result, if one has come, and that rank's next member (none:
+  // it is done). False if nothing came.
+  bool Receive() {
+    int flag = 0;
+    MPI_Status status;
+    if (workers_ > 0) MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &status);
+    if (!flag) return false;
+    int size = 0;
+    MPI_Get_count(&status, MPI_CHAR, &size);
+    buffer_.resize(size);
+    MPI_Recv(buffer_.data(), size, MPI_CHAR, status.MPI_SOURCE, kResult, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+    if (size > 0) {
+      int signo = 0;
+      MemberResult r = Deserialize(buffer_, &signo);
+      if (signo) RequestStop(signo);  // a rank was signalled: the sweep stops
+      if (!r.interrupted) done_(std::move(r));
+    }
+    CheckStop();
+    const std::int64_t member = Take();
+    MPI_Send(&member, 1, MPI_INT64_T, status.MPI_SOURCE, kMember, MPI_COMM_WORLD);
+    if (member < 0) --workers_;
+    return true;
+  }
+
+  // The results of this rank's own thread, to `done`. False if none.
+  bool PassOwnResults() {
+    std::deque<MemberResult> ready;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ready.swap(local_);
+    }
+    for (auto& r : ready) done_(std::move(r));
+    return !ready.empty();
+  }
+
+  SweepRunner& runner_;
+  const std::vector<long>& todo_;
+  const int ranks_;
+  int workers_;
+  const std::function<void(MemberResult&&)>& done_;
+  const std::function<bool()>& stop_;
+  std::mutex mutex_;
+  size_t next_ = 0;
+  std::atomic<bool> halt_{false};
+  std::deque<MemberResult> local_;
+  std::atomic<bool> local_running_{true};
+  std::exception_ptr failure_;
+  std::thread own_;
+  std::vector<char> buffer_;
+  std::optional<std::chrono::steady_clock::time_point> stopping_;
+};
+
+void Coordinate(SweepRunner& runner, const std::vector<long>& todo, int ranks,
+                const std::function<void(MemberResult&&)>& done,
+                const std::function<bool()>& stop) {
+  Coordinator(runner, todo, ranks, done, stop).Run();
 }
 
 }  // namespace

@@ -161,6 +161,114 @@ std::string ShownPath(const std::string& path, const std::string& root) {
   return c;
 }
 
+namespace {
+
+// The diagram flattened as check flattens it: the ports each primitive
+// really has, check's first error and the warnings, into `view`.
+std::map<std::string, const FlatBlock*> Flatten(const Diagram& d, const std::string& file,
+                                                const std::string& root,
+                                                std::optional<Model>* model, json* view) {
+  std::map<std::string, const FlatBlock*> flat;
+  ModelOptions options;
+  options.need_duration = false;
+  try {
+    model->emplace(BuildModel(d, file, StandardPrimitives(), options));
+    for (const FlatBlock& fb : (*model)->blocks) flat[fb.path] = &fb;
+    for (const Warning& w : (*model)->warnings) (*view)["warnings"].push_back(WarningJson(w, root));
+  } catch (const DiagramError& e) {
+    (*view)["errors"].push_back(ErrorJson(e, root));
+  }
+  return flat;
+}
+
+// The level an instance path leads to, through the boxes it enters.
+struct Level {
+  const BoxDef* level = nullptr;
+  const BoxDef* box = nullptr;         // the box `level` is, below the top
+  const BlockDef* instance = nullptr;  // the instance of it
+  std::string prefix;                  // "a.b." of the instance path
+  json crumbs;
+};
+
+Level WalkTo(const Diagram& d, const std::string& at) {
+  Level l;
+  l.level = &d.top;
+  l.crumbs = json::array({{{"name", d.top.name}, {"at", ""}, {"type", "diagram"}}});
+  if (at.empty()) return l;
+  std::stringstream in(at);
+  for (std::string name; std::getline(in, name, '.');) {
+    const BlockDef* next = nullptr;
+    for (const BlockDef& b : l.level->blocks)
+      if (b.name == name) next = &b;
+    if (!next)
+      throw DiagramError(
+          {}, "no block '" + name + "' in " + l.crumbs.back()["name"].get<std::string>());
+    const std::string type = Resolved(next->type, l.box, l.instance);
+    const auto it = d.boxes.find(type);
+    if (it == d.boxes.end()) throw DiagramError({}, "'" + name + "' is not a box instance");
+    l.prefix += name + ".";
+    l.crumbs.push_back(
+        {{"name", name}, {"at", l.prefix.substr(0, l.prefix.size() - 1)}, {"type", type}});
+    l.instance = next;
+    l.box = it->second.get();
+    l.level = l.box;
+  }
+  return l;
+}
+
+json Names(const std::vector<PortDef>& ports) {
+  json out = json::array();
+  for (const PortDef& p : ports) out.push_back(p.name);
+  return out;
+}
+
+// One block of the level: its type as resolved, parameters, and ports — a
+// box's as it declares them, a primitive's as flattened (or its sample's).
+json BlockView(const BlockDef& b, const Diagram& d, const Level& l,
+               const std::map<std::string, const FlatBlock*>& flat, const std::string& root,
+               LineComments& comments) {
+  json jb;
+  jb["name"] = b.name;
+  jb["type"] = b.type;
+  const std::string type = Resolved(b.type, l.box, l.instance);
+  jb["resolved"] = type;
+  jb["where"] = Where(b.where, root);
+  jb["params"] = ParamsOf(b.params, root, comments);
+  jb["rate"] = b.rate;
+  const auto boxed = d.boxes.find(type);
+  if (boxed != d.boxes.end()) {
+    const BoxDef& inner = *boxed->second;
+    jb["kind"] = "box";
+    jb["box_where"] = Where(inner.where, root);
+    jb["box_params"] = ParamsOf(inner.params, root, comments);
+    jb["inputs"] = json::array();
+    for (const PortDef& p : inner.inputs) jb["inputs"].push_back({{"name", p.name}, {"unit", ""}});
+    jb["outputs"] = json::array();
+    for (const PortDef& p : inner.outputs)
+      jb["outputs"].push_back({{"name", p.name}, {"unit", ""}});
+    jb["light"] = Names(inner.opticals);
+  } else if (const PrimitiveType* info = StandardPrimitives().Find(type)) {
+    jb["kind"] = "primitive";
+    jb["light"] = LightPorts(*info);
+    const auto it = flat.find(l.prefix + b.name);
+    if (it != flat.end()) {
+      jb["inputs"] = PortNames(it->second->block->inputs());
+      jb["outputs"] = PortNames(it->second->block->outputs());
+    } else {
+      auto [ins, outs] = SamplePorts(*info);
+      jb["inputs"] = ins;
+      jb["outputs"] = outs;
+    }
+  } else {
+    jb["kind"] = "unknown";
+    jb["inputs"] = json::array();
+    jb["outputs"] = json::array();
+  }
+  return jb;
+}
+
+}  // namespace
+
 json LevelView(const std::string& file, const std::string& at,
                const std::map<std::string, std::string>& unsaved, const std::string& root) {
   json view;
@@ -177,107 +285,26 @@ json LevelView(const std::string& file, const std::string& at,
   }
   view["rate"] = d.dt.empty() ? d.rate : "1/(" + d.dt + ")";
   view["duration"] = d.duration;
-
-  // The flattened model: the ports each primitive really has, and check's
-  // first error.
-  std::map<std::string, const FlatBlock*> flat;
   std::optional<Model> model;
-  ModelOptions options;
-  options.need_duration = false;
-  try {
-    model.emplace(BuildModel(d, file, StandardPrimitives(), options));
-    for (const FlatBlock& fb : model->blocks) flat[fb.path] = &fb;
-    for (const Warning& w : model->warnings) view["warnings"].push_back(WarningJson(w, root));
-  } catch (const DiagramError& e) {
-    view["errors"].push_back(ErrorJson(e, root));
-  }
-
-  // Walk down the instance path.
-  const BoxDef* level = &d.top;
-  const BoxDef* box = nullptr;         // the box `level` is, below the top
-  const BlockDef* instance = nullptr;  // the instance of it
-  json crumbs = json::array({{{"name", d.top.name}, {"at", ""}, {"type", "diagram"}}});
-  std::string prefix;
-  if (!at.empty()) {
-    std::stringstream in(at);
-    for (std::string name; std::getline(in, name, '.');) {
-      const BlockDef* next = nullptr;
-      for (const BlockDef& b : level->blocks)
-        if (b.name == name) next = &b;
-      if (!next)
-        throw DiagramError(
-            {}, "no block '" + name + "' in " + crumbs.back()["name"].get<std::string>());
-      const std::string type = Resolved(next->type, box, instance);
-      const auto it = d.boxes.find(type);
-      if (it == d.boxes.end()) throw DiagramError({}, "'" + name + "' is not a box instance");
-      prefix += name + ".";
-      crumbs.push_back(
-          {{"name", name}, {"at", prefix.substr(0, prefix.size() - 1)}, {"type", type}});
-      instance = next;
-      box = it->second.get();
-      level = box;
-    }
-  }
-  view["breadcrumb"] = crumbs;
+  const std::map<std::string, const FlatBlock*> flat = Flatten(d, file, root, &model, &view);
+  const Level l = WalkTo(d, at);
+  view["breadcrumb"] = l.crumbs;
   json lv;
-  lv["box"] = box ? box->name : "";
-  lv["where"] = Where(level->where, root);
+  lv["box"] = l.box ? l.box->name : "";
+  lv["where"] = Where(l.level->where, root);
   LineComments comments(unsaved);
-  lv["params"] = ParamsOf(level->params, root, comments);
-  lv["inputs"] = json::array();
-  for (const PortDef& p : level->inputs) lv["inputs"].push_back(p.name);
-  lv["outputs"] = json::array();
-  for (const PortDef& p : level->outputs) lv["outputs"].push_back(p.name);
-  lv["light"] = json::array();  // the box's optical ports, seen from inside
-  for (const PortDef& p : level->opticals) lv["light"].push_back(p.name);
+  lv["params"] = ParamsOf(l.level->params, root, comments);
+  lv["inputs"] = Names(l.level->inputs);
+  lv["outputs"] = Names(l.level->outputs);
+  lv["light"] = Names(l.level->opticals);  // the box's optical ports, seen from inside
   lv["blocks"] = json::array();
-  for (const BlockDef& b : level->blocks) {
-    json jb;
-    jb["name"] = b.name;
-    jb["type"] = b.type;
-    const std::string type = Resolved(b.type, box, instance);
-    jb["resolved"] = type;
-    jb["where"] = Where(b.where, root);
-    jb["params"] = ParamsOf(b.params, root, comments);
-    jb["rate"] = b.rate;
-    const auto boxed = d.boxes.find(type);
-    if (boxed != d.boxes.end()) {
-      const BoxDef& inner = *boxed->second;
-      jb["kind"] = "box";
-      jb["box_where"] = Where(inner.where, root);
-      jb["box_params"] = ParamsOf(inner.params, root, comments);
-      jb["inputs"] = json::array();
-      for (const PortDef& p : inner.inputs)
-        jb["inputs"].push_back({{"name", p.name}, {"unit", ""}});
-      jb["outputs"] = json::array();
-      for (const PortDef& p : inner.outputs)
-        jb["outputs"].push_back({{"name", p.name}, {"unit", ""}});
-      jb["light"] = json::array();
-      for (const PortDef& p : inner.opticals) jb["light"].push_back(p.name);
-    } else if (const PrimitiveType* info = StandardPrimitives().Find(type)) {
-      jb["kind"] = "primitive";
-      jb["light"] = LightPorts(*info);
-      const auto it = flat.find(prefix + b.name);
-      if (it != flat.end()) {
-        jb["inputs"] = PortNames(it->second->block->inputs());
-        jb["outputs"] = PortNames(it->second->block->outputs());
-      } else {
-        auto [ins, outs] = SamplePorts(*info);
-        jb["inputs"] = ins;
-        jb["outputs"] = outs;
-      }
-    } else {
-      jb["kind"] = "unknown";
-      jb["inputs"] = json::array();
-      jb["outputs"] = json::array();
-    }
-    lv["blocks"].push_back(jb);
-  }
+  for (const BlockDef& b : l.level->blocks)
+    lv["blocks"].push_back(BlockView(b, d, l, flat, root, comments));
   lv["connects"] = json::array();
-  for (const ConnectDef& c : level->connects)
+  for (const ConnectDef& c : l.level->connects)
     lv["connects"].push_back({{"from", c.from}, {"to", c.to}, {"line", c.where.line}});
   lv["probes"] = json::array();
-  for (const ProbeDef& p : level->probes)
+  for (const ProbeDef& p : l.level->probes)
     lv["probes"].push_back(
         {{"name", p.name}, {"signal", p.signal}, {"every", p.every}, {"line", p.where.line}});
   view["level"] = lv;
