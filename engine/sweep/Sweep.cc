@@ -423,103 +423,145 @@ double Quantile(std::vector<double> values, double q) {
 
 namespace e2e {
 
-long RunMembers(SweepRunner& runner, const std::vector<long>& members, int threads,
-                const std::function<void(MemberResult&&)>& done,
-                const std::function<bool()>& stop) {
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(members.size())));
-  std::atomic<size_t> next{0};
-  std::atomic<bool> halt{false};
-  std::mutex mutex;
-  std::condition_variable ready, room;
-  std::deque<MemberResult> finished;
-  // Finished members wait to be written in a queue of at most two per
-  // thread: a sweep whose writes are slower than its runs holds bounded
-  // memory, and a stop request is answered after at most that many writes.
-  const size_t queue_limit = 2 * static_cast<size_t>(threads);
-  int running = threads;
-  std::exception_ptr failure;
-  auto work = [&] {
-    SweepRunner::Worker worker;
-    worker.stop = [&] { return halt.load(); };
+namespace {
+
+// Threads that run members and a queue of their results, passed on by the
+// calling thread.
+class MemberPool {
+ public:
+  MemberPool(SweepRunner& runner, const std::vector<long>& members, int threads,
+             const std::function<bool()>& stop)
+      : runner_(runner),
+        members_(members),
+        threads_(threads),
+        queue_limit_(2 * static_cast<size_t>(threads)),
+        running_(threads),
+        stop_(stop) {}
+
+  long Run(const std::function<void(MemberResult&&)>& done) {
+    Start();
+    long count = 0;
     try {
-      for (size_t i; !halt && (i = next++) < members.size();) {
-        MemberResult r = runner.Run(members[i], worker);
+      count = PassOn(done);
+    } catch (...) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        halt_ = true;
+      }
+      room_.notify_all();
+      for (auto& t : pool_) t.join();
+      throw;
+    }
+    for (auto& t : pool_) t.join();
+    if (failure_) std::rethrow_exception(failure_);
+    return count;
+  }
+
+ private:
+  // One thread: members until none is left or the sweep stops.
+  void Work() {
+    SweepRunner::Worker worker;
+    worker.stop = [this] { return halt_.load(); };
+    try {
+      for (size_t i; !halt_ && (i = next_++) < members_.size();) {
+        MemberResult r = runner_.Run(members_[i], worker);
         if (r.interrupted) break;
-        std::unique_lock<std::mutex> lock(mutex);
-        room.wait(lock, [&] { return halt || finished.size() < queue_limit; });
-        if (finished.size() < queue_limit) {
-          finished.push_back(std::move(r));
-          ready.notify_one();
+        std::unique_lock<std::mutex> lock(mutex_);
+        room_.wait(lock, [&] { return halt_ || finished_.size() < queue_limit_; });
+        if (finished_.size() < queue_limit_) {
+          finished_.push_back(std::move(r));
+          ready_.notify_one();
         }
-        if (halt) break;
+        if (halt_) break;
       }
     } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!failure) failure = std::current_exception();
-      halt = true;
-      room.notify_all();
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!failure_) failure_ = std::current_exception();
+      halt_ = true;
+      room_.notify_all();
     }
-    std::lock_guard<std::mutex> lock(mutex);
-    --running;
-    ready.notify_one();
-  };
-  std::vector<std::thread> pool;
-  try {
-    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
-  } catch (const std::system_error& e) {
-    // The machine gives no more threads: the sweep goes on with those it
-    // has, or, with none, fails saying why.
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      running -= threads - static_cast<int>(pool.size());
-    }
-    if (pool.empty())
-      throw RunError(std::string("cannot start a thread for the sweep: ") + e.what());
+    std::lock_guard<std::mutex> lock(mutex_);
+    --running_;
+    ready_.notify_one();
   }
-  long count = 0;
-  try {
+
+  void Start() {
+    try {
+      for (int t = 0; t < threads_; ++t) pool_.emplace_back([this] { Work(); });
+    } catch (const std::system_error& e) {
+      // The machine gives no more threads: the sweep goes on with those it
+      // has, or, with none, fails saying why.
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        running_ -= threads_ - static_cast<int>(pool_.size());
+      }
+      if (pool_.empty())
+        throw RunError(std::string("cannot start a thread for the sweep: ") + e.what());
+    }
+  }
+
+  void HaltIfAsked() {
+    if (stop_ && stop_() && !halt_) {
+      halt_ = true;
+      room_.notify_all();
+    }
+  }
+
+  // Each result to `done` as it comes, until every thread has ended.
+  long PassOn(const std::function<void(MemberResult&&)>& done) {
+    long count = 0;
     for (;;) {
-      std::unique_lock<std::mutex> lock(mutex);
-      ready.wait_for(lock, std::chrono::milliseconds(200),
-                     [&] { return !finished.empty() || running == 0; });
-      if (finished.empty() && running == 0) break;
-      while (!finished.empty()) {
-        if (stop && stop() && !halt) {
-          halt = true;
-          room.notify_all();
-        }
+      std::unique_lock<std::mutex> lock(mutex_);
+      ready_.wait_for(lock, std::chrono::milliseconds(200),
+                      [&] { return !finished_.empty() || running_ == 0; });
+      if (finished_.empty() && running_ == 0) break;
+      while (!finished_.empty()) {
+        HaltIfAsked();
         // Stopping: the results not yet passed on are dropped (they are
         // still to be run, as the members stopped part way), so that the
         // stop waits for one write at most.
-        if (halt && stop && stop()) {
-          finished.clear();
+        if (halt_ && stop_ && stop_()) {
+          finished_.clear();
           break;
         }
-        MemberResult r = std::move(finished.front());
-        finished.pop_front();
-        room.notify_one();
+        MemberResult r = std::move(finished_.front());
+        finished_.pop_front();
+        room_.notify_one();
         lock.unlock();
         done(std::move(r));
         ++count;
         lock.lock();
       }
-      if (stop && stop() && !halt) {
-        halt = true;
-        room.notify_all();
-      }
+      HaltIfAsked();
     }
-  } catch (...) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      halt = true;
-    }
-    room.notify_all();
-    for (auto& t : pool) t.join();
-    throw;
+    return count;
   }
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-  return count;
+
+  SweepRunner& runner_;
+  const std::vector<long>& members_;
+  const int threads_;
+  // Finished members wait to be written in a queue of at most two per
+  // thread: a sweep whose writes are slower than its runs holds bounded
+  // memory, and a stop request is answered after at most that many writes.
+  const size_t queue_limit_;
+  int running_;
+  const std::function<bool()>& stop_;
+  std::atomic<size_t> next_{0};
+  std::atomic<bool> halt_{false};
+  std::mutex mutex_;
+  std::condition_variable ready_, room_;
+  std::deque<MemberResult> finished_;
+  std::exception_ptr failure_;
+  std::vector<std::thread> pool_;
+};
+
+}  // namespace
+
+long RunMembers(SweepRunner& runner, const std::vector<long>& members, int threads,
+                const std::function<void(MemberResult&&)>& done,
+                const std::function<bool()>& stop) {
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(members.size())));
+  return MemberPool(runner, members, threads, stop).Run(done);
 }
 
 }  // namespace e2e

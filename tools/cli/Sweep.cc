@@ -200,9 +200,11 @@ int SweepCommand(const SweepArgs& args) {
   });
 }
 
-int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
-  const StopOnSignals stop;
-  const SweepDefinition d = DefinitionOf(args);
+namespace {
+
+// The output's options, together: an HDF5 file, or a folder of CSV or NumPy
+// member files (a reduction: CSV).
+void CheckOutput(const SweepArgs& args, const SweepDefinition& d) {
   if (args.output.empty())
     throw DiagramError({"-o", 0}, "give -o RESULTS.h5 (or a folder for CSV files)");
   const bool hdf5 = HasHdf5Extension(args.output);
@@ -218,6 +220,48 @@ int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
                             : "npz is the format of each member's run (--reduce none); a "
                               "reduction is written as CSV");
   if (args.resume && !hdf5) throw DiagramError(AtSetting("resume"), "--resume needs -o NAME.h5");
+}
+
+// What the file says of the sweep as it ends.
+std::string FinalStatus(const SweepFile* file, const SweepDefinition& d) {
+  long missing = 0, all_failed = 0;
+  if (file)
+    for (long m = 0; m < d.members(); ++m)
+      missing += file->status()[m] == 0, all_failed += file->status()[m] == 2;
+  return StopSignal() ? fmt::format("interrupted by {}: {} members not run (--resume goes on)",
+                                    SignalName(StopSignal()), missing)
+         : missing    ? fmt::format("incomplete: {} of {} members not run", missing, d.members())
+         : all_failed ? fmt::format("complete; {} of {} members failed", all_failed, d.members())
+                      : std::string("complete");
+}
+
+// The exit status, and what the user is told of a stop or failed members.
+int Report(const SweepArgs& args, long failed, size_t ran, const std::string& first_failure) {
+  const bool hdf5 = HasHdf5Extension(args.output);
+  if (StopSignal()) {
+    std::cerr << "e2esim: error: stopped by " << SignalName(StopSignal())
+              << "; the members run so far are in " << args.output
+              << (hdf5 ? " (--resume goes on)" : "") << "\n";
+    return 128 + StopSignal();
+  }
+  if (failed) {
+    std::cerr << first_failure << "\n"
+              << fmt::format(
+                     "e2esim: error: {} of {} members failed; each one's message is in {}\n",
+                     failed, ran,
+                     hdf5 ? args.output + " (/members/message)" : args.output + "/members.csv");
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
+  const StopOnSignals stop;
+  const SweepDefinition d = DefinitionOf(args);
+  CheckOutput(args, d);
+  const bool hdf5 = HasHdf5Extension(args.output);
   const Compression compression = CompressionArg(args.compression, hdf5);
   auto [from, to] = args.members.empty() ? std::pair<long, long>{0, d.members()}
                                          : ParseMemberRange(args.members, d.members());
@@ -268,33 +312,9 @@ int SweepCommandWith(const SweepArgs& args, const SweepExecutor& execute) {
     throw;
   }
   progress.End();
-  long missing = 0, all_failed = 0;
-  if (file)
-    for (long m = 0; m < d.members(); ++m)
-      missing += file->status()[m] == 0, all_failed += file->status()[m] == 2;
-  const std::string status =
-      StopSignal() ? fmt::format("interrupted by {}: {} members not run (--resume goes on)",
-                                 SignalName(StopSignal()), missing)
-      : missing    ? fmt::format("incomplete: {} of {} members not run", missing, d.members())
-      : all_failed ? fmt::format("complete; {} of {} members failed", all_failed, d.members())
-                   : std::string("complete");
-  if (file) file->Finish(status);
+  if (file) file->Finish(FinalStatus(&*file, d));
   if (folder) folder->Finish();
-  if (StopSignal()) {
-    std::cerr << "e2esim: error: stopped by " << SignalName(StopSignal())
-              << "; the members run so far are in " << args.output
-              << (hdf5 ? " (--resume goes on)" : "") << "\n";
-    return 128 + StopSignal();
-  }
-  if (failed) {
-    std::cerr << first_failure << "\n"
-              << fmt::format(
-                     "e2esim: error: {} of {} members failed; each one's message is in {}\n",
-                     failed, todo.size(),
-                     hdf5 ? args.output + " (/members/message)" : args.output + "/members.csv");
-    return 1;
-  }
-  return 0;
+  return Report(args, failed, todo.size(), first_failure);
 }
 
 int MergeCommand(const std::vector<std::string>& parts, const std::string& output) {
