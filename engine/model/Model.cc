@@ -980,6 +980,69 @@ SignalRef RequireOutput(const Model& m, const std::string& name) {
 
 namespace {
 
+// One event, "NAME=VALUE" at `time` (an expression of the diagram's
+// parameters), refused where written if outside the run.
+Event ReadEvent(const Model& model, const ParamScope& globals, const std::string& time,
+                const std::string& set, const SourceLocation& where) {
+  const auto eq = set.find('=');
+  // An empty VALUE is a value (a filter module's sections="": all off); the
+  // parameter's own reading refuses it where it means nothing.
+  if (eq == std::string::npos || eq == 0)
+    throw DiagramError(where, "an event sets NAME=VALUE, not '" + set + "'");
+  Event e;
+  e.time = globals.Number(time, where);
+  e.name = set.substr(0, eq);
+  e.value = set.substr(eq + 1);
+  e.where = where;
+  if (!std::isfinite(e.time) || e.time < 0 || e.time >= model.duration)
+    throw DiagramError(
+        where, fmt::format("the event's time {:g} s is outside the run (0 to {:g} s)", e.time,
+                           model.duration));
+  if (e.name == "rate" || e.name == "duration")
+    throw DiagramError(where, "an event cannot change the " + e.name + " of the run");
+  e.step = static_cast<long>(std::ceil(e.time * model.rate - 1e-9));
+  if (e.step >= model.steps)
+    throw DiagramError(
+        where, fmt::format("the event's time {:g} s is after the run's last step (t = {:g} s): "
+                           "it would never take effect",
+                           e.time, static_cast<double>(model.steps - 1) / model.rate));
+  return e;
+}
+
+// The model as event `e` leaves it changes values only: the same run, the
+// same probes, the same blocks with the same states, ports and rates.
+void CheckValuesOnly(const Model& model, const Model& m, const Event& e) {
+  const std::string said = "event " + e.name + "=" + e.value;
+  if (m.rate != model.rate || m.steps != model.steps)
+    throw DiagramError(e.where, said +
+                                    " changes the run's rate or duration (a parameter they "
+                                    "use); an event may change values only");
+  if (m.probes.size() != model.probes.size())
+    throw DiagramError(e.where, said + " changes what is probed; an event may change values only");
+  for (size_t p = 0; p < m.probes.size(); ++p)
+    if (m.probes[p].every != model.probes[p].every)
+      throw DiagramError(e.where, said + " changes how often '" + model.probes[p].name +
+                                      "' is recorded; an event may change values only");
+  if (m.blocks.size() != model.blocks.size())
+    throw DiagramError(e.where,
+                       said + " changes the diagram's blocks; an event may change values only");
+  for (size_t b = 0; b < m.blocks.size(); ++b) {
+    const Block& was = *model.blocks[b].block;
+    const Block& now = *m.blocks[b].block;
+    if (m.blocks[b].path != model.blocks[b].path || m.blocks[b].type != model.blocks[b].type ||
+        was.state_names() != now.state_names() || was.signature().words != now.signature().words ||
+        was.signature().scratch != now.signature().scratch ||
+        was.inputs().size() != now.inputs().size() ||
+        was.outputs().size() != now.outputs().size() || was.Size() != now.Size() ||
+        was.HasFeedthrough() != now.HasFeedthrough())
+      throw DiagramError(e.where, said + " changes the structure of '" + model.blocks[b].path +
+                                      "' (its states or ports); an event may change values only");
+    if (m.blocks[b].period != model.blocks[b].period)
+      throw DiagramError(e.where, said + " changes the rate of '" + model.blocks[b].path +
+                                      "'; an event may change values only");
+  }
+}
+
 // The events of the diagram and of --event, in time order, each with the
 // diagram built with every change up to it; refused where written if the
 // time is outside the run, the name is not a parameter, or the change
@@ -992,37 +1055,14 @@ void AddEvents(Model& model, const Diagram& diagram, const std::string& file,
     auto set = options.sets.find(p.name);
     globals.Define(p.name, set == options.sets.end() ? p.value : set->second, p.where);
   }
-  auto add = [&](const std::string& time, const std::string& set, const SourceLocation& where) {
-    const auto eq = set.find('=');
-    // An empty VALUE is a value (a filter module's sections="": all off); the
-    // parameter's own reading refuses it where it means nothing.
-    if (eq == std::string::npos || eq == 0)
-      throw DiagramError(where, "an event sets NAME=VALUE, not '" + set + "'");
-    Event e;
-    e.time = globals.Number(time, where);
-    e.name = set.substr(0, eq);
-    e.value = set.substr(eq + 1);
-    e.where = where;
-    if (!std::isfinite(e.time) || e.time < 0 || e.time >= model.duration)
-      throw DiagramError(
-          where, fmt::format("the event's time {:g} s is outside the run (0 to {:g} s)", e.time,
-                             model.duration));
-    if (e.name == "rate" || e.name == "duration")
-      throw DiagramError(where, "an event cannot change the " + e.name + " of the run");
-    e.step = static_cast<long>(std::ceil(e.time * model.rate - 1e-9));
-    if (e.step >= model.steps)
-      throw DiagramError(
-          where, fmt::format("the event's time {:g} s is after the run's last step (t = {:g} s): "
-                             "it would never take effect",
-                             e.time, static_cast<double>(model.steps - 1) / model.rate));
-    events.push_back(std::move(e));
-  };
-  for (const EventDef& d : diagram.events) add(d.time, d.set, d.where);
+  for (const EventDef& d : diagram.events)
+    events.push_back(ReadEvent(model, globals, d.time, d.set, d.where));
   for (const std::string& text : options.events) {
     const auto colon = text.find(':');
     if (colon == std::string::npos)
       throw DiagramError(AtSetting("event"), "an event is T:NAME=VALUE, not '" + text + "'");
-    add(text.substr(0, colon), text.substr(colon + 1), AtSetting("event " + text));
+    events.push_back(ReadEvent(model, globals, text.substr(0, colon), text.substr(colon + 1),
+                               AtSetting("event " + text)));
   }
   std::stable_sort(events.begin(), events.end(),
                    [](const Event& a, const Event& b) { return a.step < b.step; });
@@ -1043,39 +1083,7 @@ void AddEvents(Model& model, const Diagram& diagram, const std::string& file,
               (err.where().line ? fmt::format(" (at {}:{})", err.where().file, err.where().line)
                                 : std::string()));
     }
-    const std::string said = "event " + e.name + "=" + e.value;
-    if (m->rate != model.rate || m->steps != model.steps)
-      throw DiagramError(e.where, said +
-                                      " changes the run's rate or duration (a parameter they "
-                                      "use); an event may change values only");
-    if (m->probes.size() != model.probes.size())
-      throw DiagramError(e.where,
-                         said + " changes what is probed; an event may change values only");
-    for (size_t p = 0; p < m->probes.size(); ++p)
-      if (m->probes[p].every != model.probes[p].every)
-        throw DiagramError(e.where, said + " changes how often '" + model.probes[p].name +
-                                        "' is recorded; an event may change values only");
-    if (m->blocks.size() != model.blocks.size())
-      throw DiagramError(e.where,
-                         "event " + e.name + "=" + e.value +
-                             " changes the diagram's blocks; an event may change values only");
-    for (size_t b = 0; b < m->blocks.size(); ++b) {
-      const Block& was = *model.blocks[b].block;
-      const Block& now = *m->blocks[b].block;
-      if (m->blocks[b].path != model.blocks[b].path || m->blocks[b].type != model.blocks[b].type ||
-          was.state_names() != now.state_names() ||
-          was.signature().words != now.signature().words ||
-          was.signature().scratch != now.signature().scratch ||
-          was.inputs().size() != now.inputs().size() ||
-          was.outputs().size() != now.outputs().size() || was.Size() != now.Size() ||
-          was.HasFeedthrough() != now.HasFeedthrough())
-        throw DiagramError(e.where, "event " + e.name + "=" + e.value +
-                                        " changes the structure of '" + model.blocks[b].path +
-                                        "' (its states or ports); an event may change values only");
-      if (m->blocks[b].period != model.blocks[b].period)
-        throw DiagramError(e.where, said + " changes the rate of '" + model.blocks[b].path +
-                                        "'; an event may change values only");
-    }
+    CheckValuesOnly(model, *m, e);
     e.model = std::move(m);
   }
   model.events = std::move(events);

@@ -16,6 +16,66 @@
 
 namespace e2e {
 
+namespace {
+
+// The run's ASD of `out` (Welch's estimate, the run compiled as `run`
+// compiles it; --start rest: no batches), at its frequencies in [fmin, fmax]:
+// into f and asd.
+void SimulatedAsd(const BudgetArgs& a, const Model& m, double fmin, double fmax,
+                  std::vector<double>* f, std::vector<double>* asd) {
+  Model running = m.Copy();
+  running.probes.clear();
+  CompileOptions compile;
+  compile.probes = {a.out};
+  compile.probe_setting = "out";
+  if (a.start == "rest") compile.batching = CompileOptions::Batching::kOff;
+  const Program program = Compile(std::move(running), compile);
+  Simulator sim(program);
+  MemorySink memory(program);
+  const std::optional<RunState> rest = StartState(a.start, program.model());
+  RunControl control;
+  control.start = rest ? &*rest : nullptr;
+  Run(program, sim, {&memory}, control);
+  WelchOptions w;
+  w.segment = static_cast<size_t>(a.segment);
+  Spectrum s;
+  try {
+    s = WelchAsd(memory.series()[0], m.rate, w);
+  } catch (const std::invalid_argument& e) {
+    throw DiagramError(AtSetting("segment"), e.what());
+  }
+  for (size_t j = 1; j < s.f.size(); ++j)
+    if (s.f[j] >= fmin && s.f[j] <= fmax) {
+      f->push_back(s.f[j]);
+      asd->push_back(s.asd[j]);
+    }
+  if (f->empty())
+    throw DiagramError(AtSetting("segment"),
+                       fmt::format("no frequency of the run's spectrum ({:g} Hz apart) lies "
+                                   "between {:g} and {:g} Hz",
+                                   s.f.size() > 1 ? s.f[1] : 0.0, fmin, fmax));
+}
+
+// f, each term, the total (and the run's ASD) as CSV.
+std::string BudgetCsv(const std::vector<double>& f, const NoiseBudgetResult& b,
+                      const std::vector<double>* simulated) {
+  std::string text = "f";
+  for (const BudgetTerm& t : b.terms) text += "," + t.name;
+  text += ",total";
+  if (simulated) text += ",simulated";
+  text += "\n";
+  for (size_t j = 0; j < f.size(); ++j) {
+    text += Number(f[j]);
+    for (const BudgetTerm& t : b.terms) text += "," + Number(t.asd[j]);
+    text += "," + Number(b.total[j]);
+    if (simulated) text += "," + Number((*simulated)[j]);
+    text += "\n";
+  }
+  return text;
+}
+
+}  // namespace
+
 int BudgetCommand(const BudgetArgs& a) {
   if (a.out.empty()) throw DiagramError({}, "budget needs --out SIGNAL: the signal budgeted");
   const int points = a.points.value_or(200);
@@ -46,63 +106,17 @@ int BudgetCommand(const BudgetArgs& a) {
     throw DiagramError({}, std::string("--out: ") + e.what());
   }
   std::vector<double> f, simulated;
-  if (a.simulate) {
-    // The run, its signal at every step (the one probe), and Welch's
-    // estimate of it; compiled as `run` compiles (--start rest: no batches).
-    Model running = m.Copy();
-    running.probes.clear();
-    CompileOptions compile;
-    compile.probes = {a.out};
-    compile.probe_setting = "out";
-    if (a.start == "rest") compile.batching = CompileOptions::Batching::kOff;
-    const Program program = Compile(std::move(running), compile);
-    Simulator sim(program);
-    MemorySink memory(program);
-    const std::optional<RunState> rest = StartState(a.start, program.model());
-    RunControl control;
-    control.start = rest ? &*rest : nullptr;
-    Run(program, sim, {&memory}, control);
-    const std::vector<double>& y = memory.series()[0];
-    WelchOptions w;
-    w.segment = static_cast<size_t>(a.segment);
-    Spectrum s;
-    try {
-      s = WelchAsd(y, m.rate, w);
-    } catch (const std::invalid_argument& e) {
-      throw DiagramError(AtSetting("segment"), e.what());
-    }
-    for (size_t j = 1; j < s.f.size(); ++j)
-      if (s.f[j] >= fmin && s.f[j] <= fmax) {
-        f.push_back(s.f[j]);
-        simulated.push_back(s.asd[j]);
-      }
-    if (f.empty())
-      throw DiagramError(AtSetting("segment"),
-                         fmt::format("no frequency of the run's spectrum ({:g} Hz apart) lies "
-                                     "between {:g} and {:g} Hz",
-                                     s.f.size() > 1 ? s.f[1] : 0.0, fmin, fmax));
-  } else {
+  if (a.simulate)
+    SimulatedAsd(a, m, fmin, fmax, &f, &simulated);
+  else
     f = LogSpaced(fmin, one ? fmin : fmax, points);
-  }
   NoiseBudgetResult b;
   try {
     b = NoiseBudget(m, out, f);
   } catch (const std::invalid_argument& e) {
     throw DiagramError({a.diagram, 0}, e.what());
   }
-  std::string text = "f";
-  for (const BudgetTerm& t : b.terms) text += "," + t.name;
-  text += ",total";
-  if (a.simulate) text += ",simulated";
-  text += "\n";
-  for (size_t j = 0; j < f.size(); ++j) {
-    text += Number(f[j]);
-    for (const BudgetTerm& t : b.terms) text += "," + Number(t.asd[j]);
-    text += "," + Number(b.total[j]);
-    if (a.simulate) text += "," + Number(simulated[j]);
-    text += "\n";
-  }
-  WriteOut(a.output, text);
+  WriteOut(a.output, BudgetCsv(f, b, a.simulate ? &simulated : nullptr));
   return 0;
 }
 
