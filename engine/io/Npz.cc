@@ -74,6 +74,60 @@ void NpzWriter::Spill(Array& a) {
   a.fill = 0;
 }
 
+namespace {
+
+// The fields a ZIP member's local header and its central directory entry
+// share: flags, method (stored), time, date, CRC, sizes, the name's length.
+void PutEntry(std::string& s, std::uint32_t crc, std::uint64_t size, std::size_t name) {
+  Put16(s, 0);     // flags
+  Put16(s, 0);     // stored
+  Put16(s, 0);     // time
+  Put16(s, 0x21);  // date: 1980-01-01
+  Put32(s, crc);
+  Put32(s, static_cast<std::uint32_t>(size));
+  Put32(s, static_cast<std::uint32_t>(size));
+  Put16(s, static_cast<std::uint32_t>(name));
+}
+
+std::string LocalHeader(const std::string& member, std::uint32_t crc, std::uint64_t size) {
+  std::string local;
+  Put32(local, 0x04034b50);  // local file header
+  Put16(local, 20);          // version needed: 2.0
+  PutEntry(local, crc, size, member.size());
+  Put16(local, 0);  // extra
+  return local + member;
+}
+
+void AddCentralEntry(std::string& central, const std::string& member, std::uint32_t crc,
+                     std::uint64_t size, std::uint64_t offset) {
+  Put32(central, 0x02014b50);  // central directory entry
+  Put16(central, 20);          // made by: 2.0
+  Put16(central, 20);          // version needed
+  PutEntry(central, crc, size, member.size());
+  Put16(central, 0);  // extra
+  Put16(central, 0);  // comment
+  Put16(central, 0);  // disk
+  Put16(central, 0);  // internal attributes
+  Put32(central, 0);  // external attributes
+  Put32(central, static_cast<std::uint32_t>(offset));
+  central += member;
+}
+
+std::string EndOfDirectory(std::size_t entries, std::size_t central, std::uint64_t offset) {
+  std::string end;
+  Put32(end, 0x06054b50);  // end of central directory
+  Put16(end, 0);
+  Put16(end, 0);
+  Put16(end, static_cast<std::uint32_t>(entries));
+  Put16(end, static_cast<std::uint32_t>(entries));
+  Put32(end, static_cast<std::uint32_t>(central));
+  Put32(end, static_cast<std::uint32_t>(offset));
+  Put16(end, 0);
+  return end;
+}
+
+}  // namespace
+
 void NpzWriter::Close() {
   if (closed_) return;
   closed_ = true;
@@ -105,54 +159,17 @@ void NpzWriter::Close() {
     for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), a.file)) > 0;)
       crc = libdeflate_crc32(crc, buffer.data(), n);
     if (std::ferror(a.file)) fail("cannot read a temporary file back");
-    std::string local;
-    Put32(local, 0x04034b50);  // local file header
-    Put16(local, 20);          // version needed: 2.0
-    Put16(local, 0);           // flags
-    Put16(local, 0);           // stored
-    Put16(local, 0);           // time
-    Put16(local, 0x21);        // date: 1980-01-01
-    Put32(local, crc);
-    Put32(local, static_cast<std::uint32_t>(size));
-    Put32(local, static_cast<std::uint32_t>(size));
-    Put16(local, static_cast<std::uint32_t>(member.size()));
-    Put16(local, 0);
-    local += member;
+    const std::string local = LocalHeader(member, crc, size);
     write(local.data(), local.size());
     write(header.data(), header.size());
     std::rewind(a.file);
     for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), a.file)) > 0;)
       write(buffer.data(), n);
-    Put32(central, 0x02014b50);  // central directory entry
-    Put16(central, 20);          // made by: 2.0
-    Put16(central, 20);
-    Put16(central, 0);
-    Put16(central, 0);
-    Put16(central, 0);
-    Put16(central, 0x21);
-    Put32(central, crc);
-    Put32(central, static_cast<std::uint32_t>(size));
-    Put32(central, static_cast<std::uint32_t>(size));
-    Put16(central, static_cast<std::uint32_t>(member.size()));
-    Put16(central, 0);  // extra
-    Put16(central, 0);  // comment
-    Put16(central, 0);  // disk
-    Put16(central, 0);  // internal attributes
-    Put32(central, 0);  // external attributes
-    Put32(central, static_cast<std::uint32_t>(offset));
-    central += member;
+    AddCentralEntry(central, member, crc, size, offset);
     offset += local.size() + size;
   }
   if (offset + central.size() > kZipLimit) fail("the archive would be over 4 GiB (use -o NAME.h5)");
-  std::string end;
-  Put32(end, 0x06054b50);  // end of central directory
-  Put16(end, 0);
-  Put16(end, 0);
-  Put16(end, static_cast<std::uint32_t>(arrays_.size()));
-  Put16(end, static_cast<std::uint32_t>(arrays_.size()));
-  Put32(end, static_cast<std::uint32_t>(central.size()));
-  Put32(end, static_cast<std::uint32_t>(offset));
-  Put16(end, 0);
+  const std::string end = EndOfDirectory(arrays_.size(), central.size(), offset);
   write(central.data(), central.size());
   write(end.data(), end.size());
   if (std::fflush(out) != 0) fail(std::strerror(errno));

@@ -156,8 +156,7 @@ SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
     : path_(path), definition_(d), probes_(probes), compression_(compression) {
   hdf5::Quiet();  // before any other HDF5 call
   RequireCompression(compression);
-  const long members = d.members(), settings = d.settings();
-  status_.assign(members, 0);
+  status_.assign(d.members(), 0);
   const bool resuming = resume && std::filesystem::exists(path);
   lock_ = std::make_unique<WriteLock>(path, WriteLock::Create::kYes);
   // No raw-data chunk cache: each member's samples reach the file in its
@@ -166,26 +165,38 @@ SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
   // (CloseWithoutWriting then leaves the file as the last member left it).
   const Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
   H5Pset_cache(fapl.id, 0, 0, 0, 1.0);
-  if (resuming) {
-    if (H5Fis_hdf5(path.c_str()) <= 0)
-      throw DiagramError({path, 0}, "not an HDF5 file a sweep wrote: nothing to resume");
-    file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.id);
-    if (file_ < 0) throw RunError("cannot open '" + path + "' to resume the sweep");
-    const std::string was = ReadTextAttribute(file_, "sweep");
-    if (was.empty())
-      throw DiagramError({path, 0}, "the file is not a sweep's results: nothing to resume");
-    if (was != d.Describe())
-      throw DiagramError({path, 0}, "the file holds another sweep (" + was +
-                                        "), not this one to resume; give the same diagram, "
-                                        "unedited (its files' digest is \"sources\"), the same "
-                                        "settings, seeds, seed, duration, rate, probes and "
-                                        "reduction, or a new file");
-    if (!ReadAll(file_, "/members/status", H5T_NATIVE_INT8, &status_) ||
-        status_.size() != static_cast<size_t>(members))
-      throw RunError("cannot read the members' status from '" + path + "'");
-    return;
-  }
-  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
+  if (resuming)
+    Reopen(fapl.id);
+  else
+    Create(fapl.id);
+}
+
+void SweepFile::Reopen(std::int64_t fapl) {
+  const SweepDefinition& d = definition_;
+  const std::string& path = path_;
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw DiagramError({path, 0}, "not an HDF5 file a sweep wrote: nothing to resume");
+  file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl);
+  if (file_ < 0) throw RunError("cannot open '" + path + "' to resume the sweep");
+  const std::string was = ReadTextAttribute(file_, "sweep");
+  if (was.empty())
+    throw DiagramError({path, 0}, "the file is not a sweep's results: nothing to resume");
+  if (was != d.Describe())
+    throw DiagramError({path, 0}, "the file holds another sweep (" + was +
+                                      "), not this one to resume; give the same diagram, "
+                                      "unedited (its files' digest is \"sources\"), the same "
+                                      "settings, seeds, seed, duration, rate, probes and "
+                                      "reduction, or a new file");
+  if (!ReadAll(file_, "/members/status", H5T_NATIVE_INT8, &status_) ||
+      status_.size() != static_cast<size_t>(d.members()))
+    throw RunError("cannot read the members' status from '" + path + "'");
+}
+
+void SweepFile::Create(std::int64_t fapl) {
+  const SweepDefinition& d = definition_;
+  const std::string& path = path_;
+  const long members = d.members(), settings = d.settings();
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
   if (file_ < 0) throw RunError("cannot create the HDF5 file '" + path + "'");
   const std::int64_t m64 = members, s64 = settings, seeds = d.seeds;
   const std::uint64_t base = d.base_seed;
@@ -199,6 +210,13 @@ SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
             WriteNumberAttribute(file_, "base_seed", H5T_NATIVE_UINT64, &base) &&
             WriteTextAttribute(file_, "status", "running"),
         "the description of the sweep");
+  Check(CreateTables(), "the members' tables");
+  Check(H5Fflush(file_, H5F_SCOPE_GLOBAL) >= 0, "the file");
+}
+
+bool SweepFile::CreateTables() {
+  const SweepDefinition& d = definition_;
+  const long members = d.members(), settings = d.settings();
   std::vector<std::int64_t> setting(members);
   std::vector<std::uint64_t> seed(members);
   for (long m = 0; m < members; ++m) setting[m] = d.SettingOf(m), seed[m] = d.SeedOf(m);
@@ -227,7 +245,7 @@ SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
     ok = ok && WriteValues(file_, "/settings/" + d.axes[a].name, per_setting) &&
          WriteValues(file_, "/members/" + d.axes[a].name, per_member);
   }
-  for (const SweepProbe& p : probes) {
+  for (const SweepProbe& p : probes_) {
     if (d.reduce == Reduce::kRms) {
       const Handle r{CreateDataset(file_, "/rms/" + p.name, H5T_IEEE_F64LE, {n}, &nan), H5Dclose};
       ok = ok && r.id >= 0;
@@ -237,8 +255,7 @@ SweepFile::SweepFile(const std::string& path, const SweepDefinition& d,
       ok = ok && lo.id >= 0 && hi.id >= 0;
     }
   }
-  Check(ok, "the members' tables");
-  Check(H5Fflush(file_, H5F_SCOPE_GLOBAL) >= 0, "the file");
+  return ok;
 }
 
 SweepFile::~SweepFile() {

@@ -63,6 +63,12 @@ class SweepFile {
  private:
   std::int64_t Dataset(const std::string& name);
   void Check(bool ok, const std::string& what) const;
+  // Opens the file of this sweep to go on (with file access properties
+  // `fapl`), reading which members are done; or creates it, describing the
+  // sweep, with its members' tables (false if one could not be made).
+  void Reopen(std::int64_t fapl);
+  void Create(std::int64_t fapl);
+  bool CreateTables();
   // A member's results, by the sweep's reduction: every probe's series
   // (none), its spectra (asd).
   void WriteRun(const MemberResult& r);
