@@ -144,60 +144,79 @@ class BatchBlock final : public Primitive<BatchBlock> {
     for (int c = first; c < last; ++c) RunChunk(job, c);
   }
 
-  static void RunChunk(const Job& job, int chunk) {
+  // Where one chunk's signals live. When one call does the whole step (both
+  // phases), the signals between positions, the gathered inputs and the
+  // kernels' scratch live only while this chunk runs, in a buffer of this
+  // thread's of kChunk lanes a row that stays in the cache, not in rows over
+  // every lane (which for many instances do not fit it: 10000 suspensions
+  // then stream 23 rows less through the caches each step); otherwise in
+  // the batch's scratch, from the Output phase to the Update phase.
+  struct ChunkRows {
+    int c0, n, real;  // the chunk's first lane, its lanes, those not padding
+    size_t stride, at;
+    double* signals;
+    double* gathered;
+    double* Row(int r) const { return signals + static_cast<size_t>(r) * stride + at; }
+  };
+
+  static ChunkRows RowsOf(const Job& job, int chunk) {
     const BatchImpl& b = *job.impl;
-    const Frame& f = *job.frame;
-    const int c0 = chunk * kChunk;
-    const int n = std::min(kChunk, b.stride - c0);
-    const int real = std::max(0, std::min(n, b.lanes - c0));
-    // The signals between positions, the gathered inputs and the kernels'
-    // scratch: when one call does the whole step (both phases), they live
-    // only while this chunk runs, in a buffer of this thread's of kChunk
-    // lanes a row that stays in the cache, not in rows over every lane
-    // (which for many instances do not fit it: 10000 suspensions then
-    // stream 23 rows less through the caches each step); otherwise in the
-    // batch's scratch, from the Output phase to the Update phase.
+    ChunkRows r;
+    r.c0 = chunk * kChunk;
+    r.n = std::min(kChunk, b.stride - r.c0);
+    r.real = std::max(0, std::min(r.n, b.lanes - r.c0));
     const bool local = job.phase == 2;
-    const size_t stride = local ? kChunk : b.stride;
-    const size_t at = local ? 0 : c0;
-    double* signals = f.scratch;
+    r.stride = local ? kChunk : b.stride;
+    r.at = local ? 0 : r.c0;
+    r.signals = job.frame->scratch;
     if (local) {
       thread_local std::vector<double> buffer;
       const size_t rows = static_cast<size_t>(b.scratch_rows);
       if (buffer.size() < rows * kChunk + 8) buffer.resize(rows * kChunk + 8);
       const auto address = reinterpret_cast<std::uintptr_t>(buffer.data());
-      signals = buffer.data() + ((64 - address % 64) % 64) / sizeof(double);  // a cache line
+      r.signals = buffer.data() + ((64 - address % 64) % 64) / sizeof(double);  // a cache line
     }
-    double* const gathered = signals + static_cast<size_t>(b.internal_rows) * stride;
-    // The inputs from outside, gathered into rows (those the phase may read:
-    // the Output phase only those its outputs read directly).
+    r.gathered = r.signals + static_cast<size_t>(b.internal_rows) * r.stride;
+    return r;
+  }
+
+  // The inputs from outside, gathered into rows (those the phase may read:
+  // the Output phase only those its outputs read directly).
+  static void Gather(const Job& job, const ChunkRows& r) {
+    const BatchImpl& b = *job.impl;
     for (int e = 0; e < b.externals; ++e) {
       if (job.phase == 0 && !b.external_feedthrough[e]) continue;
-      double* row = gathered + static_cast<size_t>(e) * stride + at;
-      const double* const* in = f.in + static_cast<size_t>(e) * b.lanes + c0;
-      for (int l = 0; l < real; ++l) row[l] = *in[l];
-      for (int l = real; l < n; ++l) row[l] = 0;
+      double* row = r.gathered + static_cast<size_t>(e) * r.stride + r.at;
+      const double* const* in = job.frame->in + static_cast<size_t>(e) * b.lanes + r.c0;
+      for (int l = 0; l < r.real; ++l) row[l] = *in[l];
+      for (int l = r.real; l < r.n; ++l) row[l] = 0;
     }
+  }
+
+  static void RunOps(const Job& job, const ChunkRows& r) {
+    const BatchImpl& b = *job.impl;
+    const Frame& f = *job.frame;
     const double* ins[kMaxInputs];
     for (const Op& op : *job.ops) {
       const Position& p = b.positions[op.position];
       for (size_t i = 0; i < p.sources.size(); ++i) {
         const int s = p.sources[i];
-        ins[i] = s == kZeroSource ? kOpenLanes
-                                  : (s >= 0 ? signals + static_cast<size_t>(s) * stride + at
-                                            : gathered + static_cast<size_t>(-1 - s) * stride + at);
+        ins[i] =
+            s == kZeroSource
+                ? kOpenLanes
+                : (s >= 0 ? r.Row(s) : r.gathered + static_cast<size_t>(-1 - s) * r.stride + r.at);
       }
       const LaneFrame lf{
           ins,
-          signals + static_cast<size_t>(p.out_row) * stride + at,
-          static_cast<int>(stride),
-          f.x + static_cast<size_t>(p.x_row) * b.stride + c0,
-          signals + static_cast<size_t>(p.scratch_row) * stride + at,
+          r.Row(p.out_row),
+          static_cast<int>(r.stride),
+          f.x + static_cast<size_t>(p.x_row) * b.stride + r.c0,
+          r.Row(p.scratch_row),
           b.stride,
-          f.words + p.word_base + static_cast<long>(c0) * (p.kernel->WordsByRow() ? 1 : p.words),
-          c0,
-          static_cast<int>(stride)};
-      const int count = p.kernel->Random() ? real : n;
+          f.words + p.word_base + static_cast<long>(r.c0) * (p.kernel->WordsByRow() ? 1 : p.words),
+          r.c0,
+          static_cast<int>(r.stride)};
+      const int count = p.kernel->Random() ? r.real : r.n;
       if (count == 0) continue;
       switch (op.kind) {
         case 0:
@@ -210,27 +229,37 @@ class BatchBlock final : public Primitive<BatchBlock> {
           p.kernel->OutputAndUpdate(lf, count, job.tick);
       }
     }
-    if (real < n) {
-      // Padding lanes: uniform constants (LaneConstants) run them as a copy
-      // of the batch with zero inputs; an offset could still drive them
-      // away. They are kept at zero, and so finite.
-      for (const Op& op : *job.ops) {
-        const Position& p = b.positions[op.position];
-        for (int s = 0; s < p.states; ++s) {
-          double* row = f.x + static_cast<size_t>(p.x_row + s) * b.stride + c0;
-          std::fill(row + real, row + n, 0.0);
-        }
-        for (int o = 0; o < p.outputs; ++o) {
-          double* row = signals + static_cast<size_t>(p.out_row + o) * stride + at;
-          std::fill(row + real, row + n, 0.0);
-        }
+  }
+
+  // Padding lanes: uniform constants (LaneConstants) run them as a copy of
+  // the batch with zero inputs; an offset could still drive them away. They
+  // are kept at zero, and so finite.
+  static void ZeroPadding(const Job& job, const ChunkRows& r) {
+    const BatchImpl& b = *job.impl;
+    for (const Op& op : *job.ops) {
+      const Position& p = b.positions[op.position];
+      for (int s = 0; s < p.states; ++s) {
+        double* row = job.frame->x + static_cast<size_t>(p.x_row + s) * b.stride + r.c0;
+        std::fill(row + r.real, row + r.n, 0.0);
+      }
+      for (int o = 0; o < p.outputs; ++o) {
+        double* row = r.Row(p.out_row + o);
+        std::fill(row + r.real, row + r.n, 0.0);
       }
     }
+  }
+
+  static void RunChunk(const Job& job, int chunk) {
+    const ChunkRows r = RowsOf(job, chunk);
+    Gather(job, r);
+    RunOps(job, r);
+    if (r.real < r.n) ZeroPadding(job, r);
     if (job.phase == 1) return;
+    const BatchImpl& b = *job.impl;
     for (size_t o = 0; o < b.exported_rows.size(); ++o) {
-      const double* row = signals + static_cast<size_t>(b.exported_rows[o]) * stride + at;
-      double* out = f.out + o * b.lanes + c0;
-      for (int l = 0; l < real; ++l) out[l] = row[l];
+      const double* row = r.Row(b.exported_rows[o]);
+      double* out = job.frame->out + o * b.lanes + r.c0;
+      for (int l = 0; l < r.real; ++l) out[l] = row[l];
     }
   }
 

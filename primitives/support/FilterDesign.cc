@@ -471,78 +471,90 @@ class DesignParser {
       a.text = s_.substr(i_ + 1, close - i_ - 1);
       i_ = close + 1;
     } else if (i_ < s_.size() && s_[i_] == '[') {
-      a.kind = Arg::kList;
-      ++i_;
-      while (true) {
-        Space();
-        if (i_ < s_.size() && s_[i_] == ']') {
-          ++i_;
-          break;
-        }
-        const size_t at = i_;
-        std::string item;
-        while (i_ < s_.size() && s_[i_] != ';' && s_[i_] != ',' && s_[i_] != ']' &&
-               !std::isspace(static_cast<unsigned char>(s_[i_])))
-          item += s_[i_++];
-        if (i_ >= s_.size()) throw DesignError(at, "unterminated list: expected ']'");
-        // A root written with a leading dot, ".1": foton read it without
-        // the dot (L1LSC LSC_POPAIR_B_RF90_I, zpk([],[.1],1,"n"), stored as
-        // a pole at 1 Hz), and so does this, saying so.
-        if (item.size() > 1 && item[0] == '.' &&
-            std::all_of(item.begin() + 1, item.end(),
-                        [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); })) {
-          Note(
-              fmt::format("a root written '{}' is read as {}, as foton reads it; write {}, or 0{} "
-                          "if that is what was meant",
-                          item, item.substr(1), item.substr(1), item));
-          item = item.substr(1);
-        }
-        Complex c;
-        if (!item.empty() && !ParseComplex(item, &c)) c = Named(item, at);
-        if (!item.empty()) a.list.push_back(c);
-        Space();
-        if (i_ < s_.size() && (s_[i_] == ';' || s_[i_] == ',')) ++i_;
-      }
+      ListArgument(&a);
     } else {
-      a.kind = Arg::kNumber;
-      // The text up to the next ',' or ')' outside parentheses: a number, or
-      // an expression of the diagram's names.
-      size_t end = i_;
-      for (int depth = 0; end < s_.size(); ++end) {
-        const char ch = s_[end];
-        if (ch == '(' || ch == '[') ++depth;
-        if ((ch == ')' || ch == ']') && depth-- == 0) break;
-        if (ch == ',' && depth == 0) break;
-      }
-      std::string item = s_.substr(i_, end - i_);
-      while (!item.empty() && std::isspace(static_cast<unsigned char>(item.back())))
-        item.pop_back();
-      char* stop = nullptr;
-      const double v = std::strtod(item.c_str(), &stop);
-      if (!item.empty() && stop == item.c_str() + item.size()) {
-        if (!std::isfinite(v)) throw DesignError(i_, "'" + item + "' is not finite");
-        a.number = v;
-      } else if (item.empty()) {
-        throw DesignError(i_, "expected a number");
-      } else if (const size_t read = static_cast<size_t>(stop - item.c_str());
-                 read > 0 && item[read] == '.' &&
-                 item.substr(0, read).find('.') != std::string::npos &&
-                 item.find_first_not_of("0123456789", read + 1) == std::string::npos &&
-                 std::isfinite(v)) {
-        // A number with a second dot, "16.875.5": foton read the number up
-        // to it (K1VISETMYT ETMY_BF_DAMP_L FM7, five notches stored at
-        // 16.875 Hz and the like), and so does this, saying so.
-        Note(
-            fmt::format("a number with a second dot, '{}', is read as {}, as foton reads it "
-                        "(the text from the second dot on dropped)",
-                        item, item.substr(0, read)));
-        a.number = v;
-      } else {
-        a.number = Named(item, i_);
-      }
-      i_ = end;
+      NumberArgument(&a);
     }
     return a;
+  }
+
+  // "[r1; r2 …]": roots, numbers or names of the diagram.
+  void ListArgument(Arg* out) {
+    Arg& a = *out;
+    a.kind = Arg::kList;
+    ++i_;
+    while (true) {
+      Space();
+      if (i_ < s_.size() && s_[i_] == ']') {
+        ++i_;
+        break;
+      }
+      const size_t at = i_;
+      std::string item;
+      while (i_ < s_.size() && s_[i_] != ';' && s_[i_] != ',' && s_[i_] != ']' &&
+             !std::isspace(static_cast<unsigned char>(s_[i_])))
+        item += s_[i_++];
+      if (i_ >= s_.size()) throw DesignError(at, "unterminated list: expected ']'");
+      // A root written with a leading dot, ".1": foton read it without
+      // the dot (L1LSC LSC_POPAIR_B_RF90_I, zpk([],[.1],1,"n"), stored as
+      // a pole at 1 Hz), and so does this, saying so.
+      if (item.size() > 1 && item[0] == '.' &&
+          std::all_of(item.begin() + 1, item.end(),
+                      [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); })) {
+        Note(
+            fmt::format("a root written '{}' is read as {}, as foton reads it; write {}, or 0{} "
+                        "if that is what was meant",
+                        item, item.substr(1), item.substr(1), item));
+        item = item.substr(1);
+      }
+      Complex c;
+      if (!item.empty() && !ParseComplex(item, &c)) c = Named(item, at);
+      if (!item.empty()) a.list.push_back(c);
+      Space();
+      if (i_ < s_.size() && (s_[i_] == ';' || s_[i_] == ',')) ++i_;
+    }
+  }
+
+  // The text up to the next ',' or ')' outside parentheses: a number, or an
+  // expression of the diagram's names.
+  void NumberArgument(Arg* out) {
+    Arg& a = *out;
+    a.kind = Arg::kNumber;
+    // The text up to the next ',' or ')' outside parentheses: a number, or
+    // an expression of the diagram's names.
+    size_t end = i_;
+    for (int depth = 0; end < s_.size(); ++end) {
+      const char ch = s_[end];
+      if (ch == '(' || ch == '[') ++depth;
+      if ((ch == ')' || ch == ']') && depth-- == 0) break;
+      if (ch == ',' && depth == 0) break;
+    }
+    std::string item = s_.substr(i_, end - i_);
+    while (!item.empty() && std::isspace(static_cast<unsigned char>(item.back()))) item.pop_back();
+    char* stop = nullptr;
+    const double v = std::strtod(item.c_str(), &stop);
+    if (!item.empty() && stop == item.c_str() + item.size()) {
+      if (!std::isfinite(v)) throw DesignError(i_, "'" + item + "' is not finite");
+      a.number = v;
+    } else if (item.empty()) {
+      throw DesignError(i_, "expected a number");
+    } else if (const size_t read = static_cast<size_t>(stop - item.c_str());
+               read > 0 && item[read] == '.' &&
+               item.substr(0, read).find('.') != std::string::npos &&
+               item.find_first_not_of("0123456789", read + 1) == std::string::npos &&
+               std::isfinite(v)) {
+      // A number with a second dot, "16.875.5": foton read the number up
+      // to it (K1VISETMYT ETMY_BF_DAMP_L FM7, five notches stored at
+      // 16.875 Hz and the like), and so does this, saying so.
+      Note(
+          fmt::format("a number with a second dot, '{}', is read as {}, as foton reads it "
+                      "(the text from the second dot on dropped)",
+                      item, item.substr(0, read)));
+      a.number = v;
+    } else {
+      a.number = Named(item, i_);
+    }
+    i_ = end;
   }
 
   // An argument that is not a plain number, read through `names`.
@@ -913,6 +925,64 @@ class DesignParser {
   // as roots: each z-plane root goes back through the bilinear transform
   // and foton's prewarp, so that discretizing the product gives these
   // sections again; a zero at z = −1 is a zero at s = ∞.
+  struct Quad {  // one section: (1 + b1/z + b2/z²)/(1 + a1/z + a2/z²)
+    double b1, b2, a1, a2;
+  };
+
+  // The roots of z² + p1·z + p0 as s-plane roots of `z` (zeros or poles),
+  // through the bilinear transform and foton's prewarp, undone; `at` the
+  // coefficients' place in the design.
+  void SectionRoots(double p1, double p0, bool zero, size_t at, AnalogZpk* z) const {
+    const double k = 2 * rate_;
+    const double disc = p1 * p1 - 4 * p0;
+    Complex r[2];
+    if (disc >= 0) {
+      const double q = -0.5 * (p1 + std::copysign(std::sqrt(disc), p1));
+      r[0] = q;
+      r[1] = q != 0 ? p0 / q : 0.0;
+    } else {
+      r[0] = Complex(-p1 / 2, std::sqrt(-disc) / 2);
+      r[1] = std::conj(r[0]);
+    }
+    for (Complex root : r) {
+      if (std::abs(root + 1.0) <= 1e-13) {
+        if (zero) continue;  // a zero at s = ∞
+        throw DesignError(at, "an sos section has a pole at z = −1");
+      }
+      // A pole on the unit circle (an integrator, z = 1) or outside it
+      // is designed as foton designs and stores it (ISI feed-forward
+      // files hold both); outside, it is said.
+      if (!zero && std::abs(root) > 1 + 1e-12)
+        Note(
+            fmt::format("an sos section has a pole at |z| = {:.9g}, outside the unit circle: "
+                        "the filter is unstable, as written",
+                        std::abs(root)));
+      Complex s = k * (root - 1.0) / (root + 1.0);
+      const double m = std::abs(s);
+      if (m > 0) s *= k * std::atan(m / k) / m;  // undo foton's prewarp
+      (zero ? z->zeros : z->poles).push_back(s);
+    }
+  }
+
+  // The gain that makes the roots, discretized as foton does, give the
+  // sections' value where the sections are largest among a few frequencies.
+  double SectionsGain(const std::vector<Quad>& sections, const AnalogZpk& z, size_t at) const {
+    auto digital = [&](double hz) {
+      const Complex zi = std::polar(1.0, -kTwoPi * hz / rate_);
+      Complex h = 1;
+      for (const Quad& q : sections)
+        h *= (1.0 + q.b1 * zi + q.b2 * zi * zi) / (1.0 + q.a1 * zi + q.a2 * zi * zi);
+      return h;
+    };
+    double best = 0, at_hz = 0;
+    for (double frac : {0.001, 0.013, 0.07, 0.19, 0.31, 0.43}) {
+      const double m = std::abs(digital(frac * rate_));
+      if (std::isfinite(m) && m > best) best = m, at_hz = frac * rate_;
+    }
+    if (!(best > 0)) throw DesignError(at, "the sos sections are zero everywhere");
+    return (digital(at_hz) / Bilinear(z, rate_).Response(at_hz, rate_)).real();
+  }
+
   AnalogZpk Sos(const std::vector<Arg>& a, size_t at) const {
     AtMost(a, 3, "sos", "(gain, [coefficients][, \"s\" or \"o\"])");
     if (rate_ <= 0)
@@ -929,9 +999,6 @@ class DesignParser {
     if (c.empty() || c.size() % 4)
       throw DesignError(a[1].at,
                         fmt::format("sos needs four coefficients per section; {} given", c.size()));
-    struct Quad {
-      double b1, b2, a1, a2;
-    };
     std::vector<Quad> sections;
     for (size_t i = 0; i < c.size(); i += 4) {
       for (size_t j = i; j < i + 4; ++j)
@@ -940,60 +1007,12 @@ class DesignParser {
                    v3 = c[i + 3].real();
       sections.push_back(format == "s" ? Quad{v0, v1, v2, v3} : Quad{v2, v3, v0, v1});
     }
-    const double k = 2 * rate_;
     AnalogZpk z;
-    auto roots = [&](double p1, double p0, bool zero) {
-      // z² + p1·z + p0 = 0
-      const double disc = p1 * p1 - 4 * p0;
-      Complex r[2];
-      if (disc >= 0) {
-        const double q = -0.5 * (p1 + std::copysign(std::sqrt(disc), p1));
-        r[0] = q;
-        r[1] = q != 0 ? p0 / q : 0.0;
-      } else {
-        r[0] = Complex(-p1 / 2, std::sqrt(-disc) / 2);
-        r[1] = std::conj(r[0]);
-      }
-      for (Complex root : r) {
-        if (std::abs(root + 1.0) <= 1e-13) {
-          if (zero) continue;  // a zero at s = ∞
-          throw DesignError(a[1].at, "an sos section has a pole at z = −1");
-        }
-        // A pole on the unit circle (an integrator, z = 1) or outside it
-        // is designed as foton designs and stores it (ISI feed-forward
-        // files hold both); outside, it is said.
-        if (!zero && std::abs(root) > 1 + 1e-12)
-          Note(
-              fmt::format("an sos section has a pole at |z| = {:.9g}, outside the unit circle: "
-                          "the filter is unstable, as written",
-                          std::abs(root)));
-        Complex s = k * (root - 1.0) / (root + 1.0);
-        const double m = std::abs(s);
-        if (m > 0) s *= k * std::atan(m / k) / m;  // undo foton's prewarp
-        (zero ? z.zeros : z.poles).push_back(s);
-      }
-    };
     for (const Quad& q : sections) {
-      roots(q.b1, q.b2, true);
-      roots(q.a1, q.a2, false);
+      SectionRoots(q.b1, q.b2, true, a[1].at, &z);
+      SectionRoots(q.a1, q.a2, false, a[1].at, &z);
     }
-    // The gain: where the sections are largest among a few frequencies, the
-    // roots discretized as foton does must give the sections' value.
-    auto digital = [&](double hz) {
-      const Complex zi = std::polar(1.0, -kTwoPi * hz / rate_);
-      Complex h = 1;
-      for (const Quad& q : sections)
-        h *= (1.0 + q.b1 * zi + q.b2 * zi * zi) / (1.0 + q.a1 * zi + q.a2 * zi * zi);
-      return h;
-    };
-    double best = 0, at_hz = 0;
-    for (double frac : {0.001, 0.013, 0.07, 0.19, 0.31, 0.43}) {
-      const double m = std::abs(digital(frac * rate_));
-      if (std::isfinite(m) && m > best) best = m, at_hz = frac * rate_;
-    }
-    if (!(best > 0)) throw DesignError(a[1].at, "the sos sections are zero everywhere");
-    const Complex ratio = digital(at_hz) / Bilinear(z, rate_).Response(at_hz, rate_);
-    z.gain = g * ratio.real();
+    z.gain = g * SectionsGain(sections, z, a[1].at);
     return z;
   }
 
