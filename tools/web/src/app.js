@@ -117,17 +117,10 @@ function endpoint(text, level, output) {
   return `b:${block}:${output ? 'o' : 'i'}:${port}`;
 }
 
-async function draw() {
-  const view = state.view;
-  const level = view.level;
-  const root = $('diagram');
-  root.replaceChildren();
-  if (!level) return;
-  const probed = new Map();
-  for (const p of level.probes) probed.set(p.signal, p.name);
-  const errors = errorPlaces(view);
-  const warnings = warningPlaces(view);
-  const known = new Set();
+// The layout's nodes: each block with its ports at fixed places below its
+// name and type, and the level's own ports as terminals; `known` gets every
+// port's id.
+function layoutNodes(level, known) {
   const children = [];
   const charW = 7;
   for (const b of level.blocks) {
@@ -173,27 +166,21 @@ async function draw() {
     children.push({ id: `t:light:${name}`, width: 90, height: 22, terminal: { name, light: true },
       ports: [{ id: `lt:${name}`, width: 1, height: 1, layoutOptions: { 'elk.port.side': 'NORTH' } }] });
   }
+  return children;
+}
+
+// The level's connections between known ports, as the layout's edges.
+function layoutEdges(level, known) {
   const edges = [];
   level.connects.forEach((c, i) => {
     const source = endpoint(c.from, level, true);
     const target = endpoint(c.to, level, false);
     if (known.has(source) && known.has(target)) edges.push({ id: `e${i}`, sources: [source], targets: [target] });
   });
-  const graph = await elk.layout({
-    id: 'root',
-    layoutOptions: {
-      'elk.algorithm': 'layered',
-      'elk.direction': 'RIGHT',
-      'elk.edgeRouting': 'ORTHOGONAL',
-      'elk.layered.spacing.nodeNodeBetweenLayers': '60',
-      'elk.spacing.nodeNode': '28',
-      'elk.padding': '[top=20,left=20,bottom=20,right=20]',
-    },
-    children,
-    edges,
-  });
-  root.setAttribute('width', graph.width + 40);
-  root.setAttribute('height', graph.height + 40);
+  return edges;
+}
+
+function drawEdges(graph, level, root) {
   for (const e of graph.edges || [])
     for (const s of e.sections || []) {
       const pts = [s.startPoint, ...(s.bendPoints || []), s.endPoint];
@@ -211,58 +198,94 @@ async function draw() {
         connectionRows(c);
       });
     }
+}
+
+function drawTerminal(n, g) {
+  g.setAttribute('class', 'terminal');
+  g.setAttribute('data-port', n.terminal.name);
+  svg('rect', { width: n.width, height: n.height, rx: 10 }, g);
+  const label = n.terminal.light ? `◈ ${n.terminal.name}`
+    : `${n.terminal.input ? '▶ ' : ''}${n.terminal.name}${n.terminal.input ? '' : ' ▶'}`;
+  svg('text', { x: 10, y: 15, text: label }, g);
+  // A level's input is a source of its blocks' inputs; its output, a target.
+  g.addEventListener('click', (ev) => { ev.stopPropagation(); portClicked(n.terminal.name, n.terminal.input); });
+}
+
+function drawBlock(n, g, marks) {
+  const { errors, warnings, probed } = marks;
+  const b = n.block;
+  const err = errors.get(b.name);
+  const warn = err ? null : warnings.get(b.name);
+  let cls = `block ${b.kind}`;
+  if (state.selected === b.name) cls += ' selected';
+  if (err) cls += err.direct ? ' error' : ' inner-error';
+  if (warn) cls += warn.direct ? ' warning' : ' inner-warning';
+  g.setAttribute('class', cls);
+  g.setAttribute('data-block', b.name);
+  svg('rect', { width: n.width, height: n.height }, g);
+  svg('text', { class: 'name', x: n.width / 2, y: 15, 'text-anchor': 'middle', text: b.name }, g);
+  svg('text', { class: 'type', x: n.width / 2, y: 28, 'text-anchor': 'middle',
+    text: b.kind === 'box' ? `▣ ${b.resolved}` : b.resolved }, g);
+  if (err)
+    svg('text', { class: 'error-label', x: 0, y: n.height + 12, text: err.direct ? err.message : 'error inside' }, g);
+  else if (warn)
+    svg('text', { class: 'warning-label', x: 0, y: n.height + 12, text: warn.direct ? warn.message : 'warning inside' }, g);
+  for (const p of n.ports) {
+    const [, , io, name] = p.id.split(':');
+    const pg = svg('g', { class: 'port', transform: `translate(${p.x},${p.y})` }, g);
+    const signal = `${b.name}.${name}`;
+    if (io === 'o' && probed.has(signal)) {
+      pg.setAttribute('class', 'port probed');
+      svg('text', { class: 'probe-label', x: 10, y: -3, text: `◉ ${probed.get(signal)}` }, pg);
+    }
+    const handle = svg('rect', { width: p.width, height: p.height, 'data-port': signal, 'data-io': io }, pg);
+    if (state.pending === signal) pg.classList.add('pending');
+    const label = io === 'i' ? { x: 9, y: 6, text: name }
+      : io === 'l' ? { x: 3, y: -4, 'text-anchor': 'middle', class: 'light', text: name }
+        : { x: -3, y: 6, 'text-anchor': 'end', text: name };
+    svg('text', label, pg);
+    // A light port is either end of a connection: the first clicked, or the second.
+    handle.addEventListener('click', (ev) => {
+      ev.stopPropagation();
+      portClicked(signal, io === 'o' || (io === 'l' && !state.pending));
+    });
+  }
+  g.addEventListener('click', (ev) => { ev.stopPropagation(); select(b.name); });
+  if (b.kind === 'box') g.addEventListener('dblclick', (ev) => { ev.stopPropagation(); enter(b.name); });
+}
+
+async function draw() {
+  const view = state.view;
+  const level = view.level;
+  const root = $('diagram');
+  root.replaceChildren();
+  if (!level) return;
+  const probed = new Map();
+  for (const p of level.probes) probed.set(p.signal, p.name);
+  const marks = { errors: errorPlaces(view), warnings: warningPlaces(view), probed };
+  const known = new Set();
+  const children = layoutNodes(level, known);
+  const edges = layoutEdges(level, known);
+  const graph = await elk.layout({
+    id: 'root',
+    layoutOptions: {
+      'elk.algorithm': 'layered',
+      'elk.direction': 'RIGHT',
+      'elk.edgeRouting': 'ORTHOGONAL',
+      'elk.layered.spacing.nodeNodeBetweenLayers': '60',
+      'elk.spacing.nodeNode': '28',
+      'elk.padding': '[top=20,left=20,bottom=20,right=20]',
+    },
+    children,
+    edges,
+  });
+  root.setAttribute('width', graph.width + 40);
+  root.setAttribute('height', graph.height + 40);
+  drawEdges(graph, level, root);
   for (const n of graph.children) {
     const g = svg('g', { transform: `translate(${n.x},${n.y})` }, root);
-    if (n.terminal) {
-      g.setAttribute('class', 'terminal');
-      g.setAttribute('data-port', n.terminal.name);
-      svg('rect', { width: n.width, height: n.height, rx: 10 }, g);
-      const label = n.terminal.light ? `◈ ${n.terminal.name}`
-        : `${n.terminal.input ? '▶ ' : ''}${n.terminal.name}${n.terminal.input ? '' : ' ▶'}`;
-      svg('text', { x: 10, y: 15, text: label }, g);
-      // A level's input is a source of its blocks' inputs; its output, a target.
-      g.addEventListener('click', (ev) => { ev.stopPropagation(); portClicked(n.terminal.name, n.terminal.input); });
-      continue;
-    }
-    const b = n.block;
-    const err = errors.get(b.name);
-    const warn = err ? null : warnings.get(b.name);
-    let cls = `block ${b.kind}`;
-    if (state.selected === b.name) cls += ' selected';
-    if (err) cls += err.direct ? ' error' : ' inner-error';
-    if (warn) cls += warn.direct ? ' warning' : ' inner-warning';
-    g.setAttribute('class', cls);
-    g.setAttribute('data-block', b.name);
-    svg('rect', { width: n.width, height: n.height }, g);
-    svg('text', { class: 'name', x: n.width / 2, y: 15, 'text-anchor': 'middle', text: b.name }, g);
-    svg('text', { class: 'type', x: n.width / 2, y: 28, 'text-anchor': 'middle',
-      text: b.kind === 'box' ? `▣ ${b.resolved}` : b.resolved }, g);
-    if (err)
-      svg('text', { class: 'error-label', x: 0, y: n.height + 12, text: err.direct ? err.message : 'error inside' }, g);
-    else if (warn)
-      svg('text', { class: 'warning-label', x: 0, y: n.height + 12, text: warn.direct ? warn.message : 'warning inside' }, g);
-    for (const p of n.ports) {
-      const [, , io, name] = p.id.split(':');
-      const pg = svg('g', { class: 'port', transform: `translate(${p.x},${p.y})` }, g);
-      const signal = `${b.name}.${name}`;
-      if (io === 'o' && probed.has(signal)) {
-        pg.setAttribute('class', 'port probed');
-        svg('text', { class: 'probe-label', x: 10, y: -3, text: `◉ ${probed.get(signal)}` }, pg);
-      }
-      const handle = svg('rect', { width: p.width, height: p.height, 'data-port': signal, 'data-io': io }, pg);
-      if (state.pending === signal) pg.classList.add('pending');
-      const label = io === 'i' ? { x: 9, y: 6, text: name }
-        : io === 'l' ? { x: 3, y: -4, 'text-anchor': 'middle', class: 'light', text: name }
-          : { x: -3, y: 6, 'text-anchor': 'end', text: name };
-      svg('text', label, pg);
-      // A light port is either end of a connection: the first clicked, or the second.
-      handle.addEventListener('click', (ev) => {
-        ev.stopPropagation();
-        portClicked(signal, io === 'o' || (io === 'l' && !state.pending));
-      });
-    }
-    g.addEventListener('click', (ev) => { ev.stopPropagation(); select(b.name); });
-    if (b.kind === 'box') g.addEventListener('dblclick', (ev) => { ev.stopPropagation(); enter(b.name); });
+    if (n.terminal) drawTerminal(n, g);
+    else drawBlock(n, g, marks);
   }
 }
 
