@@ -99,6 +99,25 @@ void AddRun(CLI::App& app, Commands& c) {
                         "HDF5's filter plugin) or none");
 }
 
+// The diagram, --set and --rate: what every analysis of a model takes.
+template <class Rate>
+void AddModel(CLI::App* cmd, std::string& diagram, std::vector<std::string>& sets, Rate& rate) {
+  cmd->add_option("diagram", diagram, "diagram file")->required();
+  cmd->add_option("--set", sets, "NAME=VALUE");
+  cmd->add_option("--rate", rate, "Hz (overrides the diagram's)");
+}
+
+// A band of log-spaced frequencies, and the CSV written.
+template <class F, class P>
+void AddBand(CLI::App* cmd, F& fmin, F& fmax, P& points, std::string& output,
+             const std::string& fmin_default, const std::string& fmax_default,
+             const std::string& points_doc, const std::string& output_doc) {
+  cmd->add_option("--fmin", fmin, "Hz (default " + fmin_default + ")");
+  cmd->add_option("--fmax", fmax, "Hz (default " + fmax_default + ")");
+  cmd->add_option("--points", points, points_doc);
+  cmd->add_option("-o,--output", output, output_doc);
+}
+
 void AddAnalyses(CLI::App& app, Commands& c) {
   c.check_cmd = app.add_subcommand("check", "load and schedule; print the execution order");
   c.check_cmd->add_option("diagram", c.check_file, "diagram file")->required();
@@ -108,21 +127,17 @@ void AddAnalyses(CLI::App& app, Commands& c) {
   c.list_cmd->add_option("type", c.list_type, "one primitive type or box");
 
   c.modes_cmd = app.add_subcommand("modes", "eigen-modes of the linearized diagram");
-  c.modes_cmd->add_option("diagram", c.modes_file, "diagram file")->required();
+  AddModel(c.modes_cmd, c.modes_file, c.modes_sets, c.modes_rate);
   c.modes_cmd->add_flag("--json", c.modes_json, "one JSON object");
-  c.modes_cmd->add_option("--set", c.modes_sets, "NAME=VALUE");
-  c.modes_cmd->add_option("--rate", c.modes_rate, "Hz (overrides the diagram's)");
   c.modes_cmd->add_option("--normalize", c.modes_normalize,
                           "STATE: scale eigenvectors so this state's component is 1");
 
   c.tf_cmd = app.add_subcommand("tf", "transfer function from an input to an output port");
-  c.tf_cmd->add_option("diagram", c.tf.diagram, "diagram file")->required();
+  AddModel(c.tf_cmd, c.tf.diagram, c.tf.sets, c.tf.rate);
   c.tf_cmd->add_option("--in", c.tf.in, "BLOCK.INPUT where the excitation is added");
   c.tf_cmd->add_option("--out", c.tf.out, "BLOCK.OUTPUT observed");
-  c.tf_cmd->add_option("--fmin", c.tf.fmin, "Hz (default 0.1)");
-  c.tf_cmd->add_option("--fmax", c.tf.fmax, "Hz (default 100)");
-  c.tf_cmd->add_option("--points", c.tf.points, "log-spaced points (default 200)");
-  c.tf_cmd->add_option("-o,--output", c.tf.output, "CSV file (default: stdout)");
+  AddBand(c.tf_cmd, c.tf.fmin, c.tf.fmax, c.tf.points, c.tf.output, "0.1", "100",
+          "log-spaced points (default 200)", "CSV file (default: stdout)");
   c.tf_cmd->add_flag("--measure", c.tf.measure, "measure in the time domain (stepped sine)");
   c.tf_cmd->add_option("--amplitude", c.tf.amplitude,
                        "--measure: excitation amplitude (default 1)");
@@ -131,30 +146,23 @@ void AddAnalyses(CLI::App& app, Commands& c) {
   c.tf_cmd->add_option("--settle", c.tf.settle,
                        "--measure: seconds before demodulating (default 10)");
   c.tf_cmd->add_option("--cycles", c.tf.cycles, "--measure: periods demodulated (default 20)");
-  c.tf_cmd->add_option("--set", c.tf.sets, "NAME=VALUE");
-  c.tf_cmd->add_option("--rate", c.tf.rate, "Hz (overrides the diagram's)");
 
   c.loop_cmd = app.add_subcommand(
       "loop", "open a loop at a connection: open-loop gain, unity-gain frequencies, margins");
-  c.loop_cmd->add_option("diagram", c.loop.diagram, "diagram file")->required();
+  AddModel(c.loop_cmd, c.loop.diagram, c.loop.sets, c.loop.rate);
   c.loop_cmd->add_option("--open", c.loop.open, "BLOCK.INPUT: the connection into it is cut");
-  c.loop_cmd->add_option("--fmin", c.loop.fmin, "Hz (default 0.01)");
-  c.loop_cmd->add_option("--fmax", c.loop.fmax, "Hz (default: Nyquist)");
-  c.loop_cmd->add_option("--points", c.loop.points,
-                         "log-spaced points searched and tabulated (default 2000)");
-  c.loop_cmd->add_option("-o,--output", c.loop.output, "CSV of L, S = 1/(1+L), T = L/(1+L)");
+  AddBand(c.loop_cmd, c.loop.fmin, c.loop.fmax, c.loop.points, c.loop.output, "0.01", "Nyquist",
+          "log-spaced points searched and tabulated (default 2000)",
+          "CSV of L, S = 1/(1+L), T = L/(1+L)");
   c.loop_cmd->add_flag("--json", c.loop.json, "the margins as one JSON object");
-  c.loop_cmd->add_option("--rate", c.loop.rate, "Hz (overrides the diagram's)");
-  c.loop_cmd->add_option("--set", c.loop.sets, "NAME=VALUE");
 
   c.budget_cmd = app.add_subcommand(
       "budget", "noise budget: every noise source's ASD at a signal, and their sum");
-  c.budget_cmd->add_option("diagram", c.budget.diagram, "diagram file")->required();
+  AddModel(c.budget_cmd, c.budget.diagram, c.budget.sets, c.budget.rate);
   c.budget_cmd->add_option("--out", c.budget.out, "SIGNAL: the signal budgeted");
-  c.budget_cmd->add_option("--fmin", c.budget.fmin, "Hz (default 0.1)");
-  c.budget_cmd->add_option("--fmax", c.budget.fmax, "Hz (default 100, or Nyquist below it)");
-  c.budget_cmd->add_option("--points", c.budget.points, "log-spaced points (default 200)");
-  c.budget_cmd->add_option("-o,--output", c.budget.output, "CSV file (default: stdout)");
+  AddBand(c.budget_cmd, c.budget.fmin, c.budget.fmax, c.budget.points, c.budget.output, "0.1",
+          "100, or Nyquist below it", "log-spaced points (default 200)",
+          "CSV file (default: stdout)");
   c.budget_cmd->add_flag("--simulate", c.budget.simulate,
                          "also run the diagram and give the signal's ASD beside, at the run's "
                          "Welch frequencies");
@@ -164,17 +172,13 @@ void AddAnalyses(CLI::App& app, Commands& c) {
       ->add_option("--segment", c.budget.segment,
                    "--simulate: samples per Welch segment (default: about 8 segments)")
       ->check(SegmentSize());
-  c.budget_cmd->add_option("--rate", c.budget.rate, "Hz (overrides the diagram's)");
-  c.budget_cmd->add_option("--set", c.budget.sets, "NAME=VALUE");
 
   c.lin_cmd = app.add_subcommand(
       "linearize", "the linearized diagram's state space (A, B, C, D, dt) as JSON or HDF5");
-  c.lin_cmd->add_option("diagram", c.lin.diagram, "diagram file")->required();
+  AddModel(c.lin_cmd, c.lin.diagram, c.lin.sets, c.lin.rate);
   c.lin_cmd->add_option("--in", c.lin.in, "BLOCK.INPUT: an input column of B and D (repeatable)");
   c.lin_cmd->add_option("--out", c.lin.out, "BLOCK.OUTPUT: an output row of C and D (repeatable)");
   c.lin_cmd->add_option("-o,--output", c.lin.output, "ss.json (default: stdout) or ss.h5");
-  c.lin_cmd->add_option("--set", c.lin.sets, "NAME=VALUE");
-  c.lin_cmd->add_option("--rate", c.lin.rate, "Hz (overrides the diagram's)");
 }
 
 void AddPictures(CLI::App& app, Commands& c) {

@@ -53,9 +53,7 @@ def _names(arg, value):
 
 
 def _name(arg, value):
-    if not isinstance(value, str):
-        raise Error(f"{arg}: give a name (a string), not {type(value).__name__}")
-    return value
+    return _text(arg, value, "a name (a string)")
 
 
 def _whole(arg, value, low, high, what):
@@ -85,9 +83,9 @@ def _seconds(arg, value, what="a positive number of seconds"):
     return v
 
 
-def _text(arg, value):
+def _text(arg, value, what="a string"):
     if not isinstance(value, str):
-        raise Error(f"{arg}: give a string, not {type(value).__name__}")
+        raise Error(f"{arg}: give {what}, not {type(value).__name__}")
     return value
 
 
