@@ -387,7 +387,8 @@ struct Group {
 
 class Batcher {
  public:
-  Batcher(Model& m, const LaneOptions& options) : m_(m), options_(options) {
+  Batcher(Model& m, const LaneOptions& options)
+      : m_(m), options_(options), pinned_(EventTargets(m)) {
     owner_.assign(m.blocks.size(), -1);
   }
 
@@ -455,7 +456,7 @@ class Batcher {
       Instance in{path, it->second};
       bool free = true, rate = true;
       for (int b : in.blocks) {
-        free = free && !taken[b];
+        free = free && !taken[b] && !pinned_[b];
         rate = rate && m_.blocks[b].period == 1;
       }
       if (!free || !rate) continue;
@@ -969,6 +970,7 @@ class Batcher {
   std::vector<Group> groups_;
   std::vector<std::vector<std::shared_ptr<const LaneKernel>>> kernels_;
   std::vector<int> owner_, lane_, position_;  // by block: its group (or −1), lane, position
+  std::vector<bool> pinned_;                  // by block: changed by an event
   std::vector<std::set<std::pair<int, int>>> exported_;
   std::vector<Wiring> wiring_;
 };
@@ -976,7 +978,7 @@ class Batcher {
 }  // namespace
 
 BatchReport BatchInstances(Model& model, const LaneOptions& options, int min_instances) {
-  if (!model.events.empty()) return {};
+  // An instance holding a block an event changes runs by itself, as drawn.
   return Batcher(model, options).Run(std::max(2, min_instances));
 }
 

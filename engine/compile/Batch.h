@@ -58,8 +58,8 @@ struct BatchReport {
 };
 
 // Replaces every batchable group of at least `min_instances` instances by
-// a BatchBlock; reschedules the model. Models with events are left alone
-// (events swap blocks by index).
+// a BatchBlock; reschedules the model. An instance that holds a block an
+// event changes stays scalar (the simulator swaps that block by path).
 BatchReport BatchInstances(Model& model, const LaneOptions& options, int min_instances = 2);
 
 // Whether a block is a batch: its states, words, scratch and outputs are

@@ -23,7 +23,8 @@ class Fuser {
       : m_(m),
         dead_(m.blocks.size(), false),
         matrices_(m.blocks.size()),
-        found_(m.blocks.size(), false) {}
+        found_(m.blocks.size(), false),
+        pinned_(EventTargets(m)) {}
 
   int Run() {
     while (Pass()) {
@@ -56,12 +57,14 @@ class Fuser {
 
   bool ZeroSource(SignalRef s) const {
     if (!s.connected()) return true;
+    if (pinned_[s.block]) return false;  // an event may change it
     const auto v = ConstantValue(*m_.blocks[s.block].block);
     return v && *v == 0.0;
   }
 
   // The matrix of a memoryless linear block, or nullptr (found once per block).
   const std::vector<double>* MatrixOf(int b) {
+    if (pinned_[b]) return nullptr;  // an event changes it: kept as drawn
     if (!found_[b]) matrices_[b] = MatrixForm(*m_.blocks[b].block), found_[b] = true;
     return matrices_[b] ? &*matrices_[b] : nullptr;
   }
@@ -101,7 +104,8 @@ class Fuser {
     changed_ = false;
     for (int b = 0; b < static_cast<int>(m_.blocks.size()); ++b) {
       if (dead_[b] || touched_[b]) continue;
-      if (ConstantValue(*m_.blocks[b].block) && uses_[b][0].empty() && !probed_[b][0]) {
+      if (!pinned_[b] && ConstantValue(*m_.blocks[b].block) && uses_[b][0].empty() &&
+          !probed_[b][0]) {
         dead_[b] = true;  // a constant nobody reads any more
         changed_ = true;
         continue;
@@ -278,14 +282,15 @@ class Fuser {
   std::vector<std::optional<std::vector<double>>> matrices_;  // per block, once found_
   std::vector<bool> found_;
   std::vector<bool> touched_;  // in this pass
+  std::vector<bool> pinned_;   // changed by an event
   bool changed_ = false;
 };
 
 }  // namespace
 
 int FuseLinearBlocks(Model& model) {
-  // Events swap blocks by index during a run: the diagram runs as drawn.
-  if (!model.events.empty()) return 0;
+  // The blocks events change stay as drawn (the simulator swaps them by
+  // path at each event); the rest fuse around them.
   return Fuser(model).Run();
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -146,6 +147,63 @@ SourceLocation Params::Where(const std::string& name) const {
   return it == values_.end() || (it->second.where.line == 0 && it->second.where.setting.empty())
              ? block_
              : it->second.where;
+}
+
+namespace {
+
+// The values of the names `text` uses that `scope` defines.
+std::string NamesUsed(const std::string& text, const ParamScope* scope, const SourceLocation& at) {
+  std::string out;
+  for (size_t i = 0; i < text.size();) {
+    const char c = text[i];
+    if (!(std::isalpha(static_cast<unsigned char>(c)) || c == '_')) {
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) || text[j] == '_'))
+      ++j;
+    const std::string name = text.substr(i, j - i);
+    i = j;
+    if (!scope || !scope->Has(name)) continue;
+    try {
+      out += fmt::format(" {}={:a}", name, scope->Number(name, at));
+    } catch (const DiagramError&) {
+      try {
+        out += " " + name + "='" + scope->Resolve(name, at).text + "'";
+      } catch (const DiagramError&) {
+        out += " " + name + "=?";
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string Params::Digest() const {
+  std::string out;
+  for (const auto& [name, v] : values_) {
+    out += name + (v.given ? "=" : "~");
+    switch (v.kind) {
+      case ParamKind::Number:
+      case ParamKind::Integer:
+        out += fmt::format("{:a}", v.number);
+        break;
+      case ParamKind::Text:
+        out +=
+            "'" + v.text + "'" + NamesUsed(v.text, v.text_scope ? v.text_scope : scope_, v.where);
+        break;
+      case ParamKind::Matrix:
+        for (const auto& row : v.matrix) {
+          for (double x : row) out += fmt::format(" {:a}", x);
+          out += ";";
+        }
+        break;
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 double Params::Evaluate(const std::string& expr, const std::string& param) const {

@@ -88,6 +88,11 @@ class Params {
   // sections, ASD points a primitive parses itself), in the scope where that
   // text was written.
   double Evaluate(const std::string& expr, const std::string& param) const;
+  // Every value as evaluated, exactly: two instances whose digests are equal
+  // were built from the same values. A text's digest holds the values of
+  // the names it uses (a design string's "fc"), which the primitive reads
+  // itself.
+  std::string Digest() const;
 
  private:
   const Value& Get(const std::string& name) const;

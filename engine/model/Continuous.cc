@@ -544,6 +544,11 @@ class Grouper {
     fb.type = "ContinuousGroup";
     fb.where = m_.blocks[order[0]].where;
     fb.period = m_.blocks[order[0]].period;
+    {
+      std::vector<const FlatBlock*> members;
+      for (int b : order) members.push_back(&m_.blocks[b]);
+      fb.digest = JoinedDigest(members);
+    }
     info->path = prefix;
     info->linear = group.linear;
     info->states = a.nx;

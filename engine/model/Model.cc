@@ -428,6 +428,7 @@ class Flattener {
     fb.period = period;
     fb.drivers.assign(block->inputs().size(), SignalRef{});
     fb.driver_where.assign(block->inputs().size(), SourceLocation{});
+    fb.digest = b.type + "\n" + params.Digest();
     fb.block = std::move(block);
     instance_ports_[path] = {nullptr, fb.block.get()};
     model_.blocks.push_back(std::move(fb));
@@ -778,7 +779,28 @@ FlatBlock::FlatBlock(const FlatBlock& other)
       where(other.where),
       period(other.period),
       drivers(other.drivers),
-      driver_where(other.driver_where) {}
+      driver_where(other.driver_where),
+      digest(other.digest) {}
+
+std::vector<bool> EventTargets(const Model& m) {
+  std::vector<bool> out(m.blocks.size(), false);
+  if (m.events.empty()) return out;
+  std::set<std::pair<std::string, std::string>> changed;
+  for (const Event& e : m.events)
+    for (const auto& [path, index] : e.changed) changed.insert({path, e.model->blocks[index].type});
+  for (size_t b = 0; b < m.blocks.size(); ++b)
+    out[b] = changed.count({m.blocks[b].path, m.blocks[b].type}) > 0;
+  return out;
+}
+
+std::string JoinedDigest(const std::vector<const FlatBlock*>& members) {
+  std::string out;
+  for (const FlatBlock* m : members) {
+    if (m->digest.empty()) return "";
+    out += m->path + "\n" + m->digest;
+  }
+  return out;
+}
 
 int Model::FindBlock(const std::string& path) const {
   for (size_t i = 0; i < blocks.size(); ++i)
@@ -1068,6 +1090,7 @@ void AddEvents(Model& model, const Diagram& diagram, const std::string& file,
                    [](const Event& a, const Event& b) { return a.step < b.step; });
   ModelOptions changed = options;
   changed.events.clear();
+  const Model* before = &model;
   for (Event& e : events) {
     changed.sets[e.name] = e.value;
     Diagram plain = diagram;
@@ -1084,7 +1107,11 @@ void AddEvents(Model& model, const Diagram& diagram, const std::string& file,
                                 : std::string()));
     }
     CheckValuesOnly(model, *m, e);
+    for (size_t b = 0; b < m->blocks.size(); ++b)
+      if (m->blocks[b].digest.empty() || m->blocks[b].digest != before->blocks[b].digest)
+        e.changed.push_back({m->blocks[b].path, static_cast<int>(b)});
     e.model = std::move(m);
+    before = e.model.get();
   }
   model.events = std::move(events);
 }

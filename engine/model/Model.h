@@ -33,6 +33,10 @@ struct FlatBlock {
   long period = 1;
   std::vector<SignalRef> drivers;            // one per input
   std::vector<SourceLocation> driver_where;  // the connect that drives each input
+  // The values it was built from (Params::Digest; a group's, its members'
+  // joined); "" when unknown. An event changes the blocks whose digest it
+  // changes, and only those.
+  std::string digest;
 
   FlatBlock() = default;
   FlatBlock(FlatBlock&&) = default;
@@ -41,6 +45,15 @@ struct FlatBlock {
   FlatBlock(const FlatBlock& other);
   FlatBlock& operator=(const FlatBlock&) = delete;
 };
+
+class Model;
+// Per block of `m`: whether an event changes it (found by path and type).
+// The compile passes leave those blocks as drawn.
+std::vector<bool> EventTargets(const Model& m);
+
+// The digest of a block made of `members` (a continuous group, an optical
+// network): theirs joined, or "" if one is unknown.
+std::string JoinedDigest(const std::vector<const FlatBlock*>& members);
 
 // What a probe records: an output port (a primitive's, or a box port's
 // driver), or one of a block's states (then `state` >= 0, `signal.block` is
@@ -82,7 +95,15 @@ struct Event {
   long step = 0;
   std::string name, value;
   SourceLocation where;
+  // The diagram built with every change up to this one: its blocks where
+  // the event changes them (same blocks and layout as the model's).
   std::shared_ptr<const class Model> model;
+  // The paths of the blocks this event changes — those whose values
+  // (FlatBlock::digest) differ from the previous event's, or the model's
+  // for the first — and their index in `model`. Only these are rebuilt at
+  // the event; the compile passes leave them as drawn, and fuse and batch
+  // the rest.
+  std::vector<std::pair<std::string, int>> changed;
 };
 
 // How nonlinear continuous groups are integrated (engine/model/Continuous.h):

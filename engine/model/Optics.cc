@@ -1412,6 +1412,9 @@ class Builder {
     fb.type = "OpticalNetwork";
     fb.where = Fb(source_).where;
     fb.period = Fb(0).period;
+    std::vector<const FlatBlock*> members;
+    for (size_t e = 0; e < d_.members.size(); ++e) members.push_back(&Fb(static_cast<int>(e)));
+    fb.digest = JoinedDigest(members);
     Signature s;
     for (size_t e = 0; e < d_.members.size(); ++e) {
       const FlatBlock& mb = Fb(static_cast<int>(e));
@@ -1519,6 +1522,7 @@ void FormOpticalNetworks(Model& model, const std::vector<OpticalLink>& links) {
     source.type = "ShotNoise";
     source.where = fb.where;
     source.period = fb.period;
+    source.digest = fb.digest.empty() ? "" : "shot noise of\n" + fb.digest;
     source.block = part->noise_source();
     model.blocks.push_back(std::move(source));
   }

@@ -112,7 +112,7 @@ RunOutcome Run(const Program& program, Simulator& sim, const std::vector<Sink*>&
     if ((k & 4095) == 0 && control.stop && control.stop()) return {true, k};
     if (next_event < model.events.size() && model.events[next_event].step == k) {
       while (next_event < model.events.size() && model.events[next_event].step == k)
-        sim.Apply(*model.events[next_event++].model);
+        sim.Apply(model.events[next_event++]);
       sim.Save(&checkpoint);  // a failure is looked for with these blocks
     }
     sim.Step();

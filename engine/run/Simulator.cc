@@ -17,6 +17,21 @@ namespace e2e {
 
 Simulator::Simulator(const Model& model)
     : model_(model), plan_(model, context_), dt_(1.0 / model.rate) {
+  // Found by path and type: a batch may have the path of an instance, an
+  // optical network that of the box holding it.
+  for (const Event& e : model.events)
+    for (const auto& [path, index] : e.changed) {
+      const std::string& type = e.model->blocks[index].type;
+      if (event_blocks_.count(path + '\n' + type)) continue;
+      int b = 0;
+      while (b < static_cast<int>(model.blocks.size()) &&
+             (model.blocks[b].path != path || model.blocks[b].type != type))
+        ++b;
+      if (b == static_cast<int>(model.blocks.size()))
+        throw std::logic_error("internal: the block '" + path +
+                               "' an event changes was compiled away");
+      event_blocks_[path + '\n' + type] = b;
+    }
   Reset();
 }
 
@@ -31,14 +46,17 @@ Simulator::~Simulator() = default;
 
 void Simulator::Reset() { Reset(model_.seed); }
 
-void Simulator::Apply(const Model& changed) {
-  for (size_t b = 0; b < changed.blocks.size(); ++b)
-    plan_.Replace(static_cast<int>(b), *changed.blocks[b].block);
-  changed_ = &changed != &model_;
+void Simulator::Apply(const Event& event) {
+  for (const auto& [path, index] : event.changed)
+    plan_.Replace(event_blocks_.at(path + '\n' + event.model->blocks[index].type),
+                  *event.model->blocks[index].block);
+  changed_ = changed_ || !event.changed.empty();
 }
 
 void Simulator::Reset(std::uint64_t seed) {
-  if (changed_) Apply(model_);
+  if (changed_)
+    for (const auto& [path, b] : event_blocks_) plan_.Replace(b, *model_.blocks[b].block);
+  changed_ = false;
   k_ = 0;
   plan_.Initialize(seed);
 }

@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -53,10 +54,11 @@ class Simulator {
   // seed, or from `seed` (engine/core/Streams.h).
   void Reset();
   void Reset(std::uint64_t seed);
-  // An event: the blocks become those of `changed` (the model built with the
-  // event's value; same blocks and layout), the run's values stay.
-  // Reset() puts the model's own blocks back.
-  void Apply(const Model& changed);
+  // An event: the blocks it changes become those of its model (the diagram
+  // built with the event's value), found by path in this simulator's model
+  // (which compiling may have fused and batched around them); the run's
+  // values stay. Reset() puts the model's own blocks back.
+  void Apply(const Event& event);
   void ComputeOutputs();
   void Advance();
   void Step();
@@ -95,6 +97,8 @@ class Simulator {
   long k_ = 0;
   double dt_;
   bool changed_ = false;
+  // The blocks events change: each one's index in model_, by "PATH\nTYPE".
+  std::map<std::string, int> event_blocks_;
 };
 
 // While alive, arithmetic on this thread flushes results too small to be

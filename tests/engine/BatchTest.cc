@@ -12,7 +12,9 @@
 
 #include "engine/compile/Batch.h"
 #include "engine/compile/Fuse.h"
+#include "engine/run/Run.h"
 #include "engine/run/Simulator.h"
+#include "engine/run/Sinks.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -517,6 +519,82 @@ TEST(Batch, CommandLine) {
     EXPECT_EQ(r.status, 2) << bad;
     EXPECT_NE(r.err.find("error"), std::string::npos) << bad << ": " << r.err;
   }
+}
+
+// Every probe of `m` compiled with `options`, through the one run call (which
+// applies the events).
+std::vector<std::vector<double>> Compiled(const Model& m, CompileOptions options,
+                                          CompileReport* report = nullptr) {
+  const Program program = Compile(m, options);
+  if (report) *report = program.report();
+  Simulator sim(program);
+  MemorySink memory(program);
+  e2e::Run(program, sim, {&memory});
+  return memory.series();
+}
+
+// An event changes only the blocks whose values it changes: the other
+// instances still batch and fuse, the changed one runs by itself as drawn,
+// and every probe equals the run as built (no fusion, no batches) to the
+// bit. An event at t = 0 runs as the diagram built with its value.
+TEST(Batch, AnEventLeavesTheInstancesItDoesNotChangeBatched) {
+  const std::string events = R"ev(  <event time="0.1" set="d5.g=20"/>
+  <event time="0.15" set="d7.damper=zpk([0],[40;40],6.283185307179586,&quot;n&quot;)"/>
+  <probe signal="d5.x"/><probe signal="d7.x"/>
+)ev";
+  const Model m = BuildXml(Suspensions(13, std::string(kProbes) + events));
+  ASSERT_EQ(m.events.size(), 2u);
+  for (const Event& e : m.events) {
+    ASSERT_FALSE(e.changed.empty());
+    const std::string instance = e.name.substr(0, e.name.find('.') + 1);
+    for (const auto& [path, index] : e.changed)
+      EXPECT_EQ(path.rfind(instance, 0), 0u) << e.name << " changes " << path;
+  }
+  CompileReport report;
+  const auto batched = Compiled(m, CompileOptions{}, &report);
+  // d5 and d7 by themselves; what their events leave alone in them (the
+  // coil drivers, the input matrix) batched as the pair of them.
+  ASSERT_FALSE(report.batches.batched.empty());
+  EXPECT_EQ(report.batches.batched[0].box, "Driven");
+  EXPECT_EQ(report.batches.batched[0].instances, 11);
+  for (size_t g = 1; g < report.batches.batched.size(); ++g)
+    EXPECT_EQ(report.batches.batched[g].instances, 2) << report.batches.batched[g].box;
+  EXPECT_GT(report.fused, 0);
+  // Exact lanes: the fused scalar run to the bit; fusion: the run as built
+  // within rounding (a gain an event changes folded into a matrix would
+  // be off by its change).
+  CompileOptions scalar;
+  scalar.batching = CompileOptions::Batching::kOff;
+  const auto fused = Compiled(m, scalar);
+  const auto built = Compiled(m, AsBuilt());
+  ASSERT_EQ(batched.size(), built.size());
+  for (size_t p = 0; p < built.size(); ++p) {
+    EXPECT_EQ(batched[p], fused[p]) << m.probes[p].name;
+    double scale = 0, worst = 0;
+    for (size_t k = 0; k < built[p].size(); ++k) {
+      scale = std::max(scale, std::fabs(built[p][k]));
+      worst = std::max(worst, std::fabs(built[p][k] - fused[p][k]));
+    }
+    EXPECT_LT(worst, 1e-9 * scale) << m.probes[p].name;
+  }
+  // d5 and d7 move otherwise after their events; d12 as without them.
+  const Model plain = BuildXml(
+      Suspensions(13, std::string(kProbes) + "<probe signal=\"d5.x\"/><probe signal=\"d7.x\"/>"));
+  const auto without = Compiled(plain, AsBuilt());
+  EXPECT_EQ(without[4], built[4]);
+  for (size_t p : {6u, 7u}) {
+    const long from = p == 6 ? 1639 : 2458;  // the events' first steps, at 16384 Hz
+    EXPECT_EQ(std::vector<double>(without[p].begin(), without[p].begin() + from),
+              std::vector<double>(built[p].begin(), built[p].begin() + from));
+    EXPECT_NE(without[p].back(), built[p].back());
+  }
+  // At t = 0 the changed blocks are those of the diagram built so.
+  ModelOptions set;
+  set.sets["d5.g"] = "20";
+  const Model at_zero =
+      BuildXml(Suspensions(13, std::string(kProbes) + "<event time=\"0\" set=\"d5.g=20\"/>"));
+  const Model given = BuildXml(Suspensions(13, kProbes), set);
+  EXPECT_EQ(Compiled(at_zero, CompileOptions{}), Compiled(given, CompileOptions{}));
 }
 
 }  // namespace

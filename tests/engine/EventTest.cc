@@ -1,8 +1,12 @@
 // Events: a parameter changed during a run (<event time= set=>, run --event).
 #include <gtest/gtest.h>
 
+#include "engine/compile/Compile.h"
 #include "engine/io/Csv.h"
 #include "engine/model/Builder.h"
+#include "engine/run/Run.h"
+#include "engine/run/Simulator.h"
+#include "engine/run/Sinks.h"
 #include "tests/Harness.h"
 
 namespace e2e::test {
@@ -67,6 +71,57 @@ TEST(Events, CommandLineEventsAreDiagramEvents) {
   ASSERT_EQ(r.status, 0) << r.err;
   const CsvTable ta = ReadCsv(dir + "/a.csv", true), tb = ReadCsv(dir + "/b.csv", true);
   EXPECT_EQ(ta.columns, tb.columns);
+}
+
+// Every probe of `m` compiled as `run` compiles it (fused, batched).
+std::vector<std::vector<double>> RunCompiled(const Model& m) {
+  const Program program = Compile(m, CompileOptions{});
+  Simulator sim(program);
+  MemorySink memory(program);
+  e2e::Run(program, sim, {&memory});
+  return memory.series();
+}
+
+// An event rebuilds only the blocks whose values it changes (their
+// digests): `gain=3` the gain, `c.value=-1` the constant. The unit gain
+// that fusion would bypass, and the constant it would fold, stay as drawn
+// because an event changes them; the compiled run is the one as built.
+TEST(Events, ChangeOnlyTheBlocksTheyTouch) {
+  const Model m = BuildXml(kGainAndIntegrator);
+  ASSERT_EQ(m.events.size(), 2u);
+  using Changed = std::vector<std::pair<std::string, int>>;
+  EXPECT_EQ(m.events[0].changed, (Changed{{"g", 1}}));
+  EXPECT_EQ(m.events[1].changed, (Changed{{"c", 0}}));
+  const auto built = RunProbes(m);
+  const auto compiled = RunCompiled(m);
+  EXPECT_EQ(compiled[0], built.at("y"));
+  EXPECT_EQ(compiled[1], built.at("x"));
+}
+
+// A name a primitive reads inside its own text (a design string's corner)
+// is part of what the block was built from: an event that changes it
+// rebuilds the filter, and at t = 0 the run is the diagram built so.
+TEST(Events, ReachTheNamesInsideATextParameter) {
+  const std::string xml = R"x(<diagram name="e" rate="1024" duration="0.05">
+  <param name="fc" value="30"/>
+  <block name="n" type="WhiteNoise"/>
+  <block name="f" type="Filter"><param name="design" value='zpk([],[fc],1,"n")'/></block>
+  <connect from="n.out" to="f.in"/>
+  <probe name="y" signal="f.out"/>EVENT
+</diagram>)x";
+  auto with = [&](const std::string& event) {
+    std::string text = xml;
+    text.replace(text.find("EVENT"), 5, event);
+    return text;
+  };
+  const Model m = BuildXml(with(R"(<event time="0" set="fc=40"/>)"));
+  ASSERT_EQ(m.events.size(), 1u);
+  EXPECT_EQ(m.events[0].changed, (std::vector<std::pair<std::string, int>>{{"f", 1}}));
+  ModelOptions set;
+  set.sets["fc"] = "40";
+  const auto given = RunProbes(BuildXml(with(""), set));
+  EXPECT_EQ(RunProbes(m), given);
+  EXPECT_NE(RunProbes(BuildXml(with(""))), given);
 }
 
 }  // namespace

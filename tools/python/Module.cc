@@ -188,7 +188,7 @@ class PySimulator {
       }
       // The diagram's events, at their steps, as `run` applies them.
       while (next_event_ < model_.events.size() && model_.events[next_event_].step <= sim_->step())
-        sim_->Apply(*model_.events[next_event_++].model);
+        sim_->Apply(model_.events[next_event_++]);
       sim_->Step();
       // Ctrl-C (or any Python signal handler that raises) stops a long step().
       if ((j & 0xFFFF) == 0xFFFF && PyErr_CheckSignals() != 0) throw py::error_already_set();
