@@ -85,7 +85,10 @@ class Flattener {
     for (const auto& [name, value] : options_.sets) {
       if (name.find('.') != std::string::npos) continue;
       if (!globals_.Has(name))
-        throw DiagramError(AtSetting("set " + name), "the diagram has no parameter '" + name + "'");
+        throw DiagramError(AtSetting("set " + name),
+                           name == "rate" ? "'rate' is the run's rate, not a parameter of the "
+                                            "diagram: set the run's rate instead"
+                                          : "the diagram has no parameter '" + name + "'");
       globals_.Define(name, value, AtSetting("set " + name));
       used_sets_.insert(name);
     }
@@ -96,6 +99,11 @@ class Flattener {
     model_.sets = options_.sets;
     model_.seed = options_.seed;
     ReadTiming();
+    // `rate`, the diagram's rate in Hz, is a name every expression may use
+    // (sigma="1e-9*sqrt(rate/2)"), unless the diagram has a parameter of
+    // that name.
+    if (!globals_.Has("rate"))
+      globals_.Define("rate", fmt::format("{:.17g}", model_.rate), diagram_.rate_where);
     context_.rate = model_.rate;
     context_.steps = model_.steps;
     context_.warnings = &model_.warnings;
@@ -1077,6 +1085,7 @@ void AddEvents(Model& model, const Diagram& diagram, const std::string& file,
     auto set = options.sets.find(p.name);
     globals.Define(p.name, set == options.sets.end() ? p.value : set->second, p.where);
   }
+  if (!globals.Has("rate")) globals.Define("rate", fmt::format("{:.17g}", model.rate), {});
   for (const EventDef& d : diagram.events)
     events.push_back(ReadEvent(model, globals, d.time, d.set, d.where));
   for (const std::string& text : options.events) {

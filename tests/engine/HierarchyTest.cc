@@ -54,6 +54,51 @@ const char* kLibrary = R"(<library name="lib">
   </box>
 </library>)";
 
+// `rate` is the diagram's rate in every expression (a box's too, and an
+// event's time), so that a noise can be written per √Hz by hand: sigma =
+// asd·√(rate/2) is WhiteNoise's own asd= at any rate. A parameter of the
+// diagram named `rate` is the diagram's own; `set rate` is refused.
+TEST(Expressions, RateIsTheDiagramsRate) {
+  for (const char* rate : {"2048", "16384"}) {
+    SCOPED_TRACE(rate);
+    auto diagram = [&](const std::string& noise) {
+      return std::string("<diagram name=\"r\" rate=\"") + rate +
+             "\" duration=\"0.05\"><box name=\"B\"><output name=\"y\"/>"
+             "<block name=\"n\" type=\"WhiteNoise\">" +
+             noise +
+             "</block><connect from=\"n.out\" to=\"y\"/></box>"
+             "<block name=\"b\" type=\"B\"/><block name=\"c\" type=\"Constant\">"
+             "<param name=\"value\" value=\"rate\"/></block>"
+             "<event time=\"100/rate\" set=\"c.value=2*rate\"/>"
+             "<probe name=\"y\" signal=\"b.y\"/><probe name=\"c\" signal=\"c.out\"/></diagram>";
+    };
+    const auto by_hand = RunProbes(BuildXml(diagram(
+        "<param name=\"sigma\" value=\"3e-9*sqrt(rate/2)\"/><param name=\"seed\" value=\"4\"/>")));
+    const auto by_asd = RunProbes(BuildXml(
+        diagram("<param name=\"asd\" value=\"3e-9\"/><param name=\"seed\" value=\"4\"/>")));
+    EXPECT_EQ(by_hand.at("y"), by_asd.at("y"));
+    EXPECT_EQ(by_hand.at("c")[99], std::stod(rate));
+    EXPECT_EQ(by_hand.at("c")[100], 2 * std::stod(rate));
+  }
+  const Model own = BuildXml(R"(<diagram name="r" rate="1024" duration="0.01">
+    <param name="rate" value="7"/>
+    <block name="c" type="Constant"><param name="value" value="rate"/></block>
+    <probe name="c" signal="c.out"/></diagram>)");
+  EXPECT_EQ(RunProbes(own).at("c")[0], 7);
+  ModelOptions set;
+  set.sets["rate"] = "8";
+  try {
+    BuildXml(
+        "<diagram name=\"r\" rate=\"1024\" duration=\"0.01\"><block name=\"c\" "
+        "type=\"Constant\"/></diagram>",
+        set);
+    ADD_FAILURE() << "set rate was accepted";
+  } catch (const DiagramError& e) {
+    EXPECT_EQ(e.where().setting, "set rate");
+    EXPECT_NE(e.message().find("'rate' is the run's rate"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Hierarchy, BoxesNestOverrideAndFlattenToDottedPaths) {
   const std::string dir = TempDir();
   std::ofstream(dir + "/lib.xml") << kLibrary;
