@@ -35,7 +35,7 @@
 //     the principal power.
 //
 // tf, loop and budget take the exact small-signal response about the steady
-// cavity instead (SteadyTransferAt): a sampled run approaches it as
+// cavity instead (ResponseAt): a sampled run approaches it as
 // (f/rate)², its inputs being linear between samples.
 #include <fmt/format.h>
 
@@ -315,7 +315,7 @@ class FabryPerot final : public Bodied<FabryPerot> {
   //   δφ_j = −2k_j·δx_in + 2k_j·e^{−sτ/2}·δx_end
   //          + (2π·(1 − e^{−sτ})/s + 2·dl·2π/c)·δν;
   // the end mirror's light (P_trans, F_end) τ/2 later.
-  bool SteadyTransferAt(double f, const double* u0, std::vector<Complex>* g) const override {
+  bool ResponseAt(double f, double, const double* u0, std::vector<Complex>* g) const override {
     if (!s_.steady) return false;  // an empty cavity: the step's own response
     const double tau = 2 * s_.length / kC, tin = constants()[kTin], rin = constants()[kRin];
     const double dl = s_.offset + u0[1] - u0[0], dnu = u0[2];

@@ -47,7 +47,10 @@ class Filter final : public Bodied<Filter> {
     e.out(0, LimitOf(e.k(1) * CascadeOf<kBoth>(e, 3, 0, 0, count_, e.in(0) + e.k(0)), e.k(2)));
   }
   std::vector<long> Structure() const { return {count_, feedthrough_}; }
-  bool TransferAt(double f, double rate, std::vector<Complex>* g) const override {
+  // Its sections' product, where it is linear (no limit: a limit's
+  // small-signal gain is the step's Jacobian's, 0 where it clips).
+  bool ResponseAt(double f, double rate, const double*, std::vector<Complex>* g) const override {
+    if (!linear()) return false;
     *g = {gain_ * cascade_.Response(f, rate)};
     return true;
   }

@@ -144,7 +144,8 @@ class SwitchedBank final : public Primitive<SwitchedBank> {
   }
 
   // The settled module: the engaged FMs' product.
-  bool TransferAt(double f, double rate, std::vector<Complex>* g) const override {
+  bool ResponseAt(double f, double rate, const double*, std::vector<Complex>* g) const override {
+    if (!linear()) return false;  // a limit: the step's Jacobian (0 where it clips)
     Complex h = gain_;
     for (size_t k = 0; k < fms_.size(); ++k)
       if (fms_[k].engaged) h *= cascades_[k].Response(f, rate);

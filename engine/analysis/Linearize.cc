@@ -471,8 +471,7 @@ std::vector<std::complex<double>> FrequencyResponder::operator()(
       // (a filter's sections; a cavity's light, its delays exact, about its
       // steady state), else from its Jacobians.
       Eigen::MatrixXcd g(ny, nu);
-      if ((fb.block->linear() && fb.block->TransferAt(f, model.rate, &exact)) ||
-          (!fb.block->linear() && fb.block->SteadyTransferAt(f, jac[b].u0.data(), &exact))) {
+      if (fb.block->ResponseAt(f, model.rate, jac[b].u0.data(), &exact)) {
         for (int r = 0; r < ny; ++r)
           for (int c = 0; c < nu; ++c) g(r, c) = exact[r * nu + c];
       } else {

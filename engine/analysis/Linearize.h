@@ -43,7 +43,7 @@ LinearModel Linearize(const Model& model,
 // solve loses digits for long cascades of sections near z = 1: each block's
 // own transfer matrix is evaluated at z — exactly for blocks that give it (a
 // filter's product of sections; a cavity's light about its steady state,
-// its delays exact: Block::SteadyTransferAt), from the block's small
+// its delays exact: Block::ResponseAt), from the block's small
 // Jacobians otherwise —
 // and the interconnection y = G(z)·(W·y + e) is solved for the signals y.
 std::vector<std::complex<double>> FrequencyResponse(const Model& model,

@@ -188,21 +188,17 @@ class Block {
   // exact Jacobians; nullptr for a block written only as Output and Update.
   const BodyTable* body() const { return body_; }
 
-  // The block's transfer matrix at frequency f (Hz) for a linear block, as
-  // outputs × inputs row-major into *g, when the block can evaluate it better
-  // than from its state space (a filter: the product of its sections).
-  virtual bool TransferAt(double /*f*/, double /*rate*/, std::vector<Complex>* /*g*/) const {
-    return false;
-  }
-
-  // A nonlinear block's exact small-signal transfer matrix at frequency f
-  // (Hz), about its steady state for the constant inputs u0, as outputs ×
-  // inputs row-major into *g: for a block whose physics its sampled step
-  // can only approach (a cavity's delays, fractions of a step). The
-  // frequency responses (tf, loop, budget) take it where a block gives it;
-  // modes and linearize, which are the step's, take the step's Jacobians.
-  virtual bool SteadyTransferAt(double /*f*/, const double* /*u0*/,
-                                std::vector<Complex>* /*g*/) const {
+  // The block's transfer matrix at frequency f (Hz) in a diagram at `rate`,
+  // about its steady state for the constant inputs u0 (ignored by a linear
+  // block), as outputs × inputs row-major into *g — where the block can
+  // evaluate it better than the frequency responses would from its step's
+  // Jacobians: a filter, the product of its sections; a cavity, its delays
+  // exact, which its sampled step can only approach. The frequency
+  // responses (tf, loop, budget) take it where a block gives it; modes and
+  // linearize, which are the step's, take the step's Jacobians. One
+  // virtual for every such block, linear or not.
+  virtual bool ResponseAt(double /*f*/, double /*rate*/, const double* /*u0*/,
+                          std::vector<Complex>* /*g*/) const {
     return false;
   }
 

@@ -293,7 +293,7 @@ class OpticalNetwork final : public Primitive<OpticalNetwork> {
   }
 
   // The exact response about the steady state for the constant inputs u0.
-  bool SteadyTransferAt(double freq, const double* u0, std::vector<Complex>* g) const override {
+  bool ResponseAt(double freq, double, const double* u0, std::vector<Complex>* g) const override {
     const Design& d = *d_;
     if (!d.steady) return false;
     const Vec s0 = SteadyStored(u0);
