@@ -93,10 +93,10 @@ std::vector<std::vector<double>> Record(const Model& m, int threads, long steps 
 }
 
 // Every probe of an exact batch (b) equal to the scalar engine's (a), of a
-// fast one (c) within 1e-12 of its largest value, and each moved.
+// fast one (c) within `tolerance` (1e-12) of its largest value, and each moved.
 void ExpectExactAndFast(const Model& scalar, const std::vector<std::vector<double>>& a,
                         const std::vector<std::vector<double>>& b,
-                        const std::vector<std::vector<double>>& c) {
+                        const std::vector<std::vector<double>>& c, double tolerance = 1e-12) {
   for (size_t p = 0; p < a.size(); ++p) {
     EXPECT_EQ(a[p], b[p]) << scalar.probes[p].name;
     double scale = 0, worst = 0;
@@ -105,7 +105,7 @@ void ExpectExactAndFast(const Model& scalar, const std::vector<std::vector<doubl
       worst = std::max(worst, std::fabs(a[p][k] - c[p][k]));
     }
     EXPECT_GT(scale, 0) << scalar.probes[p].name;
-    EXPECT_LT(worst, 1e-12 * scale) << scalar.probes[p].name;
+    EXPECT_LT(worst, tolerance * scale) << scalar.probes[p].name;
   }
 }
 
@@ -568,15 +568,7 @@ TEST(Batch, AnEventLeavesTheInstancesItDoesNotChangeBatched) {
   const auto fused = Compiled(m, scalar);
   const auto built = Compiled(m, AsBuilt());
   ASSERT_EQ(batched.size(), built.size());
-  for (size_t p = 0; p < built.size(); ++p) {
-    EXPECT_EQ(batched[p], fused[p]) << m.probes[p].name;
-    double scale = 0, worst = 0;
-    for (size_t k = 0; k < built[p].size(); ++k) {
-      scale = std::max(scale, std::fabs(built[p][k]));
-      worst = std::max(worst, std::fabs(built[p][k] - fused[p][k]));
-    }
-    EXPECT_LT(worst, 1e-9 * scale) << m.probes[p].name;
-  }
+  ExpectExactAndFast(m, fused, batched, built, 1e-9);
   // d5 and d7 move otherwise after their events; d12 as without them.
   const Model plain = BuildXml(
       Suspensions(13, std::string(kProbes) + "<probe signal=\"d5.x\"/><probe signal=\"d7.x\"/>"));
